@@ -1,0 +1,5 @@
+add_executable(tofir
+  main.cc
+)
+target_link_libraries(tofir PRIVATE tofir_eval CLI11::CLI11 nlohmann_json::nlohmann_json
+                      tofir_warnings)

@@ -1,0 +1,15 @@
+add_library(tofir_core
+  calibration.cc
+  camera_model.cc
+  config_reader.cc
+  error.cc
+  math.cc
+  paths.cc
+  rng.cc
+  threading.cc
+)
+target_link_libraries(tofir_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp TBB::tbb tofir_warnings)
+target_compile_definitions(tofir_core PRIVATE
+  TOFIR_SOURCE_ASSETS="${TOFIR_SOURCE_ASSETS}" TOFIR_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,29 @@
+#include "core/error.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace tofir::core {
+
+std::string Location::ToString() const {
+  if (!Known()) return "";
+  std::string s = file;
+  if (line > 0) s += ":" + std::to_string(line);
+  if (column > 0) s += ":" + std::to_string(column);
+  return s;
+}
+
+Error::Error(const std::string& message) : std::runtime_error(message), message_(message) {}
+
+Error::Error(const Location& where, const std::string& message)
+    : std::runtime_error(where.Known() ? where.ToString() + ": " + message : message),
+      where_(where),
+      message_(message) {}
+
+void CheckFailed(const char* condition, const char* file, int line) {
+  // An invariant broke: this is a bug in tofir, not bad input. Abort so it is noticed.
+  std::fprintf(stderr, "tofir internal error: %s:%d: check failed: %s\n", file, line, condition);
+  std::abort();
+}
+
+}  // namespace tofir::core

@@ -1,0 +1,19 @@
+// Writing images and files the way datasets need them: 16-bit and 8-bit PNG through OpenCV, each
+// written to a temporary name in the same folder and renamed, so no reader ever sees half a file.
+#pragma once
+
+#include <string>
+
+#include "core/image.h"
+
+namespace tofir::eval {
+
+void WritePng16(const std::string& path, const core::ImageU16& image);
+void WritePng8(const std::string& path, const core::ImageU8& image);  // 1 or 3 channels (RGB)
+// Writes text atomically (temporary file + rename).
+void WriteFileAtomic(const std::string& path, const std::string& contents);
+// Renames a finished temporary file into place; throws core::Error naming the path on failure.
+void CommitFile(const std::string& temp_path, const std::string& final_path);
+std::string TempPathFor(const std::string& final_path);
+
+}  // namespace tofir::eval

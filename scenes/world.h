@@ -1,0 +1,82 @@
+// The World: everything the sensors can see (DESIGN.md "Scenes"). Static geometry is fixed in
+// the world frame; actors (people, the vehicle, carried props) are sets of rigid parts whose
+// poses change with time and come from a PoseSource (scripted here, MuJoCo in sim/).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "core/scenario.h"
+#include "scenes/material.h"
+#include "scenes/mesh.h"
+
+namespace tofir::scenes {
+
+// Instance ids written into instance images (uint16): 0 = no hit, 1..999 static objects,
+// kFirstActorInstance and up actors (people, vehicle, props) in scenario order.
+constexpr uint16_t kNoInstance = 0;
+constexpr uint16_t kFirstActorInstance = 1000;
+
+// A piece of static geometry with one material.
+struct StaticObject {
+  std::string name;
+  TriangleMesh mesh;  // world frame
+  int material = 0;   // index into World::materials
+  uint16_t instance_id = 0;
+};
+
+// One rigid part of an actor; its mesh is in the part's own frame.
+struct ActorPart {
+  std::string name;  // e.g. "torso", "upper_arm_l", "tripod"
+  TriangleMesh mesh;
+  int material = 0;
+};
+
+enum class ActorKind : uint8_t { kPerson, kVehicle, kProp };
+
+struct Actor {
+  std::string name;
+  ActorKind kind = ActorKind::kPerson;
+  uint16_t instance_id = kFirstActorInstance;
+  std::vector<ActorPart> parts;
+  // Index into World::people or -1 (the scenario entry this actor came from).
+  int person_index = -1;
+};
+
+// Pose of every part of every actor at one instant, in the world frame.
+struct WorldPose {
+  double time_s = 0;
+  std::vector<std::vector<core::Transform>> X_WP;  // [actor][part]
+  core::Transform X_WV = core::Transform::Identity();  // vehicle body in world (when present)
+};
+
+struct World {
+  std::string type;  // mine_tunnel | office | primitives
+  uint64_t seed = 0;
+  MaterialLibrary materials;
+  std::vector<StaticObject> statics;
+  std::vector<Actor> actors;
+  double air_temperature_K = 297.15;
+  double rock_temperature_K = 297.15;
+  int vehicle_actor = -1;  // index into actors, or -1
+  // Where the rig is mounted on the vehicle body (vehicle frame, x forward, z up).
+  core::Transform X_VMount = core::Transform::Identity();
+
+  std::size_t TriangleCount() const;
+  Bounds ComputeBounds() const;
+  // The actor with this instance id, or nullptr.
+  const Actor* FindActor(uint16_t instance_id) const;
+};
+
+// Answers "where is every part at time t". Implementations: ScriptedMotion (kinematic, from the
+// scenario), and later sim::PoseTrack (recorded MuJoCo steps).
+class PoseSource {
+ public:
+  virtual ~PoseSource() = default;
+  virtual WorldPose PoseAt(double time_s) const = 0;
+};
+
+}  // namespace tofir::scenes
