@@ -1,1 +1,104 @@
-int main() { return 0; }
+// The tofir command line (thin: parse, call eval, print). Usage and input errors print one line
+// on stderr and exit 2; docs/cli.md describes every command.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "core/paths.h"
+
+namespace {
+
+constexpr int kUsageError = 2;
+
+void AddScenarioArgument(CLI::App* command, std::string* scenario) {
+  command->add_option("SCENARIO", *scenario,
+                      "scenario YAML file (default: the built-in default mine scenario, "
+                      "assets/scenarios/mine_default.yaml)");
+}
+
+void AddThreadsOption(CLI::App* command, int* threads) {
+  command->add_option("--threads", *threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using tofir::app::CommandOptions;
+  CommandOptions options;
+
+  CLI::App app{
+      "tofir: a testbed for detecting people with a time-of-flight camera fused with a thermal "
+      "camera, in simulated mine tunnels and offices.",
+      "tofir"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", tofir::core::Version());
+
+  CLI::App* validate = app.add_subcommand(
+      "validate", "Check a scenario file strictly (keys, types, ranges, materials, sensor "
+                  "presets) and build its world; prints a summary, exits 2 on the first error.");
+  AddScenarioArgument(validate, &options.scenario);
+
+  CLI::App* render = app.add_subcommand(
+      "render", "Render one dataset frame of a scenario at a time: DIR/labels.json, "
+                "DIR/gt/<sensor>_{depth_mm,distance_mm,instance,class}.png and "
+                "DIR/calibration.yaml.");
+  AddScenarioArgument(render, &options.scenario);
+  render->add_option("--time", options.time_s, "simulation time in s (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  render->add_option("--out", options.out, "output folder (created)")->required();
+  AddThreadsOption(render, &options.threads);
+
+  CLI::App* gltf = app.add_subcommand(
+      "export-gltf", "Export the world of a scenario, posed at a time, as binary glTF 2.0 with "
+                     "sensor properties in the materials' extras.");
+  AddScenarioArgument(gltf, &options.scenario);
+  gltf->add_option("--time", options.time_s, "simulation time in s (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  gltf->add_option("--out", options.out, "output .glb file")->required();
+  AddThreadsOption(gltf, &options.threads);
+
+  CLI::App* info = app.add_subcommand(
+      "info", "Print the version, sensor presets, world types and materials.");
+
+  CLI::App* demo = app.add_subcommand(
+      "demo", "The main job of `make demo`: render the ground truth of a scenario at a few "
+              "times, export its world as glTF and write colour-mapped previews.");
+  AddScenarioArgument(demo, &options.scenario);
+  demo->add_option("--out", options.out, "output folder (default out/demo)");
+  demo->add_option("--times", options.times_s, "frame times in s (default 0 2 4 6)")
+      ->check(CLI::NonNegativeNumber);
+  AddThreadsOption(demo, &options.threads);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "tofir: %s (see 'tofir --help')\n", e.what());
+    return kUsageError;
+  }
+
+  try {
+    if (*validate) return tofir::app::Validate(options);
+    if (*render) return tofir::app::Render(options);
+    if (*gltf) return tofir::app::ExportGltf(options);
+    if (*info) return tofir::app::Info(options);
+    if (*demo) return tofir::app::Demo(options);
+  } catch (const tofir::core::Error& e) {
+    std::fprintf(stderr, "tofir: error: %s\n", e.what());
+    return kUsageError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tofir: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,5 +1,7 @@
 #include "core/calibration.h"
 
+#include "core/scenario.h"
+
 namespace tofir::core {
 
 const SensorCalibration* RigCalibration::Find(const std::string& name) const {
@@ -7,6 +9,18 @@ const SensorCalibration* RigCalibration::Find(const std::string& name) const {
     if (s.name == name) return &s;
   }
   return nullptr;
+}
+
+RigCalibration BelievedCalibration(const RigCalibration& truth,
+                                   const CalibrationErrorConfig& error) {
+  RigCalibration believed = truth;
+  for (std::size_t i = 1; i < believed.sensors.size(); ++i) {
+    SensorCalibration& s = believed.sensors[i];
+    s.X_RS.translation() += error.translation_m;
+    s.X_RS.linear() = s.X_RS.linear() * RotationFromRpyDeg(error.rotation_deg);
+    s.time_offset_s += error.time_s;
+  }
+  return believed;
 }
 
 }  // namespace tofir::core

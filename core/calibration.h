@@ -10,9 +10,11 @@
 
 namespace tofir::core {
 
+struct CalibrationErrorConfig;
+
 struct SensorCalibration {
-  std::string name;         // the sensor's name in the scenario, e.g. "tof"
-  std::string model;        // preset name, e.g. "sr4000"
+  std::string name;   // the sensor's name in the scenario, e.g. "tof"
+  std::string model;  // preset name, e.g. "sr4000"
   CameraIntrinsics intrinsics;
   Transform X_RS = Transform::Identity();  // camera (OpenCV frame) in the rig frame
   double rate_hz = 0;
@@ -23,5 +25,11 @@ struct RigCalibration {
   std::vector<SensorCalibration> sensors;
   const SensorCalibration* Find(const std::string& name) const;
 };
+
+// The calibration the detector believes: every sensor but the first (the reference, normally the
+// ToF camera) has its pose on the rig perturbed by the error (translation in the rig frame,
+// rotation as roll/pitch/yaw about the sensor's own axes) and its time offset shifted.
+RigCalibration BelievedCalibration(const RigCalibration& truth,
+                                   const CalibrationErrorConfig& error);
 
 }  // namespace tofir::core

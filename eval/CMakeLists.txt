@@ -1,6 +1,10 @@
 add_library(tofir_eval
+  calibration_file.cc
+  labels.cc
   png_io.cc
+  previews.cc
 )
 target_link_libraries(tofir_eval
   PUBLIC tofir_core tofir_scenes tofir_sensor_models tofir_sim tofir_detector
-  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json tofir_warnings)
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE ${OpenCV_LIBS} tofir_warnings)

@@ -50,6 +50,7 @@ struct Actor {
 struct WorldPose {
   double time_s = 0;
   std::vector<std::vector<core::Transform>> X_WP;  // [actor][part]
+  std::vector<core::Transform> X_WA;  // [actor] body frame: on the floor, x forward, z up
   core::Transform X_WV = core::Transform::Identity();  // vehicle body in world (when present)
 };
 

@@ -17,5 +17,17 @@ endfunction()
 tofir_add_tests(tofir_core_tests
   SOURCES
     core/camera_model_test.cc
+    core/config_reader_test.cc
     core/rng_test.cc
+    core/scenario_test.cc
   LIBS tofir_core ${OpenCV_LIBS})
+
+# Repository checks: formatting (clang-format) and the layer rules of DESIGN.md.
+add_test(NAME format_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
+add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
+
+tofir_add_tests(tofir_eval_tests
+  SOURCES
+    eval/calibration_file_test.cc
+    eval/labels_test.cc
+  LIBS tofir_eval ${OpenCV_LIBS})

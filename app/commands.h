@@ -1,0 +1,23 @@
+// The tofir subcommands; each returns the process exit code and throws core::Error on bad input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace tofir::app {
+
+struct CommandOptions {
+  std::string scenario;          // empty: the built-in default scenario
+  std::string out;
+  double time_s = 0.0;
+  std::vector<double> times_s;  // demo frame times
+  int threads = 0;               // 0: all cores
+};
+
+int Validate(const CommandOptions& options);
+int Render(const CommandOptions& options);
+int ExportGltf(const CommandOptions& options);
+int Info(const CommandOptions& options);
+int Demo(const CommandOptions& options);
+
+}  // namespace tofir::app

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The layer rules of DESIGN.md: a layer never includes a header from a layer to its right, and
+# detector/ includes core only (it must never see ground truth).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+status=0
+check() {  # folder, forbidden layers...
+  local dir=$1; shift
+  [ -d "$dir" ] || return 0
+  for layer in "$@"; do
+    if grep -rnE "#include *[<\"]$layer/" "$dir" --include='*.h' --include='*.cc'; then
+      echo "check-layers: $dir/ must not include $layer/" >&2
+      status=1
+    fi
+  done
+}
+check core scenes sensor_models sim detector eval app
+check scenes sensor_models sim detector eval app
+check sensor_models sim detector eval app
+check sim sensor_models detector eval app
+check detector scenes sensor_models sim eval app
+check eval app
+exit $status
