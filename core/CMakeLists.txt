@@ -6,6 +6,7 @@ add_library(tofir_core
   math.cc
   paths.cc
   rng.cc
+  scenario.cc
   threading.cc
 )
 target_link_libraries(tofir_core

@@ -10,8 +10,8 @@
 namespace tofir::core {
 
 struct CameraIntrinsics {
-  int width = 0;   // pixels
-  int height = 0;  // pixels
+  int width = 0;          // pixels
+  int height = 0;         // pixels
   double fx = 0, fy = 0;  // focal lengths in pixels
   double cx = 0, cy = 0;  // principal point in pixels (OpenCV: pixel (u, v) centred at (u, v))
   std::array<double, 5> distortion{};  // OpenCV order: k1 k2 p1 p2 k3

@@ -41,7 +41,7 @@ std::string Range::ToString() const {
   if (no_lo && no_hi) return "a finite number";
   if (no_hi) return std::string(lo_open ? "> " : ">= ") + FormatNumber(lo);
   if (no_lo) return std::string(hi_open ? "< " : "<= ") + FormatNumber(hi);
-  return std::string(lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) +
+  return std::string(lo_open ? "in (" : "in [") + FormatNumber(lo) + ", " + FormatNumber(hi) +
          (hi_open ? ")" : "]");
 }
 
@@ -108,7 +108,10 @@ void ConfigNode::FailKey(std::string_view key, const std::string& message) const
   if (node_->IsMap()) {
     for (const auto& kv : *node_) {
       if (kv.first.Scalar() == key) {
-        const YAML::Mark m = kv.second.Mark().is_null() ? kv.first.Mark() : kv.second.Mark();
+        // A key without a value has no useful mark of its own: point at the key.
+        const bool no_value = !kv.second.IsDefined() || kv.second.IsNull();
+        const YAML::Mark m =
+            no_value || kv.second.Mark().is_null() ? kv.first.Mark() : kv.second.Mark();
         throw Error(Location{shared_->file, m.line + 1, m.column + 1},
                     ChildPath(key) + " " + message);
       }
@@ -292,9 +295,9 @@ std::optional<T> ConfigNode::GetOptional(std::string_view key) const {
   return Child(key).As<T>();
 }
 
-#define TOFIR_INSTANTIATE_GET(T)                                            \
-  template T ConfigNode::Get<T>(std::string_view) const;                   \
-  template T ConfigNode::Get<T>(std::string_view, const T&) const;         \
+#define TOFIR_INSTANTIATE_GET(T)                                   \
+  template T ConfigNode::Get<T>(std::string_view) const;           \
+  template T ConfigNode::Get<T>(std::string_view, const T&) const; \
   template std::optional<T> ConfigNode::GetOptional<T>(std::string_view) const;
 TOFIR_INSTANTIATE_GET(bool)
 TOFIR_INSTANTIATE_GET(int)
@@ -362,18 +365,22 @@ std::string ConfigNode::GetEnum(std::string_view key, const std::string& fallbac
 }
 
 int EditDistance(std::string_view a, std::string_view b) {
-  std::vector<int> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diagonal = row[0];
-    row[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
+  // Optimal string alignment: insertions, deletions, substitutions and swaps of two adjacent
+  // letters each count one ("lenght" -> "length" is one edit).
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
     }
   }
-  return row[b.size()];
+  return d[n][m];
 }
 
 std::string NearestWord(std::string_view word, const std::vector<std::string>& candidates) {

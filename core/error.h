@@ -37,7 +37,7 @@ class Error : public std::runtime_error {
 
 }  // namespace tofir::core
 
-#define TOFIR_CHECK(cond)                                              \
-  do {                                                                 \
+#define TOFIR_CHECK(cond)                                               \
+  do {                                                                  \
     if (!(cond)) ::tofir::core::CheckFailed(#cond, __FILE__, __LINE__); \
   } while (false)

@@ -15,13 +15,13 @@ namespace tofir::core {
 
 // One analytic object of a `primitives` world.
 struct PrimitiveObjectConfig {
-  std::string name;                 // optional label; default "object<i>"
-  std::string shape;                // box | plane | sphere | capsule
-  Vec3 size_m = Vec3(1, 1, 1);      // box: full extents; plane: (x, y, unused); sphere: (diameter,
-                                    // -, -); capsule: (diameter, -, total length along z)
-  Vec3 pose_m = Vec3::Zero();       // centre in the world frame
-  Vec3 rpy_deg = Vec3::Zero();      // orientation
-  std::string material = "concrete";  // name in assets/materials.yaml
+  std::string name;             // optional label; default "object<i>"
+  std::string shape;            // box | plane | sphere | capsule
+  Vec3 size_m = Vec3(1, 1, 1);  // box: full extents; plane: (x, y, unused); sphere: (diameter,
+                                // -, -); capsule: (diameter, -, total length along z)
+  Vec3 pose_m = Vec3::Zero();   // centre in the world frame
+  Vec3 rpy_deg = Vec3::Zero();  // orientation
+  std::string material = "concrete";      // name in assets/materials.yaml
   std::optional<double> reflectance_nir;  // overrides of the material, [0, 1]
   std::optional<double> emissivity;       // [0, 1]
   std::optional<double> temperature_c;    // fixed surface temperature
@@ -35,19 +35,19 @@ struct WorldConfig {
   double length_m = 120.0;
   double width_m = 5.0;
   double height_m = 4.0;
-  double roughness_m = 0.08;         // RMS displacement of the rock walls
-  double mesh_resolution_m = 0.05;   // wall mesh spacing
+  double roughness_m = 0.08;        // RMS displacement of the rock walls
+  double mesh_resolution_m = 0.05;  // wall mesh spacing
   double rock_temperature_c = 24.0;
-  double support_spacing_m = 12.0;   // 0 = no supports
+  double support_spacing_m = 12.0;     // 0 = no supports
   std::string support_type = "steel";  // steel | timber
-  double lamp_spacing_m = 25.0;      // 0 = no lamps
-  double cubby_spacing_m = 40.0;     // 0 = no side cubbies
-  bool duct = true;                  // ventilation duct along the roof
+  double lamp_spacing_m = 25.0;        // 0 = no lamps
+  double cubby_spacing_m = 40.0;       // 0 = no side cubbies
+  bool duct = true;                    // ventilation duct along the roof
   bool rails = false;
   int muck_piles = 2;
   int parked_machines = 1;
   // office
-  Vec3 size_m = Vec3(16, 10, 3);     // room extents x, y, height
+  Vec3 size_m = Vec3(16, 10, 3);  // room extents x, y, height
   int desks = 6;
   // primitives
   std::vector<PrimitiveObjectConfig> objects;
@@ -55,20 +55,20 @@ struct WorldConfig {
 };
 
 struct MediumConfig {
-  std::string type = "mist";        // mist | dust
-  double visibility_m = 20.0;       // meteorological optical range
-  std::optional<Vec3> center_m;     // local cloud centre; homogeneous when absent
-  double radius_m = 0.0;            // local cloud radius (1-sigma of the Gaussian puff)
+  std::string type = "mist";     // mist | dust
+  double visibility_m = 20.0;    // meteorological optical range
+  std::optional<Vec3> center_m;  // local cloud centre; homogeneous when absent
+  double radius_m = 0.0;         // local cloud radius (1-sigma of the Gaussian puff)
   Location where;
 };
 
 struct PersonConfig {
   std::string name;
-  Vec3 start_m = Vec3::Zero();        // feet position (z is ignored; people stand on the floor)
-  std::vector<Vec3> waypoints_m;      // visited in order after start
+  Vec3 start_m = Vec3::Zero();    // feet position (z is ignored; people stand on the floor)
+  std::vector<Vec3> waypoints_m;  // visited in order after start
   double speed_mps = 1.4;
-  std::string pose = "standing";      // standing | walking | sitting | crouching | arms_raised |
-                                      // bending
+  std::string pose = "standing";  // standing | walking | sitting | crouching | arms_raised |
+                                  // bending
   double height_m = 1.75;
   std::string clothing = "overalls";  // overalls | reflective_vest | office | coat
   std::string carrying = "none";      // none | tripod | toolbox
@@ -79,7 +79,7 @@ struct PersonConfig {
 };
 
 struct VehicleConfig {
-  std::string type = "lhd";           // lhd | utility | office_robot
+  std::string type = "lhd";  // lhd | utility | office_robot
   Vec3 start_m = Vec3::Zero();
   double heading_deg = 0.0;
   double speed_mps = 3.0;
@@ -98,17 +98,17 @@ struct OverrideValue {
 
 struct SensorConfig {
   std::string name;
-  std::string model;                  // preset in assets/sensors/<model>.yaml
-  std::optional<double> rate_hz;      // default from the preset
-  Vec3 pose_m = Vec3::Zero();         // on the rig
-  Vec3 rpy_deg = Vec3::Zero();        // body frame (x forward) on the rig
+  std::string model;                               // preset in assets/sensors/<model>.yaml
+  std::optional<double> rate_hz;                   // default from the preset
+  Vec3 pose_m = Vec3::Zero();                      // on the rig
+  Vec3 rpy_deg = Vec3::Zero();                     // body frame (x forward) on the rig
   std::map<std::string, OverrideValue> overrides;  // any other key: a preset parameter
   Location where;
 };
 
 struct RigConfig {
-  std::string mount = "vehicle";      // vehicle | world
-  Vec3 pose_m = Vec3(1.5, 0, 1.8);    // rig in the vehicle (or world) frame
+  std::string mount = "vehicle";    // vehicle | world
+  Vec3 pose_m = Vec3(1.5, 0, 1.8);  // rig in the vehicle (or world) frame
   Vec3 rpy_deg = Vec3::Zero();
   std::vector<SensorConfig> sensors;
   Location where;
@@ -121,7 +121,7 @@ struct CalibrationErrorConfig {
 };
 
 struct Scenario {
-  std::string source;                 // file name (or "<default>")
+  std::string source;  // file name (or "<default>")
   std::string name = "unnamed";
   uint64_t seed = 1;
   double duration_s = 10.0;

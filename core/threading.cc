@@ -22,9 +22,10 @@ void ParallelFor(int64_t n, int64_t grain, int threads,
   }
   tbb::task_arena arena(t);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, grain),
-                      [&](const tbb::blocked_range<int64_t>& r) { body(r.begin(), r.end()); },
-                      tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<int64_t>(0, n, grain),
+        [&](const tbb::blocked_range<int64_t>& r) { body(r.begin(), r.end()); },
+        tbb::simple_partitioner());
   });
 }
 

@@ -1,0 +1,459 @@
+// The strict scenario reader (docs/scenario.md). Each section is read by one function that
+// first declares the keys it accepts and calls Finish() — so a misspelled key is reported before
+// anything that depends on it — then reads and range-checks every value, then applies the
+// cross-field rules of that section. Rules that span sections (rig on a vehicle) come last.
+#include "core/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+namespace tofir::core {
+namespace {
+
+// Plausible temperature bounds in Celsius: deep-mine and office air, rock, and hot objects such
+// as engines and exhausts.
+const Range kAirTemperatureC = Range::Closed(-50, 60);
+const Range kRockTemperatureC = Range::Closed(-50, 100);
+const Range kObjectTemperatureC = Range::Closed(-50, 200);
+const Range kAngleDeg = Range::Closed(-360, 360);
+const Range kUnit = Range::Closed(0, 1);
+
+// Above this estimated number of wall triangles a tunnel would need several GB for its mesh and
+// BVH; the memory goal is < 1 GB for a 200 m tunnel at 5 cm (about 3 M triangles).
+constexpr double kMaxTunnelTriangles = 2e7;
+
+const std::vector<std::string> kWorldTypes = {"mine_tunnel", "office", "primitives"};
+const std::vector<std::string> kCommonWorldKeys = {"type", "air_temperature_c"};
+const std::vector<std::string> kMineKeys = {"length_m",
+                                            "width_m",
+                                            "height_m",
+                                            "roughness_m",
+                                            "mesh_resolution_m",
+                                            "rock_temperature_c",
+                                            "support_spacing_m",
+                                            "support_type",
+                                            "lamp_spacing_m",
+                                            "cubby_spacing_m",
+                                            "duct",
+                                            "rails",
+                                            "muck_piles",
+                                            "parked_machines"};
+const std::vector<std::string> kOfficeKeys = {"size_m", "desks"};
+const std::vector<std::string> kPrimitivesKeys = {"objects"};
+
+const std::vector<std::string>& GeneratorKeys(const std::string& type) {
+  if (type == "mine_tunnel") return kMineKeys;
+  if (type == "office") return kOfficeKeys;
+  return kPrimitivesKeys;
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string Join(const std::vector<std::string>& words, const char* separator) {
+  std::string s;
+  for (std::size_t i = 0; i < words.size(); ++i) s += (i ? separator : "") + words[i];
+  return s;
+}
+
+// Declares the keys a map accepts and rejects every other key (with a suggestion) or a key
+// given twice.
+void AcceptKeys(const ConfigNode& node, const std::vector<std::string>& keys) {
+  for (const std::string& key : keys) node.Has(key);
+  node.Finish();
+}
+
+// Names that become parts of output file names: letters, digits and '_'.
+bool IsIdentifier(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s) {
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string GetIdentifier(const ConfigNode& node, const std::string& key, const char* what) {
+  const ConfigNode child = node.Child(key);
+  std::string value = child.As<std::string>();
+  if (!IsIdentifier(value)) {
+    child.Fail(std::string("must be a ") + what + " made of letters, digits and '_', got '" +
+               value + "'");
+  }
+  return value;
+}
+
+// A spacing where 0 turns the feature off and anything else must be at least 1 m (so that a
+// typo cannot ask for a support every millimetre).
+double GetSpacing(const ConfigNode& node, const std::string& key, double fallback) {
+  const double v = node.GetDouble(key, fallback, Range::NonNegative());
+  if (v != 0.0 && v < 1.0) {
+    node.FailKey(key, "must be 0 (none) or >= 1, got " + FormatNumber(v));
+  }
+  return v;
+}
+
+// Parses a whole string as a finite number.
+bool ParseNumber(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+void ReadMineTunnel(const ConfigNode& n, WorldConfig* w) {
+  w->length_m = n.GetDouble("length_m", w->length_m, Range::Closed(10, 2000));
+  w->width_m = n.GetDouble("width_m", w->width_m, Range::Closed(2, 20));
+  w->height_m = n.GetDouble("height_m", w->height_m, Range::Closed(2, 10));
+  w->roughness_m = n.GetDouble("roughness_m", w->roughness_m, Range::Closed(0, 0.5));
+  w->mesh_resolution_m =
+      n.GetDouble("mesh_resolution_m", w->mesh_resolution_m, Range::Closed(0.01, 1));
+  w->rock_temperature_c =
+      n.GetDouble("rock_temperature_c", w->rock_temperature_c, kRockTemperatureC);
+  w->support_spacing_m = GetSpacing(n, "support_spacing_m", w->support_spacing_m);
+  w->support_type = n.GetEnum("support_type", w->support_type, {"steel", "timber"});
+  w->lamp_spacing_m = GetSpacing(n, "lamp_spacing_m", w->lamp_spacing_m);
+  w->cubby_spacing_m = GetSpacing(n, "cubby_spacing_m", w->cubby_spacing_m);
+  w->duct = n.Get<bool>("duct", w->duct);
+  w->rails = n.Get<bool>("rails", w->rails);
+  w->muck_piles = n.GetInt("muck_piles", w->muck_piles, 0, 100);
+  w->parked_machines = n.GetInt("parked_machines", w->parked_machines, 0, 20);
+
+  // Wall mesh budget: (length / res) rings of (perimeter / res) vertices, two triangles each.
+  const double perimeter_m = 2.0 * (w->width_m + w->height_m);
+  const double triangles =
+      2.0 * (w->length_m / w->mesh_resolution_m) * (perimeter_m / w->mesh_resolution_m);
+  if (triangles > kMaxTunnelTriangles) {
+    n.FailKey("mesh_resolution_m",
+              "of " + FormatNumber(w->mesh_resolution_m) + " m gives about " +
+                  FormatNumber(std::round(triangles / 1e6)) +
+                  " M wall triangles for this tunnel; at most 20 M are allowed (use a coarser "
+                  "resolution or a shorter tunnel)");
+  }
+}
+
+void ReadOffice(const ConfigNode& n, WorldConfig* w) {
+  if (n.Has("size_m")) {
+    const ConfigNode size = n.Child("size_m");
+    const Vec3 v = size.As<Vec3>();
+    if (!Range::Closed(2, 200).Contains(v.x()) || !Range::Closed(2, 200).Contains(v.y()) ||
+        !Range::Closed(2, 10).Contains(v.z())) {
+      size.Fail("must be [x, y, height] with x, y in [2, 200] and height in [2, 10], got [" +
+                FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) +
+                "]");
+    }
+    w->size_m = v;
+  }
+  w->desks = n.GetInt("desks", w->desks, 0, 200);
+}
+
+PrimitiveObjectConfig ReadObject(const ConfigNode& n, std::size_t index) {
+  AcceptKeys(n, {"name", "shape", "size_m", "pose_m", "rpy_deg", "material", "reflectance_nir",
+                 "emissivity", "temperature_c"});
+  PrimitiveObjectConfig o;
+  o.where = n.location();
+  o.name = n.Has("name") ? GetIdentifier(n, "name", "name") : "object" + std::to_string(index);
+  if (!n.Has("shape")) n.FailKey("shape", "is required (box | plane | sphere | capsule)");
+  o.shape = n.GetEnum("shape", "", {"box", "plane", "sphere", "capsule"});
+  if (n.Has("size_m")) {
+    const ConfigNode size = n.Child("size_m");
+    const Vec3 s = n.GetVector3("size_m", o.size_m, Range::NonNegative());
+    // Which extents a shape uses, and so which must be positive.
+    bool ok = true;
+    std::string need;
+    if (o.shape == "box") {
+      ok = s.x() > 0 && s.y() > 0 && s.z() > 0;
+      need = "all three extents > 0";
+    } else if (o.shape == "plane") {
+      ok = s.x() > 0 && s.y() > 0;
+      need = "x and y extents > 0";
+    } else if (o.shape == "sphere") {
+      ok = s.x() > 0;
+      need = "a diameter (first component) > 0";
+    } else {
+      ok = s.x() > 0 && s.z() >= s.x();
+      need = "a diameter (first component) > 0 and a total length (third) >= the diameter";
+    }
+    if (!ok) size.Fail("of a " + o.shape + " needs " + need);
+    o.size_m = s;
+  }
+  o.pose_m = n.GetVector3("pose_m", o.pose_m);
+  o.rpy_deg = n.GetVector3("rpy_deg", o.rpy_deg, kAngleDeg);
+  if (n.Has("material")) o.material = GetIdentifier(n, "material", "material name");
+  if (n.Has("reflectance_nir")) o.reflectance_nir = n.GetDouble("reflectance_nir", kUnit);
+  if (n.Has("emissivity")) o.emissivity = n.GetDouble("emissivity", kUnit);
+  if (n.Has("temperature_c")) o.temperature_c = n.GetDouble("temperature_c", kObjectTemperatureC);
+  return o;
+}
+
+void ReadPrimitives(const ConfigNode& n, WorldConfig* w) {
+  const std::string need = "must list at least one object for world.type primitives";
+  if (!n.Has("objects")) n.FailKey("objects", need);
+  const std::vector<ConfigNode> items = n.Child("objects").Items();
+  if (items.empty()) n.FailKey("objects", need);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    w->objects.push_back(ReadObject(items[i], i));
+    if (!names.insert(w->objects.back().name).second) {
+      items[i].FailKey("name", "'" + w->objects.back().name + "' is used by an earlier object");
+    }
+  }
+}
+
+WorldConfig ReadWorld(const ConfigNode& n) {
+  WorldConfig w;
+  w.where = n.location();
+  // The accepted keys depend on the type, so the type comes first.
+  w.type = n.GetEnum("type", w.type, kWorldTypes);
+  const std::vector<std::string>& own = GeneratorKeys(w.type);
+  for (const std::string& key : n.Keys()) {
+    for (const std::string& other : kWorldTypes) {
+      if (other == w.type) continue;
+      const std::vector<std::string>& keys = GeneratorKeys(other);
+      const bool theirs = std::find(keys.begin(), keys.end(), key) != keys.end();
+      const bool ours = std::find(own.begin(), own.end(), key) != own.end();
+      if (theirs && !ours) {
+        n.FailKey(key, "is a parameter of world.type " + other + ", not of " + w.type);
+      }
+    }
+  }
+  std::vector<std::string> accepted = kCommonWorldKeys;
+  accepted.insert(accepted.end(), own.begin(), own.end());
+  AcceptKeys(n, accepted);
+
+  w.air_temperature_c = n.GetDouble("air_temperature_c", w.air_temperature_c, kAirTemperatureC);
+  if (w.type == "mine_tunnel") {
+    ReadMineTunnel(n, &w);
+  } else if (w.type == "office") {
+    ReadOffice(n, &w);
+  } else {
+    ReadPrimitives(n, &w);
+  }
+  return w;
+}
+
+MediumConfig ReadMedium(const ConfigNode& n) {
+  AcceptKeys(n, {"type", "visibility_m", "center_m", "radius_m"});
+  MediumConfig m;
+  m.where = n.location();
+  if (!n.Has("type")) n.FailKey("type", "is required (mist | dust)");
+  m.type = n.GetEnum("type", m.type, {"mist", "dust"});
+  m.visibility_m = n.GetDouble("visibility_m", Range::Positive());
+  if (n.Has("center_m")) {
+    m.center_m = n.GetVector3("center_m", Vec3::Zero());
+    if (!n.Has("radius_m")) {
+      n.FailKey("center_m",
+                "makes a local cloud, which needs radius_m (its 1-sigma radius in m, > 0)");
+    }
+    m.radius_m = n.GetDouble("radius_m", Range::Positive());
+  } else if (n.Has("radius_m")) {
+    n.FailKey("radius_m",
+              "is only allowed together with center_m; a medium without center_m is "
+              "homogeneous and has no radius");
+  }
+  return m;
+}
+
+PersonConfig ReadPerson(const ConfigNode& n, std::size_t index) {
+  AcceptKeys(n, {"name", "start_m", "waypoints_m", "speed_mps", "pose", "height_m", "clothing",
+                 "carrying", "hard_hat", "heading_deg", "start_time_s"});
+  PersonConfig p;
+  p.where = n.location();
+  p.name = n.Has("name") ? GetIdentifier(n, "name", "name") : "person" + std::to_string(index);
+  if (!n.Has("start_m")) n.FailKey("start_m", "is required (feet position [x, y, z] in m)");
+  p.start_m = n.GetVector3("start_m", p.start_m);
+  if (n.Has("waypoints_m")) {
+    for (const ConfigNode& item : n.Child("waypoints_m").Items()) {
+      p.waypoints_m.push_back(item.As<Vec3>());
+    }
+  }
+  p.speed_mps = n.GetDouble("speed_mps", p.speed_mps, Range::Closed(0, 10));
+  if (!p.waypoints_m.empty() && p.speed_mps == 0.0) {
+    n.FailKey("speed_mps", "must be > 0 for a person with waypoints_m");
+  }
+  // A person who has somewhere to go walks unless told otherwise.
+  const std::string default_pose = p.waypoints_m.empty() ? "standing" : "walking";
+  p.pose = n.GetEnum("pose", default_pose,
+                     {"standing", "walking", "sitting", "crouching", "arms_raised", "bending"});
+  p.height_m = n.GetDouble("height_m", p.height_m, Range::Closed(1.0, 2.3));
+  p.clothing = n.GetEnum("clothing", p.clothing, {"overalls", "reflective_vest", "office", "coat"});
+  p.carrying = n.GetEnum("carrying", p.carrying, {"none", "tripod", "toolbox"});
+  p.hard_hat = n.Get<bool>("hard_hat", p.hard_hat);
+  p.heading_deg = n.GetDouble("heading_deg", p.heading_deg, kAngleDeg);
+  p.start_time_s = n.GetDouble("start_time_s", p.start_time_s, Range::NonNegative());
+  return p;
+}
+
+VehicleConfig ReadVehicle(const ConfigNode& n) {
+  AcceptKeys(n, {"type", "start_m", "heading_deg", "speed_mps", "brake_decel_mps2", "reaction_s"});
+  VehicleConfig v;
+  v.where = n.location();
+  v.type = n.GetEnum("type", v.type, {"lhd", "utility", "office_robot"});
+  v.start_m = n.GetVector3("start_m", v.start_m);
+  v.heading_deg = n.GetDouble("heading_deg", v.heading_deg, kAngleDeg);
+  v.speed_mps = n.GetDouble("speed_mps", v.speed_mps, Range::Closed(0, 30));
+  v.brake_decel_mps2 = n.GetDouble("brake_decel_mps2", v.brake_decel_mps2, {0, 15, true, false});
+  v.reaction_s = n.GetDouble("reaction_s", v.reaction_s, Range::Closed(0, 10));
+  return v;
+}
+
+// Stores one model override: a number, a list of numbers, or a string.
+OverrideValue ReadOverride(const ConfigNode& n, const std::string& key) {
+  // Reported at the entry: a value-less key has no location of its own to point at.
+  if (!n.Has(key)) {
+    n.Fail("has no value for " + key + "; give a number, a list of numbers or a string");
+  }
+  const ConfigNode child = n.Child(key);
+  OverrideValue o;
+  o.where = child.location();
+  if (child.IsSequence()) {
+    const std::vector<ConfigNode> items = child.Items();
+    if (items.empty()) child.Fail("must not be an empty list");
+    for (const ConfigNode& item : items) o.numbers.push_back(item.As<double>());
+  } else if (child.IsScalar()) {
+    const std::string text = child.As<std::string>();
+    double v = 0.0;
+    if (ParseNumber(text, &v)) {
+      o.numbers.push_back(v);
+    } else {
+      o.text = text;
+      o.is_text = true;
+    }
+  } else {
+    child.Fail("must be a number, a list of numbers or a string, got a map");
+  }
+  return o;
+}
+
+SensorConfig ReadSensor(const ConfigNode& n) {
+  static const std::vector<std::string> kDirect = {"name", "model", "rate_hz", "pose_m", "rpy_deg"};
+  // Every key is accepted (model overrides are checked against the preset by the sensor
+  // layer); Finish() still rejects a key given twice.
+  for (const std::string& key : n.Keys()) n.Has(key);
+  AcceptKeys(n, kDirect);
+  SensorConfig s;
+  s.where = n.location();
+  if (!n.Has("name")) n.FailKey("name", "is required (it names the sensor's output files)");
+  s.name = GetIdentifier(n, "name", "name");
+  if (!n.Has("model")) {
+    n.FailKey("model", "is required (a preset in assets/sensors/, e.g. sr4000, flir_a300)");
+  }
+  s.model = GetIdentifier(n, "model", "preset name");
+  if (n.Has("rate_hz")) s.rate_hz = n.GetDouble("rate_hz", Range{0, 1000, true, false});
+  s.pose_m = n.GetVector3("pose_m", s.pose_m);
+  s.rpy_deg = n.GetVector3("rpy_deg", s.rpy_deg, kAngleDeg);
+  for (const std::string& key : n.Keys()) {
+    if (std::find(kDirect.begin(), kDirect.end(), key) != kDirect.end()) continue;
+    s.overrides[key] = ReadOverride(n, key);
+  }
+  return s;
+}
+
+RigConfig ReadRig(const ConfigNode& n) {
+  AcceptKeys(n, {"mount", "pose_m", "rpy_deg", "sensors"});
+  RigConfig r;
+  r.where = n.location();
+  r.mount = n.GetEnum("mount", r.mount, {"vehicle", "world"});
+  r.pose_m = n.GetVector3("pose_m", r.pose_m);
+  r.rpy_deg = n.GetVector3("rpy_deg", r.rpy_deg, kAngleDeg);
+  const std::string need = "must list at least one sensor";
+  if (!n.Has("sensors")) n.FailKey("sensors", need);
+  const std::vector<ConfigNode> items = n.Child("sensors").Items();
+  if (items.empty()) n.FailKey("sensors", need);
+  std::set<std::string> names;
+  for (const ConfigNode& item : items) {
+    r.sensors.push_back(ReadSensor(item));
+    if (!names.insert(r.sensors.back().name).second) {
+      item.FailKey("name", "'" + r.sensors.back().name + "' is used by an earlier sensor");
+    }
+  }
+  return r;
+}
+
+CalibrationErrorConfig ReadCalibrationError(const ConfigNode& n) {
+  AcceptKeys(n, {"translation_m", "rotation_deg", "time_s"});
+  CalibrationErrorConfig c;
+  c.translation_m = n.GetVector3("translation_m", c.translation_m, Range::Closed(-1, 1));
+  c.rotation_deg = n.GetVector3("rotation_deg", c.rotation_deg, Range::Closed(-45, 45));
+  c.time_s = n.GetDouble("time_s", c.time_s, Range::Closed(-1, 1));
+  return c;
+}
+
+}  // namespace
+
+Scenario ReadScenario(const ConfigNode& root) {
+  static const std::vector<std::string> kTopKeys = {"name",    "seed",  "duration_s",
+                                                    "world",   "media", "people",
+                                                    "vehicle", "rig",   "calibration_error"};
+  if (root.IsNull()) {
+    throw Error(Location{root.file(), 1, 1}, "the scenario is empty; expected a map with keys " +
+                                                 Join(kTopKeys, ", ") + " (at least rig)");
+  }
+  if (!root.IsMap()) {
+    root.Fail("must be a map with keys " + Join(kTopKeys, ", ") + ", got " +
+              (root.IsSequence() ? std::string("a list") : "a single value"));
+  }
+  AcceptKeys(root, kTopKeys);
+
+  Scenario s;
+  s.source = root.file();
+  if (root.Has("name")) {
+    s.name = root.Get<std::string>("name");
+    if (s.name.empty()) root.FailKey("name", "must not be empty");
+  }
+  s.seed = root.Get<uint64_t>("seed", s.seed);
+  s.duration_s = root.GetDouble("duration_s", s.duration_s, Range{0, 86400, true, false});
+
+  if (root.Has("world")) {
+    s.world = ReadWorld(root.Child("world"));
+  } else {
+    s.world.where = root.location();
+  }
+  if (root.Has("media")) {
+    for (const ConfigNode& item : root.Child("media").Items()) s.media.push_back(ReadMedium(item));
+  }
+  if (root.Has("people")) {
+    const std::vector<ConfigNode> items = root.Child("people").Items();
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      s.people.push_back(ReadPerson(items[i], i));
+      if (!names.insert(s.people.back().name).second) {
+        items[i].FailKey("name", "'" + s.people.back().name + "' is used by an earlier person");
+      }
+    }
+  }
+  if (root.Has("vehicle")) s.vehicle = ReadVehicle(root.Child("vehicle"));
+  if (!root.Has("rig")) root.FailKey("rig", "is required (the sensors to simulate)");
+  const ConfigNode rig = root.Child("rig");
+  s.rig = ReadRig(rig);
+  if (root.Has("calibration_error")) {
+    s.calibration_error = ReadCalibrationError(root.Child("calibration_error"));
+  }
+
+  // Rules across sections.
+  if (s.rig.mount == "vehicle" && !s.vehicle) {
+    rig.FailKey("mount",
+                "is 'vehicle' (the default) but the scenario has no vehicle section; add a "
+                "vehicle or use mount: world");
+  }
+  return s;
+}
+
+Scenario LoadScenarioFile(const std::string& path) {
+  return ReadScenario(ConfigNode::LoadFile(path));
+}
+
+Scenario LoadScenarioString(const std::string& text, const std::string& file_name) {
+  return ReadScenario(ConfigNode::LoadString(text, file_name));
+}
+
+}  // namespace tofir::core
