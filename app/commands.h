@@ -7,11 +7,11 @@
 namespace tofir::app {
 
 struct CommandOptions {
-  std::string scenario;          // empty: the built-in default scenario
+  std::string scenario;  // empty: the built-in default scenario
   std::string out;
   double time_s = 0.0;
   std::vector<double> times_s;  // demo frame times
-  int threads = 0;               // 0: all cores
+  int threads = 0;              // 0: all cores
 };
 
 int Validate(const CommandOptions& options);

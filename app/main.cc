@@ -39,35 +39,39 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", tofir::core::Version());
 
   CLI::App* validate = app.add_subcommand(
-      "validate", "Check a scenario file strictly (keys, types, ranges, materials, sensor "
-                  "presets) and build its world; prints a summary, exits 2 on the first error.");
+      "validate",
+      "Check a scenario file strictly (keys, types, ranges, materials, sensor "
+      "presets) and build its world; prints a summary, exits 2 on the first error.");
   AddScenarioArgument(validate, &options.scenario);
 
-  CLI::App* render = app.add_subcommand(
-      "render", "Render one dataset frame of a scenario at a time: DIR/labels.json, "
-                "DIR/gt/<sensor>_{depth_mm,distance_mm,instance,class}.png and "
-                "DIR/calibration.yaml.");
+  CLI::App* render =
+      app.add_subcommand("render",
+                         "Render one dataset frame of a scenario at a time: DIR/labels.json, "
+                         "DIR/gt/<sensor>_{depth_mm,distance_mm,instance,class}.png and "
+                         "DIR/calibration.yaml.");
   AddScenarioArgument(render, &options.scenario);
   render->add_option("--time", options.time_s, "simulation time in s (default 0)")
       ->check(CLI::NonNegativeNumber);
   render->add_option("--out", options.out, "output folder (created)")->required();
   AddThreadsOption(render, &options.threads);
 
-  CLI::App* gltf = app.add_subcommand(
-      "export-gltf", "Export the world of a scenario, posed at a time, as binary glTF 2.0 with "
-                     "sensor properties in the materials' extras.");
+  CLI::App* gltf =
+      app.add_subcommand("export-gltf",
+                         "Export the world of a scenario, posed at a time, as binary glTF 2.0 with "
+                         "sensor properties in the materials' extras.");
   AddScenarioArgument(gltf, &options.scenario);
   gltf->add_option("--time", options.time_s, "simulation time in s (default 0)")
       ->check(CLI::NonNegativeNumber);
   gltf->add_option("--out", options.out, "output .glb file")->required();
   AddThreadsOption(gltf, &options.threads);
 
-  CLI::App* info = app.add_subcommand(
-      "info", "Print the version, sensor presets, world types and materials.");
+  CLI::App* info =
+      app.add_subcommand("info", "Print the version, sensor presets, world types and materials.");
 
   CLI::App* demo = app.add_subcommand(
-      "demo", "The main job of `make demo`: render the ground truth of a scenario at a few "
-              "times, export its world as glTF and write colour-mapped previews.");
+      "demo",
+      "The main job of `make demo`: render the ground truth of a scenario at a few "
+      "times, export its world as glTF and write colour-mapped previews.");
   AddScenarioArgument(demo, &options.scenario);
   demo->add_option("--out", options.out, "output folder (default out/demo)");
   demo->add_option("--times", options.times_s, "frame times in s (default 0 2 4 6)")

@@ -1,1 +1,6 @@
-# (benchmarks are added here)
+# Benchmarks (Google Benchmark; run with --benchmark_format=json for JSON output).
+add_executable(tofir_bench
+  ray_bench.cc
+)
+target_link_libraries(tofir_bench PRIVATE tofir_sensor_models tofir_scenes tofir_core
+                      benchmark::benchmark tofir_warnings)

@@ -2,6 +2,7 @@ add_library(tofir_eval
   calibration_file.cc
   labels.cc
   png_io.cc
+  scenario_session.cc
   previews.cc
 )
 target_link_libraries(tofir_eval

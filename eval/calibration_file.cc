@@ -30,13 +30,14 @@ void WriteSensor(cv::FileStorage& fs, const core::SensorCalibration& s) {
 
 std::string CalibrationYaml(const core::RigCalibration& truth,
                             const core::RigCalibration& believed) {
-  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY |
-                                  cv::FileStorage::FORMAT_YAML);
+  cv::FileStorage fs(
+      ".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   fs.writeComment(
       "tofir rig calibration. R, t: camera (OpenCV frame: x right, y down, z forward) in the rig "
       "frame, p_rig = R p_cam + t, metres. 'true' renders the frames; 'believed' is what the "
       "detector is given.");
-  fs << "sensors" << "[";
+  fs << "sensors"
+     << "[";
   for (const auto& s : truth.sensors) fs << s.name;
   fs << "]";
   for (const char* which : {"true", "believed"}) {

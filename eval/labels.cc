@@ -143,12 +143,12 @@ json MakeLabels(const FrameContext& frame, const InstanceImages& instances) {
           y1 = std::max(y1, y);
         }
       }
-      const int unoccluded =
-          UnoccludedPixelCount(actor, X_WP, sensor, frame.X_WR * sensor.X_RS);
+      const int unoccluded = UnoccludedPixelCount(actor, X_WP, sensor, frame.X_WR * sensor.X_RS);
       json s;
       s["visible_pixels"] = visible;
       s["visible_fraction"] =
-          visible == 0 ? 0.0 : std::min(1.0, static_cast<double>(visible) / std::max(1, unoccluded));
+          visible == 0 ? 0.0
+                       : std::min(1.0, static_cast<double>(visible) / std::max(1, unoccluded));
       if (visible > 0) {
         s["box_xywh_px"] = json::array({x0, y0, x1 - x0 + 1, y1 - y0 + 1});
       } else {

@@ -62,8 +62,7 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
 
 void WritePng16(const std::string& path, const core::ImageU16& image) {
   TOFIR_CHECK(image.channels() == 1);
-  const cv::Mat mat(image.height(), image.width(), CV_16UC1,
-                    const_cast<uint16_t*>(image.data()));
+  const cv::Mat mat(image.height(), image.width(), CV_16UC1, const_cast<uint16_t*>(image.data()));
   EncodePng(path, mat);
 }
 

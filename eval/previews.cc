@@ -1,6 +1,8 @@
 #include "eval/previews.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 #include "core/rng.h"
@@ -10,6 +12,18 @@ namespace tofir::eval {
 
 core::ImageU8 ColorizeDepth(const core::ImageF& depth_m, double max_m) {
   const int w = depth_m.width(), h = depth_m.height();
+  if (max_m <= 0) {
+    std::vector<float> valid_depths;
+    for (float d : depth_m.values()) {
+      if (std::isfinite(d) && d > 0) valid_depths.push_back(d);
+    }
+    max_m = 1.0;
+    if (!valid_depths.empty()) {
+      auto p95 = valid_depths.begin() + (valid_depths.size() * 95) / 100;
+      std::nth_element(valid_depths.begin(), p95, valid_depths.end());
+      max_m = std::max(1.0, static_cast<double>(*p95));
+    }
+  }
   cv::Mat grey(h, w, CV_8UC1), valid(h, w, CV_8UC1);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {

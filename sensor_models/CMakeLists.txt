@@ -1,3 +1,10 @@
-# (becomes a STATIC library with its sources listed here)
-add_library(tofir_sensor_models INTERFACE)
-target_link_libraries(tofir_sensor_models INTERFACE tofir_core tofir_scenes)
+add_library(tofir_sensor_models STATIC
+  ground_truth_camera.cc
+  rig.cc
+  sensor_preset.cc
+  participating_medium.cc
+  tof_camera.cc
+)
+target_link_libraries(tofir_sensor_models
+  PUBLIC tofir_core tofir_scenes
+  PRIVATE TBB::tbb tofir_warnings)

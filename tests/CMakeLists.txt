@@ -31,3 +31,38 @@ tofir_add_tests(tofir_eval_tests
     eval/calibration_file_test.cc
     eval/labels_test.cc
   LIBS tofir_eval ${OpenCV_LIBS})
+
+tofir_add_tests(tofir_app_tests
+  SOURCES
+    app/cli_test.cc
+  LIBS)
+target_compile_definitions(tofir_app_tests PRIVATE TOFIR_CLI="$<TARGET_FILE:tofir>")
+add_dependencies(tofir_app_tests tofir)
+
+tofir_add_tests(tofir_scenes_tests
+  SOURCES
+    scenes/gltf_io_test.cc
+    scenes/material_test.cc
+    scenes/mine_tunnel_test.cc
+    scenes/office_test.cc
+    scenes/person_test.cc
+    scenes/primitives_world_test.cc
+    scenes/ray_scene_test.cc
+    scenes/world_builder_test.cc
+    tools/gltf_props.cc
+  LIBS tofir_scenes tofir_sim nlohmann_json::nlohmann_json)
+
+# Writes the glTF props of assets/props/ (docs/gltf.md):
+#   ninja -C build tofir_make_gltf_props && build/tests/tofir_make_gltf_props assets/props
+add_executable(tofir_make_gltf_props tools/make_gltf_props.cc tools/gltf_props.cc)
+target_link_libraries(tofir_make_gltf_props PRIVATE tofir_scenes tofir_warnings)
+target_compile_definitions(tofir_make_gltf_props PRIVATE TOFIR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+tofir_add_tests(tofir_sensor_models_tests
+  SOURCES
+    sensor_models/ground_truth_camera_test.cc
+    sensor_models/rig_test.cc
+    sensor_models/sensor_preset_test.cc
+    sensor_models/participating_medium_test.cc
+    sensor_models/tof_camera_test.cc
+  LIBS tofir_sensor_models tofir_sim)

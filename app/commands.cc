@@ -1,0 +1,119 @@
+#include "app/commands.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/paths.h"
+#include "core/threading.h"
+#include "eval/png_io.h"
+#include "eval/previews.h"
+#include "eval/scenario_session.h"
+#include "scenes/gltf_io.h"
+#include "scenes/material.h"
+#include "scenes/world_builder.h"
+#include "sensor_models/sensor_preset.h"
+
+namespace tofir::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+int Threads(const CommandOptions& options) {
+  return options.threads > 0 ? options.threads : core::HardwareThreads();
+}
+
+// Creates the parent folder of an output file; a clear error when impossible.
+void MakeParentFolder(const std::string& file) {
+  const fs::path parent = fs::path(file).parent_path();
+  if (parent.empty()) return;
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw core::Error(core::Location{file, 0, 0}, "cannot create folder: " + ec.message());
+}
+
+}  // namespace
+
+int Validate(const CommandOptions& options) {
+  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario));
+  const core::Scenario& s = session.scenario();
+  std::printf("%s: ok: scenario '%s', %s world with %zu triangles, %zu people, %s, %d sensors\n",
+              s.source.c_str(), s.name.c_str(), s.world.type.c_str(),
+              session.world().TriangleCount(), s.people.size(),
+              s.vehicle ? ("vehicle " + s.vehicle->type).c_str() : "no vehicle",
+              session.rig().size());
+  return 0;
+}
+
+int Render(const CommandOptions& options) {
+  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario));
+  session.WriteFrame(options.time_s, 0, options.out, Threads(options));
+  std::printf("wrote frame at t = %.3f s to %s\n", options.time_s, options.out.c_str());
+  return 0;
+}
+
+int ExportGltf(const CommandOptions& options) {
+  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario));
+  MakeParentFolder(options.out);
+  scenes::ExportGlb(session.world(), session.PoseAt(options.time_s), options.out);
+  std::printf("wrote %s\n", options.out.c_str());
+  return 0;
+}
+
+int Info(const CommandOptions&) {
+  std::printf("tofir %s\n", core::Version());
+  std::printf("assets: %s\n\nsensor presets:\n", core::AssetsDir().c_str());
+  for (const std::string& model : sensors::SensorPresetNames()) {
+    const sensors::SensorPreset p = sensors::LoadSensorPreset(model);
+    std::printf("  %-12s %-16s %dx%d px, %.1fx%.1f deg, %.0f Hz  %s\n", model.c_str(),
+                p.type.c_str(), p.intrinsics.width, p.intrinsics.height, p.Numbers("hfov_deg")[0],
+                p.Numbers("vfov_deg")[0], p.rate_hz, p.description.c_str());
+  }
+  std::printf("\nworld types:\n");
+  for (const std::string& type : scenes::WorldGeneratorNames()) std::printf("  %s\n", type.c_str());
+  std::printf("\nmaterials (assets/materials.yaml):\n");
+  std::printf("  %-22s %8s %10s  %s\n", "name", "rho_nir", "emissivity", "class");
+  for (const scenes::Material& m : scenes::MaterialLibrary::Default().all()) {
+    std::printf("  %-22s %8.2f %10.2f  %s\n", m.name.c_str(), m.reflectance_nir, m.emissivity,
+                scenes::SemanticClassName(m.semantic_class));
+  }
+  return 0;
+}
+
+int Demo(const CommandOptions& options) {
+  const std::string out = options.out.empty() ? "out/demo" : options.out;
+  const std::vector<double> times =
+      options.times_s.empty() ? std::vector<double>{0, 2, 4, 6} : options.times_s;
+  const int threads = Threads(options);
+  std::fprintf(stderr, "demo: building the world of %s\n",
+               options.scenario.empty() ? "the default scenario" : options.scenario.c_str());
+  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario));
+  const fs::path previews = fs::path(out) / "previews";
+  std::error_code ec;
+  fs::create_directories(previews, ec);
+  if (ec) throw core::Error(core::Location{out, 0, 0}, "cannot create folder: " + ec.message());
+
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    char frame_name[16];
+    std::snprintf(frame_name, sizeof(frame_name), "%06zu", f);
+    std::fprintf(stderr, "demo: frame %zu/%zu (t = %.2f s)\n", f + 1, times.size(), times[f]);
+    std::vector<sensors::GroundTruthImages> gt;
+    session.WriteFrame(times[f], static_cast<int>(f),
+                       (fs::path(out) / "frames" / frame_name).string(), threads, &gt);
+    for (int i = 0; i < session.rig().size(); ++i) {
+      const core::SensorCalibration& sensor = session.rig().calibration().sensors[i];
+      const std::string stem = (previews / (std::string(frame_name) + "_" + sensor.name)).string();
+      eval::WritePng8(stem + "_depth.png", eval::ColorizeDepth(gt[i].depth_m));
+      eval::WritePng8(stem + "_instances.png", eval::ColorizeInstances(gt[i].instance));
+    }
+  }
+  const std::string glb = (fs::path(out) / "world.glb").string();
+  scenes::ExportGlb(session.world(), session.PoseAt(times.front()), glb);
+  std::printf(
+      "demo done. Look at:\n  %s/previews/   colour-mapped depth and instance masks\n"
+      "  %s/frames/     ground-truth frames (labels.json, gt/*.png, calibration.yaml)\n"
+      "  %s       the world as glTF 2.0 (open in any glTF viewer)\n",
+      out.c_str(), out.c_str(), glb.c_str());
+  return 0;
+}
+
+}  // namespace tofir::app

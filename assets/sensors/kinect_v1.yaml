@@ -1,0 +1,24 @@
+# Microsoft Kinect v1 (PrimeSense) structured-light depth camera. Sources: Khoshelham & Elberink
+# 2012 (f about 580 px, baseline about 7.5 cm, 1/8 px disparity), Nguyen, Izadi & Lovell 2012
+# (noise models); values marked "estimate" are model parameters without a datasheet value.
+type: structured_light
+description: Microsoft Kinect v1 structured-light depth camera (IR camera, 640 x 480)
+
+# Camera
+width_px: 640
+height_px: 480
+hfov_deg: 57.7732             # from f = 580 px: 2 atan(320 / 580)
+vfov_deg: 44.9589             # from f = 580 px: 2 atan(240 / 580)
+distortion: [0, 0, 0, 0, 0]   # ideal lens; put calibrated k1 k2 p1 p2 k3 here or in a scenario
+rate_hz: 30
+time_offset_s: 0
+max_range_m: 10               # no valid depth beyond the valid range anyway
+
+# Structured-light response
+baseline_m: 0.075             # projector to IR camera
+disparity_step_px: 0.125      # disparity quantised to 1/8 px
+valid_range_m: [0.8, 4.0]     # default mode (near mode starts at 0.5 m)
+axial_noise_coeffs: [0.0012, 0.0019, 0.4]   # Nguyen 2012: sigma_z = 0.0012 + 0.0019 (z - 0.4)^2
+lateral_noise_coeffs_px: [0.8, 0.035]       # Nguyen 2012: 0.8 + 0.035 theta / (pi/2 - theta) px
+projector_wavelength_nm: 830
+contrast_threshold: 0.1       # estimate

@@ -1,0 +1,41 @@
+# MESA Imaging SwissRanger SR4000, 5 m model (30 MHz). Sources: MESA SR4000 datasheet (resolution,
+# field of view, frequencies, accuracy, pixel pitch, wavelength); values marked "estimate" are
+# not published and are starting points for the ToF response model.
+type: tof
+description: MESA SwissRanger SR4000 continuous-wave ToF camera, 5 m model
+
+# Camera
+width_px: 176
+height_px: 144
+hfov_deg: 43.6                # datasheet, standard lens (f = 10 mm)
+vfov_deg: 34.6
+distortion: [0, 0, 0, 0, 0]   # ideal lens; put calibrated k1 k2 p1 p2 k3 here or in a scenario
+rate_hz: 30                   # the camera runs up to 54 frames/s
+time_offset_s: 0
+max_range_m: 20               # traced beyond the 4.997 m unambiguous range: far returns wrap
+
+# Continuous-wave ToF response
+modulation_mhz: 30            # unambiguous range c / (2 f) = 4.997 m
+modulation_choices_mhz: [29, 30, 31]   # datasheet: selectable to run several cameras together
+integration_time_s: 0.003     # per bucket; the camera allows 0.3-25.8 ms (estimate of the default)
+readout_time_s: 0.001         # per bucket (estimate)
+focal_length_mm: 10           # datasheet
+pixel_pitch_um: 40            # datasheet
+led_wavelength_nm: 850        # datasheet
+led_power_w: 1.0              # optical power of the LED array (estimate)
+led_half_angle_deg: 30        # illumination cone covering the 54 deg diagonal (estimate)
+full_well_e: 100000           # estimate
+read_noise_e: 50              # estimate
+adc_bits: 14                  # estimate
+accuracy_m: 0.010             # datasheet: absolute accuracy +-10 mm
+noise_sigma_m: 0.004          # datasheet: repeatability 4 mm (1 sigma) at 2 m, 99 % reflectance
+f_number: 1.4                 # lens aperture (estimate; not published)
+quantum_efficiency: 0.25      # QE x fill factor at 850 nm (estimate for CCD/CMOS lock-in pixels)
+demodulation_contrast: 0.5    # bucket modulation depth (Lange 2000: 0.4-0.6 at 20 MHz; estimate)
+led_overlap_distance_m: 0.1   # near-field overlap r0: LEDs ring the lens at ~3 cm (estimate)
+ambient_irradiance_w_m2: 0.005  # in-band (850 nm filter) ambient on surfaces, dim mine (estimate)
+min_snr: 3                    # pixels below a phase SNR of 3 (sigma_phi > 0.33 rad) are invalid
+samples_per_pixel: 16         # footprint rays per pixel per bucket (4 x 4 strata) at edges
+sampling: adaptive            # adaptive | brute_force (docs/tof.md)
+multipath: off                # off | one_bounce: diffuse surface multipath, for studies
+multipath_samples: 16         # bounce rays per pixel when multipath is on

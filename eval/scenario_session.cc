@@ -1,0 +1,74 @@
+#include "eval/scenario_session.h"
+
+#include <filesystem>
+
+#include "core/paths.h"
+#include "eval/calibration_file.h"
+#include "eval/labels.h"
+#include "eval/png_io.h"
+#include "scenes/world_builder.h"
+
+namespace tofir::eval {
+
+core::Scenario LoadScenarioOrDefault(const std::string& path) {
+  return core::LoadScenarioFile(path.empty() ? core::DefaultScenarioPath() : path);
+}
+
+ScenarioSession::ScenarioSession(core::Scenario scenario)
+    : scenario_(std::move(scenario)),
+      world_(scenes::BuildWorld(scenario_, scenes::MaterialLibrary::Default())),
+      motion_(scenes::MakeScriptedMotion(world_, scenario_)),
+      rig_(scenario_),
+      believed_(core::BelievedCalibration(rig_.calibration(), scenario_.calibration_error)),
+      ray_scene_(std::make_unique<scenes::RayScene>(world_)) {
+  for (const sensors::SensorPreset& preset : rig_.presets()) {
+    cameras_.emplace_back(preset.intrinsics, preset.max_range_m);
+  }
+}
+
+std::vector<sensors::GroundTruthImages> ScenarioSession::RenderGroundTruth(double time_s,
+                                                                           int threads) {
+  std::vector<sensors::GroundTruthImages> images(cameras_.size());
+  for (int i = 0; i < rig_.size(); ++i) {
+    const double t = time_s + rig_.calibration().sensors[i].time_offset_s;
+    const scenes::WorldPose pose = motion_->PoseAt(t);
+    ray_scene_->SetPose(pose);
+    cameras_[i].Render(*ray_scene_, rig_.X_WS(world_, pose, i), threads, &images[i]);
+  }
+  return images;
+}
+
+void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::string& dir,
+                                 int threads, std::vector<sensors::GroundTruthImages>* images) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "gt", ec);
+  if (ec) throw core::Error(core::Location{dir, 0, 0}, "cannot create folder: " + ec.message());
+
+  std::vector<sensors::GroundTruthImages> gt = RenderGroundTruth(time_s, threads);
+  InstanceImages instances;
+  for (int i = 0; i < rig_.size(); ++i) {
+    const std::string prefix = (fs::path(dir) / "gt" / rig_.calibration().sensors[i].name).string();
+    WritePng16(prefix + "_depth_mm.png", sensors::MetresToMillimetres(gt[i].depth_m));
+    WritePng16(prefix + "_distance_mm.png", sensors::MetresToMillimetres(gt[i].distance_m));
+    WritePng16(prefix + "_instance.png", gt[i].instance);
+    WritePng8(prefix + "_class.png", gt[i].semantic_class);
+    instances[rig_.calibration().sensors[i].name] = &gt[i].instance;
+  }
+
+  const scenes::WorldPose pose = motion_->PoseAt(time_s);
+  FrameContext frame;
+  frame.scenario = &scenario_;
+  frame.world = &world_;
+  frame.pose = &pose;
+  frame.rig = &rig_.calibration();
+  frame.X_WR = rig_.X_WR(world_, pose);
+  frame.frame_index = frame_index;
+  WriteFileAtomic((fs::path(dir) / "labels.json").string(),
+                  MakeLabels(frame, instances).dump(2) + "\n");
+  WriteCalibrationFile((fs::path(dir) / "calibration.yaml").string(), rig_.calibration(),
+                       believed_);
+  if (images != nullptr) *images = std::move(gt);
+}
+
+}  // namespace tofir::eval

@@ -1,0 +1,50 @@
+// Everything needed to render frames of one scenario: its world, motion, rig and ray scene,
+// built once. `tofir render`, `export-gltf` and `demo` go through it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/calibration.h"
+#include "core/scenario.h"
+#include "scenes/ray_scene.h"
+#include "scenes/world.h"
+#include "sensor_models/ground_truth_camera.h"
+#include "sensor_models/rig.h"
+
+namespace tofir::eval {
+
+// The scenario at `path`, or the built-in default scenario when `path` is empty.
+core::Scenario LoadScenarioOrDefault(const std::string& path);
+
+class ScenarioSession {
+ public:
+  explicit ScenarioSession(core::Scenario scenario);
+
+  const core::Scenario& scenario() const { return scenario_; }
+  const scenes::World& world() const { return world_; }
+  const sensors::Rig& rig() const { return rig_; }
+  const core::RigCalibration& believed_calibration() const { return believed_; }
+  scenes::WorldPose PoseAt(double time_s) const { return motion_->PoseAt(time_s); }
+
+  // Ground truth of every rig sensor for a frame at time_s; each sensor sees the world at
+  // time_s + its time offset. Results are in rig order.
+  std::vector<sensors::GroundTruthImages> RenderGroundTruth(double time_s, int threads);
+
+  // Writes the files of one frame into dir (created): labels.json, calibration.yaml and
+  // gt/<sensor>_{depth_mm,distance_mm,instance,class}.png. Optionally returns the images.
+  void WriteFrame(double time_s, int frame_index, const std::string& dir, int threads,
+                  std::vector<sensors::GroundTruthImages>* images = nullptr);
+
+ private:
+  core::Scenario scenario_;
+  scenes::World world_;
+  std::unique_ptr<scenes::PoseSource> motion_;
+  sensors::Rig rig_;
+  core::RigCalibration believed_;
+  std::unique_ptr<scenes::RayScene> ray_scene_;
+  std::vector<sensors::GroundTruthCamera> cameras_;  // per rig sensor
+};
+
+}  // namespace tofir::eval

@@ -1,0 +1,142 @@
+// The Embree ray scene of a World (DESIGN.md "RayScene"): all static geometry in one BVH, one
+// instance per rigid actor part whose transform is set per exposure, and optional two-step
+// motion blur so that `Ray::time` in [0, 1] moves each part between two poses.
+//
+// Layout of the Embree scenes:
+//   top scene (RTC_BUILD_QUALITY_LOW, rebuilt on every SetPose: a few dozen instances)
+//     geomID 0        -> instance (identity) of the static scene
+//     geomID 1 + k    -> instance of part scene k (actor-major, part-minor order)
+//   static scene (RTC_BUILD_QUALITY_HIGH, robust, built once): geomID i = World::statics[i]
+//   part scene k (RTC_BUILD_QUALITY_HIGH, robust, built once): geomID 0 = the part's mesh
+// Keeping the static geometry in its own instanced scene means a pose update rebuilds only the
+// small top-level BVH, never the millions of tunnel triangles.
+//
+// Thread safety: queries are const and may run concurrently; SetPose must not overlap queries.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "core/math.h"
+#include "scenes/material.h"
+#include "scenes/world.h"
+
+namespace tofir::scenes {
+
+// One ray in the world frame. `direction_W` should be unit length so that distances are metres.
+struct Ray {
+  core::Vec3f origin_W = core::Vec3f::Zero();
+  core::Vec3f direction_W = core::Vec3f::UnitZ();
+  float t_near = 0.0f;                                   // m
+  float t_far = std::numeric_limits<float>::infinity();  // m
+  float time = 0.0f;  // in [0, 1]: 0 = first pose of SetPose, 1 = second (motion blur)
+};
+
+// What a ray hit. When nothing was hit within [t_near, t_far], `distance_m` is +inf, ids are -1
+// or kNoInstance and the class is kNone.
+struct RayHit {
+  float distance_m = std::numeric_limits<float>::infinity();  // along the ray, m
+  core::Vec3f normal_W = core::Vec3f::Zero();  // unit geometric normal, world frame; points to
+                                               // the side from which the triangle's vertices
+                                               // are counter-clockwise (outside, for
+                                               // scenes/mesh.h shapes); not flipped to the ray
+  int material = -1;                           // index into World::materials
+  uint16_t instance_id = kNoInstance;          // StaticObject::instance_id or Actor::instance_id
+  int static_index = -1;                       // index into World::statics, -1 for actors
+  int actor = -1;                              // index into World::actors, -1 for statics
+  int part = -1;                               // index into Actor::parts, -1 for statics
+  SemanticClass semantic_class = SemanticClass::kNone;  // from the material
+  uint32_t primitive = 0;                               // triangle index within its mesh
+
+  bool Hit() const { return distance_m < std::numeric_limits<float>::infinity(); }
+};
+
+struct RayQueryOptions {
+  // Hint to Embree that the rays of a batch are coherent (neighbouring camera pixels).
+  bool coherent = true;
+};
+
+class RayScene {
+ public:
+  // Copies the geometry of `world` into Embree (the World need not outlive the RayScene).
+  // Actor parts start at the identity pose; call SetPose before querying a world with actors.
+  explicit RayScene(const World& world);
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  // Places every actor part for one exposure. With t1, each part moves from its t0 pose
+  // (Ray::time = 0) to its t1 pose (Ray::time = 1), interpolated by Embree (rotation by slerp,
+  // translation linearly). Poses must have one transform per actor part (core::Error if not).
+  void SetPose(const WorldPose& t0, const WorldPose* t1 = nullptr);
+
+  // The nearest hit of one ray.
+  RayHit Intersect(const Ray& ray) const;
+  // Nearest hits of n rays, on `threads` threads (<= 0: all cores) in fixed chunks: the result
+  // of every ray is independent of the thread count.
+  void IntersectBatch(const Ray* rays, std::size_t n, RayHit* hits, int threads,
+                      const RayQueryOptions& options = {}) const;
+  // Nearest hits of up to 16 rays traced as one Embree packet (rtcIntersect16); `count` rays are
+  // read from rays[0..count).
+  void Intersect16(const Ray* rays, int count, RayHit* hits,
+                   const RayQueryOptions& options = {}) const;
+
+  // True when the last SetPose had two time steps.
+  bool motion_blur() const { return motion_blur_; }
+  std::size_t triangle_count() const { return triangle_count_; }
+
+  // The committed top-level Embree scene and its device, for bare-Embree baselines (bench/) and
+  // for code that needs Embree features this class does not wrap. Valid until destruction or
+  // the next SetPose.
+  RTCScene embree_scene() const { return top_; }
+  RTCDevice embree_device() const { return device_; }
+
+  // Fills a RayHit from a raw Embree result (ray.tfar and hit as rtcIntersect1 left them).
+  void DecodeHit(const RTCRayHit& raw, RayHit* hit) const;
+
+ private:
+  // What an instance (geomID in the top scene) stands for.
+  struct PartInfo {
+    int actor = -1;
+    int part = -1;
+    int material = -1;
+    uint16_t instance_id = kNoInstance;
+    RTCScene scene = nullptr;                   // the part's own scene
+    RTCGeometry instance = nullptr;             // its instance in the top scene
+    core::Mat3 R_WP0 = core::Mat3::Identity();  // rotation at time 0 (for normals)
+    core::Mat3 R_WP1 = core::Mat3::Identity();  // rotation at time 1 (motion blur only)
+  };
+  struct StaticInfo {
+    int material = -1;
+    uint16_t instance_id = kNoInstance;
+  };
+
+  void Build(const World& world);
+  void Release();
+  void Commit();
+  core::Vec3f PartNormalToWorld(const PartInfo& p, const core::Vec3f& n_P, float time) const;
+  void Finish(const RTCRayHit& raw, float time, RayHit* hit) const;
+
+  RTCDevice device_ = nullptr;
+  RTCScene top_ = nullptr;
+  RTCScene static_scene_ = nullptr;
+  std::vector<StaticInfo> statics_;            // [geomID in static scene]
+  std::vector<PartInfo> parts_;                // [geomID in top scene - 1]
+  std::vector<std::vector<int>> part_index_;   // [actor][part] -> index into parts_
+  std::vector<SemanticClass> material_class_;  // [material id]
+  std::size_t triangle_count_ = 0;
+  bool motion_blur_ = false;
+};
+
+// The process-wide Embree device (created on first use, error callback installed). Embree
+// errors raised by any call on it are rethrown as core::Error by CheckEmbree().
+RTCDevice SharedEmbreeDevice();
+// Throws core::Error when an Embree call on this thread has reported an error since the last
+// check; `what` names the operation in the message.
+void CheckEmbree(const char* what);
+
+}  // namespace tofir::scenes

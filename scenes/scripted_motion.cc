@@ -1,0 +1,118 @@
+#include "scenes/scripted_motion.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace tofir::scenes {
+namespace {
+
+core::Transform BodyFrame(const core::Vec2& xy, double heading_rad) {
+  core::Transform X = core::Transform::Identity();
+  X.linear() = Eigen::AngleAxisd(heading_rad, core::Vec3::UnitZ()).toRotationMatrix();
+  X.translation() = core::Vec3(xy.x(), xy.y(), 0);
+  return X;
+}
+
+}  // namespace
+
+ScriptedMotion::ScriptedMotion(const World& world, const core::Scenario& scenario) : world_(world) {
+  for (const core::PersonConfig& p : scenario.people) {
+    Walker w;
+    w.spec = PersonSpecFromConfig(p);
+    w.configured = ParsePersonPose(p.pose, p.where);
+    w.speed_mps = p.speed_mps;
+    w.start_time_s = p.start_time_s;
+    w.heading_rad = core::DegToRad(p.heading_deg);
+    w.points.push_back(p.start_m.head<2>());
+    w.cumulative.push_back(0);
+    for (const core::Vec3& q : p.waypoints_m) {
+      const double step = (q.head<2>() - w.points.back()).norm();
+      if (step <= 1e-9) continue;  // repeated points add nothing
+      w.points.push_back(q.head<2>());
+      w.cumulative.push_back(w.cumulative.back() + step);
+    }
+    walkers_.push_back(std::move(w));
+  }
+  if (scenario.vehicle) {
+    has_vehicle_ = true;
+    vehicle_start_ = scenario.vehicle->start_m.head<2>();
+    vehicle_heading_rad_ = core::DegToRad(scenario.vehicle->heading_deg);
+    vehicle_speed_mps_ = scenario.vehicle->speed_mps;
+    vehicle_model_ = MakeVehicle(ParseVehicleType(scenario.vehicle->type, scenario.vehicle->where),
+                                 world.materials);
+  }
+  // The world must be the one BuildWorld made from this scenario.
+  for (const Actor& a : world.actors) {
+    if (a.kind == ActorKind::kPerson) {
+      TOFIR_CHECK(a.person_index >= 0 && a.person_index < static_cast<int>(walkers_.size()));
+    }
+  }
+}
+
+ScriptedMotion::PersonState ScriptedMotion::PersonAt(int person, double time_s) const {
+  const Walker& w = walkers_.at(person);
+  PersonState state;
+  const double total = w.cumulative.back();
+  const double elapsed = std::max(0.0, time_s - w.start_time_s);
+  const double s = std::min(total, w.speed_mps * elapsed);
+  state.distance_m = s;
+  state.moving = total > 0 && w.speed_mps > 0 && time_s >= w.start_time_s && s < total;
+  // Position along the polyline and the direction of the current segment.
+  core::Vec2 xy = w.points.back();
+  core::Vec2 direction = core::Vec2::Zero();
+  for (std::size_t k = 1; k < w.points.size(); ++k) {
+    if (s <= w.cumulative[k] || k + 1 == w.points.size()) {
+      const double length = w.cumulative[k] - w.cumulative[k - 1];
+      const double f = std::clamp((s - w.cumulative[k - 1]) / length, 0.0, 1.0);
+      xy = w.points[k - 1] + f * (w.points[k] - w.points[k - 1]);
+      direction = (w.points[k] - w.points[k - 1]) / length;
+      break;
+    }
+  }
+  if (w.points.size() == 1) xy = w.points.front();
+  const double heading = state.moving ? std::atan2(direction.y(), direction.x()) : w.heading_rad;
+  state.X_WB = BodyFrame(xy, heading);
+  state.pose = state.moving ? PersonPose::kWalking : w.configured;
+  const double cycles = s / StrideLength(w.spec);
+  state.gait_phase = cycles - std::floor(cycles);
+  return state;
+}
+
+core::Transform ScriptedMotion::VehicleAt(double time_s) const {
+  if (!has_vehicle_) return core::Transform::Identity();
+  const double d = vehicle_speed_mps_ * time_s;
+  const core::Vec2 dir(std::cos(vehicle_heading_rad_), std::sin(vehicle_heading_rad_));
+  return BodyFrame(vehicle_start_ + d * dir, vehicle_heading_rad_);
+}
+
+WorldPose ScriptedMotion::PoseAt(double time_s) const {
+  WorldPose pose;
+  pose.time_s = time_s;
+  pose.X_WP.resize(world_.actors.size());
+  pose.X_WA.resize(world_.actors.size(), core::Transform::Identity());
+  pose.X_WV = VehicleAt(time_s);
+  for (std::size_t a = 0; a < world_.actors.size(); ++a) {
+    const Actor& actor = world_.actors[a];
+    std::vector<core::Transform> X_BP;
+    core::Transform X_WB = core::Transform::Identity();
+    if (actor.kind == ActorKind::kPerson && actor.person_index >= 0) {
+      const PersonState s = PersonAt(actor.person_index, time_s);
+      X_WB = s.X_WB;
+      X_BP = PersonPartTransforms(walkers_[actor.person_index].spec, s.pose, s.gait_phase);
+    } else if (static_cast<int>(a) == world_.vehicle_actor) {
+      X_WB = pose.X_WV;
+      X_BP = VehiclePartTransforms(vehicle_model_, vehicle_speed_mps_ * time_s);
+    } else {
+      X_BP.assign(actor.parts.size(), core::Transform::Identity());
+    }
+    TOFIR_CHECK(X_BP.size() == actor.parts.size());
+    pose.X_WA[a] = X_WB;
+    pose.X_WP[a].reserve(X_BP.size());
+    for (const core::Transform& X : X_BP) pose.X_WP[a].push_back(X_WB * X);
+  }
+  return pose;
+}
+
+}  // namespace tofir::scenes

@@ -1,0 +1,457 @@
+#include "sensor_models/participating_medium.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+
+namespace tofir::sensors {
+namespace {
+
+using cd = std::complex<double>;
+
+constexpr double kLn20 = 2.995732273553991;  // ln 20: 5 % contrast threshold of the MOR
+constexpr double kEulerGamma = 0.5772156649015329;
+// Puffs are integrated over +-kPuffSigmas radii: the density there is exp(-18) = 1.5e-8 of
+// the peak, negligible against the rel_tol of any caller.
+constexpr double kPuffSigmas = 6.0;
+
+// E2(z) = e^{-z} - z E1(z), with E2(0) = 1.
+cd ExpIntE2(cd z) {
+  if (z == cd(0)) return 1.0;
+  if (z.real() > 700) return 0.0;  // underflows; |E2(z)| < e^{-Re z}
+  return std::exp(-z) - z * ExpIntE1(z);
+}
+
+// z ln z with the limit 0 at z = 0.
+cd ZLogZ(cd z) { return z == cd(0) ? cd(0) : z * std::log(z); }
+
+// The integrand values integrated together: dc, Re phasor, Im phasor.
+using Triple = std::array<double, 3>;
+
+Triple Add(const Triple& a, const Triple& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+
+// Adaptive Simpson on a vector integrand (Lyness' criterion |S2 - S1| <= 15 tol, with the
+// Richardson correction added). fa, fm, fb are the values at a, (a+b)/2, b.
+template <typename F>
+Triple AdaptiveSimpson(const F& f, double a, double b, const Triple& fa, const Triple& fm,
+                       const Triple& fb, const Triple& whole, double tol, int depth) {
+  const double m = 0.5 * (a + b);
+  const double lm = 0.5 * (a + m), rm = 0.5 * (m + b);
+  const Triple flm = f(lm), frm = f(rm);
+  const double h6 = (b - a) / 12.0;  // each half has width (b - a) / 2
+  Triple left, right;
+  for (int i = 0; i < 3; ++i) {
+    left[i] = h6 * (fa[i] + 4 * flm[i] + fm[i]);
+    right[i] = h6 * (fm[i] + 4 * frm[i] + fb[i]);
+  }
+  double err = 0;
+  Triple sum;
+  for (int i = 0; i < 3; ++i) {
+    sum[i] = left[i] + right[i];
+    err = std::max(err, std::abs(sum[i] - whole[i]));
+  }
+  if (depth <= 0 || err <= 15 * tol) {
+    for (int i = 0; i < 3; ++i) sum[i] += (sum[i] - whole[i]) / 15.0;
+    return sum;
+  }
+  return Add(AdaptiveSimpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1),
+             AdaptiveSimpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1));
+}
+
+// Integral of f over [a, b] split into `panels` starting panels, each refined adaptively.
+template <typename F>
+Triple IntegrateAdaptive(const F& f, double a, double b, int panels, double tol) {
+  Triple total = {0, 0, 0};
+  const double h = (b - a) / panels;
+  Triple fa = f(a);
+  for (int p = 0; p < panels; ++p) {
+    const double x0 = a + p * h, x1 = p + 1 == panels ? b : a + (p + 1) * h;
+    const Triple fm = f(0.5 * (x0 + x1)), fb = f(x1);
+    Triple whole;
+    for (int i = 0; i < 3; ++i) whole[i] = (x1 - x0) / 6.0 * (fa[i] + 4 * fm[i] + fb[i]);
+    total = Add(total, AdaptiveSimpson(f, x0, x1, fa, fm, fb, whole, tol / panels, 40));
+    fa = fb;
+  }
+  return total;
+}
+
+// Slab intersection of the ray o + s d with an axis-aligned box, clipped to [0, range].
+bool ClipToBox(const core::Vec3& o, const core::Vec3& d, const core::Vec3& lo, const core::Vec3& hi,
+               double range, double* s0, double* s1) {
+  double t0 = 0, t1 = range;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-300) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  *s0 = t0;
+  *s1 = t1;
+  return t0 < t1;
+}
+
+double BandAlpha(const MediumCoefficients& c, Band band) {
+  return band == Band::kNir ? c.alpha_nir_per_m : c.alpha_lwir_per_m;
+}
+
+}  // namespace
+
+MediumCoefficients& MediumCoefficients::operator+=(const MediumCoefficients& o) {
+  alpha_nir_per_m += o.alpha_nir_per_m;
+  beta_pi_nir_per_msr += o.beta_pi_nir_per_msr;
+  alpha_lwir_per_m += o.alpha_lwir_per_m;
+  return *this;
+}
+
+MediumCoefficients MediumCoefficients::operator*(double density) const {
+  return {alpha_nir_per_m * density, beta_pi_nir_per_msr * density, alpha_lwir_per_m * density};
+}
+
+MediumType ParseMediumType(const std::string& name) {
+  if (name == "mist") return MediumType::kMist;
+  if (name == "dust") return MediumType::kDust;
+  throw core::Error("unknown medium type '" + name + "': one of mist | dust");
+}
+
+MediumCoefficients CoefficientsFromVisibility(MediumType type, double visibility_m) {
+  if (!(visibility_m > 0) || !std::isfinite(visibility_m)) {
+    throw core::Error("medium visibility_m must be > 0, got " + std::to_string(visibility_m));
+  }
+  const double alpha_vis = kLn20 / visibility_m;
+  MediumCoefficients c;
+  if (type == MediumType::kMist) {
+    c.alpha_nir_per_m = alpha_vis;                 // Mie, large droplets: neutral visible -> NIR
+    c.beta_pi_nir_per_msr = 0.046 / visibility_m;  // lidar fog practice (ratio ~65 sr)
+    c.alpha_lwir_per_m = 0.8 * alpha_vis;          // assumption for drilling mist
+  } else {
+    c.alpha_nir_per_m = 0.9 * alpha_vis;
+    c.beta_pi_nir_per_msr = c.alpha_nir_per_m / 50.0;  // lidar ratio of mineral dust ~50 sr
+    c.alpha_lwir_per_m = 0.3 * alpha_vis;
+  }
+  return c;
+}
+
+double DensityGrid::At(const core::Vec3& p_W) const {
+  const core::Vec3 g = (p_W - origin_m) / spacing_m;
+  const int n[3] = {nx, ny, nz};
+  int i0[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    if (!(g[a] >= 0) || g[a] > n[a] - 1) return 0.0;
+    i0[a] = std::min(static_cast<int>(g[a]), n[a] - 2);
+    f[a] = g[a] - i0[a];
+  }
+  double v = 0;
+  for (int c = 0; c < 8; ++c) {
+    const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+    const double w = (dx ? f[0] : 1 - f[0]) * (dy ? f[1] : 1 - f[1]) * (dz ? f[2] : 1 - f[2]);
+    const std::size_t idx =
+        (static_cast<std::size_t>(i0[2] + dz) * ny + (i0[1] + dy)) * nx + (i0[0] + dx);
+    v += w * density[idx];
+  }
+  return v;
+}
+
+double NearFieldOverlap(double r_m, double overlap_distance_m) {
+  if (!(overlap_distance_m > 0)) return 1.0;
+  const double e = -std::expm1(-r_m / overlap_distance_m);
+  return e * e;
+}
+
+cd ExpIntE1(cd z) {
+  if (std::abs(z) < 2.0) {
+    // Series: E1(z) = -gamma - ln z - sum_{n>=1} (-z)^n / (n n!).
+    cd term = 1.0, sum = 0.0;
+    for (int n = 1; n < 60; ++n) {
+      term *= -z / static_cast<double>(n);
+      const cd add = term / static_cast<double>(n);
+      sum += add;
+      if (std::abs(add) < 1e-17 * std::abs(sum)) break;
+    }
+    return -kEulerGamma - std::log(z) - sum;
+  }
+  // Continued fraction (modified Lentz), as Numerical Recipes' expint: converges for Re z > 0.
+  const double tiny = 1e-300;
+  cd b = z + 1.0, c = 1.0 / tiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -static_cast<double>(i) * i;
+    b += 2.0;
+    d = 1.0 / (an * d + b);
+    c = b + an / c;
+    const cd del = c * d;
+    h *= del;
+    if (std::abs(del - 1.0) < 1e-16) break;
+  }
+  return h * std::exp(-z);
+}
+
+// With q = 1/r0 and g(r) = (1 - e^{-qr})^2 e^{-sr} = e^{-ar} - 2 e^{-br} + e^{-cr} (a = s,
+// b = s + q, c = s + 2q): g(0) = g'(0) = 0, so integrating by parts and Frullani's theorem give
+//   int_0^inf g / r^2 dr = a ln a - 2 b ln b + c ln c,
+// and the tail beyond R is int_R^inf e^{-ar} / r^2 dr = E2(aR) / R.
+cd HomogeneousBackscatterIntegral(cd s, double range_m, double overlap_distance_m) {
+  if (!(range_m > 0)) return 0.0;
+  const double q = 1.0 / overlap_distance_m;
+  const cd a = s, b = s + q, c = s + 2.0 * q;
+  const cd whole = ZLogZ(a) - 2.0 * ZLogZ(b) + ZLogZ(c);
+  if (!std::isfinite(range_m)) return whole;
+  const cd tail =
+      (ExpIntE2(a * range_m) - 2.0 * ExpIntE2(b * range_m) + ExpIntE2(c * range_m)) / range_m;
+  return whole - tail;
+}
+
+ParticipatingMedium ParticipatingMedium::FromConfigs(
+    const std::vector<core::MediumConfig>& configs) {
+  ParticipatingMedium m;
+  for (const core::MediumConfig& c : configs) {
+    try {
+      const MediumType type = ParseMediumType(c.type);
+      if (c.center_m) {
+        m.AddPuff(type, c.visibility_m, *c.center_m, c.radius_m);
+      } else {
+        m.AddHomogeneous(type, c.visibility_m);
+      }
+    } catch (const core::Error& e) {
+      throw core::Error(c.where, "media: " + e.message());
+    }
+  }
+  return m;
+}
+
+void ParticipatingMedium::AddHomogeneous(MediumType type, double visibility_m) {
+  homogeneous_ += CoefficientsFromVisibility(type, visibility_m);
+}
+
+void ParticipatingMedium::AddPuff(MediumType type, double visibility_m, const core::Vec3& center_m,
+                                  double radius_m) {
+  if (!(radius_m > 0)) {
+    throw core::Error("a local medium needs radius_m > 0, got " + std::to_string(radius_m));
+  }
+  puffs_.push_back({CoefficientsFromVisibility(type, visibility_m), center_m, radius_m});
+}
+
+void ParticipatingMedium::AddGrid(MediumType type, double visibility_m, DensityGrid grid) {
+  if (grid.nx < 2 || grid.ny < 2 || grid.nz < 2 || !(grid.spacing_m > 0) ||
+      grid.density.size() != static_cast<std::size_t>(grid.nx) * grid.ny * grid.nz) {
+    throw core::Error("density grid needs >= 2 samples per axis, spacing > 0 and nx*ny*nz values");
+  }
+  for (float v : grid.density) {
+    if (!(v >= 0)) throw core::Error("density grid values must be >= 0");
+  }
+  Grid g;
+  g.peak = CoefficientsFromVisibility(type, visibility_m);
+  g.lo = grid.origin_m;
+  g.hi = grid.origin_m + grid.spacing_m * core::Vec3(grid.nx - 1, grid.ny - 1, grid.nz - 1);
+  g.grid = std::move(grid);
+  grids_.push_back(std::move(g));
+}
+
+bool ParticipatingMedium::empty() const {
+  return homogeneous_.alpha_nir_per_m == 0 && homogeneous_.alpha_lwir_per_m == 0 &&
+         homogeneous_.beta_pi_nir_per_msr == 0 && puffs_.empty() && grids_.empty();
+}
+
+MediumCoefficients ParticipatingMedium::At(const core::Vec3& p_W) const {
+  MediumCoefficients c = homogeneous_;
+  for (const Puff& p : puffs_) {
+    const double r2 = (p_W - p.center_m).squaredNorm();
+    c += p.peak * std::exp(-r2 / (2 * p.radius_m * p.radius_m));
+  }
+  for (const Grid& g : grids_) {
+    const double rho = g.grid.At(p_W);
+    if (rho > 0) c += g.peak * rho;
+  }
+  return c;
+}
+
+double ParticipatingMedium::OpticalDepth(const core::Vec3& o, const core::Vec3& d, double s0,
+                                         double s1, Band band) const {
+  if (!(s1 > s0)) return 0.0;
+  double tau = BandAlpha(homogeneous_, band) * (s1 - s0);
+  // Gaussian puff along a line: |x(s) - c|^2 = (s - s_c)^2 + d_perp^2, an erf in s.
+  // Puffs end at kPuffSigmas radii, as in the backscatter integral, so that rays passing
+  // outside a cloud are exactly unaffected.
+  for (const Puff& p : puffs_) {
+    const double alpha0 = BandAlpha(p.peak, band);
+    const double s_c = (p.center_m - o).dot(d);
+    const double d2 = (p.center_m - o - s_c * d).squaredNorm();
+    const double sig = p.radius_m;
+    const double w2 = kPuffSigmas * kPuffSigmas * sig * sig - d2;
+    if (w2 <= 0) continue;
+    const double w = std::sqrt(w2);
+    const double a = std::max(s0, s_c - w), b = std::min(s1, s_c + w);
+    if (!(b > a)) continue;
+    const double k = 1.0 / (sig * std::sqrt(2.0));
+    tau += alpha0 * std::exp(-d2 / (2 * sig * sig)) * sig * std::sqrt(core::kPi / 2) *
+           (std::erf((b - s_c) * k) - std::erf((a - s_c) * k));
+  }
+  // Grids: composite Simpson, a quarter of the lattice spacing per step.
+  for (const Grid& g : grids_) {
+    double a, b;
+    if (!ClipToBox(o, d, g.lo, g.hi, s1, &a, &b)) continue;
+    a = std::max(a, s0);
+    if (!(b > a)) continue;
+    int n = std::max(2, static_cast<int>(std::ceil((b - a) / (0.25 * g.grid.spacing_m))));
+    n += n % 2;
+    const double h = (b - a) / n;
+    double sum = 0;
+    for (int i = 0; i <= n; ++i) {
+      const double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+      sum += w * g.grid.At(o + (a + i * h) * d);
+    }
+    tau += BandAlpha(g.peak, band) * sum * h / 3.0;
+  }
+  return tau;
+}
+
+double ParticipatingMedium::Transmittance(const core::Vec3& o, const core::Vec3& d, double s0,
+                                          double s1, Band band) const {
+  return std::exp(-OpticalDepth(o, d, s0, s1, band));
+}
+
+void ParticipatingMedium::LocalIntervals(const core::Vec3& o, const core::Vec3& d, double range_m,
+                                         std::vector<std::pair<double, double>>* out) const {
+  out->clear();
+  for (const Puff& p : puffs_) {
+    const double s_c = (p.center_m - o).dot(d);
+    const double d2 = (p.center_m - o - s_c * d).squaredNorm();
+    const double w2 = kPuffSigmas * kPuffSigmas * p.radius_m * p.radius_m - d2;
+    if (w2 <= 0) continue;
+    const double w = std::sqrt(w2);
+    const double a = std::max(0.0, s_c - w), b = std::min(range_m, s_c + w);
+    if (b > a) out->push_back({a, b});
+  }
+  for (const Grid& g : grids_) {
+    double a, b;
+    if (ClipToBox(o, d, g.lo, g.hi, range_m, &a, &b)) out->push_back({a, b});
+  }
+  // Merge overlapping stretches so that no part of the ray is integrated twice.
+  std::sort(out->begin(), out->end());
+  std::vector<std::pair<double, double>> merged;
+  for (const auto& iv : *out) {
+    if (!merged.empty() && iv.first <= merged.back().second) {
+      merged.back().second = std::max(merged.back().second, iv.second);
+    } else {
+      merged.push_back(iv);
+    }
+  }
+  *out = std::move(merged);
+}
+
+Backscatter ParticipatingMedium::BackscatterAlong(const core::Vec3& o, const core::Vec3& d,
+                                                  double range_m, double k,
+                                                  double overlap_distance_m, double rel_tol) const {
+  if (!homogeneous()) return BackscatterQuadrature(o, d, range_m, k, overlap_distance_m, rel_tol);
+  Backscatter out;
+  const double beta = homogeneous_.beta_pi_nir_per_msr;
+  if (beta == 0 || !(range_m > 0)) return out;
+  const double two_alpha = 2 * homogeneous_.alpha_nir_per_m;
+  // exp(-2 alpha r) exp(i k r) = exp(-s r) with s = 2 alpha - i k.
+  out.dc = beta * HomogeneousBackscatterIntegral(two_alpha, range_m, overlap_distance_m).real();
+  out.phasor =
+      beta * HomogeneousBackscatterIntegral(cd(two_alpha, -k), range_m, overlap_distance_m);
+  return out;
+}
+
+Backscatter ParticipatingMedium::BackscatterQuadrature(const core::Vec3& o, const core::Vec3& d,
+                                                       double range_m, double k,
+                                                       double overlap_distance_m,
+                                                       double rel_tol) const {
+  Backscatter out;
+  if (!(range_m > 0) || empty()) return out;
+  std::vector<std::pair<double, double>> intervals;
+  if (homogeneous_.beta_pi_nir_per_msr > 0 || homogeneous_.alpha_nir_per_m > 0) {
+    intervals.push_back({0.0, range_m});
+  } else {
+    LocalIntervals(o, d, range_m, &intervals);
+  }
+  if (intervals.empty()) return out;
+
+  // Optical depth from the camera: closed form except for grids, whose contribution is tabulated
+  // once along this ray (trapezoid, a quarter of the spacing per step) and interpolated.
+  struct Table {
+    double a = 0, h = 1;
+    std::vector<double> cum;  // tau of this grid from a to a + i h
+    double alpha0 = 0;
+  };
+  std::vector<Table> tables;
+  for (const Grid& g : grids_) {
+    double a, b;
+    if (!ClipToBox(o, d, g.lo, g.hi, range_m, &a, &b)) continue;
+    Table t;
+    t.a = a;
+    const int n = std::max(2, static_cast<int>(std::ceil((b - a) / (0.25 * g.grid.spacing_m))));
+    t.h = (b - a) / n;
+    t.alpha0 = g.peak.alpha_nir_per_m;
+    t.cum.resize(n + 1, 0.0);
+    double prev = g.grid.At(o + a * d);
+    for (int i = 1; i <= n; ++i) {
+      const double cur = g.grid.At(o + (a + i * t.h) * d);
+      t.cum[i] = t.cum[i - 1] + 0.5 * t.h * (prev + cur);
+      prev = cur;
+    }
+    tables.push_back(std::move(t));
+  }
+  ParticipatingMedium analytic;  // homogeneous part and puffs (closed-form optical depth)
+  analytic.homogeneous_ = homogeneous_;
+  analytic.puffs_ = puffs_;
+  auto tau = [&](double r) {
+    double t = analytic.OpticalDepth(o, d, 0.0, r);
+    for (const Table& tb : tables) {
+      const double x = (r - tb.a) / tb.h;
+      if (x <= 0) continue;
+      const int n = static_cast<int>(tb.cum.size()) - 1;
+      double v;
+      if (x >= n) {
+        v = tb.cum[n];
+      } else {
+        const int i = static_cast<int>(x);
+        v = tb.cum[i] + (x - i) * (tb.cum[i + 1] - tb.cum[i]);
+      }
+      t += tb.alpha0 * v;
+    }
+    return t;
+  };
+  // Integrand: beta(r) xi(r) exp(-2 tau(r)) / r^2 times (1, cos kr, sin kr); at r = 0 the limit
+  // xi / r^2 -> 1 / r0^2.
+  auto f = [&](double r) -> Triple {
+    const core::Vec3 p = o + r * d;
+    const double beta = At(p).beta_pi_nir_per_msr;
+    if (beta == 0) return {0, 0, 0};
+    double geo;
+    if (r < 1e-6 * overlap_distance_m) {
+      geo = 1.0 / (overlap_distance_m * overlap_distance_m);
+    } else {
+      geo = NearFieldOverlap(r, overlap_distance_m) / (r * r);
+    }
+    const double v = beta * geo * std::exp(-2 * tau(r));
+    return {v, v * std::cos(k * r), v * std::sin(k * r)};
+  };
+
+  // Absolute tolerance from a coarse estimate of the dc integral.
+  double scale = 0;
+  for (const auto& [a, b] : intervals) {
+    const int n = 32;
+    const double h = (b - a) / n;
+    for (int i = 0; i <= n; ++i) {
+      const double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+      scale += w * f(a + i * h)[0] * h / 3.0;
+    }
+  }
+  if (!(scale > 0)) return out;
+  const double tol = rel_tol * scale;
+  Triple total = {0, 0, 0};
+  for (const auto& [a, b] : intervals) total = Add(total, IntegrateAdaptive(f, a, b, 8, tol));
+  out.dc = total[0];
+  out.phasor = cd(total[1], total[2]);
+  return out;
+}
+
+}  // namespace tofir::sensors

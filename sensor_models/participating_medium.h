@@ -1,0 +1,162 @@
+// Participating media shared by the sensors (DESIGN.md "Mist and dust"): drilling mist and rock
+// dust, homogeneous or local (Gaussian puffs, density grids). The medium attenuates every path
+// (extinction alpha) and, for the active NIR illumination of a ToF camera, adds a backscatter
+// phasor along each pixel ray (volume backscatter beta_pi).
+//
+//   quantity        units        meaning / source
+//   visibility_m    m            meteorological optical range (MOR): distance at which a
+//                                collimated beam falls to 5 %, so alpha = ln(20) / MOR
+//                                (Koschmieder / WMO; ln 20 = 2.996)
+//   alpha_nir       1/m          extinction at 850 nm
+//   beta_pi_nir     1/(m sr)     volume backscatter coefficient at 850 nm
+//   alpha_lwir      1/m          extinction in the 7.5-13 um band (thermal camera)
+//
+// Presets (the visibility is the MOR in the visible band):
+//   mist  water droplets of ~5-50 um, size parameter >> 1 at 850 nm, so extinction is neutral
+//         between visible and NIR (Mie, Q_ext ~ 2): alpha_nir = alpha_vis. Backscatter
+//         beta_pi = 0.046 / MOR, the fog value of lidar practice (lidar ratio alpha/beta ~ 65 sr).
+//         LWIR: water absorbs strongly at 10 um but the droplets are only a few wavelengths
+//         across; alpha_lwir = 0.8 alpha_vis (assumption for drilling mist with its large
+//         droplets; radiation fog of small droplets would be ~0.3-0.5).
+//   dust  rock dust of ~1-10 um: alpha_nir = 0.9 alpha_vis (slight fall of Q_ext from the visible
+//         to 850 nm for the smaller particles), lidar ratio 50 sr (mineral dust, 40-55 sr in lidar
+//         surveys), so beta_pi = alpha_nir / 50; alpha_lwir = 0.3 alpha_vis (particles small
+//         against 10 um: LWIR sees through dust much better than through mist).
+//
+// Local media: a Gaussian puff has density exp(-|x - c|^2 / (2 radius^2)) (radius = 1 sigma, as
+// MediumConfig::radius_m); its coefficients are the preset's at `visibility_m` times the
+// density, so visibility_m is the visibility inside the core of the cloud. A density grid holds
+// density values on a regular lattice (trilinear interpolation, 0 outside).
+//
+// Near-field overlap xi(r) of the LED cone and the camera view (LEDs ring the lens at a few cm):
+//   xi(r) = (1 - exp(-r / r0))^2,   r0 = overlap distance (m)
+// It removes the 1/r^2 singularity of the backscatter integral at the lens (xi / r^2 -> 1/r0^2)
+// and is 1 - 2e-4 at 10 r0. It is this form because it keeps the homogeneous integral in closed
+// form (exponential integrals, see BackscatterHomogeneous).
+#pragma once
+
+#include <complex>
+#include <vector>
+
+#include "core/math.h"
+#include "core/scenario.h"
+
+namespace tofir::sensors {
+
+enum class MediumType { kMist, kDust };
+
+// Coefficients of a medium at full density.
+struct MediumCoefficients {
+  double alpha_nir_per_m = 0;      // extinction at 850 nm, 1/m
+  double beta_pi_nir_per_msr = 0;  // backscatter at 850 nm, 1/(m sr)
+  double alpha_lwir_per_m = 0;     // extinction in the LWIR band, 1/m
+
+  MediumCoefficients& operator+=(const MediumCoefficients& o);
+  MediumCoefficients operator*(double density) const;
+};
+
+// The preset coefficients of a medium type at a visibility (MOR) in m; core::Error when the
+// visibility is not positive.
+MediumCoefficients CoefficientsFromVisibility(MediumType type, double visibility_m);
+// "mist" | "dust"; core::Error otherwise.
+MediumType ParseMediumType(const std::string& name);
+
+// Which band an attenuation is asked for.
+enum class Band { kNir, kLwir };
+
+// Densities on a regular lattice: value(i, j, k) at origin_m + (i, j, k) * spacing_m,
+// trilinearly interpolated inside the lattice and 0 outside it.
+struct DensityGrid {
+  core::Vec3 origin_m = core::Vec3::Zero();  // world position of sample (0, 0, 0)
+  double spacing_m = 0.1;                    // lattice spacing, m
+  int nx = 0, ny = 0, nz = 0;                // samples per axis (each >= 2)
+  std::vector<float> density;                // nx * ny * nz, x fastest, each >= 0
+
+  double At(const core::Vec3& p_W) const;
+};
+
+// The near-field overlap xi(r) = (1 - exp(-r / r0))^2 (see the header comment).
+double NearFieldOverlap(double r_m, double overlap_distance_m);
+
+// The backscatter returned along one ray, in units of the LED radiant intensity (W/sr) times
+// the result: the radiance seen by the pixel is I_LED * dc (W m^-2 sr^-1), and the phasor
+// of that light is I_LED * phasor.
+//   dc     = int_0^R beta_pi(r) xi(r) exp(-2 tau(r)) / r^2 dr          (1/(m^2 sr))
+//   phasor = int_0^R beta_pi(r) xi(r) exp(-2 tau(r)) / r^2 exp(i k r) dr, k = 4 pi f / c
+// where tau(r) = int_0^r alpha_nir is the one-way optical depth.
+struct Backscatter {
+  double dc = 0;
+  std::complex<double> phasor = 0;
+};
+
+class ParticipatingMedium {
+ public:
+  // An empty medium (clear air).
+  ParticipatingMedium() = default;
+  // All media of a scenario (homogeneous when center_m is absent, else a Gaussian puff of
+  // 1-sigma radius_m). core::Error at the config's location for bad values.
+  static ParticipatingMedium FromConfigs(const std::vector<core::MediumConfig>& configs);
+
+  void AddHomogeneous(MediumType type, double visibility_m);
+  void AddPuff(MediumType type, double visibility_m, const core::Vec3& center_m, double radius_m);
+  void AddGrid(MediumType type, double visibility_m, DensityGrid grid);
+
+  bool empty() const;
+  // True when the medium has no local part (closed-form backscatter applies).
+  bool homogeneous() const { return puffs_.empty() && grids_.empty(); }
+  const MediumCoefficients& homogeneous_coefficients() const { return homogeneous_; }
+
+  // Coefficients at a world point (the sum of every part).
+  MediumCoefficients At(const core::Vec3& p_W) const;
+
+  // One-way optical depth int_{s0}^{s1} alpha ds along origin + s * direction (unit direction),
+  // in the given band. Homogeneous parts and puffs in closed form (erf along a line), grids by
+  // composite Simpson with a step of a quarter of the grid spacing.
+  double OpticalDepth(const core::Vec3& origin_W, const core::Vec3& direction_W, double s0,
+                      double s1, Band band = Band::kNir) const;
+  double Transmittance(const core::Vec3& origin_W, const core::Vec3& direction_W, double s0,
+                       double s1, Band band = Band::kNir) const;
+
+  // The backscatter integral along one ray from its origin (the camera) to range_m. Homogeneous
+  // media use the closed form; local media adaptive Simpson quadrature over the ray stretches
+  // where the density is non-negligible, with relative error control `rel_tol` (of dc).
+  // wavenumber_per_m is k = 4 pi f / c.
+  Backscatter BackscatterAlong(const core::Vec3& origin_W, const core::Vec3& direction_W,
+                               double range_m, double wavenumber_per_m, double overlap_distance_m,
+                               double rel_tol = 1e-6) const;
+  // The same integral by adaptive quadrature even for homogeneous media (the cross-check of the
+  // closed form, and the path the renderer uses for local media).
+  Backscatter BackscatterQuadrature(const core::Vec3& origin_W, const core::Vec3& direction_W,
+                                    double range_m, double wavenumber_per_m,
+                                    double overlap_distance_m, double rel_tol = 1e-6) const;
+
+ private:
+  struct Puff {
+    MediumCoefficients peak;
+    core::Vec3 center_m;
+    double radius_m;
+  };
+  struct Grid {
+    MediumCoefficients peak;  // coefficients at density 1
+    DensityGrid grid;
+    core::Vec3 lo, hi;  // bounds of the lattice
+  };
+
+  // Ray intervals [s0, s1] inside [0, range] outside which the local parts vanish.
+  void LocalIntervals(const core::Vec3& o, const core::Vec3& d, double range_m,
+                      std::vector<std::pair<double, double>>* out) const;
+
+  MediumCoefficients homogeneous_;
+  std::vector<Puff> puffs_;
+  std::vector<Grid> grids_;
+};
+
+// Closed form of the homogeneous backscatter integral (see BackscatterHomogeneous in the .cc):
+// beta * int_0^R (1 - e^{-r/r0})^2 e^{-s r} / r^2 dr for complex s with Re s >= 0.
+std::complex<double> HomogeneousBackscatterIntegral(std::complex<double> s, double range_m,
+                                                    double overlap_distance_m);
+// The exponential integral E1(z) for complex z with Re z > 0 (series for |z| < 2, continued
+// fraction otherwise; relative accuracy ~1e-15).
+std::complex<double> ExpIntE1(std::complex<double> z);
+
+}  // namespace tofir::sensors

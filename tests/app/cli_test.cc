@@ -1,0 +1,174 @@
+// End-to-end tests of the tofir binary: help, one-line errors with exit code 2, the files of a
+// rendered frame, and byte-identical output across thread counts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "tests/test_util.h"
+
+namespace tofir {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Tofir() { return TOFIR_CLI; }
+std::string Asset(const std::string& p) { return std::string(TOFIR_SOURCE_DIR) + "/assets/" + p; }
+
+int Run(const std::string& args, std::string* output) {
+  return testing::RunCommand(Tofir() + " " + args, output);
+}
+
+int CountLines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+std::set<std::string> ListFiles(const fs::path& dir) {
+  std::set<std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files.insert(fs::relative(e.path(), dir).string());
+  }
+  return files;
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  std::string out;
+  EXPECT_EQ(Run("--help", &out), 0);
+  for (const char* command : {"validate", "render", "export-gltf", "info", "demo"}) {
+    EXPECT_NE(out.find(command), std::string::npos) << command;
+    std::string sub;
+    EXPECT_EQ(Run(std::string(command) + " --help", &sub), 0) << command;
+    EXPECT_NE(sub.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, UsageErrorsAreOneLineWithExitCode2) {
+  std::string out;
+  EXPECT_EQ(Run("render --no-such-flag --out x", &out), 2);
+  EXPECT_EQ(CountLines(out), 1) << out;
+  EXPECT_EQ(Run("render", &out), 2);  // --out is required
+  EXPECT_EQ(CountLines(out), 1) << out;
+  EXPECT_EQ(Run("frobnicate", &out), 2);
+  EXPECT_EQ(CountLines(out), 1) << out;
+}
+
+TEST(Cli, BadScenarioNamesFileLineColumnAndKey) {
+  const fs::path dir = testing::TempDir("cli_bad_scenario");
+  const fs::path bad = dir / "bad.yaml";
+  std::ofstream(bad) << "name: bad\nworld:\n  type: mine_tunnel\n  lenght_m: 50\n";
+  std::string out;
+  EXPECT_EQ(Run("validate " + bad.string(), &out), 2);
+  EXPECT_EQ(CountLines(out), 1) << out;
+  EXPECT_NE(out.find(bad.string() + ":4:3:"), std::string::npos) << out;
+  EXPECT_NE(out.find("world.lenght_m"), std::string::npos) << out;
+  EXPECT_NE(out.find("length_m"), std::string::npos) << out;  // the suggestion
+
+  EXPECT_EQ(Run("validate " + (dir / "missing.yaml").string(), &out), 2);
+  EXPECT_EQ(CountLines(out), 1) << out;
+}
+
+TEST(Cli, ValidateShippedScenarios) {
+  for (const char* s :
+       {"mine_default.yaml", "mine_drill_mist.yaml", "office.yaml", "wall_2m.yaml"}) {
+    std::string out;
+    EXPECT_EQ(Run("validate " + Asset(std::string("scenarios/") + s), &out), 0) << s << out;
+  }
+}
+
+TEST(Cli, InfoListsPresetsWorldsAndMaterials) {
+  std::string out;
+  ASSERT_EQ(Run("info", &out), 0) << out;
+  for (const char* word : {"sr4000", "flir_a300", "kinect_v1", "mine_tunnel", "office",
+                           "primitives", "skin", "concrete"}) {
+    EXPECT_NE(out.find(word), std::string::npos) << word;
+  }
+}
+
+// The default scenario (no SCENARIO argument) renders exactly the files of one frame.
+TEST(Cli, RenderWritesExactlyTheFrameFiles) {
+  const fs::path dir = testing::TempDir("cli_render_default");
+  std::string out;
+  ASSERT_EQ(Run("render --time 1.5 --out " + dir.string(), &out), 0) << out;
+  std::set<std::string> expected = {"labels.json", "calibration.yaml"};
+  for (const char* sensor : {"tof", "thermal", "kinect"}) {
+    for (const char* product : {"depth_mm", "distance_mm", "instance", "class"}) {
+      expected.insert(std::string("gt/") + sensor + "_" + product + ".png");
+    }
+  }
+  EXPECT_EQ(ListFiles(dir), expected);
+}
+
+// Same scenario and seed with 1 and 2 threads: byte-identical files.
+TEST(Cli, RenderIsIdenticalAcrossThreadCounts) {
+  const fs::path a = testing::TempDir("cli_threads_1");
+  const fs::path b = testing::TempDir("cli_threads_2");
+  const std::string scenario = Asset("scenarios/mine_drill_mist.yaml");
+  std::string out;
+  ASSERT_EQ(Run("render " + scenario + " --time 0.5 --threads 1 --out " + a.string(), &out), 0)
+      << out;
+  ASSERT_EQ(Run("render " + scenario + " --time 0.5 --threads 2 --out " + b.string(), &out), 0)
+      << out;
+  const std::set<std::string> files = ListFiles(a);
+  ASSERT_EQ(files, ListFiles(b));
+  for (const std::string& f : files) EXPECT_EQ(ReadFile(a / f), ReadFile(b / f)) << f;
+}
+
+// PNGs read with Debian's Python OpenCV have the dtypes and shapes of the format.
+TEST(Cli, RenderedImagesReadWithPythonOpenCv) {
+  const fs::path dir = testing::TempDir("cli_render_python");
+  std::string out;
+  ASSERT_EQ(Run("render " + Asset("scenarios/wall_2m.yaml") + " --out " + dir.string(), &out), 0)
+      << out;
+  const std::string script =
+      "import cv2, sys\n"
+      "d = sys.argv[1]\n"
+      "depth = cv2.imread(d + '/gt/tof_depth_mm.png', cv2.IMREAD_UNCHANGED)\n"
+      "cls = cv2.imread(d + '/gt/tof_class.png', cv2.IMREAD_UNCHANGED)\n"
+      "inst = cv2.imread(d + '/gt/tof_instance.png', cv2.IMREAD_UNCHANGED)\n"
+      "assert depth.dtype == 'uint16' and depth.shape == (144, 176), (depth.dtype, depth.shape)\n"
+      "assert inst.dtype == 'uint16' and cls.dtype == 'uint8'\n"
+      "import numpy as np\n"
+      "assert np.all(depth == 2000), np.unique(depth)\n"
+      "print('ok')\n";
+  const fs::path py = dir.parent_path() / "check_wall.py";
+  std::ofstream(py) << script;
+  ASSERT_EQ(
+      testing::RunCommand(std::string(TOFIR_PYTHON) + " " + py.string() + " " + dir.string(), &out),
+      0)
+      << out;
+}
+
+TEST(Cli, UnwritableOutputIsAnErrorWithoutPartialFiles) {
+  const fs::path dir = testing::TempDir("cli_unwritable");
+  const fs::path blocker = dir / "file";
+  std::ofstream(blocker) << "not a folder";
+  std::string out;
+  EXPECT_EQ(
+      Run("render " + Asset("scenarios/wall_2m.yaml") + " --out " + (blocker / "x").string(), &out),
+      2);
+  EXPECT_EQ(CountLines(out), 1) << out;
+}
+
+TEST(Cli, ExportGltfWritesBinaryGltf) {
+  const fs::path dir = testing::TempDir("cli_gltf");
+  std::string out;
+  ASSERT_EQ(Run("export-gltf " + Asset("scenarios/office.yaml") + " --out " +
+                    (dir / "world.glb").string(),
+                &out),
+            0)
+      << out;
+  EXPECT_EQ(ReadFile(dir / "world.glb").substr(0, 4), "glTF");
+}
+
+}  // namespace
+}  // namespace tofir

@@ -1,0 +1,441 @@
+// Tests of the Embree ray scene: analytic scenes (a wall at a known distance, a moving actor),
+// determinism of batch queries, error handling, and an independent cross-check against MuJoCo's
+// own ray caster (mj_ray) on the same primitives.
+#include "scenes/ray_scene.h"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/math.h"
+#include "core/rng.h"
+#include "scenes/mesh.h"
+#include "scenes/world.h"
+#include "sim/mjcf_writer.h"
+
+namespace tofir::scenes {
+namespace {
+
+using core::MakeTransform;
+using core::Transform;
+using core::Vec3;
+using core::Vec3f;
+
+// A world with two materials: 0 = rock (class rock), 1 = skin (class person).
+World MakeEmptyWorld() {
+  World w;
+  w.type = "primitives";
+  Material rock;
+  rock.name = "rock";
+  rock.semantic_class = SemanticClass::kRock;
+  w.materials.Add(rock);
+  Material skin;
+  skin.name = "skin";
+  skin.semantic_class = SemanticClass::kPerson;
+  w.materials.Add(skin);
+  return w;
+}
+
+void AddStatic(World* w, const std::string& name, TriangleMesh mesh, const Transform& X_WO,
+               int material, uint16_t instance_id) {
+  mesh.Transform(X_WO);
+  StaticObject s;
+  s.name = name;
+  s.mesh = std::move(mesh);
+  s.material = material;
+  s.instance_id = instance_id;
+  w->statics.push_back(std::move(s));
+}
+
+Ray MakeRay(const Vec3& origin, const Vec3& direction, float time = 0) {
+  Ray r;
+  r.origin_W = origin.cast<float>();
+  r.direction_W = direction.normalized().cast<float>();
+  r.time = time;
+  return r;
+}
+
+// Pose of a world with one actor of one part.
+WorldPose OnePartPose(const Transform& X_WP) {
+  WorldPose pose;
+  pose.X_WP = {{X_WP}};
+  return pose;
+}
+
+// A 0.1 m thick wall whose front face is the plane x = 2.000, seen from the origin.
+TEST(RaySceneTest, WallAtTwoMetres) {
+  World w = MakeEmptyWorld();
+  AddStatic(&w, "wall", MakeBox(Vec3(0.1, 8, 8)), MakeTransform(Vec3(2.05, 0, 0), Vec3::Zero()), 0,
+            7);
+  RayScene scene(w);
+  EXPECT_EQ(scene.triangle_count(), 12u);
+
+  const RayHit h = scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX()));
+  ASSERT_TRUE(h.Hit());
+  // Front face at x = 2.000 stored in float: |error| <= ulp(2) = 2.4e-7 m.
+  EXPECT_NEAR(h.distance_m, 2.0, 1e-6);
+  EXPECT_EQ(h.instance_id, 7);
+  EXPECT_EQ(h.static_index, 0);
+  EXPECT_EQ(h.actor, -1);
+  EXPECT_EQ(h.part, -1);
+  EXPECT_EQ(h.material, 0);
+  EXPECT_EQ(h.semantic_class, SemanticClass::kRock);
+  // The outside of the front face looks towards the camera (-x).
+  EXPECT_NEAR(h.normal_W.x(), -1.0, 1e-6);
+  EXPECT_NEAR(h.normal_W.norm(), 1.0, 1e-6);
+
+  // An oblique ray: distance 2 / cos(angle).
+  const Vec3 dir = Vec3(1, 0.5, -0.3).normalized();
+  const RayHit oblique = scene.Intersect(MakeRay(Vec3::Zero(), dir));
+  ASSERT_TRUE(oblique.Hit());
+  EXPECT_NEAR(oblique.distance_m, 2.0 / dir.x(), 2e-6);
+
+  // Away from the wall: nothing.
+  const RayHit miss = scene.Intersect(MakeRay(Vec3::Zero(), -Vec3::UnitX()));
+  EXPECT_FALSE(miss.Hit());
+  EXPECT_EQ(miss.instance_id, kNoInstance);
+  EXPECT_EQ(miss.semantic_class, SemanticClass::kNone);
+  EXPECT_EQ(miss.material, -1);
+
+  // t_far short of the wall: nothing.
+  Ray short_ray = MakeRay(Vec3::Zero(), Vec3::UnitX());
+  short_ray.t_far = 1.9f;
+  EXPECT_FALSE(scene.Intersect(short_ray).Hit());
+}
+
+TEST(RaySceneTest, ActorPartFollowsSetPoseAndRotatesNormals) {
+  World w = MakeEmptyWorld();
+  AddStatic(&w, "back_wall", MakeBox(Vec3(0.1, 20, 20)),
+            MakeTransform(Vec3(10.05, 0, 0), Vec3::Zero()), 0, 1);
+  Actor person;
+  person.name = "p";
+  person.instance_id = 1003;
+  ActorPart torso;
+  torso.name = "torso";
+  torso.mesh = MakeBox(Vec3(0.4, 0.4, 0.4));
+  torso.material = 1;
+  person.parts.push_back(torso);
+  w.actors.push_back(person);
+  RayScene scene(w);
+
+  // Box centre at x = 3: the ray along +x meets its face at x = 2.8.
+  scene.SetPose(OnePartPose(MakeTransform(Vec3(3, 0, 0), Vec3::Zero())));
+  RayHit h = scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX()));
+  ASSERT_TRUE(h.Hit());
+  EXPECT_NEAR(h.distance_m, 2.8, 1e-6);
+  EXPECT_EQ(h.instance_id, 1003);
+  EXPECT_EQ(h.actor, 0);
+  EXPECT_EQ(h.part, 0);
+  EXPECT_EQ(h.static_index, -1);
+  EXPECT_EQ(h.semantic_class, SemanticClass::kPerson);
+  EXPECT_NEAR(h.normal_W.x(), -1.0, 1e-6);
+
+  // Moved to x = 5 and turned 45 deg about z: the ray along +x meets the vertical edge at
+  // x = 5 - 0.2 sqrt(2), and a ray slightly to the left (+y) hits a face whose outward normal is
+  // (-1, 1, 0) / sqrt(2) in the world.
+  scene.SetPose(OnePartPose(MakeTransform(Vec3(5, 0, 0), Vec3(0, 0, 45))));
+  h = scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX()));
+  ASSERT_TRUE(h.Hit());
+  EXPECT_NEAR(h.distance_m, 5 - 0.2 * std::sqrt(2.0), 2e-6);
+  h = scene.Intersect(MakeRay(Vec3(0, 0.1, 0), Vec3::UnitX()));
+  ASSERT_TRUE(h.Hit());
+  // The face through the edge (5 - 0.2 sqrt 2, 0) with normal (-1, 1)/sqrt 2: at y = 0.1 it is at
+  // x = 5 - 0.2 sqrt 2 + 0.1.
+  EXPECT_NEAR(h.distance_m, 5 - 0.2 * std::sqrt(2.0) + 0.1, 2e-6);
+  EXPECT_NEAR(h.normal_W.x(), -std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(h.normal_W.y(), std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(h.normal_W.z(), 0.0, 1e-6);
+
+  // Moved out of the way: the static back wall is seen.
+  scene.SetPose(OnePartPose(MakeTransform(Vec3(5, 10, 0), Vec3::Zero())));
+  h = scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX()));
+  ASSERT_TRUE(h.Hit());
+  EXPECT_NEAR(h.distance_m, 10.0, 2e-6);
+  EXPECT_EQ(h.instance_id, 1);
+}
+
+// Motion blur: a box moving from x = 2 to x = 4 (and turning 90 deg) during the exposure is hit
+// at its first position at ray.time 0, its second at 1, and half way at 0.5.
+TEST(RaySceneTest, MotionBlurInterpolatesBetweenTwoPoses) {
+  World w = MakeEmptyWorld();
+  Actor a;
+  a.name = "mover";
+  a.instance_id = 1000;
+  ActorPart part;
+  part.name = "block";
+  part.mesh = MakeBox(Vec3(0.2, 1.0, 1.0));  // thin in x: its -x face is 0.1 before the centre
+  part.material = 1;
+  a.parts.push_back(part);
+  w.actors.push_back(a);
+  RayScene scene(w);
+
+  const WorldPose t0 = OnePartPose(MakeTransform(Vec3(2, 0, 0), Vec3::Zero()));
+  const WorldPose t1 = OnePartPose(MakeTransform(Vec3(4, 0, 0), Vec3(0, 0, 90)));
+  scene.SetPose(t0, &t1);
+  EXPECT_TRUE(scene.motion_blur());
+
+  const RayHit h0 = scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX(), 0.0f));
+  const RayHit h1 = scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX(), 1.0f));
+  const RayHit hm = scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX(), 0.5f));
+  ASSERT_TRUE(h0.Hit() && h1.Hit() && hm.Hit());
+  // Float transforms and quaternion interpolation: errors of a few ulp of 4 m.
+  EXPECT_NEAR(h0.distance_m, 1.9, 1e-5);
+  // At t = 1 the block is turned 90 deg: its 1.0 m side faces the ray, front at x = 4 - 0.5.
+  EXPECT_NEAR(h1.distance_m, 3.5, 1e-5);
+  // At t = 0.5: centre at x = 3 (translation lerps), turned 45 deg (rotation slerps). Through the
+  // centre, the ray leaves a rectangle of half-extents (0.1, 0.5) turned 45 deg after
+  // min(0.1, 0.5) / cos 45 = 0.1 sqrt 2, through the thin (-x) face.
+  EXPECT_NEAR(hm.distance_m, 3 - 0.1 * std::sqrt(2.0), 1e-5);
+  EXPECT_NEAR(h0.normal_W.x(), -1, 1e-5);
+  EXPECT_NEAR(h1.normal_W.x(), -1, 1e-5);
+  // Normals follow the rotation at the ray's time: at 0.5 the face hit is turned 45 deg.
+  EXPECT_NEAR(std::abs(hm.normal_W.y()), std::sqrt(0.5), 1e-5);
+  EXPECT_EQ(h1.instance_id, 1000);
+
+  // Back to a single time step: the time no longer matters.
+  scene.SetPose(t1);
+  EXPECT_FALSE(scene.motion_blur());
+  EXPECT_NEAR(scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX(), 0.0f)).distance_m, 3.5, 1e-5);
+}
+
+TEST(RaySceneTest, BatchMatchesSingleRaysAndIsThreadCountIndependent) {
+  World w = MakeEmptyWorld();
+  AddStatic(&w, "sphere", MakeSphere(1.0, 48, 24), MakeTransform(Vec3(5, 0, 0), Vec3::Zero()), 0,
+            1);
+  AddStatic(&w, "box", MakeBox(Vec3(1, 1, 1)), MakeTransform(Vec3(4, 1.5, 0.3), Vec3(10, 20, 30)),
+            0, 2);
+  AddStatic(&w, "floor", MakePlane(40, 40), MakeTransform(Vec3(0, 0, -1), Vec3::Zero()), 0, 3);
+  RayScene scene(w);
+
+  core::Rng rng(42);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 5003; ++i) {  // not a multiple of 16: the last packet is partial
+    const Vec3 target(rng.Uniform(3, 7), rng.Uniform(-3, 3), rng.Uniform(-2, 2));
+    rays.push_back(MakeRay(Vec3::Zero(), target));
+  }
+  std::vector<RayHit> one(rays.size()), two(rays.size());
+  scene.IntersectBatch(rays.data(), rays.size(), one.data(), 1);
+  scene.IntersectBatch(rays.data(), rays.size(), two.data(), 2);
+  int hits = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&one[i], &two[i], sizeof(RayHit)), 0) << "ray " << i;
+    const RayHit single = scene.Intersect(rays[i]);
+    ASSERT_EQ(single.Hit(), one[i].Hit()) << "ray " << i;
+    if (!single.Hit()) continue;
+    ++hits;
+    // Packet and single-ray kernels use the same intersection test but may round differently.
+    EXPECT_NEAR(single.distance_m, one[i].distance_m, 1e-5) << "ray " << i;
+    EXPECT_EQ(single.instance_id, one[i].instance_id) << "ray " << i;
+  }
+  // The floor catches the downward rays, the sphere and box some of the others (this seed: 3093).
+  EXPECT_GT(hits, 2500);
+}
+
+TEST(RaySceneTest, ErrorsBecomeCoreErrors) {
+  World w = MakeEmptyWorld();
+  Actor a;
+  a.name = "a";
+  ActorPart part;
+  part.mesh = MakeBox(Vec3(1, 1, 1));
+  a.parts = {part, part};
+  w.actors.push_back(a);
+  RayScene scene(w);
+  // One transform for an actor of two parts.
+  EXPECT_THROW(scene.SetPose(OnePartPose(Transform::Identity())), core::Error);
+
+  // A triangle referring to a vertex that does not exist.
+  World bad = MakeEmptyWorld();
+  TriangleMesh mesh = MakeBox(Vec3(1, 1, 1));
+  mesh.triangles.push_back({0, 1, 999});
+  AddStatic(&bad, "bad", mesh, Transform::Identity(), 0, 1);
+  EXPECT_THROW(RayScene{bad}, core::Error);
+
+  // A material id the world does not have.
+  World no_material = MakeEmptyWorld();
+  AddStatic(&no_material, "x", MakeBox(Vec3(1, 1, 1)), Transform::Identity(), 5, 1);
+  EXPECT_THROW(RayScene{no_material}, core::Error);
+
+  // Embree's own error callback: an invalid geometry type is reported and rethrown.
+  rtcNewGeometry(SharedEmbreeDevice(), static_cast<RTCGeometryType>(12345));
+  try {
+    CheckEmbree("rtcNewGeometry(invalid)");
+    FAIL() << "expected core::Error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Embree error"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(CheckEmbree("nothing pending"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cross-check against MuJoCo's mj_ray on the same primitives.
+//
+// MuJoCo intersects the exact analytic shapes in double precision; Embree intersects float32
+// triangles. Float32 storage puts every surface within delta = 2e-6 m of its exact place along
+// the ray's view (vertex coordinates within 1 m of the origin: ulp 1.2e-7 m; ray origins 4 m out:
+// ulp 4.8e-7 m; direction rounding 6e-8 rad over 4 m: 2.4e-7 m), and a surface offset delta moves
+// the hit along the ray by delta / |cos(incidence)|. Tolerance(): 1e-5 m for ordinary incidence
+// (the agreement boxes and planes should reach), growing as 2e-6 m / |cos| for grazing rays.
+// For boxes and planes the triangles are the exact surface, so this is the whole comparison.
+// Spheres and capsules are tessellated with their vertices on the true surface: the mesh is a
+// convex polytope P inside the true shape S(r). P contains the shape S(r_in) of the same axis and
+// a smaller radius r_in = min over facets of (facet offset - support of the axis segment along
+// the facet normal), computed below from the mesh itself. A ray from outside that hits S(r_in)
+// therefore enters P no earlier than S(r) (mj_ray) and no later than S(r_in) (mju_rayGeom with
+// radius r_in): t_mj - tol <= t_embree <= t_in + tol.
+
+double Tolerance(double cos_incidence) {
+  return std::max(1e-5, 2e-6 / std::max(cos_incidence, 1e-9));
+}
+
+struct CrossCheckShape {
+  std::string name;
+  sim::MjcfGeom geom;  // MuJoCo's analytic shape
+  TriangleMesh mesh;   // the same shape as triangles, in the geom frame
+  Vec3 axis_a = Vec3::Zero(), axis_b = Vec3::Zero();  // core segment (geom frame), round shapes
+  bool round = false;
+  bool one_sided_plane = false;
+};
+
+// Smallest radius r_in such that the rounded shape of radius r_in about the segment [a, b] lies
+// inside every facet's half-space (see the comment above).
+double InscribedRadius(const TriangleMesh& mesh, const Vec3& a, const Vec3& b) {
+  double r_in = 1e300;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 v0 = mesh.vertices[t[0]].cast<double>(), v1 = mesh.vertices[t[1]].cast<double>(),
+               v2 = mesh.vertices[t[2]].cast<double>();
+    const Vec3 n = (v1 - v0).cross(v2 - v0).normalized();
+    r_in = std::min(r_in, n.dot(v0) - std::max(n.dot(a), n.dot(b)));
+  }
+  return r_in;
+}
+
+void CrossCheck(const CrossCheckShape& shape, const Transform& X_WG, int rays_wanted) {
+  SCOPED_TRACE(shape.name);
+  sim::MjcfWriter writer("cross_check_" + shape.name);
+  sim::MjcfGeom geom = shape.geom;
+  geom.X_BG = X_WG;
+  writer.AddWorldGeom(geom);
+  sim::ModelPtr model = sim::LoadModelFromXml(writer.Xml());
+  sim::DataPtr data = sim::MakeData(model.get());
+  mj_forward(model.get(), data.get());
+
+  World w = MakeEmptyWorld();
+  AddStatic(&w, shape.name, shape.mesh, X_WG, 0, 1);
+  RayScene scene(w);
+
+  double r_in = 0;
+  if (shape.round) {
+    r_in = InscribedRadius(shape.mesh, shape.axis_a, shape.axis_b);
+    ASSERT_GT(r_in, 0.99 * shape.geom.size[0]);  // the tessellation is fine enough to matter
+    ASSERT_LE(r_in, shape.geom.size[0]);
+  }
+  mjtNum inner_size[3] = {r_in, shape.geom.size[1], shape.geom.size[2]};
+
+  core::Rng rng(core::HashKey({7, static_cast<uint64_t>(shape.geom.type.size())}));
+  const Vec3 centre = X_WG.translation();
+  int compared = 0, misses = 0;
+  double max_band = 0, max_error = 0;
+  for (int i = 0; i < rays_wanted; ++i) {
+    // Origin on a sphere of radius 4 around the shape (upper half for one-sided planes), aimed at
+    // a random point of a 0.8 m cube around its centre: hits and near-misses both occur.
+    Vec3 u(rng.Normal(), rng.Normal(), rng.Normal());
+    u.normalize();
+    if (shape.one_sided_plane) u = X_WG.linear() * Vec3(u.x(), u.y(), 0.3 + std::abs(u.z()));
+    const Vec3 origin = centre + 4.0 * u.normalized();
+    const Vec3 target =
+        centre + Vec3(rng.Uniform(-0.8, 0.8), rng.Uniform(-0.8, 0.8), rng.Uniform(-0.8, 0.8));
+    const Vec3 dir = (target - origin).normalized();
+
+    int geom_id = -1;
+    const mjtNum t_mj =
+        mj_ray(model.get(), data.get(), origin.data(), dir.data(), nullptr, 1, -1, &geom_id);
+    const RayHit h = scene.Intersect(MakeRay(origin, dir));
+    if (!shape.round) {
+      if (t_mj < 0) {
+        // A miss by MuJoCo must be a miss by Embree unless the ray grazes an edge.
+        if (h.Hit()) ADD_FAILURE() << "Embree hit at " << h.distance_m << " where mj_ray missed";
+        ++misses;
+        continue;
+      }
+      ASSERT_TRUE(h.Hit()) << "mj_ray hit at " << t_mj;
+      const double cos_incidence = std::abs(h.normal_W.cast<double>().dot(dir));
+      EXPECT_NEAR(h.distance_m, t_mj, Tolerance(cos_incidence)) << "cos " << cos_incidence;
+      max_error = std::max(max_error, std::abs(h.distance_m - t_mj));
+      ++compared;
+      continue;
+    }
+    // Round shapes: compare where the ray hits the inscribed shape; elsewhere only check that
+    // Embree does not hit where MuJoCo sees nothing.
+    const mjtNum t_in = mju_rayGeom(data->geom_xpos, data->geom_xmat, inner_size, origin.data(),
+                                    dir.data(), model->geom_type[0]);
+    if (t_in < 0) {
+      if (t_mj < 0) {
+        EXPECT_FALSE(h.Hit()) << "Embree hit at " << h.distance_m << " where mj_ray missed";
+        ++misses;
+      }
+      continue;
+    }
+    ASSERT_GE(t_mj, 0);
+    ASSERT_TRUE(h.Hit()) << "mj_ray hit at " << t_mj;
+    const double tol = Tolerance(std::abs(h.normal_W.cast<double>().dot(dir)));
+    EXPECT_GE(h.distance_m, t_mj - tol);
+    EXPECT_LE(h.distance_m, t_in + tol);
+    max_error = std::max(max_error, std::abs(h.distance_m - t_mj));
+    max_band = std::max(max_band, t_in - t_mj);
+    ++compared;
+  }
+  // Enough of both kinds for the comparison to mean something.
+  EXPECT_GT(compared, rays_wanted / 5);
+  EXPECT_GT(misses, 0);
+  std::printf(
+      "%s: %d rays compared, %d misses; max |t_embree - t_mj| = %.3g m%s\n", shape.name.c_str(),
+      compared, misses, max_error,
+      shape.round ? (", max band t_in - t_mj = " + std::to_string(max_band) + " m").c_str() : "");
+}
+
+TEST(RaySceneMujocoCrossCheck, Box) {
+  CrossCheckShape s;
+  s.name = "box";
+  s.geom = sim::BoxGeom("box", Vec3(0.6, 0.4, 0.8), Transform::Identity());
+  s.mesh = MakeBox(Vec3(0.6, 0.4, 0.8));
+  CrossCheck(s, MakeTransform(Vec3(0.3, -0.2, 0.5), Vec3(10, 20, 30)), 3000);
+}
+
+TEST(RaySceneMujocoCrossCheck, Plane) {
+  CrossCheckShape s;
+  s.name = "plane";
+  s.geom = sim::PlaneGeom("plane", 1.2, 1.0, Transform::Identity());
+  s.mesh = MakePlane(1.2, 1.0);
+  s.one_sided_plane = true;
+  CrossCheck(s, MakeTransform(Vec3(0.1, 0.2, -0.3), Vec3(-15, 5, 40)), 3000);
+}
+
+TEST(RaySceneMujocoCrossCheck, Sphere) {
+  CrossCheckShape s;
+  s.name = "sphere";
+  s.geom = sim::SphereGeom("sphere", 0.5, Transform::Identity());
+  s.mesh = MakeSphere(0.5, 256, 128);
+  s.round = true;
+  CrossCheck(s, MakeTransform(Vec3(-0.2, 0.1, 0.4), Vec3(0, 0, 0)), 3000);
+}
+
+TEST(RaySceneMujocoCrossCheck, Capsule) {
+  CrossCheckShape s;
+  s.name = "capsule";
+  s.geom = sim::CapsuleGeom("capsule", 0.25, 0.8, Transform::Identity());
+  s.mesh = MakeCapsule(0.25, 0.8, 256, 64);
+  s.axis_a = Vec3(0, 0, -0.4);
+  s.axis_b = Vec3(0, 0, 0.4);
+  s.round = true;
+  CrossCheck(s, MakeTransform(Vec3(0.2, 0.3, -0.1), Vec3(30, -20, 60)), 3000);
+}
+
+}  // namespace
+}  // namespace tofir::scenes

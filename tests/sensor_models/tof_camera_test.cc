@@ -1,0 +1,538 @@
+// Tests of the continuous-wave ToF camera on analytic scenes built inline (issue 3): a wall at a
+// known distance (accuracy and the textbook noise law), phase wrapping, homogeneous and local
+// mist, motion artefacts between buckets, mixed pixels at a step edge, the rho / r^2 amplitude
+// law, thread-count independence, adaptive sampling against brute force, and multipath.
+#include "sensor_models/tof_camera.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+#include "core/math.h"
+#include "scenes/mesh.h"
+#include "scenes/ray_scene.h"
+#include "scenes/world.h"
+
+namespace tofir::sensors {
+namespace {
+
+using core::MakeTransform;
+using core::Transform;
+using core::Vec3;
+
+// The camera at the world origin looking along +x (OpenCV axes: z forward = world x).
+Transform CameraAtOrigin() {
+  Transform X = Transform::Identity();
+  X.linear() = core::R_BodyCamera();
+  return X;
+}
+
+// Materials are made per test: index i has reflectance rho[i].
+scenes::World MakeWorld(const std::vector<double>& rho) {
+  scenes::World w;
+  w.type = "primitives";
+  for (std::size_t i = 0; i < rho.size(); ++i) {
+    scenes::Material m;
+    m.name = "m" + std::to_string(i);
+    m.reflectance_nir = rho[i];
+    m.semantic_class = scenes::SemanticClass::kWall;
+    w.materials.Add(m);
+  }
+  return w;
+}
+
+// A box of size `size` centred at `centre` as a static object.
+void AddBox(scenes::World* w, const Vec3& size, const Vec3& centre, int material, uint16_t id) {
+  scenes::StaticObject s;
+  s.name = "box" + std::to_string(id);
+  s.mesh = scenes::MakeBox(size);
+  s.mesh.Transform(MakeTransform(centre, Vec3::Zero()));
+  s.material = material;
+  s.instance_id = id;
+  w->statics.push_back(std::move(s));
+}
+
+// A wall whose front face is the plane x = distance, covering the whole field of view.
+void AddWall(scenes::World* w, double distance, int material, uint16_t id = 1) {
+  AddBox(w, Vec3(0.1, 60, 60), Vec3(distance + 0.05, 0, 0), material, id);
+}
+
+// Poses of a world whose actors are rigid boxes moving with constant velocity from a start.
+class LinearMotion : public scenes::PoseSource {
+ public:
+  void Add(const Vec3& start, const Vec3& velocity) {
+    start_.push_back(start);
+    velocity_.push_back(velocity);
+  }
+  scenes::WorldPose PoseAt(double t) const override {
+    scenes::WorldPose pose;
+    pose.time_s = t;
+    for (std::size_t a = 0; a < start_.size(); ++a) {
+      pose.X_WP.push_back({MakeTransform(start_[a] + t * velocity_[a], Vec3::Zero())});
+      pose.X_WA.push_back(pose.X_WP.back()[0]);
+    }
+    return pose;
+  }
+
+ private:
+  std::vector<Vec3> start_, velocity_;
+};
+
+void AddMovingBox(scenes::World* w, LinearMotion* motion, const Vec3& size, const Vec3& start,
+                  const Vec3& velocity, int material) {
+  scenes::Actor a;
+  a.name = "box";
+  a.kind = scenes::ActorKind::kProp;
+  a.instance_id = static_cast<uint16_t>(scenes::kFirstActorInstance + w->actors.size());
+  scenes::ActorPart part;
+  part.name = "body";
+  part.mesh = scenes::MakeBox(size);
+  part.material = material;
+  a.parts.push_back(part);
+  w->actors.push_back(a);
+  motion->Add(start, velocity);
+}
+
+ToFParameters Quiet(double led_power_w = 1.0) {
+  ToFParameters p;
+  p.noise = false;
+  p.led_power_w = led_power_w;
+  return p;
+}
+
+struct Rendered {
+  core::ToFFrame frame;
+  ToFRenderStats stats;
+};
+
+Rendered RenderWorld(const scenes::World& world, const LinearMotion& motion,
+                     const ToFParameters& params, ParticipatingMedium medium = {}, int threads = 2,
+                     double start_s = 0) {
+  scenes::RayScene scene(world);
+  ToFCamera cam(params, std::move(medium));
+  Rendered r;
+  ToFExposure exposure;
+  exposure.start_s = start_s;
+  exposure.seed = 7;
+  cam.Render(
+      world, &scene, motion, [](const scenes::WorldPose&) { return CameraAtOrigin(); }, exposure,
+      threads, &r.frame, &r.stats);
+  return r;
+}
+
+// Radial distance of pixel (u, v)'s centre ray to the plane x = X (camera at the origin).
+double PlaneDistance(const ToFParameters& p, int u, int v, double X) {
+  return X / p.intrinsics.RayDirection(core::Vec2(u, v)).z();
+}
+
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// 1. Wall at 2.000 m: noise off reads 2 m to < 1 mm; noise on follows the textbook law.
+TEST(ToFCameraTest, WallAtTwoMetresAccuracyAndNoiseLaw) {
+  scenes::World world = MakeWorld({0.5});
+  AddWall(&world, 2.0, 0);
+  const LinearMotion still;
+  const ToFParameters quiet = Quiet();
+  const Rendered off = RenderWorld(world, still, quiet);
+  std::vector<double> err;
+  for (int v = 0; v < off.frame.height(); ++v) {
+    for (int u = 0; u < off.frame.width(); ++u) {
+      const float d = off.frame.distance_m.at(u, v);
+      ASSERT_TRUE(std::isfinite(d)) << u << "," << v;
+      err.push_back(std::abs(d - PlaneDistance(quiet, u, v, 2.0)));
+    }
+  }
+  EXPECT_LT(Median(err), 1e-3);
+  EXPECT_LT(*std::max_element(err.begin(), err.end()), 1e-3);
+
+  // Noise on: normalised residuals (d_noisy - d_ideal) / sigma_pred with the prediction
+  // sigma_d = c / (4 sqrt2 pi f) sqrt(B) / A from this frame's own electrons (Lange 2000). Read
+  // noise (50 e-) adds ~2-4 % at B ~ 2-4e4 e-; the 25 k pixels estimate the spread to 0.5 %.
+  ToFParameters noisy = quiet;
+  noisy.noise = true;
+  const Rendered on = RenderWorld(world, still, noisy);
+  const double f = noisy.modulation_mhz * 1e6;
+  const double k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * f);
+  double sum2 = 0;
+  int n = 0;
+  for (int v = 0; v < on.frame.height(); ++v) {
+    for (int u = 0; u < on.frame.width(); ++u) {
+      const double d = on.frame.distance_m.at(u, v);
+      ASSERT_TRUE(std::isfinite(d));
+      const double sigma =
+          k * std::sqrt(on.frame.offset_e.at(u, v)) / on.frame.amplitude_e.at(u, v);
+      const double z = (d - off.frame.distance_m.at(u, v)) / sigma;
+      sum2 += z * z;
+      ++n;
+    }
+  }
+  const double ratio = std::sqrt(sum2 / n);
+  EXPECT_GT(ratio, 0.9);
+  EXPECT_LT(ratio, 1.1);
+}
+
+// 2. Phase wrapping: a wall at 6.2 m reads 6.2 - c/(2f) = 1.203 m at 30 MHz and 6.2 m at 15 MHz.
+TEST(ToFCameraTest, WallAtSixPointTwoMetresWrapsAtThirtyMegahertz) {
+  scenes::World world = MakeWorld({0.5});
+  AddWall(&world, 6.2, 0);
+  const LinearMotion still;
+  for (double mhz : {30.0, 15.0}) {
+    ToFParameters p = Quiet();
+    p.modulation_mhz = mhz;
+    const Rendered r = RenderWorld(world, still, p);
+    const double du = core::kSpeedOfLight_mps / (2 * mhz * 1e6);
+    for (int v = 70; v < 74; ++v) {
+      for (int u = 86; u < 90; ++u) {
+        const double truth = PlaneDistance(p, u, v, 6.2);
+        const double expected = std::fmod(truth, du);
+        EXPECT_NEAR(r.frame.distance_m.at(u, v), expected, 2e-3) << mhz;
+      }
+    }
+    const double centre_expected = mhz == 30.0 ? 1.203 : 6.2;
+    EXPECT_NEAR(r.frame.distance_m.at(88, 72), centre_expected, 2.5e-3) << mhz;
+  }
+}
+
+// 3. Homogeneous mist: the reading equals the closed-form phasor sum of wall and backscatter,
+// and shortens monotonically as the visibility falls.
+TEST(ToFCameraTest, HomogeneousMistMatchesClosedFormAndShortens) {
+  scenes::World world = MakeWorld({0.5});
+  AddWall(&world, 2.0, 0);
+  const LinearMotion still;
+  const ToFParameters p = Quiet(0.2);  // dim LED: dense mist does not saturate the buckets
+  const int u = 88, v = 72;
+  const Vec3 dir_C = p.intrinsics.RayDirection(core::Vec2(u, v));
+  const Vec3 dir_W = core::R_BodyCamera() * dir_C;
+  double previous = RenderWorld(world, still, p).frame.distance_m.at(u, v);
+  EXPECT_NEAR(previous, PlaneDistance(p, u, v, 2.0), 1e-3);
+  for (double visibility : {200.0, 50.0, 20.0, 10.0, 5.0}) {
+    ParticipatingMedium m;
+    m.AddHomogeneous(MediumType::kMist, visibility);
+    const ToFCamera cam(p, m);
+    const Rendered r = RenderWorld(world, still, p, m);
+    const double measured = r.frame.distance_m.at(u, v);
+    // Closed-form phasor of the pixel-centre ray: wall rho cos / (pi r^2) xi T^2 e^{ikr} plus
+    // the backscatter integral, both times the LED intensity. The footprint average differs
+    // from the centre ray by < 0.01 mm on this wall.
+    const double R = PlaneDistance(p, u, v, 2.0);
+    const double I = cam.LedIntensity_w_sr(dir_C.z());
+    const double alpha = m.homogeneous_coefficients().alpha_nir_per_m;
+    const double k = cam.Wavenumber_per_m();
+    const std::complex<double> wall =
+        std::polar(0.5 / core::kPi * I * dir_C.z() / (R * R) *
+                       NearFieldOverlap(R, p.led_overlap_distance_m) * std::exp(-2 * alpha * R),
+                   k * R);
+    const Backscatter bs = m.BackscatterAlong(Vec3::Zero(), dir_W, R, k, p.led_overlap_distance_m);
+    double phi = std::arg(wall + I * bs.phasor);
+    if (phi < 0) phi += 2 * core::kPi;
+    EXPECT_NEAR(measured, phi / k, 1e-3) << visibility;
+    EXPECT_LT(measured, previous) << visibility;
+    previous = measured;
+  }
+}
+
+// 4. A local mist cloud between camera and wall shortens only the pixels whose rays cross it.
+TEST(ToFCameraTest, LocalCloudShortensOnlyPixelsThroughIt) {
+  scenes::World world = MakeWorld({0.5});
+  AddWall(&world, 2.0, 0);
+  const LinearMotion still;
+  const ToFParameters p = Quiet(0.5);
+  const Vec3 centre(1.0, 0.1, 0);
+  const double sigma = 0.05;
+  ParticipatingMedium m;
+  m.AddPuff(MediumType::kMist, 2.0, centre, sigma);
+  const Rendered clear = RenderWorld(world, still, p);
+  const Rendered misty = RenderWorld(world, still, p, m);
+  int crossed = 0, untouched = 0;
+  for (int v = 0; v < clear.frame.height(); ++v) {
+    for (int u = 0; u < clear.frame.width(); ++u) {
+      const Vec3 d = core::R_BodyCamera() * p.intrinsics.RayDirection(core::Vec2(u, v));
+      const double miss = (centre - centre.dot(d) * d).norm();  // closest approach of the ray
+      const double delta = misty.frame.distance_m.at(u, v) - clear.frame.distance_m.at(u, v);
+      EXPECT_LE(delta, 1e-6) << u << "," << v;  // never longer
+      // Beyond the 6 sigma support plus a pixel footprint (4.6 mm at 1 m): exactly clear.
+      if (miss > 6 * sigma + 0.01) {
+        EXPECT_EQ(delta, 0.0f) << u << "," << v;
+        ++untouched;
+      }
+      // Through the core: shortened by more than 2 cm.
+      if (miss < sigma) {
+        EXPECT_LT(delta, -0.02) << u << "," << v;
+        ++crossed;
+      }
+    }
+  }
+  EXPECT_GT(crossed, 100);
+  EXPECT_GT(untouched, 5000);
+}
+
+// Pixels of row v reading neither surface (more than 3 cm from both).
+int ArtefactPixels(const core::ToFFrame& f, const ToFParameters& p, int v, double near_x,
+                   double far_x) {
+  int n = 0;
+  for (int u = 0; u < f.width(); ++u) {
+    const double d = f.distance_m.at(u, v);
+    const double dn = PlaneDistance(p, u, v, near_x), df = PlaneDistance(p, u, v, far_x);
+    if (!std::isfinite(d) || (std::abs(d - dn) > 0.03 && std::abs(d - df) > 0.03)) ++n;
+  }
+  return n;
+}
+
+// 5. A box (person-sized cross-section) crossing at 1.5 and 3 m/s: the edge artefacts widen
+// with speed x bucket interval; a static scene has none (spp = 1, so no mixed pixels either).
+TEST(ToFCameraTest, MotionBetweenBucketsMakesEdgeArtefacts) {
+  const double box_x = 1.5, depth = 0.3, wall_x = 3.0;
+  auto artefacts = [&](double speed, int spp) {
+    scenes::World world = MakeWorld({0.5, 0.5});
+    AddWall(&world, wall_x, 0);
+    LinearMotion motion;
+    AddMovingBox(&world, &motion, Vec3(depth, 0.4, 2.0), Vec3(box_x, -0.1, 0), Vec3(0, speed, 0),
+                 1);
+    ToFParameters p = Quiet(0.5);
+    p.samples_per_pixel = spp;
+    const Rendered r = RenderWorld(world, motion, p);
+    int total = 0;
+    for (int v = 60; v < 84; ++v) total += ArtefactPixels(r.frame, p, v, box_x - depth / 2, wall_x);
+    return total / 24.0;  // per row
+  };
+  EXPECT_EQ(artefacts(0.0, 1), 0.0);
+  // Expected width: the two vertical edges each sweep v * (3 (t_int + t_ro) + t_int) = v * 15 ms
+  // across pixels of 1.35 m * 2 tan(21.8 deg) / 176 = 6.2 mm.
+  const ToFParameters p;
+  const double sweep_s = 3 * (p.integration_time_s + p.readout_time_s) + p.integration_time_s;
+  const double pixel_m = (box_x - depth / 2) * 2 * std::tan(core::DegToRad(43.6 / 2)) / 176;
+  const double static16 = artefacts(0.0, 16);  // mixed pixels of the footprint sampling
+  EXPECT_LE(static16, 2.0);
+  double previous = static16;
+  for (double speed : {1.5, 3.0}) {
+    const double expected = 2 * speed * sweep_s / pixel_m;
+    const double width = artefacts(speed, 16) - static16;
+    EXPECT_GT(width, 0.5 * expected) << speed;
+    EXPECT_LT(width, 1.5 * expected + 1) << speed;
+    EXPECT_GT(width + static16, previous);
+    previous = width + static16;
+  }
+}
+
+// 6. Step edge between planes at 1 m and 3 m: intermediate readings with spp > 1, none with 1.
+TEST(ToFCameraTest, StepEdgeGivesMixedPixelsOnlyWithFootprintSampling) {
+  scenes::World world = MakeWorld({0.5});
+  AddWall(&world, 3.0, 0, 1);
+  // Near plane at x = 1 covering y > 0.003 (image left): the edge at u = 87.5 - 220 * 0.003 =
+  // 86.84 leaves 2/3 of column 87 on the far plane, whose phasor then shifts the reading by
+  // ~0.15 rad (12 cm) from the near plane.
+  AddBox(&world, Vec3(0.1, 20, 60), Vec3(1.05, 10.003, 0), 0, 2);
+  const LinearMotion still;
+  for (int spp : {1, 16}) {
+    ToFParameters p = Quiet(0.3);
+    p.samples_per_pixel = spp;
+    const Rendered r = RenderWorld(world, still, p);
+    int mixed = 0;
+    for (int v = 0; v < r.frame.height(); ++v) {
+      for (int u = 0; u < r.frame.width(); ++u) {
+        const double d = r.frame.distance_m.at(u, v);
+        if (d > PlaneDistance(p, u, v, 1.0) + 0.02 && d < PlaneDistance(p, u, v, 3.0) - 0.02) {
+          ++mixed;
+        }
+      }
+    }
+    if (spp == 1) {
+      EXPECT_EQ(mixed, 0);
+    } else {
+      EXPECT_GE(mixed, r.frame.height());  // the edge column, every row
+    }
+  }
+}
+
+// 7. Amplitude is proportional to rho / r^2 (noise off), within 1 %.
+TEST(ToFCameraTest, AmplitudeFollowsReflectanceOverRangeSquared) {
+  const LinearMotion still;
+  std::vector<double> ratios;
+  for (double r : {1.5, 2.5, 4.0}) {
+    for (double rho : {0.2, 0.6}) {
+      scenes::World world = MakeWorld({rho});
+      AddWall(&world, r, 0);
+      const ToFParameters p = Quiet(0.2);
+      const Rendered out = RenderWorld(world, still, p);
+      ASSERT_EQ(out.frame.saturated.at(88, 72), 0);
+      ratios.push_back(out.frame.amplitude_e.at(88, 72) * r * r / rho);
+    }
+  }
+  const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
+  EXPECT_LT(*hi / *lo - 1, 0.01);
+}
+
+// 8. One and two threads give byte-identical frames (noise, mist cloud, motion, edges).
+TEST(ToFCameraTest, ThreadCountDoesNotChangeTheFrame) {
+  scenes::World world = MakeWorld({0.5, 0.3});
+  AddWall(&world, 3.0, 0);
+  LinearMotion motion;
+  AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 1.0), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0), 1);
+  ParticipatingMedium m;
+  m.AddPuff(MediumType::kMist, 3.0, Vec3(1.0, 0.3, 0), 0.2);
+  ToFParameters p;  // noise on
+  p.led_power_w = 0.5;
+  const Rendered a = RenderWorld(world, motion, p, m, 1);
+  const Rendered b = RenderWorld(world, motion, p, m, 2);
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() &&
+           std::memcmp(x.data(), y.data(), x.size() * sizeof(*x.data())) == 0;
+  };
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(same(a.frame.bucket_e[k], b.frame.bucket_e[k]));
+  EXPECT_TRUE(same(a.frame.distance_m, b.frame.distance_m));
+  EXPECT_TRUE(same(a.frame.depth_m, b.frame.depth_m));
+  EXPECT_TRUE(same(a.frame.amplitude_e, b.frame.amplitude_e));
+  EXPECT_TRUE(same(a.frame.confidence, b.frame.confidence));
+  EXPECT_TRUE(same(a.frame.points_C, b.frame.points_C));
+  EXPECT_EQ(a.stats.rays, b.stats.rays);
+}
+
+// 9. Adaptive sampling against brute force (16 rays per pixel per bucket). Both use the same
+// sub-pixel strata, so edge pixels get identical rays; smooth pixels take the mean of their four
+// corners instead of 16 jittered interior points. On a slanted face the jittered mean itself
+// scatters by slope / (n^2 sqrt 12) (~1 mm for 4 cm of depth across a pixel), so the tolerance
+// is a quarter of the pixel's own temporal noise sigma_d = c / (4 sqrt2 pi f) sqrt(B) / A (and at
+// least 1 mm): the two frames are indistinguishable within the noise.
+TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
+  scenes::World world = MakeWorld({0.5, 0.3, 0.7});
+  AddWall(&world, 4.0, 0, 1);
+  AddBox(&world, Vec3(0.1, 20, 60), Vec3(1.55, 10.3, 0), 1, 2);     // near plane, left
+  AddBox(&world, Vec3(0.5, 0.5, 0.5), Vec3(2.5, -0.4, 0.2), 2, 3);  // box in the middle
+  AddBox(&world, Vec3(10, 10, 0.1), Vec3(5, 0, -0.85), 1, 4);       // floor, grazing
+  const LinearMotion still;
+  ToFParameters adaptive = Quiet(0.3);
+  ToFParameters brute = adaptive;
+  brute.sampling = ToFSampling::kBruteForce;
+  const Rendered a = RenderWorld(world, still, adaptive);
+  const Rendered b = RenderWorld(world, still, brute);
+  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
+  int compared = 0;
+  double worst = 0;
+  for (int v = 0; v < a.frame.height(); ++v) {
+    for (int u = 0; u < a.frame.width(); ++u) {
+      const double A = a.frame.amplitude_e.at(u, v), B = a.frame.offset_e.at(u, v);
+      const double snr = std::sqrt(2.0) * A / std::sqrt(B + 50.0 * 50.0);
+      const double da = a.frame.distance_m.at(u, v), db = b.frame.distance_m.at(u, v);
+      // Validity may differ only where the SNR sits on the min_snr threshold.
+      if (std::abs(snr / adaptive.min_snr - 1) < 0.05) continue;
+      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
+      if (!std::isfinite(da)) continue;
+      const double sigma = sigma_k * std::sqrt(B) / A;
+      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
+      worst = std::max(worst, std::abs(da - db) / sigma);
+      ++compared;
+    }
+  }
+  std::printf("adaptive vs brute force: worst |dd| = %.3f sigma_d over %d pixels\n", worst,
+              compared);
+  EXPECT_GT(compared, 20000);
+  // Brute force traces 4 x 16 rays per pixel; the static adaptive frame about one per pixel
+  // plus 16 per edge pixel.
+  EXPECT_EQ(b.stats.primary_rays, 4 * 16 * 176 * 144);
+  EXPECT_LT(a.stats.primary_rays * 10, b.stats.primary_rays);
+
+  // A moving box: adaptive re-traces only the pixels its swept box covers, and away from the
+  // box the frames agree as in the static case.
+  LinearMotion motion;
+  scenes::World moving = MakeWorld({0.5, 0.3});
+  AddWall(&moving, 3.0, 0, 1);
+  AddMovingBox(&moving, &motion, Vec3(0.3, 0.4, 0.6), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0), 1);
+  const Rendered ma = RenderWorld(moving, motion, adaptive);
+  const Rendered mb = RenderWorld(moving, motion, brute);
+  EXPECT_GT(ma.stats.dynamic_pixels, 0);
+  EXPECT_LT(ma.stats.dynamic_pixels, 176 * 144 / 2);  // the box's swept image rectangle
+  for (int v = 0; v < 144; ++v) {
+    for (int u = 0; u < 176; ++u) {
+      if (u > 40 && u < 136) continue;  // the box's columns (|y| < 0.6 m at 1.5 m)
+      EXPECT_NEAR(ma.frame.distance_m.at(u, v), mb.frame.distance_m.at(u, v), 1e-3);
+    }
+  }
+}
+
+// The range limit: returns beyond max_range_m are cut off, and the bound on what that loses is
+// stated in electrons of amplitude.
+TEST(ToFCameraTest, MaxRangeBoundIsTheAmplitudeOfAPerfectTargetThere) {
+  scenes::World world = MakeWorld({1.0});
+  const ToFParameters p = Quiet(1.0);
+  AddWall(&world, p.max_range_m - 1e-3, 0);
+  const LinearMotion still;
+  const Rendered r = RenderWorld(world, still, p);
+  const ToFCamera cam(p);
+  // Centre pixel (0.13 deg off axis): cos^4 and the LED pattern cost < 0.1 %.
+  EXPECT_NEAR(r.frame.amplitude_e.at(88, 72), cam.MaxRangeAmplitudeBound_e(),
+              2e-3 * cam.MaxRangeAmplitudeBound_e());
+  scenes::World far = MakeWorld({1.0});
+  AddWall(&far, p.max_range_m + 0.5, 0);
+  const Rendered beyond = RenderWorld(far, still, p);
+  EXPECT_FALSE(std::isfinite(beyond.frame.distance_m.at(88, 72)));
+}
+
+// Surface multipath (one bounce) makes a corner read longer.
+TEST(ToFCameraTest, MultipathMakesCornersReadLonger) {
+  scenes::World world = MakeWorld({0.6});
+  AddWall(&world, 2.0, 0, 1);
+  AddBox(&world, Vec3(4, 0.1, 60), Vec3(0.5, -0.55, 0), 0, 2);  // side wall at y = -0.5
+  const LinearMotion still;
+  ToFParameters direct = Quiet(0.3);
+  direct.samples_per_pixel = 1;
+  ToFParameters bounce = direct;
+  bounce.multipath = true;
+  bounce.multipath_samples = 64;
+  const Rendered a = RenderWorld(world, still, direct);
+  const Rendered b = RenderWorld(world, still, bounce);
+  EXPECT_GT(b.stats.multipath_rays, 0);
+  // Front-wall pixels next to the side wall (image right; the corner at u = 87.5 + 220 * 0.5 / 2
+  // = 142.5).
+  double sum = 0;
+  int n = 0;
+  for (int u = 120; u < 142; ++u) {
+    const double da = a.frame.distance_m.at(u, 72), db = b.frame.distance_m.at(u, 72);
+    if (std::abs(da - PlaneDistance(direct, u, 72, 2.0)) > 1e-3) continue;  // the side wall
+    sum += db - da;
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_GT(sum / n, 1e-3);
+}
+
+TEST(ToFCameraTest, PngImagesAndPointCloud) {
+  scenes::World world = MakeWorld({0.5});
+  AddWall(&world, 2.0, 0);
+  const LinearMotion still;
+  const Rendered r = RenderWorld(world, still, Quiet());
+  const ToFPngImages png = ToFFrameToPngImages(r.frame);
+  EXPECT_NEAR(png.distance_mm.at(88, 72), 2000, 1);
+  EXPECT_NEAR(png.depth_mm.at(0, 0), 2000, 1);  // z-depth of a fronto-parallel wall
+  EXPECT_GT(png.amplitude.at(88, 72), 0);
+  EXPECT_GT(png.confidence.at(88, 72), 0);
+  for (int k = 0; k < 4; ++k) EXPECT_GT(png.bucket[k].at(88, 72), 0);
+  std::ostringstream ply;
+  WritePointCloudPly(r.frame, ply);
+  EXPECT_NE(ply.str().find("element vertex 25344"), std::string::npos);
+  // Points lie on the wall: z = 2 in the camera frame.
+  EXPECT_NEAR(r.frame.points_C.at(10, 10, 2), 2.0, 1e-3);
+}
+
+TEST(ToFCameraTest, PresetParametersAreRead) {
+  const ToFParameters p = ToFParameters::FromPreset(LoadSensorPreset("sr4000"));
+  EXPECT_EQ(p.intrinsics.width, 176);
+  EXPECT_EQ(p.modulation_mhz, 30);
+  EXPECT_EQ(p.samples_per_pixel, 16);
+  EXPECT_EQ(p.sampling, ToFSampling::kAdaptive);
+  EXPECT_FALSE(p.multipath);
+  const ToFCamera cam(p);
+  EXPECT_NEAR(cam.UnambiguousRange_m(), 4.997, 1e-3);
+  const ToFParameters q = ToFParameters::FromPreset(LoadSensorPreset("sr3100"));
+  EXPECT_NEAR(ToFCamera(q).UnambiguousRange_m(), 7.495, 1e-3);
+}
+
+}  // namespace
+}  // namespace tofir::sensors
