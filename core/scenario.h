@@ -20,7 +20,8 @@ struct PrimitiveObjectConfig {
   Vec3 size_m = Vec3(1, 1, 1);  // box: full extents; plane: (x, y, unused); sphere: (diameter,
                                 // -, -); capsule: (diameter, -, total length along z)
   Vec3 pose_m = Vec3::Zero();   // centre in the world frame
-  Vec3 rpy_deg = Vec3::Zero();  // orientation
+  Vec3 rpy_deg = Vec3::Zero();  // orientation, R = Rz(yaw) Ry(pitch) Rx(roll); a plane faces its
+                                // local +z, so (0, -90, 0) faces a camera looking along +x
   std::string material = "concrete";      // name in assets/materials.yaml
   std::optional<double> reflectance_nir;  // overrides of the material, [0, 1]
   std::optional<double> emissivity;       // [0, 1]
@@ -79,8 +80,8 @@ struct PersonConfig {
 };
 
 struct VehicleConfig {
-  std::string type = "lhd";  // lhd | utility | office_robot
-  Vec3 start_m = Vec3::Zero();
+  std::string type = "lhd";     // lhd | utility | office_robot
+  Vec3 start_m = Vec3::Zero();  // rear axle centre (z ignored: the wheels stand on z = 0)
   double heading_deg = 0.0;
   double speed_mps = 3.0;
   double brake_decel_mps2 = 3.0;

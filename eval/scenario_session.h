@@ -12,6 +12,8 @@
 #include "scenes/world.h"
 #include "sensor_models/ground_truth_camera.h"
 #include "sensor_models/rig.h"
+#include "sensor_models/thermal_camera.h"
+#include "sensor_models/tof_camera.h"
 
 namespace tofir::eval {
 
@@ -32,8 +34,11 @@ class ScenarioSession {
   // time_s + its time offset. Results are in rig order.
   std::vector<sensors::GroundTruthImages> RenderGroundTruth(double time_s, int threads);
 
-  // Writes the files of one frame into dir (created): labels.json, calibration.yaml and
-  // gt/<sensor>_{depth_mm,distance_mm,instance,class}.png. Optionally returns the images.
+  // Writes the files of one frame into dir (created): labels.json, calibration.yaml,
+  // gt/<sensor>_{depth_mm,distance_mm,instance,class}.png, and each sensor's measurements
+  // (ToF: <sensor>_{distance_mm,depth_mm,amplitude,confidence,bucket0..3}.png and
+  // <sensor>_points.ply; thermal: <sensor>_cK.png (radiometric) or <sensor>_counts.png
+  // (relative), and <sensor>_preview.png). Optionally returns the ground-truth images.
   void WriteFrame(double time_s, int frame_index, const std::string& dir, int threads,
                   std::vector<sensors::GroundTruthImages>* images = nullptr);
 
@@ -45,6 +50,12 @@ class ScenarioSession {
   core::RigCalibration believed_;
   std::unique_ptr<scenes::RayScene> ray_scene_;
   std::vector<sensors::GroundTruthCamera> cameras_;  // per rig sensor
+  void WriteToF(int sensor, double time_s, int frame_index, const std::string& dir, int threads);
+  void WriteThermal(int sensor, double time_s, int frame_index, const std::string& dir,
+                    int threads);
+
+  std::vector<std::unique_ptr<sensors::ToFCamera>> tof_;          // per rig sensor; null unless ToF
+  std::vector<std::unique_ptr<sensors::ThermalCamera>> thermal_;  // null unless thermal
 };
 
 }  // namespace tofir::eval

@@ -63,6 +63,7 @@ std::string Clip(const std::string& s, std::size_t n = 120) {
   std::string out = s.size() <= n ? s : s.substr(0, n) + "...";
   std::replace(out.begin(), out.end(), '\n', ' ');
   std::replace(out.begin(), out.end(), '\r', ' ');
+  while (!out.empty() && out.back() == ' ') out.pop_back();
   return out;
 }
 
@@ -227,6 +228,13 @@ class GlbBuilder {
  public:
   GlbBuilder(const std::string& path, uint64_t max_bytes) : path_(path), max_bytes_(max_bytes) {}
 
+  // Reserves the binary buffer for meshes of this many triangles in all (an upper bound: every
+  // corner its own vertex), so that it is not copied again and again as it grows.
+  void Reserve(uint64_t triangles) {
+    const uint64_t bound = triangles * (3 * 2 * sizeof(Vec3f) + 3 * sizeof(uint32_t));
+    bin_.reserve(static_cast<std::size_t>(std::min(bound, max_bytes_)));
+  }
+
   // A mesh with flat normals (one vertex per (vertex, face normal) pair), or -1 when empty.
   int AddMesh(const std::string& name, const TriangleMesh& mesh, int material);
 
@@ -254,8 +262,9 @@ int GlbBuilder::AddBufferView(const void* data, std::size_t bytes, int target) {
     Fail(path_,
          "the .glb would be larger than the limit of " + std::to_string(max_bytes_) + " bytes");
   }
-  bin_.resize(offset + ((bytes + 3) & ~std::size_t{3}), 0);
-  std::memcpy(bin_.data() + offset, data, bytes);
+  const uint8_t* begin = static_cast<const uint8_t*>(data);
+  bin_.insert(bin_.end(), begin, begin + bytes);
+  bin_.resize((bin_.size() + 3) & ~std::size_t{3}, 0);
   buffer_views_.push_back(
       {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}, {"target", target}});
   return static_cast<int>(buffer_views_.size()) - 1;
@@ -281,11 +290,16 @@ int GlbBuilder::AddMesh(const std::string& name, const TriangleMesh& mesh, int m
 
   // Split vertices by face normal: head[v] starts a chain (through next) of the output vertices
   // made from input vertex v, each with its own normal.
+  // Reserved for the worst case (every corner its own vertex); pages never written cost nothing.
+  const std::size_t corners = 3 * mesh.triangles.size();
   std::vector<float> positions, normals;
+  positions.reserve(3 * corners);
+  normals.reserve(3 * corners);
   std::vector<uint32_t> indices;
-  indices.reserve(3 * mesh.triangles.size());
+  indices.reserve(corners);
   std::vector<int64_t> head(nv, -1);
   std::vector<int64_t> next;
+  next.reserve(corners);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     for (uint32_t v : tri) {
@@ -1231,6 +1245,7 @@ void ExportGlb(const World& world, const WorldPose& pose, const std::string& pat
   for (const Material& m : world.materials.all()) materials.push_back(MaterialJson(m, path));
 
   GlbBuilder builder(path, options.max_file_bytes);
+  builder.Reserve(world.TriangleCount());
   Json nodes = Json::array();
   Json root = {{"name", "tofir_world"}};
   // tofir axes into glTF axes (see gltf_io.h).

@@ -14,7 +14,7 @@
 //   emissivity        | number | [0, 1]                            | emissivity
 //   specularity_lwir  | number | [0, 1]                            | specularity_lwir
 //   temperature_source| string | fixed, air, rock, skin, clothing  | temperature_source
-//   temperature_K     | number | (0, 10000)                        | temperature_K
+//   temperature_K     | number | (0, 10000]                        | temperature_K
 //   offset_K          | number | [-1000, 1000]                     | offset_K
 //   variation_K       | number | [0, 1000]                         | variation_K
 //   insulation        | number | [0, 1]                            | insulation

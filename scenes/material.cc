@@ -32,6 +32,14 @@ TemperatureSource ParseTemperatureSource(const std::string& s) {
 // insulation only with `temperature: clothing`.
 Material ReadMaterial(const core::ConfigNode& node) {
   if (!node.IsMap()) node.Fail("must be a map with name, class, reflectance_nir, ...");
+  // Unknown keys first: a misspelt key then reads "did you mean ..." rather than "... is
+  // required" for the key it was meant to be.
+  for (const char* key :
+       {"name", "class", "reflectance_nir", "emissivity", "specularity_lwir", "temperature",
+        "temperature_c", "offset_K", "variation_K", "insulation"}) {
+    node.Has(key);
+  }
+  node.Finish();
   Material m;
   m.name = node.Get<std::string>("name");
   if (m.name.empty()) node.FailKey("name", "must not be empty");
@@ -70,7 +78,6 @@ Material ReadMaterial(const core::ConfigNode& node) {
   } else if (node.Has("insulation")) {
     node.FailKey("insulation", "is only allowed with temperature: clothing");
   }
-  node.Finish();
   return m;
 }
 

@@ -224,10 +224,12 @@ struct Cubby {
 struct Puddle {
   double x, y, a, b, depth;  // centre, semi-axes along x and y, bowl depth
 };
+constexpr double kMaxPuddleSemiAxis = 1.6;  // m, along x (the longer axis)
 
 // All derived dimensions of one tunnel.
 struct Tunnel {
   double length, width, hw, height, spring, rise, sigma, res, floor_res;
+  double floor_dx;       // floor row spacing along x (floor_res, adjusted to span the drift)
   double extension;      // rock tube and floor run this far past both ends (hide the end seams)
   double floor_margin;   // floor half-width beyond the nominal wall
   double inset;          // clearance of the rock's innermost point from the nominal wall
@@ -238,11 +240,18 @@ struct Tunnel {
   std::vector<Puddle> puddles;
 };
 
-// Height of the inner envelope (nominal arch inset by `inset`) at lateral position y.
-double EnvelopeZ(const Tunnel& t, double y, double inset) {
-  const double a = t.hw - inset, b = t.rise - inset;
-  const double q = std::clamp(y / a, -1.0, 1.0);
-  return t.spring + b * std::sqrt(1 - q * q);
+// Height of the nominal roof (arch above the spring line, walls below) at lateral position y.
+double NominalRoofZ(const Tunnel& t, double y) {
+  const double q = std::min(1.0, std::abs(y) / t.hw);
+  return t.spring + t.rise * std::sqrt(1 - q * q);
+}
+
+// The highest z at lateral position y (|y| <= width/2 - d) of points at least d inside the
+// nominal cross-section: the square of half-side d around (y, z) stays below the arch, whose
+// height only falls towards the walls. Unlike an ellipse with shrunk semi-axes this stays valid
+// for arches flatter than d.
+double EnvelopeZ(const Tunnel& t, double y, double d) {
+  return NominalRoofZ(t, std::min(t.hw, std::abs(y) + d)) - d;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -274,7 +283,11 @@ class Floor {
 
   double Height(double x, double y) const {
     double z = Base(x, y);
-    for (const Puddle& p : t_.puddles) {
+    // Puddles are sorted by x and no longer than 2 x kMaxPuddleSemiAxis.
+    auto it = std::lower_bound(t_.puddles.begin(), t_.puddles.end(), x - kMaxPuddleSemiAxis,
+                               [](const Puddle& p, double v) { return p.x < v; });
+    for (; it != t_.puddles.end() && it->x <= x + kMaxPuddleSemiAxis; ++it) {
+      const Puddle& p = *it;
       const double u = (x - p.x) / p.a, v = (y - p.y) / p.b;
       const double q2 = u * u + v * v;
       if (q2 < 1) z -= p.depth * (1 - q2) * (1 - q2);
@@ -332,7 +345,7 @@ int64_t CountFor(double extent, double step) {
 TriangleMesh FloorPatch(const Tunnel& t, const Floor& floor, double x0, double x1, double y0,
                         double y1, int threads) {
   // Align the x samples with the main floor's rows so that shared edges match exactly.
-  const double dx = t.floor_res;
+  const double dx = t.floor_dx;
   const int64_t i0 = static_cast<int64_t>(std::floor((x0 + t.extension) / dx));
   const int64_t i1 = static_cast<int64_t>(std::ceil((x1 + t.extension) / dx));
   const int64_t cols = CountFor(y1 - y0, t.floor_res);
@@ -352,8 +365,10 @@ void Validate(const core::WorldConfig& c) {
   if (!(c.length_m >= 5 && c.length_m <= 5000)) fail("length_m must be in [5, 5000]");
   if (!(c.width_m >= 2 && c.width_m <= 30)) fail("width_m must be in [2, 30]");
   if (!(c.height_m >= 2 && c.height_m <= 20)) fail("height_m must be in [2, 20]");
-  if (!(c.roughness_m >= 0 && c.roughness_m <= 0.05 * c.width_m)) {
-    fail("roughness_m must be in [0, 0.05 * width_m]");
+  if (!(c.roughness_m >= 0 && c.roughness_m <= 0.05 * std::min(c.width_m, c.height_m))) {
+    fail(
+        "roughness_m must be in [0, 0.05 * min(width_m, height_m)] (the rock is displaced by up "
+        "to 3 x roughness)");
   }
   if (!(c.mesh_resolution_m >= 0.01 && c.mesh_resolution_m <= 2)) {
     fail("mesh_resolution_m must be in [0.01, 2]");
@@ -364,8 +379,8 @@ void Validate(const core::WorldConfig& c) {
   if (!(c.lamp_spacing_m == 0 || c.lamp_spacing_m >= 1)) {
     fail("lamp_spacing_m must be 0 (none) or >= 1");
   }
-  if (!(c.cubby_spacing_m == 0 || c.cubby_spacing_m >= 10)) {
-    fail("cubby_spacing_m must be 0 (none) or >= 10");
+  if (!(c.cubby_spacing_m == 0 || c.cubby_spacing_m >= 1)) {
+    fail("cubby_spacing_m must be 0 (none) or >= 1");
   }
   if (c.support_type != "steel" && c.support_type != "timber") {
     fail("support_type must be steel | timber, got '" + c.support_type + "'");
@@ -398,6 +413,8 @@ Tunnel MakeTunnel(const core::WorldConfig& c) {
   t.envelope = t.inset + t.support_depth + 0.05;
   t.extension = kClip * t.sigma + 2 * t.res;
   t.floor_margin = kClip * t.sigma + 0.05;
+  const double span = t.length + 2 * t.extension;
+  t.floor_dx = span / (CountFor(span, t.floor_res) - 1);
   t.cubby_height = std::min(3.0, t.spring - 0.1);
   t.transition = 0.3;
   return t;
@@ -422,14 +439,14 @@ void PlaceCubbies(const core::WorldConfig& c, Tunnel* t) {
 
 void PlacePuddles(const Tunnel& t, uint64_t seed, std::vector<Puddle>* puddles) {
   core::Rng rng(seed, core::Stream::kWorld, kSubPuddles);
-  // Roughly one puddle per 20 m, in the ruts.
+  // Roughly one puddle per 20 m, in the ruts; in order of x (Floor::Height relies on it).
   for (double x0 = 2; x0 + 8 < t.length; x0 += 10) {
     const bool here = rng.Uniform() < 0.5;
     Puddle p;
     p.x = x0 + rng.Uniform(0, 8);
     const double side = rng.Uniform() < 0.5 ? 1.0 : -1.0;
     p.y = side * std::min(0.8, 0.3 * t.width) + rng.Uniform(-0.1, 0.1);
-    p.a = rng.Uniform(0.6, 1.6);
+    p.a = rng.Uniform(0.6, kMaxPuddleSemiAxis);
     p.b = rng.Uniform(0.25, 0.5);
     p.depth = 0.05;
     if (here) puddles->push_back(p);
@@ -456,6 +473,20 @@ TriangleMesh RockMesh(const Tunnel& t, const Profile& profile, const FractalNois
     columns[j].opening =
         1 - SmoothStep(t.cubby_height - t.transition, t.cubby_height, columns[j].p.z);
   }
+  // How far each row is pushed out into the openings, per side (0 left, 1 right); each opening
+  // touches only the rows within its x range.
+  std::vector<std::array<double, 2>> push(rows, {0.0, 0.0});
+  for (const Cubby& cb : t.cubbies) {
+    const int64_t i0 = std::max<int64_t>(
+        0, static_cast<int64_t>(std::floor((cb.x0 - t.transition + t.extension) / dx)));
+    const int64_t i1 = std::min<int64_t>(
+        rows - 1, static_cast<int64_t>(std::ceil((cb.x1 + t.transition + t.extension) / dx)));
+    for (int64_t i = i0; i <= i1; ++i) {
+      const double amount = cb.depth * cb.Factor(-t.extension + i * dx, t.transition);
+      if (cb.side >= 0) push[i][0] = std::max(push[i][0], amount);
+      if (cb.side <= 0) push[i][1] = std::max(push[i][1], amount);
+    }
+  }
   const double limit = kClip * t.sigma;
   return Grid(rows, cols, false, threads, [&](int64_t i, int64_t j) {
     const double x = -t.extension + i * dx;
@@ -464,13 +495,7 @@ TriangleMesh RockMesh(const Tunnel& t, const Profile& profile, const FractalNois
     double y = c.p.y + d * c.p.ny;
     const double z = c.p.z + d * c.p.nz;
     if (c.opening > 0 && std::abs(c.p.y) > 1e-9) {
-      const int side = c.p.y > 0 ? 1 : -1;
-      double push = 0;
-      for (const Cubby& cb : t.cubbies) {
-        if (cb.side != 0 && cb.side != side) continue;
-        push = std::max(push, cb.depth * cb.Factor(x, t.transition));
-      }
-      y += side * push * c.opening;
+      y += c.p.y > 0 ? push[i][0] * c.opening : -push[i][1] * c.opening;
     }
     return Vec3(x, y, z);
   });
@@ -500,8 +525,8 @@ TriangleMesh RoofBolts(const Tunnel& t, const Profile& profile, const FractalNoi
       const Vec3 n(0, p.ny, p.nz);
       const Vec3 surface = Vec3(x, p.y, p.z) + Displacement(t, noise, x, s) * n;
       const Mat3 R = FrameFromZ(-n);
-      m.Append(MakeBoxAt(surface - 0.025 * n, Vec3(0.15, 0.15, 0.012), R));
-      m.Append(MakeCylinderBetween(surface - 0.03 * n, surface - 0.07 * n, 0.012, 8));
+      AppendTo(&m, MakeBoxAt(surface - 0.025 * n, Vec3(0.15, 0.15, 0.012), R));
+      AppendTo(&m, MakeCylinderBetween(surface - 0.03 * n, surface - 0.07 * n, 0.012, 8));
     }
   }
   return m;
@@ -555,29 +580,32 @@ TriangleMesh RoofMesh(const Tunnel& t, const Profile& profile, const FractalNois
   return m;
 }
 
+// A steel arch set: posts up the walls and an arch, all one I-beam-sized box section whose
+// centre line runs `mid` inside the nominal profile.
 TriangleMesh SteelSet(const Tunnel& t, double x) {
-  const double mid = t.inset + 0.5 * t.support_depth;  // beam centre line inside the wall
-  const double a = t.hw - mid, b = t.rise - mid;
+  const double mid = t.inset + 0.5 * t.support_depth;
+  const double a = t.hw - mid;
   std::vector<Vec3> pts;
   pts.push_back(Vec3(x, a, -0.1));
-  for (int k = 0; k <= 24; ++k) {
-    const double th = core::kPi * k / 24;
-    pts.push_back(Vec3(x, a * std::cos(th), t.spring + b * std::sin(th)));
+  for (int k = 0; k <= 32; ++k) {
+    const double y = a * std::cos(core::kPi * k / 32);
+    pts.push_back(Vec3(x, y, EnvelopeZ(t, y, mid)));
   }
   pts.push_back(Vec3(x, -a, -0.1));
   return MakeSweptBeam(pts, Vec3::UnitX(), 0.15, t.support_depth);
 }
 
+// A timber set: two square posts and a cap beam across the drift under the spring line.
 TriangleMesh TimberSet(const Tunnel& t, double x) {
   const double s = t.support_depth;  // square timbers
   const double outer = t.hw - t.inset;
+  const double top = EnvelopeZ(t, outer, t.inset);
   TriangleMesh m;
   for (double sign : {1.0, -1.0}) {
-    m.Append(MakeBoxBetween(Vec3(x - 0.5 * s, sign > 0 ? outer - s : -outer, -0.1),
-                            Vec3(x + 0.5 * s, sign > 0 ? outer : -outer + s, t.spring - s)));
+    AppendTo(&m, MakeBoxBetween(Vec3(x - 0.5 * s, sign > 0 ? outer - s : -outer, -0.1),
+                                Vec3(x + 0.5 * s, sign > 0 ? outer : -outer + s, top - s)));
   }
-  m.Append(
-      MakeBoxBetween(Vec3(x - 0.5 * s, -outer, t.spring - s), Vec3(x + 0.5 * s, outer, t.spring)));
+  AppendTo(&m, MakeBoxBetween(Vec3(x - 0.5 * s, -outer, top - s), Vec3(x + 0.5 * s, outer, top)));
   return m;
 }
 
@@ -622,7 +650,7 @@ void AddParkedMachine(const VehicleModel& model, const core::Transform& X_WV,
       material_order.push_back(mat);
       meshes.emplace_back();
     }
-    meshes[k].Append(model.parts[p].mesh, X_WV * model.X_VP[p]);
+    AppendTo(&meshes[k], model.parts[p].mesh, X_WV * model.X_VP[p]);
   }
   for (std::size_t k = 0; k < meshes.size(); ++k) {
     const std::string& mat = materials[material_order[k]].name;
@@ -653,13 +681,13 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
   out.Add("rock", RockMesh(t, profile, rock_noise, threads), "rock");
   {
     const double half = t.hw + t.floor_margin;
-    const int64_t rows = CountFor(t.length + 2 * t.extension, t.floor_res);
+    const int64_t rows = CountFor(t.length + 2 * t.extension, t.floor_dx);
     const int64_t cols = CountFor(2 * half, t.floor_res);
     const double dy = 2 * half / (cols - 1);
     out.Add("floor",
             Grid(rows, cols, false, threads,
                  [&](int64_t i, int64_t j) {
-                   const double x = -t.extension + i * t.floor_res;
+                   const double x = -t.extension + i * t.floor_dx;
                    const double y = -half + j * dy;
                    return Vec3(x, y, floor.Height(x, y));
                  }),
@@ -736,8 +764,8 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
     TriangleMesh duct;
     for (double x = 0.5; x < t.length - 0.5; x += 6.0) {
       const double x1 = std::min(x + 6.0, t.length - 0.5);
-      duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x1 - 0.01, y, zc), r, 32));
-      duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x + 0.05, y, zc), r + 0.03, 32));
+      AppendTo(&duct, MakeCylinderBetween(Vec3(x, y, zc), Vec3(x1 - 0.01, y, zc), r, 32));
+      AppendTo(&duct, MakeCylinderBetween(Vec3(x, y, zc), Vec3(x + 0.05, y, zc), r + 0.03, 32));
     }
     out.Add("vent_duct", std::move(duct), "galvanised_duct");
   }
@@ -748,25 +776,34 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
     const double inside = t.hw - t.envelope;  // inside the supports
     const double x0 = 0.5, x1 = t.length - 0.5;
     TriangleMesh air, water, brackets;
-    const double r_air = 0.075, r_water = 0.05, z_air = 1.6, z_water = 1.85;
+    // Heights for a drift with its spring line at 3 m or more, scaled down in lower ones.
+    const double r_air = 0.075, r_water = 0.05;
+    // Above head height (people step aside against the walls), below the cables' level.
+    const double z_air = std::min({2.0, 0.67 * t.spring, EnvelopeZ(t, inside, t.envelope) - 0.35});
+    const double z_water =
+        std::min({2.25, 0.75 * t.spring, EnvelopeZ(t, inside, t.envelope) - 0.1});
     for (double x = x0; x < x1; x += 6.0) {
       const double xe = std::min(x + 6.0, x1);
-      air.Append(MakeCylinderBetween(Vec3(x, -(inside - r_air), z_air),
-                                     Vec3(xe, -(inside - r_air), z_air), r_air, 16));
-      water.Append(MakeCylinderBetween(Vec3(x, -(inside - r_water), z_water),
-                                       Vec3(xe, -(inside - r_water), z_water), r_water, 12));
+      AppendTo(&air, MakeCylinderBetween(Vec3(x, -(inside - r_air), z_air),
+                                         Vec3(xe, -(inside - r_air), z_air), r_air, 16));
+      AppendTo(&water, MakeCylinderBetween(Vec3(x, -(inside - r_water), z_water),
+                                           Vec3(xe, -(inside - r_water), z_water), r_water, 12));
     }
     for (double x = x0 + 1.5; x < x1; x += 3.0) {
-      brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_air - r_air - 0.04),
-                                     Vec3(x + 0.03, -(inside - 2 * r_air), z_air - r_air)));
-      brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_water - r_water - 0.04),
-                                     Vec3(x + 0.03, -(inside - 2 * r_water), z_water - r_water)));
+      AppendTo(&brackets, MakeBoxBetween(Vec3(x - 0.03, -wall, z_air - r_air - 0.04),
+                                         Vec3(x + 0.03, -(inside - 2 * r_air), z_air - r_air)));
+      AppendTo(&brackets,
+               MakeBoxBetween(Vec3(x - 0.03, -wall, z_water - r_water - 0.04),
+                              Vec3(x + 0.03, -(inside - 2 * r_water), z_water - r_water)));
     }
     out.Add("air_pipe", std::move(air), "pvc_pipe");
     out.Add("water_pipe", std::move(water), "steel_pipe");
     out.Add("pipe_brackets", std::move(brackets), "rusted_steel");
     const double span = 3.0;
-    const std::array<double, 2> cable_r = {0.025, 0.018}, cable_z = {2.2, 2.05};
+    const std::array<double, 2> cable_r = {0.025, 0.018};
+    const double cable_top = EnvelopeZ(t, inside, t.envelope) - 0.1;
+    const std::array<double, 2> cable_z = {std::min({2.2, 0.75 * t.spring, cable_top}),
+                                           std::min({2.05, 0.7 * t.spring, cable_top - 0.15})};
     TriangleMesh hangers;
     for (int c = 0; c < 2; ++c) {
       const double y = inside - cable_r[c];
@@ -775,8 +812,8 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
               "rubber_cable");
     }
     for (double x = x0; x <= x1 + 1e-9; x += span) {
-      hangers.Append(MakeBoxBetween(Vec3(x - 0.01, inside - 0.06, cable_z[1] - 0.03),
-                                    Vec3(x + 0.01, wall, cable_z[0] + 0.05)));
+      AppendTo(&hangers, MakeBoxBetween(Vec3(x - 0.01, inside - 0.06, cable_z[1] - 0.03),
+                                        Vec3(x + 0.01, wall, cable_z[0] + 0.05)));
     }
     out.Add("cable_hangers", std::move(hangers), "rusted_steel");
   }
@@ -787,14 +824,14 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
     const double gauge_half = 0.45, top = 0.07;
     for (double x = 0.5; x < t.length - 0.5; x += 0.7) {
       const double z0 = floor.Height(x, 0) - 0.06;
-      sleepers.Append(
-          MakeBoxBetween(Vec3(x - 0.1, -0.75, std::min(z0, top - 0.1)), Vec3(x + 0.1, 0.75, top)));
+      AppendTo(&sleepers, MakeBoxBetween(Vec3(x - 0.1, -0.75, std::min(z0, top - 0.1)),
+                                         Vec3(x + 0.1, 0.75, top)));
     }
     for (double x = 0.3; x < t.length - 0.3; x += 10.0) {
       const double xe = std::min(x + 10.0, t.length - 0.3);
       for (double sign : {1.0, -1.0}) {
-        rails.Append(MakeBoxBetween(Vec3(x, sign * gauge_half - 0.035, top),
-                                    Vec3(xe - 0.005, sign * gauge_half + 0.035, top + 0.12)));
+        AppendTo(&rails, MakeBoxBetween(Vec3(x, sign * gauge_half - 0.035, top),
+                                        Vec3(xe - 0.005, sign * gauge_half + 0.035, top + 0.12)));
       }
     }
     out.Add("rails", std::move(rails), "rusted_steel");
@@ -853,6 +890,18 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
         break;
       }
       if (!placed) {
+        // Along the left wall, leaving a 2 m lane beside it and clear of the cables above.
+        const double lane = 2 * (t.hw - t.envelope) - 0.1 - msize.y();
+        if (lane < 1.5 || t.length < msize.x() + 2.0 ||
+            EnvelopeZ(t, t.hw - t.envelope, t.envelope) < msize.z() + 0.1) {
+          char size[64];
+          std::snprintf(size, sizeof(size), "%.1f m wide, %.2f m tall", msize.y(), msize.z());
+          throw core::Error(config.where,
+                            std::string("world.parked_machines: a parked machine (") + size +
+                                ") fits neither in a cubby nor beside the wall of this drift "
+                                "with a 1.5 m lane left; use a wider drift, cubbies, or "
+                                "parked_machines: 0");
+        }
         const double margin = 0.5 * msize.x() + 1.0;
         const double x = rng.Uniform(std::min(margin, 0.5 * t.length),
                                      std::max(t.length - margin, 0.5 * t.length));

@@ -25,13 +25,13 @@
 //
 // Other fixed features: floor with two wheel ruts (around y = +-0.8 m) and puddles in them;
 // roof bolts (1 m rows) and weld mesh on the arch; a compressed-air and a water pipe on the right
-// wall (z = 1.6 m and 1.85 m); two power cables sagging between hangers on the left wall (about
-// z = 2.1 m); everything stays inside the supports' clearance.
+// wall (z = 2.0 m and 2.25 m, above head height); two power cables sagging between hangers on the
+// left wall (about z = 2.1 m); everything stays inside the supports' clearance.
 //
-// Every feature is its own StaticObject with its own instance id (the parts of one parked
-// machine share one). The rock grid is built row by row with core::ParallelFor; every row
-// depends only on its index, so the world is bit-identical for any thread count, and the same
-// seed gives the same world.
+// Every feature is its own StaticObject with its own instance id (a lamp's glass and housing,
+// and the parts of one parked machine, share one). The rock grid is built row by row with
+// core::ParallelFor; every row depends only on its index, so the world is bit-identical for any
+// thread count, and the same seed gives the same world.
 #pragma once
 
 #include <cstdint>

@@ -213,19 +213,19 @@ TriangleMesh Tripod(double H) {
   for (int k = 0; k < 3; ++k) {
     const double a = 2 * core::kPi * k / 3;
     const Vec3 offset(0.022 * std::cos(a), 0.022 * std::sin(a), 0);
-    m.Append(
-        MakeCylinderBetween(Vec3(x, 0, z_bottom) + offset, Vec3(x, 0, z_top) + offset, 0.012, 8));
+    AppendTo(&m, MakeCylinderBetween(Vec3(x, 0, z_bottom) + offset, Vec3(x, 0, z_top) + offset,
+                                     0.012, 8));
   }
-  m.Append(MakeBoxAt(Vec3(x, 0, z_top + 0.035), Vec3(0.08, 0.08, 0.07)));  // pan head
+  AppendTo(&m, MakeBoxAt(Vec3(x, 0, z_top + 0.035), Vec3(0.08, 0.08, 0.07)));  // pan head
   return m;
 }
 
 // A toolbox hanging from the right hand's grip: box with a handle (toolbox frame at the grip).
 TriangleMesh Toolbox() {
   TriangleMesh m = MakeBoxAt(Vec3(0, 0, -0.16), Vec3(0.45, 0.20, 0.22));
-  m.Append(MakeCylinderBetween(Vec3(-0.08, 0, -0.03), Vec3(0.08, 0, -0.03), 0.012, 8));
-  m.Append(MakeBoxAt(Vec3(-0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
-  m.Append(MakeBoxAt(Vec3(0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
+  AppendTo(&m, MakeCylinderBetween(Vec3(-0.08, 0, -0.03), Vec3(0.08, 0, -0.03), 0.012, 8));
+  AppendTo(&m, MakeBoxAt(Vec3(-0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
+  AppendTo(&m, MakeBoxAt(Vec3(0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
   return m;
 }
 
@@ -298,19 +298,21 @@ std::vector<ActorPart> MakePersonParts(const PersonSpec& spec, const MaterialLib
 
   std::vector<ActorPart> parts(kSegmentCount);
   for (int i = 0; i < kSegmentCount; ++i) parts[i].name = PersonSegmentName(i);
-  // Pelvis from just below the hip joints up to the lumbar joint.
+  // Pelvis from just below the hip joints to above the lumbar joint, and the torso from below
+  // the lumbar joint to just above the shoulders: the rounded ends overlap by 0.05 H on each
+  // side of the joint so that the waist does not pinch when the trunk bends.
   {
-    const double z0 = -0.035 * H, z1 = (kLumbarAboveHip + 0.01) * H;
+    const double z0 = -0.04 * H, z1 = (kLumbarAboveHip + 0.05) * H;
     parts[kPelvis].mesh =
         MakeRoundedBlock(Vec3(kPelvisDepth * H * b, kPelvisWidth * H * b, z1 - z0));
     parts[kPelvis].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * (z0 + z1))));
     parts[kPelvis].material = cloth;
   }
-  // Torso from the lumbar joint to just above the shoulders.
   {
-    const double len = (kShoulderHeight - kHipHeight - kLumbarAboveHip + 0.02) * H;
-    parts[kTorso].mesh = MakeRoundedBlock(Vec3(kTorsoDepth * H * b, kTorsoWidth * H * b, len));
-    parts[kTorso].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * len)));
+    const double z0 = -0.05 * H;
+    const double z1 = (kShoulderHeight - kHipHeight - kLumbarAboveHip + 0.02) * H;
+    parts[kTorso].mesh = MakeRoundedBlock(Vec3(kTorsoDepth * H * b, kTorsoWidth * H * b, z1 - z0));
+    parts[kTorso].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * (z0 + z1))));
     parts[kTorso].material = top;
   }
   {

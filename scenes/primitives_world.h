@@ -8,8 +8,8 @@
 //   plane    a rectangle size_m.x by size_m.y in the local z = 0 plane, centred at the origin,
 //            facing local +z (its vertices are counter-clockwise seen from +z); size_m.z is
 //            unused. A wall facing a camera that looks along +x is rpy_deg (0, -90, 0).
-//   sphere   diameter size_m.x (size_m.y and .z unused), 64 x 32 facets: the facets lie within
-//            0.12 % of the radius inside the true sphere (1 - cos(pi / 64)).
+//   sphere   diameter size_m.x (size_m.y and .z unused), 64 x 32 facets with their vertices on
+//            the sphere: every facet lies within 0.25 % of the radius inside it.
 //   capsule  diameter size_m.x, total length size_m.z (tip to tip, >= the diameter) along
 //            local z; size_m.y unused.
 // Material: by name from the library. Any override (reflectance_nir, emissivity,

@@ -154,6 +154,7 @@ void RayScene::Build(const World& world) {
 
   // The top scene: the static scene as instance 0, then one instance per actor part.
   top_ = rtcNewScene(device_);
+  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
   CheckEmbree("rtcNewScene(top)");
   {
@@ -247,8 +248,9 @@ void RayScene::SetPose(const WorldPose& t0, const WorldPose* t1) {
       PartInfo& info = parts_[part_index_[a][p]];
       const core::Transform& X0 = t0.X_WP[a][p];
       info.R_WP0 = X0.linear();
-      info.R_WP1 = info.R_WP0;
-      if (info.instance == nullptr) continue;
+      info.q_WP0 = Eigen::Quaterniond(X0.linear());
+      info.q_WP1 = info.q_WP0;
+      if (info.instance == nullptr && !motion_blur_) continue;
       if (!motion_blur_) {
         float xfm[12];
         ToColumnMajor3x4(X0, xfm);
@@ -258,12 +260,11 @@ void RayScene::SetPose(const WorldPose& t0, const WorldPose* t1) {
         // Two quaternion time steps: Embree slerps the rotation and lerps the translation, so a
         // part stays rigid at every ray.time. Take the shorter arc between the rotations.
         const core::Transform& X1 = t1->X_WP[a][p];
-        const Eigen::Quaterniond q0(X0.linear());
-        Eigen::Quaterniond q1(X1.linear());
-        if (q0.dot(q1) < 0) q1.coeffs() = -q1.coeffs();
-        info.R_WP1 = X1.linear();
-        const RTCQuaternionDecomposition qd0 = ToQuaternionDecomposition(X0, q0);
-        const RTCQuaternionDecomposition qd1 = ToQuaternionDecomposition(X1, q1);
+        info.q_WP1 = Eigen::Quaterniond(X1.linear());
+        if (info.q_WP0.dot(info.q_WP1) < 0) info.q_WP1.coeffs() = -info.q_WP1.coeffs();
+        if (info.instance == nullptr) continue;
+        const RTCQuaternionDecomposition qd0 = ToQuaternionDecomposition(X0, info.q_WP0);
+        const RTCQuaternionDecomposition qd1 = ToQuaternionDecomposition(X1, info.q_WP1);
         rtcSetGeometryTimeStepCount(info.instance, 2);
         rtcSetGeometryTransformQuaternion(info.instance, 0, &qd0);
         rtcSetGeometryTransformQuaternion(info.instance, 1, &qd1);
@@ -277,10 +278,8 @@ void RayScene::SetPose(const WorldPose& t0, const WorldPose* t1) {
 
 core::Vec3f RayScene::PartNormalToWorld(const PartInfo& p, const core::Vec3f& n_P,
                                         float time) const {
-  if (!motion_blur_ || time <= 0.0f) return (p.R_WP0.cast<float>() * n_P);
-  if (time >= 1.0f) return (p.R_WP1.cast<float>() * n_P);
-  const Eigen::Quaterniond q0(p.R_WP0), q1(p.R_WP1);
-  return (q0.slerp(time, q1).toRotationMatrix().cast<float>() * n_P);
+  if (!motion_blur_ || time <= 0.0f) return p.R_WP0.cast<float>() * n_P;
+  return (p.q_WP0.slerp(std::min(time, 1.0f), p.q_WP1).cast<float>() * n_P);
 }
 
 void RayScene::Finish(const RTCRayHit& raw, float time, RayHit* hit) const {

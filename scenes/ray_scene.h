@@ -3,13 +3,19 @@
 // motion blur so that `Ray::time` in [0, 1] moves each part between two poses.
 //
 // Layout of the Embree scenes:
-//   top scene (RTC_BUILD_QUALITY_LOW, rebuilt on every SetPose: a few dozen instances)
+//   top scene (RTC_BUILD_QUALITY_LOW, rebuilt on every SetPose: one instance per actor part)
 //     geomID 0        -> instance (identity) of the static scene
 //     geomID 1 + k    -> instance of part scene k (actor-major, part-minor order)
 //   static scene (RTC_BUILD_QUALITY_HIGH, robust, built once): geomID i = World::statics[i]
 //   part scene k (RTC_BUILD_QUALITY_HIGH, robust, built once): geomID 0 = the part's mesh
 // Keeping the static geometry in its own instanced scene means a pose update rebuilds only the
-// small top-level BVH, never the millions of tunnel triangles.
+// small top-level BVH, never the millions of tunnel triangles (the extra instance level costs
+// about 7 % of packet throughput in the 200 m tunnel). Every scene is RTC_SCENE_FLAG_ROBUST
+// (watertight: no ray slips between the triangles of a closed drift; about 10 % slower); with
+// it, HIGH quality builds as fast as MEDIUM and traces as fast.
+//
+// Coherent camera rays go through Intersect16 (rtcIntersect16 with the coherent flag): in the
+// tunnel it is 2-3x faster than rtcIntersect1 on the same rays (bench/ray_bench.cc).
 //
 // Thread safety: queries are const and may run concurrently; SetPose must not overlap queries.
 #pragma once
@@ -105,10 +111,13 @@ class RayScene {
     int part = -1;
     int material = -1;
     uint16_t instance_id = kNoInstance;
-    RTCScene scene = nullptr;                   // the part's own scene
-    RTCGeometry instance = nullptr;             // its instance in the top scene
-    core::Mat3 R_WP0 = core::Mat3::Identity();  // rotation at time 0 (for normals)
-    core::Mat3 R_WP1 = core::Mat3::Identity();  // rotation at time 1 (motion blur only)
+    RTCScene scene = nullptr;        // the part's own scene
+    RTCGeometry instance = nullptr;  // its instance in the top scene
+    // Rotation at time 0 and 1 (motion blur only), for turning hit normals into the world;
+    // q_WP1 is on the same hemisphere as q_WP0, as given to Embree.
+    core::Mat3 R_WP0 = core::Mat3::Identity();
+    Eigen::Quaterniond q_WP0 = Eigen::Quaterniond::Identity();
+    Eigen::Quaterniond q_WP1 = Eigen::Quaterniond::Identity();
   };
   struct StaticInfo {
     int material = -1;

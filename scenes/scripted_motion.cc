@@ -17,7 +17,7 @@ core::Transform BodyFrame(const core::Vec2& xy, double heading_rad) {
 
 }  // namespace
 
-ScriptedMotion::ScriptedMotion(const World& world, const core::Scenario& scenario) : world_(world) {
+ScriptedMotion::ScriptedMotion(const World& world, const core::Scenario& scenario) {
   for (const core::PersonConfig& p : scenario.people) {
     Walker w;
     w.spec = PersonSpecFromConfig(p);
@@ -44,10 +44,22 @@ ScriptedMotion::ScriptedMotion(const World& world, const core::Scenario& scenari
                                  world.materials);
   }
   // The world must be the one BuildWorld made from this scenario.
-  for (const Actor& a : world.actors) {
-    if (a.kind == ActorKind::kPerson) {
-      TOFIR_CHECK(a.person_index >= 0 && a.person_index < static_cast<int>(walkers_.size()));
+  for (std::size_t a = 0; a < world.actors.size(); ++a) {
+    const Actor& actor = world.actors[a];
+    ActorSlot slot;
+    slot.parts = actor.parts.size();
+    if (actor.kind == ActorKind::kPerson && actor.person_index >= 0) {
+      TOFIR_CHECK(actor.person_index < static_cast<int>(walkers_.size()));
+      slot.person = actor.person_index;
+      TOFIR_CHECK(
+          PersonPartTransforms(walkers_[slot.person].spec, PersonPose::kStanding, 0).size() ==
+          slot.parts);
     }
+    if (static_cast<int>(a) == world.vehicle_actor) {
+      TOFIR_CHECK(has_vehicle_ && vehicle_model_.parts.size() == slot.parts);
+      slot.vehicle = true;
+    }
+    actors_.push_back(slot);
   }
 }
 
@@ -90,24 +102,23 @@ core::Transform ScriptedMotion::VehicleAt(double time_s) const {
 WorldPose ScriptedMotion::PoseAt(double time_s) const {
   WorldPose pose;
   pose.time_s = time_s;
-  pose.X_WP.resize(world_.actors.size());
-  pose.X_WA.resize(world_.actors.size(), core::Transform::Identity());
+  pose.X_WP.resize(actors_.size());
+  pose.X_WA.resize(actors_.size(), core::Transform::Identity());
   pose.X_WV = VehicleAt(time_s);
-  for (std::size_t a = 0; a < world_.actors.size(); ++a) {
-    const Actor& actor = world_.actors[a];
+  for (std::size_t a = 0; a < actors_.size(); ++a) {
+    const ActorSlot& slot = actors_[a];
     std::vector<core::Transform> X_BP;
     core::Transform X_WB = core::Transform::Identity();
-    if (actor.kind == ActorKind::kPerson && actor.person_index >= 0) {
-      const PersonState s = PersonAt(actor.person_index, time_s);
+    if (slot.person >= 0) {
+      const PersonState s = PersonAt(slot.person, time_s);
       X_WB = s.X_WB;
-      X_BP = PersonPartTransforms(walkers_[actor.person_index].spec, s.pose, s.gait_phase);
-    } else if (static_cast<int>(a) == world_.vehicle_actor) {
+      X_BP = PersonPartTransforms(walkers_[slot.person].spec, s.pose, s.gait_phase);
+    } else if (slot.vehicle) {
       X_WB = pose.X_WV;
       X_BP = VehiclePartTransforms(vehicle_model_, vehicle_speed_mps_ * time_s);
     } else {
-      X_BP.assign(actor.parts.size(), core::Transform::Identity());
+      X_BP.assign(slot.parts, core::Transform::Identity());  // props stay where they are
     }
-    TOFIR_CHECK(X_BP.size() == actor.parts.size());
     pose.X_WA[a] = X_WB;
     pose.X_WP[a].reserve(X_BP.size());
     for (const core::Transform& X : X_BP) pose.X_WP[a].push_back(X_WB * X);

@@ -8,7 +8,7 @@
 // - The vehicle starts at start_m (z ignored) and drives along heading_deg at speed_mps from
 //   t = 0 (no braking: that is sim/'s closed loop); its wheels turn with the distance driven.
 //
-// The World must outlive the ScriptedMotion made for it. WorldPose::X_WA[actor] is the actor's body
+// WorldPose::X_WA[actor] is the actor's body
 // frame in the world, X_WP[actor][part] = X_WA * X_body_part, and X_WV the vehicle's body frame.
 #pragma once
 
@@ -49,7 +49,13 @@ class ScriptedMotion : public PoseSource {
     double speed_mps = 0, start_time_s = 0, heading_rad = 0;
   };
 
-  const World& world_;
+  // What PoseAt needs of each actor of the World (copied, so the World may go away).
+  struct ActorSlot {
+    int person = -1;  // index into walkers_, or -1
+    bool vehicle = false;
+    std::size_t parts = 0;
+  };
+  std::vector<ActorSlot> actors_;
   std::vector<Walker> walkers_;  // one per scenario person
   bool has_vehicle_ = false;
   core::Vec2 vehicle_start_ = core::Vec2::Zero();

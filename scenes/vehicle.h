@@ -8,8 +8,8 @@
 //   utility       | -1.0 .. 3.9 m    | 1.8 m | 1.95 m | 3.0 m     | bonnet, exhaust pipe
 //   office_robot  | -0.34 .. 0.3 m   | 0.6 m | 1.15 m | -         | battery/motor bay (warm)
 //
-// The rig mount point X_VMount is at the front edge of the cab roof (the top of the robot's
-// sensor head).
+// The rig mount point X_VMount is at the front edge of the cab roof (for the robot: a bracket
+// 3 cm in front of its sensor head, at 1.1 m).
 #pragma once
 
 #include <string>

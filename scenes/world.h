@@ -23,9 +23,10 @@ constexpr uint16_t kFirstActorInstance = 1000;
 // A piece of static geometry with one material.
 struct StaticObject {
   std::string name;
-  TriangleMesh mesh;  // world frame
-  int material = 0;   // index into World::materials
-  uint16_t instance_id = 0;
+  TriangleMesh mesh;         // world frame
+  int material = 0;          // index into World::materials
+  uint16_t instance_id = 0;  // 1..999; the objects of one thing with several materials (a
+                             // lamp's glass and housing, a parked machine) share one
 };
 
 // One rigid part of an actor; its mesh is in the part's own frame.
@@ -67,7 +68,7 @@ struct World {
   core::Transform X_VMount = core::Transform::Identity();
 
   std::size_t TriangleCount() const;
-  Bounds ComputeBounds() const;
+  Bounds ComputeBounds() const;  // of the static geometry (actor parts depend on the pose)
   // The actor with this instance id, or nullptr.
   const Actor* FindActor(uint16_t instance_id) const;
 };

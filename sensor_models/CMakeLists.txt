@@ -4,7 +4,10 @@ add_library(tofir_sensor_models STATIC
   sensor_preset.cc
   participating_medium.cc
   tof_camera.cc
+  planck.cc
+  surface_temperature.cc
+  thermal_camera.cc
 )
 target_link_libraries(tofir_sensor_models
   PUBLIC tofir_core tofir_scenes
-  PRIVATE TBB::tbb tofir_warnings)
+  PRIVATE TBB::tbb tofir_warnings ${OpenCV_LIBS})

@@ -21,7 +21,7 @@ constexpr double kPuffSigmas = 6.0;
 // E2(z) = e^{-z} - z E1(z), with E2(0) = 1.
 cd ExpIntE2(cd z) {
   if (z == cd(0)) return 1.0;
-  if (z.real() > 700) return 0.0;  // underflows; |E2(z)| < e^{-Re z}
+  if (z.real() > 50) return 0.0;  // |E2(z)| < e^{-Re z} < 2e-22: below double precision of the sum
   return std::exp(-z) - z * ExpIntE1(z);
 }
 

@@ -1,11 +1,14 @@
 // The sensor rig (DESIGN.md "Rig and calibration"): where each sensor sits on the rig, where the
 // rig sits in the world at a given time, and the true calibration the renderer uses.
 //
-// Frames: the rig frame R is a body frame (x forward, y left, z up) mounted on the vehicle at
-// World::X_VMount * MakeTransform(rig.pose_m, rig.rpy_deg), or directly in the world at
-// MakeTransform(rig.pose_m, rig.rpy_deg) when rig.mount is `world`. Each sensor's pose_m/rpy_deg
-// place a body frame looking along its +x on the rig; the sensor's camera frame S follows OpenCV
-// (x right, y down, z forward), so X_RS = [RotationFromRpyDeg(rpy_deg) * R_BodyCamera(), pose_m].
+// Frames: the rig frame R is a body frame (x forward, y left, z up) placed by
+// MakeTransform(rig.pose_m, rig.rpy_deg) in the vehicle frame (x forward, z up, origin on the
+// floor; docs/scenario.md) when rig.mount is `vehicle`, so X_WR(t) = X_WV(t) * X_VR, or in the
+// world frame when it is `world`. (World::X_VMount, the vehicle model's own mount point, is not
+// added: the scenario's rig.pose_m already says where on the vehicle the rig sits.) Each
+// sensor's pose_m/rpy_deg place a body frame looking along its +x on the rig; the sensor's camera
+// frame S follows OpenCV (x right, y down, z forward), so
+// X_RS = [RotationFromRpyDeg(rpy_deg) * R_BodyCamera(), pose_m], and X_WS = X_WR * X_RS.
 #pragma once
 
 #include <string>
@@ -37,7 +40,7 @@ class Rig {
   int Find(const std::string& name) const;
   bool on_vehicle() const { return on_vehicle_; }
 
-  // The rig in the world for one pose of the world (uses pose.X_WV when on the vehicle).
+  // The rig in the world for one pose of the world (pose.X_WV * X_VR when on the vehicle).
   core::Transform X_WR(const scenes::World& world, const scenes::WorldPose& pose) const;
   // Sensor `index`'s camera frame in the world: X_WR * X_RS.
   core::Transform X_WS(const scenes::World& world, const scenes::WorldPose& pose, int index) const;

@@ -65,4 +65,11 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/sensor_preset_test.cc
     sensor_models/participating_medium_test.cc
     sensor_models/tof_camera_test.cc
+    sensor_models/planck_test.cc
+    sensor_models/thermal_camera_test.cc
   LIBS tofir_sensor_models tofir_sim)
+
+tofir_add_tests(tofir_sim_tests
+  SOURCES
+    sim/mjcf_writer_test.cc
+  LIBS tofir_sim)

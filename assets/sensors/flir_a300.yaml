@@ -21,10 +21,21 @@ accuracy_k: 2.0               # datasheet: +-2 C or +-2 % of reading
 focal_length_mm: 18           # datasheet
 f_number: 1.3                 # datasheet
 pixel_pitch_um: 25            # datasheet
-psf_sigma_px: 0.7             # diffraction 0.42 lambda N / pitch = 0.22 px at 10 um, plus
-                              # defocus (estimate)
-vignetting: 0.1               # estimate
-fpn_sigma_k: 0.02             # residual after non-uniformity correction (estimate)
+psf_sigma_px: 0.7             # blur beyond diffraction (defocus, aberrations; estimate), added
+                              # in quadrature to 0.42 lambda N / pitch = 0.224 px at 10.25 um
+vignetting: 0.1               # corner signal loss, V = 1 - v (rho / rho_corner)^2 (estimate)
+fpn_sigma_k: 0.02             # per-pixel offset residual after non-uniformity correction
+                              # (estimate)
+fpn_row_col_sigma_k: 0.01     # row and column offset residuals, each (estimate)
+fpn_gain_sigma: 0.005         # per-pixel relative gain residual, about the 30 C NUC point
+                              # (estimate)
 time_constant_s: 0.012        # typical microbolometer thermal time constant (estimate)
 adc_bits: 14                  # datasheet: 14-bit dynamic range
 output_mode: radiometric      # apparent temperature; `relative` mimics the Stanford camera
+range_k: [253.15, 393.15]     # datasheet: -20 to +120 C range (0 to +350 C is the other range)
+drift_k: 0.5                  # relative mode: slow offset drift without shutter correction
+                              # (estimate)
+drift_period_s: 600           # relative mode: period of that drift (estimate)
+agc_time_constant_s: 1.0      # relative mode: automatic gain/offset smoothing (estimate)
+samples_per_pixel: 16         # rays of a supersampled (edge) pixel, 4 x 4 strata
+sampling: adaptive            # adaptive | brute_force (docs/thermal.md)

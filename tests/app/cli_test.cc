@@ -105,6 +105,14 @@ TEST(Cli, RenderWritesExactlyTheFrameFiles) {
       expected.insert(std::string("gt/") + sensor + "_" + product + ".png");
     }
   }
+  // The ToF camera's measurements (issue 3's file names).
+  for (const char* product : {"distance_mm", "depth_mm", "amplitude", "confidence", "bucket0",
+                              "bucket1", "bucket2", "bucket3"}) {
+    expected.insert(std::string("tof_") + product + ".png");
+  }
+  expected.insert("tof_points.ply");
+  expected.insert("thermal_cK.png");  // radiometric mode (issue 4)
+  expected.insert("thermal_preview.png");
   EXPECT_EQ(ListFiles(dir), expected);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -220,6 +221,7 @@ TEST(GltfIo, ExportImportKeepsTrianglesBoundsAndMaterials) {
   const ImportedProp prop = ImportGltfProp(glb.string(), &lib);
   EXPECT_EQ(prop.name, "world");
   EXPECT_EQ(prop.TriangleCount(), world.TriangleCount());
+  EXPECT_EQ(prop.Merged().TriangleCount(), world.TriangleCount());
   ASSERT_EQ(prop.parts.size(), world.statics.size() + 5 + 2);
 
   // Bounds to float precision: coordinates are at most ~8 m, where a float step is 1e-6 m;
@@ -661,24 +663,40 @@ TEST(GltfIo, CorruptedFilesNeverCrash) {
 
 // ---- The Khronos validator ------------------------------------------------------------------
 
-// Runs tests/tools/validate_gltf.js on `file`; fails the test (not skips it) when node or the
-// validator is missing.
-void ExpectValidGltf(const fs::path& file) {
+// Runs tests/tools/validate_gltf.js on `file` and returns its exit status, with the report
+// in *report; fails the test (it does not skip it) when node or the validator is missing.
+int RunValidator(const fs::path& file, Json* report) {
   std::string out;
-  ASSERT_EQ(testing::RunCommand("command -v node", &out), 0)
-      << "node (Node.js) is not installed; run scripts/install-deps.sh";
+  if (testing::RunCommand("command -v node", &out) != 0) {
+    ADD_FAILURE() << "node (Node.js) is not installed; run scripts/install-deps.sh";
+    return -1;
+  }
+  const char* env = std::getenv("TOFIR_GLTF_VALIDATOR");
   const fs::path validator =
-      fs::path(TOFIR_SOURCE_DIR) / ".tools/gltf-validator/node_modules/gltf-validator";
-  ASSERT_TRUE(fs::exists(validator / "package.json"))
-      << "the Khronos glTF validator is missing (" << validator.string()
-      << "); run scripts/install-deps.sh";
+      env != nullptr
+          ? fs::path(env)
+          : fs::path(TOFIR_SOURCE_DIR) / ".tools/gltf-validator/node_modules/gltf-validator";
+  if (!fs::exists(validator / "package.json")) {
+    ADD_FAILURE() << "the Khronos glTF validator is missing (" << validator.string()
+                  << "); run scripts/install-deps.sh";
+    return -1;
+  }
   const int rc = testing::RunCommand(
       "node " TOFIR_SOURCE_DIR "/tests/tools/validate_gltf.js '" + file.string() + "'", &out);
-  EXPECT_EQ(rc, 0) << out;
-  const std::size_t brace = out.find('{');
-  ASSERT_NE(brace, std::string::npos) << out;
-  const Json report = Json::parse(out.substr(brace), nullptr, false);
-  ASSERT_FALSE(report.is_discarded()) << out;
+  // The report is the JSON on stdout; a summary line on stderr may follow it.
+  const std::size_t begin = out.find('{'), end = out.rfind('}');
+  *report = begin == std::string::npos
+                ? Json()
+                : Json::parse(out.substr(begin, end - begin + 1), nullptr, false);
+  if (!report->is_object()) ADD_FAILURE() << "no report from the validator:\n" << out;
+  return rc;
+}
+
+void ExpectValidGltf(const fs::path& file) {
+  Json report;
+  const int rc = RunValidator(file, &report);
+  if (rc < 0 || !report.is_object()) return;
+  EXPECT_EQ(rc, 0) << report.dump(2);
   EXPECT_EQ(report["issues"]["numErrors"], 0) << report["issues"].dump(2);
   EXPECT_EQ(report["issues"]["numWarnings"], 0) << report["issues"].dump(2);
 }
@@ -689,6 +707,22 @@ TEST(GltfValidator, ExportedWorldHasNoErrors) {
   const fs::path glb = testing::TempDir("gltf_validator") / "world.glb";
   ExportGlb(world, pose, glb.string());
   ExpectValidGltf(glb);
+}
+
+TEST(GltfValidator, ReportsErrorsItFinds) {
+  // The harness must not pass vacuously: a POSITION max that disagrees with the data is an
+  // error (ACCESSOR_MAX_MISMATCH), and the script then exits 1.
+  Json doc = Json::parse(ReadText(TOFIR_SOURCE_DIR "/tests/data/gltf/nodes_trs.gltf"));
+  doc["accessors"][0]["max"] = {2, 1, 0};
+  const fs::path file = testing::TempDir("gltf_validator_bad") / "bad.gltf";
+  WriteBytes(file, doc.dump());
+  Json report;
+  const int rc = RunValidator(file, &report);
+  if (rc < 0 || !report.is_object()) return;
+  EXPECT_EQ(rc, 1);
+  EXPECT_GE(report["issues"]["numErrors"].get<int>(), 1);
+  EXPECT_NE(report["issues"].dump().find("ACCESSOR_MAX_MISMATCH"), std::string::npos)
+      << report["issues"].dump(2);
 }
 
 TEST(GltfValidator, HandWrittenTestFileAndPropsHaveNoErrors) {

@@ -211,7 +211,7 @@ INSTANTIATE_TEST_SUITE_P(
                               "    reflectance_nir: 0.3\n"
                               "    emissivity: 1.2\n"
                               "    temperature: rock\n",
-                              5, 17, "materials[0].emissivity must be [0, 1], got 1.2"},
+                              5, 17, "materials[0].emissivity must be in [0, 1], got 1.2"},
                       BadCase{"unknown_class",
                               "materials:\n"
                               "  - name: rock\n"

@@ -209,7 +209,10 @@ TEST(MineTunnel, InfrastructureInsideTheSupports) {
   }
   EXPECT_LT(FindStatic(w, "air_pipe")->mesh.ComputeBounds().hi.y(), 0);  // right wall
   EXPECT_GT(FindStatic(w, "cable_a")->mesh.ComputeBounds().lo.y(), 0);   // left wall
-  EXPECT_GT(FindStatic(w, "vent_duct")->mesh.ComputeBounds().lo.z(), MineTunnelSpringHeight(c));
+  // The duct hangs under the crown, clear of the LHD's 2.12 m cab roof.
+  const Bounds duct = FindStatic(w, "vent_duct")->mesh.ComputeBounds();
+  EXPECT_GT(duct.lo.z(), 2.2);
+  EXPECT_LT(duct.hi.z(), c.height_m - 3 * c.roughness_m - 0.15);
   c.duct = false;
   c.rails = false;
   const World bare = Generate(c, 4);
@@ -291,6 +294,55 @@ TEST(MineTunnel, OutOfRangeParametersAreLocatedErrors) {
   c.length_m = 5000;
   c.mesh_resolution_m = 0.02;  // ~180 M triangles
   EXPECT_THROW(Generate(c, 1), core::Error);
+}
+
+// The corners of the scenario reader's ranges (width 2..20 m, height 2..10 m, roughness up to
+// 5 % of the smaller of the two, any spacing >= 1 m) all give valid meshes inside the drift's box.
+TEST(MineTunnel, ExtremeParametersGiveValidMeshes) {
+  for (double width : {2.0, 20.0}) {
+    for (double height : {2.0, 10.0}) {
+      for (double rough : {0.0, 0.05 * std::min(width, height)}) {
+        core::WorldConfig c;
+        c.length_m = 12;
+        c.width_m = width;
+        c.height_m = height;
+        c.roughness_m = rough;
+        c.mesh_resolution_m = 0.25;
+        c.support_spacing_m = 1;
+        c.lamp_spacing_m = 1;
+        c.cubby_spacing_m = width > 10 ? 0 : 1;
+        c.rails = true;
+        c.muck_piles = 3;
+        c.parked_machines = width > 10 && height > 5 ? 1 : 0;
+        const World w = Generate(c, 1);
+        // Displacement plus the hidden overlaps (ends: 2 x resolution; muck pile skirts reach
+        // 1.5 m into the wall), plus float rounding.
+        const double clip = 3 * rough + 0.5 + 1e-4;
+        const double reach = 0.5 * width + clip + 1.5 + (c.cubby_spacing_m > 0 ? 2 * width : 0);
+        for (const StaticObject& s : w.statics) {
+          ASSERT_TRUE(testing::MeshValid(s.mesh)) << s.name;
+          const Bounds b = s.mesh.ComputeBounds();
+          EXPECT_GE(b.lo.x(), -clip) << s.name;
+          EXPECT_LE(b.hi.x(), c.length_m + clip) << s.name;
+          EXPECT_LE(std::max(-b.lo.y(), b.hi.y()), reach) << s.name;
+          EXPECT_GE(b.lo.z(), -0.5) << s.name;
+          EXPECT_LE(b.hi.z(), height + clip) << s.name;
+        }
+      }
+    }
+  }
+  // A machine that fits nowhere is an error, not a machine in the wall.
+  core::WorldConfig narrow;
+  narrow.length_m = 20;
+  narrow.width_m = 3;
+  narrow.cubby_spacing_m = 0;
+  narrow.parked_machines = 1;
+  try {
+    Generate(narrow, 1);
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("parked_machines: 0"), std::string::npos) << e.what();
+  }
 }
 
 // The performance contract: a 200 m drift at the default 5 cm resolution, all default features.

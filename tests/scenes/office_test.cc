@@ -148,7 +148,15 @@ TEST(Office, SmallRoomWithoutKitchen) {
   const World w = Generate(c, 1);
   EXPECT_EQ(FindStatic(w, "wall_kitchen"), nullptr);
   EXPECT_EQ(CountPrefix(w, "desk_"), 1);
-  c.size_m = core::Vec3(2, 4, 2.5);
+  // The smallest room the scenario reader accepts, without desks.
+  c.size_m = core::Vec3(2, 2, 2);
+  c.desks = 0;
+  for (const StaticObject& s : Generate(c, 1).statics) {
+    EXPECT_TRUE(testing::MeshValid(s.mesh)) << s.name;
+  }
+  c.desks = 1;
+  EXPECT_THROW(Generate(c, 1), core::Error);
+  c.size_m = core::Vec3(1.5, 4, 2.5);
   EXPECT_THROW(Generate(c, 1), core::Error);
 }
 

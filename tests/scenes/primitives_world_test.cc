@@ -98,7 +98,8 @@ TEST(PrimitivesWorld, SphereDiameterIsSizeX) {
   for (const core::Vec3f& v : m.vertices) {
     EXPECT_NEAR((v.cast<double>() - Vec3(1, -2, 0.5)).norm(), 0.3, kEps);
   }
-  // Facets lie within 1 - cos(pi / 64) = 0.12 % of the radius inside the sphere.
+  // Facets lie within 0.25 % of the radius inside the sphere (the closest facet plane is at
+  // 0.9976 r); their centroids are on the facets.
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     const auto& tri = m.triangles[t];
     const Vec3 c = (m.vertices[tri[0]].cast<double>() + m.vertices[tri[1]].cast<double>() +

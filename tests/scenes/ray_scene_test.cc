@@ -62,6 +62,21 @@ Ray MakeRay(const Vec3& origin, const Vec3& direction, float time = 0) {
   return r;
 }
 
+// Field-by-field identity of two hits (floats compared by bits; RayHit has padding bytes).
+bool SameHit(const RayHit& a, const RayHit& b) {
+  auto bits = [](float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, sizeof(u));
+    return u;
+  };
+  for (int k = 0; k < 3; ++k) {
+    if (bits(a.normal_W[k]) != bits(b.normal_W[k])) return false;
+  }
+  return bits(a.distance_m) == bits(b.distance_m) && a.material == b.material &&
+         a.instance_id == b.instance_id && a.static_index == b.static_index && a.actor == b.actor &&
+         a.part == b.part && a.semantic_class == b.semantic_class && a.primitive == b.primitive;
+}
+
 // Pose of a world with one actor of one part.
 WorldPose OnePartPose(const Transform& X_WP) {
   WorldPose pose;
@@ -225,7 +240,7 @@ TEST(RaySceneTest, BatchMatchesSingleRaysAndIsThreadCountIndependent) {
   scene.IntersectBatch(rays.data(), rays.size(), two.data(), 2);
   int hits = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
-    ASSERT_EQ(std::memcmp(&one[i], &two[i], sizeof(RayHit)), 0) << "ray " << i;
+    ASSERT_TRUE(SameHit(one[i], two[i])) << "ray " << i;
     const RayHit single = scene.Intersect(rays[i]);
     ASSERT_EQ(single.Hit(), one[i].Hit()) << "ray " << i;
     if (!single.Hit()) continue;
@@ -233,6 +248,33 @@ TEST(RaySceneTest, BatchMatchesSingleRaysAndIsThreadCountIndependent) {
     // Packet and single-ray kernels use the same intersection test but may round differently.
     EXPECT_NEAR(single.distance_m, one[i].distance_m, 1e-5) << "ray " << i;
     EXPECT_EQ(single.instance_id, one[i].instance_id) << "ray " << i;
+  }
+  // The exposed Embree scene answers a bare rtcIntersect1 exactly as Intersect does, and
+  // DecodeHit turns the raw result into the same RayHit.
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  for (std::size_t i = 0; i < rays.size(); i += 7) {
+    const Ray& r = rays[i];
+    RTCRayHit raw;
+    raw.ray.org_x = r.origin_W.x();
+    raw.ray.org_y = r.origin_W.y();
+    raw.ray.org_z = r.origin_W.z();
+    raw.ray.dir_x = r.direction_W.x();
+    raw.ray.dir_y = r.direction_W.y();
+    raw.ray.dir_z = r.direction_W.z();
+    raw.ray.tnear = r.t_near;
+    raw.ray.tfar = r.t_far;
+    raw.ray.time = r.time;
+    raw.ray.mask = 0xFFFFFFFFu;
+    raw.ray.id = 0;
+    raw.ray.flags = 0;
+    raw.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    raw.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene.embree_scene(), &context, &raw);
+    RayHit decoded;
+    scene.DecodeHit(raw, &decoded);
+    const RayHit single = scene.Intersect(r);
+    ASSERT_TRUE(SameHit(decoded, single)) << "ray " << i;
   }
   // The floor catches the downward rays, the sphere and box some of the others (this seed: 3093).
   EXPECT_GT(hits, 2500);

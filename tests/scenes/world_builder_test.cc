@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "core/error.h"
@@ -216,6 +217,21 @@ TEST(ScriptedMotion, WorldPoseComposesBodyAndPartTransforms) {
   EXPECT_NEAR(std::remainder(spin.angle() * spin.axis().y(), 2 * core::kPi), expected_angle, 1e-9);
   // A non-wheel part stays at rest in the vehicle frame.
   EXPECT_TRUE(pose.X_WP[2][0].isApprox(pose.X_WV * lhd.X_VP[0], 1e-12));
+}
+
+// The motion keeps what it needs of the world: it may outlive the World it was made for.
+TEST(ScriptedMotion, OutlivesItsWorld) {
+  const core::Scenario s = PrimitivesScenario();
+  std::unique_ptr<PoseSource> motion;
+  std::size_t parts = 0;
+  {
+    const World w = BuildWorld(s, MaterialLibrary::Default());
+    motion = MakeScriptedMotion(w, s);
+    parts = w.actors[1].parts.size();
+  }
+  const WorldPose pose = motion->PoseAt(1.0);
+  ASSERT_EQ(pose.X_WP.size(), 3u);
+  EXPECT_EQ(pose.X_WP[1].size(), parts);
 }
 
 TEST(Vehicle, DimensionsHotPartsAndMount) {

@@ -61,6 +61,7 @@ TEST(RigTest, CalibrationFromScenario) {
 
 TEST(RigTest, WorldPosesOfSensors) {
   scenes::World world;
+  // The vehicle model's mount point does not move the rig: rig.pose_m is in the vehicle frame.
   world.X_VMount = MakeTransform(Vec3(2.0, 0, 0.5), Vec3::Zero());
   scenes::WorldPose pose;
   pose.X_WV = MakeTransform(Vec3(10, 3, 0), Vec3(0, 0, 30));
@@ -69,10 +70,9 @@ TEST(RigTest, WorldPosesOfSensors) {
   const Rig fixed(TwoSensorScenario("world"));
   EXPECT_TRUE(fixed.X_WR(world, pose).isApprox(MakeTransform(Vec3(1.5, 0, 1.8), Vec3(0, 10, 0))));
 
-  // Vehicle mount: X_WV * X_VMount * X_MR, then X_RS.
+  // Vehicle mount: X_WV * X_VR, then X_RS.
   const Rig rig(TwoSensorScenario("vehicle"));
-  const Transform X_WR =
-      pose.X_WV * world.X_VMount * MakeTransform(Vec3(1.5, 0, 1.8), Vec3(0, 10, 0));
+  const Transform X_WR = pose.X_WV * MakeTransform(Vec3(1.5, 0, 1.8), Vec3(0, 10, 0));
   EXPECT_TRUE(rig.X_WR(world, pose).isApprox(X_WR, 1e-12));
   const Transform X_WS = rig.X_WS(world, pose, 0);
   EXPECT_TRUE(X_WS.isApprox(X_WR * rig.calibration().sensors[0].X_RS, 1e-12));

@@ -1,0 +1,642 @@
+#include "sensor_models/thermal_camera.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/threading.h"
+#include "sensor_models/surface_temperature.h"
+
+namespace tofir::sensors {
+namespace {
+
+using core::Transform;
+using core::Vec3;
+
+// Rays per Embree packet.
+constexpr int kPacket = 16;
+// Adaptive sampling: the four footprint corners of a pixel count as one smooth surface when
+// they hit the same instance and material (and, on mirror-like surfaces, see the same object in
+// the mirror), their normals agree within acos(0.995) = 5.7 deg, every corner lies within
+// kPlaneTol_m + kPlaneTolRel * r of the first corner's tangent plane, and any variation of their
+// radiance (surface temperature texture) is resolved: the corner mean of a sinusoid of
+// wavenumber k over a footprint h differs from the footprint mean by <= A (k h)^2 / 12 =
+// span k h / 12 (span = A k h, the corners' radiance spread), so with k the finest wavenumber
+// of the temperature noise the pixel is smooth when k h <= 1 and span k h / 12 <=
+// kSmoothError * NETD (in radiance units).
+constexpr double kNormalDot = 0.995;
+constexpr double kPlaneTol_m = 1e-3;
+constexpr double kPlaneTolRel = 1e-3;
+constexpr double kSmoothError = 0.1;
+constexpr double kFinestWavenumber_per_m =
+    2 * core::kPi * (1 << (kTemperatureNoiseOctaves - 1)) / kTemperatureNoiseWavelength_m;
+// Mirror reflections traced at most this deep; beyond, the surroundings at air temperature.
+constexpr int kMaxBounces = 3;
+// The NETD is specified at 30 C; the non-uniformity correction (NUC) is referenced there too,
+// so the residual gain pattern vanishes for a 30 C scene.
+constexpr double kReference_K = 303.15;
+// Relative mode AGC: the 1 % and 99 % points of the raw counts map to 10 % and 90 % of the
+// output range; the span never falls below the counts of 2 K at 30 C (a uniform scene is not
+// stretched into pure noise).
+constexpr double kAgcLowQuantile = 0.01, kAgcHighQuantile = 0.99;
+constexpr double kAgcOutLow = 0.1, kAgcOutHigh = 0.9;
+constexpr double kAgcMinSpan_K = 2.0;
+// Keys: the fixed pattern uses this in place of the frame index (it never changes), and the
+// noise dimensions below.
+constexpr uint64_t kFixedPatternFrame = ~0ull;
+enum NoiseDim : uint64_t { kTemporal = 0, kPixel = 1, kRow = 3, kCol = 4 };
+
+// Standard normal from two keyed uniforms (Box-Muller).
+double NormalAt(uint64_t key) {
+  const double u1 = core::UniformAt({key, 1}), u2 = core::UniformAt({key, 2});
+  return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2 * core::kPi * u2);
+}
+
+// Two independent standard normals from one key (both Box-Muller outputs).
+void NormalPairAt(uint64_t key, double* a, double* b) {
+  const double u1 = core::UniformAt({key, 1}), u2 = core::UniformAt({key, 2});
+  const double r = std::sqrt(-2.0 * std::log1p(-u1));
+  *a = r * std::cos(2 * core::kPi * u2);
+  *b = r * std::sin(2 * core::kPi * u2);
+}
+
+// What the adaptive rule compares at a footprint corner, and its radiance.
+struct Corner {
+  bool hit = false;
+  uint16_t instance = 0;
+  int material = -1;
+  int64_t mirror = -1;  // what the first mirror ray hit (see Shader::MirrorId); -1: none traced
+  Vec3 p_W = Vec3::Zero();
+  core::Vec3f n_W = core::Vec3f::Zero();
+  double r = 0;
+  double radiance = 0;
+};
+
+// One frame's shading: materials, temperatures and the posed camera.
+struct Shader {
+  Shader(const ThermalParameters& P_, const ParticipatingMedium& medium_,
+         const PlanckTable& planck_, const scenes::World& world_, const scenes::RayScene& scene_,
+         const scenes::WorldPose& pose, const Transform& X_WC_)
+      : P(P_),
+        medium(medium_),
+        planck(planck_),
+        scene(scene_),
+        temps(world_),
+        X_WC(X_WC_),
+        L_air(planck_.Radiance(world_.air_temperature_K)) {
+    for (const scenes::Material& m : world_.materials.all()) {
+      emissivity.push_back(m.emissivity);
+      specularity.push_back(m.specularity_lwir);
+    }
+    X_PW.resize(world_.actors.size());
+    for (std::size_t a = 0; a < world_.actors.size(); ++a) {
+      for (std::size_t p = 0; p < world_.actors[a].parts.size(); ++p) {
+        X_PW[a].push_back(pose.X_WP.at(a).at(p).inverse());
+      }
+    }
+  }
+
+  const ThermalParameters& P;
+  const ParticipatingMedium& medium;
+  const PlanckTable& planck;
+  const scenes::RayScene& scene;
+  SurfaceTemperatures temps;
+  Transform X_WC;
+  double L_air;  // surroundings and medium at air temperature, W m^-2 sr^-1
+  std::vector<double> emissivity, specularity;  // [material]
+  std::vector<std::vector<Transform>> X_PW;     // [actor][part]: world -> part frame
+  mutable std::atomic<int64_t> primary{0}, mirror_rays{0}, edges{0};
+
+  scenes::Ray MakeRay(const Vec3& dir_C) const {
+    scenes::Ray r;
+    r.origin_W = X_WC.translation().cast<float>();
+    r.direction_W = (X_WC.linear() * dir_C).normalized().cast<float>();
+    r.t_near = 0;
+    r.t_far = static_cast<float>(P.max_range_m);
+    return r;
+  }
+
+  // An id of what a mirror ray hit, for the adaptive rule: -2 nothing, else instance and material.
+  static int64_t MirrorId(const scenes::RayHit& h) {
+    return h.Hit() ? (static_cast<int64_t>(h.instance_id) << 32) | h.material : -2;
+  }
+
+  // The radiance arriving along `ray` from its hit `h` (DESIGN.md):
+  //   tau [eps L(T_s) + (1 - eps) (s L_mirror + (1 - s) L_air)] + (1 - tau) L_air.
+  // `mirror` (when not null) receives MirrorId of the first mirror ray, -1 when none is traced.
+  double Radiance(const scenes::Ray& ray, const scenes::RayHit& h, int depth,
+                  int64_t* mirror = nullptr) const {
+    const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
+    const double end = h.Hit() ? static_cast<double>(h.distance_m) : P.max_range_m;
+    const double tau = medium.empty() ? 1.0 : medium.Transmittance(o, d, 0.0, end, Band::kLwir);
+    if (mirror != nullptr) *mirror = -1;
+    double surface = L_air;  // a miss sees the surroundings
+    if (h.Hit()) {
+      const Vec3 p_W = o + static_cast<double>(h.distance_m) * d;
+      const Vec3 p_obj = h.actor >= 0 ? Vec3(X_PW[h.actor][h.part] * p_W) : p_W;
+      const double eps = emissivity[h.material], s = specularity[h.material];
+      double reflected = L_air;
+      if (s > 0 && eps < 1 && depth < kMaxBounces) {
+        Vec3 n = h.normal_W.cast<double>();
+        if (n.dot(d) > 0) n = -n;
+        scenes::Ray m;
+        m.origin_W = (p_W + 1e-4 * std::max(1.0, end) * n).cast<float>();
+        m.direction_W = (d - 2 * d.dot(n) * n).normalized().cast<float>();
+        m.t_far = static_cast<float>(P.max_range_m);
+        m.time = ray.time;
+        const scenes::RayHit hm = scene.Intersect(m);
+        ++mirror_rays;
+        if (mirror != nullptr) *mirror = MirrorId(hm);
+        reflected = s * Radiance(m, hm, depth + 1) + (1 - s) * L_air;
+      }
+      surface = eps * planck.Radiance(temps.At_K(h.material, p_obj)) + (1 - eps) * reflected;
+    }
+    return tau * surface + (1 - tau) * L_air;
+  }
+};
+
+void FitF(core::ImageF* image, int w, int h) {
+  if (image->width() != w || image->height() != h || image->channels() != 1) {
+    *image = core::ImageF(w, h);
+  }
+}
+
+}  // namespace
+
+ThermalParameters ThermalParameters::FromPreset(const SensorPreset& preset) {
+  if (preset.type != "thermal") {
+    throw core::Error("sensor model '" + preset.model + "' is " + preset.type + ", not thermal");
+  }
+  ThermalParameters p;
+  p.intrinsics = preset.intrinsics;
+  p.max_range_m = preset.max_range_m;
+  const std::vector<double>& band = preset.Numbers("band_um");
+  p.band_um = {band[0], band[1]};
+  p.netd_k = preset.Number("netd_k");
+  p.accuracy_k = preset.Number("accuracy_k");
+  p.focal_length_mm = preset.Number("focal_length_mm");
+  p.f_number = preset.Number("f_number");
+  p.pixel_pitch_um = preset.Number("pixel_pitch_um");
+  p.psf_sigma_px = preset.Number("psf_sigma_px");
+  p.vignetting = preset.Number("vignetting");
+  p.fpn_sigma_k = preset.Number("fpn_sigma_k");
+  p.fpn_row_col_sigma_k = preset.Number("fpn_row_col_sigma_k");
+  p.fpn_gain_sigma = preset.Number("fpn_gain_sigma");
+  p.time_constant_s = preset.Number("time_constant_s");
+  p.adc_bits = static_cast<int>(preset.Number("adc_bits"));
+  const std::vector<double>& range = preset.Numbers("range_k");
+  p.range_k = {range[0], range[1]};
+  p.output_mode = preset.Text("output_mode") == "relative" ? core::ThermalMode::kRelative
+                                                           : core::ThermalMode::kRadiometric;
+  p.drift_k = preset.Number("drift_k");
+  p.drift_period_s = preset.Number("drift_period_s");
+  p.agc_time_constant_s = preset.Number("agc_time_constant_s");
+  p.samples_per_pixel = static_cast<int>(preset.Number("samples_per_pixel"));
+  p.sampling = preset.Text("sampling") == "brute_force" ? ThermalSampling::kBruteForce
+                                                        : ThermalSampling::kAdaptive;
+  try {
+    p.Validate();
+  } catch (const core::Error& e) {
+    throw core::Error("sensor model '" + preset.model + "': " + e.message());
+  }
+  return p;
+}
+
+void ThermalParameters::Validate() const {
+  auto require = [](bool ok, const char* key, const std::string& what) {
+    if (!ok) throw core::Error(std::string(key) + " must be " + what);
+  };
+  require(intrinsics.width > 0 && intrinsics.height > 0, "width_px/height_px", "> 0");
+  require(max_range_m > 0, "max_range_m", "> 0");
+  require(band_um[0] > 0 && band_um[1] > band_um[0], "band_um", "two increasing wavelengths > 0");
+  spectral_response.Validate();
+  require(netd_k >= 0 && accuracy_k >= 0, "netd_k/accuracy_k", ">= 0");
+  require(focal_length_mm > 0 && f_number > 0 && pixel_pitch_um > 0,
+          "focal_length_mm/f_number/pixel_pitch_um", "> 0");
+  require(psf_sigma_px >= 0 && psf_sigma_px <= 20, "psf_sigma_px", "in [0, 20]");
+  require(vignetting >= 0 && vignetting < 1, "vignetting", "in [0, 1)");
+  require(
+      fpn_sigma_k >= 0 && fpn_row_col_sigma_k >= 0 && fpn_gain_sigma >= 0 && fpn_gain_sigma < 0.5,
+      "fpn_sigma_k/fpn_row_col_sigma_k/fpn_gain_sigma", ">= 0 (gain < 0.5)");
+  require(time_constant_s >= 0, "time_constant_s", ">= 0");
+  require(adc_bits >= 8 && adc_bits <= 16, "adc_bits", "in [8, 16] (16-bit counts images)");
+  require(range_k[0] > 0 && range_k[1] > range_k[0], "range_k", "two increasing temperatures > 0");
+  require(drift_k >= 0 && drift_period_s > 0, "drift_k/drift_period_s", ">= 0 / > 0");
+  require(agc_time_constant_s >= 0, "agc_time_constant_s", ">= 0");
+  const int n = static_cast<int>(std::lround(std::sqrt(samples_per_pixel)));
+  require(samples_per_pixel >= 1 && samples_per_pixel <= 256 && n * n == samples_per_pixel,
+          "samples_per_pixel", "a square number in [1, 256] (n x n strata)");
+}
+
+std::vector<double> GaussianKernel(double sigma_px) {
+  if (!(sigma_px > 0)) return {1.0};
+  const int r = static_cast<int>(std::ceil(3 * sigma_px));
+  std::vector<double> k(2 * r + 1);
+  double sum = 0;
+  // Each tap is the Gaussian integrated over its pixel, Phi((i + 1/2) / sigma) - Phi((i - 1/2) /
+  // sigma): right for blur narrower than a pixel, where point samples would miss most of it.
+  const double scale = 1 / (std::sqrt(2.0) * sigma_px);
+  for (int i = -r; i <= r; ++i) {
+    k[i + r] = 0.5 * (std::erf((i + 0.5) * scale) - std::erf((i - 0.5) * scale));
+    sum += k[i + r];
+  }
+  for (double& x : k) x /= sum;
+  return k;
+}
+
+void ConvolveValid(const std::vector<double>& in, int in_w, int in_h,
+                   const std::vector<double>& kernel, std::vector<double>* out) {
+  const int taps = static_cast<int>(kernel.size()), r = taps / 2;
+  TOFIR_CHECK(taps % 2 == 1 && in_w > 2 * r && in_h > 2 * r &&
+              in.size() == static_cast<std::size_t>(in_w) * in_h);
+  const int w = in_w - 2 * r, h = in_h - 2 * r;
+  // Horizontal pass over every input row, then vertical.
+  std::vector<double> tmp(static_cast<std::size_t>(w) * in_h);
+  for (int y = 0; y < in_h; ++y) {
+    const double* row = &in[static_cast<std::size_t>(y) * in_w];
+    for (int x = 0; x < w; ++x) {
+      double s = 0;
+      for (int k = 0; k < taps; ++k) s += kernel[k] * row[x + k];
+      tmp[static_cast<std::size_t>(y) * w + x] = s;
+    }
+  }
+  out->assign(static_cast<std::size_t>(w) * h, 0.0);
+  for (int y = 0; y < h; ++y) {
+    for (int k = 0; k < taps; ++k) {
+      const double c = kernel[k];
+      const double* src = &tmp[static_cast<std::size_t>(y + k) * w];
+      double* dst = &(*out)[static_cast<std::size_t>(y) * w];
+      for (int x = 0; x < w; ++x) dst[x] += c * src[x];
+    }
+  }
+}
+
+ThermalCamera::ThermalCamera(const ThermalParameters& params, ParticipatingMedium medium)
+    : params_(params),
+      medium_(std::move(medium)),
+      planck_(params.band_um[0], params.band_um[1], params.spectral_response) {
+  params_.Validate();
+  psf_sigma_px_ = std::hypot(DiffractionSigma_px(), params_.psf_sigma_px);
+  psf_kernel_ = GaussianKernel(psf_sigma_px_);
+  margin_ = static_cast<int>(psf_kernel_.size()) / 2;
+  noise_radiance_ = params_.netd_k * planck_.Derivative(kReference_K);
+  range_lo_radiance_ = planck_.Radiance(params_.range_k[0]);
+  counts_per_radiance_ = (std::ldexp(1.0, params_.adc_bits) - 1) /
+                         (planck_.Radiance(params_.range_k[1]) - range_lo_radiance_);
+  const int W = params_.intrinsics.width, H = params_.intrinsics.height, m = margin_;
+  const int Wp = W + 2 * m, Hp = H + 2 * m;
+  corner_dir_C_.resize(static_cast<std::size_t>(Wp + 1) * (Hp + 1));
+  for (int j = 0; j <= Hp; ++j) {
+    for (int i = 0; i <= Wp; ++i) {
+      corner_dir_C_[static_cast<std::size_t>(j) * (Wp + 1) + i] =
+          params_.intrinsics.RayDirection(core::Vec2(i - m - 0.5, j - m - 0.5));
+    }
+  }
+  centre_dir_C_.resize(static_cast<std::size_t>(Wp) * Hp);
+  for (int j = 0; j < Hp; ++j) {
+    for (int i = 0; i < Wp; ++i) {
+      centre_dir_C_[static_cast<std::size_t>(j) * Wp + i] =
+          params_.intrinsics.RayDirection(core::Vec2(i - m, j - m));
+    }
+  }
+}
+
+double ThermalCamera::DiffractionSigma_px() const {
+  const double lambda_um = 0.5 * (params_.band_um[0] + params_.band_um[1]);
+  return 0.42 * lambda_um * params_.f_number / params_.pixel_pitch_um;
+}
+
+double ThermalCamera::Vignetting(int u, int v) const {
+  const core::CameraIntrinsics& K = params_.intrinsics;
+  double rho_c2 = 0;
+  for (double x : {0.0, K.width - 1.0}) {
+    for (double y : {0.0, K.height - 1.0}) {
+      rho_c2 = std::max(rho_c2, (x - K.cx) * (x - K.cx) + (y - K.cy) * (y - K.cy));
+    }
+  }
+  const double rho2 = (u - K.cx) * (u - K.cx) + (v - K.cy) * (v - K.cy);
+  return rho_c2 > 0 ? 1 - params_.vignetting * rho2 / rho_c2 : 1.0;
+}
+
+void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
+                           const scenes::PoseSource& poses, const CameraPoseFn& X_WC,
+                           const ThermalExposure& exposure, int threads, core::ThermalFrame* out,
+                           ThermalState* state, ThermalRenderStats* stats) const {
+  const ThermalParameters& P = params_;
+  const int W = P.intrinsics.width, H = P.intrinsics.height, m = margin_;
+  const int Wp = W + 2 * m, Hp = H + 2 * m, CW = Wp + 1, CH = Hp + 1;
+  const int n_pad = Wp * Hp;
+
+  // The scene at the frame time.
+  const scenes::WorldPose pose = poses.PoseAt(exposure.time_s);
+  scene->SetPose(pose);
+  const Shader S(P, medium_, planck_, world, *scene, pose, X_WC(pose));
+
+  auto uniform = [&](uint64_t pixel, uint64_t sample, uint64_t dim) {
+    return core::UniformAt({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
+                            static_cast<uint64_t>(exposure.frame_index), exposure.sensor_id, pixel,
+                            sample, dim});
+  };
+  // Mean radiance over padded pixel p's n x n jittered strata (one packet per 16 rays).
+  const int spp = P.samples_per_pixel;
+  const int n_strata = static_cast<int>(std::lround(std::sqrt(spp)));
+  auto footprint = [&](int p) {
+    const int i = p % Wp, j = p / Wp;
+    scenes::Ray rays[kPacket];
+    scenes::RayHit hits[kPacket];
+    double sum = 0;
+    for (int b = 0; b < spp; b += kPacket) {
+      const int c = std::min(kPacket, spp - b);
+      for (int k = 0; k < c; ++k) {
+        const int s = b + k;
+        Vec3 dir = centre_dir_C_[p];
+        if (spp > 1) {
+          const int sx = s % n_strata, sy = s / n_strata;
+          dir = P.intrinsics.RayDirection(
+              core::Vec2(i - m - 0.5 + (sx + uniform(p, s, 0)) / n_strata,
+                         j - m - 0.5 + (sy + uniform(p, s, 1)) / n_strata));
+        }
+        rays[k] = S.MakeRay(dir);
+      }
+      scene->Intersect16(rays, c, hits);
+      for (int k = 0; k < c; ++k) sum += S.Radiance(rays[k], hits[k], 0);
+    }
+    S.primary += spp;
+    return sum / spp;
+  };
+
+  // Scene radiance per padded pixel (W m^-2 sr^-1, mean over the footprint).
+  std::vector<double> radiance(n_pad);
+  const bool adaptive = P.sampling == ThermalSampling::kAdaptive && spp > 1;
+  if (!adaptive) {
+    core::ParallelFor(n_pad, 64, threads, [&](int64_t b, int64_t e) {
+      for (int64_t p = b; p < e; ++p) radiance[p] = footprint(static_cast<int>(p));
+    });
+  } else {
+    // Footprint corners in 4 x 4 packets.
+    std::vector<Corner> corners(static_cast<std::size_t>(CW) * CH);
+    const int tiles_x = (CW + 3) / 4, tiles_y = (CH + 3) / 4;
+    core::ParallelFor(
+        static_cast<int64_t>(tiles_x) * tiles_y, 8, threads, [&](int64_t b, int64_t e) {
+          scenes::Ray rays[kPacket];
+          scenes::RayHit hits[kPacket];
+          int index[kPacket];
+          for (int64_t t = b; t < e; ++t) {
+            const int tx = static_cast<int>(t % tiles_x), ty = static_cast<int>(t / tiles_x);
+            int count = 0;
+            for (int j = ty * 4; j < std::min(CH, ty * 4 + 4); ++j) {
+              for (int i = tx * 4; i < std::min(CW, tx * 4 + 4); ++i) {
+                index[count] = j * CW + i;
+                rays[count++] = S.MakeRay(corner_dir_C_[j * CW + i]);
+              }
+            }
+            scene->Intersect16(rays, count, hits);
+            for (int k = 0; k < count; ++k) {
+              Corner& c = corners[index[k]];
+              const scenes::RayHit& h = hits[k];
+              c.hit = h.Hit();
+              c.instance = h.instance_id;
+              c.material = h.material;
+              c.r = h.distance_m;
+              c.n_W = h.normal_W;
+              c.p_W =
+                  c.hit
+                      ? Vec3((rays[k].origin_W + h.distance_m * rays[k].direction_W).cast<double>())
+                      : Vec3::Zero();
+              c.radiance = S.Radiance(rays[k], h, 0, &c.mirror);
+            }
+            S.primary += count;
+          }
+        });
+    // Smooth pixels take the mean of their corners; the others are supersampled.
+    const double error_tol = kSmoothError * noise_radiance_;
+    auto smooth = [&](const Corner* c[4]) {
+      const Corner& a = *c[0];
+      double lo = a.radiance, hi = a.radiance, h = 0;
+      for (int i = 1; i < 4; ++i) {
+        const Corner& b = *c[i];
+        lo = std::min(lo, b.radiance);
+        hi = std::max(hi, b.radiance);
+        h = std::max(h, (b.p_W - a.p_W).norm());
+        if (b.hit != a.hit || b.mirror != a.mirror) return false;
+        if (!a.hit) continue;
+        if (b.instance != a.instance || b.material != a.material) return false;
+        if (static_cast<double>(a.n_W.dot(b.n_W)) < kNormalDot) return false;
+        const double off = std::abs(a.n_W.cast<double>().dot(b.p_W - a.p_W));
+        if (off > kPlaneTol_m + kPlaneTolRel * a.r) return false;
+      }
+      if (hi == lo) return true;
+      const double kh = kFinestWavenumber_per_m * h;
+      return kh <= 1 && (hi - lo) * kh / 12 <= error_tol;
+    };
+    core::ParallelFor(n_pad, 64, threads, [&](int64_t b, int64_t e) {
+      for (int64_t p = b; p < e; ++p) {
+        const int i = static_cast<int>(p % Wp), j = static_cast<int>(p / Wp);
+        const Corner* c[4] = {&corners[j * CW + i], &corners[j * CW + i + 1],
+                              &corners[(j + 1) * CW + i], &corners[(j + 1) * CW + i + 1]};
+        if (smooth(c)) {
+          radiance[p] = 0.25 * (c[0]->radiance + c[1]->radiance + c[2]->radiance + c[3]->radiance);
+        } else {
+          radiance[p] = footprint(static_cast<int>(p));
+          ++S.edges;
+        }
+      }
+    });
+  }
+
+  // Optics: the Gaussian PSF over the padded image gives the W x H optical image.
+  std::vector<double> optical;
+  ConvolveValid(radiance, Wp, Hp, psf_kernel_, &optical);
+
+  // Bolometer lag (first order, time constant tau): between frames the detector relaxes towards
+  // the scene, S_n = L_n + (S_{n-1} - L_n) exp(-dt / tau), the scene held at L_n over the frame
+  // interval dt (zero-order hold). Without a valid state the detector starts settled.
+  const std::size_t n_pix = static_cast<std::size_t>(W) * H;
+  const bool have_history = state != nullptr && state->valid && state->signal.size() == n_pix &&
+                            exposure.time_s > state->time_s;
+  const double dt = have_history ? exposure.time_s - state->time_s : 0.0;
+  if (have_history && P.time_constant_s > 0) {
+    const double a = std::exp(-dt / P.time_constant_s);
+    for (std::size_t p = 0; p < n_pix; ++p) {
+      optical[p] += (state->signal[p] - optical[p]) * a;
+    }
+  }
+  if (state != nullptr) {
+    state->signal = optical;
+    state->time_s = exposure.time_s;
+    state->valid = true;
+  }
+
+  // Detector: vignetting, residual fixed pattern, temporal noise, ADC.
+  out->frame_index = exposure.frame_index;
+  out->time_s = exposure.time_s;
+  out->mode = P.output_mode;
+  out->adc_bits = P.adc_bits;
+  out->range_min_K = P.range_k[0];
+  out->range_max_K = P.range_k[1];
+  if (out->counts.width() != W || out->counts.height() != H) out->counts = core::ImageU16(W, H);
+  const double counts_max = std::ldexp(1.0, P.adc_bits) - 1;
+  const double G = counts_per_radiance_, L0 = range_lo_radiance_;
+  const double dLdT = planck_.Derivative(kReference_K);
+  const double L_nuc = planck_.Radiance(kReference_K);
+  const bool relative = P.output_mode == core::ThermalMode::kRelative;
+  double drift = 0;
+  if (relative && P.noise) {
+    // Slow offset drift of an uncorrected (shutterless) camera: a sinusoid of random phase.
+    const double phase =
+        2 * core::kPi *
+        core::UniformAt({exposure.seed, static_cast<uint64_t>(core::Stream::kSensorNoise),
+                         kFixedPatternFrame, exposure.sensor_id, 0x64726674ull});
+    drift = P.drift_k * dLdT * std::sin(2 * core::kPi * exposure.time_s / P.drift_period_s + phase);
+  }
+  const uint64_t noise_stream = static_cast<uint64_t>(core::Stream::kSensorNoise);
+  auto noise_key = [&](uint64_t frame, uint64_t pixel, uint64_t dim) {
+    return core::HashKey({exposure.seed, noise_stream, frame, exposure.sensor_id, pixel, 0, dim});
+  };
+  // Row and column offsets of the fixed pattern (radiance units).
+  std::vector<double> row_col(static_cast<std::size_t>(W) + H, 0.0);
+  if (P.noise) {
+    for (int v = 0; v < H; ++v) {
+      row_col[W + v] =
+          dLdT * P.fpn_row_col_sigma_k * NormalAt(noise_key(kFixedPatternFrame, v, kRow));
+    }
+    for (int u = 0; u < W; ++u) {
+      row_col[u] = dLdT * P.fpn_row_col_sigma_k * NormalAt(noise_key(kFixedPatternFrame, u, kCol));
+    }
+  }
+  std::vector<double> raw(n_pix);
+  core::ParallelFor(static_cast<int64_t>(n_pix), 256, threads, [&](int64_t b, int64_t e) {
+    for (int64_t p = b; p < e; ++p) {
+      const int u = static_cast<int>(p % W), v = static_cast<int>(p / W);
+      double x = Vignetting(u, v) * optical[p];
+      if (P.noise) {
+        double gain_n = 0, offset_n = 0;  // the pixel's gain and offset pattern
+        NormalPairAt(noise_key(kFixedPatternFrame, p, kPixel), &gain_n, &offset_n);
+        const double gain = P.fpn_gain_sigma * gain_n;
+        x += gain * (x - L_nuc);
+        x += dLdT * P.fpn_sigma_k * offset_n + row_col[u] + row_col[W + v];
+        x += noise_radiance_ *
+             NormalAt(noise_key(static_cast<uint64_t>(exposure.frame_index), p, kTemporal));
+        x += drift;
+      }
+      raw[p] = std::clamp(std::round((x - L0) * G), 0.0, counts_max);
+    }
+  });
+
+  if (!relative) {
+    // Radiometric calibration: counts -> detector radiance -> flat field (1 / V) -> the
+    // blackbody temperature of that radiance.
+    FitF(&out->temperature_K, W, H);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    core::ParallelFor(static_cast<int64_t>(n_pix), 256, threads, [&](int64_t b, int64_t e) {
+      for (int64_t p = b; p < e; ++p) {
+        const int u = static_cast<int>(p % W), v = static_cast<int>(p / W);
+        out->counts.data()[p] = static_cast<uint16_t>(raw[p]);
+        if (raw[p] <= 0 || raw[p] >= counts_max) {
+          out->temperature_K.data()[p] = nan;
+          continue;
+        }
+        const double L = (raw[p] / G + L0) / Vignetting(u, v);
+        out->temperature_K.data()[p] = static_cast<float>(planck_.Temperature_K(L));
+      }
+    });
+  } else {
+    // Automatic gain/offset: the 1 % and 99 % points of the raw counts (smoothed over frames
+    // with agc_time_constant_s when a state is given) map linearly onto 10 % and 90 % of the
+    // output range. The map is increasing, so the order of temperatures is kept.
+    out->temperature_K = core::ImageF();
+    std::vector<double> sorted = raw;
+    const std::size_t i_lo = static_cast<std::size_t>(kAgcLowQuantile * (n_pix - 1));
+    const std::size_t i_hi = static_cast<std::size_t>(kAgcHighQuantile * (n_pix - 1));
+    std::nth_element(sorted.begin(), sorted.begin() + i_lo, sorted.end());
+    double lo = sorted[i_lo];
+    std::nth_element(sorted.begin(), sorted.begin() + i_hi, sorted.end());
+    double hi = sorted[i_hi];
+    if (state != nullptr) {
+      if (have_history && P.agc_time_constant_s > 0) {
+        const double a = 1 - std::exp(-dt / P.agc_time_constant_s);
+        lo = state->agc_lo + a * (lo - state->agc_lo);
+        hi = state->agc_hi + a * (hi - state->agc_hi);
+      }
+      state->agc_lo = lo;
+      state->agc_hi = hi;
+    }
+    const double span = std::max(hi - lo, kAgcMinSpan_K * dLdT * G);
+    for (std::size_t p = 0; p < n_pix; ++p) {
+      const double y =
+          counts_max * (kAgcOutLow + (kAgcOutHigh - kAgcOutLow) * (raw[p] - lo) / span);
+      out->counts.data()[p] = static_cast<uint16_t>(std::clamp(std::round(y), 0.0, counts_max));
+    }
+  }
+
+  if (stats != nullptr) {
+    stats->primary_rays = S.primary;
+    stats->reflection_rays = S.mirror_rays;
+    stats->rays = stats->primary_rays + stats->reflection_rays;
+    stats->edge_pixels = S.edges;
+    stats->pixels = n_pad;
+  }
+}
+
+core::ImageU16 ThermalCentiKelvin(const core::ThermalFrame& frame) {
+  core::ImageU16 ck(frame.width(), frame.height());
+  if (frame.mode != core::ThermalMode::kRadiometric || frame.temperature_K.empty()) return ck;
+  for (std::size_t i = 0; i < ck.size(); ++i) {
+    const double t = frame.temperature_K.data()[i];
+    ck.data()[i] =
+        std::isfinite(t) ? static_cast<uint16_t>(std::clamp(std::round(100 * t), 1.0, 65535.0)) : 0;
+  }
+  return ck;
+}
+
+core::ImageU8 ThermalPreview(const core::ThermalFrame& frame, double min_K, double max_K) {
+  const int W = frame.width(), H = frame.height();
+  TOFIR_CHECK(max_K > min_K);
+  const bool radiometric =
+      frame.mode == core::ThermalMode::kRadiometric && !frame.temperature_K.empty();
+  cv::Mat grey(H, W, CV_8UC1), valid(H, W, CV_8UC1);
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      double s = 0;
+      bool ok = true;
+      if (radiometric) {
+        const double t = frame.temperature_K.at(x, y);
+        ok = std::isfinite(t);
+        s = ok ? (t - min_K) / (max_K - min_K) : 0;
+      } else {
+        s = frame.counts.at(x, y) / static_cast<double>(frame.counts_max());
+      }
+      grey.at<uint8_t>(y, x) = static_cast<uint8_t>(std::lround(255 * std::clamp(s, 0.0, 1.0)));
+      valid.at<uint8_t>(y, x) = ok ? 1 : 0;
+    }
+  }
+  cv::Mat bgr;
+  cv::applyColorMap(grey, bgr, cv::COLORMAP_INFERNO);
+  core::ImageU8 rgb(W, H, 3);
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      if (!valid.at<uint8_t>(y, x)) continue;
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(y, x);
+      for (int k = 0; k < 3; ++k) rgb.at(x, y, k) = c[2 - k];
+    }
+  }
+  return rgb;
+}
+
+ThermalPngImages ThermalFrameToPngImages(const core::ThermalFrame& frame, double preview_min_K,
+                                         double preview_max_K) {
+  ThermalPngImages png;
+  png.centi_kelvin = ThermalCentiKelvin(frame);
+  png.counts = frame.counts;
+  png.preview = ThermalPreview(frame, preview_min_K, preview_max_K);
+  return png;
+}
+
+}  // namespace tofir::sensors

@@ -1,0 +1,516 @@
+// Tests of the thermal camera (FLIR A300) on analytic scenes built inline (issue 4): blackbody
+// and grey plates read their apparent temperatures, NETD noise, PSF energy conservation, mist
+// contrast against its LWIR transmittance, the mirror reflection of specular surfaces, the
+// bolometer lag, relative mode's order of temperatures, thread-count independence, adaptive
+// sampling against the 16-spp reference, surface temperature models and the PNG images.
+#include "sensor_models/thermal_camera.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "core/math.h"
+#include "scenes/mesh.h"
+#include "scenes/ray_scene.h"
+#include "scenes/world.h"
+#include "sensor_models/surface_temperature.h"
+
+namespace tofir::sensors {
+namespace {
+
+using core::MakeTransform;
+using core::Transform;
+using core::Vec3;
+
+constexpr double kC = 273.15;
+
+// The camera at the world origin looking along +x (OpenCV axes: z forward = world x).
+Transform CameraAtOrigin() {
+  Transform X = Transform::Identity();
+  X.linear() = core::R_BodyCamera();
+  return X;
+}
+
+class NoMotion : public scenes::PoseSource {
+ public:
+  scenes::WorldPose PoseAt(double t) const override {
+    scenes::WorldPose p;
+    p.time_s = t;
+    return p;
+  }
+};
+
+scenes::World MakeWorld(double air_K = 293.15) {
+  scenes::World w;
+  w.type = "primitives";
+  w.seed = 11;
+  w.air_temperature_K = air_K;
+  w.rock_temperature_K = air_K;
+  return w;
+}
+
+// A material at a fixed temperature; returns its id.
+int AddMaterial(scenes::World* w, double emissivity, double temperature_K, double specularity = 0,
+                double variation_K = 0) {
+  scenes::Material m;
+  m.name = "m" + std::to_string(w->materials.size());
+  m.emissivity = emissivity;
+  m.specularity_lwir = specularity;
+  m.temperature_source = scenes::TemperatureSource::kFixed;
+  m.temperature_K = temperature_K;
+  m.variation_K = variation_K;
+  m.semantic_class = scenes::SemanticClass::kWall;
+  return w->materials.Add(m);
+}
+
+void AddBox(scenes::World* w, const Vec3& size, const Vec3& centre, int material, uint16_t id,
+            const Vec3& rpy_deg = Vec3::Zero()) {
+  scenes::StaticObject s;
+  s.name = "box" + std::to_string(id);
+  s.mesh = scenes::MakeBox(size);
+  s.mesh.Transform(MakeTransform(centre, rpy_deg));
+  s.material = material;
+  s.instance_id = id;
+  w->statics.push_back(std::move(s));
+}
+
+// A wall whose front face is the plane x = distance, covering the whole field of view.
+void AddWall(scenes::World* w, double distance, int material, uint16_t id = 1) {
+  AddBox(w, Vec3(0.1, 60, 60), Vec3(distance + 0.05, 0, 0), material, id);
+}
+
+ThermalParameters Quiet() {
+  ThermalParameters p;
+  p.noise = false;
+  return p;
+}
+
+struct Rendered {
+  core::ThermalFrame frame;
+  ThermalRenderStats stats;
+  double ms = 0;
+};
+
+Rendered RenderWorld(const scenes::World& world, const ThermalParameters& params,
+                     ParticipatingMedium medium = {}, int threads = 2, int64_t frame_index = 0,
+                     double time_s = 0, ThermalState* state = nullptr) {
+  scenes::RayScene scene(world);
+  ThermalCamera cam(params, std::move(medium));
+  Rendered r;
+  ThermalExposure exposure;
+  exposure.time_s = time_s;
+  exposure.frame_index = frame_index;
+  exposure.seed = 5;
+  const auto t0 = std::chrono::steady_clock::now();
+  cam.Render(
+      world, &scene, NoMotion(), [](const scenes::WorldPose&) { return CameraAtOrigin(); },
+      exposure, threads, &r.frame, state, &r.stats);
+  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / v.size();
+}
+
+double StdDev(const std::vector<double>& v) {
+  const double m = Mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+// 1. A blackbody plate at 310.15 K reads 310.15 +- 0.05 K on every pixel (noise off). What is
+// left is the ADC step (97 counts per K at 30 C: +-5 mK) and the table inverse (< 1e-9 K).
+TEST(ThermalCameraTest, BlackbodyPlateReadsItsTemperature) {
+  scenes::World world = MakeWorld();
+  AddWall(&world, 3.0, AddMaterial(&world, 1.0, 310.15));
+  const Rendered r = RenderWorld(world, Quiet());
+  ASSERT_EQ(r.frame.width(), 320);
+  ASSERT_EQ(r.frame.height(), 240);
+  double worst = 0;
+  for (float t : r.frame.temperature_K.values()) worst = std::max(worst, std::abs(t - 310.15));
+  EXPECT_LT(worst, 0.05);
+  EXPECT_LT(worst, 0.006);  // the ADC half step
+  // A smooth wall needs only the footprint corners.
+  EXPECT_EQ(r.stats.edge_pixels, 0);
+  EXPECT_EQ(r.stats.primary_rays,
+            static_cast<int64_t>(r.stats.pixels) + (320 + 2 * 3) + (240 + 2 * 3) + 1);
+}
+
+// 2. DESIGN.md: emissivity 0.9 at 37 C reflecting 20 C surroundings reads 35.42 C apparent.
+TEST(ThermalCameraTest, GreyPlateReadsApparentTemperature) {
+  scenes::World world = MakeWorld(kC + 20);
+  AddWall(&world, 3.0, AddMaterial(&world, 0.9, kC + 37));
+  const Rendered r = RenderWorld(world, Quiet());
+  for (float t : r.frame.temperature_K.values()) ASSERT_NEAR(t - kC, 35.42, 0.05);
+}
+
+// 3. A uniform 30 C scene: the temporal noise (from the difference of two frames, which removes
+// the fixed pattern) is the NETD within 10 %, in the image centre where vignetting costs < 2.5 %
+// of the signal (the flat field then raises the noise by < 2.5 %). The estimate of sigma from
+// 19200 pixel differences has a relative error of 0.5 %.
+TEST(ThermalCameraTest, UniformSceneNoiseMatchesNetd) {
+  scenes::World world = MakeWorld(kC + 30);
+  AddWall(&world, 3.0, AddMaterial(&world, 1.0, kC + 30));
+  ThermalParameters p;
+  const Rendered a = RenderWorld(world, p, {}, 2, 0);
+  const Rendered b = RenderWorld(world, p, {}, 2, 1);
+  std::vector<double> diff, first;
+  for (int v = 60; v < 180; ++v) {
+    for (int u = 80; u < 240; ++u) {
+      diff.push_back(a.frame.temperature_K.at(u, v) - b.frame.temperature_K.at(u, v));
+      first.push_back(a.frame.temperature_K.at(u, v));
+    }
+  }
+  const double sigma = StdDev(diff) / std::sqrt(2.0);
+  EXPECT_NEAR(sigma / p.netd_k, 1.0, 0.1) << sigma;
+  // One frame's spatial scatter adds the fixed pattern: sqrt(50^2 + 20^2 + 2 * 10^2) mK.
+  const double spatial = StdDev(first);
+  EXPECT_NEAR(spatial, std::sqrt(0.05 * 0.05 + 0.02 * 0.02 + 2 * 0.01 * 0.01), 0.006);
+  // The mean stays at 30 C (noise is zero-mean).
+  EXPECT_NEAR(Mean(first) - kC, 30.0, 0.01);
+}
+
+// 4. The PSF conserves energy: normalised taps, a blurred delta keeps its sum and centroid and
+// gets variance sigma^2 (less the 3-sigma truncation, 0.1 %); and in the rendered image the
+// excess radiance of a small hot plate is the same with and without extra blur.
+TEST(ThermalCameraTest, PsfConservesEnergy) {
+  // Taps integrate the Gaussian over each pixel, so a delta gets variance sigma^2 + 1/12 (less
+  // the truncation at r + 1/2 px: 1.3 % at sigma 2, where r + 1/2 = 3.25 sigma).
+  for (double sigma : {0.3, 0.735, 2.0}) {
+    const std::vector<double> k = GaussianKernel(sigma);
+    double sum = 0;
+    for (double x : k) sum += x;
+    EXPECT_NEAR(sum, 1.0, 1e-14);
+    const int r = static_cast<int>(k.size()) / 2, n = 41;
+    std::vector<double> in(static_cast<std::size_t>(n) * n, 0.0), out;
+    in[20 * n + 20] = 1.0;
+    ConvolveValid(in, n, n, k, &out);
+    const int w = n - 2 * r;
+    double s = 0, mx = 0, var = 0;
+    for (int y = 0; y < w; ++y) {
+      for (int x = 0; x < w; ++x) {
+        s += out[y * w + x];
+        mx += out[y * w + x] * (x + r);
+        var += out[y * w + x] * (x + r - 20) * (x + r - 20);
+      }
+    }
+    EXPECT_NEAR(s, 1.0, 1e-14);
+    EXPECT_NEAR(mx, 20.0, 1e-12);
+    // (Sheppard's 1/12 holds from sigma ~ 0.7 px; below, the pixel grid dominates.)
+    if (sigma > 0.7) {
+      EXPECT_NEAR(var / (sigma * sigma + 1.0 / 12), 1.0, 0.015) << sigma;
+    }
+  }
+
+  scenes::World world = MakeWorld(kC + 20);
+  AddWall(&world, 5.0, AddMaterial(&world, 1.0, kC + 20));
+  AddBox(&world, Vec3(0.02, 0.2, 0.2), Vec3(4.99, 0, 0), AddMaterial(&world, 1.0, kC + 40), 2);
+  ThermalParameters sharp = Quiet(), blurred = Quiet();
+  sharp.psf_sigma_px = 0;
+  blurred.psf_sigma_px = 2.0;
+  sharp.vignetting = blurred.vignetting = 0;
+  const Rendered a = RenderWorld(world, sharp), b = RenderWorld(world, blurred);
+  const PlanckTable planck(7.5, 13.0);
+  // The background as each frame reads it (its ADC rounding is the same on every background
+  // pixel, so it must not be summed 77 k times).
+  const double bg_a = planck.Radiance(a.frame.temperature_K.at(5, 5));
+  const double bg_b = planck.Radiance(b.frame.temperature_K.at(5, 5));
+  double ea = 0, eb = 0, peak_a = 0, peak_b = 0;
+  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
+    ea += planck.Radiance(a.frame.temperature_K.data()[i]) - bg_a;
+    eb += planck.Radiance(b.frame.temperature_K.data()[i]) - bg_b;
+    peak_a = std::max(peak_a, static_cast<double>(a.frame.temperature_K.data()[i]));
+    peak_b = std::max(peak_b, static_cast<double>(b.frame.temperature_K.data()[i]));
+  }
+  // The plate covers 28.9 x 28.9 px; the ADC rounding of the blurred edge pixels (+-0.0045 each)
+  // leaves < 0.1 %.
+  EXPECT_NEAR(eb / ea, 1.0, 0.005);
+  EXPECT_GT(ea, 0);
+  // Blur spreads the edges but the plate's centre stays at 40 C in both.
+  EXPECT_NEAR(peak_a - kC, 40.0, 0.01);
+  EXPECT_NEAR(peak_b - kC, 40.0, 0.01);
+}
+
+// 5. Mist: the contrast between two blackbody plates at 10 m falls by the LWIR transmittance
+// tau = exp(-alpha_lwir 10 m), and each reads tau L(T) + (1 - tau) L(T_air).
+TEST(ThermalCameraTest, MistLowersContrastAsItsTransmittance) {
+  scenes::World world = MakeWorld(kC + 20);
+  AddBox(&world, Vec3(0.1, 30, 60), Vec3(10.05, 15, 0), AddMaterial(&world, 1.0, kC + 40), 1);
+  AddBox(&world, Vec3(0.1, 30, 60), Vec3(10.05, -15, 0), AddMaterial(&world, 1.0, kC + 30), 2);
+  ParticipatingMedium mist;
+  mist.AddHomogeneous(MediumType::kMist, 30.0);
+  const double alpha = mist.homogeneous_coefficients().alpha_lwir_per_m;
+  const Rendered clear = RenderWorld(world, Quiet());
+  const Rendered misty = RenderWorld(world, Quiet(), mist);
+  const PlanckTable planck(7.5, 13.0);
+  // Pixel columns 60 (left, world +y, 40 C) and 260 (right, 30 C) on the centre row: both are
+  // 10 m / dir_z away.
+  const ThermalParameters p = Quiet();
+  auto contrast = [&](const core::ThermalFrame& f) {
+    return planck.Radiance(f.temperature_K.at(60, 120)) -
+           planck.Radiance(f.temperature_K.at(260, 120));
+  };
+  const double r60 = 10.0 / p.intrinsics.RayDirection(core::Vec2(60, 120)).z();
+  const double tau = std::exp(-alpha * r60);
+  EXPECT_NEAR(contrast(misty.frame) / contrast(clear.frame), tau, 0.003) << tau;
+  EXPECT_LT(tau, 0.6);
+  const double expect_L = tau * planck.Radiance(kC + 40) + (1 - tau) * planck.Radiance(kC + 20);
+  EXPECT_NEAR(misty.frame.temperature_K.at(60, 120), planck.Temperature_K(expect_L), 0.01);
+}
+
+// 6. A polished aluminium plate (emissivity 0.07, 90 % mirror-like) shows the reflection of a hot
+// wall behind the camera: L = eps L(T_plate) + (1 - eps) (s L(T_hot) + (1 - s) L(T_air)).
+TEST(ThermalCameraTest, SpecularSurfaceShowsReflection) {
+  scenes::World world = MakeWorld(kC + 20);
+  AddWall(&world, 3.0, AddMaterial(&world, 0.07, kC + 20, 0.9));
+  AddBox(&world, Vec3(0.1, 60, 60), Vec3(-1.05, 0, 0), AddMaterial(&world, 1.0, kC + 34), 2);
+  const Rendered r = RenderWorld(world, Quiet());
+  const PlanckTable planck(7.5, 13.0);
+  const double L = 0.07 * planck.Radiance(kC + 20) +
+                   0.93 * (0.9 * planck.Radiance(kC + 34) + 0.1 * planck.Radiance(kC + 20));
+  EXPECT_NEAR(r.frame.temperature_K.at(160, 120), planck.Temperature_K(L), 0.01);
+  EXPECT_GT(r.frame.temperature_K.at(160, 120) - kC, 31.0);  // the "person" appears in the mirror
+  EXPECT_GT(r.stats.reflection_rays, 0);
+  // A diffuse (s = 0) plate of the same emissivity reads the surroundings instead.
+  scenes::World diffuse = MakeWorld(kC + 20);
+  AddWall(&diffuse, 3.0, AddMaterial(&diffuse, 0.07, kC + 20, 0.0));
+  AddBox(&diffuse, Vec3(0.1, 60, 60), Vec3(-1.05, 0, 0), AddMaterial(&diffuse, 1.0, kC + 34), 2);
+  EXPECT_NEAR(RenderWorld(diffuse, Quiet()).frame.temperature_K.at(160, 120) - kC, 20.0, 0.01);
+}
+
+// 7. Bolometer lag: a step from 20 C to 40 C between frames 1/30 s apart leaves
+// exp(-dt / tau) of the old radiance (first-order detector, tau = 12 ms).
+TEST(ThermalCameraTest, BolometerTimeConstantLagsTheScene) {
+  scenes::World cold = MakeWorld(kC + 20), hot = MakeWorld(kC + 20);
+  AddWall(&cold, 3.0, AddMaterial(&cold, 1.0, kC + 20));
+  AddWall(&hot, 3.0, AddMaterial(&hot, 1.0, kC + 40));
+  ThermalParameters p = Quiet();
+  ThermalState state;
+  RenderWorld(cold, p, {}, 2, 0, 0.0, &state);
+  const Rendered r = RenderWorld(hot, p, {}, 2, 1, 1.0 / 30, &state);
+  const PlanckTable planck(7.5, 13.0);
+  const double a = std::exp(-(1.0 / 30) / p.time_constant_s);
+  const double L =
+      planck.Radiance(kC + 40) + (planck.Radiance(kC + 20) - planck.Radiance(kC + 40)) * a;
+  EXPECT_NEAR(r.frame.temperature_K.at(160, 120), planck.Temperature_K(L), 0.01);
+  EXPECT_LT(r.frame.temperature_K.at(160, 120) - kC, 39.0);
+  // Without history the detector is settled.
+  EXPECT_NEAR(RenderWorld(hot, p).frame.temperature_K.at(160, 120) - kC, 40.0, 0.01);
+}
+
+// 8. Relative mode: four plates at 10, 20, 30, 40 C give increasing counts (noise on), no
+// temperature image, and no absolute scale: the 30 C plate's counts change when a hot object
+// enters the view (the AGC re-stretches).
+TEST(ThermalCameraTest, RelativeModeKeepsTheOrderOfTemperatures) {
+  auto scene = [](bool with_hot) {
+    scenes::World w = MakeWorld(kC + 20);
+    const double temps[4] = {10, 20, 30, 40};
+    for (int i = 0; i < 4; ++i) {
+      // Strips of the image from left (world +y) to right.
+      AddBox(&w, Vec3(0.1, 0.5, 60), Vec3(5.05, 0.75 - 0.5 * i, 0),
+             AddMaterial(&w, 1.0, kC + temps[i]), static_cast<uint16_t>(i + 1));
+    }
+    if (with_hot)
+      AddBox(&w, Vec3(0.1, 0.3, 0.3), Vec3(4.5, 0, 0.6), AddMaterial(&w, 1.0, kC + 90), 9);
+    return w;
+  };
+  ThermalParameters p;
+  p.output_mode = core::ThermalMode::kRelative;
+  const Rendered r = RenderWorld(scene(false), p, {}, 2, 0, 12.0);
+  EXPECT_TRUE(r.frame.temperature_K.empty());
+  const int columns[4] = {30, 120, 200, 290};
+  double last = -1;
+  for (int c : columns) {
+    std::vector<double> v;
+    for (int y = 100; y < 140; ++y) v.push_back(r.frame.counts.at(c, y));
+    EXPECT_GT(Mean(v), last + 100);  // a 10 K step is >> the noise in counts
+    last = Mean(v);
+  }
+  // Noise off: every pixel of a warmer plate has more counts than every pixel of a colder one.
+  ThermalParameters q = p;
+  q.noise = false;
+  const Rendered s = RenderWorld(scene(false), q);
+  for (int i = 0; i + 1 < 4; ++i) {
+    EXPECT_LT(s.frame.counts.at(columns[i], 30), s.frame.counts.at(columns[i + 1], 200));
+  }
+  const Rendered h = RenderWorld(scene(true), q);
+  EXPECT_GT(std::abs(h.frame.counts.at(200, 200) - s.frame.counts.at(200, 200)), 500);
+  EXPECT_LT(h.frame.counts.at(200, 200), h.frame.counts.at(160, 24));  // 30 C < 90 C
+}
+
+// A scene with edges, texture, a mirror and mist: the test bed for determinism and sampling.
+scenes::World BusyWorld() {
+  scenes::World w = MakeWorld(kC + 22);
+  AddWall(&w, 8.0, AddMaterial(&w, 0.93, kC + 24, 0, 0.8));
+  // A slanted floor (plane z = -1.2 tilted) with texture.
+  AddBox(&w, Vec3(20, 20, 0.1), Vec3(8, 0, -1.25), AddMaterial(&w, 0.95, kC + 21, 0, 0.4), 2,
+         Vec3(0, -3, 0));
+  // A "person": torso box at 4 m, head box.
+  const int skin = AddMaterial(&w, 0.98, kC + 33.5, 0, 0.5);
+  AddBox(&w, Vec3(0.3, 0.5, 0.7), Vec3(4.0, 0.4, -0.3), AddMaterial(&w, 0.9, kC + 28, 0, 0.4), 3);
+  AddBox(&w, Vec3(0.2, 0.2, 0.25), Vec3(4.0, 0.4, 0.2), skin, 4);
+  // A tilted polished aluminium plate mirroring the person.
+  AddBox(&w, Vec3(0.02, 1.0, 0.8), Vec3(5.0, -0.8, 0), AddMaterial(&w, 0.07, kC + 22, 0.9), 5,
+         Vec3(0, 0, -25));
+  // A hot pipe.
+  AddBox(&w, Vec3(0.1, 3, 0.1), Vec3(6.0, 0, 1.0), AddMaterial(&w, 0.9, kC + 60, 0, 2.0), 6,
+         Vec3(10, 0, 0));
+  return w;
+}
+
+// 9. 1 and 2 threads give byte-identical frames (noise, mist and mirror rays included).
+TEST(ThermalCameraTest, ThreadCountDoesNotChangeTheFrame) {
+  const scenes::World world = BusyWorld();
+  ParticipatingMedium mist;
+  mist.AddPuff(MediumType::kMist, 5.0, Vec3(4, -0.5, 0), 1.0);
+  for (core::ThermalMode mode : {core::ThermalMode::kRadiometric, core::ThermalMode::kRelative}) {
+    ThermalParameters p;
+    p.output_mode = mode;
+    const Rendered a = RenderWorld(world, p, mist, 1, 3, 0.1);
+    const Rendered b = RenderWorld(world, p, mist, 2, 3, 0.1);
+    EXPECT_EQ(0, std::memcmp(a.frame.counts.data(), b.frame.counts.data(),
+                             a.frame.counts.size() * sizeof(uint16_t)));
+    EXPECT_EQ(a.frame.temperature_K.size(), b.frame.temperature_K.size());
+    if (!a.frame.temperature_K.empty()) {
+      EXPECT_EQ(0, std::memcmp(a.frame.temperature_K.data(), b.frame.temperature_K.data(),
+                               a.frame.temperature_K.size() * sizeof(float)));
+    }
+  }
+}
+
+// 10. Adaptive sampling matches the 16-spp reference (brute force, noise off). Supersampled
+// pixels trace the identical rays; smooth pixels differ by the corner mean against the 16-point
+// mean of one surface, bounded by the smoothness rule's radiance span of NETD/4 (x 1.1 below
+// 30 C, where dL/dT is smaller), plus one ADC step of 10 mK: tolerance NETD/2 = 25 mK per pixel.
+TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixel) {
+  const scenes::World world = BusyWorld();
+  ThermalParameters adaptive = Quiet(), brute = Quiet();
+  brute.sampling = ThermalSampling::kBruteForce;
+  const Rendered a = RenderWorld(world, adaptive), b = RenderWorld(world, brute);
+  double worst = 0, sum = 0;
+  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
+    const double d = std::abs(a.frame.temperature_K.data()[i] - b.frame.temperature_K.data()[i]);
+    worst = std::max(worst, d);
+    sum += d;
+  }
+  EXPECT_LT(worst, 0.5 * adaptive.netd_k);
+  EXPECT_LT(sum / a.frame.temperature_K.size(), 0.002);
+  // And it needs a fraction of the rays.
+  EXPECT_LT(a.stats.rays, b.stats.rays / 3);
+  std::printf(
+      "adaptive: %lld rays (%lld edge pixels, %lld mirror rays), %.1f ms; brute force: "
+      "%lld rays, %.1f ms; max |dT| %.4f K, mean %.5f K\n",
+      static_cast<long long>(a.stats.rays), static_cast<long long>(a.stats.edge_pixels),
+      static_cast<long long>(a.stats.reflection_rays), a.ms, static_cast<long long>(b.stats.rays),
+      b.ms, worst, sum / a.frame.temperature_K.size());
+}
+
+// 11. Timing of a simple scene (a wall and a box, noise on) on 2 threads, for the record.
+TEST(ThermalCameraTest, SimpleSceneTiming) {
+  scenes::World world = MakeWorld(kC + 20);
+  AddWall(&world, 6.0, AddMaterial(&world, 0.93, kC + 22, 0, 0.8));
+  AddBox(&world, Vec3(0.4, 0.5, 1.7), Vec3(4.0, 0, -0.3), AddMaterial(&world, 0.98, kC + 33), 2);
+  scenes::RayScene scene(world);
+  ThermalCamera cam{ThermalParameters()};
+  core::ThermalFrame frame;
+  ThermalRenderStats stats;
+  ThermalExposure e;
+  const auto pose = [](const scenes::WorldPose&) { return CameraAtOrigin(); };
+  cam.Render(world, &scene, NoMotion(), pose, e, 2, &frame, nullptr, &stats);  // warm up
+  const int n = 10;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) {
+    e.frame_index = i;
+    cam.Render(world, &scene, NoMotion(), pose, e, 2, &frame, nullptr, &stats);
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
+  std::printf(
+      "thermal 320x240, simple scene, 2 threads: %.2f ms/frame, %lld rays/frame "
+      "(%lld edge pixels)\n",
+      ms, static_cast<long long>(stats.rays), static_cast<long long>(stats.edge_pixels));
+  EXPECT_GT(stats.rays, 0);
+}
+
+// 12. Surface temperature models: skin 33-34 C from air temperature, clothing by insulation,
+// rock and air sources, and bounded deterministic variation.
+TEST(SurfaceTemperatureTest, ModelsAndVariation) {
+  EXPECT_NEAR(SkinTemperature_K(kC + 10) - kC, 33.0, 1e-12);
+  EXPECT_NEAR(SkinTemperature_K(kC + 22.5) - kC, 33.5, 1e-12);
+  EXPECT_NEAR(SkinTemperature_K(kC + 35) - kC, 34.0, 1e-12);
+  EXPECT_NEAR(ClothingTemperature_K(kC + 33.5, kC + 20, 0.5) - kC, 26.75, 1e-12);
+  scenes::Material m;
+  m.temperature_source = scenes::TemperatureSource::kClothing;
+  m.insulation = 1.0;
+  m.offset_K = 0.5;
+  EXPECT_NEAR(BaseTemperature_K(m, kC + 20, kC + 27), kC + 20.5, 1e-12);
+  m.temperature_source = scenes::TemperatureSource::kRock;
+  EXPECT_NEAR(BaseTemperature_K(m, kC + 20, kC + 27), kC + 27.5, 1e-12);
+  m.temperature_source = scenes::TemperatureSource::kSkin;
+  m.offset_K = 0;
+  EXPECT_NEAR(BaseTemperature_K(m, kC + 20, kC + 27), SkinTemperature_K(kC + 20), 1e-12);
+
+  // Noise: within [-1, 1], zero-mean over a large area, spread over most of the range, and
+  // continuous (neighbouring points 1 mm apart differ by < 1 %).
+  double lo = 1, hi = -1, sum = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 p(0.037 * i, 0.011 * (i % 97), -0.023 * (i % 31));
+    const double x = TemperatureNoise(p, 42);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+    sum += x;
+    EXPECT_LT(std::abs(TemperatureNoise(p + Vec3(1e-3, 0, 0), 42) - x), 0.01);
+  }
+  EXPECT_GE(lo, -1.0);
+  EXPECT_LE(hi, 1.0);
+  EXPECT_LT(lo, -0.5);
+  EXPECT_GT(hi, 0.5);
+  EXPECT_NEAR(sum / n, 0.0, 0.05);
+  EXPECT_EQ(TemperatureNoise(Vec3(1, 2, 3), 42), TemperatureNoise(Vec3(1, 2, 3), 42));
+  EXPECT_NE(TemperatureNoise(Vec3(1, 2, 3), 42), TemperatureNoise(Vec3(1, 2, 3), 43));
+}
+
+// 13. The PNG images and the preset.
+TEST(ThermalCameraTest, PngImagesAndPreset) {
+  scenes::World world = MakeWorld(kC + 20);
+  AddWall(&world, 3.0, AddMaterial(&world, 1.0, kC + 20));
+  AddBox(&world, Vec3(0.02, 0.5, 0.5), Vec3(2.9, 0, 0), AddMaterial(&world, 1.0, kC + 36), 2);
+  const Rendered r = RenderWorld(world, Quiet());
+  const ThermalPngImages png = ThermalFrameToPngImages(r.frame);
+  EXPECT_EQ(png.centi_kelvin.at(160, 120),
+            static_cast<uint16_t>(std::lround(100 * r.frame.temperature_K.at(160, 120))));
+  EXPECT_NEAR(png.centi_kelvin.at(5, 5), 29315, 1);
+  EXPECT_EQ(png.counts.at(7, 9), r.frame.counts.at(7, 9));
+  ASSERT_EQ(png.preview.channels(), 3);
+  // Inferno: hotter is brighter.
+  auto luma = [&](int u, int v) {
+    return png.preview.at(u, v, 0) + png.preview.at(u, v, 1) + png.preview.at(u, v, 2);
+  };
+  EXPECT_GT(luma(160, 120), luma(5, 5) + 200);
+
+  const ThermalParameters p = ThermalParameters::FromPreset(LoadSensorPreset("flir_a300"));
+  EXPECT_EQ(p.intrinsics.width, 320);
+  EXPECT_NEAR(p.intrinsics.fx, 721.7, 0.1);
+  EXPECT_EQ(p.adc_bits, 14);
+  EXPECT_EQ(p.range_k[1], 393.15);
+  EXPECT_EQ(p.sampling, ThermalSampling::kAdaptive);
+  const ThermalCamera cam(p);
+  EXPECT_NEAR(cam.DiffractionSigma_px(), 0.42 * 10.25 * 1.3 / 25, 1e-12);
+  EXPECT_NEAR(cam.PsfSigma_px(), std::hypot(0.224, 0.7), 0.001);
+  EXPECT_EQ(cam.margin_px(), 3);
+  EXPECT_NEAR(cam.Vignetting(0, 0), 0.9, 1e-12);
+  EXPECT_NEAR(cam.Vignetting(160, 120), 1.0, 1e-4);
+}
+
+}  // namespace
+}  // namespace tofir::sensors
