@@ -93,8 +93,8 @@ int Demo(const CommandOptions& options) {
   if (ec) throw core::Error(core::Location{out, 0, 0}, "cannot create folder: " + ec.message());
 
   for (std::size_t f = 0; f < times.size(); ++f) {
-    char frame_name[16];
-    std::snprintf(frame_name, sizeof(frame_name), "%06zu", f);
+    char frame_name[32];
+    std::snprintf(frame_name, sizeof(frame_name), "%06d", static_cast<int>(f));
     std::fprintf(stderr, "demo: frame %zu/%zu (t = %.2f s)\n", f + 1, times.size(), times[f]);
     std::vector<sensors::GroundTruthImages> gt;
     session.WriteFrame(times[f], static_cast<int>(f),

@@ -70,7 +70,7 @@ class MaterialLibrary {
   // Index of a material by name; throws core::Error listing the known names when missing.
   int Id(const std::string& name) const;
   int Find(const std::string& name) const;  // -1 when missing
-  int Add(const Material& m);  // returns its id; replaces a material of the same name
+  int Add(const Material& m);               // returns its id; replaces a material of the same name
   const Material& operator[](int id) const { return materials_.at(id); }
   int size() const { return static_cast<int>(materials_.size()); }
   const std::vector<Material>& all() const { return materials_; }

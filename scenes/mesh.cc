@@ -18,7 +18,8 @@ void TriangleMesh::Append(const TriangleMesh& other, const core::Transform& X) {
   vertices.reserve(vertices.size() + other.vertices.size());
   for (const Vec3f& v : other.vertices) vertices.push_back((X * v.cast<double>()).cast<float>());
   triangles.reserve(triangles.size() + other.triangles.size());
-  for (const auto& t : other.triangles) triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  for (const auto& t : other.triangles)
+    triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
 }
 
 void TriangleMesh::Transform(const core::Transform& X) {
@@ -74,9 +75,9 @@ TriangleMesh Revolve(const std::vector<std::pair<double, double>>& profile, int 
   for (int i = 1; i + 1 < n; ++i) {
     for (int s = 0; s < segments; ++s) {
       const double a = 2 * core::kPi * s / segments;
-      m.vertices.push_back(Vec3(profile[i].first * std::cos(a), profile[i].first * std::sin(a),
-                                profile[i].second)
-                               .cast<float>());
+      m.vertices.push_back(
+          Vec3(profile[i].first * std::cos(a), profile[i].first * std::sin(a), profile[i].second)
+              .cast<float>());
     }
   }
   const uint32_t top = static_cast<uint32_t>(m.vertices.size());

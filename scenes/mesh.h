@@ -24,7 +24,7 @@ struct Bounds {
 };
 
 struct TriangleMesh {
-  std::vector<core::Vec3f> vertices;                // metres, in the mesh's own frame
+  std::vector<core::Vec3f> vertices;               // metres, in the mesh's own frame
   std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from outside
 
   std::size_t TriangleCount() const { return triangles.size(); }

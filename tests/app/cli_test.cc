@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 std::string Tofir() { return TOFIR_CLI; }
 std::string Asset(const std::string& p) { return std::string(TOFIR_SOURCE_DIR) + "/assets/" + p; }
 
-int Run(const std::string& args, std::string* output) {
+int RunTofir(const std::string& args, std::string* output) {
   return testing::RunCommand(Tofir() + " " + args, output);
 }
 
@@ -43,22 +43,22 @@ std::string ReadFile(const fs::path& p) {
 
 TEST(Cli, HelpOnEverySubcommand) {
   std::string out;
-  EXPECT_EQ(Run("--help", &out), 0);
+  EXPECT_EQ(RunTofir("--help", &out), 0);
   for (const char* command : {"validate", "render", "export-gltf", "info", "demo"}) {
     EXPECT_NE(out.find(command), std::string::npos) << command;
     std::string sub;
-    EXPECT_EQ(Run(std::string(command) + " --help", &sub), 0) << command;
+    EXPECT_EQ(RunTofir(std::string(command) + " --help", &sub), 0) << command;
     EXPECT_NE(sub.find("Usage"), std::string::npos) << sub;
   }
 }
 
 TEST(Cli, UsageErrorsAreOneLineWithExitCode2) {
   std::string out;
-  EXPECT_EQ(Run("render --no-such-flag --out x", &out), 2);
+  EXPECT_EQ(RunTofir("render --no-such-flag --out x", &out), 2);
   EXPECT_EQ(CountLines(out), 1) << out;
-  EXPECT_EQ(Run("render", &out), 2);  // --out is required
+  EXPECT_EQ(RunTofir("render", &out), 2);  // --out is required
   EXPECT_EQ(CountLines(out), 1) << out;
-  EXPECT_EQ(Run("frobnicate", &out), 2);
+  EXPECT_EQ(RunTofir("frobnicate", &out), 2);
   EXPECT_EQ(CountLines(out), 1) << out;
 }
 
@@ -67,13 +67,13 @@ TEST(Cli, BadScenarioNamesFileLineColumnAndKey) {
   const fs::path bad = dir / "bad.yaml";
   std::ofstream(bad) << "name: bad\nworld:\n  type: mine_tunnel\n  lenght_m: 50\n";
   std::string out;
-  EXPECT_EQ(Run("validate " + bad.string(), &out), 2);
+  EXPECT_EQ(RunTofir("validate " + bad.string(), &out), 2);
   EXPECT_EQ(CountLines(out), 1) << out;
   EXPECT_NE(out.find(bad.string() + ":4:3:"), std::string::npos) << out;
   EXPECT_NE(out.find("world.lenght_m"), std::string::npos) << out;
   EXPECT_NE(out.find("length_m"), std::string::npos) << out;  // the suggestion
 
-  EXPECT_EQ(Run("validate " + (dir / "missing.yaml").string(), &out), 2);
+  EXPECT_EQ(RunTofir("validate " + (dir / "missing.yaml").string(), &out), 2);
   EXPECT_EQ(CountLines(out), 1) << out;
 }
 
@@ -81,13 +81,13 @@ TEST(Cli, ValidateShippedScenarios) {
   for (const char* s :
        {"mine_default.yaml", "mine_drill_mist.yaml", "office.yaml", "wall_2m.yaml"}) {
     std::string out;
-    EXPECT_EQ(Run("validate " + Asset(std::string("scenarios/") + s), &out), 0) << s << out;
+    EXPECT_EQ(RunTofir("validate " + Asset(std::string("scenarios/") + s), &out), 0) << s << out;
   }
 }
 
 TEST(Cli, InfoListsPresetsWorldsAndMaterials) {
   std::string out;
-  ASSERT_EQ(Run("info", &out), 0) << out;
+  ASSERT_EQ(RunTofir("info", &out), 0) << out;
   for (const char* word : {"sr4000", "flir_a300", "kinect_v1", "mine_tunnel", "office",
                            "primitives", "skin", "concrete"}) {
     EXPECT_NE(out.find(word), std::string::npos) << word;
@@ -98,7 +98,7 @@ TEST(Cli, InfoListsPresetsWorldsAndMaterials) {
 TEST(Cli, RenderWritesExactlyTheFrameFiles) {
   const fs::path dir = testing::TempDir("cli_render_default");
   std::string out;
-  ASSERT_EQ(Run("render --time 1.5 --out " + dir.string(), &out), 0) << out;
+  ASSERT_EQ(RunTofir("render --time 1.5 --out " + dir.string(), &out), 0) << out;
   std::set<std::string> expected = {"labels.json", "calibration.yaml"};
   for (const char* sensor : {"tof", "thermal", "kinect"}) {
     for (const char* product : {"depth_mm", "distance_mm", "instance", "class"}) {
@@ -122,9 +122,9 @@ TEST(Cli, RenderIsIdenticalAcrossThreadCounts) {
   const fs::path b = testing::TempDir("cli_threads_2");
   const std::string scenario = Asset("scenarios/mine_drill_mist.yaml");
   std::string out;
-  ASSERT_EQ(Run("render " + scenario + " --time 0.5 --threads 1 --out " + a.string(), &out), 0)
+  ASSERT_EQ(RunTofir("render " + scenario + " --time 0.5 --threads 1 --out " + a.string(), &out), 0)
       << out;
-  ASSERT_EQ(Run("render " + scenario + " --time 0.5 --threads 2 --out " + b.string(), &out), 0)
+  ASSERT_EQ(RunTofir("render " + scenario + " --time 0.5 --threads 2 --out " + b.string(), &out), 0)
       << out;
   const std::set<std::string> files = ListFiles(a);
   ASSERT_EQ(files, ListFiles(b));
@@ -135,7 +135,8 @@ TEST(Cli, RenderIsIdenticalAcrossThreadCounts) {
 TEST(Cli, RenderedImagesReadWithPythonOpenCv) {
   const fs::path dir = testing::TempDir("cli_render_python");
   std::string out;
-  ASSERT_EQ(Run("render " + Asset("scenarios/wall_2m.yaml") + " --out " + dir.string(), &out), 0)
+  ASSERT_EQ(RunTofir("render " + Asset("scenarios/wall_2m.yaml") + " --out " + dir.string(), &out),
+            0)
       << out;
   const std::string script =
       "import cv2, sys\n"
@@ -162,7 +163,8 @@ TEST(Cli, UnwritableOutputIsAnErrorWithoutPartialFiles) {
   std::ofstream(blocker) << "not a folder";
   std::string out;
   EXPECT_EQ(
-      Run("render " + Asset("scenarios/wall_2m.yaml") + " --out " + (blocker / "x").string(), &out),
+      RunTofir("render " + Asset("scenarios/wall_2m.yaml") + " --out " + (blocker / "x").string(),
+               &out),
       2);
   EXPECT_EQ(CountLines(out), 1) << out;
 }
@@ -170,9 +172,9 @@ TEST(Cli, UnwritableOutputIsAnErrorWithoutPartialFiles) {
 TEST(Cli, ExportGltfWritesBinaryGltf) {
   const fs::path dir = testing::TempDir("cli_gltf");
   std::string out;
-  ASSERT_EQ(Run("export-gltf " + Asset("scenarios/office.yaml") + " --out " +
-                    (dir / "world.glb").string(),
-                &out),
+  ASSERT_EQ(RunTofir("export-gltf " + Asset("scenarios/office.yaml") + " --out " +
+                         (dir / "world.glb").string(),
+                     &out),
             0)
       << out;
   EXPECT_EQ(ReadFile(dir / "world.glb").substr(0, 4), "glTF");
