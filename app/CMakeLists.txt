@@ -2,5 +2,5 @@ add_executable(tofir
   commands.cc
   main.cc
 )
-target_link_libraries(tofir PRIVATE tofir_eval CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(tofir PRIVATE tofir_eval CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb
                       tofir_warnings)

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
       "Check a scenario file strictly (keys, types, ranges, materials, sensor "
       "presets) and build its world; prints a summary, exits 2 on the first error.");
   AddScenarioArgument(validate, &options.scenario);
+  AddThreadsOption(validate, &options.threads);
 
   CLI::App* render =
       app.add_subcommand("render",
