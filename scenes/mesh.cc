@@ -14,10 +14,13 @@ Bounds TriangleMesh::ComputeBounds() const {
 }
 
 void TriangleMesh::Append(const TriangleMesh& other, const core::Transform& X) {
+  // No exact reserve here: generators append thousands of small pieces, and growing
+  // geometrically keeps that linear in the final size.
   const uint32_t base = static_cast<uint32_t>(vertices.size());
-  vertices.reserve(vertices.size() + other.vertices.size());
-  for (const Vec3f& v : other.vertices) vertices.push_back((X * v.cast<double>()).cast<float>());
-  triangles.reserve(triangles.size() + other.triangles.size());
+  const bool identity = X.isApprox(core::Transform::Identity(), 0.0);
+  for (const Vec3f& v : other.vertices) {
+    vertices.push_back(identity ? v : (X * v.cast<double>()).cast<float>());
+  }
   for (const auto& t : other.triangles)
     triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
 }

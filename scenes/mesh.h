@@ -29,7 +29,7 @@ struct TriangleMesh {
 
   std::size_t TriangleCount() const { return triangles.size(); }
   Bounds ComputeBounds() const;
-  // Appends `other` with its vertices transformed by X.
+  // Appends `other` with its vertices transformed by X (amortised linear over many appends).
   void Append(const TriangleMesh& other, const core::Transform& X = core::Transform::Identity());
   void Transform(const core::Transform& X);
 };

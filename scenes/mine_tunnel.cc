@@ -525,8 +525,8 @@ TriangleMesh RoofBolts(const Tunnel& t, const Profile& profile, const FractalNoi
       const Vec3 n(0, p.ny, p.nz);
       const Vec3 surface = Vec3(x, p.y, p.z) + Displacement(t, noise, x, s) * n;
       const Mat3 R = FrameFromZ(-n);
-      AppendTo(&m, MakeBoxAt(surface - 0.025 * n, Vec3(0.15, 0.15, 0.012), R));
-      AppendTo(&m, MakeCylinderBetween(surface - 0.03 * n, surface - 0.07 * n, 0.012, 8));
+      m.Append(MakeBoxAt(surface - 0.025 * n, Vec3(0.15, 0.15, 0.012), R));
+      m.Append(MakeCylinderBetween(surface - 0.03 * n, surface - 0.07 * n, 0.012, 8));
     }
   }
   return m;
@@ -602,10 +602,10 @@ TriangleMesh TimberSet(const Tunnel& t, double x) {
   const double top = EnvelopeZ(t, outer, t.inset);
   TriangleMesh m;
   for (double sign : {1.0, -1.0}) {
-    AppendTo(&m, MakeBoxBetween(Vec3(x - 0.5 * s, sign > 0 ? outer - s : -outer, -0.1),
-                                Vec3(x + 0.5 * s, sign > 0 ? outer : -outer + s, top - s)));
+    m.Append(MakeBoxBetween(Vec3(x - 0.5 * s, sign > 0 ? outer - s : -outer, -0.1),
+                            Vec3(x + 0.5 * s, sign > 0 ? outer : -outer + s, top - s)));
   }
-  AppendTo(&m, MakeBoxBetween(Vec3(x - 0.5 * s, -outer, top - s), Vec3(x + 0.5 * s, outer, top)));
+  m.Append(MakeBoxBetween(Vec3(x - 0.5 * s, -outer, top - s), Vec3(x + 0.5 * s, outer, top)));
   return m;
 }
 
@@ -650,7 +650,7 @@ void AddParkedMachine(const VehicleModel& model, const core::Transform& X_WV,
       material_order.push_back(mat);
       meshes.emplace_back();
     }
-    AppendTo(&meshes[k], model.parts[p].mesh, X_WV * model.X_VP[p]);
+    meshes[k].Append(model.parts[p].mesh, X_WV * model.X_VP[p]);
   }
   for (std::size_t k = 0; k < meshes.size(); ++k) {
     const std::string& mat = materials[material_order[k]].name;
@@ -764,8 +764,8 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
     TriangleMesh duct;
     for (double x = 0.5; x < t.length - 0.5; x += 6.0) {
       const double x1 = std::min(x + 6.0, t.length - 0.5);
-      AppendTo(&duct, MakeCylinderBetween(Vec3(x, y, zc), Vec3(x1 - 0.01, y, zc), r, 32));
-      AppendTo(&duct, MakeCylinderBetween(Vec3(x, y, zc), Vec3(x + 0.05, y, zc), r + 0.03, 32));
+      duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x1 - 0.01, y, zc), r, 32));
+      duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x + 0.05, y, zc), r + 0.03, 32));
     }
     out.Add("vent_duct", std::move(duct), "galvanised_duct");
   }
@@ -784,17 +784,16 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
         std::min({2.25, 0.75 * t.spring, EnvelopeZ(t, inside, t.envelope) - 0.1});
     for (double x = x0; x < x1; x += 6.0) {
       const double xe = std::min(x + 6.0, x1);
-      AppendTo(&air, MakeCylinderBetween(Vec3(x, -(inside - r_air), z_air),
-                                         Vec3(xe, -(inside - r_air), z_air), r_air, 16));
-      AppendTo(&water, MakeCylinderBetween(Vec3(x, -(inside - r_water), z_water),
-                                           Vec3(xe, -(inside - r_water), z_water), r_water, 12));
+      air.Append(MakeCylinderBetween(Vec3(x, -(inside - r_air), z_air),
+                                     Vec3(xe, -(inside - r_air), z_air), r_air, 16));
+      water.Append(MakeCylinderBetween(Vec3(x, -(inside - r_water), z_water),
+                                       Vec3(xe, -(inside - r_water), z_water), r_water, 12));
     }
     for (double x = x0 + 1.5; x < x1; x += 3.0) {
-      AppendTo(&brackets, MakeBoxBetween(Vec3(x - 0.03, -wall, z_air - r_air - 0.04),
-                                         Vec3(x + 0.03, -(inside - 2 * r_air), z_air - r_air)));
-      AppendTo(&brackets,
-               MakeBoxBetween(Vec3(x - 0.03, -wall, z_water - r_water - 0.04),
-                              Vec3(x + 0.03, -(inside - 2 * r_water), z_water - r_water)));
+      brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_air - r_air - 0.04),
+                                     Vec3(x + 0.03, -(inside - 2 * r_air), z_air - r_air)));
+      brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_water - r_water - 0.04),
+                                     Vec3(x + 0.03, -(inside - 2 * r_water), z_water - r_water)));
     }
     out.Add("air_pipe", std::move(air), "pvc_pipe");
     out.Add("water_pipe", std::move(water), "steel_pipe");
@@ -812,8 +811,8 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
               "rubber_cable");
     }
     for (double x = x0; x <= x1 + 1e-9; x += span) {
-      AppendTo(&hangers, MakeBoxBetween(Vec3(x - 0.01, inside - 0.06, cable_z[1] - 0.03),
-                                        Vec3(x + 0.01, wall, cable_z[0] + 0.05)));
+      hangers.Append(MakeBoxBetween(Vec3(x - 0.01, inside - 0.06, cable_z[1] - 0.03),
+                                    Vec3(x + 0.01, wall, cable_z[0] + 0.05)));
     }
     out.Add("cable_hangers", std::move(hangers), "rusted_steel");
   }
@@ -824,14 +823,14 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
     const double gauge_half = 0.45, top = 0.07;
     for (double x = 0.5; x < t.length - 0.5; x += 0.7) {
       const double z0 = floor.Height(x, 0) - 0.06;
-      AppendTo(&sleepers, MakeBoxBetween(Vec3(x - 0.1, -0.75, std::min(z0, top - 0.1)),
-                                         Vec3(x + 0.1, 0.75, top)));
+      sleepers.Append(
+          MakeBoxBetween(Vec3(x - 0.1, -0.75, std::min(z0, top - 0.1)), Vec3(x + 0.1, 0.75, top)));
     }
     for (double x = 0.3; x < t.length - 0.3; x += 10.0) {
       const double xe = std::min(x + 10.0, t.length - 0.3);
       for (double sign : {1.0, -1.0}) {
-        AppendTo(&rails, MakeBoxBetween(Vec3(x, sign * gauge_half - 0.035, top),
-                                        Vec3(xe - 0.005, sign * gauge_half + 0.035, top + 0.12)));
+        rails.Append(MakeBoxBetween(Vec3(x, sign * gauge_half - 0.035, top),
+                                    Vec3(xe - 0.005, sign * gauge_half + 0.035, top + 0.12)));
       }
     }
     out.Add("rails", std::move(rails), "rusted_steel");

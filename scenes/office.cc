@@ -60,9 +60,9 @@ TriangleMesh Wall(bool along_x, double a0, double a1, double b0, double b1, doub
   auto box = [&](double u0, double u1, double z0, double z1) {
     if (u1 - u0 < 1e-6 || z1 - z0 < 1e-6) return;
     if (along_x) {
-      AppendTo(&m, MakeBoxBetween(Vec3(u0, b0, z0), Vec3(u1, b1, z1)));
+      m.Append(MakeBoxBetween(Vec3(u0, b0, z0), Vec3(u1, b1, z1)));
     } else {
-      AppendTo(&m, MakeBoxBetween(Vec3(b0, u0, z0), Vec3(b1, u1, z1)));
+      m.Append(MakeBoxBetween(Vec3(b0, u0, z0), Vec3(b1, u1, z1)));
     }
   };
   double u = a0;
@@ -80,9 +80,9 @@ TriangleMesh DeskMesh() {
   TriangleMesh m = MakeBoxAt(Vec3(0, 0, kDeskHeight - 0.015), Vec3(kDeskLength, kDeskDepth, 0.03));
   for (double sx : {-1.0, 1.0}) {
     for (double sy : {-1.0, 1.0}) {
-      AppendTo(&m, MakeBoxAt(Vec3(sx * (0.5 * kDeskLength - 0.05), sy * (0.5 * kDeskDepth - 0.05),
-                                  0.5 * (kDeskHeight - 0.03)),
-                             Vec3(0.05, 0.05, kDeskHeight - 0.03)));
+      m.Append(MakeBoxAt(Vec3(sx * (0.5 * kDeskLength - 0.05), sy * (0.5 * kDeskDepth - 0.05),
+                              0.5 * (kDeskHeight - 0.03)),
+                         Vec3(0.05, 0.05, kDeskHeight - 0.03)));
     }
   }
   return m;
@@ -90,18 +90,18 @@ TriangleMesh DeskMesh() {
 
 // A swivel chair whose seat faces +x (the sitter looks along +x), centred on its column.
 TriangleMesh ChairMesh() {
-  TriangleMesh m = MakeBoxAt(Vec3(0, 0, 0.40), Vec3(0.48, 0.48, 0.06));             // seat
-  AppendTo(&m, MakeBoxAt(Vec3(-0.25, 0, 0.74), Vec3(0.05, 0.45, 0.5)));             // back
-  AppendTo(&m, MakeBoxAt(Vec3(-0.25, 0, 0.45), Vec3(0.04, 0.06, 0.1)));             // back post
-  AppendTo(&m, MakeCylinderBetween(Vec3(0, 0, 0.08), Vec3(0, 0, 0.37), 0.03, 10));  // column
+  TriangleMesh m = MakeBoxAt(Vec3(0, 0, 0.40), Vec3(0.48, 0.48, 0.06));         // seat
+  m.Append(MakeBoxAt(Vec3(-0.25, 0, 0.74), Vec3(0.05, 0.45, 0.5)));             // back
+  m.Append(MakeBoxAt(Vec3(-0.25, 0, 0.45), Vec3(0.04, 0.06, 0.1)));             // back post
+  m.Append(MakeCylinderBetween(Vec3(0, 0, 0.08), Vec3(0, 0, 0.37), 0.03, 10));  // column
   for (int k = 0; k < 5; ++k) {
     const double a = 2 * core::kPi * k / 5;
     const Vec3 dir(std::cos(a), std::sin(a), 0);
-    AppendTo(&m, MakeBoxAt(0.15 * dir + Vec3(0, 0, 0.065), Vec3(0.3, 0.04, 0.03),
-                           core::RotationFromRpyDeg(Vec3(0, 0, core::RadToDeg(a)))));
+    m.Append(MakeBoxAt(0.15 * dir + Vec3(0, 0, 0.065), Vec3(0.3, 0.04, 0.03),
+                       core::RotationFromRpyDeg(Vec3(0, 0, core::RadToDeg(a)))));
     TriangleMesh caster = MakeSphere(0.025, 8, 4);
     caster.Transform(Pose(0.29 * dir + Vec3(0, 0, 0.025), 0));
-    AppendTo(&m, caster);
+    m.Append(caster);
   }
   return m;
 }
@@ -109,8 +109,8 @@ TriangleMesh ChairMesh() {
 // A monitor whose screen faces +x, standing on the desk top (z = 0 at the desk surface).
 TriangleMesh MonitorMesh() {
   TriangleMesh m = MakeBoxAt(Vec3(0, 0, 0.005), Vec3(0.15, 0.2, 0.01));  // base
-  AppendTo(&m, MakeBoxAt(Vec3(-0.02, 0, 0.1), Vec3(0.03, 0.04, 0.18)));  // stand
-  AppendTo(&m, MakeBoxAt(Vec3(0.0, 0, 0.33), Vec3(0.03, 0.56, 0.34)));   // screen
+  m.Append(MakeBoxAt(Vec3(-0.02, 0, 0.1), Vec3(0.03, 0.04, 0.18)));      // stand
+  m.Append(MakeBoxAt(Vec3(0.0, 0, 0.33), Vec3(0.03, 0.56, 0.34)));       // screen
   return m;
 }
 
@@ -120,10 +120,10 @@ TriangleMesh RadiatorMesh(double length) {
   const int n = std::max(2, static_cast<int>(length / 0.05));
   for (int k = 0; k < n; ++k) {
     const double x = -0.5 * length + (k + 0.5) * length / n;
-    AppendTo(&m, MakeBoxAt(Vec3(x, 0, 0.45), Vec3(0.03, 0.08, 0.6)));
+    m.Append(MakeBoxAt(Vec3(x, 0, 0.45), Vec3(0.03, 0.08, 0.6)));
   }
-  AppendTo(&m, MakeBoxAt(Vec3(0, 0, 0.2), Vec3(length, 0.04, 0.04)));
-  AppendTo(&m, MakeBoxAt(Vec3(0, 0, 0.7), Vec3(length, 0.04, 0.04)));
+  m.Append(MakeBoxAt(Vec3(0, 0, 0.2), Vec3(length, 0.04, 0.04)));
+  m.Append(MakeBoxAt(Vec3(0, 0, 0.7), Vec3(length, 0.04, 0.04)));
   return m;
 }
 
@@ -132,11 +132,11 @@ TriangleMesh ShelfMesh() {
   TriangleMesh m;
   const double w = 0.9, d = 0.35, h = 1.9, t = 0.02;
   for (double sy : {-1.0, 1.0}) {
-    AppendTo(&m, MakeBoxAt(Vec3(0.5 * d, sy * (0.5 * w - 0.5 * t), 0.5 * h), Vec3(d, t, h)));
+    m.Append(MakeBoxAt(Vec3(0.5 * d, sy * (0.5 * w - 0.5 * t), 0.5 * h), Vec3(d, t, h)));
   }
-  AppendTo(&m, MakeBoxAt(Vec3(0.5 * t, 0, 0.5 * h), Vec3(t, w, h)));  // back
+  m.Append(MakeBoxAt(Vec3(0.5 * t, 0, 0.5 * h), Vec3(t, w, h)));  // back
   for (int k = 0; k < 5; ++k) {
-    AppendTo(&m, MakeBoxAt(Vec3(0.5 * d, 0, 0.05 + k * 0.45), Vec3(d, w - 2 * t, t)));
+    m.Append(MakeBoxAt(Vec3(0.5 * d, 0, 0.05 + k * 0.45), Vec3(d, w - 2 * t, t)));
   }
   return m;
 }
@@ -152,7 +152,7 @@ TriangleMesh BooksMesh(core::Rng* rng) {
       if (y + thick > 0.42) break;
       const double tall = rng->Uniform(0.2, 0.32), deep = rng->Uniform(0.18, 0.28);
       if (rng->Uniform() < 0.85) {
-        AppendTo(&m, MakeBoxBetween(Vec3(0.03, y, z0), Vec3(0.03 + deep, y + thick, z0 + tall)));
+        m.Append(MakeBoxBetween(Vec3(0.03, y, z0), Vec3(0.03 + deep, y + thick, z0 + tall)));
       }
       y += thick + 0.002;
     }
@@ -172,7 +172,7 @@ void AddPlant(StaticBuilder* out, const std::string& name, const Vec3& at, core:
     const double r = 0.12 * size, z = pot_h + (0.25 + 0.12 * k) * size;
     TriangleMesh leaf = MakeEllipsoid(Vec3(0.22, 0.16, 0.14) * size, 12, 6);
     leaf.Transform(Pose(at + Vec3(r * std::cos(a), r * std::sin(a), z), core::RadToDeg(a)));
-    AppendTo(&leaves, leaf);
+    leaves.Append(leaf);
   }
   out->Add(name, std::move(leaves), "plant_leaves", id);
 }

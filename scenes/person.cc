@@ -213,19 +213,19 @@ TriangleMesh Tripod(double H) {
   for (int k = 0; k < 3; ++k) {
     const double a = 2 * core::kPi * k / 3;
     const Vec3 offset(0.022 * std::cos(a), 0.022 * std::sin(a), 0);
-    AppendTo(&m, MakeCylinderBetween(Vec3(x, 0, z_bottom) + offset, Vec3(x, 0, z_top) + offset,
-                                     0.012, 8));
+    m.Append(
+        MakeCylinderBetween(Vec3(x, 0, z_bottom) + offset, Vec3(x, 0, z_top) + offset, 0.012, 8));
   }
-  AppendTo(&m, MakeBoxAt(Vec3(x, 0, z_top + 0.035), Vec3(0.08, 0.08, 0.07)));  // pan head
+  m.Append(MakeBoxAt(Vec3(x, 0, z_top + 0.035), Vec3(0.08, 0.08, 0.07)));  // pan head
   return m;
 }
 
 // A toolbox hanging from the right hand's grip: box with a handle (toolbox frame at the grip).
 TriangleMesh Toolbox() {
   TriangleMesh m = MakeBoxAt(Vec3(0, 0, -0.16), Vec3(0.45, 0.20, 0.22));
-  AppendTo(&m, MakeCylinderBetween(Vec3(-0.08, 0, -0.03), Vec3(0.08, 0, -0.03), 0.012, 8));
-  AppendTo(&m, MakeBoxAt(Vec3(-0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
-  AppendTo(&m, MakeBoxAt(Vec3(0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
+  m.Append(MakeCylinderBetween(Vec3(-0.08, 0, -0.03), Vec3(0.08, 0, -0.03), 0.012, 8));
+  m.Append(MakeBoxAt(Vec3(-0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
+  m.Append(MakeBoxAt(Vec3(0.08, 0, -0.04), Vec3(0.015, 0.015, 0.03)));
   return m;
 }
 

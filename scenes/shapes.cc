@@ -11,17 +11,6 @@ using core::Mat3;
 using core::Vec3;
 using core::Vec3f;
 
-void AppendTo(TriangleMesh* mesh, const TriangleMesh& other, const core::Transform& X) {
-  const uint32_t base = static_cast<uint32_t>(mesh->vertices.size());
-  const bool identity = X.isApprox(core::Transform::Identity(), 0.0);
-  for (const Vec3f& v : other.vertices) {
-    mesh->vertices.push_back(identity ? v : (X * v.cast<double>()).cast<float>());
-  }
-  for (const auto& t : other.triangles) {
-    mesh->triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-  }
-}
-
 TriangleMesh MakeBoxAt(const Vec3& center, const Vec3& size_m, const Mat3& R) {
   TriangleMesh m = MakeBox(size_m);
   core::Transform X = core::Transform::Identity();

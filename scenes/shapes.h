@@ -12,12 +12,6 @@
 
 namespace tofir::scenes {
 
-// Appends `other` (vertices transformed by X) to *mesh with geometric growth, so building a
-// mesh from thousands of pieces stays linear in its size (TriangleMesh::Append reserves the
-// exact new size, which makes repeated appends quadratic).
-void AppendTo(TriangleMesh* mesh, const TriangleMesh& other,
-              const core::Transform& X = core::Transform::Identity());
-
 // A box of full extents `size_m` centred at `center` with orientation R (box axes in the frame
 // of the result).
 TriangleMesh MakeBoxAt(const core::Vec3& center, const core::Vec3& size_m,

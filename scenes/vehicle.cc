@@ -57,10 +57,10 @@ TriangleMesh Box(const Vec3& lo, const Vec3& hi) { return MakeBoxBetween(lo, hi)
 void AddCab(Builder* b, const VehicleMaterials& m, const Vec3& lo, const Vec3& hi, double sill_z) {
   const double post = 0.07, roof = 0.07;
   TriangleMesh frame = Box(Vec3(lo.x(), lo.y(), hi.z() - roof), hi);
-  AppendTo(&frame, Box(Vec3(lo.x(), lo.y(), lo.z()), Vec3(hi.x(), hi.y(), sill_z)));
+  frame.Append(Box(Vec3(lo.x(), lo.y(), lo.z()), Vec3(hi.x(), hi.y(), sill_z)));
   for (double x : {lo.x(), hi.x() - post}) {
     for (double y : {lo.y(), hi.y() - post}) {
-      AppendTo(&frame, Box(Vec3(x, y, sill_z), Vec3(x + post, y + post, hi.z() - roof)));
+      frame.Append(Box(Vec3(x, y, sill_z), Vec3(x + post, y + post, hi.z() - roof)));
     }
   }
   b->Add("cab", std::move(frame), m.paint);
@@ -78,20 +78,19 @@ void BuildLhd(Builder* b, const VehicleMaterials& m, VehicleModel* model) {
   {
     TriangleMesh exhaust =
         MakeCylinderBetween(Vec3(-0.7, -0.5, 1.5), Vec3(-0.7, -0.5, 1.95), 0.06, 12);
-    AppendTo(&exhaust, Box(Vec3(-1.2, -0.7, 1.5), Vec3(-0.8, -0.45, 1.7)));  // muffler
+    exhaust.Append(Box(Vec3(-1.2, -0.7, 1.5), Vec3(-0.8, -0.45, 1.7)));  // muffler
     b->Add("exhaust", std::move(exhaust), m.exhaust);
   }
   {
     // Articulation hitch, boom arms and the bucket in tram (carry) position.
     TriangleMesh steel = Box(Vec3(0.9, -0.3, 0.5), Vec3(1.3, 0.3, 0.9));
     for (double y : {-0.55, 0.55}) {
-      AppendTo(&steel, Box(Vec3(2.2, y - 0.075, 0.8), Vec3(3.5, y + 0.075, 1.05)));
+      steel.Append(Box(Vec3(2.2, y - 0.075, 0.8), Vec3(3.5, y + 0.075, 1.05)));
     }
-    AppendTo(&steel, Box(Vec3(3.2, -0.95, 0.2), Vec3(4.1, 0.95, 0.26)));   // floor
-    AppendTo(&steel, Box(Vec3(3.2, -0.95, 0.26), Vec3(3.28, 0.95, 1.0)));  // back
-    for (double y : {-0.95, 0.9})
-      AppendTo(&steel, Box(Vec3(3.28, y, 0.26), Vec3(4.0, y + 0.05, 0.9)));
-    AppendTo(&steel, Box(Vec3(3.28, -0.95, 0.95), Vec3(3.5, 0.95, 1.0)));  // spill guard
+    steel.Append(Box(Vec3(3.2, -0.95, 0.2), Vec3(4.1, 0.95, 0.26)));   // floor
+    steel.Append(Box(Vec3(3.2, -0.95, 0.26), Vec3(3.28, 0.95, 1.0)));  // back
+    for (double y : {-0.95, 0.9}) steel.Append(Box(Vec3(3.28, y, 0.26), Vec3(4.0, y + 0.05, 0.9)));
+    steel.Append(Box(Vec3(3.28, -0.95, 0.95), Vec3(3.5, 0.95, 1.0)));  // spill guard
     b->Add("bucket", std::move(steel), m.steel);
   }
   b->Add("front_frame", Box(Vec3(1.3, -0.7, 0.35), Vec3(3.2, 0.7, 1.05)), m.paint);
@@ -110,8 +109,8 @@ void BuildUtility(Builder* b, const VehicleMaterials& m, VehicleModel* model) {
   {
     // Tray sides behind the cab.
     TriangleMesh tray = Box(Vec3(-1.0, -0.85, 1.05), Vec3(0.9, -0.8, 1.4));
-    AppendTo(&tray, Box(Vec3(-1.0, 0.8, 1.05), Vec3(0.9, 0.85, 1.4)));
-    AppendTo(&tray, Box(Vec3(-1.0, -0.8, 1.05), Vec3(-0.95, 0.8, 1.4)));
+    tray.Append(Box(Vec3(-1.0, 0.8, 1.05), Vec3(0.9, 0.85, 1.4)));
+    tray.Append(Box(Vec3(-1.0, -0.8, 1.05), Vec3(-0.95, 0.8, 1.4)));
     b->Add("tray", std::move(tray), m.steel);
   }
   b->Add("engine", Box(Vec3(2.6, -0.75, 1.05), Vec3(3.85, 0.75, 1.22)), m.engine);  // bonnet
@@ -129,13 +128,13 @@ void BuildOfficeRobot(Builder* b, const VehicleMaterials& m, VehicleModel* model
   const double r = 0.1;
   {
     TriangleMesh shell = MakeBoxBetween(Vec3(-0.3, -0.25, 0.05), Vec3(0.3, 0.25, 0.35));
-    AppendTo(&shell, MakeBoxBetween(Vec3(0.1, -0.05, 0.35), Vec3(0.2, 0.05, 1.05)));  // mast
+    shell.Append(MakeBoxBetween(Vec3(0.1, -0.05, 0.35), Vec3(0.2, 0.05, 1.05)));  // mast
     // Sensor head; its front stops 3 cm behind the mount point so that cameras placed there
     // do not start their rays on its surface.
-    AppendTo(&shell, MakeBoxBetween(Vec3(0.08, -0.15, 1.05), Vec3(0.27, 0.15, 1.15)));
+    shell.Append(MakeBoxBetween(Vec3(0.08, -0.15, 1.05), Vec3(0.27, 0.15, 1.15)));
     TriangleMesh caster = MakeSphere(0.05, 12, 6);  // front caster under the base
     caster.Transform(Translation(Vec3(0.22, 0, 0.05)));
-    AppendTo(&shell, caster);
+    shell.Append(caster);
     b->Add("body", std::move(shell), m.paint);
   }
   b->Add("motor", MakeBoxBetween(Vec3(-0.34, -0.18, 0.1), Vec3(-0.3, 0.18, 0.3)), m.engine);
