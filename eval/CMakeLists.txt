@@ -3,6 +3,7 @@ add_library(tofir_eval
   labels.cc
   png_io.cc
   scenario_session.cc
+  sensor_outputs.cc
   previews.cc
 )
 target_link_libraries(tofir_eval

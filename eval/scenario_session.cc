@@ -1,7 +1,6 @@
 #include "eval/scenario_session.h"
 
 #include <filesystem>
-#include <sstream>
 
 #include "core/paths.h"
 #include "eval/calibration_file.h"
@@ -26,13 +25,7 @@ ScenarioSession::ScenarioSession(core::Scenario scenario)
       sensors::ParticipatingMedium::FromConfigs(scenario_.media);
   for (const sensors::SensorPreset& preset : rig_.presets()) {
     cameras_.emplace_back(preset.intrinsics, preset.max_range_m);
-    tof_.push_back(preset.type == "tof" ? std::make_unique<sensors::ToFCamera>(
-                                              sensors::ToFParameters::FromPreset(preset), medium)
-                                        : nullptr);
-    thermal_.push_back(preset.type == "thermal"
-                           ? std::make_unique<sensors::ThermalCamera>(
-                                 sensors::ThermalParameters::FromPreset(preset), medium)
-                           : nullptr);
+    outputs_.push_back(MakeSensorOutput(preset, medium));
   }
 }
 
@@ -68,8 +61,19 @@ void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::stri
 
   // Sensor measurements.
   for (int i = 0; i < rig_.size(); ++i) {
-    if (tof_[i] != nullptr) WriteToF(i, time_s, frame_index, dir, threads);
-    if (thermal_[i] != nullptr) WriteThermal(i, time_s, frame_index, dir, threads);
+    if (outputs_[i] == nullptr) continue;
+    const core::SensorCalibration& sensor = rig_.calibration().sensors[i];
+    SensorFrameRequest request;
+    request.world = &world_;
+    request.scene = ray_scene_.get();
+    request.poses = motion_.get();
+    request.X_WC = [this, i](const scenes::WorldPose& pose) { return rig_.X_WS(world_, pose, i); };
+    request.time_s = time_s + sensor.time_offset_s;
+    request.frame_index = frame_index;
+    request.seed = scenario_.seed;
+    request.sensor_id = static_cast<uint64_t>(i);
+    request.threads = threads;
+    outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
   }
 
   const scenes::WorldPose pose = motion_->PoseAt(time_s);
@@ -85,56 +89,6 @@ void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::stri
   WriteCalibrationFile((fs::path(dir) / "calibration.yaml").string(), rig_.calibration(),
                        believed_);
   if (images != nullptr) *images = std::move(gt);
-}
-
-void ScenarioSession::WriteToF(int i, double time_s, int frame_index, const std::string& dir,
-                               int threads) {
-  const core::SensorCalibration& sensor = rig_.calibration().sensors[i];
-  sensors::ToFExposure exposure;
-  exposure.start_s = time_s + sensor.time_offset_s;
-  exposure.frame_index = frame_index;
-  exposure.seed = scenario_.seed;
-  exposure.sensor_id = static_cast<uint64_t>(i);
-  core::ToFFrame tof;
-  tof_[i]->Render(
-      world_, ray_scene_.get(), *motion_,
-      [&](const scenes::WorldPose& pose) { return rig_.X_WS(world_, pose, i); }, exposure, threads,
-      &tof);
-  const sensors::ToFPngImages png = sensors::ToFFrameToPngImages(tof);
-  const std::string prefix = (std::filesystem::path(dir) / sensor.name).string();
-  WritePng16(prefix + "_distance_mm.png", png.distance_mm);
-  WritePng16(prefix + "_depth_mm.png", png.depth_mm);
-  WritePng16(prefix + "_amplitude.png", png.amplitude);
-  WritePng16(prefix + "_confidence.png", png.confidence);
-  for (int k = 0; k < 4; ++k) {
-    WritePng16(prefix + "_bucket" + std::to_string(k) + ".png", png.bucket[k]);
-  }
-  std::ostringstream ply;
-  sensors::WritePointCloudPly(tof, ply);
-  WriteFileAtomic(prefix + "_points.ply", ply.str());
-}
-
-void ScenarioSession::WriteThermal(int i, double time_s, int frame_index, const std::string& dir,
-                                   int threads) {
-  const core::SensorCalibration& sensor = rig_.calibration().sensors[i];
-  sensors::ThermalExposure exposure;
-  exposure.time_s = time_s + sensor.time_offset_s;
-  exposure.frame_index = frame_index;
-  exposure.seed = scenario_.seed;
-  exposure.sensor_id = static_cast<uint64_t>(i);
-  core::ThermalFrame thermal;
-  thermal_[i]->Render(
-      world_, ray_scene_.get(), *motion_,
-      [&](const scenes::WorldPose& pose) { return rig_.X_WS(world_, pose, i); }, exposure, threads,
-      &thermal);
-  const sensors::ThermalPngImages png = sensors::ThermalFrameToPngImages(thermal);
-  const std::string prefix = (std::filesystem::path(dir) / sensor.name).string();
-  if (thermal.mode == core::ThermalMode::kRadiometric) {
-    WritePng16(prefix + "_cK.png", png.centi_kelvin);
-  } else {
-    WritePng16(prefix + "_counts.png", png.counts);
-  }
-  WritePng8(prefix + "_preview.png", png.preview);
 }
 
 }  // namespace tofir::eval

@@ -8,12 +8,11 @@
 
 #include "core/calibration.h"
 #include "core/scenario.h"
+#include "eval/sensor_outputs.h"
 #include "scenes/ray_scene.h"
 #include "scenes/world.h"
 #include "sensor_models/ground_truth_camera.h"
 #include "sensor_models/rig.h"
-#include "sensor_models/thermal_camera.h"
-#include "sensor_models/tof_camera.h"
 
 namespace tofir::eval {
 
@@ -36,9 +35,7 @@ class ScenarioSession {
 
   // Writes the files of one frame into dir (created): labels.json, calibration.yaml,
   // gt/<sensor>_{depth_mm,distance_mm,instance,class}.png, and each sensor's measurements
-  // (ToF: <sensor>_{distance_mm,depth_mm,amplitude,confidence,bucket0..3}.png and
-  // <sensor>_points.ply; thermal: <sensor>_cK.png (radiometric) or <sensor>_counts.png
-  // (relative), and <sensor>_preview.png). Optionally returns the ground-truth images.
+  // (eval/sensor_outputs.h). Optionally returns the ground-truth images.
   void WriteFrame(double time_s, int frame_index, const std::string& dir, int threads,
                   std::vector<sensors::GroundTruthImages>* images = nullptr);
 
@@ -50,12 +47,7 @@ class ScenarioSession {
   core::RigCalibration believed_;
   std::unique_ptr<scenes::RayScene> ray_scene_;
   std::vector<sensors::GroundTruthCamera> cameras_;  // per rig sensor
-  void WriteToF(int sensor, double time_s, int frame_index, const std::string& dir, int threads);
-  void WriteThermal(int sensor, double time_s, int frame_index, const std::string& dir,
-                    int threads);
-
-  std::vector<std::unique_ptr<sensors::ToFCamera>> tof_;          // per rig sensor; null unless ToF
-  std::vector<std::unique_ptr<sensors::ThermalCamera>> thermal_;  // null unless thermal
+  std::vector<std::unique_ptr<SensorOutput>> outputs_;  // per rig sensor; null: no model
 };
 
 }  // namespace tofir::eval

@@ -113,6 +113,7 @@ TEST(Cli, RenderWritesExactlyTheFrameFiles) {
   expected.insert("tof_points.ply");
   expected.insert("thermal_cK.png");  // radiometric mode (issue 4)
   expected.insert("thermal_preview.png");
+  expected.insert("kinect_depth_mm.png");
   EXPECT_EQ(ListFiles(dir), expected);
 }
 

@@ -1,0 +1,101 @@
+#include "eval/sensor_outputs.h"
+
+#include <sstream>
+
+#include "eval/png_io.h"
+#include "sensor_models/structured_light_camera.h"
+#include "sensor_models/thermal_camera.h"
+
+namespace tofir::eval {
+namespace {
+
+class ToFOutput : public SensorOutput {
+ public:
+  ToFOutput(const sensors::SensorPreset& preset, const sensors::ParticipatingMedium& medium)
+      : camera_(sensors::ToFParameters::FromPreset(preset), medium) {}
+
+  void RenderAndWrite(const SensorFrameRequest& r, const std::string& prefix) override {
+    sensors::ToFExposure exposure;
+    exposure.start_s = r.time_s;
+    exposure.frame_index = r.frame_index;
+    exposure.seed = r.seed;
+    exposure.sensor_id = r.sensor_id;
+    core::ToFFrame frame;
+    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, exposure, r.threads, &frame);
+    const sensors::ToFPngImages png = sensors::ToFFrameToPngImages(frame);
+    WritePng16(prefix + "_distance_mm.png", png.distance_mm);
+    WritePng16(prefix + "_depth_mm.png", png.depth_mm);
+    WritePng16(prefix + "_amplitude.png", png.amplitude);
+    WritePng16(prefix + "_confidence.png", png.confidence);
+    for (int k = 0; k < 4; ++k) {
+      WritePng16(prefix + "_bucket" + std::to_string(k) + ".png", png.bucket[k]);
+    }
+    std::ostringstream ply;
+    sensors::WritePointCloudPly(frame, ply);
+    WriteFileAtomic(prefix + "_points.ply", ply.str());
+  }
+
+ private:
+  sensors::ToFCamera camera_;
+};
+
+class ThermalOutput : public SensorOutput {
+ public:
+  ThermalOutput(const sensors::SensorPreset& preset, const sensors::ParticipatingMedium& medium)
+      : camera_(sensors::ThermalParameters::FromPreset(preset), medium) {}
+
+  void RenderAndWrite(const SensorFrameRequest& r, const std::string& prefix) override {
+    sensors::ThermalExposure exposure;
+    exposure.time_s = r.time_s;
+    exposure.frame_index = r.frame_index;
+    exposure.seed = r.seed;
+    exposure.sensor_id = r.sensor_id;
+    core::ThermalFrame frame;
+    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, exposure, r.threads, &frame);
+    const sensors::ThermalPngImages png = sensors::ThermalFrameToPngImages(frame);
+    if (frame.mode == core::ThermalMode::kRadiometric) {
+      WritePng16(prefix + "_cK.png", png.centi_kelvin);
+    } else {
+      WritePng16(prefix + "_counts.png", png.counts);
+    }
+    WritePng8(prefix + "_preview.png", png.preview);
+  }
+
+ private:
+  sensors::ThermalCamera camera_;
+};
+
+class StructuredLightOutput : public SensorOutput {
+ public:
+  StructuredLightOutput(const sensors::SensorPreset& preset,
+                        const sensors::ParticipatingMedium& medium)
+      : camera_(sensors::StructuredLightParameters::FromPreset(preset), medium) {}
+
+  void RenderAndWrite(const SensorFrameRequest& r, const std::string& prefix) override {
+    sensors::StructuredLightExposure exposure;
+    exposure.time_s = r.time_s;
+    exposure.frame_index = r.frame_index;
+    exposure.seed = r.seed;
+    exposure.sensor_id = r.sensor_id;
+    core::StructuredLightFrame frame;
+    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, exposure, r.threads, &frame);
+    WritePng16(prefix + "_depth_mm.png", sensors::StructuredLightDepthMillimetres(frame));
+  }
+
+ private:
+  sensors::StructuredLightCamera camera_;
+};
+
+}  // namespace
+
+std::unique_ptr<SensorOutput> MakeSensorOutput(const sensors::SensorPreset& preset,
+                                               const sensors::ParticipatingMedium& medium) {
+  if (preset.type == "tof") return std::make_unique<ToFOutput>(preset, medium);
+  if (preset.type == "thermal") return std::make_unique<ThermalOutput>(preset, medium);
+  if (preset.type == "structured_light") {
+    return std::make_unique<StructuredLightOutput>(preset, medium);
+  }
+  return nullptr;
+}
+
+}  // namespace tofir::eval
