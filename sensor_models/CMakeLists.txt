@@ -7,6 +7,7 @@ add_library(tofir_sensor_models STATIC
   planck.cc
   surface_temperature.cc
   thermal_camera.cc
+  structured_light_camera.cc
 )
 target_link_libraries(tofir_sensor_models
   PUBLIC tofir_core tofir_scenes

@@ -365,14 +365,25 @@ Backscatter ParticipatingMedium::BackscatterQuadrature(const core::Vec3& o, cons
                                                        double overlap_distance_m,
                                                        double rel_tol) const {
   Backscatter out;
-  if (!(range_m > 0) || empty()) return out;
+  BackscatterQuadratureToRanges(o, d, &range_m, 1, k, overlap_distance_m, rel_tol, &out);
+  return out;
+}
+
+void ParticipatingMedium::BackscatterQuadratureToRanges(const core::Vec3& o, const core::Vec3& d,
+                                                        const double* ranges_m, int count, double k,
+                                                        double overlap_distance_m, double rel_tol,
+                                                        Backscatter* out) const {
+  for (int i = 0; i < count; ++i) out[i] = Backscatter{};
+  double range_m = 0;
+  for (int i = 0; i < count; ++i) range_m = std::max(range_m, ranges_m[i]);
+  if (!(range_m > 0) || empty()) return;
   std::vector<std::pair<double, double>> intervals;
   if (homogeneous_.beta_pi_nir_per_msr > 0 || homogeneous_.alpha_nir_per_m > 0) {
     intervals.push_back({0.0, range_m});
   } else {
     LocalIntervals(o, d, range_m, &intervals);
   }
-  if (intervals.empty()) return out;
+  if (intervals.empty()) return;
 
   // Optical depth from the camera: closed form except for grids, whose contribution is tabulated
   // once along this ray (trapezoid, a quarter of the spacing per step) and interpolated.
@@ -399,11 +410,43 @@ Backscatter ParticipatingMedium::BackscatterQuadrature(const core::Vec3& o, cons
     }
     tables.push_back(std::move(t));
   }
-  ParticipatingMedium analytic;  // homogeneous part and puffs (closed-form optical depth)
-  analytic.homogeneous_ = homogeneous_;
-  analytic.puffs_ = puffs_;
+  // Each puff along this ray (see OpticalDepth): |x(s) - c|^2 = (s - s_c)^2 + d_perp^2, so its
+  // backscatter is beta0 g exp(-(s - s_c)^2 / (2 sigma^2)) with g = exp(-d_perp^2 / (2 sigma^2)),
+  // and its optical depth from 0 to r an erf difference over [lo, min(r, hi)] (6 sigma support).
+  struct PuffOnRay {
+    double s_c, beta_g, inv_two_sig2;     // backscatter
+    bool crosses;                         // the ray meets the 6 sigma support
+    double lo, hi, tau_scale, erf_lo, k;  // optical depth
+  };
+  std::vector<PuffOnRay> puffs;
+  puffs.reserve(puffs_.size());
+  for (const Puff& p : puffs_) {
+    PuffOnRay q;
+    const double sig = p.radius_m;
+    q.s_c = (p.center_m - o).dot(d);
+    const double d2 = (p.center_m - o - q.s_c * d).squaredNorm();
+    q.inv_two_sig2 = 1 / (2 * sig * sig);
+    const double g = std::exp(-d2 * q.inv_two_sig2);
+    q.beta_g = p.peak.beta_pi_nir_per_msr * g;
+    const double w2 = kPuffSigmas * kPuffSigmas * sig * sig - d2;
+    q.crosses = w2 > 0;
+    if (q.crosses) {
+      const double w = std::sqrt(w2);
+      q.lo = std::max(0.0, q.s_c - w);
+      q.hi = q.s_c + w;
+      q.k = 1.0 / (sig * std::sqrt(2.0));
+      q.tau_scale = p.peak.alpha_nir_per_m * g * sig * std::sqrt(core::kPi / 2);
+      q.erf_lo = std::erf((q.lo - q.s_c) * q.k);
+    }
+    puffs.push_back(q);
+  }
+  const double alpha_h = homogeneous_.alpha_nir_per_m, beta_h = homogeneous_.beta_pi_nir_per_msr;
   auto tau = [&](double r) {
-    double t = analytic.OpticalDepth(o, d, 0.0, r);
+    double t = alpha_h * r;
+    for (const PuffOnRay& q : puffs) {
+      if (!q.crosses || !(std::min(r, q.hi) > q.lo)) continue;
+      t += q.tau_scale * (std::erf((std::min(r, q.hi) - q.s_c) * q.k) - q.erf_lo);
+    }
     for (const Table& tb : tables) {
       const double x = (r - tb.a) / tb.h;
       if (x <= 0) continue;
@@ -422,8 +465,18 @@ Backscatter ParticipatingMedium::BackscatterQuadrature(const core::Vec3& o, cons
   // Integrand: beta(r) xi(r) exp(-2 tau(r)) / r^2 times (1, cos kr, sin kr); at r = 0 the limit
   // xi / r^2 -> 1 / r0^2.
   auto f = [&](double r) -> Triple {
-    const core::Vec3 p = o + r * d;
-    const double beta = At(p).beta_pi_nir_per_msr;
+    double beta = beta_h;
+    for (const PuffOnRay& q : puffs) {
+      const double x = r - q.s_c;
+      beta += q.beta_g * std::exp(-x * x * q.inv_two_sig2);
+    }
+    if (!grids_.empty()) {
+      const core::Vec3 p = o + r * d;
+      for (const Grid& g : grids_) {
+        const double rho = g.grid.At(p);
+        if (rho > 0) beta += g.peak.beta_pi_nir_per_msr * rho;
+      }
+    }
     if (beta == 0) return {0, 0, 0};
     double geo;
     if (r < 1e-6 * overlap_distance_m) {
@@ -435,7 +488,7 @@ Backscatter ParticipatingMedium::BackscatterQuadrature(const core::Vec3& o, cons
     return {v, v * std::cos(k * r), v * std::sin(k * r)};
   };
 
-  // Absolute tolerance from a coarse estimate of the dc integral.
+  // Absolute tolerance from a coarse estimate of the dc integral to the largest range.
   double scale = 0;
   for (const auto& [a, b] : intervals) {
     const int n = 32;
@@ -445,13 +498,79 @@ Backscatter ParticipatingMedium::BackscatterQuadrature(const core::Vec3& o, cons
       scale += w * f(a + i * h)[0] * h / 3.0;
     }
   }
-  if (!(scale > 0)) return out;
+  if (!(scale > 0)) return;
   const double tol = rel_tol * scale;
+  // The integral accumulated up to each range in increasing order: each stretch of an interval
+  // between consecutive ranges gets its share of the interval's 8 panels and tolerance (one
+  // range: each interval whole, 8 panels, tolerance tol).
+  std::vector<int> order(count);
+  for (int i = 0; i < count; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return ranges_m[a] < ranges_m[b]; });
   Triple total = {0, 0, 0};
-  for (const auto& [a, b] : intervals) total = Add(total, IntegrateAdaptive(f, a, b, 8, tol));
-  out.dc = total[0];
-  out.phasor = cd(total[1], total[2]);
-  return out;
+  double done = 0;  // integrated over [0, done]
+  for (int i : order) {
+    const double stop = ranges_m[i];
+    if (stop > done) {
+      for (const auto& [a, b] : intervals) {
+        const double lo = std::max(a, done), hi = std::min(b, stop);
+        if (!(hi > lo)) continue;
+        const double share = lo == a && hi == b ? 1.0 : (hi - lo) / (b - a);
+        const int panels = std::max(1, static_cast<int>(std::ceil(8 * share)));
+        total = Add(total, IntegrateAdaptive(f, lo, hi, panels, tol * share));
+      }
+      done = stop;
+    }
+    out[i].dc = total[0];
+    out[i].phasor = cd(total[1], total[2]);
+  }
+}
+
+HomogeneousBackscatterTable::HomogeneousBackscatterTable(const ParticipatingMedium& medium,
+                                                         double max_range_m, double k,
+                                                         double overlap_distance_m) {
+  const MediumCoefficients& c = medium.homogeneous_coefficients();
+  if (!medium.homogeneous() || c.beta_pi_nir_per_msr == 0 || !(max_range_m > 0) ||
+      !std::isfinite(max_range_m) || !(overlap_distance_m > 0)) {
+    return;
+  }
+  // Nodes r0 / 20 apart (see the header for the error bound).
+  const int n = std::max(2, static_cast<int>(std::ceil(max_range_m / (overlap_distance_m / 20))));
+  max_range_m_ = max_range_m;
+  step_m_ = max_range_m / n;
+  dc_.resize(n + 1);
+  dc_slope_.resize(n + 1);
+  phasor_.resize(n + 1);
+  phasor_slope_.resize(n + 1);
+  const core::Vec3 o = core::Vec3::Zero(), d = core::Vec3::UnitX();  // any ray: homogeneous
+  const double beta = c.beta_pi_nir_per_msr, two_alpha = 2 * c.alpha_nir_per_m;
+  for (int i = 0; i <= n; ++i) {
+    const double r = i == n ? max_range_m : i * step_m_;
+    const Backscatter b = medium.BackscatterAlong(o, d, r, k, overlap_distance_m);
+    dc_[i] = b.dc;
+    phasor_[i] = b.phasor;
+    // The integrand at r; xi / r^2 -> 1 / r0^2 at the lens.
+    const double geo = r < 1e-6 * overlap_distance_m
+                           ? 1.0 / (overlap_distance_m * overlap_distance_m)
+                           : NearFieldOverlap(r, overlap_distance_m) / (r * r);
+    dc_slope_[i] = beta * geo * std::exp(-two_alpha * r);
+    phasor_slope_[i] = dc_slope_[i] * std::polar(1.0, k * r);
+  }
+}
+
+Backscatter HomogeneousBackscatterTable::At(double range_m) const {
+  const double x = std::clamp(range_m, 0.0, max_range_m_) / step_m_;
+  const int last = static_cast<int>(dc_.size()) - 2;
+  const int i = std::min(static_cast<int>(x), last);
+  const double t = x - i, h = step_m_;
+  // Cubic Hermite basis on [node i, node i + 1].
+  const double t2 = t * t, t3 = t2 * t;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,
+               h11 = t3 - t2;
+  Backscatter b;
+  b.dc = h00 * dc_[i] + h10 * h * dc_slope_[i] + h01 * dc_[i + 1] + h11 * h * dc_slope_[i + 1];
+  b.phasor = h00 * phasor_[i] + (h10 * h) * phasor_slope_[i] + h01 * phasor_[i + 1] +
+             (h11 * h) * phasor_slope_[i + 1];
+  return b;
 }
 
 }  // namespace tofir::sensors

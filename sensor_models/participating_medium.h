@@ -129,6 +129,14 @@ class ParticipatingMedium {
   Backscatter BackscatterQuadrature(const core::Vec3& origin_W, const core::Vec3& direction_W,
                                     double range_m, double wavenumber_per_m,
                                     double overlap_distance_m, double rel_tol = 1e-6) const;
+  // BackscatterQuadrature to each of `count` ranges (any order) along one ray at once: one
+  // quadrature to the largest range, split at the others, so that rays sharing an origin and
+  // direction (a pixel's footprint, see docs/tof.md) share its cost. out[i] is the integral to
+  // ranges_m[i]; the tolerance is relative to the integral to the largest range.
+  void BackscatterQuadratureToRanges(const core::Vec3& origin_W, const core::Vec3& direction_W,
+                                     const double* ranges_m, int count, double wavenumber_per_m,
+                                     double overlap_distance_m, double rel_tol,
+                                     Backscatter* out) const;
 
  private:
   struct Puff {
@@ -149,6 +157,30 @@ class ParticipatingMedium {
   MediumCoefficients homogeneous_;
   std::vector<Puff> puffs_;
   std::vector<Grid> grids_;
+};
+
+// The homogeneous backscatter along a ray against its range R in [0, max_range_m], for one
+// wavenumber and overlap distance: the closed form (BackscatterAlong) evaluated once on nodes
+// `step_m` apart and interpolated by cubic Hermite with the exact slopes d/dR = integrand at R.
+// The interpolation error is ~ h^4 / 384 max|f''''| with f' ~ xi(r) / r^2 varying on the scale
+// r0, i.e. < (h / r0)^4 / 384 relative: 1.6e-8 at h = r0 / 20. Beyond the table (and for
+// media that are not homogeneous) callers use BackscatterAlong.
+class HomogeneousBackscatterTable {
+ public:
+  HomogeneousBackscatterTable() = default;
+  // Empty (valid() false) when the medium has no homogeneous backscatter or a local part.
+  HomogeneousBackscatterTable(const ParticipatingMedium& medium, double max_range_m,
+                              double wavenumber_per_m, double overlap_distance_m);
+
+  bool valid() const { return !dc_.empty(); }
+  double max_range_m() const { return max_range_m_; }
+  // The backscatter to range_m in [0, max_range_m] (requires valid()).
+  Backscatter At(double range_m) const;
+
+ private:
+  double max_range_m_ = 0, step_m_ = 1;
+  std::vector<double> dc_, dc_slope_;                        // [node]
+  std::vector<std::complex<double>> phasor_, phasor_slope_;  // [node]
 };
 
 // Closed form of the homogeneous backscatter integral (see BackscatterHomogeneous in the .cc):

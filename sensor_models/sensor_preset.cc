@@ -112,11 +112,17 @@ std::vector<ParameterSpec> StructuredLightSpecs() {
       Number("valid_range_m", 2, Range::Positive(), "m", "nearest and farthest valid depth"),
       Number("axial_noise_coeffs", 3, Range::Any(), "m, 1/m, m",
              "Nguyen 2012: sigma_z = a + b (z - c)^2 with [a, b, c]"),
+      Number("axial_noise_angle_coeff", 1, Range::NonNegative(), "m^1.5",
+             "Nguyen 2012: angle term (k / sqrt z) theta^2 / (pi/2 - theta)^2 of sigma_z"),
       Number("lateral_noise_coeffs_px", 2, Range::NonNegative(), "px",
              "Nguyen 2012: sigma_L = a + b theta / (pi/2 - theta) px with [a, b]"),
+      Number("max_incidence_deg", 1, Range::Open(0, 90), "deg",
+             "incidence at the camera or the projector beyond which a pixel is invalid"),
       Number("projector_wavelength_nm", 1, Range::Positive(), "nm", "pattern wavelength"),
       Number("contrast_threshold", 1, Range::Closed(0, 1), "-",
-             "pattern contrast below which a pixel drops out"),
+             "pattern contrast S / (S + B) below which a pixel drops out"),
+      Number("overlap_distance_m", 1, Range::Positive(), "m",
+             "near-field overlap of projector beam and camera view in the backscatter B"),
   };
 }
 

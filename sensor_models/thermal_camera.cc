@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "core/error.h"
@@ -113,6 +114,14 @@ struct Shader {
   std::vector<double> emissivity, specularity;  // [material]
   std::vector<std::vector<Transform>> X_PW;     // [actor][part]: world -> part frame
   mutable std::atomic<int64_t> primary{0}, mirror_rays{0}, edges{0};
+  std::vector<scenes::Ray>* ray_log = nullptr;  // ThermalRenderStats::ray_log
+  mutable std::mutex log_mutex;
+
+  void Log(const scenes::Ray* rays, int count) const {
+    if (ray_log == nullptr) return;
+    const std::lock_guard<std::mutex> lock(log_mutex);
+    ray_log->insert(ray_log->end(), rays, rays + count);
+  }
 
   scenes::Ray MakeRay(const Vec3& dir_C) const {
     scenes::Ray r;
@@ -152,6 +161,7 @@ struct Shader {
         m.t_far = static_cast<float>(P.max_range_m);
         m.time = ray.time;
         const scenes::RayHit hm = scene.Intersect(m);
+        Log(&m, 1);
         ++mirror_rays;
         if (mirror != nullptr) *mirror = MirrorId(hm);
         reflected = s * Radiance(m, hm, depth + 1) + (1 - s) * L_air;
@@ -337,7 +347,8 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   // The scene at the frame time.
   const scenes::WorldPose pose = poses.PoseAt(exposure.time_s);
   scene->SetPose(pose);
-  const Shader S(P, medium_, planck_, world, *scene, pose, X_WC(pose));
+  Shader S(P, medium_, planck_, world, *scene, pose, X_WC(pose));
+  if (stats != nullptr) S.ray_log = stats->ray_log;
 
   auto uniform = [&](uint64_t pixel, uint64_t sample, uint64_t dim) {
     return core::UniformAt({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
@@ -366,6 +377,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         rays[k] = S.MakeRay(dir);
       }
       scene->Intersect16(rays, c, hits);
+      S.Log(rays, c);
       for (int k = 0; k < c; ++k) sum += S.Radiance(rays[k], hits[k], 0);
     }
     S.primary += spp;
@@ -398,6 +410,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
               }
             }
             scene->Intersect16(rays, count, hits);
+            S.Log(rays, count);
             for (int k = 0; k < count; ++k) {
               Corner& c = corners[index[k]];
               const scenes::RayHit& h = hits[k];

@@ -115,6 +115,9 @@ struct ThermalRenderStats {
   int64_t reflection_rays = 0;  // mirror rays of specular surfaces
   int64_t edge_pixels = 0;      // pixels supersampled (adaptive)
   int64_t pixels = 0;           // pixels rendered, PSF margin included
+  // When not null, receives a copy of every ray traced (for the bare-Embree baseline of
+  // bench/sensor_bench.cc); the order is that of tracing and varies with the thread count.
+  std::vector<scenes::Ray>* ray_log = nullptr;
 };
 
 // State a camera carries from frame to frame (held by the caller, MuJoCo style): the bolometer

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "core/error.h"
@@ -59,14 +60,56 @@ struct Corner {
   Light light;
 };
 
-Transform Interpolate(const Transform& a, const Transform& b, double t) {
-  if (t <= 0 || a.isApprox(b, 0)) return a;
-  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-  Transform X = Transform::Identity();
-  X.linear() = qa.slerp(t, qb).toRotationMatrix();
-  X.translation() = (1 - t) * a.translation() + t * b.translation();
-  return X;
-}
+// The camera over one bucket's integration: X_b at ray time 0, X_e at 1, rotation by slerp and
+// translation linearly between them (as Embree moves the actors). The quaternions are taken once
+// per bucket rather than per ray.
+class BucketMotion {
+ public:
+  BucketMotion() = default;
+  BucketMotion(const Transform& X_b, const Transform& X_e)
+      : X_b_(X_b),
+        X_e_(X_e),
+        still_(X_b.isApprox(X_e, 0)),
+        q_b_(X_b.linear()),
+        q_e_(X_e.linear()) {}
+
+  const Transform& begin() const { return X_b_; }
+  Transform At(double t) const {
+    if (t <= 0 || still_) return X_b_;
+    Transform X = Transform::Identity();
+    X.linear() = q_b_.slerp(t, q_e_).toRotationMatrix();
+    X.translation() = (1 - t) * X_b_.translation() + t * X_e_.translation();
+    return X;
+  }
+
+ private:
+  Transform X_b_ = Transform::Identity(), X_e_ = Transform::Identity();
+  bool still_ = true;
+  Eigen::Quaterniond q_b_ = Eigen::Quaterniond::Identity(), q_e_ = Eigen::Quaterniond::Identity();
+};
+
+// core::HashKey of keys sharing a fixed prefix (seed, stream, frame, sensor): HashKey folds the
+// elements in order, h = Mix64(h ^ Mix64(k)), so the state after the prefix is computed once
+// per frame and each key only folds its own elements. FrameRenderer checks the equality.
+class KeyPrefix {
+ public:
+  KeyPrefix() = default;
+  explicit KeyPrefix(std::initializer_list<uint64_t> prefix) {
+    for (uint64_t k : prefix) h_ = core::Mix64(h_ ^ core::Mix64(k));
+  }
+  uint64_t Hash(uint64_t a, uint64_t b, uint64_t c) const {
+    uint64_t h = core::Mix64(h_ ^ core::Mix64(a));
+    h = core::Mix64(h ^ core::Mix64(b));
+    return core::Mix64(h ^ core::Mix64(c));
+  }
+  // core::UniformAt of the key.
+  double Uniform(uint64_t a, uint64_t b, uint64_t c) const {
+    return static_cast<double>(Hash(a, b, c) >> 11) * 0x1.0p-53;
+  }
+
+ private:
+  uint64_t h_ = 0x2545f4914f6cdd1dull;  // HashKey's initial state
+};
 
 bool SameTransform(const Transform& a, const Transform& b) {
   return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() < 1e-12;
@@ -182,6 +225,8 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
   params_.Validate();
   // I = I0 cos^m(theta) with I(theta_half) = I0 / 2.
   led_exponent_ = std::log(0.5) / std::log(std::cos(core::DegToRad(params_.led_half_angle_deg)));
+  backscatter_table_ = HomogeneousBackscatterTable(medium_, params_.max_range_m, Wavenumber_per_m(),
+                                                   params_.led_overlap_distance_m);
   const int W = params_.intrinsics.width, H = params_.intrinsics.height;
   corner_dir_C_.resize(static_cast<std::size_t>(W + 1) * (H + 1));
   for (int j = 0; j <= H; ++j) {
@@ -260,6 +305,14 @@ struct FrameRenderer {
     for (const scenes::Material& m : world.materials.all()) {
       reflectance.push_back(m.reflectance_nir);
     }
+    const uint64_t frame = static_cast<uint64_t>(exposure.frame_index);
+    samples_key = KeyPrefix({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
+                             frame, exposure.sensor_id});
+    noise_key = KeyPrefix({exposure.seed, static_cast<uint64_t>(core::Stream::kSensorNoise), frame,
+                           exposure.sensor_id});
+    TOFIR_CHECK(samples_key.Hash(1, 2, 3) ==
+                core::HashKey({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
+                               frame, exposure.sensor_id, 1, 2, 3}));
   }
 
   const ToFCamera& cam;
@@ -272,23 +325,32 @@ struct FrameRenderer {
   ToFExposure exposure;
   int threads = 1;
   int W = 0, H = 0;
-  double k_w = 0;                                                      // 4 pi f / c
-  std::vector<double> reflectance;                                     // [material]
-  Transform X_b = Transform::Identity(), X_e = Transform::Identity();  // camera, this bucket
+  double k_w = 0;                    // 4 pi f / c
+  std::vector<double> reflectance;   // [material]
+  BucketMotion camera;               // this bucket's
+  KeyPrefix samples_key, noise_key;  // kPixelSamples and kSensorNoise keys of this frame
   mutable std::atomic<int64_t> primary{0}, edges{0};
+  std::vector<scenes::Ray>* ray_log = nullptr;  // ToFRenderStats::ray_log
+  mutable std::mutex log_mutex;
 
+  void Log(const scenes::Ray* rays, int count) const {
+    if (ray_log == nullptr) return;
+    const std::lock_guard<std::mutex> lock(log_mutex);
+    ray_log->insert(ray_log->end(), rays, rays + count);
+  }
+
+  // core::HashKey({seed, stream, frame, sensor, pixel, sample, dim}) for the two streams used.
   uint64_t Key(uint64_t stream, uint64_t pixel, uint64_t sample, uint64_t dim) const {
-    return core::HashKey({exposure.seed, stream, static_cast<uint64_t>(exposure.frame_index),
-                          exposure.sensor_id, pixel, sample, dim});
+    const KeyPrefix& prefix =
+        stream == static_cast<uint64_t>(core::Stream::kPixelSamples) ? samples_key : noise_key;
+    return prefix.Hash(pixel, sample, dim);
   }
   double Uniform(uint64_t pixel, uint64_t sample, uint64_t dim) const {
-    return core::UniformAt({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
-                            static_cast<uint64_t>(exposure.frame_index), exposure.sensor_id, pixel,
-                            sample, dim});
+    return samples_key.Uniform(pixel, sample, dim);
   }
 
   scenes::Ray MakeRay(const Vec3& dir_C, float time) const {
-    const Transform X = Interpolate(X_b, X_e, time);
+    const Transform X = camera.At(time);
     scenes::Ray r;
     r.origin_W = X.translation().cast<float>();
     r.direction_W = (X.linear() * dir_C).normalized().cast<float>();
@@ -299,15 +361,20 @@ struct FrameRenderer {
   }
 
   // The light one ray brings back: Lambertian return rho cos / (pi r^2) I xi T^2 with phase k r,
-  // the medium's backscatter along the ray, and the ambient light the surface reflects.
-  Light Shade(const scenes::Ray& ray, const Vec3& dir_C, const scenes::RayHit& h) const {
+  // the medium's backscatter along the ray (unless `backscatter` is false: the caller adds it),
+  // and the ambient light the surface reflects.
+  Light Shade(const scenes::Ray& ray, const Vec3& dir_C, const scenes::RayHit& h,
+              bool backscatter = true) const {
     Light s;
     const double intensity = cam.LedIntensity_w_sr(dir_C.z());
     const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
     const double end = h.Hit() ? h.distance_m : P.max_range_m;
-    if (!medium.empty()) {
+    if (backscatter && !medium.empty()) {
+      const HomogeneousBackscatterTable& table = cam.backscatter_table();
       const Backscatter bs =
-          medium.BackscatterAlong(o, d, end, k_w, P.led_overlap_distance_m, kBackscatterTol);
+          table.valid() && end <= table.max_range_m()
+              ? table.At(end)
+              : medium.BackscatterAlong(o, d, end, k_w, P.led_overlap_distance_m, kBackscatterTol);
       s.n += intensity * bs.dc;
       s.z += intensity * bs.phasor;
     }
@@ -324,13 +391,19 @@ struct FrameRenderer {
     return s;
   }
 
-  // Traces rays[0..count) as packets and shades them, summing into *sum.
-  void TraceAndShade(const scenes::Ray* rays, const Vec3* dirs_C, int count, Light* sum) const {
+  // Traces rays[0..count) as packets and shades them, summing into *sum. With `ends`, the
+  // backscatter is left out and ends[i] receives the range ray i's backscatter runs to.
+  void TraceAndShade(const scenes::Ray* rays, const Vec3* dirs_C, int count, Light* sum,
+                     double* ends = nullptr) const {
     scenes::RayHit hits[kPacket];
     for (int b = 0; b < count; b += kPacket) {
       const int c = std::min(kPacket, count - b);
       scene.Intersect16(rays + b, c, hits);
-      for (int i = 0; i < c; ++i) *sum += Shade(rays[b + i], dirs_C[b + i], hits[i]);
+      Log(rays + b, c);
+      for (int i = 0; i < c; ++i) {
+        *sum += Shade(rays[b + i], dirs_C[b + i], hits[i], ends == nullptr);
+        if (ends != nullptr) ends[b + i] = hits[i].Hit() ? hits[i].distance_m : P.max_range_m;
+      }
     }
   }
 
@@ -360,7 +433,24 @@ struct FrameRenderer {
       rays[j] = MakeRay(dirs[j], time);
     }
     Light sum;
-    TraceAndShade(rays, dirs, spp, &sum);
+    // Local media: the footprint rays share one backscatter quadrature along the pixel-centre
+    // ray at mid-bucket, run to every ray's range (their directions differ by less than a pixel,
+    // 4 mrad for the SR4000, against clouds of decimetres). Homogeneous media use the table.
+    const bool shared = spp > 1 && !medium.empty() && !cam.backscatter_table().valid();
+    double ends[256];
+    TraceAndShade(rays, dirs, spp, &sum, shared ? ends : nullptr);
+    if (shared) {
+      Backscatter bs[256];
+      const scenes::Ray c = MakeRay(centre_dir_C[p], 0.5f);
+      medium.BackscatterQuadratureToRanges(c.origin_W.cast<double>(), c.direction_W.cast<double>(),
+                                           ends, spp, k_w, P.led_overlap_distance_m,
+                                           kBackscatterTol, bs);
+      for (int j = 0; j < spp; ++j) {
+        const double intensity = cam.LedIntensity_w_sr(dirs[j].z());
+        sum.n += intensity * bs[j].dc;
+        sum.z += intensity * bs[j].phasor;
+      }
+    }
     primary += spp;
     return sum * (1.0 / spp);
   }
@@ -385,6 +475,7 @@ struct FrameRenderer {
           }
         }
         scene.Intersect16(rays, count, hits);
+        Log(rays, count);
         for (int i = 0; i < count; ++i) {
           Corner& c = (*corners)[index[i]];
           const scenes::RayHit& h = hits[i];
@@ -426,6 +517,7 @@ struct FrameRenderer {
     Light out;
     const scenes::Ray ray = MakeRay(centre_dir_C[p], 0.5f);
     const scenes::RayHit h1 = scene.Intersect(ray);
+    Log(&ray, 1);
     int64_t rays = 1;
     if (h1.Hit()) {
       const Vec3 c = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
@@ -446,6 +538,7 @@ struct FrameRenderer {
         b.t_far = static_cast<float>(P.max_range_m);
         b.time = 0.5f;
         const scenes::RayHit h2 = scene.Intersect(b);
+        Log(&b, 1);
         ++rays;
         if (!h2.Hit()) continue;
         const Vec3 x2 = x1 + eps * n1 + h2.distance_m * w;
@@ -458,9 +551,10 @@ struct FrameRenderer {
         shadow.t_far = static_cast<float>(r2 * (1 - 1e-4));
         shadow.time = 0.5f;
         ++rays;
+        Log(&shadow, 1);
         if (scene.Intersect(shadow).Hit()) continue;  // x2 not lit by the LED
         const double cos2 = std::abs(h2.normal_W.cast<double>().dot(to_cam));
-        const Vec3 led_dir_C = X_b.linear().transpose() * (-to_cam);
+        const Vec3 led_dir_C = camera.begin().linear().transpose() * (-to_cam);
         const double e2 = cam.LedIntensity_w_sr(led_dir_C.z()) * cos2 / (r2 * r2) *
                           NearFieldOverlap(r2, P.led_overlap_distance_m);
         const double path = r1 + h2.distance_m + r2;
@@ -480,6 +574,17 @@ struct FrameRenderer {
   mutable std::atomic<int64_t> multipath_count{0};
 };
 
+// Per-thread frame buffers (~6 MB for the SR4000), kept between frames: allocating them afresh
+// costs page faults on every frame.
+struct FrameBuffers {
+  std::vector<Light> light[4];  // [bucket]: H x W
+  std::vector<Corner> corners;  // (H + 1) x (W + 1)
+};
+FrameBuffers& ThreadFrameBuffers() {
+  static thread_local FrameBuffers buffers;
+  return buffers;
+}
+
 }  // namespace
 
 void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
@@ -489,6 +594,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   const int W = params_.intrinsics.width, H = params_.intrinsics.height;
   const int n_pix = W * H;
   FrameRenderer R(*this, medium_, world, *scene, corner_dir_C_, centre_dir_C_, exposure, threads);
+  if (stats != nullptr) R.ray_log = stats->ray_log;
 
   // Poses and camera at the ends of each bucket's integration.
   std::vector<scenes::WorldPose> pose_b(4), pose_e(4);
@@ -565,17 +671,20 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     }
   }
 
-  // Light per bucket and pixel (radiance units, mean over the footprint).
-  std::vector<std::vector<Light>> light(4, std::vector<Light>(n_pix));
-  std::vector<Corner> corners(static_cast<std::size_t>(W + 1) * (H + 1));
+  // Light per bucket and pixel (radiance units, mean over the footprint), and the footprint
+  // corners, in buffers this thread reuses from frame to frame.
+  FrameBuffers& buffers = ThreadFrameBuffers();
+  std::vector<Light>* light = buffers.light;
+  for (std::vector<Light>& l : buffers.light) l.assign(n_pix, Light{});
+  std::vector<Corner>& corners = buffers.corners;
+  corners.resize(static_cast<std::size_t>(W + 1) * (H + 1));
   const int corner_tiles_x = (W + 1 + 3) / 4, corner_tiles_y = (H + 1 + 3) / 4;
   int64_t dynamic_count = 0;
   for (uint8_t d : dynamic) dynamic_count += d;
 
   for (int k = 0; k < 4; ++k) {
     scene->SetPose(pose_b[k], &pose_e[k]);
-    R.X_b = cam_b[k];
-    R.X_e = cam_e[k];
+    R.camera = BucketMotion(cam_b[k], cam_e[k]);
     // The pixels traced in this bucket; the others keep bucket 0's light (static).
     std::vector<int> todo;
     if (k == 0 || !adaptive) {

@@ -94,6 +94,9 @@ struct ToFRenderStats {
   int64_t multipath_rays = 0;  // bounce and shadow rays
   int64_t edge_pixels = 0;     // pixel-buckets supersampled (adaptive)
   int64_t dynamic_pixels = 0;  // pixels re-traced per bucket (adaptive)
+  // When not null, receives a copy of every ray traced (for the bare-Embree baseline of
+  // bench/sensor_bench.cc); the order is that of tracing and varies with the thread count.
+  std::vector<scenes::Ray>* ray_log = nullptr;
 };
 
 // Which frame to render and the key of its random numbers.
@@ -137,11 +140,15 @@ class ToFCamera {
   // the optical axis at max_range_m in clear air: every return cut off by the range limit is
   // smaller than this (it falls as 1/r^2).
   double MaxRangeAmplitudeBound_e() const;
+  // The medium's backscatter against range at this camera's wavenumber and overlap, tabulated
+  // once (valid() only for homogeneous media with backscatter).
+  const HomogeneousBackscatterTable& backscatter_table() const { return backscatter_table_; }
 
  private:
   ToFParameters params_;
   ParticipatingMedium medium_;
-  double led_exponent_ = 1;               // m of cos^m
+  double led_exponent_ = 1;                        // m of cos^m
+  HomogeneousBackscatterTable backscatter_table_;  // of medium_ up to max_range_m
   std::vector<core::Vec3> corner_dir_C_;  // (W+1) x (H+1) footprint corners, unit, camera frame
   std::vector<core::Vec3> centre_dir_C_;  // W x H pixel centres, unit, camera frame
 };

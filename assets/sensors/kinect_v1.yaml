@@ -19,6 +19,9 @@ baseline_m: 0.075             # projector to IR camera
 disparity_step_px: 0.125      # disparity quantised to 1/8 px
 valid_range_m: [0.8, 4.0]     # default mode (near mode starts at 0.5 m)
 axial_noise_coeffs: [0.0012, 0.0019, 0.4]   # Nguyen 2012: sigma_z = 0.0012 + 0.0019 (z - 0.4)^2
+axial_noise_angle_coeff: 0.0001             # m^1.5, Nguyen 2012: + (0.0001 / sqrt z) theta^2 / (pi/2 - theta)^2
 lateral_noise_coeffs_px: [0.8, 0.035]       # Nguyen 2012: 0.8 + 0.035 theta / (pi/2 - theta) px
+max_incidence_deg: 80         # grazing limit at camera and projector (estimate; Nguyen 2012 measured to ~80 deg)
 projector_wavelength_nm: 830
-contrast_threshold: 0.1       # estimate
+contrast_threshold: 0.1       # pattern contrast S / (S + B) below which a pixel drops out (estimate)
+overlap_distance_m: 0.1       # projector-camera overlap r0 in the medium backscatter (estimate)
