@@ -46,7 +46,7 @@ class ScenarioSession {
   sensors::Rig rig_;
   core::RigCalibration believed_;
   std::unique_ptr<scenes::RayScene> ray_scene_;
-  std::vector<sensors::GroundTruthCamera> cameras_;  // per rig sensor
+  std::vector<sensors::GroundTruthCamera> cameras_;     // per rig sensor
   std::vector<std::unique_ptr<SensorOutput>> outputs_;  // per rig sensor; null: no model
 };
 
