@@ -64,7 +64,9 @@ struct World {
   double air_temperature_K = 297.15;
   double rock_temperature_K = 297.15;
   int vehicle_actor = -1;  // index into actors, or -1
-  // Where the rig is mounted on the vehicle body (vehicle frame, x forward, z up).
+  // The vehicle model's natural rig mount point (front edge of the cab roof; vehicle frame), for
+  // placing a rig. It is not applied by the rig: the scenario's rig.pose_m is already in the
+  // vehicle frame (sensor_models/rig.h).
   core::Transform X_VMount = core::Transform::Identity();
 
   std::size_t TriangleCount() const;
