@@ -128,7 +128,7 @@ int Demo(const CommandOptions& options) {
   scenes::ExportGlb(session.world(), session.PoseAt(times.front()), glb);
   std::printf(
       "demo done. Look at:\n  %s/previews/   colour-mapped depth and instance masks\n"
-      "  %s/frames/     ground-truth frames (labels.json, gt/*.png, calibration.yaml)\n"
+      "  %s/frames/     frames: sensor images, gt/*.png, labels.json, calibration.yaml\n"
       "  %s       the world as glTF 2.0 (open in any glTF viewer)\n",
       out.c_str(), out.c_str(), glb.c_str());
   return 0;

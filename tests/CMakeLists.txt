@@ -74,3 +74,10 @@ tofir_add_tests(tofir_sim_tests
   SOURCES
     sim/mjcf_writer_test.cc
   LIBS tofir_sim)
+
+# The seeds' finding (issue 3): drilling mist shortens the ToF distance to a support base.
+add_test(NAME mist_support_study
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/mist_support_study.py --check
+                 --tofir $<TARGET_FILE:tofir> --out ${CMAKE_BINARY_DIR}/test_tmp/mist_study)
+set_tests_properties(mist_support_study PROPERTIES ENVIRONMENT
+                     "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets")

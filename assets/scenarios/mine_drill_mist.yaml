@@ -23,12 +23,12 @@ world:
 media:
   - type: mist
     visibility_m: 10
-    center_m: [30, 0.5, 1.5]
-    radius_m: 2.5
+    center_m: [30.0, 2.0, 0.8]     # at the base of the left leg of the support at x = 30
+    radius_m: 1.0                # 1-sigma of the Gaussian puff
 
 people:
   - name: driller
-    start_m: [30.8, 1.4, 0]
+    start_m: [30.6, 1.5, 0]
     pose: arms_raised
     heading_deg: 90          # facing the wall at the drill
     height_m: 1.75
