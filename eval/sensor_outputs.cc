@@ -1,6 +1,7 @@
 #include "eval/sensor_outputs.h"
 
 #include <sstream>
+#include <type_traits>
 
 #include "eval/png_io.h"
 #include "sensor_models/structured_light_camera.h"
@@ -9,19 +10,30 @@
 namespace tofir::eval {
 namespace {
 
+// The exposure of a sensor type from a request; the ToF camera names its start `start_s`.
+template <typename Exposure>
+Exposure MakeExposure(const SensorFrameRequest& r) {
+  Exposure e;
+  if constexpr (std::is_same_v<Exposure, sensors::ToFExposure>) {
+    e.start_s = r.time_s;
+  } else {
+    e.time_s = r.time_s;
+  }
+  e.frame_index = r.frame_index;
+  e.seed = r.seed;
+  e.sensor_id = r.sensor_id;
+  return e;
+}
+
 class ToFOutput : public SensorOutput {
  public:
   ToFOutput(const sensors::SensorPreset& preset, const sensors::ParticipatingMedium& medium)
       : camera_(sensors::ToFParameters::FromPreset(preset), medium) {}
 
   void RenderAndWrite(const SensorFrameRequest& r, const std::string& prefix) override {
-    sensors::ToFExposure exposure;
-    exposure.start_s = r.time_s;
-    exposure.frame_index = r.frame_index;
-    exposure.seed = r.seed;
-    exposure.sensor_id = r.sensor_id;
     core::ToFFrame frame;
-    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, exposure, r.threads, &frame);
+    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, MakeExposure<sensors::ToFExposure>(r),
+                   r.threads, &frame);
     const sensors::ToFPngImages png = sensors::ToFFrameToPngImages(frame);
     WritePng16(prefix + "_distance_mm.png", png.distance_mm);
     WritePng16(prefix + "_depth_mm.png", png.depth_mm);
@@ -45,13 +57,9 @@ class ThermalOutput : public SensorOutput {
       : camera_(sensors::ThermalParameters::FromPreset(preset), medium) {}
 
   void RenderAndWrite(const SensorFrameRequest& r, const std::string& prefix) override {
-    sensors::ThermalExposure exposure;
-    exposure.time_s = r.time_s;
-    exposure.frame_index = r.frame_index;
-    exposure.seed = r.seed;
-    exposure.sensor_id = r.sensor_id;
     core::ThermalFrame frame;
-    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, exposure, r.threads, &frame);
+    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, MakeExposure<sensors::ThermalExposure>(r),
+                   r.threads, &frame);
     const sensors::ThermalPngImages png = sensors::ThermalFrameToPngImages(frame);
     if (frame.mode == core::ThermalMode::kRadiometric) {
       WritePng16(prefix + "_cK.png", png.centi_kelvin);
@@ -72,13 +80,9 @@ class StructuredLightOutput : public SensorOutput {
       : camera_(sensors::StructuredLightParameters::FromPreset(preset), medium) {}
 
   void RenderAndWrite(const SensorFrameRequest& r, const std::string& prefix) override {
-    sensors::StructuredLightExposure exposure;
-    exposure.time_s = r.time_s;
-    exposure.frame_index = r.frame_index;
-    exposure.seed = r.seed;
-    exposure.sensor_id = r.sensor_id;
     core::StructuredLightFrame frame;
-    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC, exposure, r.threads, &frame);
+    camera_.Render(*r.world, r.scene, *r.poses, r.X_WC,
+                   MakeExposure<sensors::StructuredLightExposure>(r), r.threads, &frame);
     WritePng16(prefix + "_depth_mm.png", sensors::StructuredLightDepthMillimetres(frame));
   }
 
