@@ -52,6 +52,10 @@ OffscreenRenderer::~OffscreenRenderer() {
   MakeCurrent();
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
+  // Unbind before destroying, so that no context stays current on our freed buffer. (Mesa 22's
+  // OSMesa keeps about 200 bytes of framebuffer bookkeeping per context; LeakSanitizer reports
+  // it inside libOSMesa.)
+  OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
   OSMesaDestroyContext(osmesa_);
 }
 
