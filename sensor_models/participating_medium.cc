@@ -161,6 +161,8 @@ double DensityGrid::At(const core::Vec3& p_W) const {
 
 double NearFieldOverlap(double r_m, double overlap_distance_m) {
   if (!(overlap_distance_m > 0)) return 1.0;
+  // Beyond 40 r0, 1 - e^{-40} = 1 - 4e-18 rounds to exactly 1: skip the expm1.
+  if (r_m > 40 * overlap_distance_m) return 1.0;
   const double e = -std::expm1(-r_m / overlap_distance_m);
   return e * e;
 }

@@ -131,7 +131,7 @@ class ParticipatingMedium {
                                     double overlap_distance_m, double rel_tol = 1e-6) const;
   // BackscatterQuadrature to each of `count` ranges (any order) along one ray at once: one
   // quadrature to the largest range, split at the others, so that rays sharing an origin and
-  // direction (a pixel's footprint, see docs/tof.md) share its cost. out[i] is the integral to
+  // direction (the footprint rays of one ToF pixel) share its cost. out[i] is the integral to
   // ranges_m[i]; the tolerance is relative to the integral to the largest range.
   void BackscatterQuadratureToRanges(const core::Vec3& origin_W, const core::Vec3& direction_W,
                                      const double* ranges_m, int count, double wavenumber_per_m,
@@ -161,10 +161,11 @@ class ParticipatingMedium {
 
 // The homogeneous backscatter along a ray against its range R in [0, max_range_m], for one
 // wavenumber and overlap distance: the closed form (BackscatterAlong) evaluated once on nodes
-// `step_m` apart and interpolated by cubic Hermite with the exact slopes d/dR = integrand at R.
-// The interpolation error is ~ h^4 / 384 max|f''''| with f' ~ xi(r) / r^2 varying on the scale
-// r0, i.e. < (h / r0)^4 / 384 relative: 1.6e-8 at h = r0 / 20. Beyond the table (and for
-// media that are not homogeneous) callers use BackscatterAlong.
+// h = r0 / 20 apart and interpolated by cubic Hermite with the exact slopes d/dR = integrand at R.
+// The integral F has F' = beta g(r / r0) / r0^2 near the lens, g(x) = ((1 - e^-x) / x)^2, so
+// the Hermite error h^4 / 384 max|F''''| is (h / r0)^4 / 384 max|g'''| beta / r0 <= 2.4e-8 beta /
+// r0 at h = r0 / 20 (1.7e-8 of the integral to infinity, 2 ln 2 beta / r0; checked in the tests).
+// Beyond the table (and for media that are not homogeneous) callers use BackscatterAlong.
 class HomogeneousBackscatterTable {
  public:
   HomogeneousBackscatterTable() = default;

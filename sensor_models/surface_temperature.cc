@@ -1,6 +1,7 @@
 #include "sensor_models/surface_temperature.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/rng.h"
@@ -71,15 +72,33 @@ double BaseTemperature_K(const scenes::Material& m, double air_K, double rock_K)
   return air_K;
 }
 
-double TemperatureNoise(const core::Vec3& p_m, uint64_t key) {
+namespace {
+
+// The lattice key of each octave of TemperatureNoise(p, key).
+std::array<uint64_t, kTemperatureNoiseOctaves> OctaveKeys(uint64_t key) {
+  std::array<uint64_t, kTemperatureNoiseOctaves> keys;
+  for (int o = 0; o < kTemperatureNoiseOctaves; ++o) {
+    keys[o] = core::Mix64(key + static_cast<uint64_t>(o));
+  }
+  return keys;
+}
+
+double TemperatureNoiseOctaves(const core::Vec3& p_m,
+                               const std::array<uint64_t, kTemperatureNoiseOctaves>& keys) {
   double sum = 0, norm = 0, amplitude = 1, frequency = 1.0 / kTemperatureNoiseWavelength_m;
   for (int o = 0; o < kTemperatureNoiseOctaves; ++o) {
-    sum += amplitude * ValueNoise(p_m * frequency, core::Mix64(key + static_cast<uint64_t>(o)));
+    sum += amplitude * ValueNoise(p_m * frequency, keys[o]);
     norm += amplitude;
     amplitude *= 0.5;
     frequency *= 2.0;
   }
   return sum / norm;
+}
+
+}  // namespace
+
+double TemperatureNoise(const core::Vec3& p_m, uint64_t key) {
+  return TemperatureNoiseOctaves(p_m, OctaveKeys(key));
 }
 
 SurfaceTemperatures::SurfaceTemperatures(const scenes::World& world) {
@@ -91,15 +110,15 @@ SurfaceTemperatures::SurfaceTemperatures(const scenes::World& world) {
     const scenes::Material& m = world.materials[i];
     base_K_[i] = BaseTemperature_K(m, world.air_temperature_K, world.rock_temperature_K);
     variation_K_[i] = m.variation_K;
-    key_[i] = core::HashKey({world.seed, static_cast<uint64_t>(core::Stream::kWorld), 0x7468726dull,
-                             static_cast<uint64_t>(i)});
+    key_[i] = OctaveKeys(core::HashKey({world.seed, static_cast<uint64_t>(core::Stream::kWorld),
+                                        0x7468726dull, static_cast<uint64_t>(i)}));
   }
 }
 
 double SurfaceTemperatures::At_K(int material, const core::Vec3& p_object_m) const {
   const double v = variation_K_[material];
   if (v == 0) return base_K_[material];
-  return base_K_[material] + v * TemperatureNoise(p_object_m, key_[material]);
+  return base_K_[material] + v * TemperatureNoiseOctaves(p_object_m, key_[material]);
 }
 
 }  // namespace tofir::sensors

@@ -18,6 +18,7 @@
 // same world gives the same pattern on every run and thread.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -58,7 +59,8 @@ class SurfaceTemperatures {
  private:
   std::vector<double> base_K_;       // [material]
   std::vector<double> variation_K_;  // [material]
-  std::vector<uint64_t> key_;        // [material]: noise key
+  // [material]: the lattice key of each noise octave (TemperatureNoise's, taken once)
+  std::vector<std::array<uint64_t, kTemperatureNoiseOctaves>> key_;
 };
 
 }  // namespace tofir::sensors

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <string>
 
@@ -302,6 +303,11 @@ ThermalCamera::ThermalCamera(const ThermalParameters& params, ParticipatingMediu
                          (planck_.Radiance(params_.range_k[1]) - range_lo_radiance_);
   const int W = params_.intrinsics.width, H = params_.intrinsics.height, m = margin_;
   const int Wp = W + 2 * m, Hp = H + 2 * m;
+  vignetting_.resize(static_cast<std::size_t>(W) * H);
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) vignetting_[static_cast<std::size_t>(v) * W + u] = Vignetting(u, v);
+  }
+  fpn_cache_ = std::make_shared<FixedPatternCache>();
   corner_dir_C_.resize(static_cast<std::size_t>(Wp + 1) * (Hp + 1));
   for (int j = 0; j <= Hp; ++j) {
     for (int i = 0; i <= Wp; ++i) {
@@ -333,6 +339,52 @@ double ThermalCamera::Vignetting(int u, int v) const {
   }
   const double rho2 = (u - K.cx) * (u - K.cx) + (v - K.cy) * (v - K.cy);
   return rho_c2 > 0 ? 1 - params_.vignetting * rho2 / rho_c2 : 1.0;
+}
+
+// The last fixed pattern computed, shared by copies of the camera.
+struct ThermalCamera::FixedPatternCache {
+  std::mutex mutex;
+  std::shared_ptr<const FixedPattern> last;
+};
+
+std::shared_ptr<const ThermalCamera::FixedPattern> ThermalCamera::FixedPatternFor(
+    uint64_t seed, uint64_t sensor_id) const {
+  {
+    const std::lock_guard<std::mutex> lock(fpn_cache_->mutex);
+    const std::shared_ptr<const FixedPattern>& last = fpn_cache_->last;
+    if (last != nullptr && last->seed == seed && last->sensor_id == sensor_id) return last;
+  }
+  const ThermalParameters& P = params_;
+  const int W = P.intrinsics.width, H = P.intrinsics.height;
+  const double dLdT = planck_.Derivative(kReference_K);
+  const uint64_t noise_stream = static_cast<uint64_t>(core::Stream::kSensorNoise);
+  auto key = [&](uint64_t pixel, uint64_t dim) {
+    return core::HashKey({seed, noise_stream, kFixedPatternFrame, sensor_id, pixel, 0, dim});
+  };
+  auto fpn = std::make_shared<FixedPattern>();
+  fpn->seed = seed;
+  fpn->sensor_id = sensor_id;
+  // Row and column offsets: [0, W) columns, [W, W + H) rows.
+  fpn->row_col.assign(static_cast<std::size_t>(W) + H, 0.0);
+  for (int v = 0; v < H; ++v) {
+    fpn->row_col[W + v] = dLdT * P.fpn_row_col_sigma_k * NormalAt(key(v, kRow));
+  }
+  for (int u = 0; u < W; ++u) {
+    fpn->row_col[u] = dLdT * P.fpn_row_col_sigma_k * NormalAt(key(u, kCol));
+  }
+  // Each pixel's gain and offset.
+  const std::size_t n_pix = static_cast<std::size_t>(W) * H;
+  fpn->gain.resize(n_pix);
+  fpn->offset.resize(n_pix);
+  for (std::size_t p = 0; p < n_pix; ++p) {
+    double gain_n = 0, offset_n = 0;
+    NormalPairAt(key(p, kPixel), &gain_n, &offset_n);
+    fpn->gain[p] = P.fpn_gain_sigma * gain_n;
+    fpn->offset[p] = dLdT * P.fpn_sigma_k * offset_n;
+  }
+  const std::lock_guard<std::mutex> lock(fpn_cache_->mutex);
+  fpn_cache_->last = fpn;
+  return fpn;
 }
 
 void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
@@ -392,8 +444,12 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       for (int64_t p = b; p < e; ++p) radiance[p] = footprint(static_cast<int>(p));
     });
   } else {
-    // Footprint corners in 4 x 4 packets.
-    std::vector<Corner> corners(static_cast<std::size_t>(CW) * CH);
+    // Footprint corners in 4 x 4 packets, in a buffer the calling thread keeps between frames
+    // (~7 MB for the A300, whose fresh allocation costs page faults every frame; every corner is
+    // written before it is read). The worker threads reach it through the reference.
+    static thread_local std::vector<Corner> thread_corners;
+    std::vector<Corner>& corners = thread_corners;
+    corners.resize(static_cast<std::size_t>(CW) * CH);
     const int tiles_x = (CW + 3) / 4, tiles_y = (CH + 3) / 4;
     core::ParallelFor(
         static_cast<int64_t>(tiles_x) * tiles_y, 8, threads, [&](int64_t b, int64_t e) {
@@ -513,28 +569,18 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   auto noise_key = [&](uint64_t frame, uint64_t pixel, uint64_t dim) {
     return core::HashKey({exposure.seed, noise_stream, frame, exposure.sensor_id, pixel, 0, dim});
   };
-  // Row and column offsets of the fixed pattern (radiance units).
-  std::vector<double> row_col(static_cast<std::size_t>(W) + H, 0.0);
-  if (P.noise) {
-    for (int v = 0; v < H; ++v) {
-      row_col[W + v] =
-          dLdT * P.fpn_row_col_sigma_k * NormalAt(noise_key(kFixedPatternFrame, v, kRow));
-    }
-    for (int u = 0; u < W; ++u) {
-      row_col[u] = dLdT * P.fpn_row_col_sigma_k * NormalAt(noise_key(kFixedPatternFrame, u, kCol));
-    }
-  }
+  // The residual fixed pattern of this (seed, sensor), in radiance units (cached: it never
+  // changes from frame to frame).
+  std::shared_ptr<const FixedPattern> fpn;
+  if (P.noise) fpn = FixedPatternFor(exposure.seed, exposure.sensor_id);
   std::vector<double> raw(n_pix);
   core::ParallelFor(static_cast<int64_t>(n_pix), 256, threads, [&](int64_t b, int64_t e) {
     for (int64_t p = b; p < e; ++p) {
       const int u = static_cast<int>(p % W), v = static_cast<int>(p / W);
-      double x = Vignetting(u, v) * optical[p];
+      double x = vignetting_[p] * optical[p];
       if (P.noise) {
-        double gain_n = 0, offset_n = 0;  // the pixel's gain and offset pattern
-        NormalPairAt(noise_key(kFixedPatternFrame, p, kPixel), &gain_n, &offset_n);
-        const double gain = P.fpn_gain_sigma * gain_n;
-        x += gain * (x - L_nuc);
-        x += dLdT * P.fpn_sigma_k * offset_n + row_col[u] + row_col[W + v];
+        x += fpn->gain[p] * (x - L_nuc);
+        x += fpn->offset[p] + fpn->row_col[u] + fpn->row_col[W + v];
         x += noise_radiance_ *
              NormalAt(noise_key(static_cast<uint64_t>(exposure.frame_index), p, kTemporal));
         x += drift;
@@ -550,13 +596,12 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     const float nan = std::numeric_limits<float>::quiet_NaN();
     core::ParallelFor(static_cast<int64_t>(n_pix), 256, threads, [&](int64_t b, int64_t e) {
       for (int64_t p = b; p < e; ++p) {
-        const int u = static_cast<int>(p % W), v = static_cast<int>(p / W);
         out->counts.data()[p] = static_cast<uint16_t>(raw[p]);
         if (raw[p] <= 0 || raw[p] >= counts_max) {
           out->temperature_K.data()[p] = nan;
           continue;
         }
-        const double L = (raw[p] / G + L0) / Vignetting(u, v);
+        const double L = (raw[p] / G + L0) / vignetting_[p];
         out->temperature_K.data()[p] = static_cast<float>(planck_.Temperature_K(L));
       }
     });

@@ -49,6 +49,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/camera_model.h"
@@ -168,9 +169,21 @@ class ThermalCamera {
   std::vector<double> psf_kernel_;  // normalised 1-D Gaussian, 2 margin + 1 taps
   double noise_radiance_ = 0;
   double counts_per_radiance_ = 0;
-  double range_lo_radiance_ = 0;          // L(range_k[0])
-  std::vector<core::Vec3> corner_dir_C_;  // (Wp + 1) x (Hp + 1) footprint corners, unit
-  std::vector<core::Vec3> centre_dir_C_;  // Wp x Hp pixel centres, unit (Wp = W + 2 margin)
+  double range_lo_radiance_ = 0;  // L(range_k[0])
+  // The residual fixed pattern of one (seed, sensor) in radiance units: per-pixel relative
+  // gain and offset (H x W), column then row offsets (W + H).
+  struct FixedPattern {
+    uint64_t seed = 0, sensor_id = 0;
+    std::vector<double> gain, offset, row_col;
+  };
+  struct FixedPatternCache;
+  // The pattern of (seed, sensor_id), computed once and kept for the following frames.
+  std::shared_ptr<const FixedPattern> FixedPatternFor(uint64_t seed, uint64_t sensor_id) const;
+
+  std::vector<double> vignetting_;                // H x W: Vignetting(u, v)
+  std::shared_ptr<FixedPatternCache> fpn_cache_;  // shared by copies; thread-safe
+  std::vector<core::Vec3> corner_dir_C_;          // (Wp + 1) x (Hp + 1) footprint corners, unit
+  std::vector<core::Vec3> centre_dir_C_;          // Wp x Hp pixel centres, unit (Wp = W + 2 margin)
 };
 
 // The normalised 1-D Gaussian of a sigma in pixels, integrated over each pixel, radius

@@ -339,11 +339,17 @@ struct FrameRenderer {
     ray_log->insert(ray_log->end(), rays, rays + count);
   }
 
-  // core::HashKey({seed, stream, frame, sensor, pixel, sample, dim}) for the two streams used.
+  // core::HashKey({seed, stream, frame, sensor, pixel, sample, dim}), from the frame's prefix for
+  // the two streams the camera uses.
   uint64_t Key(uint64_t stream, uint64_t pixel, uint64_t sample, uint64_t dim) const {
-    const KeyPrefix& prefix =
-        stream == static_cast<uint64_t>(core::Stream::kPixelSamples) ? samples_key : noise_key;
-    return prefix.Hash(pixel, sample, dim);
+    if (stream == static_cast<uint64_t>(core::Stream::kPixelSamples)) {
+      return samples_key.Hash(pixel, sample, dim);
+    }
+    if (stream == static_cast<uint64_t>(core::Stream::kSensorNoise)) {
+      return noise_key.Hash(pixel, sample, dim);
+    }
+    return core::HashKey({exposure.seed, stream, static_cast<uint64_t>(exposure.frame_index),
+                          exposure.sensor_id, pixel, sample, dim});
   }
   double Uniform(uint64_t pixel, uint64_t sample, uint64_t dim) const {
     return samples_key.Uniform(pixel, sample, dim);
@@ -528,44 +534,66 @@ struct FrameRenderer {
       const double rho1 = reflectance[h1.material];
       const int m = P.multipath_samples;
       const double eps = 1e-4 * std::max(1.0, r1);
-      for (int j = 0; j < m; ++j) {
-        const uint64_t key_px = static_cast<uint64_t>(W) * H * 4 + p;  // disjoint from footprints
-        const Vec3 w = CosineHemisphere(n1, Uniform(key_px, j, 10 + 2 * bucket),
-                                        Uniform(key_px, j, 11 + 2 * bucket));
-        scenes::Ray b;
-        b.origin_W = (x1 + eps * n1).cast<float>();
-        b.direction_W = w.cast<float>();
-        b.t_far = static_cast<float>(P.max_range_m);
-        b.time = 0.5f;
-        const scenes::RayHit h2 = scene.Intersect(b);
-        Log(&b, 1);
-        ++rays;
-        if (!h2.Hit()) continue;
-        const Vec3 x2 = x1 + eps * n1 + h2.distance_m * w;
-        Vec3 to_cam = c - x2;
-        const double r2 = to_cam.norm();
-        to_cam /= r2;
-        scenes::Ray shadow;
-        shadow.origin_W = ray.origin_W;
-        shadow.direction_W = (-to_cam).cast<float>();
-        shadow.t_far = static_cast<float>(r2 * (1 - 1e-4));
-        shadow.time = 0.5f;
-        ++rays;
-        Log(&shadow, 1);
-        if (scene.Intersect(shadow).Hit()) continue;  // x2 not lit by the LED
-        const double cos2 = std::abs(h2.normal_W.cast<double>().dot(to_cam));
-        const Vec3 led_dir_C = camera.begin().linear().transpose() * (-to_cam);
-        const double e2 = cam.LedIntensity_w_sr(led_dir_C.z()) * cos2 / (r2 * r2) *
-                          NearFieldOverlap(r2, P.led_overlap_distance_m);
-        const double path = r1 + h2.distance_m + r2;
-        double t = 1;
-        if (!medium.empty()) {
-          t = medium.Transmittance(c, d, 0, r1) * medium.Transmittance(x1, w, 0, h2.distance_m) *
-              medium.Transmittance(c, -to_cam, 0, r2);
+      const uint64_t key_px = static_cast<uint64_t>(W) * H * 4 + p;  // disjoint from footprints
+      const Vec3 o1 = x1 + eps * n1;
+      scenes::RayQueryOptions incoherent;
+      incoherent.coherent = false;
+      // Bounce rays in packets of 16, then the shadow rays of those that hit, in the same order.
+      for (int j0 = 0; j0 < m; j0 += kPacket) {
+        const int count = std::min(kPacket, m - j0);
+        scenes::Ray bounce[kPacket], shadow[kPacket];
+        scenes::RayHit h2[kPacket], hs[kPacket];
+        Vec3 w[kPacket], to_cam[kPacket];
+        double r2[kPacket];
+        int lit[kPacket];  // bounce index of each shadow ray
+        for (int i = 0; i < count; ++i) {
+          const int j = j0 + i;
+          w[i] = CosineHemisphere(n1, Uniform(key_px, j, 10 + 2 * bucket),
+                                  Uniform(key_px, j, 11 + 2 * bucket));
+          bounce[i].origin_W = o1.cast<float>();
+          bounce[i].direction_W = w[i].cast<float>();
+          bounce[i].t_far = static_cast<float>(P.max_range_m);
+          bounce[i].time = 0.5f;
         }
-        const double L = rho1 * reflectance[h2.material] / core::kPi * e2 * t / m;
-        out.n += L;
-        out.z += std::polar(L, 0.5 * k_w * path);  // phase 2 pi f L / c
+        scene.Intersect16(bounce, count, h2, incoherent);
+        Log(bounce, count);
+        rays += count;
+        int n_shadow = 0;
+        for (int i = 0; i < count; ++i) {
+          if (!h2[i].Hit()) continue;
+          const Vec3 x2 = o1 + h2[i].distance_m * w[i];
+          to_cam[i] = c - x2;
+          r2[i] = to_cam[i].norm();
+          to_cam[i] /= r2[i];
+          scenes::Ray& sh = shadow[n_shadow];
+          sh.origin_W = ray.origin_W;
+          sh.direction_W = (-to_cam[i]).cast<float>();
+          sh.t_far = static_cast<float>(r2[i] * (1 - 1e-4));
+          sh.time = 0.5f;
+          lit[n_shadow++] = i;
+        }
+        if (n_shadow == 0) continue;
+        scene.Intersect16(shadow, n_shadow, hs, incoherent);
+        Log(shadow, n_shadow);
+        rays += n_shadow;
+        for (int s = 0; s < n_shadow; ++s) {
+          if (hs[s].Hit()) continue;  // x2 not lit by the LED
+          const int i = lit[s];
+          const double cos2 = std::abs(h2[i].normal_W.cast<double>().dot(to_cam[i]));
+          const Vec3 led_dir_C = camera.begin().linear().transpose() * (-to_cam[i]);
+          const double e2 = cam.LedIntensity_w_sr(led_dir_C.z()) * cos2 / (r2[i] * r2[i]) *
+                            NearFieldOverlap(r2[i], P.led_overlap_distance_m);
+          const double path = r1 + h2[i].distance_m + r2[i];
+          double t = 1;
+          if (!medium.empty()) {
+            t = medium.Transmittance(c, d, 0, r1) *
+                medium.Transmittance(x1, w[i], 0, h2[i].distance_m) *
+                medium.Transmittance(c, -to_cam[i], 0, r2[i]);
+          }
+          const double L = rho1 * reflectance[h2[i].material] / core::kPi * e2 * t / m;
+          out.n += L;
+          out.z += std::polar(L, 0.5 * k_w * path);  // phase 2 pi f L / c
+        }
       }
     }
     multipath_count += rays;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -163,6 +164,51 @@ TEST(ParticipatingMediumTest, RaysThatMissALocalCloudSeeNothing) {
   const Backscatter c = m.BackscatterAlong(Vec3::Zero(), Vec3::UnitX(), 5, kK30, kR0);
   EXPECT_GT(c.dc, 0);
   EXPECT_NEAR(std::arg(c.phasor) / kK30, 1.0 - 0.05, 0.015);
+}
+
+TEST(ParticipatingMediumTest, BackscatterTableMatchesTheClosedForm) {
+  // The ToF camera's table of the homogeneous integral against range: cubic Hermite on nodes
+  // h = r0 / 20 apart. The integral F has F' = beta g(r / r0) / r0^2 with g(x) = ((1 - e^-x) / x)^2
+  // near the lens, so the Hermite error h^4 / 384 max|F''''| = (h / r0)^4 / 384 max|g'''| beta / r0
+  // with |g'''| <= 1.5: 2.4e-8 beta / r0 (the integral to infinity is 2 ln 2 beta / r0).
+  for (double visibility : {200.0, 20.0, 5.0}) {
+    ParticipatingMedium m;
+    m.AddHomogeneous(MediumType::kMist, visibility);
+    const HomogeneousBackscatterTable table(m, 20.0, kK30, kR0);
+    ASSERT_TRUE(table.valid());
+    const double scale = 3e-8 * m.homogeneous_coefficients().beta_pi_nir_per_msr / kR0;
+    for (double R : {0.0, 1e-4, 0.0123, 0.1, 0.37, 1.0, 2.0, 4.9, 6.2, 13.7, 19.99, 20.0}) {
+      const Backscatter closed = m.BackscatterAlong(Vec3::Zero(), Vec3::UnitX(), R, kK30, kR0);
+      const Backscatter t = table.At(R);
+      EXPECT_NEAR(t.dc, closed.dc, scale) << visibility << " " << R;
+      EXPECT_NEAR(std::abs(t.phasor - closed.phasor), 0, scale) << visibility << " " << R;
+    }
+  }
+  // Local media have no table.
+  ParticipatingMedium puff;
+  puff.AddPuff(MediumType::kMist, 5, Vec3(2, 0, 0), 0.3);
+  EXPECT_FALSE(HomogeneousBackscatterTable(puff, 20.0, kK30, kR0).valid());
+}
+
+TEST(ParticipatingMediumTest, QuadratureToSeveralRangesMatchesOneAtATime) {
+  // A pixel's footprint rays share one quadrature split at their ranges: each partial integral
+  // equals the quadrature to that range alone within the tolerance (1e-6 of the integral to the
+  // largest range, the split's error budget).
+  ParticipatingMedium m;
+  m.AddPuff(MediumType::kMist, 3.0, Vec3(2.5, 0.1, 0), 0.5);
+  const Vec3 d = Vec3(1, 0.03, 0).normalized();
+  const double ranges[] = {4.0, 1.2, 2.5, 2.5, 0.0, 7.0, 2.6};
+  const int n = 7;
+  Backscatter shared[n];
+  m.BackscatterQuadratureToRanges(Vec3::Zero(), d, ranges, n, kK30, kR0, 1e-8, shared);
+  const double scale = m.BackscatterQuadrature(Vec3::Zero(), d, 7.0, kK30, kR0, 1e-8).dc;
+  ASSERT_GT(scale, 0);
+  for (int i = 0; i < n; ++i) {
+    const Backscatter one = m.BackscatterQuadrature(Vec3::Zero(), d, ranges[i], kK30, kR0, 1e-10);
+    EXPECT_NEAR(shared[i].dc, one.dc, 1e-6 * scale) << ranges[i];
+    EXPECT_NEAR(std::abs(shared[i].phasor - one.phasor), 0, 1e-6 * scale) << ranges[i];
+  }
+  EXPECT_EQ(shared[4].dc, 0.0);  // range 0
 }
 
 TEST(ParticipatingMediumTest, FromConfigsReportsLocation) {
