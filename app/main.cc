@@ -2,7 +2,9 @@
 // on stderr and exit 2; docs/cli.md describes every command.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -19,6 +21,18 @@ void AddScenarioArgument(CLI::App* command, std::string* scenario) {
                       "scenario YAML file (default: the built-in default mine scenario, "
                       "assets/scenarios/mine_default.yaml)");
 }
+
+// Simulation times are finite and not negative.
+const CLI::Validator kTime(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double t = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !std::isfinite(t) || t < 0) {
+        return "must be a time in seconds >= 0, got '" + text + "'";
+      }
+      return "";
+    },
+    "TIME_S >= 0");
 
 void AddThreadsOption(CLI::App* command, int* threads) {
   command->add_option("--threads", *threads, "worker threads (default: all cores)")
@@ -51,8 +65,7 @@ int main(int argc, char** argv) {
                          "DIR/gt/<sensor>_{depth_mm,distance_mm,instance,class}.png and "
                          "DIR/calibration.yaml.");
   AddScenarioArgument(render, &options.scenario);
-  render->add_option("--time", options.time_s, "simulation time in s (default 0)")
-      ->check(CLI::NonNegativeNumber);
+  render->add_option("--time", options.time_s, "simulation time in s (default 0)")->check(kTime);
   render->add_option("--out", options.out, "output folder (created)")->required();
   AddThreadsOption(render, &options.threads);
 
@@ -61,8 +74,7 @@ int main(int argc, char** argv) {
                          "Export the world of a scenario, posed at a time, as binary glTF 2.0 with "
                          "sensor properties in the materials' extras.");
   AddScenarioArgument(gltf, &options.scenario);
-  gltf->add_option("--time", options.time_s, "simulation time in s (default 0)")
-      ->check(CLI::NonNegativeNumber);
+  gltf->add_option("--time", options.time_s, "simulation time in s (default 0)")->check(kTime);
   gltf->add_option("--out", options.out, "output .glb file")->required();
   AddThreadsOption(gltf, &options.threads);
 
@@ -75,8 +87,7 @@ int main(int argc, char** argv) {
       "times, export its world as glTF and write colour-mapped previews.");
   AddScenarioArgument(demo, &options.scenario);
   demo->add_option("--out", options.out, "output folder (default out/demo)");
-  demo->add_option("--times", options.times_s, "frame times in s (default 0 2 4 6)")
-      ->check(CLI::NonNegativeNumber);
+  demo->add_option("--times", options.times_s, "frame times in s (default 0 2 4 6)")->check(kTime);
   AddThreadsOption(demo, &options.threads);
 
   try {
