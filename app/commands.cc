@@ -7,6 +7,7 @@
 
 #include "core/paths.h"
 #include "core/threading.h"
+#include "eval/calibration_study.h"
 #include "eval/png_io.h"
 #include "eval/previews.h"
 #include "eval/scenario_session.h"
@@ -131,6 +132,26 @@ int Demo(const CommandOptions& options) {
       "  %s/frames/     frames: sensor images, gt/*.png, labels.json, calibration.yaml\n"
       "  %s       the world as glTF 2.0 (open in any glTF viewer)\n",
       out.c_str(), out.c_str(), glb.c_str());
+  return 0;
+}
+
+int Calibrate(const CommandOptions& options) {
+  const ThreadLimit limit(options);
+  const eval::CalibrationStudyResult r = eval::RunCalibrationStudy(
+      eval::LoadScenarioOrDefault(options.scenario), options.poses, options.out, Threads(options));
+  std::printf("calibration with %d poses (%d seen by both cameras):\n", r.poses, r.stereo_views);
+  for (const eval::CameraCalibrationResult* c : {&r.tof, &r.thermal}) {
+    std::printf(
+        "  %-8s fx %+.2f %%  fy %+.2f %%  cx %+.2f px  cy %+.2f px  reprojection RMS %.3f px "
+        "(%d views)\n",
+        c->sensor.c_str(), c->fx_error_percent, c->fy_error_percent, c->cx_error_px, c->cy_error_px,
+        c->reprojection_rms_px, c->views);
+  }
+  std::printf(
+      "  %s -> %s: translation error %.1f mm, rotation error %.3f deg, stereo RMS %.3f px\n",
+      r.tof.sensor.c_str(), r.thermal.sensor.c_str(), r.translation_error_mm, r.rotation_error_deg,
+      r.stereo_rms_px);
+  std::printf("wrote %s/report.json\n", options.out.c_str());
   return 0;
 }
 

@@ -12,6 +12,7 @@ struct CommandOptions {
   double time_s = 0.0;
   std::vector<double> times_s;  // demo frame times
   int threads = 0;              // 0: all cores
+  int poses = 20;               // calibrate: target poses
 };
 
 int Validate(const CommandOptions& options);
@@ -19,5 +20,6 @@ int Render(const CommandOptions& options);
 int ExportGltf(const CommandOptions& options);
 int Info(const CommandOptions& options);
 int Demo(const CommandOptions& options);
+int Calibrate(const CommandOptions& options);
 
 }  // namespace tofir::app

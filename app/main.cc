@@ -90,6 +90,18 @@ int main(int argc, char** argv) {
   demo->add_option("--times", options.times_s, "frame times in s (default 0 2 4 6)")->check(kTime);
   AddThreadsOption(demo, &options.threads);
 
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate",
+      "Render a checkerboard target (ink dark in NIR, warm in LWIR) in N poses with the rig's "
+      "ToF and thermal cameras, calibrate them with OpenCV (calibrateCamera, stereoCalibrate) and "
+      "report recovered intrinsics and ToF-to-thermal extrinsics against the truth "
+      "(DIR/report.json, DIR/poses/*.png; docs/calibration.md).");
+  AddScenarioArgument(calibrate, &options.scenario);
+  calibrate->add_option("--poses", options.poses, "number of target poses (default 20)")
+      ->check(CLI::Range(3, 1000));
+  calibrate->add_option("--out", options.out, "output folder (created)")->required();
+  AddThreadsOption(calibrate, &options.threads);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -109,6 +121,7 @@ int main(int argc, char** argv) {
     if (*gltf) return tofir::app::ExportGltf(options);
     if (*info) return tofir::app::Info(options);
     if (*demo) return tofir::app::Demo(options);
+    if (*calibrate) return tofir::app::Calibrate(options);
   } catch (const tofir::core::Error& e) {
     std::fprintf(stderr, "tofir: error: %s\n", e.what());
     return kUsageError;

@@ -1,5 +1,6 @@
 add_library(tofir_eval
   calibration_file.cc
+  calibration_study.cc
   labels.cc
   png_io.cc
   scenario_session.cc

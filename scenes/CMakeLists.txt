@@ -1,4 +1,5 @@
 add_library(tofir_scenes
+  calibration_target.cc
   gltf_io.cc
   material.cc
   mesh.cc

@@ -48,9 +48,8 @@ struct CalibrationTargetSpec {
   double paper_temperature_K = 298.15;
   double ink_temperature_K = 308.15;
 
-  // core::Error naming the parameter when a value is out of range (at least 2 x 2 inner
-  // corners and not both counts of one parity, which OpenCV cannot orient; sizes > 0;
-  // reflectances and emissivities in [0, 1]; temperatures in (0, 1000) K).
+  // core::Error naming the parameter when a value is out of range (2..50 inner corners each
+  // way, sizes > 0, reflectances and emissivities in [0, 1], temperatures in (0, 1000) K).
   void Validate() const;
   // Full extents of the board, border included, along T's x and y, m.
   double width_m() const { return (inner_cols + 1) * square_m + 2 * border_m; }

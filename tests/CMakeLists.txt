@@ -29,6 +29,7 @@ add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 tofir_add_tests(tofir_eval_tests
   SOURCES
     eval/calibration_file_test.cc
+    eval/calibration_study_test.cc
     eval/labels_test.cc
   LIBS tofir_eval ${OpenCV_LIBS})
 

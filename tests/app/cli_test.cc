@@ -44,7 +44,7 @@ std::string ReadFile(const fs::path& p) {
 TEST(Cli, HelpOnEverySubcommand) {
   std::string out;
   EXPECT_EQ(RunTofir("--help", &out), 0);
-  for (const char* command : {"validate", "render", "export-gltf", "info", "demo"}) {
+  for (const char* command : {"validate", "render", "export-gltf", "info", "demo", "calibrate"}) {
     EXPECT_NE(out.find(command), std::string::npos) << command;
     std::string sub;
     EXPECT_EQ(RunTofir(std::string(command) + " --help", &sub), 0) << command;
