@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bare_embree.h"
 #include "core/paths.h"
 #include "core/scenario.h"
 #include "core/threading.h"
@@ -100,46 +101,6 @@ int SensorArg(const benchmark::State& state) {
   return i < GetFixture().rig->size() ? i : 0;
 }
 
-// The bare baseline: rtcIntersect1 on the RayScene's own Embree scene, one ray after another,
-// in fixed chunks over `threads` threads as the camera does. Returns a checksum of distances.
-double BareEmbree(const scenes::RayScene& scene, const std::vector<scenes::Ray>& rays,
-                  int threads) {
-  const RTCScene rtc = scene.embree_scene();
-  std::vector<double> sums((rays.size() + 1023) / 1024, 0.0);
-  core::ParallelFor(static_cast<int64_t>(sums.size()), 1, threads, [&](int64_t b, int64_t e) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    for (int64_t chunk = b; chunk < e; ++chunk) {
-      double sum = 0;
-      const std::size_t end = std::min(rays.size(), static_cast<std::size_t>(chunk + 1) * 1024);
-      for (std::size_t i = static_cast<std::size_t>(chunk) * 1024; i < end; ++i) {
-        const scenes::Ray& r = rays[i];
-        RTCRayHit rh;
-        rh.ray.org_x = r.origin_W.x();
-        rh.ray.org_y = r.origin_W.y();
-        rh.ray.org_z = r.origin_W.z();
-        rh.ray.dir_x = r.direction_W.x();
-        rh.ray.dir_y = r.direction_W.y();
-        rh.ray.dir_z = r.direction_W.z();
-        rh.ray.tnear = r.t_near;
-        rh.ray.tfar = r.t_far;
-        rh.ray.time = r.time;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(rtc, &context, &rh);
-        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) sum += rh.ray.tfar;
-      }
-      sums[chunk] = sum;
-    }
-  });
-  double total = 0;
-  for (double s : sums) total += s;
-  return total;
-}
-
 void SetCommonCounters(benchmark::State& state, double rays_per_iteration) {
   state.counters["rays_per_s"] =
       benchmark::Counter(rays_per_iteration, benchmark::Counter::kIsIterationInvariantRate);
@@ -203,7 +164,7 @@ void BM_BareEmbreeIntersect1(benchmark::State& state) {
   const Fixture& f = GetFixture();
   const int s = SensorArg(state);
   const int threads = static_cast<int>(state.range(1));
-  for (auto _ : state) benchmark::DoNotOptimize(BareEmbree(*f.scene, f.rays[s], threads));
+  for (auto _ : state) benchmark::DoNotOptimize(bench::BareEmbree(*f.scene, f.rays[s], threads));
   state.SetLabel(f.rig->calibration().sensors[s].name);
   SetCommonCounters(state, static_cast<double>(f.rays[s].size()));
 }
@@ -248,7 +209,7 @@ void BM_GroundTruthVsBareEmbree(benchmark::State& state) {
         benchmark::DoNotOptimize(gt.depth_m.data());
         gt_s += Seconds(a, std::chrono::steady_clock::now());
       } else {
-        benchmark::DoNotOptimize(BareEmbree(*f.scene, f.rays[s], threads));
+        benchmark::DoNotOptimize(bench::BareEmbree(*f.scene, f.rays[s], threads));
         bare_s += Seconds(a, std::chrono::steady_clock::now());
       }
     }

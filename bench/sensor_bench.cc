@@ -25,6 +25,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench/bare_embree.h"
 #include "core/error.h"
 #include "core/paths.h"
 #include "core/scenario.h"
@@ -147,43 +148,8 @@ sensors::ThermalRenderStats RenderThermal(int64_t frame, core::ThermalFrame* out
   return stats;
 }
 
-// The bare baseline: rtcIntersect1 on the RayScene's own Embree scene, one ray after another, in
-// chunks of 1024 over kThreads threads. Returns a checksum of the hit distances.
 double BareEmbree(const scenes::RayScene& scene, const std::vector<scenes::Ray>& rays) {
-  const RTCScene rtc = scene.embree_scene();
-  std::vector<double> sums((rays.size() + 1023) / 1024, 0.0);
-  core::ParallelFor(static_cast<int64_t>(sums.size()), 1, kThreads, [&](int64_t b, int64_t e) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    for (int64_t chunk = b; chunk < e; ++chunk) {
-      double sum = 0;
-      const std::size_t end = std::min(rays.size(), static_cast<std::size_t>(chunk + 1) * 1024);
-      for (std::size_t i = static_cast<std::size_t>(chunk) * 1024; i < end; ++i) {
-        const scenes::Ray& r = rays[i];
-        RTCRayHit rh;
-        rh.ray.org_x = r.origin_W.x();
-        rh.ray.org_y = r.origin_W.y();
-        rh.ray.org_z = r.origin_W.z();
-        rh.ray.dir_x = r.direction_W.x();
-        rh.ray.dir_y = r.direction_W.y();
-        rh.ray.dir_z = r.direction_W.z();
-        rh.ray.tnear = r.t_near;
-        rh.ray.tfar = r.t_far;
-        rh.ray.time = r.time;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(rtc, &context, &rh);
-        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) sum += rh.ray.tfar;
-      }
-      sums[chunk] = sum;
-    }
-  });
-  double total = 0;
-  for (double s : sums) total += s;
-  return total;
+  return bench::BareEmbree(scene, rays, kThreads);
 }
 
 // Frame rate, rays and the bare-Embree ratio of one pipeline; `render(frame)` renders one frame
