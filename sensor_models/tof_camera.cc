@@ -714,31 +714,32 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     scene->SetPose(pose_b[k], &pose_e[k]);
     R.camera = BucketMotion(cam_b[k], cam_e[k]);
     // The pixels traced in this bucket; the others keep bucket 0's light (static).
-    std::vector<int> todo;
+    std::vector<int> traced;
     if (k == 0 || !adaptive) {
-      todo.resize(n_pix);
-      for (int p = 0; p < n_pix; ++p) todo[p] = p;
+      traced.resize(n_pix);
+      for (int p = 0; p < n_pix; ++p) traced[p] = p;
     } else {
       for (int p = 0; p < n_pix; ++p) {
         if (dynamic[p]) {
-          todo.push_back(p);
+          traced.push_back(p);
         } else {
           light[k][p] = light[0][p];
         }
       }
     }
-    if (todo.empty()) continue;
+    if (traced.empty()) continue;
 
     if (!adaptive || params_.samples_per_pixel == 1) {
-      core::ParallelFor(static_cast<int64_t>(todo.size()), 64, threads, [&](int64_t b, int64_t e) {
-        for (int64_t i = b; i < e; ++i) {
-          light[k][todo[i]] = R.Footprint(todo[i], k);
-        }
-      });
+      core::ParallelFor(static_cast<int64_t>(traced.size()), 64, threads,
+                        [&](int64_t b, int64_t e) {
+                          for (int64_t i = b; i < e; ++i) {
+                            light[k][traced[i]] = R.Footprint(traced[i], k);
+                          }
+                        });
     } else {
       // Corners of the pixels to trace, in 4 x 4 corner tiles.
       std::vector<uint8_t> need(static_cast<std::size_t>(corner_tiles_x) * corner_tiles_y, 0);
-      for (int p : todo) {
+      for (int p : traced) {
         const int u = p % W, v = p / W;
         for (int j = v; j <= v + 1; ++j) {
           for (int i = u; i <= u + 1; ++i) need[(j / 4) * corner_tiles_x + i / 4] = 1;
@@ -750,29 +751,31 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       }
       R.TraceCorners(tiles, k, &corners);
       // Smooth pixels take the mean of their corners; the others are supersampled.
-      core::ParallelFor(static_cast<int64_t>(todo.size()), 64, threads, [&](int64_t b, int64_t e) {
-        for (int64_t i = b; i < e; ++i) {
-          const int p = todo[i], u = p % W, v = p / W;
-          const Corner* c[4] = {&corners[v * (W + 1) + u], &corners[v * (W + 1) + u + 1],
-                                &corners[(v + 1) * (W + 1) + u],
-                                &corners[(v + 1) * (W + 1) + u + 1]};
-          if (FrameRenderer::Smooth(c)) {
-            Light sum;
-            for (const Corner* x : c) sum += x->light;
-            light[k][p] = sum * 0.25;
-          } else {
-            light[k][p] = R.Footprint(p, k);
-            ++R.edges;
-          }
-        }
-      });
+      core::ParallelFor(
+          static_cast<int64_t>(traced.size()), 64, threads, [&](int64_t b, int64_t e) {
+            for (int64_t i = b; i < e; ++i) {
+              const int p = traced[i], u = p % W, v = p / W;
+              const Corner* c[4] = {&corners[v * (W + 1) + u], &corners[v * (W + 1) + u + 1],
+                                    &corners[(v + 1) * (W + 1) + u],
+                                    &corners[(v + 1) * (W + 1) + u + 1]};
+              if (FrameRenderer::Smooth(c)) {
+                Light sum;
+                for (const Corner* x : c) sum += x->light;
+                light[k][p] = sum * 0.25;
+              } else {
+                light[k][p] = R.Footprint(p, k);
+                ++R.edges;
+              }
+            }
+          });
     }
     if (params_.multipath) {
-      core::ParallelFor(static_cast<int64_t>(todo.size()), 64, threads, [&](int64_t b, int64_t e) {
-        for (int64_t i = b; i < e; ++i) {
-          light[k][todo[i]] += R.Multipath(todo[i], k);
-        }
-      });
+      core::ParallelFor(static_cast<int64_t>(traced.size()), 64, threads,
+                        [&](int64_t b, int64_t e) {
+                          for (int64_t i = b; i < e; ++i) {
+                            light[k][traced[i]] += R.Multipath(traced[i], k);
+                          }
+                        });
     }
   }
 
