@@ -1,5 +1,7 @@
 #include "eval/scenario_session.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "core/paths.h"
@@ -43,6 +45,35 @@ std::vector<sensors::GroundTruthImages> ScenarioSession::RenderGroundTruth(doubl
 
 void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::string& dir,
                                  int threads, std::vector<sensors::GroundTruthImages>* images) {
+  namespace fs = std::filesystem;
+  fs::path target = fs::path(dir).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  std::error_code ec;
+  if (fs::exists(target, ec)) {
+    // An existing folder is written into; every file still appears whole (atomic renames).
+    WriteFrameFiles(time_s, frame_index, target.string(), threads, images);
+    return;
+  }
+  // A new folder appears whole or not at all: fill a staging sibling, then rename it.
+  const fs::path staging =
+      target.parent_path() / (target.filename().string() + ".partial" + std::to_string(::getpid()));
+  fs::remove_all(staging, ec);
+  try {
+    WriteFrameFiles(time_s, frame_index, staging.string(), threads, images);
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  fs::rename(staging, target, ec);
+  if (ec) {
+    fs::remove_all(staging, ec);
+    throw core::Error(core::Location{dir, 0, 0}, "cannot create folder: " + ec.message());
+  }
+}
+
+void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std::string& dir,
+                                      int threads,
+                                      std::vector<sensors::GroundTruthImages>* images) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "gt", ec);

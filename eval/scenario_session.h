@@ -33,13 +33,18 @@ class ScenarioSession {
   // time_s + its time offset. Results are in rig order.
   std::vector<sensors::GroundTruthImages> RenderGroundTruth(double time_s, int threads);
 
-  // Writes the files of one frame into dir (created): labels.json, calibration.yaml,
+  // Writes the files of one frame into dir: labels.json, calibration.yaml,
   // gt/<sensor>_{depth_mm,distance_mm,instance,class}.png, and each sensor's measurements
-  // (eval/sensor_outputs.h). Optionally returns the ground-truth images.
+  // (eval/sensor_outputs.h). A new dir appears complete or not at all (it is filled under a
+  // staging name and renamed); into an existing one each file is written atomically. Optionally
+  // returns the ground-truth images.
   void WriteFrame(double time_s, int frame_index, const std::string& dir, int threads,
                   std::vector<sensors::GroundTruthImages>* images = nullptr);
 
  private:
+  void WriteFrameFiles(double time_s, int frame_index, const std::string& dir, int threads,
+                       std::vector<sensors::GroundTruthImages>* images);
+
   core::Scenario scenario_;
   scenes::World world_;
   std::unique_ptr<scenes::PoseSource> motion_;
