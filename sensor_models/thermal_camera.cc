@@ -26,17 +26,28 @@ using core::Vec3;
 constexpr int kPacket = 16;
 // Adaptive sampling: the four footprint corners of a pixel count as one smooth surface when
 // they hit the same instance and material (and, on mirror-like surfaces, see the same object in
-// the mirror), their normals agree within acos(0.995) = 5.7 deg, every corner lies within
-// kPlaneTol_m + kPlaneTolRel * r of the first corner's tangent plane, and any variation of their
-// radiance (surface temperature texture) is resolved: the corner mean of a sinusoid of
-// wavenumber k over a footprint h differs from the footprint mean by <= A (k h)^2 / 12 =
-// span k h / 12 (span = A k h, the corners' radiance spread), so with k the finest wavenumber
-// of the temperature noise the pixel is smooth when k h <= 1 and span k h / 12 <=
-// kSmoothError * NETD (in radiance units).
+// the mirror) and any variation of their radiance (surface temperature texture) is resolved.
+// Only mirror-like materials (specularity > 0, emissivity < 1) depend on the normal (through the
+// reflected ray); for them the corners' normals must agree within acos(0.995) = 5.7 deg and
+// every corner lie within kPlaneTol_m + kPlaneTolRel * r of the first corner's tangent plane.
+// The texture is resolved when either
+//  (a) the corners' radiance is equal, or
+//  (b) (not on mirrors) the a-priori bound on the corner-mean error of the material's noise,
+//      eps * variation_K * sum_o w_o min(2, kTextureErrorC (h / lambda_o)^2) <= kTextureNetdShare
+//      * NETD, h = largest corner distance, w_o = the octave's share of the noise amplitude and
+//      lambda_o its wavelength (value noise with a quintic fade: |n_o''| <= 34.6 w_o / lambda_o^2
+//      along any direction, and the 2-D trapezoid (corner) mean of a square of diameter h misses
+//      the footprint mean by <= h^2 |f''| / 6, so <= 5.8 w_o (h / lambda_o)^2), or
+//  (c) the corner mean of a sinusoid of wavenumber k over a footprint h differs from the
+//      footprint mean by <= A (k h)^2 / 12 = span k h / 12 (span = A k h, the corners' radiance
+//      spread), so with k the finest wavenumber of the temperature noise: k h <= 1 and span k h /
+//      12 <= kSmoothError * NETD (in radiance units).
 constexpr double kNormalDot = 0.995;
 constexpr double kPlaneTol_m = 1e-3;
 constexpr double kPlaneTolRel = 1e-3;
 constexpr double kSmoothError = 0.1;
+constexpr double kTextureErrorC = 6.0;
+constexpr double kTextureNetdShare = 0.25;
 constexpr double kFinestWavenumber_per_m =
     2 * core::kPi * (1 << (kTemperatureNoiseOctaves - 1)) / kTemperatureNoiseWavelength_m;
 // Mirror reflections traced at most this deep; beyond, the surroundings at air temperature.
@@ -96,6 +107,7 @@ struct Shader {
     for (const scenes::Material& m : world_.materials.all()) {
       emissivity.push_back(m.emissivity);
       specularity.push_back(m.specularity_lwir);
+      variation.push_back(m.variation_K);
     }
     X_PW.resize(world_.actors.size());
     for (std::size_t a = 0; a < world_.actors.size(); ++a) {
@@ -112,8 +124,8 @@ struct Shader {
   SurfaceTemperatures temps;
   Transform X_WC;
   double L_air;  // surroundings and medium at air temperature, W m^-2 sr^-1
-  std::vector<double> emissivity, specularity;  // [material]
-  std::vector<std::vector<Transform>> X_PW;     // [actor][part]: world -> part frame
+  std::vector<double> emissivity, specularity, variation;  // [material]
+  std::vector<std::vector<Transform>> X_PW;                // [actor][part]: world -> part frame
   mutable std::atomic<int64_t> primary{0}, mirror_rays{0}, edges{0};
   std::vector<scenes::Ray>* ray_log = nullptr;  // ThermalRenderStats::ray_log
   mutable std::mutex log_mutex;
@@ -488,6 +500,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     const double error_tol = kSmoothError * noise_radiance_;
     auto smooth = [&](const Corner* c[4]) {
       const Corner& a = *c[0];
+      const bool mirror = a.hit && S.specularity[a.material] > 0 && S.emissivity[a.material] < 1;
       double lo = a.radiance, hi = a.radiance, h = 0;
       for (int i = 1; i < 4; ++i) {
         const Corner& b = *c[i];
@@ -497,11 +510,22 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         if (b.hit != a.hit || b.mirror != a.mirror) return false;
         if (!a.hit) continue;
         if (b.instance != a.instance || b.material != a.material) return false;
+        if (!mirror) continue;  // the radiance does not depend on the normal
         if (static_cast<double>(a.n_W.dot(b.n_W)) < kNormalDot) return false;
         const double off = std::abs(a.n_W.cast<double>().dot(b.p_W - a.p_W));
         if (off > kPlaneTol_m + kPlaneTolRel * a.r) return false;
       }
       if (hi == lo) return true;
+      if (a.hit && !mirror) {
+        double bound = 0, weight = 1, norm = 0, lambda = kTemperatureNoiseWavelength_m;
+        for (int o = 0; o < kTemperatureNoiseOctaves; ++o, weight *= 0.5, lambda *= 0.5) {
+          norm += weight;
+          const double x = h / lambda;
+          bound += weight * std::min(2.0, kTextureErrorC * x * x);
+        }
+        const double error_K = S.emissivity[a.material] * S.variation[a.material] * bound / norm;
+        if (error_K <= kTextureNetdShare * P.netd_k) return true;
+      }
       const double kh = kFinestWavenumber_per_m * h;
       return kh <= 1 && (hi - lo) * kh / 12 <= error_tol;
     };

@@ -23,11 +23,15 @@ constexpr double kPlanck_Js = 6.62607015e-34;
 // Rays per Embree packet.
 constexpr int kPacket = 16;
 // Adaptive sampling: the four footprint corners of a pixel count as one smooth surface when
-// they hit the same instance and material, their normals agree within acos(0.995) = 5.7 deg and
-// every corner lies within kPlaneTol_m + kPlaneTolRel * r of the first corner's tangent plane.
-constexpr double kNormalDot = 0.995;
-constexpr double kPlaneTol_m = 1e-3;
-constexpr double kPlaneTolRel = 1e-3;
+// they hit the same instance and material and the spread of their path lengths, dr, keeps
+// k dr <= kMaxCornerPhaseSpread_rad (k = 4 pi f / c). Corner phasors of equal phase average to
+// that phase whatever their amplitude weights (cos theta, 1/r^2, reflectance fall-off), so the
+// normal only moves the amplitude; for a linear phase across the footprint both the corner mean
+// and the footprint integral keep the centre phase (odd moments vanish), and what remains is
+// O((k dr)^2): the amplitude by <= (k dr)^2 / 8 relative, the phase by <= eps k dr / 6 + (k dr)^3
+// / 24 with eps the relative amplitude spread over the footprint (docs/tof.md). 0.2 rad: 16 cm
+// at 30 MHz.
+constexpr double kMaxCornerPhaseSpread_rad = 0.2;
 // Confidence = SNR^2 / (SNR^2 + kSnrHalf^2): 0.5 at a phase SNR of 10 (sigma_phi = 0.1 rad).
 constexpr double kSnrHalf = 10.0;
 // Relative accuracy of the local-medium backscatter quadrature (of its dc part).
@@ -501,19 +505,20 @@ struct FrameRenderer {
     });
   }
 
-  // The adaptive rule: do the four corners see one smooth surface (or all nothing)?
-  static bool Smooth(const Corner* c[4]) {
+  // The adaptive rule: do the four corners see one surface whose phase spread is resolved (or
+  // all nothing)?
+  bool Smooth(const Corner* c[4]) const {
     const Corner& a = *c[0];
+    double lo = a.r, hi = a.r;
     for (int i = 1; i < 4; ++i) {
       const Corner& b = *c[i];
       if (b.hit != a.hit) return false;
       if (!a.hit) continue;
       if (b.instance != a.instance || b.material != a.material) return false;
-      if (static_cast<double>(a.n_W.dot(b.n_W)) < kNormalDot) return false;
-      const double off = std::abs(a.n_W.cast<double>().dot(b.p_W - a.p_W));
-      if (off > kPlaneTol_m + kPlaneTolRel * a.r) return false;
+      lo = std::min(lo, b.r);
+      hi = std::max(hi, b.r);
     }
-    return true;
+    return k_w * (hi - lo) <= kMaxCornerPhaseSpread_rad;
   }
 
   // One diffuse bounce (LED -> x2 -> x1 -> camera) for the pixel-centre ray: cosine-weighted
@@ -758,7 +763,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
               const Corner* c[4] = {&corners[v * (W + 1) + u], &corners[v * (W + 1) + u + 1],
                                     &corners[(v + 1) * (W + 1) + u],
                                     &corners[(v + 1) * (W + 1) + u + 1]};
-              if (FrameRenderer::Smooth(c)) {
+              if (R.Smooth(c)) {
                 Light sum;
                 for (const Corner* x : c) sum += x->light;
                 light[k][p] = sum * 0.25;

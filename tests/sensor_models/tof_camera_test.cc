@@ -457,6 +457,74 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
   }
 }
 
+// A rough rock-like wall: a mesh on a 5 cm grid in the plane x = distance, each vertex displaced
+// along x by a keyed uniform in [-1, 1] cm (deterministic), covering the field of view.
+void AddRoughWall(scenes::World* w, double distance, int material, uint16_t id) {
+  scenes::StaticObject s;
+  s.name = "rough" + std::to_string(id);
+  const double step = 0.05, half = 4.0;
+  const int n = static_cast<int>(2 * half / step) + 1;
+  uint64_t state = 12345;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      const double dx = 0.01 * (2.0 * static_cast<double>(state >> 11) * 0x1.0p-53 - 1.0);
+      s.mesh.vertices.emplace_back(static_cast<float>(distance + dx),
+                                   static_cast<float>(-half + i * step),
+                                   static_cast<float>(-half + j * step));
+    }
+  }
+  for (int j = 0; j + 1 < n; ++j) {
+    for (int i = 0; i + 1 < n; ++i) {
+      const uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      s.mesh.triangles.push_back({a, c, b});
+      s.mesh.triangles.push_back({b, c, d});
+    }
+  }
+  s.material = material;
+  s.instance_id = id;
+  w->statics.push_back(std::move(s));
+}
+
+// On a rough surface (5 cm facets tilted by up to ~20 deg) the error-bounded rule keeps most
+// pixels smooth (their corners' phase spread is resolved), where a normal test rejected the
+// pixels on facet edges, and the frame still matches brute force within a quarter of sigma_d.
+TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForceOnRoughWall) {
+  scenes::World world = MakeWorld({0.5});
+  AddRoughWall(&world, 2.5, 0, 1);
+  const LinearMotion still;
+  ToFParameters adaptive = Quiet(0.3);
+  ToFParameters brute = adaptive;
+  brute.sampling = ToFSampling::kBruteForce;
+  const Rendered a = RenderWorld(world, still, adaptive);
+  const Rendered b = RenderWorld(world, still, brute);
+  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
+  int compared = 0;
+  double worst = 0;
+  for (int v = 0; v < a.frame.height(); ++v) {
+    for (int u = 0; u < a.frame.width(); ++u) {
+      const double A = a.frame.amplitude_e.at(u, v), B = a.frame.offset_e.at(u, v);
+      const double da = a.frame.distance_m.at(u, v), db = b.frame.distance_m.at(u, v);
+      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
+      if (!std::isfinite(da)) continue;
+      const double sigma = sigma_k * std::sqrt(B) / A;
+      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
+      worst = std::max(worst, std::abs(da - db) / sigma);
+      ++compared;
+    }
+  }
+  const int pixels = 176 * 144;
+  std::printf(
+      "rough wall: adaptive vs brute force worst |dd| = %.3f sigma_d over %d pixels, "
+      "%lld rays (%lld supersampled pixels)\n",
+      worst, compared, static_cast<long long>(a.stats.primary_rays),
+      static_cast<long long>(a.stats.edge_pixels));
+  EXPECT_EQ(compared, pixels);
+  // Corners plus 16 rays per supersampled pixel: well under 2 rays per pixel on average (the
+  // normal test supersampled most facet-edge pixels).
+  EXPECT_LT(a.stats.primary_rays, 2 * pixels);
+}
+
 // The range limit: returns beyond max_range_m are cut off, and the bound on what that loses is
 // stated in electrons of amplitude.
 TEST(ToFCameraTest, MaxRangeBoundIsTheAmplitudeOfAPerfectTargetThere) {
