@@ -26,22 +26,8 @@ inline double BareEmbree(const scenes::RayScene& scene, const std::vector<scenes
       double sum = 0;
       const std::size_t end = std::min(rays.size(), static_cast<std::size_t>(chunk + 1) * kChunk);
       for (std::size_t i = static_cast<std::size_t>(chunk) * kChunk; i < end; ++i) {
-        const scenes::Ray& r = rays[i];
         RTCRayHit rh;
-        rh.ray.org_x = r.origin_W.x();
-        rh.ray.org_y = r.origin_W.y();
-        rh.ray.org_z = r.origin_W.z();
-        rh.ray.dir_x = r.direction_W.x();
-        rh.ray.dir_y = r.direction_W.y();
-        rh.ray.dir_z = r.direction_W.z();
-        rh.ray.tnear = r.t_near;
-        rh.ray.tfar = r.t_far;
-        rh.ray.time = r.time;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        scenes::ToEmbreeRay(rays[i], &rh);
         rtcIntersect1(rtc, &context, &rh);
         if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) sum += rh.ray.tfar;
       }

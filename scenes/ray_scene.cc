@@ -27,24 +27,6 @@ void OnEmbreeError(void* /*user*/, RTCError code, const char* message) {
                     (message != nullptr ? message : "(no message)");
 }
 
-void FillRay(const Ray& r, RTCRayHit* rh) {
-  rh->ray.org_x = r.origin_W.x();
-  rh->ray.org_y = r.origin_W.y();
-  rh->ray.org_z = r.origin_W.z();
-  rh->ray.dir_x = r.direction_W.x();
-  rh->ray.dir_y = r.direction_W.y();
-  rh->ray.dir_z = r.direction_W.z();
-  rh->ray.tnear = r.t_near;
-  rh->ray.tfar = r.t_far;
-  rh->ray.time = r.time;
-  rh->ray.mask = 0xFFFFFFFFu;
-  rh->ray.id = 0;
-  rh->ray.flags = 0;
-  rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh->hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-}
-
 // A triangle geometry holding a copy of `mesh`.
 RTCGeometry NewTriangleGeometry(RTCDevice device, const TriangleMesh& mesh) {
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -93,6 +75,24 @@ RTCQuaternionDecomposition ToQuaternionDecomposition(const core::Transform& X,
 }
 
 }  // namespace
+
+void ToEmbreeRay(const Ray& r, RTCRayHit* rh) {
+  rh->ray.org_x = r.origin_W.x();
+  rh->ray.org_y = r.origin_W.y();
+  rh->ray.org_z = r.origin_W.z();
+  rh->ray.dir_x = r.direction_W.x();
+  rh->ray.dir_y = r.direction_W.y();
+  rh->ray.dir_z = r.direction_W.z();
+  rh->ray.tnear = r.t_near;
+  rh->ray.tfar = r.t_far;
+  rh->ray.time = r.time;
+  rh->ray.mask = 0xFFFFFFFFu;
+  rh->ray.id = 0;
+  rh->ray.flags = 0;
+  rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh->hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
 
 RTCDevice SharedEmbreeDevice() {
   static RTCDevice device = [] {
@@ -319,7 +319,7 @@ RayHit RayScene::Intersect(const Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
-  FillRay(ray, &rh);
+  ToEmbreeRay(ray, &rh);
   rtcIntersect1(top_, &context, &rh);
   RayHit hit;
   Finish(rh, ray.time, &hit);

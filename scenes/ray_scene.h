@@ -141,6 +141,10 @@ class RayScene {
   bool motion_blur_ = false;
 };
 
+// A ray as Embree's single-ray input (nothing hit yet, all mask bits set), for code that calls
+// rtcIntersect1 on embree_scene() directly.
+void ToEmbreeRay(const Ray& ray, RTCRayHit* rh);
+
 // The process-wide Embree device (created on first use, error callback installed). Embree
 // errors raised by any call on it are rethrown as core::Error by CheckEmbree().
 RTCDevice SharedEmbreeDevice();

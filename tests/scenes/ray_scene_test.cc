@@ -254,26 +254,12 @@ TEST(RaySceneTest, BatchMatchesSingleRaysAndIsThreadCountIndependent) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   for (std::size_t i = 0; i < rays.size(); i += 7) {
-    const Ray& r = rays[i];
     RTCRayHit raw;
-    raw.ray.org_x = r.origin_W.x();
-    raw.ray.org_y = r.origin_W.y();
-    raw.ray.org_z = r.origin_W.z();
-    raw.ray.dir_x = r.direction_W.x();
-    raw.ray.dir_y = r.direction_W.y();
-    raw.ray.dir_z = r.direction_W.z();
-    raw.ray.tnear = r.t_near;
-    raw.ray.tfar = r.t_far;
-    raw.ray.time = r.time;
-    raw.ray.mask = 0xFFFFFFFFu;
-    raw.ray.id = 0;
-    raw.ray.flags = 0;
-    raw.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    raw.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    ToEmbreeRay(rays[i], &raw);
     rtcIntersect1(scene.embree_scene(), &context, &raw);
     RayHit decoded;
     scene.DecodeHit(raw, &decoded);
-    const RayHit single = scene.Intersect(r);
+    const RayHit single = scene.Intersect(rays[i]);
     ASSERT_TRUE(SameHit(decoded, single)) << "ray " << i;
   }
   // The floor catches the downward rays, the sphere and box some of the others (this seed: 3093).

@@ -4,6 +4,7 @@
 // bolometer lag, relative mode's order of temperatures, thread-count independence, adaptive
 // sampling against the 16-spp reference, surface temperature models and the PNG images.
 #include "sensor_models/thermal_camera.h"
+#include "tests/sensor_models/rough_wall.h"
 
 #include <gtest/gtest.h>
 
@@ -414,41 +415,12 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixel) {
       b.ms, worst, sum / a.frame.temperature_K.size());
 }
 
-// A rough rock-like wall: a mesh on a 5 cm grid in the plane x = distance, each vertex displaced
-// along x by a keyed uniform in [-1, 1] cm (deterministic), covering the field of view.
-void AddRoughWall(scenes::World* w, double distance, int material, uint16_t id) {
-  scenes::StaticObject s;
-  s.name = "rough" + std::to_string(id);
-  const double step = 0.05, half = 4.0;
-  const int n = static_cast<int>(2 * half / step) + 1;
-  uint64_t state = 12345;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      state = state * 6364136223846793005ull + 1442695040888963407ull;
-      const double dx = 0.01 * (2.0 * static_cast<double>(state >> 11) * 0x1.0p-53 - 1.0);
-      s.mesh.vertices.emplace_back(static_cast<float>(distance + dx),
-                                   static_cast<float>(-half + i * step),
-                                   static_cast<float>(-half + j * step));
-    }
-  }
-  for (int j = 0; j + 1 < n; ++j) {
-    for (int i = 0; i + 1 < n; ++i) {
-      const uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-      s.mesh.triangles.push_back({a, c, b});
-      s.mesh.triangles.push_back({b, c, d});
-    }
-  }
-  s.material = material;
-  s.instance_id = id;
-  w->statics.push_back(std::move(s));
-}
-
 // On a rough rock wall (5 cm facets, textured at 0.8 K) the radiance of a non-specular surface
 // does not depend on its normal, so facet edges need no extra rays; the frame matches 16 spp
 // within NETD/2 per pixel with a small fraction of its rays.
 TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelOnRoughWall) {
   scenes::World world = MakeWorld(kC + 20);
-  AddRoughWall(&world, 2.5, AddMaterial(&world, 0.93, kC + 22, 0, 0.8), 1);
+  testing::AddRoughWall(&world, 2.5, AddMaterial(&world, 0.93, kC + 22, 0, 0.8), 1);
   ThermalParameters adaptive = Quiet(), brute = Quiet();
   brute.sampling = ThermalSampling::kBruteForce;
   const Rendered a = RenderWorld(world, adaptive), b = RenderWorld(world, brute);
