@@ -4,6 +4,7 @@
 // that leaves depth unbiased while pixels drop out with density, thread-count independence and
 // the 16-bit depth image.
 #include "sensor_models/structured_light_camera.h"
+#include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -29,23 +30,8 @@ namespace {
 using core::MakeTransform;
 using core::Transform;
 using core::Vec3;
-
-// The camera at the world origin looking along +x (OpenCV axes: z forward = world x, x right =
-// world -y, y down = world -z). The projector then sits at world (0, -b, 0).
-Transform CameraAtOrigin() {
-  Transform X = Transform::Identity();
-  X.linear() = core::R_BodyCamera();
-  return X;
-}
-
-class NoMotion : public scenes::PoseSource {
- public:
-  scenes::WorldPose PoseAt(double t) const override {
-    scenes::WorldPose p;
-    p.time_s = t;
-    return p;
-  }
-};
+using testing::CameraAtOrigin;
+using testing::NoMotion;
 
 scenes::World MakeWorld() {
   scenes::World w;

@@ -4,7 +4,7 @@
 // bolometer lag, relative mode's order of temperatures, thread-count independence, adaptive
 // sampling against the 16-spp reference, surface temperature models and the PNG images.
 #include "sensor_models/thermal_camera.h"
-#include "tests/sensor_models/rough_wall.h"
+#include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -27,24 +27,10 @@ namespace {
 using core::MakeTransform;
 using core::Transform;
 using core::Vec3;
+using testing::CameraAtOrigin;
+using testing::NoMotion;
 
 constexpr double kC = 273.15;
-
-// The camera at the world origin looking along +x (OpenCV axes: z forward = world x).
-Transform CameraAtOrigin() {
-  Transform X = Transform::Identity();
-  X.linear() = core::R_BodyCamera();
-  return X;
-}
-
-class NoMotion : public scenes::PoseSource {
- public:
-  scenes::WorldPose PoseAt(double t) const override {
-    scenes::WorldPose p;
-    p.time_s = t;
-    return p;
-  }
-};
 
 scenes::World MakeWorld(double air_K = 293.15) {
   scenes::World w;

@@ -3,7 +3,7 @@
 // mist, motion artefacts between buckets, mixed pixels at a step edge, the rho / r^2 amplitude
 // law, thread-count independence, adaptive sampling against brute force, and multipath.
 #include "sensor_models/tof_camera.h"
-#include "tests/sensor_models/rough_wall.h"
+#include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -25,13 +25,7 @@ namespace {
 using core::MakeTransform;
 using core::Transform;
 using core::Vec3;
-
-// The camera at the world origin looking along +x (OpenCV axes: z forward = world x).
-Transform CameraAtOrigin() {
-  Transform X = Transform::Identity();
-  X.linear() = core::R_BodyCamera();
-  return X;
-}
+using testing::CameraAtOrigin;
 
 // Materials are made per test: index i has reflectance rho[i].
 scenes::World MakeWorld(const std::vector<double>& rho) {

@@ -1,13 +1,33 @@
-// A rough rock-like test wall shared by the sensor tests of adaptive sampling.
+// Scene pieces the sensor tests share: the camera at the origin, a world that does not move, and
+// a rough rock-like wall for the tests of adaptive sampling.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <utility>
 
+#include "core/math.h"
 #include "scenes/world.h"
 
 namespace tofir::testing {
+
+// The camera at the world origin looking along +x (OpenCV axes: z forward = world x, x right =
+// world -y, y down = world -z).
+inline core::Transform CameraAtOrigin() {
+  core::Transform X = core::Transform::Identity();
+  X.linear() = core::R_BodyCamera();
+  return X;
+}
+
+// A world whose actors never move (static scenes have none).
+class NoMotion : public scenes::PoseSource {
+ public:
+  scenes::WorldPose PoseAt(double t) const override {
+    scenes::WorldPose p;
+    p.time_s = t;
+    return p;
+  }
+};
 
 // A rough rock-like wall: a mesh on a 5 cm grid in the plane x = distance, each vertex displaced
 // along x by a keyed uniform in [-1, 1] cm (deterministic), covering the field of view.
