@@ -91,7 +91,12 @@ materials:
     class: infrastructure
     reflectance_nir: 0.45
     emissivity: 0.30
-    specularity_lwir: 0.5
+    # Diffuse in LWIR at pixel scale: the wires are round (drawn as flat 6 mm ribbons), and a
+    # cylinder's normals sweep 180 deg across its width, so its mirror image is the surroundings
+    # over a wide fan, averaged within the pixel (footprint 4 mm at 3 m); the dull, dusty
+    # weathered zinc of a mine roof scatters too. That average is the diffuse term's
+    # surroundings, so no mirror ray (specularity 0).
+    specularity_lwir: 0.0
     temperature: rock
   - name: galvanised_duct      # ventilation duct, carrying cooler intake air
     class: infrastructure

@@ -26,3 +26,11 @@ add_executable(tofir_sim_bench
 )
 target_link_libraries(tofir_sim_bench PRIVATE tofir_sim tofir_scenes tofir_core
                       benchmark::benchmark tofir_warnings)
+
+# Dataset frames/s with the time split per stage, and ground-truth rays/s (issue 6).
+add_executable(tofir_dataset_bench
+  dataset_bench.cc
+)
+target_link_libraries(tofir_dataset_bench PRIVATE tofir_eval tofir_sensor_models tofir_scenes
+                      tofir_core opencv_imgcodecs opencv_imgproc opencv_core
+                      benchmark::benchmark tofir_warnings)

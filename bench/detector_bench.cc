@@ -1,14 +1,19 @@
 // Thermal detector benchmarks (DESIGN.md "Performance goals"), one core: the folded PCA + MLP
 // forward pass against cv::PCA::project + cv::ml::ANN_MLP::predict on the same network and
-// inputs, and a 320 x 240 frame through window segmentation + MLP classification of every ROI.
+// inputs, classifications/s of each of the four classifiers, and a 320 x 240 frame through window
+// segmentation + MLP classification of every ROI.
 // Inputs are the analytic people and objects of tests/detector/synthetic_thermal.h.
 #include <benchmark/benchmark.h>
 
+#include <map>
+#include <memory>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
+#include <string>
 
 #include "detector/mlp_classifier.h"
+#include "detector/thermal_classifier.h"
 #include "detector/thermal_detector.h"
 #include "tests/detector/synthetic_thermal.h"
 
@@ -50,6 +55,30 @@ void BM_PcaMlpOpenCv(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * x.rows);
 }
 BENCHMARK(BM_PcaMlpOpenCv);
+
+// Classifications/s of each classifier (the speed table, next to the paper's MATLAB
+// figures: template 4830, Parzen 552, MLP 1227, SVM 1677), one core, trained on the same
+// synthetic ROIs as Mlp(). Score() includes each classifier's own feature extraction.
+void BM_Classify(benchmark::State& state, const std::string& name) {
+  cv::setNumThreads(1);
+  static std::map<std::string, std::unique_ptr<ThermalClassifier>> trained;
+  std::unique_ptr<ThermalClassifier>& classifier = trained[name];
+  if (classifier == nullptr) {
+    classifier = MakeClassifier(name);
+    classifier->Train(testing::SyntheticRois(11, 360), testing::SyntheticRois(12, 160), 1);
+  }
+  const LabelledRois rois = testing::SyntheticRois(13, 256);
+  double sum = 0;
+  for (auto _ : state) {
+    for (const RoiSample& roi : rois.rois) sum += classifier->Score(roi);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(rois.rois.size()));
+}
+BENCHMARK_CAPTURE(BM_Classify, template, std::string("template"));
+BENCHMARK_CAPTURE(BM_Classify, parzen, std::string("parzen"));
+BENCHMARK_CAPTURE(BM_Classify, mlp, std::string("mlp"));
+BENCHMARK_CAPTURE(BM_Classify, svm, std::string("svm"));
 
 // A noisy 320 x 240 tunnel frame (25 C rock, 50 mK noise) with three people.
 cv::Mat Frame() {

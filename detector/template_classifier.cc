@@ -1,5 +1,6 @@
 #include "detector/template_classifier.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -11,11 +12,10 @@ void TemplateClassifier::Train(const LabelledRois& train, const LabelledRois& va
                                uint64_t /*seed: deterministic without one*/) {
   if (train.positives() == 0) throw core::Error("template: no people in the training data");
   std::array<double, kRows * kCols> sum{};
-  std::array<float, kRows * kCols> patch{};
   int n = 0;
   for (std::size_t i = 0; i < train.rois.size(); ++i) {
     if (train.labels[i] == 0) continue;
-    ResamplePatch(train.rois[i], kCols, kRows, patch.data());
+    const Patch patch = PeakNormalisedPatch(train.rois[i]);
     for (std::size_t k = 0; k < patch.size(); ++k) sum[k] += patch[k];
     ++n;
   }
@@ -25,9 +25,18 @@ void TemplateClassifier::Train(const LabelledRois& train, const LabelledRois& va
   threshold_ = YoudenThreshold(scores, validation.labels);
 }
 
-double TemplateClassifier::Score(const RoiSample& roi) const {
-  std::array<float, kRows * kCols> patch;
+TemplateClassifier::Patch TemplateClassifier::PeakNormalisedPatch(const RoiSample& roi) {
+  Patch patch;
   ResamplePatch(roi, kCols, kRows, patch.data());
+  const float peak = *std::max_element(patch.begin(), patch.end());
+  if (peak > 0) {
+    for (float& v : patch) v /= peak;
+  }
+  return patch;
+}
+
+double TemplateClassifier::Score(const RoiSample& roi) const {
+  const Patch patch = PeakNormalisedPatch(roi);
   float sad = 0;
   for (std::size_t k = 0; k < patch.size(); ++k) sad += std::abs(patch[k] - template_[k]);
   return -static_cast<double>(sad) / patch.size();

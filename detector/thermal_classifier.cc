@@ -80,6 +80,13 @@ std::unique_ptr<ThermalClassifier> LoadClassifier(const std::string& path) {
   } catch (const core::Error& e) {
     throw core::Error(path + ": key 'type': " + e.what());
   }
+  const int oldest = classifier->OldestFormatVersion();
+  if (static_cast<int>(version) < oldest) {
+    throw core::Error(path + ": key 'version': " + type.string() + " models of version " +
+                      std::to_string(static_cast<int>(version)) + " mean something else to " +
+                      "this build (" + type.string() +
+                      " needs version >= " + std::to_string(oldest) + "); retrain it");
+  }
   const cv::FileNode model = fs["model"];
   if (!model.isMap()) throw core::Error(path + ": key 'model' missing or not a map");
   try {

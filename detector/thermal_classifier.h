@@ -20,6 +20,16 @@
 
 namespace tofir::detector {
 
+// Model files: `format: tofir_thermal_classifier`, `version`, `type`, then the model's keys.
+// Version 2 writes every matrix in FileStorage's base64 mode (binary, exact: float32 stays
+// float32); version 1 (text matrices, same keys) is still read. Version 3 changed what the
+// template's keys mean (peak-normalised patches), so template files before it are refused
+// (OldestFormatVersion). A path ending in ".gz" is gzip-compressed (OpenCV FileStorage), as
+// the default model files are (kModelFileSuffix).
+constexpr int kClassifierFormatVersion = 3;
+constexpr int kOldestClassifierFormatVersion = 1;
+constexpr const char* kModelFileSuffix = ".yml.gz";
+
 // ROIs with binary labels: 1 a single person, 0 anything else (group, partial, no person).
 struct LabelledRois {
   std::vector<RoiSample> rois;
@@ -40,6 +50,8 @@ class ThermalClassifier {
   // A score at or below this means "never a person" whatever the threshold (the Parzen window's
   // zero density outside every training window); -inf when every score can be accepted.
   virtual double ScoreFloor() const { return -std::numeric_limits<double>::infinity(); }
+  // The oldest model file version whose keys this classifier reads with today's meaning.
+  virtual int OldestFormatVersion() const { return kOldestClassifierFormatVersion; }
   bool IsPerson(const RoiSample& roi) const { return Score(roi) > threshold(); }
 
   // The model's own keys, below the file's header (thermal_classifier.cc).
@@ -53,13 +65,6 @@ const std::vector<std::string>& ClassifierNames();
 // core::Error listing the names for an unknown one.
 std::unique_ptr<ThermalClassifier> MakeClassifier(const std::string& name);
 
-// Model files: `format: tofir_thermal_classifier`, `version`, `type`, then the model's keys.
-// Version 2 writes every matrix in FileStorage's base64 mode (binary, exact: float32 stays
-// float32); version 1 (text matrices, same keys) is still read. A path ending in ".gz" is
-// gzip-compressed (OpenCV FileStorage), as the default model files are (kModelFileSuffix).
-constexpr int kClassifierFormatVersion = 2;
-constexpr int kOldestClassifierFormatVersion = 1;
-constexpr const char* kModelFileSuffix = ".yml.gz";
 void SaveClassifier(const ThermalClassifier& classifier, const std::string& path);
 // core::Error naming the file and the offending key for a missing, foreign, wrong-version or
 // damaged file.

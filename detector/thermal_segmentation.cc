@@ -18,27 +18,38 @@ constexpr double kKelvinToCelsius = 273.15;
 // percentile; from a 1-in-4 subsample, which is plenty for a 320 x 240 frame.
 struct RobustStats {
   double median = 0, sigma = 0, p995 = 0;
+  // The pixel noise alone: 1.4826 MAD of horizontal neighbour differences / sqrt(2). Unlike
+  // sigma it ignores the scene's smooth structure (rock gradients, surfaces at air
+  // temperature), which dominates sigma in real frames.
+  double noise_sigma = 0;
 };
 RobustStats ComputeRobustStats(const cv::Mat& image) {
-  std::vector<float> values;
+  std::vector<float> values, differences;
   values.reserve(image.total() / 4 + 1);
+  differences.reserve(image.total() / 4 + 1);
   for (int y = 0; y < image.rows; y += 2) {
     const float* row = image.ptr<float>(y);
     for (int x = 0; x < image.cols; x += 2) {
       if (std::isfinite(row[x])) values.push_back(row[x]);
+      if (x + 1 < image.cols && std::isfinite(row[x]) && std::isfinite(row[x + 1])) {
+        differences.push_back(std::abs(row[x + 1] - row[x]));
+      }
     }
   }
   RobustStats stats;
   if (values.empty()) return stats;
-  auto quantile = [&](double q) {
-    const std::size_t k = static_cast<std::size_t>(q * (values.size() - 1));
-    std::nth_element(values.begin(), values.begin() + k, values.end());
-    return static_cast<double>(values[k]);
+  auto quantile = [](std::vector<float>& v, double q) {
+    const std::size_t k = static_cast<std::size_t>(q * (v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return static_cast<double>(v[k]);
   };
-  stats.p995 = quantile(0.995);
-  stats.median = quantile(0.5);
+  stats.p995 = quantile(values, 0.995);
+  stats.median = quantile(values, 0.5);
   for (float& v : values) v = std::abs(v - static_cast<float>(stats.median));
-  stats.sigma = 1.4826 * quantile(0.5);
+  stats.sigma = 1.4826 * quantile(values, 0.5);
+  if (!differences.empty()) {
+    stats.noise_sigma = 1.4826 * quantile(differences, 0.5) / std::sqrt(2.0);
+  }
   return stats;
 }
 
@@ -134,11 +145,13 @@ ThermalIntensity MakeIntensity(const cv::Mat& image, bool relative,
     out.hi = config.window_max_C;
     return out;
   }
-  // Relative (AGC) counts keep only the order of temperatures: people are the warm tail above a
-  // uniform background, so the window starts well above the background's spread and a fixed
-  // fraction of the way up to the warm tail, and ends at the top of the image.
+  // Relative (AGC) counts keep only the order of temperatures: people are the warm tail above
+  // the background, so the window starts well above the pixel noise and a fixed fraction of the
+  // way from the median up to the warm tail, and ends at the top of the image. (The spread of
+  // the whole image is no measure: in a drift or an office it is the scene's structure, several
+  // kelvin, and six of it put the window above every person.)
   const RobustStats stats = ComputeRobustStats(image);
-  out.lo = stats.median + std::max(config.relative_sigmas * stats.sigma,
+  out.lo = stats.median + std::max(config.relative_sigmas * stats.noise_sigma,
                                    config.relative_fraction * (stats.p995 - stats.median));
   double hi = out.lo + 1;
   cv::minMaxLoc(image, nullptr, &hi);

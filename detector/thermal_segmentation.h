@@ -14,7 +14,7 @@
 // | window_max_C         | C     | 37      | upper bound                                     |
 // | opening_px           | px    | 3       | side of the square opening kernel (0: none)     |
 // | min_area_px          | px    | 6       | smaller components are dropped                  |
-// | relative_sigmas      | -     | 6       | relative: lower bound >= median + k * robust s  |
+// | relative_sigmas      | -     | 6       | relative: lower bound >= median + k * noise s   |
 // | relative_fraction    | -     | 0.35    | relative: ... and >= median + f (p99.5 - median)|
 // | edge_contrast        | C     | 2       | edge: region threshold above the median         |
 #pragma once

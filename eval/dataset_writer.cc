@@ -343,6 +343,22 @@ std::map<int64_t, FrameRecord> PrepareOutput(const fs::path& out, const DatasetH
   return known;
 }
 
+// The regular files below `dir`, relative to it ('/' separated).
+std::set<std::string> FileNames(const fs::path& dir) {
+  std::set<std::string> names;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_regular_file(ec)) names.insert(fs::relative(it->path(), dir).generic_string());
+  }
+  return names;
+}
+
+std::set<std::string> ListedNames(const FileTable& files) {
+  std::set<std::string> names;
+  for (const auto& [path, e] : files) names.insert(path);
+  return names;
+}
+
 fs::path RecordPath(const fs::path& out, int64_t index) {
   return out / ".tofir-run" / "records" /
          (fs::path(FrameDirName(index)).filename().string() + ".json");
@@ -352,6 +368,11 @@ fs::path RecordPath(const fs::path& out, int64_t index) {
 
 nlohmann::json DatasetSummary::ToJson() const {
   const double per_frame = frames_written > 0 ? 1.0 / static_cast<double>(frames_written) : 0.0;
+  const auto per_sensor = [&](const std::map<std::string, double>& seconds_by_sensor) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [sensor, s] : seconds_by_sensor) j[sensor] = s * per_frame;
+    return j;
+  };
   return {{"out", out},
           {"frames_written", frames_written},
           {"frames_skipped", frames_skipped},
@@ -360,12 +381,17 @@ nlohmann::json DatasetSummary::ToJson() const {
           {"bytes_per_frame", static_cast<double>(frame_bytes) * per_frame},
           {"seconds_per_frame",
            {{"build_worlds", build_s * per_frame},
-            {"render_and_write", frames_s * per_frame},
-            {"png_encode", encode_s * per_frame},
-            {"file_write", write_s * per_frame},
-            {"render_other", (frames_s - encode_s - write_s) * per_frame},
-            {"hash", hash_s * per_frame},
-            {"finish", finish_s * per_frame}}}};
+            {"frame", frames_s * per_frame},
+            {"ground_truth", per_sensor(ground_truth_s)},
+            {"render", per_sensor(render_s)},
+            {"labels", labels_s * per_frame},
+            {"files", files_s * per_frame},
+            {"record", record_s * per_frame},
+            {"finish", finish_s * per_frame}}},
+          {"cpu_seconds_per_frame",
+           {{"png_encode", cpu_encode_s * per_frame},
+            {"sha256", cpu_hash_s * per_frame},
+            {"file_write", cpu_write_s * per_frame}}}};
 }
 
 DatasetSummary WriteDataset(const DatasetOptions& o) {
@@ -463,22 +489,35 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
       ScenarioSession& session = cache.Get(draw.world_seed, &summary.build_s);
       if (spec.is_spec) session.ReplaceDynamic(draw.scenario);
       Clock::time_point t = Clock::now();
-      session.WriteFrame(draw.time_s, static_cast<int>(k), dir.string(), o.threads);
+      FrameStats stats;
+      session.WriteFrame(draw.time_s, static_cast<int>(k), dir.string(), o.threads, nullptr,
+                         &stats);
       summary.frames_s += Since(t);
+      const std::vector<core::SensorCalibration>& rig_sensors = rig.calibration().sensors;
+      for (std::size_t i = 0; i < rig_sensors.size(); ++i) {
+        if (!session.IsSelected(static_cast<int>(i))) continue;
+        summary.ground_truth_s[rig_sensors[i].name] += stats.ground_truth_s[i];
+        summary.render_s[rig_sensors[i].name] += stats.sensor_s[i];
+      }
+      summary.labels_s += stats.labels_s;
+      summary.files_s += stats.files_s;
 
+      // The record holds the checksums taken while writing (the files are not read back); the
+      // folder must hold those files and no others.
       t = Clock::now();
       FrameRecord record;
       record.index = k;
       record.time_s = draw.time_s;
       record.world_seed = draw.world_seed;
+      for (const WrittenFile& f : stats.files) record.files[f.path] = {f.sha256, f.bytes};
+      TOFIR_CHECK(FileNames(dir) == ListedNames(record.files));
       try {
-        record.files = HashFolder(dir.string());
         WriteFileAtomic(RecordPath(out, k).string(), record.ToJson().dump(1) + "\n");
       } catch (...) {
         fs::remove_all(dir, ec);  // a frame without its record would only be redone
         throw;
       }
-      summary.hash_s += Since(t);
+      summary.record_s += Since(t);
       for (const auto& [path, e] : record.files) summary.frame_bytes += e.bytes;
       written.emplace(k, std::move(record));
       ++summary.frames_written;
@@ -488,8 +527,9 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   std::vector<FrameRecord> records;  // in frame order
   for (auto& [k, r] : written) records.push_back(std::move(r));
   const WriteTimes after = CumulativeWriteTimes();
-  summary.encode_s = after.encode_s - before.encode_s;
-  summary.write_s = after.write_s - before.write_s;
+  summary.cpu_encode_s = after.encode_s - before.encode_s;
+  summary.cpu_hash_s = after.hash_s - before.hash_s;
+  summary.cpu_write_s = after.write_s - before.write_s;
 
   const Clock::time_point t = Clock::now();
   FinishDataset(out, header, records);

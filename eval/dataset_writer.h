@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,16 +38,22 @@ struct DatasetOptions {
   std::FILE* progress = stderr;      // nullptr: silent
 };
 
-// What a run did and where its time went (seconds of wall time).
+// What a run did and where its time went: wall seconds of each stage of the frames written, and
+// (cpu_*) CPU seconds of the threads that encode, hash and write the files, summed over them.
 struct DatasetSummary {
   std::string out;
   int64_t frames_written = 0, frames_skipped = 0;
-  double seconds = 0;        // the whole command
-  double build_s = 0;        // building worlds and BVHs (sessions)
-  double frames_s = 0;       // rendering and writing frames (ScenarioSession::WriteFrame) ...
-  double encode_s = 0;       // ... of which PNG encoding
-  double write_s = 0;        // ... and writing files
-  double hash_s = 0;         // SHA-256 of the frames written, and their records
+  double seconds = 0;   // the whole command
+  double build_s = 0;   // building worlds and BVHs (sessions)
+  double frames_s = 0;  // ScenarioSession::WriteFrame, i.e. the stages below:
+  std::map<std::string, double> ground_truth_s;  // per sensor: ground-truth camera and images
+  std::map<std::string, double> render_s;        // per sensor: measurement model and images
+  double labels_s = 0;                           // labels.json and calibration.yaml contents
+  double files_s = 0;        // encoding, hashing and writing the files, in parallel:
+  double cpu_encode_s = 0;   //   PNG encoding
+  double cpu_hash_s = 0;     //   SHA-256 of the bytes written
+  double cpu_write_s = 0;    //   file writes (temporary file + rename), records too
+  double record_s = 0;       // the frame's record (.tofir-run/records)
   double finish_s = 0;       // COCO files and manifest
   uint64_t frame_bytes = 0;  // of the frames written
 

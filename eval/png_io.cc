@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -14,42 +16,103 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "core/error.h"
+#include "core/threading.h"
+#include "eval/sha256.h"
 
 namespace tofir::eval {
-namespace {
 
-std::atomic<int64_t> g_encode_ns{0}, g_write_ns{0};
-std::atomic<uint64_t> g_bytes{0};
-
-// Adds the time since construction to a counter.
-class ScopedTimer {
- public:
-  explicit ScopedTimer(std::atomic<int64_t>* total)
-      : total_(total), start_(std::chrono::steady_clock::now()) {}
-  ~ScopedTimer() {
-    *total_ += std::chrono::duration_cast<std::chrono::nanoseconds>(
-                   std::chrono::steady_clock::now() - start_)
-                   .count();
-  }
-
- private:
-  std::atomic<int64_t>* total_;
-  std::chrono::steady_clock::time_point start_;
+struct FileBatch::Queue {
+  struct File {
+    std::string path;
+    cv::Mat image;     // a PNG to encode (owning its pixels), or empty ...
+    std::string text;  // ... and the contents as they are
+  };
+  std::vector<File> files;
 };
 
-void EncodePng(const std::string& path, const cv::Mat& mat) {
+namespace {
+
+std::atomic<int64_t> g_encode_ns{0}, g_hash_ns{0}, g_write_ns{0};
+std::atomic<uint64_t> g_bytes{0};
+
+// Adds the CPU time this thread spends from construction to destruction to a counter (CPU, not
+// wall time: steady on a loaded machine, and summed correctly over parallel threads).
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(std::atomic<int64_t>* total) : total_(total), start_(ThreadCpuNs()) {}
+  ~ScopedTimer() { *total_ += ThreadCpuNs() - start_; }
+
+ private:
+  static int64_t ThreadCpuNs() {
+    timespec t = {};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+  }
+  std::atomic<int64_t>* total_;
+  int64_t start_;
+};
+
+std::vector<uchar> EncodePng(const std::string& path, const cv::Mat& mat) {
+  ScopedTimer timer(&g_encode_ns);
+  // No IMWRITE_PNG_COMPRESSION: that switches OpenCV to libpng's adaptive filters (png_io.h).
+  static const std::vector<int> kParams = {cv::IMWRITE_PNG_STRATEGY,
+                                           cv::IMWRITE_PNG_STRATEGY_DEFAULT};
   std::vector<uchar> bytes;
+  if (!cv::imencode(".png", mat, bytes, kParams)) {
+    throw core::Error(core::Location{path, 0, 0}, "PNG encoding failed");
+  }
+  return bytes;
+}
+
+// Writes bytes to a temporary file and renames it to `path`.
+void WriteBytesAtomic(const std::string& path, const void* data, std::size_t size) {
+  ScopedTimer timer(&g_write_ns);
+  const std::string temp = TempPathFor(path);
   {
-    ScopedTimer timer(&g_encode_ns);
-    // Compression 3: a good size/speed balance for depth images.
-    if (!cv::imencode(".png", mat, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3})) {
-      throw core::Error(core::Location{path, 0, 0}, "PNG encoding failed");
+    std::FILE* f = std::fopen(temp.c_str(), "wb");
+    if (f == nullptr) {
+      const int open_errno = errno;
+      throw core::Error(core::Location{path, 0, 0},
+                        std::string("cannot write file: ") + std::strerror(open_errno));
+    }
+    // errno is taken right after the call that failed: small files are only flushed at
+    // fflush/fclose, so a full disk (ENOSPC) shows up there, not at fwrite.
+    bool failed = false;
+    int error = 0;
+    auto fail = [&] {
+      if (!failed) error = errno;  // the first failure's cause
+      failed = true;
+    };
+    if (std::fwrite(data, 1, size, f) != size) fail();
+    if (!failed && std::fflush(f) != 0) fail();
+    if (std::fclose(f) != 0) fail();
+    if (failed) {
+      std::remove(temp.c_str());
+      throw core::Error(
+          core::Location{path, 0, 0},
+          std::string("cannot write file: ") + (error != 0 ? std::strerror(error) : "short write"));
     }
   }
-  WriteFileAtomic(path, std::string(bytes.begin(), bytes.end()));
+  CommitFile(temp, path);
+  g_bytes += size;
+}
+
+// The queue of the batch open on this thread, if any.
+thread_local FileBatch::Queue* t_queue = nullptr;
+
+// An image as a PNG file: written now, or queued when a batch is open. `owned`: whether `mat`
+// owns its pixels (else they are copied before queueing).
+void WritePngMat(const std::string& path, const cv::Mat& mat, bool owned) {
+  if (t_queue != nullptr) {
+    t_queue->files.push_back({path, owned ? mat : mat.clone(), {}});
+    return;
+  }
+  const std::vector<uchar> bytes = EncodePng(path, mat);
+  WriteBytesAtomic(path, bytes.data(), bytes.size());
 }
 
 }  // namespace
@@ -90,6 +153,7 @@ void CommitFile(const std::string& temp_path, const std::string& final_path) {
 WriteTimes CumulativeWriteTimes() {
   WriteTimes t;
   t.encode_s = static_cast<double>(g_encode_ns.load()) * 1e-9;
+  t.hash_s = static_cast<double>(g_hash_ns.load()) * 1e-9;
   t.write_s = static_cast<double>(g_write_ns.load()) * 1e-9;
   t.bytes = g_bytes.load();
   return t;
@@ -104,41 +168,17 @@ std::string ReadFileText(const std::string& path) {
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& contents) {
-  ScopedTimer timer(&g_write_ns);
-  const std::string temp = TempPathFor(path);
-  {
-    std::FILE* f = std::fopen(temp.c_str(), "wb");
-    if (f == nullptr) {
-      const int open_errno = errno;
-      throw core::Error(core::Location{path, 0, 0},
-                        std::string("cannot write file: ") + std::strerror(open_errno));
-    }
-    // errno is taken right after the call that failed: small files are only flushed at
-    // fflush/fclose, so a full disk (ENOSPC) shows up there, not at fwrite.
-    bool failed = false;
-    int error = 0;
-    auto fail = [&] {
-      if (!failed) error = errno;  // the first failure's cause
-      failed = true;
-    };
-    if (std::fwrite(contents.data(), 1, contents.size(), f) != contents.size()) fail();
-    if (!failed && std::fflush(f) != 0) fail();
-    if (std::fclose(f) != 0) fail();
-    if (failed) {
-      std::remove(temp.c_str());
-      throw core::Error(
-          core::Location{path, 0, 0},
-          std::string("cannot write file: ") + (error != 0 ? std::strerror(error) : "short write"));
-    }
+  if (t_queue != nullptr) {
+    t_queue->files.push_back({path, cv::Mat(), contents});
+    return;
   }
-  CommitFile(temp, path);
-  g_bytes += contents.size();
+  WriteBytesAtomic(path, contents.data(), contents.size());
 }
 
 void WritePng16(const std::string& path, const core::ImageU16& image) {
   TOFIR_CHECK(image.channels() == 1);
   const cv::Mat mat(image.height(), image.width(), CV_16UC1, const_cast<uint16_t*>(image.data()));
-  EncodePng(path, mat);
+  WritePngMat(path, mat, false);
 }
 
 void WritePng8(const std::string& path, const core::ImageU8& image) {
@@ -148,10 +188,62 @@ void WritePng8(const std::string& path, const core::ImageU8& image) {
   if (image.channels() == 3) {
     cv::Mat bgr;
     cv::cvtColor(mat, bgr, cv::COLOR_RGB2BGR);
-    EncodePng(path, bgr);
+    WritePngMat(path, bgr, true);
   } else {
-    EncodePng(path, mat);
+    WritePngMat(path, mat, false);
   }
+}
+
+FileBatch::FileBatch() : queue_(std::make_unique<Queue>()) {
+  TOFIR_CHECK(t_queue == nullptr);
+  t_queue = queue_.get();
+}
+
+FileBatch::~FileBatch() { t_queue = nullptr; }
+
+std::vector<WrittenFile> FileBatch::Commit(int threads) {
+  std::vector<Queue::File> files = std::move(queue_->files);
+  queue_->files.clear();
+  const auto size_of = [&](std::size_t i) {
+    const Queue::File& f = files[i];
+    return f.image.empty() ? f.text.size() : f.image.total() * f.image.elemSize();
+  };
+  // Largest first, so that the files left for the last thread to finish are small ones.
+  std::vector<std::size_t> order(files.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return size_of(a) > size_of(b); });
+
+  std::vector<WrittenFile> written(files.size());
+  std::vector<std::exception_ptr> errors(files.size());
+  core::ParallelFor(static_cast<int64_t>(order.size()), 1, threads, [&](int64_t b, int64_t e) {
+    for (int64_t k = b; k < e; ++k) {
+      const std::size_t i = order[k];
+      const Queue::File& f = files[i];
+      try {
+        std::vector<uchar> png;
+        if (!f.image.empty()) png = EncodePng(f.path, f.image);
+        const std::string_view bytes =
+            f.image.empty()
+                ? std::string_view(f.text)
+                : std::string_view(reinterpret_cast<const char*>(png.data()), png.size());
+        WrittenFile& w = written[i];
+        w.path = f.path;
+        w.bytes = bytes.size();
+        {
+          ScopedTimer timer(&g_hash_ns);
+          w.sha256 = Sha256Hex(bytes);
+        }
+        WriteBytesAtomic(f.path, bytes.data(), bytes.size());
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  });
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return written;
 }
 
 }  // namespace tofir::eval

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 
 #include "core/paths.h"
@@ -78,28 +79,33 @@ void ScenarioSession::SelectSensors(const std::vector<std::string>& names) {
   }
 }
 
+void ScenarioSession::RenderGroundTruthOf(int sensor, double time_s, int threads,
+                                          sensors::GroundTruthImages* out) {
+  const double t = time_s + rig_.calibration().sensors[sensor].time_offset_s;
+  const scenes::WorldPose pose = motion_->PoseAt(t);
+  ray_scene_->SetPose(pose);
+  cameras_[sensor].Render(*ray_scene_, rig_.X_WS(world_, pose, sensor), threads, out);
+}
+
 std::vector<sensors::GroundTruthImages> ScenarioSession::RenderGroundTruth(double time_s,
                                                                            int threads) {
   std::vector<sensors::GroundTruthImages> images(cameras_.size());
   for (int i = 0; i < rig_.size(); ++i) {
-    if (!selected_[i]) continue;
-    const double t = time_s + rig_.calibration().sensors[i].time_offset_s;
-    const scenes::WorldPose pose = motion_->PoseAt(t);
-    ray_scene_->SetPose(pose);
-    cameras_[i].Render(*ray_scene_, rig_.X_WS(world_, pose, i), threads, &images[i]);
+    if (selected_[i]) RenderGroundTruthOf(i, time_s, threads, &images[i]);
   }
   return images;
 }
 
 void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::string& dir,
-                                 int threads, std::vector<sensors::GroundTruthImages>* images) {
+                                 int threads, std::vector<sensors::GroundTruthImages>* images,
+                                 FrameStats* stats) {
   namespace fs = std::filesystem;
   fs::path target = fs::path(dir).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
   std::error_code ec;
   if (fs::exists(target, ec)) {
     // An existing folder is written into; every file still appears whole (atomic renames).
-    WriteFrameFiles(time_s, frame_index, target.string(), threads, images);
+    WriteFrameFiles(time_s, frame_index, target.string(), threads, images, stats);
     return;
   }
   // A new folder appears whole or not at all: fill a staging sibling, then rename it.
@@ -107,7 +113,7 @@ void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::stri
       target.parent_path() / (target.filename().string() + ".partial" + UniqueNameSuffix());
   fs::remove_all(staging, ec);
   try {
-    WriteFrameFiles(time_s, frame_index, staging.string(), threads, images);
+    WriteFrameFiles(time_s, frame_index, staging.string(), threads, images, stats);
   } catch (...) {
     fs::remove_all(staging, ec);
     throw;
@@ -120,28 +126,41 @@ void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::stri
 }
 
 void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std::string& dir,
-                                      int threads,
-                                      std::vector<sensors::GroundTruthImages>* images) {
+                                      int threads, std::vector<sensors::GroundTruthImages>* images,
+                                      FrameStats* stats) {
   namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "gt", ec);
   if (ec) throw core::Error(core::Location{dir, 0, 0}, "cannot create folder: " + ec.message());
+  FrameStats frame_stats;
+  frame_stats.ground_truth_s.assign(rig_.size(), 0.0);
+  frame_stats.sensor_s.assign(rig_.size(), 0.0);
+  // Everything below is queued and written at once by batch.Commit.
+  FileBatch batch;
 
-  std::vector<sensors::GroundTruthImages> gt = RenderGroundTruth(time_s, threads);
+  std::vector<sensors::GroundTruthImages> gt(cameras_.size());
   InstanceImages instances;
   for (int i = 0; i < rig_.size(); ++i) {
     if (!selected_[i]) continue;
+    const Clock::time_point t = Clock::now();
+    RenderGroundTruthOf(i, time_s, threads, &gt[i]);
     const std::string prefix = (fs::path(dir) / "gt" / rig_.calibration().sensors[i].name).string();
     WritePng16(prefix + "_depth_mm.png", sensors::MetresToMillimetres(gt[i].depth_m));
     WritePng16(prefix + "_distance_mm.png", sensors::MetresToMillimetres(gt[i].distance_m));
     WritePng16(prefix + "_instance.png", gt[i].instance);
     WritePng8(prefix + "_class.png", gt[i].semantic_class);
     instances[rig_.calibration().sensors[i].name] = &gt[i].instance;
+    frame_stats.ground_truth_s[i] = since(t);
   }
 
   // Sensor measurements.
   for (int i = 0; i < rig_.size(); ++i) {
     if (outputs_[i] == nullptr || !selected_[i]) continue;
+    const Clock::time_point t = Clock::now();
     const core::SensorCalibration& sensor = rig_.calibration().sensors[i];
     SensorFrameRequest request;
     request.world = &world_;
@@ -154,8 +173,10 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
     request.sensor_id = static_cast<uint64_t>(i);
     request.threads = threads;
     outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
+    frame_stats.sensor_s[i] = since(t);
   }
 
+  Clock::time_point t = Clock::now();
   const scenes::WorldPose pose = motion_->PoseAt(time_s);
   FrameContext frame;
   frame.scenario = &scenario_;
@@ -168,7 +189,16 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
                   MakeLabels(frame, instances).dump(2) + "\n");
   WriteCalibrationFile((fs::path(dir) / "calibration.yaml").string(), rig_.calibration(),
                        believed_);
+  frame_stats.labels_s = since(t);
+
+  t = Clock::now();
+  frame_stats.files = batch.Commit(threads);
+  for (WrittenFile& f : frame_stats.files) {
+    f.path = fs::path(f.path).lexically_relative(dir).generic_string();
+  }
+  frame_stats.files_s = since(t);
   if (images != nullptr) *images = std::move(gt);
+  if (stats != nullptr) *stats = std::move(frame_stats);
 }
 
 }  // namespace tofir::eval

@@ -8,6 +8,7 @@
 
 #include "core/calibration.h"
 #include "core/scenario.h"
+#include "eval/png_io.h"
 #include "eval/sensor_outputs.h"
 #include "scenes/ray_scene.h"
 #include "scenes/world.h"
@@ -18,6 +19,15 @@ namespace tofir::eval {
 
 // The scenario at `path`, or the built-in default scenario when `path` is empty.
 core::Scenario LoadScenarioOrDefault(const std::string& path);
+
+// What one ScenarioSession::WriteFrame wrote and where its time went (wall seconds).
+struct FrameStats {
+  std::vector<WrittenFile> files;      // every file of the frame, path relative to its folder
+  std::vector<double> ground_truth_s;  // per rig sensor: its ground-truth camera and 16-bit images
+  std::vector<double> sensor_s;        // per rig sensor: its measurement model and images
+  double labels_s = 0;                 // labels.json and calibration.yaml contents
+  double files_s = 0;                  // encoding, hashing and writing the files (FileBatch)
+};
 
 class ScenarioSession {
  public:
@@ -52,15 +62,18 @@ class ScenarioSession {
   // Writes the files of one frame into dir: labels.json, calibration.yaml,
   // gt/<sensor>_{depth_mm,distance_mm,instance,class}.png, and each sensor's measurements
   // (eval/sensor_outputs.h). A new dir appears complete or not at all (it is filled under a
-  // staging name and renamed); into an existing one each file is written atomically. Optionally
-  // returns the ground-truth images.
+  // staging name and renamed); into an existing one each file is written atomically. The files
+  // are rendered first and then encoded and written together on `threads` threads (FileBatch).
+  // Optionally returns the ground-truth images and what was written (checksums, times).
   void WriteFrame(double time_s, int frame_index, const std::string& dir, int threads,
-                  std::vector<sensors::GroundTruthImages>* images = nullptr);
+                  std::vector<sensors::GroundTruthImages>* images = nullptr,
+                  FrameStats* stats = nullptr);
 
  private:
   void MakeSensorOutputs();
+  void RenderGroundTruthOf(int sensor, double time_s, int threads, sensors::GroundTruthImages* out);
   void WriteFrameFiles(double time_s, int frame_index, const std::string& dir, int threads,
-                       std::vector<sensors::GroundTruthImages>* images);
+                       std::vector<sensors::GroundTruthImages>* images, FrameStats* stats);
 
   core::Scenario scenario_;
   scenes::World world_;

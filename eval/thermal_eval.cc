@@ -1,9 +1,10 @@
 #include "eval/thermal_eval.h"
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -28,7 +29,13 @@ namespace tofir::eval {
 namespace fs = std::filesystem;
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// CPU seconds of the calling thread: speeds per core that hold on a loaded, shared machine
+// (wall-clock rates there fall with every other process).
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // Dickens et al. Table I (MATLAB R2010b, 2.8 GHz Pentium 4); SVM from the longer version.
 const std::map<std::string, double> kPaperSpeed = {
@@ -40,7 +47,8 @@ std::string Fmt(const char* format, double v) {
   return buf;
 }
 
-// ROC plot of all classifiers with gnuplot (SVG); empty string when gnuplot fails.
+// ROC plot of all classifiers with gnuplot: roc.svg (returned, for the page; empty string when
+// gnuplot fails) and the same plot as roc.png.
 std::string PlotRoc(const fs::path& out, const std::vector<std::string>& names) {
   const fs::path script = out / "roc.gp";
   std::ofstream gp(script);
@@ -52,23 +60,24 @@ std::string PlotRoc(const fs::path& out, const std::vector<std::string>& names) 
     gp << (i ? ", " : "") << "'" << (out / ("roc_" + names[i] + ".csv")).string()
        << "' every ::1 using 1:2 with steps lw 2 title '" << names[i] << "'";
   }
-  gp << "\n";
+  gp << "\nset terminal pngcairo size 640,480\nset output '" << (out / "roc.png").string()
+     << "'\nreplot\n";
   gp.close();
   const std::string command = "gnuplot '" + script.string() + "' 2>/dev/null";
   if (std::system(command.c_str()) != 0) return "";
   return ReadFileText((out / "roc.svg").string());
 }
 
-// Classifications per second of one classifier on the ROIs (one thread, >= 0.2 s of work).
+// Classifications per CPU second of one classifier on the ROIs (one thread, >= 0.2 s of work).
 double MeasureSpeed(const detector::ThermalClassifier& c, const detector::LabelledRois& rois) {
   double sink = 0;
   long count = 0;
-  const auto start = Clock::now();
+  const double start = ThreadCpuSeconds();
   double elapsed = 0;
   do {
     for (const detector::RoiSample& roi : rois.rois) sink += c.Score(roi);
     count += static_cast<long>(rois.rois.size());
-    elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    elapsed = ThreadCpuSeconds() - start;
   } while (elapsed < 0.2);
   if (sink == 12345.678) std::printf(" ");  // keeps the scores alive
   return count / elapsed;
@@ -99,6 +108,29 @@ std::string FramePng(const ThermalFrameData& frame, const detector::ThermalInten
   return std::string(bytes.begin(), bytes.end());
 }
 
+// The paper's classifier findings next to this run's (`classifiers`: summary.json's entries).
+std::string PaperComparison(const nlohmann::json& classifiers) {
+  std::vector<std::pair<double, std::string>> by_auc;
+  for (const auto& [name, c] : classifiers.items()) {
+    by_auc.emplace_back(c["auc"].get<double>(), name);
+  }
+  std::sort(by_auc.rbegin(), by_auc.rend());
+  std::string ranking;
+  for (const auto& [auc, name] : by_auc) {
+    ranking += (ranking.empty() ? "" : ", ") + name + " " + Fmt("%.2f", auc);
+  }
+  auto max_tpr = [&](const char* name) {
+    return Fmt("%.0f %%", 100 * classifiers[name]["max_tpr"].get<double>());
+  };
+  return "Paper: the template is significantly poorer than the Parzen classifier and the MLP, "
+         "which perform alike; the Parzen classifier stops at 98 % TPR (finite window), the MLP "
+         "reaches 100 % and is chosen; the longer version adds the SVM. Here, by held-out AUC: " +
+         ranking + "; the template is " +
+         (by_auc.back().second == "template" ? "the weakest" : "not the weakest") +
+         ", the MLP is " + (by_auc.front().second == "mlp" ? "the best" : "not the best") +
+         "; maximum TPR: Parzen " + max_tpr("parzen") + ", MLP " + max_tpr("mlp") + ".";
+}
+
 struct SegmentationRow {
   int frames = 0, people = 0, rois = 0, person_rois = 0, spurious = 0, found = 0;
   double seconds = 0;
@@ -114,8 +146,8 @@ struct StressResult {
   std::vector<int> detected, false_alarms;  // per classifier
 };
 
-// Renders `frames` tunnel scenes with the options and runs window segmentation + every
-// classifier. A person counts as detected when an ROI holding them is accepted.
+// Renders `frames` scenes (tunnel or office) with the options and runs window segmentation +
+// every classifier. A person counts as detected when an ROI holding them is accepted.
 StressResult RunStress(const ThermalSceneOptions& base, int frames, int threads,
                        const std::vector<std::unique_ptr<detector::ThermalClassifier>>& models,
                        const fs::path& tmp) {
@@ -228,7 +260,8 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
   report.Table({"classifier", "AUC", "TPR at FPR 1 %", "TPR at FPR 5 %", "max TPR"}, roc_rows);
   const std::string svg = PlotRoc(out, names);
   if (!svg.empty()) report.Svg(svg, "ROC curves (roc_<classifier>.csv)");
-  report.Heading("Classifier speed (one core, patch resampling and features included)");
+  report.Heading(
+      "Classifier speed (per CPU second of one thread, patch resampling and features included)");
   report.Table({"classifier", "classifications/s (tofir)", "paper (MATLAB, P4 2.8 GHz)", "ratio"},
                speed_rows);
 
@@ -241,12 +274,12 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
     for (const char* m : {"window", "otsu", "edge"}) {
       detector::SegmentationConfig c;
       c.method = detector::ParseSegmentationMethod(m);
-      const auto t0 = Clock::now();
+      const double t0 = ThreadCpuSeconds();
       const detector::ThermalIntensity intensity =
           detector::MakeIntensity(frame.image, frame.relative, c);
       const std::vector<detector::Roi> rois = detector::Segment(intensity, c);
       SegmentationRow& row = seg[std::string(m) + "/" + frame.Environment()];
-      row.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      row.seconds += ThreadCpuSeconds() - t0;
       ++row.frames;
       std::vector<int> per_person(frame.people.size(), 0);
       for (const detector::Roi& roi : rois) {
@@ -292,7 +325,7 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
   }
   report.Heading("Segmentation: window vs Otsu vs edge + intensity (all frames)");
   report.Table({"method/environment", "frames", "people (>=70 % visible)", "ROIs per person",
-                "people with an ROI", "spurious ROIs per frame", "frames/s"},
+                "people with an ROI", "spurious ROIs per frame", "frames per CPU s"},
                seg_rows);
   report.Heading("Example test frames (window segmentation, MLP: green person, red not)");
   for (const std::string& png : examples) report.Png(png, "");
@@ -338,11 +371,28 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
       if (vis > 0) o.mist_visibility_m = vis;
       add("mist visibility", vis > 0 ? Fmt("%.0f m", vis) : std::string("clear"), o);
     }
+    // Relative (AGC) mode: counts without absolute scale, the window adapted to each image.
+    for (bool office : {false, true}) {
+      for (bool relative : {false, true}) {
+        ThermalSceneOptions o;
+        o.office = office;
+        o.relative = relative;
+        if (!office) {
+          o.rock_temperature_c = 24.0;
+          o.air_temperature_c = 29.0;
+        }
+        add(office ? "camera mode (office)" : "camera mode (tunnel, air 29 C)",
+            relative ? "relative, adapted window" : "radiometric", o);
+      }
+    }
     fs::remove_all(tmp);
-    report.Heading("Stress: recall of the full pipeline (tunnel scenes rendered for this report)");
+    report.Heading("Stress: recall of the full pipeline (scenes rendered for this report)");
     report.Paragraph(
-        "People at least 70 % visible; 'segmented': some window ROI holds them; per classifier "
-        "recall / false alarms per frame at the trained threshold.");
+        "Tunnel scenes unless marked office. People at least 70 % visible; 'segmented': some "
+        "window ROI holds them; per classifier recall / false alarms per frame at the trained "
+        "threshold. Relative mode: the camera's AGC counts, segmented with the window adapted to "
+        "the image (docs/detector.md) and scored by the same models, which were trained on "
+        "radiometric frames.");
     std::vector<std::string> header = {"sweep", "level", "frames", "people", "segmented"};
     for (const auto& m : models) header.push_back(m->Name());
     report.Table(header, stress_rows);
@@ -350,12 +400,18 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
   cv::setNumThreads(threads);
 
   report.Heading("Differences from the paper, and why");
+  report.Paragraph(PaperComparison(summary["classifiers"]));
   report.Paragraph(
       "Data: synthetic frames from tofir's thermal renderer with exact ground-truth labels; the "
       "paper used 1800 hand-labelled ROIs from one indoor corridor, split at random. Here test "
       "(and validation) frames come from worlds never seen in training, which is much harder: "
-      "frames of one world are near copies of each other. With a random frame split the MLP's "
-      "validation AUC was about 0.97 on the same data.");
+      "frames of one world are near copies of each other, so a random frame split would reward "
+      "memorising worlds (the MLP, with 80 x 12 weights, suffers most from the honest split).");
+  report.Paragraph(
+      "Template: the paper does not say how the regions' intensities are scaled. Compared as "
+      "window-scaled temperatures, the averaged person is a dim blur and dim uniform regions at "
+      "air temperature match it better than real people (AUC below 0.5); tofir divides each "
+      "30 x 12 patch by its peak, so the template compares thermal patterns, not temperatures.");
   report.Paragraph(
       "Segmentation: the 26.8-37 C window keeps whole people only when their clothing is warm, "
       "i.e. the air is near skin temperature; in cooler air only skin survives and people "

@@ -82,6 +82,35 @@ void CheckMaterial(const std::vector<SemanticClass>& classes, int id, const std:
   }
 }
 
+// The query context of a packet: Embree's coherence hint from the options.
+void InitContext(const RayQueryOptions& options, RTCIntersectContext* context) {
+  rtcInitIntersectContext(context);
+  context->flags = options.coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                    : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+}
+
+// rays[0..count) as one Embree packet; the unused lanes repeat rays[0] and are switched off in
+// `valid`.
+void ToEmbreeRay16(const Ray* rays, int count, int valid[16], RTCRay16* ray) {
+  for (int i = 0; i < 16; ++i) {
+    const bool on = i < count;
+    valid[i] = on ? -1 : 0;
+    const Ray& r = rays[on ? i : 0];
+    ray->org_x[i] = r.origin_W.x();
+    ray->org_y[i] = r.origin_W.y();
+    ray->org_z[i] = r.origin_W.z();
+    ray->dir_x[i] = r.direction_W.x();
+    ray->dir_y[i] = r.direction_W.y();
+    ray->dir_z[i] = r.direction_W.z();
+    ray->tnear[i] = r.t_near;
+    ray->tfar[i] = r.t_far;
+    ray->time[i] = r.time;
+    ray->mask[i] = 0xFFFFFFFFu;
+    ray->id[i] = static_cast<unsigned>(i);
+    ray->flags[i] = 0;
+  }
+}
+
 }  // namespace
 
 void ToEmbreeRay(const Ray& r, RTCRayHit* rh) {
@@ -359,28 +388,15 @@ void RayScene::Intersect16(const Ray* rays, int count, RayHit* hits,
                            const RayQueryOptions& options) const {
   TOFIR_CHECK(count >= 0 && count <= 16);
   if (count == 0) return;
+  // With motion blur, Embree 3.13.5's coherent packet kernel was seen to miss a wall that
+  // rtcIntersect1 hits (ToF corner tiles of a moving camera, not reduced to a small repro), so
+  // motion-blurred poses always take the incoherent kernel.
   RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = options.coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
-                                   : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  InitContext(RayQueryOptions{options.coherent && !motion_blur_}, &context);
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
+  ToEmbreeRay16(rays, count, valid, &rh.ray);
   for (int i = 0; i < 16; ++i) {
-    const bool on = i < count;
-    valid[i] = on ? -1 : 0;
-    const Ray& r = rays[on ? i : 0];
-    rh.ray.org_x[i] = r.origin_W.x();
-    rh.ray.org_y[i] = r.origin_W.y();
-    rh.ray.org_z[i] = r.origin_W.z();
-    rh.ray.dir_x[i] = r.direction_W.x();
-    rh.ray.dir_y[i] = r.direction_W.y();
-    rh.ray.dir_z[i] = r.direction_W.z();
-    rh.ray.tnear[i] = r.t_near;
-    rh.ray.tfar[i] = r.t_far;
-    rh.ray.time[i] = r.time;
-    rh.ray.mask[i] = 0xFFFFFFFFu;
-    rh.ray.id[i] = static_cast<unsigned>(i);
-    rh.ray.flags[i] = 0;
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
@@ -398,6 +414,32 @@ void RayScene::Intersect16(const Ray* rays, int count, RayHit* hits,
     one.hit.instID[0] = rh.hit.instID[0][i];
     Finish(one, rays[i].time, &hits[i]);
   }
+}
+
+bool RayScene::Occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  ToEmbreeRay(ray, &rh);
+  rtcOccluded1(top_, &context, &rh.ray);
+  // Embree marks an occluded ray by setting tfar to -inf.
+  return rh.ray.tfar < 0;
+}
+
+void RayScene::Occluded16(const Ray* rays, int count, bool* occluded,
+                          const RayQueryOptions& options) const {
+  TOFIR_CHECK(count >= 0 && count <= 16);
+  if (count == 0) return;
+  // Always the incoherent kernel: Embree 3.13.5's coherent rtcOccluded16 does not return on
+  // some packets (RaySceneTest.OccludedPacketThatHangsCoherentEmbree).
+  static_cast<void>(options);
+  RTCIntersectContext context;
+  InitContext(RayQueryOptions{false}, &context);
+  alignas(64) int valid[16];
+  alignas(64) RTCRay16 ray;
+  ToEmbreeRay16(rays, count, valid, &ray);
+  rtcOccluded16(valid, top_, &context, &ray);
+  for (int i = 0; i < count; ++i) occluded[i] = ray.tfar[i] < 0;
 }
 
 void RayScene::IntersectBatch(const Ray* rays, std::size_t n, RayHit* hits, int threads,

@@ -16,6 +16,7 @@
 //
 // Coherent camera rays go through Intersect16 (rtcIntersect16 with the coherent flag): in the
 // tunnel it is 2-3x faster than rtcIntersect1 on the same rays (bench/ray_bench.cc).
+// Shadow rays that need only "blocked or not" go through Occluded16 (rtcOccluded16, any hit).
 //
 // Thread safety: queries are const and may run concurrently; SetPose must not overlap queries.
 #pragma once
@@ -62,7 +63,8 @@ struct RayHit {
 };
 
 struct RayQueryOptions {
-  // Hint to Embree that the rays of a batch are coherent (neighbouring camera pixels).
+  // Hint to Embree that the rays of a batch are coherent (neighbouring camera pixels); ignored
+  // while the scene is posed with motion blur (ray_scene.cc).
   bool coherent = true;
 };
 
@@ -90,6 +92,15 @@ class RayScene {
   // read from rays[0..count).
   void Intersect16(const Ray* rays, int count, RayHit* hits,
                    const RayQueryOptions& options = {}) const;
+  // Occlusion (any-hit) queries: true when the ray hits anything within [t_near, t_far] at its
+  // `time`, i.e. when Intersect reports a hit (up to rounding at t_far), but Embree stops at the
+  // first hit found (cheaper than the nearest hit; for shadow rays). Occluded16 traces up to 16
+  // rays as one packet (rtcOccluded16), writing occluded[0..count). It always uses Embree's
+  // incoherent kernel, whatever `options` say: the coherent one of Embree 3.13.5 does not return
+  // on some packets (a test keeps one); the options stay for when that is fixed.
+  bool Occluded(const Ray& ray) const;
+  void Occluded16(const Ray* rays, int count, bool* occluded,
+                  const RayQueryOptions& options = {}) const;
 
   // Replaces the actors (people, vehicle, props) by those of `world`, keeping the static BVH:
   // `world` must have the statics and materials this scene was built from. Rebuilding only the

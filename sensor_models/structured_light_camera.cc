@@ -29,6 +29,12 @@ constexpr double kPlaneTolRel = 2e-3;
 // Backscatter table spacing for homogeneous media, m (B(r) is smooth beyond the overlap
 // distance; linear interpolation errs by < 1e-4 relative there).
 constexpr double kBackscatterStep_m = 0.005;
+// The largest |N(0, 1)| that NormalPairAt returns: sqrt(-2 ln(2^-53)) for u1 = 1 - 2^-53, the
+// largest 53-bit core::UniformAt (with a hair of slack for rounding).
+const double kMaxNormal = 1.0001 * std::sqrt(106 * std::log(2.0));
+// Scan step and margin of valid_depth_bound_m(), m.
+constexpr double kBoundStep_m = 1e-3;
+constexpr double kBoundMargin_m = 0.01;
 // Noise dimensions of the keys.
 enum NoiseDim : uint64_t { kDisparity = 0, kLateral = 1 };
 
@@ -181,6 +187,22 @@ StructuredLightCamera::StructuredLightCamera(const StructuredLightParameters& pa
   }
   lateral_radius_px_ =
       static_cast<int>(std::ceil(3 * LateralNoise_px(core::DegToRad(params_.max_incidence_deg))));
+  // Disparity limits of the valid range (a hair of slack so that b f / z_max itself counts).
+  const double bf = BaselineFocal();
+  d_min_px_ = bf / params_.valid_range_m[1] * (1 - 1e-12);
+  d_max_px_ = bf / params_.valid_range_m[0] * (1 + 1e-12);
+  // A quantised disparity d_q = step round(d' / step) >= d_min needs d' >= d_min - step / 2, and
+  // d' <= b f / z + n_max sigma_d(z, theta_max) (sigma_d grows with the incidence). The scan
+  // covers every depth out to max_range_m, so it holds however sigma_d varies with z; b f / z
+  // changes by ~2 px/m near 4 m, far more than what the 1 mm grid can miss.
+  const double n_max = params_.noise ? kMaxNormal : 0.0;
+  const double theta_max = core::DegToRad(params_.max_incidence_deg);
+  const double d_lowest = d_min_px_ - params_.disparity_step_px / 2;
+  double last_possible = params_.valid_range_m[1];
+  for (double z = params_.valid_range_m[1]; z <= params_.max_range_m; z += kBoundStep_m) {
+    if (bf / z + n_max * DisparityNoise_px(z, theta_max) >= d_lowest) last_possible = z;
+  }
+  valid_depth_bound_m_ = std::min(params_.max_range_m, last_possible + kBoundMargin_m);
   // Homogeneous media: B(r) depends on the range only; tabulate the closed form.
   if (!medium_.empty() && medium_.homogeneous()) {
     backscatter_step_m_ = kBackscatterStep_m;
@@ -299,40 +321,104 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
                       }
                     });
 
+  // A sample at a z-depth beyond valid_depth_bound_m() (or without a return) cannot give a
+  // valid depth, whatever its noise and tests.
+  const double z_bound = valid_depth_bound_m_;
+  auto can_be_valid = [&](const Sample& s) { return s.hit && (X_CW * s.p_W).z() <= z_bound; };
+
   // 2. Lateral noise: the sample point of a pixel moves by sigma_L N(0, I) px (clamped to the
   // lateral radius R). Only where the shifted point can reach another surface does it change
   // the result, so shifted rays are traced for pixels within R + 1 px of a depth edge between
-  // neighbouring centre samples; elsewhere the centre sample stands.
+  // neighbouring centre samples; elsewhere the centre sample stands. Of those, a pixel whose
+  // centre cannot be valid needs its shifted ray only near an edge with a side that can be
+  // valid: near edges between samples beyond the depth bound every surface it can move onto
+  // lies beyond it too, and the pixel is invalid whichever sample wins. (Both rules take the
+  // centre samples to resolve every surface; a surface between them that no centre ray hits
+  // is missed alike.)
   // Shifted samples replace the centre sample in place (each pixel reads only its own centre
-  // once the edge map is built).
+  // once the edge maps are built).
+  // A shifted ray ends at the depth bound: when it finds nothing nearer and the centre sample
+  // cannot be valid either, the pixel is invalid whichever sample wins and the centre stands;
+  // when the centre can be valid, the ray is traced again to max_range_m so that the choice is
+  // exactly that of a full-range ray.
   std::vector<Sample>& chosen = centre;
   const int R = lateral_radius_px_;
   if (P.noise && R > 0) {
-    std::vector<uint8_t> near_edge(n_pix, 0);
-    for (int v = 0; v < H; ++v) {
-      for (int u = 0; u < W; ++u) {
-        const std::size_t p = static_cast<std::size_t>(v) * W + u;
-        if (u + 1 < W && !SameSurface(centre[p], centre[p + 1])) {
-          near_edge[p] = near_edge[p + 1] = 1;
-        }
-        if (v + 1 < H && !SameSurface(centre[p], centre[p + W])) {
-          near_edge[p] = near_edge[p + W] = 1;
+    std::vector<uint8_t> possible(n_pix);  // can_be_valid of the centre sample
+    core::ParallelFor(static_cast<int64_t>(n_pix), 4096, threads, [&](int64_t b, int64_t e) {
+      for (int64_t p = b; p < e; ++p) possible[p] = can_be_valid(centre[p]);
+    });
+    // Edges to the right (bit 0) and below (bit 1) of each pixel; bit 2 (right) and 3 (below)
+    // when the edge has a side that can be valid.
+    std::vector<uint8_t> edge(n_pix, 0);
+    core::ParallelFor(H, 8, threads, [&](int64_t b, int64_t e) {
+      for (int64_t v = b; v < e; ++v) {
+        for (int u = 0; u < W; ++u) {
+          const std::size_t p = static_cast<std::size_t>(v) * W + u;
+          if (u + 1 < W && !SameSurface(centre[p], centre[p + 1])) {
+            edge[p] |= (possible[p] || possible[p + 1]) ? 5 : 1;
+          }
+          if (v + 1 < H && !SameSurface(centre[p], centre[p + W])) {
+            edge[p] |= (possible[p] || possible[p + W]) ? 10 : 2;
+          }
         }
       }
-    }
+    });
+    // Pixels on an edge (any, and with a possible side), then dilated.
+    std::vector<uint8_t> near_edge(n_pix, 0), near_possible(n_pix, 0);
+    core::ParallelFor(H, 8, threads, [&](int64_t b, int64_t e) {
+      for (int64_t v = b; v < e; ++v) {
+        for (int u = 0; u < W; ++u) {
+          const std::size_t p = static_cast<std::size_t>(v) * W + u;
+          const int left = u > 0 ? edge[p - 1] : 0, up = v > 0 ? edge[p - W] : 0;
+          const int bits = edge[p] | (left & 5) | (up & 10);
+          near_edge[p] = (bits & 3) != 0;
+          near_possible[p] = (bits & 12) != 0;
+        }
+      }
+    });
     Dilate(&near_edge, W, H, R + 1);
+    Dilate(&near_possible, W, H, R + 1);
+    // The pixels that get a shifted ray.
+    for (std::size_t p = 0; p < n_pix; ++p) {
+      near_edge[p] = near_possible[p] || (near_edge[p] && possible[p]);
+    }
     core::ParallelFor(H, 4, threads, [&](int64_t b, int64_t e) {
-      scenes::Ray rays[kPacket];
-      scenes::RayHit hits[kPacket];
-      std::size_t index[kPacket];
+      const float max_range = static_cast<float>(P.max_range_m);
+      scenes::Ray rays[kPacket], full[kPacket];
+      scenes::RayHit hits[kPacket], full_hits[kPacket];
+      std::size_t index[kPacket], full_index[kPacket];
+      int n_full = 0;
+      auto flush_full = [&] {
+        scene->Intersect16(full, n_full, full_hits);
+        log_rays(full, n_full);
+        for (int k = 0; k < n_full; ++k) {
+          const Sample s = MakeSample(full[k], full_hits[k]);
+          if (!SameSurface(centre[full_index[k]], s)) centre[full_index[k]] = s;
+        }
+        n_lateral += n_full;
+        n_full = 0;
+      };
       for (int64_t v = b; v < e; ++v) {
         int count = 0;
         auto flush = [&] {
-          scene->Intersect16(rays, count, hits, scenes::RayQueryOptions{false});
+          // Consecutive near-edge pixels of a row, shifted by at most R px: a coherent packet.
+          scene->Intersect16(rays, count, hits);
           log_rays(rays, count);
           for (int k = 0; k < count; ++k) {
             const Sample s = MakeSample(rays[k], hits[k]);
-            if (!SameSurface(centre[index[k]], s)) centre[index[k]] = s;
+            Sample& c = centre[index[k]];
+            if (!s.hit && rays[k].t_far < max_range) {
+              // Nothing before the depth bound: only a centre that can be valid needs the rest.
+              if (possible[index[k]]) {
+                full[n_full] = rays[k];
+                full[n_full].t_far = max_range;
+                full_index[n_full++] = index[k];
+                if (n_full == kPacket) flush_full();
+              }
+              continue;
+            }
+            if (!SameSurface(c, s)) c = s;
           }
           n_lateral += count;
           count = 0;
@@ -351,55 +437,124 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
             du *= R / len;
             dv *= R / len;
           }
+          const Vec3 dir_C = P.intrinsics.RayDirection(core::Vec2(u + du, v + dv));
           index[count] = p;
-          rays[count++] = make_ray(P.intrinsics.RayDirection(core::Vec2(u + du, v + dv)));
-          if (count == kPacket) flush();
+          rays[count] = make_ray(dir_C);
+          rays[count].t_far = static_cast<float>(std::min(P.max_range_m, z_bound / dir_C.z()));
+          if (++count == kPacket) flush();
         }
         if (count > 0) flush();
+        if (n_full > 0) flush_full();
       }
     });
   }
 
-  // 3. Per pixel: self-shadow and grazing tests, then the shadow ray to the projector.
+  // 3. Per pixel, without rays: self-shadow and grazing tests, pattern contrast, disparity with
+  // noise and quantisation, range limits. The shadow ray (step 4) is traced only for the pixels
+  // that pass them all: it can only take a depth away.
+  out->frame_index = exposure.frame_index;
+  out->time_s = exposure.time_s;
+  out->baseline_m = P.baseline_m;
+  out->focal_px = P.intrinsics.fx;
+  out->disparity_step_px = P.disparity_step_px;
+  out->valid_range_m[0] = P.valid_range_m[0];
+  out->valid_range_m[1] = P.valid_range_m[1];
+  Fit(&out->depth_m, W, H);
+  Fit(&out->disparity_px, W, H);
+  Fit(&out->valid, W, H);
   std::vector<uint8_t> reason(n_pix, static_cast<uint8_t>(DepthInvalid::kValid));
-  std::vector<double> cos_p(n_pix, 0.0), r_p(n_pix, 0.0);
+  std::vector<float> contrast(n_pix, 0.0f);
   const double cos_max = std::cos(core::DegToRad(P.max_incidence_deg));
+  const bool clear = medium_.empty();
+  const double step = P.disparity_step_px;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  core::ParallelFor(static_cast<int64_t>(n_pix), 1024, threads, [&](int64_t b, int64_t e) {
+    for (int64_t i = b; i < e; ++i) {
+      const std::size_t p = static_cast<std::size_t>(i);
+      const Sample& s = chosen[p];
+      out->depth_m.values()[p] = nan;
+      out->disparity_px.values()[p] = nan;
+      out->valid.values()[p] = 0;
+      if (!s.hit) {
+        reason[p] = static_cast<uint8_t>(DepthInvalid::kNoReturn);
+        continue;
+      }
+      contrast[p] = 1.0f;
+      // The surface faces the camera; the projector must light that same side.
+      const Vec3 to_projector = projector_W - s.p_W;
+      const double r_p = to_projector.norm();
+      const Vec3 l = to_projector / r_p;
+      const double cos_p = s.n_W.dot(l);
+      if (cos_p <= 0) {
+        reason[p] = static_cast<uint8_t>(DepthInvalid::kShadow);
+        continue;
+      }
+      if (s.cos_c < cos_max || cos_p < cos_max) {
+        reason[p] = static_cast<uint8_t>(DepthInvalid::kGrazing);
+        continue;
+      }
+      if (!clear) {
+        // C = S / (S + B) per unit projector intensity (header comment).
+        const double tau_c = medium_.OpticalDepth(o_W, s.dir_W, 0.0, s.r);
+        const double tau_p = medium_.OpticalDepth(s.p_W, l, 0.0, r_p);
+        const double S =
+            reflectance[s.material] / core::kPi * cos_p * std::exp(-tau_c - tau_p) / (r_p * r_p);
+        const double B =
+            medium_.homogeneous()
+                ? HomogeneousBackscatter(s.r)
+                : medium_.BackscatterAlong(o_W, s.dir_W, s.r, 0.0, P.overlap_distance_m, 1e-4).dc;
+        const double C = S + B > 0 ? S / (S + B) : 0.0;
+        contrast[p] = static_cast<float>(C);
+        if (C < P.contrast_threshold) {
+          reason[p] = static_cast<uint8_t>(DepthInvalid::kLowContrast);
+          continue;
+        }
+      }
+      // d = b f / z from the true z-depth; noise in disparity space; 1/8 px steps.
+      const double z = (X_CW * s.p_W).z();
+      double d = bf / z;
+      if (P.noise) {
+        double n1, n2;
+        NormalPairAt(key(core::Stream::kSensorNoise, p, kDisparity), &n1, &n2);
+        d += DisparityNoise_px(z, Incidence(s.cos_c)) * n1;
+      }
+      const double d_q = step * std::round(d / step);
+      if (d_q < d_min_px_ || d_q > d_max_px_) {
+        reason[p] = static_cast<uint8_t>(DepthInvalid::kOutOfRange);
+        continue;
+      }
+      out->disparity_px.values()[p] = static_cast<float>(d_q);
+      out->depth_m.values()[p] = static_cast<float>(bf / d_q);
+      out->valid.values()[p] = 1;
+    }
+  });
+
+  // 4. Shadow rays to the projector (any hit blocks the pattern) for the pixels still valid.
   core::ParallelFor(H, 4, threads, [&](int64_t b, int64_t e) {
     scenes::Ray rays[kPacket];
-    scenes::RayHit hits[kPacket];
+    bool blocked[kPacket];
     std::size_t index[kPacket];
     for (int64_t v = b; v < e; ++v) {
       int count = 0;
       auto flush = [&] {
-        // Neighbouring pixels' shadow rays converge on the projector: a coherent packet.
-        scene->Intersect16(rays, count, hits);
+        // Neighbouring pixels' shadow rays, converging on the projector, in one packet.
+        scene->Occluded16(rays, count, blocked);
         log_rays(rays, count);
         for (int k = 0; k < count; ++k) {
-          if (hits[k].Hit()) reason[index[k]] = static_cast<uint8_t>(DepthInvalid::kShadow);
+          if (!blocked[k]) continue;
+          const std::size_t p = index[k];
+          reason[p] = static_cast<uint8_t>(DepthInvalid::kShadow);
+          out->depth_m.values()[p] = nan;
+          out->disparity_px.values()[p] = nan;
+          out->valid.values()[p] = 0;
         }
         n_shadow += count;
         count = 0;
       };
       for (int u = 0; u < W; ++u) {
         const std::size_t p = static_cast<std::size_t>(v) * W + u;
+        if (reason[p] != static_cast<uint8_t>(DepthInvalid::kValid)) continue;
         const Sample& s = chosen[p];
-        if (!s.hit) {
-          reason[p] = static_cast<uint8_t>(DepthInvalid::kNoReturn);
-          continue;
-        }
-        // The surface faces the camera; the projector must light that same side.
-        const Vec3 to_projector = projector_W - s.p_W;
-        r_p[p] = to_projector.norm();
-        const Vec3 l = to_projector / r_p[p];
-        cos_p[p] = s.n_W.dot(l);
-        if (cos_p[p] <= 0) {
-          reason[p] = static_cast<uint8_t>(DepthInvalid::kShadow);
-          continue;
-        }
-        if (s.cos_c < cos_max || cos_p[p] < cos_max) {
-          reason[p] = static_cast<uint8_t>(DepthInvalid::kGrazing);
-          continue;
-        }
         const double eps = 1e-4 * std::max(1.0, s.r);
         const Vec3 origin = s.p_W + eps * s.n_W;
         scenes::Ray& ray = rays[count];
@@ -412,70 +567,6 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
         if (count == kPacket) flush();
       }
       if (count > 0) flush();
-    }
-  });
-
-  // 4. Pattern contrast, disparity with noise and quantisation, range limits.
-  out->frame_index = exposure.frame_index;
-  out->time_s = exposure.time_s;
-  out->baseline_m = P.baseline_m;
-  out->focal_px = P.intrinsics.fx;
-  out->disparity_step_px = P.disparity_step_px;
-  out->valid_range_m[0] = P.valid_range_m[0];
-  out->valid_range_m[1] = P.valid_range_m[1];
-  Fit(&out->depth_m, W, H);
-  Fit(&out->disparity_px, W, H);
-  Fit(&out->valid, W, H);
-  std::vector<float> contrast(n_pix, 0.0f);
-  const bool clear = medium_.empty();
-  const double step = P.disparity_step_px;
-  // Disparity limits of the valid range (a hair of slack so that b f / z_max itself counts).
-  const double d_min = bf / P.valid_range_m[1] * (1 - 1e-12);
-  const double d_max = bf / P.valid_range_m[0] * (1 + 1e-12);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  core::ParallelFor(static_cast<int64_t>(n_pix), 1024, threads, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i) {
-      const std::size_t p = static_cast<std::size_t>(i);
-      const Sample& s = chosen[p];
-      float depth = nan, disparity = nan;
-      if (s.hit) contrast[p] = 1.0f;
-      if (reason[p] == static_cast<uint8_t>(DepthInvalid::kValid) && !clear) {
-        // C = S / (S + B) per unit projector intensity (header comment).
-        const Vec3 l = (projector_W - s.p_W) / r_p[p];
-        const double tau_c = medium_.OpticalDepth(o_W, s.dir_W, 0.0, s.r);
-        const double tau_p = medium_.OpticalDepth(s.p_W, l, 0.0, r_p[p]);
-        const double S = reflectance[s.material] / core::kPi * cos_p[p] * std::exp(-tau_c - tau_p) /
-                         (r_p[p] * r_p[p]);
-        const double B =
-            medium_.homogeneous()
-                ? HomogeneousBackscatter(s.r)
-                : medium_.BackscatterAlong(o_W, s.dir_W, s.r, 0.0, P.overlap_distance_m, 1e-4).dc;
-        const double C = S + B > 0 ? S / (S + B) : 0.0;
-        contrast[p] = static_cast<float>(C);
-        if (C < P.contrast_threshold) {
-          reason[p] = static_cast<uint8_t>(DepthInvalid::kLowContrast);
-        }
-      }
-      if (reason[p] == static_cast<uint8_t>(DepthInvalid::kValid)) {
-        // d = b f / z from the true z-depth; noise in disparity space; 1/8 px steps.
-        const double z = (X_CW * s.p_W).z();
-        double d = bf / z;
-        if (P.noise) {
-          double n1, n2;
-          NormalPairAt(key(core::Stream::kSensorNoise, p, kDisparity), &n1, &n2);
-          d += DisparityNoise_px(z, Incidence(s.cos_c)) * n1;
-        }
-        const double d_q = step * std::round(d / step);
-        if (d_q < d_min || d_q > d_max) {
-          reason[p] = static_cast<uint8_t>(DepthInvalid::kOutOfRange);
-        } else {
-          disparity = static_cast<float>(d_q);
-          depth = static_cast<float>(bf / d_q);
-        }
-      }
-      out->depth_m.values()[p] = depth;
-      out->disparity_px.values()[p] = disparity;
-      out->valid.values()[p] = reason[p] == static_cast<uint8_t>(DepthInvalid::kValid);
     }
   });
 

@@ -11,9 +11,12 @@
 // quantisation included: sigma_d = (d / z) sqrt(max(0, sigma_z^2 - dz^2 / 12)), dz = z^2 step / (b
 // f) the depth step. Lateral noise (Nguyen 2012): sigma_L = l0 + l1 theta / (pi/2 - theta) px, a
 // Gaussian shift of the pixel's sample point that matters only where it crosses onto another
-// surface (the depth edges jitter by sigma_L). Invalid: no return, projector shadow, incidence
-// beyond max_incidence_deg at the camera or at the projector, disparity outside the valid range,
-// and pattern contrast below contrast_threshold in a medium:
+// surface (the depth edges jitter by sigma_L). Invalid, first failing test in this order: no
+// return, self-shadow, incidence beyond max_incidence_deg at the camera or at the projector,
+// pattern contrast below contrast_threshold in a medium, disparity outside the valid range,
+// projector shadow (the shadow ray, traced last and only for pixels that pass the rest). Rays
+// that cannot change the frame are not traced (valid_depth_bound_m(), docs/structured_light.md);
+// the frame is bit-identical to full tracing. Contrast:
 //   C = S / (S + B),  S = (rho / pi) cos(theta_p) exp(-tau_p - tau_c) / r_p^2,
 //   B = int_0^r beta_pi(s) xi(s) exp(-2 tau(s)) / s^2 ds   (ParticipatingMedium::BackscatterAlong)
 // per unit projector intensity: S is the patterned radiance of the surface, B the unpatterned
@@ -103,10 +106,10 @@ enum class DepthInvalid : uint8_t {
 
 // What one Render did.
 struct StructuredLightRenderStats {
-  int64_t rays = 0;                           // all rays traced
-  int64_t primary_rays = 0;                   // pixel-centre rays
-  int64_t lateral_rays = 0;                   // lateral-noise rays of pixels near depth edges
-  int64_t shadow_rays = 0;                    // rays to the projector
+  int64_t rays = 0;          // all rays traced
+  int64_t primary_rays = 0;  // pixel-centre rays
+  int64_t lateral_rays = 0;  // lateral-noise rays of pixels near depth edges (with re-traces)
+  int64_t shadow_rays = 0;   // any-hit rays to the projector (pixels passing every other test)
   std::array<int64_t, 6> pixels_by_reason{};  // indexed by DepthInvalid
   // When not null, receives a copy of every ray traced (for the bare-Embree baseline of
   // bench/sensor_bench.cc); the order is that of tracing and varies with the thread count.
@@ -117,8 +120,8 @@ struct StructuredLightRenderStats {
 struct StructuredLightDiagnostics {
   core::ImageU8 reason;   // DepthInvalid per pixel (H x W)
   core::ImageF contrast;  // pattern contrast C in [0, 1] (H x W): computed in a medium for the
-                          // pixels that pass the geometric tests; 1 elsewhere with a return, 0
-                          // without
+                          // pixels that pass the self-shadow and grazing tests (projector-shadowed
+                          // ones included); 1 elsewhere with a return, 0 without
 };
 
 class StructuredLightCamera {
@@ -151,11 +154,19 @@ class StructuredLightCamera {
   double HomogeneousBackscatter(double range_m) const;
   // Radius (px) of the lateral shift: 3 sigma_L at the grazing limit; shifts are clamped to it.
   int lateral_radius_px() const { return lateral_radius_px_; }
+  // The farthest z-depth (m) whose disparity can still land in the valid range, noise included:
+  // the largest z with b f / z + n_max sigma_d(z, theta_max) >= d_min - step / 2, plus 1 cm
+  // (n_max = sqrt(106 ln 2) = 8.57 bounds the Box-Muller normal of a 53-bit core::UniformAt;
+  // 0 without noise), at most max_range_m. 4.27 m for kinect_v1 (4.03 m without noise).
+  // Shifted rays stop there and pixels beyond it get no shadow ray (they are invalid anyway).
+  double valid_depth_bound_m() const { return valid_depth_bound_m_; }
 
  private:
   StructuredLightParameters params_;
   ParticipatingMedium medium_;
   int lateral_radius_px_ = 0;
+  double d_min_px_ = 0, d_max_px_ = 0;  // disparity limits of the valid range
+  double valid_depth_bound_m_ = 0;
   double backscatter_step_m_ = 0.01;
   std::vector<double> backscatter_table_;  // B at i * backscatter_step_m_ (homogeneous media)
   std::vector<core::Vec3> centre_dir_C_;   // W x H pixel centres, unit, camera frame

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "core/rng.h"
 
@@ -26,16 +27,44 @@ double Lattice(uint64_t key, int64_t x, int64_t y, int64_t z) {
 // Quintic fade 6t^5 - 15t^4 + 10t^3 (C2-continuous value noise, Perlin 2002).
 double Fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 
-// Trilinear value noise in [-1, 1] at p (lattice units).
-double ValueNoise(const core::Vec3& p, uint64_t key) {
+// The eight lattice values of one cell (x..x+1, y..y+1, z..z+1) of one key, [j][k][i] for
+// (x + i, y + j, z + k). A thread keeps the last cell of each octave: neighbouring samples
+// (a pixel's strata, a tile of corners) mostly fall into one cell, and a hit gives the very
+// values a miss computes, so the noise is the same whatever the order of evaluation.
+struct LatticeCell {
+  bool valid = false;
+  uint64_t key = 0;
+  int64_t x = 0, y = 0, z = 0;
+  double value[2][2][2] = {};
+};
+
+const LatticeCell& CellAt(LatticeCell* cell, uint64_t key, int64_t x, int64_t y, int64_t z) {
+  if (!cell->valid || cell->x != x || cell->y != y || cell->z != z || cell->key != key) {
+    cell->valid = true;
+    cell->key = key;
+    cell->x = x;
+    cell->y = y;
+    cell->z = z;
+    for (int j = 0; j < 2; ++j) {
+      for (int k = 0; k < 2; ++k) {
+        for (int i = 0; i < 2; ++i) cell->value[j][k][i] = Lattice(key, x + i, y + j, z + k);
+      }
+    }
+  }
+  return *cell;
+}
+
+// Trilinear value noise in [-1, 1] at p (lattice units); `cell` caches the lattice values.
+double ValueNoise(const core::Vec3& p, uint64_t key, LatticeCell* cell) {
   const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
   const int64_t x = static_cast<int64_t>(fx), y = static_cast<int64_t>(fy),
                 z = static_cast<int64_t>(fz);
   const double u = Fade(p.x() - fx), v = Fade(p.y() - fy), w = Fade(p.z() - fz);
+  const LatticeCell& lattice = CellAt(cell, key, x, y, z);
   double c[2][2];
   for (int j = 0; j < 2; ++j) {
     for (int k = 0; k < 2; ++k) {
-      const double a = Lattice(key, x, y + j, z + k), b = Lattice(key, x + 1, y + j, z + k);
+      const double a = lattice.value[j][k][0], b = lattice.value[j][k][1];
       c[j][k] = a + u * (b - a);
     }
   }
@@ -85,9 +114,10 @@ std::array<uint64_t, kTemperatureNoiseOctaves> OctaveKeys(uint64_t key) {
 
 double TemperatureNoiseOctaves(const core::Vec3& p_m,
                                const std::array<uint64_t, kTemperatureNoiseOctaves>& keys) {
+  static thread_local std::array<LatticeCell, kTemperatureNoiseOctaves> cells;
   double sum = 0, norm = 0, amplitude = 1, frequency = 1.0 / kTemperatureNoiseWavelength_m;
   for (int o = 0; o < kTemperatureNoiseOctaves; ++o) {
-    sum += amplitude * ValueNoise(p_m * frequency, keys[o]);
+    sum += amplitude * ValueNoise(p_m * frequency, keys[o], &cells[o]);
     norm += amplitude;
     amplitude *= 0.5;
     frequency *= 2.0;

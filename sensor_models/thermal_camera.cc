@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -24,34 +26,43 @@ using core::Vec3;
 
 // Rays per Embree packet.
 constexpr int kPacket = 16;
-// Adaptive sampling: the four footprint corners of a pixel count as one smooth surface when
-// they hit the same instance and material (and, on mirror-like surfaces, see the same object in
-// the mirror) and any variation of their radiance (surface temperature texture) is resolved.
-// Only mirror-like materials (specularity > 0, emissivity < 1) depend on the normal (through the
-// reflected ray); for them the corners' normals must agree within acos(0.995) = 5.7 deg and
-// every corner lie within kPlaneTol_m + kPlaneTolRel * r of the first corner's tangent plane.
-// The texture is resolved when either
-//  (a) the corners' radiance is equal, or
-//  (b) (not on mirrors) the a-priori bound on the corner-mean error of the material's noise,
-//      eps * variation_K * sum_o w_o min(2, kTextureErrorC (h / lambda_o)^2) <= kTextureNetdShare
-//      * NETD, h = largest corner distance, w_o = the octave's share of the noise amplitude and
-//      lambda_o its wavelength (value noise with a quintic fade: |n_o''| <= 34.6 w_o / lambda_o^2
-//      along any direction, and the 2-D trapezoid (corner) mean of a square of diameter h misses
-//      the footprint mean by <= h^2 |f''| / 6, so <= 5.8 w_o (h / lambda_o)^2), or
-//  (c) the corner mean of a sinusoid of wavenumber k over a footprint h differs from the
-//      footprint mean by <= A (k h)^2 / 12 = span k h / 12 (span = A k h, the corners' radiance
-//      spread), so with k the finest wavenumber of the temperature noise: k h <= 1 and span k h /
-//      12 <= kSmoothError * NETD (in radiance units).
-// Otherwise a pixel on one part of a non-mirror surface whose corners lie within off of the first
-// corner's tangent plane, with eps * variation_K * kMaxNoiseGradient_per_m * off <=
-// kTextureNetdShare * NETD, is supersampled without rays: the footprint's strata on the bilinear
-// patch of the corner points, shaded directly (the texture is off by at most that bound).
+// Adaptive sampling (docs/thermal.md "Adaptive sampling rule and tolerance"), all bounds in
+// radiance units against N = NETD dL/dT(30 C). Per pixel, with span = the spread of the four
+// corners' radiance, h = their largest distance and tau the largest corner transmittance:
+//  * mirror-like materials (specularity > 0, emissivity < 1) depend on the normal, so a corner on
+//    one needs all four on that instance and material, normals within acos(0.995) = 5.7 deg and
+//    every corner within kPlaneTol_m + kPlaneTolRel * r of the first corner's tangent plane;
+//  * span rule: the footprint radiance lies within [lo - d, hi + d] of the corners' (no feature
+//    between the corners, the assumption of every corner rule) with d = tau * A_m * B(h) the
+//    overshoot of the surface temperature texture, A_m = eps variation dL/dT(base + variation)
+//    the material's texture amplitude and B(h) = sum_o w_o min(2, kTextureErrorC (h /
+//    lambda_o)^2) (value noise with a quintic fade: |n_o''| <= 34.6 w_o / lambda_o^2, and a
+//    function exceeds its corner values by <= h^2 |f''| / 8 and its corner mean misses its
+//    footprint mean by <= h^2 |f''| / 6 <= 5.8 w_o (h / lambda_o)^2). Both means lie in that
+//    range, so they differ by <= span + d: smooth when span + d <= kSpanShare N, whatever the
+//    instances and materials (a continuous surface split into parts, a far wall in mist);
+//  * on one non-mirror surface the texture alone bounds the corner-mean error: smooth when
+//    tau A_m B(h) <= kTextureNetdShare N, or when k h <= 1 and span k h / 12 <= kSmoothError N
+//    (a sinusoid of the finest wavenumber k: the corner mean misses by <= span k h / 12);
+//  * otherwise a pixel on one part of one non-mirror surface is supersampled without rays, its
+//    strata on the bilinear patch of the corner points shaded directly, when tau A_m |grad n|max
+//    off / 2 <= kTextureNetdShare N, with off the largest distance of a corner from another
+//    corner's tangent plane: a surface that bends once (or evenly) between the corners leaves
+//    their chords by <= off / 2, and the texture moves by at most that bound;
+//  * failing that (one part of one non-mirror surface), five more rays (centre, edge midpoints)
+//    split it into four squares, each classified as a pixel; a square that needs rays traces
+//    the strata that fall in it (the reference's own rays);
+//  * edge pixels trace the 16 strata; a sample on a flat mirror-like patch that at least three
+//    corners see (same instance, material and plane) takes the mean of their mirror radiance
+//    instead of a mirror ray when tau (1 - eps) s times their spread is <= kSpanShare N (the
+//    same no-feature assumption for the mirror image; three corners so that it interpolates).
 constexpr double kNormalDot = 0.995;
 constexpr double kPlaneTol_m = 1e-3;
 constexpr double kPlaneTolRel = 1e-3;
 constexpr double kSmoothError = 0.1;
 constexpr double kTextureErrorC = 6.0;
 constexpr double kTextureNetdShare = 0.25;
+constexpr double kSpanShare = 0.25;
 
 // The steepest slope of the normalised temperature noise: per octave a trilinear blend of
 // lattice values in [-1, 1] with a quintic fade (slope <= 15/8 per lattice step) changes by at
@@ -67,6 +78,17 @@ constexpr double kMaxNoiseGradient_per_m = [] {
 }();
 constexpr double kFinestWavenumber_per_m =
     2 * core::kPi * (1 << (kTemperatureNoiseOctaves - 1)) / kTemperatureNoiseWavelength_m;
+// B(h) of the rule above: the bound on the corner-mean error (and on the overshoot of the
+// corner values) of the normalised temperature noise over a footprint of diameter h.
+double TextureBound(double h) {
+  double bound = 0, weight = 1, norm = 0, lambda = kTemperatureNoiseWavelength_m;
+  for (int o = 0; o < kTemperatureNoiseOctaves; ++o, weight *= 0.5, lambda *= 0.5) {
+    norm += weight;
+    const double x = h / lambda;
+    bound += weight * std::min(2.0, kTextureErrorC * x * x);
+  }
+  return bound / norm;
+}
 // Mirror reflections traced at most this deep; beyond, the surroundings at air temperature.
 constexpr int kMaxBounces = 3;
 // The NETD is specified at 30 C; the non-uniformity correction (NUC) is referenced there too,
@@ -97,6 +119,28 @@ void NormalPairAt(uint64_t key, double* a, double* b) {
   *b = r * std::sin(2 * core::kPi * u2);
 }
 
+// The stratum jitter of one frame: At(pixel, sample) gives the two uniforms
+// core::UniformAt({frame key..., pixel, sample, 0 or 1}) (the same numbers), with the hash of
+// the frame key and of each sample index taken once (HashKey folds its list in order).
+class StratumJitter {
+ public:
+  StratumJitter(std::initializer_list<uint64_t> frame_key, int samples)
+      : prefix_(core::HashKey(frame_key)), dim_{core::Mix64(0), core::Mix64(1)} {
+    for (int s = 0; s < samples; ++s) sample_.push_back(core::Mix64(static_cast<uint64_t>(s)));
+  }
+  void At(int64_t pixel, int sample, double* u0, double* u1) const {
+    const uint64_t h = core::Mix64(
+        core::Mix64(prefix_ ^ core::Mix64(static_cast<uint64_t>(pixel))) ^ sample_[sample]);
+    *u0 = static_cast<double>(core::Mix64(h ^ dim_[0]) >> 11) * 0x1.0p-53;
+    *u1 = static_cast<double>(core::Mix64(h ^ dim_[1]) >> 11) * 0x1.0p-53;
+  }
+
+ private:
+  uint64_t prefix_;
+  uint64_t dim_[2];
+  std::vector<uint64_t> sample_;
+};
+
 // What the adaptive rule compares at a footprint corner, and its radiance.
 struct Corner {
   bool hit = false;
@@ -107,6 +151,8 @@ struct Corner {
   Vec3 p_W = Vec3::Zero();
   core::Vec3f n_W = core::Vec3f::Zero();
   double r = 0;
+  double tau = 1;              // medium transmittance from the camera
+  double mirror_radiance = 0;  // L_mirror of the mirror ray (when mirror >= 0)
   double radiance = 0;
 };
 
@@ -122,10 +168,13 @@ struct Shader {
         temps(world_),
         X_WC(X_WC_),
         L_air(planck_.Radiance(world_.air_temperature_K)) {
-    for (const scenes::Material& m : world_.materials.all()) {
+    for (int i = 0; i < world_.materials.size(); ++i) {
+      const scenes::Material& m = world_.materials[i];
       emissivity.push_back(m.emissivity);
       specularity.push_back(m.specularity_lwir);
-      variation.push_back(m.variation_K);
+      // dL/dT rises with T over the camera's range, so its largest value is at the warmest.
+      texture_amplitude.push_back(m.emissivity * m.variation_K *
+                                  planck_.Derivative(temps.Base_K(i) + m.variation_K));
     }
     X_PW.resize(world_.actors.size());
     for (std::size_t a = 0; a < world_.actors.size(); ++a) {
@@ -142,9 +191,11 @@ struct Shader {
   SurfaceTemperatures temps;
   Transform X_WC;
   double L_air;  // surroundings and medium at air temperature, W m^-2 sr^-1
-  std::vector<double> emissivity, specularity, variation;  // [material]
-  std::vector<std::vector<Transform>> X_PW;                // [actor][part]: world -> part frame
-  mutable std::atomic<int64_t> primary{0}, mirror_rays{0}, edges{0}, textured{0};
+  std::vector<double> emissivity, specularity;  // [material]
+  // [material]: eps variation_K max dL/dT, the radiance amplitude of the temperature texture
+  std::vector<double> texture_amplitude;
+  std::vector<std::vector<Transform>> X_PW;  // [actor][part]: world -> part frame
+  mutable std::atomic<int64_t> primary{0}, mirror_rays{0}, edges{0}, textured{0}, refined{0};
   std::vector<scenes::Ray>* ray_log = nullptr;  // ThermalRenderStats::ray_log
   mutable std::mutex log_mutex;
 
@@ -168,38 +219,78 @@ struct Shader {
     return h.Hit() ? (static_cast<int64_t>(h.instance_id) << 32) | h.material : -2;
   }
 
+  bool IsMirror(int material) const {
+    return specularity[material] > 0 && emissivity[material] < 1;
+  }
+
   // The radiance arriving along `ray` from its hit `h` (DESIGN.md):
   //   tau [eps L(T_s) + (1 - eps) (s L_mirror + (1 - s) L_air)] + (1 - tau) L_air.
-  // `mirror` (when not null) receives MirrorId of the first mirror ray, -1 when none is traced.
+  // With `mirror_estimate`, a mirror-like hit takes that L_mirror instead of tracing its mirror
+  // ray. `detail` (when not null) receives tau and, when traced, the first mirror ray's MirrorId
+  // and L_mirror (mirror -1 when none is traced).
+  struct Detail {
+    double tau = 1;
+    int64_t mirror = -1;
+    double mirror_radiance = 0;
+  };
   double Radiance(const scenes::Ray& ray, const scenes::RayHit& h, int depth,
-                  int64_t* mirror = nullptr) const {
+                  Detail* detail = nullptr, const double* mirror_estimate = nullptr) const {
     const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
     const double end = h.Hit() ? static_cast<double>(h.distance_m) : P.max_range_m;
     const double tau = medium.empty() ? 1.0 : medium.Transmittance(o, d, 0.0, end, Band::kLwir);
-    if (mirror != nullptr) *mirror = -1;
+    if (detail != nullptr) *detail = Detail{tau, -1, 0};
     double surface = L_air;  // a miss sees the surroundings
     if (h.Hit()) {
       const Vec3 p_W = o + static_cast<double>(h.distance_m) * d;
       const Vec3 p_obj = h.actor >= 0 ? Vec3(X_PW[h.actor][h.part] * p_W) : p_W;
       const double eps = emissivity[h.material], s = specularity[h.material];
       double reflected = L_air;
-      if (s > 0 && eps < 1 && depth < kMaxBounces) {
-        Vec3 n = h.normal_W.cast<double>();
-        if (n.dot(d) > 0) n = -n;
-        scenes::Ray m;
-        m.origin_W = (p_W + 1e-4 * std::max(1.0, end) * n).cast<float>();
-        m.direction_W = (d - 2 * d.dot(n) * n).normalized().cast<float>();
-        m.t_far = static_cast<float>(P.max_range_m);
-        m.time = ray.time;
-        const scenes::RayHit hm = scene.Intersect(m);
-        Log(&m, 1);
-        ++mirror_rays;
-        if (mirror != nullptr) *mirror = MirrorId(hm);
-        reflected = s * Radiance(m, hm, depth + 1) + (1 - s) * L_air;
+      if (IsMirror(h.material) && depth < kMaxBounces) {
+        double L_mirror = 0;
+        if (mirror_estimate != nullptr) {
+          L_mirror = *mirror_estimate;
+        } else {
+          Vec3 n = h.normal_W.cast<double>();
+          if (n.dot(d) > 0) n = -n;
+          scenes::Ray m;
+          m.origin_W = (p_W + 1e-4 * std::max(1.0, end) * n).cast<float>();
+          m.direction_W = (d - 2 * d.dot(n) * n).normalized().cast<float>();
+          m.t_far = static_cast<float>(P.max_range_m);
+          m.time = ray.time;
+          const scenes::RayHit hm = scene.Intersect(m);
+          Log(&m, 1);
+          ++mirror_rays;
+          L_mirror = Radiance(m, hm, depth + 1);
+          if (detail != nullptr) {
+            detail->mirror = MirrorId(hm);
+            detail->mirror_radiance = L_mirror;
+          }
+        }
+        reflected = s * L_mirror + (1 - s) * L_air;
       }
       surface = eps * planck.Radiance(temps.At_K(h.material, p_obj)) + (1 - eps) * reflected;
     }
     return tau * surface + (1 - tau) * L_air;
+  }
+
+  // What the adaptive rule needs of a footprint corner's ray and hit.
+  Corner ShadeCorner(const scenes::Ray& ray, const scenes::RayHit& h) const {
+    Corner c;
+    c.hit = h.Hit();
+    c.instance = h.instance_id;
+    c.material = h.material;
+    c.actor = h.actor;
+    c.part = h.part;
+    c.r = h.distance_m;
+    c.n_W = h.normal_W;
+    c.p_W =
+        c.hit ? Vec3((ray.origin_W + h.distance_m * ray.direction_W).cast<double>()) : Vec3::Zero();
+    Detail detail;
+    c.radiance = Radiance(ray, h, 0, &detail);
+    c.tau = detail.tau;
+    c.mirror = detail.mirror;
+    c.mirror_radiance = detail.mirror_radiance;
+    return c;
   }
 
   // What Radiance gives for a ray from the camera centre hitting point p_W of a surface that is
@@ -445,53 +536,99 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   Shader S(P, medium_, planck_, world, *scene, pose, X_WC(pose));
   if (stats != nullptr) S.ray_log = stats->ray_log;
 
-  auto uniform = [&](uint64_t pixel, uint64_t sample, uint64_t dim) {
-    return core::UniformAt({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
-                            static_cast<uint64_t>(exposure.frame_index), exposure.sensor_id, pixel,
-                            sample, dim});
-  };
-  // Mean radiance over padded pixel p's n x n jittered strata (one packet per 16 rays).
   const int spp = P.samples_per_pixel;
   const int n_strata = static_cast<int>(std::lround(std::sqrt(spp)));
-  auto footprint = [&](int p) {
+  const StratumJitter jitter({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
+                              static_cast<uint64_t>(exposure.frame_index), exposure.sensor_id},
+                             spp);
+  // The mirror radiance for a sample on a flat mirror-like patch that at least three of the
+  // pixel's corners see: the mean of theirs, when that changes the sample by at most kSpanShare N.
+  const double N = noise_radiance_;
+  auto mirror_estimate = [&](const scenes::Ray& ray, const scenes::RayHit& h,
+                             const Corner* const* corners, double* estimate) {
+    const Vec3 p_W = (ray.origin_W + h.distance_m * ray.direction_W).cast<double>();
+    double lo = 0, hi = 0, sum = 0, tau = 0;
+    int n = 0;
+    for (int q = 0; q < 4; ++q) {
+      const Corner& k = *corners[q];
+      if (!k.hit || k.mirror < 0 || k.instance != h.instance_id || k.material != h.material ||
+          static_cast<double>(k.n_W.dot(h.normal_W)) < kNormalDot ||
+          std::abs(k.n_W.cast<double>().dot(p_W - k.p_W)) > kPlaneTol_m + kPlaneTolRel * k.r) {
+        continue;
+      }
+      lo = n == 0 ? k.mirror_radiance : std::min(lo, k.mirror_radiance);
+      hi = n == 0 ? k.mirror_radiance : std::max(hi, k.mirror_radiance);
+      tau = std::max(tau, k.tau);
+      sum += k.mirror_radiance;
+      ++n;
+    }
+    const double weight = (1 - S.emissivity[h.material]) * S.specularity[h.material];
+    if (n < 3 || tau * weight * (hi - lo) > kSpanShare * N) return false;
+    *estimate = sum / n;
+    return true;
+  };
+  // Mean radiance over the n x n jittered strata of padded pixel p that fall in the square
+  // [x0, x0 + w) x [y0, y0 + w) of the pixel (unit coordinates; the whole pixel by default), in
+  // packets of 16 rays; with the square's `corners` (adaptive sampling) samples take
+  // mirror_estimate where it holds.
+  auto footprint = [&](int p, const Corner* const* corners, double x0 = 0, double y0 = 0,
+                       double w = 1) {
     const int i = p % Wp, j = p / Wp;
     scenes::Ray rays[kPacket];
     scenes::RayHit hits[kPacket];
     double sum = 0;
-    for (int b = 0; b < spp; b += kPacket) {
-      const int c = std::min(kPacket, spp - b);
-      for (int k = 0; k < c; ++k) {
-        const int s = b + k;
-        Vec3 dir = centre_dir_C_[p];
-        if (spp > 1) {
-          const int sx = s % n_strata, sy = s / n_strata;
-          dir = P.intrinsics.RayDirection(
-              core::Vec2(i - m - 0.5 + (sx + uniform(p, s, 0)) / n_strata,
-                         j - m - 0.5 + (sy + uniform(p, s, 1)) / n_strata));
-        }
-        rays[k] = S.MakeRay(dir);
+    int count = 0, traced = 0;
+    auto trace = [&] {
+      scene->Intersect16(rays, count, hits);
+      S.Log(rays, count);
+      for (int k = 0; k < count; ++k) {
+        double estimate = 0;
+        const bool shared = corners != nullptr && hits[k].Hit() && S.IsMirror(hits[k].material) &&
+                            mirror_estimate(rays[k], hits[k], corners, &estimate);
+        sum += S.Radiance(rays[k], hits[k], 0, nullptr, shared ? &estimate : nullptr);
       }
-      scene->Intersect16(rays, c, hits);
-      S.Log(rays, c);
-      for (int k = 0; k < c; ++k) sum += S.Radiance(rays[k], hits[k], 0);
+      traced += count;
+      count = 0;
+    };
+    for (int s = 0; s < spp; ++s) {
+      Vec3 dir = centre_dir_C_[p];
+      if (spp > 1) {
+        const int sx = s % n_strata, sy = s / n_strata;
+        double ux = 0, uy = 0;
+        jitter.At(p, s, &ux, &uy);
+        const double x = (sx + ux) / n_strata, y = (sy + uy) / n_strata;
+        if (x < x0 || x >= x0 + w || y < y0 || y >= y0 + w) continue;
+        dir = P.intrinsics.RayDirection(core::Vec2(i - m - 0.5 + x, j - m - 0.5 + y));
+      }
+      rays[count++] = S.MakeRay(dir);
+      if (count == kPacket) trace();
     }
-    S.primary += spp;
-    return sum / spp;
+    if (count > 0) trace();
+    S.primary += traced;
+    return sum / traced;
   };
 
-  // The same strata on one planar surface patch spanned by the pixel's four corners (c[0] at
-  // (i, j), c[1] (i + 1, j), c[2] (i, j + 1), c[3] (i + 1, j + 1)): each sample's point is the
-  // bilinear blend of the corner points, shaded without a ray (SurfaceRadiance).
-  auto texture_footprint = [&](int p, const Corner* c[4]) {
+  // The strata of pixel p that fall in the square [x0, x0 + w) x [y0, y0 + w) of the pixel (unit
+  // coordinates) on one planar surface patch spanned by that square's corners (c[0] at (x0, y0),
+  // c[1] (x0 + w, y0), c[2] (x0, y0 + w), c[3] (x0 + w, y0 + w)): each sample's point is the
+  // bilinear blend of the corner points, shaded without a ray (SurfaceRadiance); their mean.
+  auto texture_patch = [&](int p, const Corner* const* c, double x0, double y0, double w) {
     double sum = 0;
+    int n = 0;
     for (int s = 0; s < spp; ++s) {
       const int sx = s % n_strata, sy = s / n_strata;
-      const double x = (sx + uniform(p, s, 0)) / n_strata, y = (sy + uniform(p, s, 1)) / n_strata;
+      double ux = 0, uy = 0;
+      jitter.At(p, s, &ux, &uy);
+      const double x = ((sx + ux) / n_strata - x0) / w;
+      const double y = ((sy + uy) / n_strata - y0) / w;
+      if (x < 0 || x >= 1 || y < 0 || y >= 1) continue;
       const Vec3 p_W = (1 - y) * ((1 - x) * c[0]->p_W + x * c[1]->p_W) +
                        y * ((1 - x) * c[2]->p_W + x * c[3]->p_W);
       sum += S.SurfaceRadiance(p_W, c[0]->material, c[0]->actor, c[0]->part);
+      ++n;
     }
-    return sum / spp;
+    // (Every quarter of a pixel holds at least one of n x n >= 2 x 2 strata.)
+    return sum / n;
   };
 
   // Scene radiance per padded pixel (W m^-2 sr^-1, mean over the footprint).
@@ -499,7 +636,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   const bool adaptive = P.sampling == ThermalSampling::kAdaptive && spp > 1;
   if (!adaptive) {
     core::ParallelFor(n_pad, 64, threads, [&](int64_t b, int64_t e) {
-      for (int64_t p = b; p < e; ++p) radiance[p] = footprint(static_cast<int>(p));
+      for (int64_t p = b; p < e; ++p) radiance[p] = footprint(static_cast<int>(p), nullptr);
     });
   } else {
     // Footprint corners in 4 x 4 packets, in a buffer the calling thread keeps between frames
@@ -525,72 +662,101 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
             }
             scene->Intersect16(rays, count, hits);
             S.Log(rays, count);
-            for (int k = 0; k < count; ++k) {
-              Corner& c = corners[index[k]];
-              const scenes::RayHit& h = hits[k];
-              c.hit = h.Hit();
-              c.instance = h.instance_id;
-              c.material = h.material;
-              c.actor = h.actor;
-              c.part = h.part;
-              c.r = h.distance_m;
-              c.n_W = h.normal_W;
-              c.p_W =
-                  c.hit
-                      ? Vec3((rays[k].origin_W + h.distance_m * rays[k].direction_W).cast<double>())
-                      : Vec3::Zero();
-              c.radiance = S.Radiance(rays[k], h, 0, &c.mirror);
-            }
+            for (int k = 0; k < count; ++k) corners[index[k]] = S.ShadeCorner(rays[k], hits[k]);
             S.primary += count;
           }
         });
-    // Smooth pixels take the mean of their corners; the others are supersampled.
-    const double error_tol = kSmoothError * noise_radiance_;
+    // Smooth pixels take the mean of their corners; the others are supersampled (the rule and
+    // its bounds: the comment at the top of this file).
     // kSmooth: the corner mean; kTexture: one planar patch of a non-mirror surface whose texture
-    // is not resolved by the corners (texture_footprint); kEdge: rays (footprint).
-    enum Kind { kSmooth, kTexture, kEdge };
+    // is not resolved by the corners (texture_patch); kRefine: one non-mirror surface that is
+    // neither (refine); kEdge: rays (footprint).
+    enum Kind { kSmooth, kTexture, kRefine, kEdge };
     auto classify = [&](const Corner* c[4]) {
       const Corner& a = *c[0];
-      const bool mirror = a.hit && S.specularity[a.material] > 0 && S.emissivity[a.material] < 1;
-      double lo = a.radiance, hi = a.radiance, h = 0, off_plane = 0;
-      bool same_part = true;
-      for (int i = 1; i < 4; ++i) {
+      double lo = a.radiance, hi = a.radiance, h = 0, off_plane = 0, amplitude = 0;
+      bool one_surface = true, same_part = true, same_mirror = true, any_mirror = false;
+      for (int i = 0; i < 4; ++i) {
         const Corner& b = *c[i];
         lo = std::min(lo, b.radiance);
         hi = std::max(hi, b.radiance);
-        h = std::max(h, (b.p_W - a.p_W).norm());
-        if (b.hit != a.hit || b.mirror != a.mirror) return kEdge;
-        if (!a.hit) continue;
-        if (b.instance != a.instance || b.material != a.material) return kEdge;
-        const double off = std::abs(a.n_W.cast<double>().dot(b.p_W - a.p_W));
-        off_plane = std::max(off_plane, off);
-        same_part = same_part && b.actor == a.actor && b.part == a.part;
-        if (!mirror) continue;  // the radiance does not depend on the normal
-        if (static_cast<double>(a.n_W.dot(b.n_W)) < kNormalDot) return kEdge;
-        if (off > kPlaneTol_m + kPlaneTolRel * a.r) return kEdge;
-      }
-      if (hi == lo) return kSmooth;
-      if (a.hit && !mirror) {
-        double bound = 0, weight = 1, norm = 0, lambda = kTemperatureNoiseWavelength_m;
-        for (int o = 0; o < kTemperatureNoiseOctaves; ++o, weight *= 0.5, lambda *= 0.5) {
-          norm += weight;
-          const double x = h / lambda;
-          bound += weight * std::min(2.0, kTextureErrorC * x * x);
+        one_surface = one_surface && b.hit == a.hit &&
+                      (!a.hit || (b.instance == a.instance && b.material == a.material));
+        same_mirror = same_mirror && b.mirror == a.mirror;
+        if (!b.hit) continue;
+        any_mirror = any_mirror || S.IsMirror(b.material);
+        amplitude = std::max(amplitude, b.tau * S.texture_amplitude[b.material]);
+        for (int j = i + 1; j < 4; ++j) {
+          const Corner& d = *c[j];
+          if (!d.hit) continue;
+          const Vec3 bd = d.p_W - b.p_W;
+          h = std::max(h, bd.norm());
+          off_plane = std::max({off_plane, std::abs(b.n_W.cast<double>().dot(bd)),
+                                std::abs(d.n_W.cast<double>().dot(bd))});
         }
-        const double error_K = S.emissivity[a.material] * S.variation[a.material] * bound / norm;
-        if (error_K <= kTextureNetdShare * P.netd_k) return kSmooth;
+        same_part = same_part && b.actor == a.actor && b.part == a.part;
       }
+      if (any_mirror) {
+        // The reflected ray depends on the normal: one flat patch of one mirror-like surface.
+        if (!one_surface) return kEdge;
+        for (int i = 1; i < 4; ++i) {
+          const Corner& b = *c[i];
+          if (static_cast<double>(a.n_W.dot(b.n_W)) < kNormalDot) return kEdge;
+          if (std::abs(a.n_W.cast<double>().dot(b.p_W - a.p_W)) > kPlaneTol_m + kPlaneTolRel * a.r)
+            return kEdge;
+        }
+      }
+      const double texture = amplitude * TextureBound(h);
+      if (hi - lo + texture <= kSpanShare * N) return kSmooth;
+      if (!one_surface || !same_mirror) return kEdge;
+      if (!any_mirror && texture <= kTextureNetdShare * N) return kSmooth;
       const double kh = kFinestWavenumber_per_m * h;
-      if (kh <= 1 && (hi - lo) * kh / 12 <= error_tol) return kSmooth;
-      // The bilinear patch stays within off_plane of the surface, which moves the texture by at
-      // most eps * variation * |grad n| * off_plane.
-      if (a.hit && !mirror && same_part &&
-          S.emissivity[a.material] * S.variation[a.material] * kMaxNoiseGradient_per_m *
-                  off_plane <=
-              kTextureNetdShare * P.netd_k) {
-        return kTexture;
+      if (kh <= 1 && (hi - lo) * kh / 12 <= kSmoothError * N) return kSmooth;
+      // The bilinear patch stays within off_plane / 2 of the surface, which moves the texture by
+      // at most amplitude * |grad n| * off_plane / 2.
+      if (!a.hit || any_mirror || !same_part) return kEdge;
+      const double patch_error = amplitude * kMaxNoiseGradient_per_m * 0.5 * off_plane;
+      if (patch_error <= kTextureNetdShare * N) return kTexture;
+      // Quarters: the texture bound falls as h^2 and the patch's offset at least as h, so most
+      // quarters of one surface pass where the pixel fails (5 + 4 k rays for k that do not).
+      return kRefine;
+    };
+    // A kRefine pixel split into four squares by five more rays (its centre and edge midpoints),
+    // each square classified as a pixel, one that needs rays tracing the strata that fall in it:
+    // the mean of the four (each within the bounds of the rule or the reference's own rays, so
+    // their mean too).
+    auto refine = [&](int p, const Corner* c[4]) {
+      const int i = p % Wp, j = p / Wp;
+      // top, left, centre, right, bottom, in pixel units from the corner c[0]
+      const double at[5][2] = {{0.5, 0}, {0, 0.5}, {0.5, 0.5}, {1, 0.5}, {0.5, 1}};
+      scenes::Ray rays[5];
+      scenes::RayHit hits[5];
+      for (int k = 0; k < 5; ++k) {
+        rays[k] = S.MakeRay(
+            P.intrinsics.RayDirection(core::Vec2(i - m - 0.5 + at[k][0], j - m - 0.5 + at[k][1])));
       }
-      return kEdge;
+      scene->Intersect16(rays, 5, hits);
+      S.Log(rays, 5);
+      S.primary += 5;
+      Corner mid[5];
+      for (int k = 0; k < 5; ++k) mid[k] = S.ShadeCorner(rays[k], hits[k]);
+      const Corner* squares[4][4] = {{c[0], &mid[0], &mid[1], &mid[2]},
+                                     {&mid[0], c[1], &mid[2], &mid[3]},
+                                     {&mid[1], &mid[2], c[2], &mid[4]},
+                                     {&mid[2], &mid[3], &mid[4], c[3]}};
+      double sum = 0;
+      for (int q = 0; q < 4; ++q) {
+        const Corner** sq = squares[q];
+        const Kind kind = classify(sq);
+        if (kind == kSmooth) {
+          sum += 0.25 * (sq[0]->radiance + sq[1]->radiance + sq[2]->radiance + sq[3]->radiance);
+        } else if (kind == kTexture) {
+          sum += texture_patch(p, sq, 0.5 * (q % 2), 0.5 * (q / 2), 0.5);
+        } else {
+          sum += footprint(p, sq, 0.5 * (q % 2), 0.5 * (q / 2), 0.5);
+        }
+      }
+      return 0.25 * sum;
     };
     core::ParallelFor(n_pad, 64, threads, [&](int64_t b, int64_t e) {
       for (int64_t p = b; p < e; ++p) {
@@ -601,10 +767,13 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         if (kind == kSmooth) {
           radiance[p] = 0.25 * (c[0]->radiance + c[1]->radiance + c[2]->radiance + c[3]->radiance);
         } else if (kind == kTexture) {
-          radiance[p] = texture_footprint(static_cast<int>(p), c);
+          radiance[p] = texture_patch(static_cast<int>(p), c, 0, 0, 1);
           ++S.textured;
+        } else if (kind == kRefine) {
+          radiance[p] = refine(static_cast<int>(p), c);
+          ++S.refined;
         } else {
-          radiance[p] = footprint(static_cast<int>(p));
+          radiance[p] = footprint(static_cast<int>(p), c);
           ++S.edges;
         }
       }
@@ -731,6 +900,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     stats->rays = stats->primary_rays + stats->reflection_rays;
     stats->edge_pixels = S.edges;
     stats->texture_pixels = S.textured;
+    stats->refined_pixels = S.refined;
     stats->pixels = n_pad;
   }
 }

@@ -1,8 +1,9 @@
 // LWIR microbolometer camera (FLIR A300), DESIGN.md "Thermal camera (FLIR A300)" and
 // docs/thermal.md. Camera: the distorted pinhole model; each pixel's footprint is sampled
-// adaptively (its four corners where one smooth surface is seen, 16 stratified rays where
-// material, instance, depth, the mirror image or the radiance changes inside it). Response: per
-// ray the in-band radiance
+// adaptively (its four corners where their radiance bounds the footprint mean within NETD/4, a
+// textured patch or four quarters where one surface's texture needs it, 16 stratified rays
+// where the radiance changes at an edge or in a mirror image, 4 in a quarter that needs them).
+// Response: per ray the in-band radiance
 //   L = tau [eps L(T_s) + (1 - eps) L_refl] + (1 - tau) L(T_medium)
 //   L_refl = s L_mirror + (1 - s) L(T_air)        (s = Material::specularity_lwir)
 // with L the band-integrated Planck radiance (sensor_models/planck.h), T_s from
@@ -116,6 +117,8 @@ struct ThermalRenderStats {
   int64_t reflection_rays = 0;  // mirror rays of specular surfaces
   int64_t edge_pixels = 0;      // pixels supersampled with rays (adaptive)
   int64_t texture_pixels = 0;   // pixels supersampled on a planar patch without rays (adaptive)
+  int64_t refined_pixels = 0;   // pixels split into four quarters by 5 more rays, a quarter that
+                                // needs rays tracing its strata (adaptive)
   int64_t pixels = 0;           // pixels rendered, PSF margin included
   // When not null, receives a copy of every ray traced (for the bare-Embree baseline of
   // bench/sensor_bench.cc); the order is that of tracing and varies with the thread count.

@@ -20,18 +20,32 @@ using core::Transform;
 using core::Vec3;
 
 constexpr double kPlanck_Js = 6.62607015e-34;
-// Rays per Embree packet.
+// Rays per batch (corner tiles, footprints, lamp shadows).
 constexpr int kPacket = 16;
-// Adaptive sampling: the four footprint corners of a pixel count as one smooth surface when
-// they hit the same instance and material and the spread of their path lengths, dr, keeps
-// k dr <= kMaxCornerPhaseSpread_rad (k = 4 pi f / c). Corner phasors of equal phase average to
-// that phase whatever their amplitude weights (cos theta, 1/r^2, reflectance fall-off), so the
-// normal only moves the amplitude; for a linear phase across the footprint both the corner mean
-// and the footprint integral keep the centre phase (odd moments vanish), and what remains is
-// O((k dr)^2): the amplitude by <= (k dr)^2 / 8 relative, the phase by <= eps k dr / 6 + (k dr)^3
-// / 24 with eps the relative amplitude spread over the footprint (docs/tof.md). 0.2 rad: 16 cm
-// at 30 MHz.
-constexpr double kMaxCornerPhaseSpread_rad = 0.2;
+
+// Adaptive sampling (docs/tof.md "Adaptive sampling rule"): a pixel takes the mean of its four
+// footprint corners when a bound on that mean's error against the footprint integral, relative to
+// the pixel's phasor, is at most kNoiseFraction of the pixel's own phase noise sigma_phi =
+// sqrt(B + s_r^2) / (sqrt2 A) (from the corners' electrons; sigma_A / A is the same number).
+// On one continuous surface (same instance, material and part) the bound is
+//   rho_w k dr + k dr^2 / (6 r) + (k dr)^3 / 24 + (k dr)^2 / 8 + k m / 2:
+// the weight centroid shift (rho_w = (w_max - w_min) / (w_max + w_min) of the corners' surface
+// amplitudes), the range curvature of a plane, the higher phase orders, the amplitude loss, and
+// m, the largest tangent-plane mismatch between neighbouring corners (steps and kinks). Across
+// instances or materials it is the diameter of the corner phasors (the corner mean and the
+// footprint mean both lie in their hull). The series holds for k dr <= kMaxCornerPhaseSpread_rad.
+constexpr double kNoiseFraction = 0.1;
+constexpr double kMaxCornerPhaseSpread_rad = 1.0;
+// Bucket reuse: buckets 1-3 predict a corner's return from bucket 0's corner mesh moved rigidly
+// with its part, except within (relative flow + kReuseMargin_px) of a pixel that is not one
+// continuous surface (occlusion can change only there: the occluding side moves against the
+// other by their relative flow) and within kBorderBand_px of the image border (what enters from
+// outside is unknown to bucket 0). The margin is for occluding contours of curved surfaces, whose
+// rim slides over the surface and so moves by more than the flow of the points the corners hit.
+constexpr double kReuseMargin_px = 0.25;
+constexpr int kBorderBand_px = 2;
+// Ray time of the corner rays within their bucket.
+constexpr float kCornerTime = 0.5f;
 // Confidence = SNR^2 / (SNR^2 + kSnrHalf^2): 0.5 at a phase SNR of 10 (sigma_phi = 0.1 rad).
 constexpr double kSnrHalf = 10.0;
 // Relative accuracy of the local-medium backscatter quadrature (of its dc part).
@@ -55,14 +69,19 @@ struct Light {
   Light operator*(double s) const { return {n * s, z * s, amb * s}; }
 };
 
-// A traced footprint corner: what the adaptive rule compares, and its light.
+// A footprint corner's return: what the adaptive rule compares, its light, and where it hit in
+// the frame of the rigid part it hit (statics: the world), for predicting later buckets.
 struct Corner {
   bool hit = false;
   uint16_t instance = 0;
   int material = -1;
+  int part = -1;  // -1: static geometry; else the global actor part index (FrameRenderer::parts)
   Vec3 p_W = Vec3::Zero();
+  Vec3 d_W = Vec3::UnitZ();  // the corner ray's direction
   core::Vec3f n_W = core::Vec3f::Zero();
+  Vec3 p_S = Vec3::Zero(), n_S = Vec3::Zero();  // hit point and normal in the part's frame
   double r = 0;
+  cd surface = 0;  // the surface's share of light.z
   Light light;
 };
 
@@ -82,6 +101,7 @@ class BucketMotion {
   const Transform& begin() const { return X_b_; }
   Transform At(double t) const {
     if (t <= 0 || still_) return X_b_;
+    if (t >= 1) return X_e_;
     Transform X = Transform::Identity();
     X.linear() = q_b_.slerp(t, q_e_).toRotationMatrix();
     X.translation() = (1 - t) * X_b_.translation() + t * X_e_.translation();
@@ -313,6 +333,17 @@ struct FrameRenderer {
     for (const scenes::Material& m : world.materials.all()) {
       reflectance.push_back(m.reflectance_nir);
     }
+    int parts_before = 0;
+    for (const scenes::Actor& a : world.actors) {
+      part_offset.push_back(parts_before);
+      parts_before += static_cast<int>(a.parts.size());
+    }
+    const double e_per_radiance = cam.ElectronsPerRadiance();
+    electrons.resize(centre_dir_C.size());
+    for (std::size_t p = 0; p < centre_dir_C.size(); ++p) {
+      const double c2 = centre_dir_C[p].z() * centre_dir_C[p].z();
+      electrons[p] = e_per_radiance * c2 * c2;  // natural vignetting, cos^4
+    }
     const uint64_t frame = static_cast<uint64_t>(exposure.frame_index);
     samples_key = KeyPrefix({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
                              frame, exposure.sensor_id});
@@ -335,9 +366,12 @@ struct FrameRenderer {
   int W = 0, H = 0;
   double k_w = 0;                    // 4 pi f / c
   std::vector<double> reflectance;   // [material]
+  std::vector<int> part_offset;      // [actor]: global index of its first part
+  std::vector<double> electrons;     // [pixel]: electrons per bucket per unit radiance
   BucketMotion camera;               // this bucket's
+  std::vector<BucketMotion> parts;   // this bucket's, [global part index]
   KeyPrefix samples_key, noise_key;  // kPixelSamples and kSensorNoise keys of this frame
-  mutable std::atomic<int64_t> primary{0}, edges{0};
+  mutable std::atomic<int64_t> primary{0}, edges{0}, predicted{0};
   std::vector<scenes::Ray>* ray_log = nullptr;  // ToFRenderStats::ray_log
   mutable std::mutex log_mutex;
 
@@ -363,6 +397,14 @@ struct FrameRenderer {
     return samples_key.Uniform(pixel, sample, dim);
   }
 
+  // Nearest hits of a batch, one rtcIntersect1 each: with motion blur Embree 3.13.5's coherent
+  // rtcIntersect16 missed a wall that rtcIntersect1 hits (all 16 corner rays of a tile, bucket 2
+  // of ToFCameraTest.MovingCameraMatchesBruteForceWithFewerRays), and its incoherent kernel was
+  // slower than single rays in the tunnel (3.1 against 4.7 frames/s in BM_ToFMist).
+  void Trace(const scenes::Ray* rays, int count, scenes::RayHit* hits) const {
+    for (int i = 0; i < count; ++i) hits[i] = scene.Intersect(rays[i]);
+  }
+
   scenes::Ray MakeRay(const Vec3& dir_C, float time) const {
     const Transform X = camera.At(time);
     scenes::Ray r;
@@ -378,8 +420,9 @@ struct FrameRenderer {
   // the medium's backscatter along the ray (unless `backscatter` is false: the caller adds it),
   // and the ambient light the surface reflects.
   Light Shade(const scenes::Ray& ray, const Vec3& dir_C, const scenes::RayHit& h,
-              bool backscatter = true) const {
+              bool backscatter = true, cd* surface = nullptr) const {
     Light s;
+    if (surface != nullptr) *surface = 0;
     const double intensity = cam.LedIntensity_w_sr(dir_C.z());
     const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
     const double end = h.Hit() ? h.distance_m : P.max_range_m;
@@ -400,19 +443,21 @@ struct FrameRenderer {
     const double L = rho / core::kPi * intensity * cos_s / (r * r) *
                      NearFieldOverlap(r, P.led_overlap_distance_m) * t * t;
     s.n += L;
-    s.z += std::polar(L, k_w * r);
+    const cd z = std::polar(L, k_w * r);
+    s.z += z;
     s.amb += rho * P.ambient_irradiance_w_m2 / core::kPi * t;
+    if (surface != nullptr) *surface = z;
     return s;
   }
 
-  // Traces rays[0..count) as packets and shades them, summing into *sum. With `ends`, the
-  // backscatter is left out and ends[i] receives the range ray i's backscatter runs to.
+  // Traces rays[0..count) in batches of kPacket and shades them, summing into *sum. With `ends`,
+  // the backscatter is left out and ends[i] receives the range ray i's backscatter runs to.
   void TraceAndShade(const scenes::Ray* rays, const Vec3* dirs_C, int count, Light* sum,
                      double* ends = nullptr) const {
     scenes::RayHit hits[kPacket];
     for (int b = 0; b < count; b += kPacket) {
       const int c = std::min(kPacket, count - b);
-      scene.Intersect16(rays + b, c, hits);
+      Trace(rays + b, c, hits);
       Log(rays + b, c);
       for (int i = 0; i < c; ++i) {
         *sum += Shade(rays[b + i], dirs_C[b + i], hits[i], ends == nullptr);
@@ -469,60 +514,224 @@ struct FrameRenderer {
     return sum * (1.0 / spp);
   }
 
-  // Traces the footprint corners of the corner tiles listed (4 x 4 corners per packet).
-  void TraceCorners(const std::vector<int>& tiles, int bucket, std::vector<Corner>* corners) {
-    const int CW = W + 1, CH = H + 1, tiles_x = (CW + 3) / 4;
-    core::ParallelFor(static_cast<int64_t>(tiles.size()), 8, threads, [&](int64_t b, int64_t e) {
+  // The ray of footprint corner c at mid-bucket: for motion linear over the bucket the range at
+  // mid-time is the bucket's mean range (a random time per corner scattered the mean of four
+  // corners by a quarter of the within-bucket range change); edges that sweep over a pixel within
+  // the bucket are caught by Render's sweep test.
+  scenes::Ray CornerRay(int c) const { return MakeRay(corner_dir_C[c], kCornerTime); }
+
+  // The pose of the rigid part a corner hit at ray time t of this bucket (statics: identity).
+  Transform PartAt(int part, float time) const {
+    return part < 0 ? Transform::Identity() : parts[part].At(time);
+  }
+
+  // The global part index of a hit (-1: static geometry).
+  int PartOf(const scenes::RayHit& h) const {
+    return h.actor < 0 ? -1 : part_offset[h.actor] + h.part;
+  }
+
+  // Shades a corner from its ray and hit on `part`, and records where it hit in the part's frame.
+  void SetCorner(int c, const scenes::Ray& ray, const scenes::RayHit& h, int part,
+                 Corner* out) const {
+    out->hit = h.Hit();
+    out->instance = h.instance_id;
+    out->material = h.material;
+    out->part = part;
+    out->r = h.distance_m;
+    out->n_W = h.normal_W;
+    out->d_W = ray.direction_W.cast<double>();
+    out->p_W = Vec3::Zero();
+    if (out->hit) {
+      out->p_W = ray.origin_W.cast<double>() + static_cast<double>(h.distance_m) * out->d_W;
+      const Transform X_SW = PartAt(out->part, ray.time).inverse();
+      out->p_S = X_SW * out->p_W;
+      out->n_S = X_SW.linear() * h.normal_W.cast<double>();
+    }
+    out->light = Shade(ray, corner_dir_C[c], h, true, &out->surface);
+  }
+
+  // Traces the corners listed, 16 consecutive entries per batch.
+  void TraceCorners(const std::vector<int>& list, std::vector<Corner>* corners) const {
+    const int64_t batches = (static_cast<int64_t>(list.size()) + kPacket - 1) / kPacket;
+    core::ParallelFor(batches, 8, threads, [&](int64_t b, int64_t e) {
       scenes::Ray rays[kPacket];
       scenes::RayHit hits[kPacket];
-      int index[kPacket];
       for (int64_t t = b; t < e; ++t) {
-        const int tx = tiles[t] % tiles_x, ty = tiles[t] / tiles_x;
-        int count = 0;
-        for (int j = ty * 4; j < std::min(CH, ty * 4 + 4); ++j) {
-          for (int i = tx * 4; i < std::min(CW, tx * 4 + 4); ++i) {
-            const int c = j * CW + i;
-            // Corner keys follow the pixel keys: W * H + c never collides with a pixel index.
-            const float time = static_cast<float>(Uniform(W * H + c, 0, 2 + bucket));
-            rays[count] = MakeRay(corner_dir_C[c], time);
-            index[count++] = c;
-          }
-        }
-        scene.Intersect16(rays, count, hits);
+        const int64_t first = t * kPacket;
+        const int count =
+            static_cast<int>(std::min<int64_t>(kPacket, static_cast<int64_t>(list.size()) - first));
+        for (int i = 0; i < count; ++i) rays[i] = CornerRay(list[first + i]);
+        Trace(rays, count, hits);
         Log(rays, count);
         for (int i = 0; i < count; ++i) {
-          Corner& c = (*corners)[index[i]];
-          const scenes::RayHit& h = hits[i];
-          c.hit = h.Hit();
-          c.instance = h.instance_id;
-          c.material = h.material;
-          c.r = h.distance_m;
-          c.n_W = h.normal_W;
-          c.p_W = Vec3::Zero();
-          if (c.hit) {
-            c.p_W = (rays[i].origin_W + h.distance_m * rays[i].direction_W).cast<double>();
-          }
-          c.light = Shade(rays[i], corner_dir_C[index[i]], h);
+          SetCorner(list[first + i], rays[i], hits[i], PartOf(hits[i]),
+                    &(*corners)[list[first + i]]);
         }
         primary += count;
       }
     });
   }
 
-  // The adaptive rule: do the four corners see one surface whose phase spread is resolved (or
-  // all nothing)?
-  bool Smooth(const Corner* c[4]) const {
-    const Corner& a = *c[0];
-    double lo = a.r, hi = a.r;
-    for (int i = 1; i < 4; ++i) {
-      const Corner& b = *c[i];
-      if (b.hit != a.hit) return false;
-      if (!a.hit) continue;
-      if (b.instance != a.instance || b.material != a.material) return false;
-      lo = std::min(lo, b.r);
-      hi = std::max(hi, b.r);
+  // The phase noise sigma_phi = sqrt(B + s_r^2) / (sqrt2 A) of pixel p with light l (ambient of
+  // the lamps not included: they only add noise).
+  double PhaseSigma(int p, const Light& l) const {
+    const double A = electrons[p] * 0.5 * P.demodulation_contrast * std::abs(l.z);
+    const double B = electrons[p] * 0.5 * (l.n + l.amb);
+    if (!(A > 0)) return std::numeric_limits<double>::infinity();
+    return std::sqrt(B + P.read_noise_e * P.read_noise_e) / (std::sqrt(2.0) * A);
+  }
+
+  // Corners a and b on one surface: how far b's range is from where b's ray meets a's tangent
+  // plane (0 on a plane; a step or kink between them shows as its size).
+  static double TangentMismatch(const Corner& a, const Corner& b) {
+    const Vec3 n = a.n_W.cast<double>();
+    const double denom = n.dot(b.d_W);
+    if (std::abs(denom) < 1e-9) return std::numeric_limits<double>::infinity();
+    const Vec3 o_b = b.p_W - b.r * b.d_W;
+    return std::abs(b.r - n.dot(a.p_W - o_b) / denom);
+  }
+
+  // Is the mean of the four corners within the noise of the footprint integral (the bound of
+  // kNoiseFraction)? `patch` receives whether they are one continuous surface of one rigid part
+  // (what bucket reuse interpolates).
+  bool Smooth(int p, const Corner* c[4], bool* patch) const {
+    *patch = false;
+    Light mean;
+    for (int i = 0; i < 4; ++i) mean += c[i]->light * 0.25;
+    bool all_miss = true, same = true;
+    for (int i = 0; i < 4; ++i) {
+      all_miss = all_miss && !c[i]->hit;
+      same = same && c[i]->hit && c[i]->instance == c[0]->instance &&
+             c[i]->material == c[0]->material && c[i]->part == c[0]->part;
     }
-    return k_w * (hi - lo) <= kMaxCornerPhaseSpread_rad;
+    if (all_miss) return true;  // the backscatter alone, a smooth function of the range limit
+    const double z = std::abs(mean.z);
+    const double budget = kNoiseFraction * PhaseSigma(p, mean);
+    if (!(z > 0)) return false;
+    if (same) {
+      double lo = c[0]->r, hi = lo, w_lo = std::abs(c[0]->surface), w_hi = w_lo;
+      cd s = 0;
+      for (int i = 0; i < 4; ++i) {
+        lo = std::min(lo, c[i]->r);
+        hi = std::max(hi, c[i]->r);
+        const double w = std::abs(c[i]->surface);
+        w_lo = std::min(w_lo, w);
+        w_hi = std::max(w_hi, w);
+        s += 0.25 * c[i]->surface;
+      }
+      const double kdr = k_w * (hi - lo);
+      if (kdr <= kMaxCornerPhaseSpread_rad && w_hi > 0) {
+        // Corners 0 1 / 2 3: the four sides, each both ways.
+        static constexpr int kSide[4][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}};
+        double m = 0;
+        for (const auto& e : kSide) {
+          m = std::max(
+              {m, TangentMismatch(*c[e[0]], *c[e[1]]), TangentMismatch(*c[e[1]], *c[e[0]])});
+        }
+        const double rho_w = (w_hi - w_lo) / (w_hi + w_lo);
+        const double bound = rho_w * kdr + k_w * (hi - lo) * (hi - lo) / (6 * lo) +
+                             kdr * kdr * kdr / 24 + kdr * kdr / 8 + 0.5 * k_w * m;
+        if (bound * std::abs(s) <= budget * z) {
+          *patch = true;
+          return true;
+        }
+      }
+    }
+    double diameter = 0;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j) {
+        diameter = std::max(diameter, std::abs(c[i]->light.z - c[j]->light.z));
+      }
+    }
+    return diameter <= budget * z;
+  }
+
+  // The image flow of corner c from bucket 0 to this bucket, px: where the point bucket 0's
+  // corner ray hit, moved with its part, projects at this bucket's corner ray time, less the
+  // corner's own position (0 for a miss). False when that point is behind the camera.
+  bool Flow(const Corner& c0, int c, core::Vec2* flow) const {
+    *flow = core::Vec2::Zero();
+    if (!c0.hit) return true;
+    const Vec3 p_W = PartAt(c0.part, kCornerTime) * c0.p_S;
+    const Transform X = camera.At(kCornerTime);
+    const Vec3 p_C = X.linear().transpose() * (p_W - X.translation());
+    core::Vec2 px;
+    if (p_C.z() <= 0 || !P.intrinsics.Project(p_C, &px)) return false;
+    *flow = px - core::Vec2(c % (W + 1) - 0.5, c / (W + 1) - 0.5);
+    return true;
+  }
+
+  // How far corner c's hit point moves in the image over this bucket's integration, px.
+  double SweepFlow(const Corner& c) const {
+    if (!c.hit) return 0;
+    core::Vec2 px[2];
+    for (int t = 0; t < 2; ++t) {
+      const Transform X = camera.At(static_cast<double>(t));
+      const Vec3 p_C = X.linear().transpose() *
+                       (PartAt(c.part, static_cast<float>(t)) * c.p_S - X.translation());
+      if (p_C.z() <= 0 || !P.intrinsics.Project(p_C, &px[t])) {
+        return std::numeric_limits<double>::infinity();
+      }
+    }
+    return (px[1] - px[0]).norm();
+  }
+
+  // Predicts corner c's return in this bucket from bucket 0's corners c0: its ray meets one of
+  // the two triangles of a bucket-0 pixel around the corner's flow source that was one
+  // continuous surface away from any occlusion change (`usable`), moved rigidly to the ray's
+  // time; a miss stays a miss. False: not predictable (the caller traces it).
+  bool Predict(const std::vector<Corner>& c0, const std::vector<uint8_t>& usable, int c,
+               Corner* out) const {
+    const scenes::Ray ray = CornerRay(c);
+    scenes::RayHit h;
+    if (!c0[c].hit) {
+      SetCorner(c, ray, h, -1, out);
+      return true;
+    }
+    core::Vec2 flow;
+    if (!Flow(c0[c], c, &flow)) return false;
+    const core::Vec2 source = core::Vec2(c % (W + 1), c / (W + 1)) - flow;
+    const int qu = static_cast<int>(std::floor(source.x())),
+              qv = static_cast<int>(std::floor(source.y()));
+    const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
+    const Transform X = PartAt(c0[c].part, ray.time);
+    static constexpr int kOrder[9][2] = {{0, 0},   {-1, 0}, {1, 0},  {0, -1}, {0, 1},
+                                         {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+    for (const auto& step : kOrder) {
+      const int u = qu + step[0], v = qv + step[1];
+      if (u < 0 || v < 0 || u >= W || v >= H || !usable[v * W + u]) continue;
+      const int q[4] = {v * (W + 1) + u, v * (W + 1) + u + 1, (v + 1) * (W + 1) + u,
+                        (v + 1) * (W + 1) + u + 1};
+      if (c0[q[0]].part != c0[c].part) continue;
+      static constexpr int kTriangles[2][3] = {{0, 1, 3}, {0, 3, 2}};
+      for (const auto& tri : kTriangles) {
+        const Vec3 a = X * c0[q[tri[0]]].p_S, b = X * c0[q[tri[1]]].p_S, e = X * c0[q[tri[2]]].p_S;
+        // Moeller-Trumbore.
+        const Vec3 e1 = b - a, e2 = e - a, pv = d.cross(e2);
+        const double det = e1.dot(pv);
+        if (std::abs(det) < 1e-14) continue;
+        const Vec3 tv = o - a;
+        const double bu = tv.dot(pv) / det;
+        const Vec3 qv3 = tv.cross(e1);
+        const double bv = d.dot(qv3) / det;
+        if (bu < 0 || bv < 0 || bu + bv > 1) continue;
+        const double t = e2.dot(qv3) / det;
+        if (!(t > 0 && t < ray.t_far)) continue;
+        // The normal of the triangle corner nearest the hit (the facet the hit most likely lies
+        // on).
+        const double bw = 1 - bu - bv;
+        const int nearest = bw >= bu && bw >= bv ? tri[0] : bu >= bv ? tri[1] : tri[2];
+        const Corner& n = c0[q[nearest]];
+        h.distance_m = static_cast<float>(t);
+        h.normal_W = (X.linear() * n.n_S).cast<float>();
+        h.material = n.material;
+        h.instance_id = n.instance;
+        SetCorner(c, ray, h, c0[c].part, out);
+        ++predicted;
+        return true;
+      }
+    }
+    return false;
   }
 
   // One diffuse bounce (LED -> x2 -> x1 -> camera) for the pixel-centre ray: cosine-weighted
@@ -610,40 +819,125 @@ struct FrameRenderer {
   }
   mutable std::atomic<int64_t> multipath_count{0};
 
-  // The lamps' share of `amb` for pixel p: their irradiance on the surface the pixel-centre ray
-  // hits (at ray time 0 of the scene's current pose), times rho T / pi as in Shade. Each lamp that
-  // can add more than kLampCutoff_w_m2 gets a shadow ray; the path lamp -> surface is attenuated
-  // by the medium (light it scatters into the view is not modelled).
-  double LampAmbient(int p, const std::vector<scenes::NirLamp>& lamps) const {
-    const scenes::Ray ray = MakeRay(centre_dir_C[p], 0.0f);
-    const scenes::RayHit h = scene.Intersect(ray);
-    ++lamp_count;
-    if (!h.Hit()) return 0;
-    double E = 0;
-    const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
-    const Vec3 x = o + static_cast<double>(h.distance_m) * d;
-    Vec3 n = h.normal_W.cast<double>();
-    if (n.dot(d) > 0) n = -n;  // the side the camera sees
-    for (const scenes::NirLamp& lamp : lamps) {
-      Vec3 to = lamp.position_m - x;
-      const double dist = to.norm();
-      to /= dist;
-      const double cos_s = n.dot(to);
-      if (!(dist > 1e-3 && cos_s > 0)) continue;
-      const double e = lamp.IntensityTowards(-to) * cos_s / (dist * dist);
-      if (e < kLampCutoff_w_m2) continue;
-      scenes::Ray shadow;
-      shadow.origin_W = (x + 1e-3 * n).cast<float>();
-      shadow.direction_W = to.cast<float>();
-      shadow.t_near = 0;
-      shadow.t_far = static_cast<float>(dist - 2e-3);
-      ++lamp_count;
-      if (scene.Intersect(shadow).Hit()) continue;
-      E += e * (medium.empty() ? 1.0 : medium.Transmittance(x, to, 0.0, dist));
+  // The lamps' share of `amb` for pixels p0 .. p0 + count - 1 (count <= 16): their irradiance on
+  // the surface each pixel sees at bucket 0 (ray time 0 of the scene's current pose), times
+  // rho T / pi as in Shade. A pixel that is one continuous surface (`patch`) takes the centroid of
+  // its corner hits and their mean normal (the irradiance changes by < 1 % across a footprint, by
+  // far less over the centroid's offset from the centre ray); the others trace the centre ray.
+  // Each lamp that can add more than kLampCutoff_w_m2 gets a shadow ray, one batch per lamp,
+  // unless half its unshadowed share of the offset B fits in what is left of the pixel's budget
+  // kNoiseFraction sigma_B, sigma_B = sqrt(B + s_r^2) / 2 the offset's noise (B from `light0`,
+  // bucket 0's light without lamps): then it counts half lit, wrong by at most that half. Lamps
+  // never move the phase. The path lamp -> surface is attenuated by the medium (light it scatters
+  // into the view is not modelled).
+  void LampAmbient(int p0, int count, const std::vector<Corner>& corners,
+                   const std::vector<uint8_t>& patch, const std::vector<Light>& light0,
+                   const std::vector<scenes::NirLamp>& lamps, double* amb) const {
+    struct Surface {
+      bool hit = false;
+      Vec3 x = Vec3::Zero(), n = Vec3::Zero(), o = Vec3::Zero(), d = Vec3::Zero();
+      double r = 0, E = 0;
+      double per_irradiance_e = 0;  // offset electrons per W/m^2 of lamp irradiance
+      double budget_e = 0;          // what is left of kNoiseFraction sigma_B
+      int material = -1;
+    } surf[kPacket];
+    scenes::Ray rays[kPacket];
+    scenes::RayHit hits[kPacket];
+    int traced[kPacket], n_traced = 0;
+    for (int i = 0; i < count; ++i) {
+      const int p = p0 + i, u = p % W, v = p / W;
+      if (!patch[p]) {
+        rays[n_traced] = MakeRay(centre_dir_C[p], 0.0f);
+        traced[n_traced++] = i;
+        continue;
+      }
+      Surface& s = surf[i];
+      for (int c : {v * (W + 1) + u, v * (W + 1) + u + 1, (v + 1) * (W + 1) + u,
+                    (v + 1) * (W + 1) + u + 1}) {
+        const Corner& k = corners[c];
+        const Vec3 n = k.n_W.cast<double>();
+        s.x += 0.25 * k.p_W;
+        s.n += n.dot(k.d_W) > 0 ? -n : n;
+        s.material = k.material;
+      }
+      s.hit = true;
+      s.n.normalize();
+      s.o = camera.begin().translation();
+      s.r = (s.x - s.o).norm();
+      s.d = (s.x - s.o) / s.r;
     }
-    if (E == 0) return 0;
-    const double t = medium.empty() ? 1.0 : medium.Transmittance(o, d, 0.0, h.distance_m);
-    return reflectance[h.material] * E / core::kPi * t;
+    if (n_traced > 0) {
+      Trace(rays, n_traced, hits);
+      Log(rays, n_traced);
+      lamp_count += n_traced;
+      for (int t = 0; t < n_traced; ++t) {
+        const scenes::RayHit& h = hits[t];
+        if (!h.Hit()) continue;
+        Surface& s = surf[traced[t]];
+        s.hit = true;
+        s.o = rays[t].origin_W.cast<double>();
+        s.d = rays[t].direction_W.cast<double>();
+        s.r = h.distance_m;
+        s.x = s.o + s.r * s.d;
+        s.n = h.normal_W.cast<double>();
+        if (s.n.dot(s.d) > 0) s.n = -s.n;  // the side the camera sees
+        s.material = h.material;
+      }
+    }
+    for (int i = 0; i < count; ++i) {
+      Surface& s = surf[i];
+      if (!s.hit) continue;
+      const int p = p0 + i;
+      const double t = medium.empty() ? 1.0 : medium.Transmittance(s.o, s.d, 0.0, s.r);
+      s.per_irradiance_e = electrons[p] * 0.5 * reflectance[s.material] / core::kPi * t;
+      const double B = electrons[p] * 0.5 * (light0[p].n + light0[p].amb);
+      s.budget_e = kNoiseFraction * 0.5 * std::sqrt(B + P.read_noise_e * P.read_noise_e);
+    }
+    for (const scenes::NirLamp& lamp : lamps) {
+      double e[kPacket], dist[kPacket];
+      Vec3 to[kPacket];
+      int lit[kPacket], n_shadow = 0;
+      for (int i = 0; i < count; ++i) {
+        const Surface& s = surf[i];
+        if (!s.hit) continue;
+        to[i] = lamp.position_m - s.x;
+        dist[i] = to[i].norm();
+        to[i] /= dist[i];
+        const double cos_s = s.n.dot(to[i]);
+        if (!(dist[i] > 1e-3 && cos_s > 0)) continue;
+        e[i] = lamp.IntensityTowards(-to[i]) * cos_s / (dist[i] * dist[i]);
+        if (e[i] < kLampCutoff_w_m2) continue;
+        const double t_lamp = medium.empty() ? 1.0 : medium.Transmittance(s.x, to[i], 0.0, dist[i]);
+        e[i] *= t_lamp;
+        const double half_e = 0.5 * e[i] * s.per_irradiance_e;
+        if (half_e <= s.budget_e) {
+          surf[i].budget_e -= half_e;
+          surf[i].E += 0.5 * e[i];
+          continue;
+        }
+        scenes::Ray& shadow = rays[n_shadow];
+        shadow = scenes::Ray();
+        shadow.origin_W = (s.x + 1e-3 * s.n).cast<float>();
+        shadow.direction_W = to[i].cast<float>();
+        shadow.t_far = static_cast<float>(dist[i] - 2e-3);
+        lit[n_shadow++] = i;
+      }
+      if (n_shadow == 0) continue;
+      Trace(rays, n_shadow, hits);
+      Log(rays, n_shadow);
+      lamp_count += n_shadow;
+      for (int t = 0; t < n_shadow; ++t) {
+        if (hits[t].Hit()) continue;
+        surf[lit[t]].E += e[lit[t]];
+      }
+    }
+    for (int i = 0; i < count; ++i) {
+      const Surface& s = surf[i];
+      amb[i] = 0;
+      if (s.E == 0) continue;
+      const double t = medium.empty() ? 1.0 : medium.Transmittance(s.o, s.d, 0.0, s.r);
+      amb[i] = reflectance[s.material] * s.E / core::kPi * t;
+    }
   }
   mutable std::atomic<int64_t> lamp_count{0};
 };
@@ -651,8 +945,9 @@ struct FrameRenderer {
 // Per-thread frame buffers (~6 MB for the SR4000), kept between frames: allocating them afresh
 // costs page faults on every frame.
 struct FrameBuffers {
-  std::vector<Light> light[4];  // [bucket]: H x W
-  std::vector<Corner> corners;  // (H + 1) x (W + 1)
+  std::vector<Light> light[4];   // [bucket]: H x W
+  std::vector<Corner> corners0;  // (H + 1) x (W + 1), bucket 0's
+  std::vector<Corner> corners;   // (H + 1) x (W + 1), a later bucket's
 };
 FrameBuffers& ThreadFrameBuffers() {
   static thread_local FrameBuffers buffers;
@@ -680,6 +975,17 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     cam_b[k] = X_WC(pose_b[k]);
     cam_e[k] = X_WC(pose_e[k]);
   }
+  // Buckets in which nothing moves (camera and every actor part still over the integration).
+  bool motion_static[4];
+  for (int k = 0; k < 4; ++k) {
+    motion_static[k] = SameTransform(cam_b[k], cam_e[k]);
+    for (std::size_t a = 0; a < pose_b[k].X_WP.size(); ++a) {
+      for (std::size_t q = 0; q < pose_b[k].X_WP[a].size(); ++q) {
+        motion_static[k] =
+            motion_static[k] && SameTransform(pose_b[k].X_WP[a][q], pose_e[k].X_WP[a][q]);
+      }
+    }
+  }
   bool camera_static = true;
   for (int k = 0; k < 4; ++k) {
     camera_static =
@@ -688,7 +994,8 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
 
   // Pixels that may see a moving actor in some bucket: the image rectangle of each moving
   // actor's world box swept over all buckets (grown for the arc of rotations), plus 2 px for
-  // lens distortion. Everything is dynamic when the camera moves.
+  // lens distortion. Everything is dynamic when the camera moves (buckets 1-3 then predict what
+  // they can from bucket 0's corners).
   const bool adaptive = params_.sampling == ToFSampling::kAdaptive;
   std::vector<uint8_t> dynamic(n_pix, camera_static ? 0 : 1);
   if (adaptive && camera_static) {
@@ -746,19 +1053,46 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   }
 
   // Light per bucket and pixel (radiance units, mean over the footprint), and the footprint
-  // corners, in buffers this thread reuses from frame to frame.
+  // corners of bucket 0 and of the current bucket, in buffers this thread reuses from frame to
+  // frame.
   FrameBuffers& buffers = ThreadFrameBuffers();
   std::vector<Light>* light = buffers.light;
   for (std::vector<Light>& l : buffers.light) l.assign(n_pix, Light{});
+  const int CW = W + 1, CH = H + 1, n_corners = CW * CH;
+  std::vector<Corner>& corners0 = buffers.corners0;
   std::vector<Corner>& corners = buffers.corners;
-  corners.resize(static_cast<std::size_t>(W + 1) * (H + 1));
-  const int corner_tiles_x = (W + 1 + 3) / 4, corner_tiles_y = (H + 1 + 3) / 4;
+  corners0.resize(n_corners);
+  corners.resize(n_corners);
   int64_t dynamic_count = 0;
   for (uint8_t d : dynamic) dynamic_count += d;
+  // Bucket 0's pixels that are one continuous surface of one rigid part (Smooth's `patch`).
+  std::vector<uint8_t> patch(n_pix, 0);
+  std::vector<double> lamp_amb(n_pix, 0);  // the lamps' share of `amb`, all buckets
+  // The marked corners in 4 x 4 tiles, tile after tile, so that TraceCorners' batches are
+  // compact.
+  auto tile_order = [&](const std::vector<uint8_t>& mark) {
+    std::vector<int> list;
+    for (int ty = 0; ty < CH; ty += 4) {
+      for (int tx = 0; tx < CW; tx += 4) {
+        for (int j = ty; j < std::min(CH, ty + 4); ++j) {
+          for (int i = tx; i < std::min(CW, tx + 4); ++i) {
+            if (mark[j * CW + i]) list.push_back(j * CW + i);
+          }
+        }
+      }
+    }
+    return list;
+  };
 
   for (int k = 0; k < 4; ++k) {
     scene->SetPose(pose_b[k], &pose_e[k]);
     R.camera = BucketMotion(cam_b[k], cam_e[k]);
+    R.parts.clear();
+    for (std::size_t a = 0; a < world.actors.size(); ++a) {
+      for (std::size_t q = 0; q < world.actors[a].parts.size(); ++q) {
+        R.parts.emplace_back(pose_b[k].X_WP.at(a).at(q), pose_e[k].X_WP.at(a).at(q));
+      }
+    }
     // The pixels traced in this bucket; the others keep bucket 0's light (static).
     std::vector<int> traced;
     if (k == 0 || !adaptive) {
@@ -783,37 +1117,132 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                           }
                         });
     } else {
-      // Corners of the pixels to trace, in 4 x 4 corner tiles.
-      std::vector<uint8_t> need(static_cast<std::size_t>(corner_tiles_x) * corner_tiles_y, 0);
+      // The corners of the pixels to trace.
+      std::vector<uint8_t> need(n_corners, 0);
       for (int p : traced) {
         const int u = p % W, v = p / W;
-        for (int j = v; j <= v + 1; ++j) {
-          for (int i = u; i <= u + 1; ++i) need[(j / 4) * corner_tiles_x + i / 4] = 1;
+        need[v * CW + u] = need[v * CW + u + 1] = need[(v + 1) * CW + u] =
+            need[(v + 1) * CW + u + 1] = 1;
+      }
+      std::vector<Corner>& bucket_corners = k == 0 ? corners0 : corners;
+      if (k == 0) {
+        R.TraceCorners(tile_order(need), &corners0);
+      } else {
+        // Later buckets: the flow of each corner's bucket-0 hit, px.
+        std::vector<core::Vec2> flow(n_corners, core::Vec2::Zero());
+        std::vector<uint8_t> flow_ok(n_corners, 1);
+        core::ParallelFor(n_corners, 1024, threads, [&](int64_t b, int64_t e) {
+          for (int64_t c = b; c < e; ++c) {
+            if (need[c]) flow_ok[c] = R.Flow(corners0[c], static_cast<int>(c), &flow[c]);
+          }
+        });
+        // Occlusion changes only where bucket 0 saw no continuous surface, and moves there by
+        // the flow of the nearer side relative to the farther one: the pixels within that
+        // relative flow (+ kReuseMargin_px) of such a pixel are not used for prediction (the
+        // flow of a miss is unknown: the hits' own flow then).
+        std::vector<uint8_t> usable = patch;
+        for (int p = 0; p < n_pix; ++p) {
+          if (patch[p]) continue;
+          const int u = p % W, v = p / W;
+          const int q[4] = {v * CW + u, v * CW + u + 1, (v + 1) * CW + u, (v + 1) * CW + u + 1};
+          if (!corners0[q[0]].hit && !corners0[q[1]].hit && !corners0[q[2]].hit &&
+              !corners0[q[3]].hit) {
+            continue;  // nothing to occlude
+          }
+          double relative = 0;
+          bool all = true;
+          for (int a = 0; a < 4; ++a) {
+            all = all && corners0[q[a]].hit && flow_ok[q[a]];
+            for (int b = a + 1; b < 4; ++b) {
+              relative = std::max(relative, (flow[q[a]] - flow[q[b]]).norm());
+            }
+          }
+          if (!all) {
+            for (int a : q) relative = std::max(relative, flow_ok[a] ? flow[a].norm() : W + H);
+          }
+          const int r =
+              static_cast<int>(std::ceil(std::min<double>(relative + kReuseMargin_px, W + H)));
+          for (int y = std::max(0, v - r); y <= std::min(H - 1, v + r); ++y) {
+            for (int x = std::max(0, u - r); x <= std::min(W - 1, u + r); ++x)
+              usable[y * W + x] = 0;
+          }
         }
+        // Predict the corners off the border band (objects entering the view from outside are
+        // unknown to bucket 0); what cannot be predicted is traced.
+        std::vector<uint8_t> trace(n_corners, 0);
+        core::ParallelFor(n_corners, 256, threads, [&](int64_t b, int64_t e) {
+          for (int64_t c = b; c < e; ++c) {
+            if (!need[c]) continue;
+            const int i = static_cast<int>(c % CW), j = static_cast<int>(c / CW);
+            const bool border = std::min({i, j, W - i, H - j}) < kBorderBand_px;
+            if (border || !R.Predict(corners0, usable, static_cast<int>(c), &corners[c])) {
+              trace[c] = 1;
+            }
+          }
+        });
+        R.TraceCorners(tile_order(trace), &corners);
       }
-      std::vector<int> tiles;
-      for (std::size_t t = 0; t < need.size(); ++t) {
-        if (need[t]) tiles.push_back(static_cast<int>(t));
-      }
-      R.TraceCorners(tiles, k, &corners);
       // Smooth pixels take the mean of their corners; the others are supersampled.
+      std::vector<uint8_t> smooth(n_pix, 1);
+      std::vector<double> sweep(n_pix, 0);  // of the supersampled pixels' corners, px
       core::ParallelFor(
           static_cast<int64_t>(traced.size()), 64, threads, [&](int64_t b, int64_t e) {
             for (int64_t i = b; i < e; ++i) {
               const int p = traced[i], u = p % W, v = p / W;
-              const Corner* c[4] = {&corners[v * (W + 1) + u], &corners[v * (W + 1) + u + 1],
-                                    &corners[(v + 1) * (W + 1) + u],
-                                    &corners[(v + 1) * (W + 1) + u + 1]};
-              if (R.Smooth(c)) {
-                Light sum;
-                for (const Corner* x : c) sum += x->light;
-                light[k][p] = sum * 0.25;
-              } else {
-                light[k][p] = R.Footprint(p, k);
-                ++R.edges;
+              const Corner* c[4] = {&bucket_corners[v * CW + u], &bucket_corners[v * CW + u + 1],
+                                    &bucket_corners[(v + 1) * CW + u],
+                                    &bucket_corners[(v + 1) * CW + u + 1]};
+              bool is_patch = false;
+              smooth[p] = R.Smooth(p, c, &is_patch) ? 1 : 0;
+              if (k == 0) patch[p] = is_patch ? 1 : 0;
+              if (!smooth[p] && !motion_static[k]) {
+                for (const Corner* x : c) sweep[p] = std::max(sweep[p], R.SweepFlow(*x));
               }
+              Light sum;
+              for (const Corner* x : c) sum += x->light;
+              light[k][p] = sum * 0.25;
             }
           });
+      // Within the bucket an edge moves by +-sweep/2 about where the mid-bucket corners saw it
+      // (sweep: the image motion of its corners over the bucket), into pixels whose corners do
+      // not see it: a smooth pixel within sweep/2 is supersampled unless the edge's time-averaged
+      // share of its area (<= integral over t in [1/2, 1] of sweep (t - 1/2) = sweep / 8) times
+      // the spread of the edge's phasors from the pixel's mean stays within the noise bound.
+      std::vector<uint8_t> demote(n_pix, 0);
+      if (!motion_static[k]) {
+        for (int p : traced) {
+          if (smooth[p]) continue;
+          const int u = p % W, v = p / W;
+          const int q[4] = {v * CW + u, v * CW + u + 1, (v + 1) * CW + u, (v + 1) * CW + u + 1};
+          if (!(sweep[p] > 0)) continue;
+          const int r = static_cast<int>(std::ceil(std::min<double>(0.5 * sweep[p], W + H)));
+          for (int y = std::max(0, v - r); y <= std::min(H - 1, v + r); ++y) {
+            for (int x = std::max(0, u - r); x <= std::min(W - 1, u + r); ++x) {
+              const int n = y * W + x;
+              if (!smooth[n] || demote[n] || (dynamic[n] == 0 && k > 0)) continue;
+              const Light& mean = light[k][n];
+              double spread = 0;
+              for (int a : q)
+                spread = std::max(spread, std::abs(bucket_corners[a].light.z - mean.z));
+              if (std::min(1.0, sweep[p] / 8) * spread >
+                  kNoiseFraction * R.PhaseSigma(n, mean) * std::abs(mean.z)) {
+                demote[n] = 1;
+              }
+            }
+          }
+        }
+      }
+      std::vector<int> sampled;
+      for (int p : traced) {
+        if (!smooth[p] || demote[p]) sampled.push_back(p);
+      }
+      core::ParallelFor(static_cast<int64_t>(sampled.size()), 16, threads,
+                        [&](int64_t b, int64_t e) {
+                          for (int64_t i = b; i < e; ++i) {
+                            light[k][sampled[i]] = R.Footprint(sampled[i], k);
+                          }
+                        });
+      R.edges += static_cast<int64_t>(sampled.size());
     }
     if (params_.multipath) {
       core::ParallelFor(static_cast<int64_t>(traced.size()), 64, threads,
@@ -823,17 +1252,22 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                           }
                         });
     }
+    // Lamps: unmodulated light, the same in the four buckets (at bucket 0's pose).
+    const std::vector<scenes::NirLamp> lamps =
+        k == 0 ? scenes::LampsAt(world, pose_b[0]) : std::vector<scenes::NirLamp>{};
+    if (!lamps.empty()) {
+      core::ParallelFor((n_pix + kPacket - 1) / kPacket, 4, threads, [&](int64_t b, int64_t e) {
+        for (int64_t t = b; t < e; ++t) {
+          double amb[kPacket];
+          const int p0 = static_cast<int>(t) * kPacket, count = std::min(kPacket, n_pix - p0);
+          R.LampAmbient(p0, count, corners0, patch, light[0], lamps, amb);
+          std::copy(amb, amb + count, lamp_amb.begin() + p0);
+        }
+      });
+    }
   }
-
-  // Lamps: unmodulated light, the same in the four buckets (computed at the last bucket's pose).
-  const std::vector<scenes::NirLamp> lamps = scenes::LampsAt(world, pose_b[3]);
-  if (!lamps.empty()) {
-    core::ParallelFor(n_pix, 64, threads, [&](int64_t b, int64_t e) {
-      for (int64_t p = b; p < e; ++p) {
-        const double amb = R.LampAmbient(static_cast<int>(p), lamps);
-        for (int k = 0; k < 4; ++k) light[k][p].amb += amb;
-      }
-    });
+  for (int p = 0; p < n_pix; ++p) {
+    for (int k = 0; k < 4; ++k) light[k][p].amb += lamp_amb[p];
   }
 
   // Film: electrons per bucket, noise, saturation, ADC, demodulation.
@@ -923,6 +1357,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     stats->rays = stats->primary_rays + stats->multipath_rays + stats->lamp_rays;
     stats->edge_pixels = R.edges;
     stats->dynamic_pixels = adaptive ? dynamic_count : n_pix;
+    stats->predicted_corners = R.predicted;
   }
 }
 

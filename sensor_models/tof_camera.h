@@ -89,12 +89,14 @@ struct ToFParameters {
 
 // What one Render did.
 struct ToFRenderStats {
-  int64_t rays = 0;            // all rays traced (corner, footprint, multipath, lamps)
-  int64_t primary_rays = 0;    // corner and footprint rays
-  int64_t multipath_rays = 0;  // bounce and shadow rays
-  int64_t lamp_rays = 0;       // pixel-centre and shadow rays of the lamps' ambient light
-  int64_t edge_pixels = 0;     // pixel-buckets supersampled (adaptive)
-  int64_t dynamic_pixels = 0;  // pixels re-traced per bucket (adaptive)
+  int64_t rays = 0;               // all rays traced (corner, footprint, multipath, lamps)
+  int64_t primary_rays = 0;       // corner and footprint rays
+  int64_t multipath_rays = 0;     // bounce and shadow rays
+  int64_t lamp_rays = 0;          // pixel-centre and shadow rays of the lamps' ambient light
+  int64_t edge_pixels = 0;        // pixel-buckets supersampled (adaptive)
+  int64_t dynamic_pixels = 0;     // pixels re-traced per bucket (adaptive)
+  int64_t predicted_corners = 0;  // corner returns of buckets 1-3 predicted from bucket 0's
+                                  // corners moved rigidly, without a ray (adaptive)
   // When not null, receives a copy of every ray traced (for the bare-Embree baseline of
   // bench/sensor_bench.cc); the order is that of tracing and varies with the thread count.
   std::vector<scenes::Ray>* ray_log = nullptr;

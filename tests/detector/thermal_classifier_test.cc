@@ -59,9 +59,9 @@ TEST_P(EachClassifier, BeatsChanceOnHeldOutDataAndSavesExactly) {
   const std::vector<double> scores = Scores(*c, data.test);
   // Chance is 0.5. The synthetic people are clearly shaped: the learnt classifiers separate them
   // almost perfectly; the mean template (one fixed shape against people of every width and arm
-  // spread) is far weaker, as in the paper, but still far from chance.
+  // spread) is weaker, as in the paper, but still far from chance (0.93 here).
   const double auc = RankAuc(scores, data.test.labels);
-  EXPECT_GT(auc, GetParam() == "template" ? 0.75 : 0.95) << GetParam();
+  EXPECT_GT(auc, GetParam() == "template" ? 0.85 : 0.95) << GetParam();
   // Decisions at the trained threshold: Youden's J = TPR - FPR well above chance (0).
   double tp = 0, fp = 0;
   for (std::size_t i = 0; i < scores.size(); ++i) {
@@ -81,7 +81,8 @@ TEST_P(EachClassifier, BeatsChanceOnHeldOutDataAndSavesExactly) {
     EXPECT_EQ(loaded->threshold(), c->threshold()) << suffix;
     EXPECT_EQ(Scores(*loaded, data.test), scores) << suffix;
   }
-  // Version 1 (matrices as text, same keys) is still read, with the same scores.
+  // Version 1 (matrices as text, same keys) is still read, with the same scores, except by the
+  // template, whose keys changed meaning in version 3: refused, naming the version.
   const fs::path v1 = DetectorDir("save") / (GetParam() + "_v1.yml");
   {
     cv::FileStorage out(v1.string(), cv::FileStorage::WRITE);
@@ -93,7 +94,16 @@ TEST_P(EachClassifier, BeatsChanceOnHeldOutDataAndSavesExactly) {
     c->Write(out);
     out << "}";
   }
-  EXPECT_EQ(Scores(*LoadClassifier(v1.string()), data.test), scores);
+  if (c->OldestFormatVersion() > 1) {
+    try {
+      LoadClassifier(v1.string());
+      ADD_FAILURE() << "old " << GetParam() << " file read";
+    } catch (const core::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("version >= "), std::string::npos) << e.what();
+    }
+  } else {
+    EXPECT_EQ(Scores(*LoadClassifier(v1.string()), data.test), scores);
+  }
 }
 
 TEST_P(EachClassifier, TrainingIsDeterministic) {
@@ -160,9 +170,13 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
   ExpectLoadError("%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 1\ntype: knn\n",
                   "type");
   ExpectLoadError(
-      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 1\ntype: template\nmodel:\n"
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 3\ntype: template\nmodel:\n"
       "  threshold: 0.5\n",
       "model.template");
+  ExpectLoadError(
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 2\ntype: template\nmodel:\n"
+      "  threshold: 0.5\n",
+      "needs version >= 3");
   ExpectLoadError(
       "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 1\ntype: parzen\nmodel:\n"
       "  window_h: 1.0\n  offset: 1.5\n",

@@ -113,6 +113,24 @@ TEST(ThermalSegmentation, RelativeFramesGetAnAdaptiveWindow) {
   EXPECT_EQ(rois[1].box, cv::Rect(200, 105, 8, 35));
 }
 
+TEST(ThermalSegmentation, RelativeWindowIgnoresASmoothlyVaryingBackground) {
+  // Rock from 21 C (left) to 27 C (right), as in a drift with warm and cool walls: the image's
+  // robust spread is 2.2 K, and a window starting six of it above the median would miss the
+  // people at 34 C. Six times the pixel noise (50 mK) and 35 % of the way to the warm tail do not.
+  cv::Mat image = RockFrame(320, 240, 0.0, 0.05, 7);
+  for (int x = 0; x < image.cols; ++x) image.col(x) += 21.0 + 6.0 * x / (image.cols - 1);
+  image = TwoPeople(image);
+  cv::Mat counts = image * 400.0 - 25.0 * 400.0 + 7000.0;
+  SegmentationConfig config;
+  const ThermalIntensity intensity = MakeIntensity(counts, true, config);
+  EXPECT_GT(intensity.lo, 7000 + 400 * 2.0);  // above the warmest rock (27 C)
+  EXPECT_LT(intensity.lo, 7000 + 400 * 9.0);  // below the people
+  const std::vector<Roi> rois = Segment(intensity, config);
+  ASSERT_EQ(rois.size(), 2u);
+  EXPECT_EQ(rois[0].box, cv::Rect(60, 66, 20, 94));
+  EXPECT_EQ(rois[1].box, cv::Rect(200, 105, 8, 35));
+}
+
 TEST(ThermalSegmentation, NanPixelsAreBackgroundAndConfigIsValidated) {
   cv::Mat image = TwoPeople(RockFrame(320, 240, 25.0, 0.05, 7));
   image(cv::Rect(60, 80, 20, 10)).setTo(std::numeric_limits<float>::quiet_NaN());

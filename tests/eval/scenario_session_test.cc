@@ -3,8 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include "core/error.h"
+#include "eval/dataset_manifest.h"
+#include "tests/test_util.h"
 
 namespace tofir::eval {
 namespace {
@@ -53,6 +59,52 @@ TEST(ScenarioSession, ReplaceDynamicMatchesAFreshSession) {
   EXPECT_GT(person_pixels, 1000);
   EXPECT_EQ(replaced.world().actors.size(), 3u);
   EXPECT_DOUBLE_EQ(replaced.world().air_temperature_K, fresh.world().air_temperature_K);
+}
+
+// WriteFrame encodes and writes the frame's files together (FileBatch): the checksums it reports
+// are those of the files as read back, every file is reported, and the bytes do not depend on the
+// number of threads encoding them.
+TEST(ScenarioSession, WriteFrameReportsTheChecksumsOfEveryFileForAnyThreadCount) {
+  ScenarioSession session(Small());
+  std::vector<FileTable> tables;
+  for (int threads : {1, 2}) {
+    const std::filesystem::path dir =
+        testing::TempDir("session_files" + std::to_string(threads)) / "frame";
+    FrameStats stats;
+    session.WriteFrame(0.3, 7, dir.string(), threads, nullptr, &stats);
+    FileTable reported;
+    for (const WrittenFile& f : stats.files) reported[f.path] = {f.sha256, f.bytes};
+    const FileTable on_disk = HashFolder(dir.string());
+    ASSERT_EQ(reported.size(), on_disk.size());
+    for (const auto& [path, e] : on_disk) {
+      ASSERT_TRUE(reported.count(path)) << path;
+      EXPECT_EQ(reported.at(path).sha256, e.sha256) << path;
+      EXPECT_EQ(reported.at(path).bytes, e.bytes) << path;
+    }
+    EXPECT_TRUE(on_disk.count("labels.json") && on_disk.count("calibration.yaml"));
+    EXPECT_GT(stats.files_s, 0.0);
+    tables.push_back(on_disk);
+  }
+  ASSERT_EQ(tables[0].size(), tables[1].size());
+  for (const auto& [path, e] : tables[0]) EXPECT_EQ(tables[1].at(path).sha256, e.sha256) << path;
+}
+
+// A file that cannot be written (a folder holds its name) fails the frame with an error naming
+// it; the batch still attempts every other file and leaves no temporary file behind.
+TEST(ScenarioSession, AFailedWriteNamesTheFileAndLeavesNoTemporaryFiles) {
+  ScenarioSession session(Small());
+  const std::filesystem::path dir = testing::TempDir("session_unwritable") / "frame";
+  std::filesystem::create_directories(dir / "labels.json");
+  try {
+    session.WriteFrame(0.3, 0, dir.string(), 2);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("labels.json"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "calibration.yaml"));
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
 }
 
 }  // namespace

@@ -168,6 +168,9 @@ TEST(ThermalEval, TrainAndEvaluateOnRenderedScenes) {
     const double auc = summary["classifiers"][name]["auc"].get<double>();
     EXPECT_NEAR(auc, SklearnAuc(dir / "report" / (std::string("scores_") + name + ".csv")), 1e-9)
         << name;
+    // Held-out worlds (rendered scenes the models never saw): every classifier, the mean
+    // template included, far above chance (0.5). Here 0.78 (SVM) to 0.96 (Parzen).
+    EXPECT_GT(auc, 0.7) << name;
     std::printf("%s: AUC %.4f\n", name, auc);
   }
   // Same data and seed: identical model files.

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -264,6 +265,190 @@ TEST(RaySceneTest, BatchMatchesSingleRaysAndIsThreadCountIndependent) {
   }
   // The floor catches the downward rays, the sphere and box some of the others (this seed: 3093).
   EXPECT_GT(hits, 2500);
+}
+
+// Occlusion queries agree with the nearest-hit queries: occluded exactly when Intersect16 hits
+// within t_far (random t_far, so that many rays end short of their hit), for single rays and
+// packets, static geometry and a motion-blurred actor at random ray times.
+TEST(RaySceneTest, OccludedAgreesWithIntersect) {
+  World w = MakeEmptyWorld();
+  AddStatic(&w, "sphere", MakeSphere(1.0, 48, 24), MakeTransform(Vec3(5, 0, 0), Vec3::Zero()), 0,
+            1);
+  AddStatic(&w, "floor", MakePlane(40, 40), MakeTransform(Vec3(0, 0, -1), Vec3::Zero()), 0, 3);
+  Actor a;
+  a.name = "mover";
+  a.instance_id = 1000;
+  ActorPart part;
+  part.name = "block";
+  part.mesh = MakeBox(Vec3(0.2, 2.0, 1.0));
+  part.material = 1;
+  a.parts.push_back(part);
+  w.actors.push_back(a);
+  RayScene scene(w);
+  const WorldPose t0 = OnePartPose(MakeTransform(Vec3(2, 1, 0), Vec3::Zero()));
+  const WorldPose t1 = OnePartPose(MakeTransform(Vec3(3.5, -1, 0), Vec3(0, 0, 40)));
+  scene.SetPose(t0, &t1);
+
+  core::Rng rng(7);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 4003; ++i) {  // the last packet is partial
+    const Vec3 target(rng.Uniform(3, 7), rng.Uniform(-3, 3), rng.Uniform(-2, 2));
+    Ray r = MakeRay(Vec3::Zero(), target, static_cast<float>(rng.Uniform(0, 1)));
+    r.t_far = static_cast<float>(rng.Uniform(1, 8));
+    rays.push_back(r);
+  }
+  int occluded_count = 0, short_count = 0, compared = 0;
+  for (std::size_t i = 0; i < rays.size(); i += 16) {
+    const int count = static_cast<int>(std::min<std::size_t>(16, rays.size() - i));
+    RayHit hits[16];
+    bool occluded[16];
+    scene.Intersect16(&rays[i], count, hits);
+    scene.Occluded16(&rays[i], count, occluded);
+    for (int k = 0; k < count; ++k) {
+      const std::size_t j = i + k;
+      // Hits within float rounding of t_far may go either way.
+      Ray unbounded = rays[j];
+      unbounded.t_far = std::numeric_limits<float>::infinity();
+      const RayHit nearest = scene.Intersect(unbounded);
+      if (nearest.Hit() && std::abs(nearest.distance_m - rays[j].t_far) < 1e-4f) continue;
+      ++compared;
+      ASSERT_EQ(occluded[k], hits[k].Hit()) << "ray " << j;
+      ASSERT_EQ(scene.Occluded(rays[j]), hits[k].Hit()) << "ray " << j;
+      occluded_count += occluded[k];
+      short_count += nearest.Hit() && !occluded[k];
+    }
+  }
+  EXPECT_GT(compared, 3990);
+  // Both outcomes occur often, including rays whose hit lies beyond t_far.
+  EXPECT_GT(occluded_count, 1000);
+  EXPECT_GT(short_count, 500);
+
+  // The actor's time matters: a ray along +x with t_far = 3 m meets the block's face at
+  // x = 1.9 at time 0; at time 1 the block has moved out of the ray's path (centre y = -1,
+  // turned 40 deg: it covers y in about [-1.83, -0.17] at x = 3.5) and nothing lies within 3 m.
+  Ray along = MakeRay(Vec3(0, 0.5, 0), Vec3::UnitX(), 0.0f);
+  along.t_far = 3.0f;
+  Ray later = along;
+  later.time = 1.0f;
+  EXPECT_TRUE(scene.Occluded(along));
+  EXPECT_FALSE(scene.Occluded(later));
+  const Ray pair[2] = {along, later};
+  bool occluded[2];
+  scene.Occluded16(pair, 2, occluded, RayQueryOptions{false});
+  EXPECT_TRUE(occluded[0]);
+  EXPECT_FALSE(occluded[1]);
+  RayHit hits[2];
+  scene.Intersect16(pair, 2, hits);
+  EXPECT_NEAR(hits[0].distance_m, 1.9, 1e-5);
+  EXPECT_FALSE(hits[1].Hit());
+}
+
+// A packet of shadow rays from a wall turned 70 deg towards a projector beside the camera (from
+// StructuredLightCameraTest.GrazingAndOutOfRangeAreInvalid), on which Embree 3.13.5's coherent
+// rtcOccluded16 never returns: Occluded16 must answer it, like the single-ray query.
+// Camera tiles (4 x 4 neighbouring pixel rays from one origin, one time) through a motion-
+// blurred scene: every packet hit equals rtcIntersect1's (Intersect16 takes the incoherent
+// kernel under motion blur, see ray_scene.cc).
+TEST(RaySceneTest, CoherentCameraPacketsUnderMotionBlurEqualSingleRays) {
+  World w = MakeEmptyWorld();
+  AddStatic(&w, "wall", MakeBox(Vec3(0.1, 20, 20)), MakeTransform(Vec3(6, 0, 0), Vec3::Zero()), 0,
+            1);
+  AddStatic(&w, "floor", MakePlane(40, 40), MakeTransform(Vec3(0, 0, -1), Vec3::Zero()), 0, 3);
+  Actor a;
+  a.name = "mover";
+  a.instance_id = 1000;
+  ActorPart part;
+  part.name = "block";
+  part.mesh = MakeBox(Vec3(0.4, 0.6, 1.5));
+  part.material = 1;
+  a.parts.push_back(part);
+  w.actors.push_back(a);
+  RayScene scene(w);
+  const WorldPose t0 = OnePartPose(MakeTransform(Vec3(3, -0.3, 0), Vec3::Zero()));
+  const WorldPose t1 = OnePartPose(MakeTransform(Vec3(3, 0.3, 0), Vec3(0, 0, 10)));
+  scene.SetPose(t0, &t1);
+  int compared = 0, hits_seen = 0;
+  for (float time : {0.0f, 0.5f, 1.0f}) {
+    for (int ty = 0; ty < 24; ++ty) {
+      for (int tx = 0; tx < 32; ++tx) {
+        Ray rays[16];
+        for (int k = 0; k < 16; ++k) {
+          const double u = (4 * tx + k % 4 - 64) / 100.0, v = (4 * ty + k / 4 - 48) / 100.0;
+          rays[k] = MakeRay(Vec3(0, 0, 0.2), Vec3(1, -u, -v), time);
+          rays[k].t_far = 20;
+        }
+        RayHit packet[16];
+        scene.Intersect16(rays, 16, packet);
+        for (int k = 0; k < 16; ++k) {
+          const RayHit single = scene.Intersect(rays[k]);
+          ASSERT_TRUE(SameHit(packet[k], single))
+              << "tile " << tx << "," << ty << " ray " << k << " time " << time;
+          hits_seen += single.Hit();
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3 * 24 * 32 * 16);
+  EXPECT_GT(hits_seen, compared / 2);
+}
+
+TEST(RaySceneTest, OccludedPacketThatHangsCoherentEmbree) {
+  World w = MakeEmptyWorld();
+  AddStatic(&w, "wall", MakeBox(Vec3(0.1, 200, 60)),
+            MakeTransform(Vec3(2.05, 0, 0), Vec3(0, 0, 70)), 0, 1);
+  RayScene scene(w);
+  // origin, direction, t_near, t_far (hexadecimal floats, exactly as traced)
+  const float packet[16][8] = {{0x1.9a35dep-1, 0x1.9ad6dcp-2, 0x1.02de4p-3, -0x1.b421cap-1,
+                                -0x1.033a12p-1, -0x1.1339ecp-3, 0x0p+0, 0x1.e191b8p-1},
+                               {0x1.9b07a6p-1, 0x1.9a3e28p-2, 0x1.0362a2p-3, -0x1.b47dc2p-1,
+                                -0x1.029b3cp-1, -0x1.1373f6p-3, 0x0p+0, 0x1.e22254p-1},
+                               {0x1.9bda46p-1, 0x1.99a4d4p-2, 0x1.03e78cp-3, -0x1.b4d9a8p-1,
+                                -0x1.01fcp-1, -0x1.13adf2p-3, 0x0p+0, 0x1.e2b3c2p-1},
+                               {0x1.9cadcp-1, 0x1.990ae6p-2, 0x1.046cfep-3, -0x1.b5357cp-1,
+                                -0x1.015c62p-1, -0x1.13e7e4p-3, 0x0p+0, 0x1.e34606p-1},
+                               {0x1.9d820ep-1, 0x1.987056p-2, 0x1.04f2f8p-3, -0x1.b5913cp-1,
+                                -0x1.00bc6p-1, -0x1.1421cap-3, 0x0p+0, 0x1.e3d91cp-1},
+                               {0x1.9e573cp-1, 0x1.97d528p-2, 0x1.05797ap-3, -0x1.b5ececp-1,
+                                -0x1.001bf6p-1, -0x1.145ba2p-3, 0x0p+0, 0x1.e46d0cp-1},
+                               {0x1.9f2d44p-1, 0x1.97395ap-2, 0x1.06008ep-3, -0x1.b64886p-1,
+                                -0x1.fef652p-2, -0x1.149572p-3, 0x0p+0, 0x1.e501d4p-1},
+                               {0x1.a0042ap-1, 0x1.969ceap-2, 0x1.068828p-3, -0x1.b6a40ep-1,
+                                -0x1.fdb3eep-2, -0x1.14cf32p-3, 0x0p+0, 0x1.e59776p-1},
+                               {0x1.a0dbfp-1, 0x1.95ffdap-2, 0x1.071052p-3, -0x1.b6ff82p-1,
+                                -0x1.fc70bep-2, -0x1.1508e8p-3, 0x0p+0, 0x1.e62df4p-1},
+                               {0x1.a1b494p-1, 0x1.956224p-2, 0x1.079908p-3, -0x1.b75ae2p-1,
+                                -0x1.fb2cc6p-2, -0x1.15429p-3, 0x0p+0, 0x1.e6c54ep-1},
+                               {0x1.a28e1cp-1, 0x1.94c3cep-2, 0x1.08224cp-3, -0x1.b7b62ep-1,
+                                -0x1.f9e804p-2, -0x1.157c2ap-3, 0x0p+0, 0x1.e75d88p-1},
+                               {0x1.a36886p-1, 0x1.9424cep-2, 0x1.08ac1ep-3, -0x1.b81166p-1,
+                                -0x1.f8a276p-2, -0x1.15b5bap-3, 0x0p+0, 0x1.e7f6ap-1},
+                               {0x1.a443d4p-1, 0x1.93852ap-2, 0x1.093682p-3, -0x1.b86c88p-1,
+                                -0x1.f75c1ep-2, -0x1.15ef3ap-3, 0x0p+0, 0x1.e8909ap-1},
+                               {0x1.a52008p-1, 0x1.92e4dep-2, 0x1.09c178p-3, -0x1.b8c794p-1,
+                                -0x1.f614fcp-2, -0x1.1628bp-3, 0x0p+0, 0x1.e92b78p-1},
+                               {0x1.a5fd26p-1, 0x1.9243ecp-2, 0x1.0a4dp-3, -0x1.b9228ap-1,
+                                -0x1.f4cd0ep-2, -0x1.166214p-3, 0x0p+0, 0x1.e9c73cp-1},
+                               {0x1.a6db28p-1, 0x1.91a24ep-2, 0x1.0ad918p-3, -0x1.b97d6ap-1,
+                                -0x1.f38456p-2, -0x1.169b6ap-3, 0x0p+0, 0x1.ea63e4p-1}};
+  Ray rays[16];
+  for (int i = 0; i < 16; ++i) {
+    const float* d = packet[i];
+    rays[i].origin_W = Vec3f(d[0], d[1], d[2]);
+    rays[i].direction_W = Vec3f(d[3], d[4], d[5]);
+    rays[i].t_near = d[6];
+    rays[i].t_far = d[7];
+  }
+  bool occluded[16];
+  scene.Occluded16(rays, 16, occluded);  // the coherent hint (default) included
+  RayHit hits[16];
+  scene.Intersect16(rays, 16, hits);
+  for (int i = 0; i < 16; ++i) {
+    // The rays leave the wall's lit side towards the projector: nothing blocks them.
+    EXPECT_FALSE(occluded[i]) << i;
+    EXPECT_FALSE(scene.Occluded(rays[i])) << i;
+    EXPECT_FALSE(hits[i].Hit()) << i;
+  }
 }
 
 TEST(RaySceneTest, ErrorsBecomeCoreErrors) {

@@ -398,7 +398,75 @@ TEST(StructuredLightCameraTest, ThreadCountDoesNotChangeFrame) {
             0);
 }
 
-// 7. The 16-bit depth image: millimetres, 0 where invalid; and the time of a frame in a simple
+// 7. Rays saved on pixels that cannot be valid change nothing in the frame. Reference: the same
+// scene with the valid range widened to 0.05-100 m and the contrast threshold at 0, so that the
+// depth bound is max_range_m: every pixel near an edge gets its full-range shifted ray and
+// every lit pixel its shadow ray, as before the bound existed; its samples and noise are those
+// of the real frame.
+// The real frame's valid pixels must then be exactly the reference pixels that are valid, reach
+// the contrast threshold and lie in the real valid range, with bit-identical depth. Scene: a
+// floor 1.2 m below the camera (valid to 4.3 m, out of range, then grazing from 6.8 m), a wall
+// at 6 m (out of range) below a wall at 3.5 m, a box at 1.8 m whose projector shadow falls on
+// both walls, a pole at 3 m in front of the far wall (edges between valid and out-of-range
+// samples), in mist of visibility 50 m.
+TEST(StructuredLightCameraTest, SavedRaysLeaveFrameAsFullTracing) {
+  scenes::World world = MakeWorld();
+  AddBox(&world, Vec3(20, 20, 0.1), Vec3(10, 0, -1.25), 1);
+  AddBox(&world, Vec3(0.1, 30, 8), Vec3(6.05, 0, 0), 2);
+  AddBox(&world, Vec3(0.1, 30, 4), Vec3(3.55, 0, 2.3), 3);
+  AddBox(&world, Vec3(0.4, 0.4, 0.4), Vec3(2, 0.3, 0.3), 4);
+  AddBox(&world, Vec3(0.05, 0.05, 3), Vec3(3, -0.6, -0.5), 5);
+  ParticipatingMedium mist;
+  mist.AddHomogeneous(MediumType::kMist, 50);
+  const StructuredLightParameters P;
+  StructuredLightParameters full = P;
+  full.valid_range_m = {0.05, 100};
+  full.contrast_threshold = 0;
+  // The bound's scan redone in Python from the header's formula: 4.257 m + 1 cm.
+  ASSERT_NEAR(StructuredLightCamera(P).valid_depth_bound_m(), 4.267, 0.002);
+  ASSERT_EQ(StructuredLightCamera(full).valid_depth_bound_m(), full.max_range_m);
+  const Rendered a = RenderWorld(world, P, mist);
+  const Rendered b = RenderWorld(world, full, mist);
+  const double bf = P.baseline_m * P.intrinsics.fx;
+  const double d_min = bf / P.valid_range_m[1] * (1 - 1e-12), d_max = bf / P.valid_range_m[0];
+  int valid = 0, shadow_saved = 0;
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      const double d = b.frame.disparity_px.at(u, v);
+      const bool expected = b.frame.valid.at(u, v) &&
+                            b.diag.contrast.at(u, v) >= P.contrast_threshold && d >= d_min &&
+                            d <= d_max;
+      ASSERT_EQ(a.frame.valid.at(u, v), expected) << u << " " << v;
+      if (!expected) {
+        shadow_saved +=
+            Reason(b, u, v) == DepthInvalid::kShadow && Reason(a, u, v) != DepthInvalid::kShadow;
+        continue;
+      }
+      ++valid;
+      ASSERT_EQ(a.frame.depth_m.at(u, v), b.frame.depth_m.at(u, v)) << u << " " << v;
+      ASSERT_EQ(a.frame.disparity_px.at(u, v), b.frame.disparity_px.at(u, v)) << u << " " << v;
+    }
+  }
+  const auto& reasons = a.stats.pixels_by_reason;
+  std::printf(
+      "valid %d, out of range %lld, low contrast %lld, shadow %lld (%d more in the reference); "
+      "lateral rays %lld (reference %lld), shadow rays %lld (reference %lld)\n",
+      valid, static_cast<long long>(reasons[static_cast<int>(DepthInvalid::kOutOfRange)]),
+      static_cast<long long>(reasons[static_cast<int>(DepthInvalid::kLowContrast)]),
+      static_cast<long long>(reasons[static_cast<int>(DepthInvalid::kShadow)]), shadow_saved,
+      static_cast<long long>(a.stats.lateral_rays), static_cast<long long>(b.stats.lateral_rays),
+      static_cast<long long>(a.stats.shadow_rays), static_cast<long long>(b.stats.shadow_rays));
+  // Every kind of pixel occurs, and rays were saved.
+  EXPECT_GT(valid, 20000);
+  EXPECT_GT(reasons[static_cast<int>(DepthInvalid::kOutOfRange)], 10000);
+  EXPECT_GT(reasons[static_cast<int>(DepthInvalid::kLowContrast)], 1000);
+  EXPECT_GT(reasons[static_cast<int>(DepthInvalid::kShadow)], 1000);
+  EXPECT_GT(shadow_saved, 100);
+  EXPECT_LT(a.stats.lateral_rays, b.stats.lateral_rays);
+  EXPECT_LT(a.stats.shadow_rays, b.stats.shadow_rays);
+}
+
+// 8. The 16-bit depth image: millimetres, 0 where invalid; and the time of a frame in a simple
 // scene (wall and box, 2 threads) is reported.
 TEST(StructuredLightCameraTest, DepthImageInMillimetres) {
   scenes::World world = MakeWorld();

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "core/math.h"
@@ -472,6 +473,60 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelInATunnel) 
   EXPECT_LT(r[0].stats.rays, r[1].stats.rays);
 }
 
+// The default tunnel's problem case (docs/thermal.md): a continuous back wall split into tiles of
+// many instances and two materials at one temperature, a rough low-contrast (0.3 K) side wall
+// seen at grazing incidence and a textured floor, all in mist (visibility 20 m), and a warm box
+// for real edges.
+// Corners on different instances or materials at equal radiance need no rays (span rule), nor
+// the low-contrast grazing wall far in the mist (texture bounds scaled by the transmittance).
+// Tolerance as above: each corner-mean pixel is within span + texture overshoot <= NETD/4 of its
+// footprint mean (radiance, x 1.1 below 30 C), each patch pixel within NETD/4 plus the scatter of
+// 16 samples on the texture, plus one ADC step of 10 mK: NETD/2 per pixel, mean <= 2 mK.
+TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelAcrossPartsInMist) {
+  scenes::World world = MakeWorld(kC + 22);
+  const int tile_a = AddMaterial(&world, 0.93, kC + 23),
+            tile_b = AddMaterial(&world, 0.93, kC + 23);
+  uint16_t id = 1;
+  for (int j = -6; j < 6; ++j) {
+    for (int i = -8; i < 8; ++i) {
+      AddBox(&world, Vec3(0.1, 0.5, 0.5), Vec3(12.05, 0.5 * i + 0.25, 0.5 * j + 0.25),
+             (i + j) % 2 ? tile_a : tile_b, id++);
+    }
+  }
+  // The rough wall of the sensor tests turned into a side wall: the plane y = 1.5 from x = 4 to 12.
+  testing::AddRoughWall(&world, 0.0, AddMaterial(&world, 0.93, kC + 23, 0, 0.3), id++);
+  world.statics.back().mesh.Transform(MakeTransform(Vec3(8, 1.5, 0), Vec3(0, 0, 90)));
+  AddBox(&world, Vec3(24, 8, 0.1), Vec3(12, 0, -1.25), AddMaterial(&world, 0.95, kC + 22.5, 0, 0.4),
+         id++);
+  AddBox(&world, Vec3(0.4, 0.5, 1.2), Vec3(6.0, -0.5, -0.6), AddMaterial(&world, 0.9, kC + 28),
+         id++);
+  ParticipatingMedium mist;
+  mist.AddHomogeneous(MediumType::kMist, 20.0);
+  ThermalParameters adaptive = Quiet(), brute = Quiet();
+  brute.sampling = ThermalSampling::kBruteForce;
+  const Rendered a = RenderWorld(world, adaptive, mist), b = RenderWorld(world, brute, mist);
+  double worst = 0, sum = 0;
+  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
+    const double d = std::abs(a.frame.temperature_K.data()[i] - b.frame.temperature_K.data()[i]);
+    worst = std::max(worst, d);
+    sum += d;
+  }
+  std::printf(
+      "parts in mist: adaptive %lld rays (%lld edge, %lld texture pixels of %lld), brute force "
+      "%lld rays; max |dT| %.4f K, mean %.5f K\n",
+      static_cast<long long>(a.stats.rays), static_cast<long long>(a.stats.edge_pixels),
+      static_cast<long long>(a.stats.texture_pixels), static_cast<long long>(a.stats.pixels),
+      static_cast<long long>(b.stats.rays), worst, sum / a.frame.temperature_K.size());
+  EXPECT_LT(worst, 0.5 * adaptive.netd_k);
+  EXPECT_LT(sum / a.frame.temperature_K.size(), 0.002);
+  // The rule before the span rule and the transmittance-scaled bounds supersampled 16.7 k pixels
+  // here (349 k rays); now 0.8 k (188 k rays): the near end of the rough side wall is split into
+  // quarters, which trace their strata only where they need them.
+  EXPECT_LT(a.stats.edge_pixels, a.stats.pixels / 40);
+  EXPECT_GT(a.stats.refined_pixels, 0);
+  EXPECT_LT(a.stats.rays, b.stats.rays / 6);
+}
+
 // 11. Timing of a simple scene (a wall and a box, noise on) on 2 threads, for the record.
 TEST(ThermalCameraTest, SimpleSceneTiming) {
   scenes::World world = MakeWorld(kC + 20);
@@ -536,6 +591,24 @@ TEST(SurfaceTemperatureTest, ModelsAndVariation) {
   EXPECT_NEAR(sum / n, 0.0, 0.05);
   EXPECT_EQ(TemperatureNoise(Vec3(1, 2, 3), 42), TemperatureNoise(Vec3(1, 2, 3), 42));
   EXPECT_NE(TemperatureNoise(Vec3(1, 2, 3), 42), TemperatureNoise(Vec3(1, 2, 3), 43));
+
+  // Each thread keeps the lattice values of its last cell: the noise is bit-identical whatever
+  // the order of evaluation (forward, backward, interleaved with another key, a fresh thread).
+  std::vector<Vec3> points;
+  for (int i = 0; i < 200; ++i) points.emplace_back(0.013 * i, -0.4 + 0.007 * i, 0.002 * (i % 9));
+  std::vector<double> forward, backward(points.size()), fresh;
+  for (const Vec3& p : points) forward.push_back(TemperatureNoise(p, 42));
+  for (std::size_t i = points.size(); i-- > 0;) {
+    TemperatureNoise(points[i] + Vec3(0.3, 0, 0), 43);
+    backward[i] = TemperatureNoise(points[i], 42);
+  }
+  std::thread([&] {
+    for (const Vec3& p : points) fresh.push_back(TemperatureNoise(p, 42));
+  }).join();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(forward[i], backward[i]);
+    EXPECT_EQ(forward[i], fresh[i]);
+  }
 }
 
 // 13. The PNG images and the preset.

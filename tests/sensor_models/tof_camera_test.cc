@@ -498,6 +498,83 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
   }
 }
 
+// Adaptive against brute force on a camera that moves (3 m/s forward, 0.5 m/s sideways, turning
+// at 20 deg/s, as on a vehicle) past a wall, a box, a grazing floor and a box moving across: every
+// bucket sees the scene from elsewhere, so buckets 1-3 predict their corner returns from bucket 0's
+// corners moved rigidly (static world and the moving box alike) and trace only near edges. The
+// tolerance is that of the static test, |d_adaptive - d_brute| <= max(1 mm, sigma_d / 4), and
+// sigma_A / 4 for the amplitude: the corner means and predictions are accepted only when their
+// error bound is a tenth of the pixel's noise (sigma_phi = sigma_d k = sigma_A / A), and brute
+// force itself scatters on slanted faces by slope / (n^2 sqrt 12).
+TEST(ToFCameraTest, MovingCameraMatchesBruteForceWithFewerRays) {
+  scenes::World world = MakeWorld({0.5, 0.3, 0.7});
+  AddWall(&world, 4.0, 0, 1);
+  AddBox(&world, Vec3(0.5, 0.5, 0.5), Vec3(2.5, -0.4, 0.2), 2, 3);  // box in the middle
+  AddBox(&world, Vec3(10, 10, 0.1), Vec3(5, 0, -0.85), 1, 4);       // floor, grazing
+  LinearMotion motion;
+  AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 0.6), Vec3(2.0, 0.6, 0), Vec3(0, -1.5, 0), 1);
+  const auto X_WC = [](const scenes::WorldPose& pose) {
+    const double t = pose.time_s;
+    return MakeTransform(Vec3(3.0 * t, 0.5 * t, 0), Vec3(0, 0, core::DegToRad(20.0) * t)) *
+           CameraAtOrigin();
+  };
+  ToFParameters adaptive = Quiet(0.3);
+  ToFParameters brute = adaptive;
+  brute.sampling = ToFSampling::kBruteForce;
+  auto render = [&](const ToFParameters& p, int threads) {
+    scenes::RayScene scene(world);
+    const ToFCamera cam(p);
+    Rendered r;
+    ToFExposure exposure;
+    exposure.seed = 7;
+    cam.Render(world, &scene, motion, X_WC, exposure, threads, &r.frame, &r.stats);
+    return r;
+  };
+  const Rendered a = render(adaptive, 2);
+  const Rendered b = render(brute, 2);
+  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
+  int compared = 0;
+  double worst = 0, worst_a = 0;
+  for (int v = 0; v < a.frame.height(); ++v) {
+    for (int u = 0; u < a.frame.width(); ++u) {
+      const double A = a.frame.amplitude_e.at(u, v), B = a.frame.offset_e.at(u, v);
+      const double snr = std::sqrt(2.0) * A / std::sqrt(B + 50.0 * 50.0);
+      const double da = a.frame.distance_m.at(u, v), db = b.frame.distance_m.at(u, v);
+      if (std::abs(snr / adaptive.min_snr - 1) < 0.05) continue;
+      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
+      if (!std::isfinite(da)) continue;
+      const double sigma = sigma_k * std::sqrt(B) / A;
+      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
+      worst = std::max(worst, std::abs(da - db) / sigma);
+      // The amplitude too, against its noise sigma_A = sqrt(B + s_r^2) / sqrt2.
+      const double sigma_a = std::sqrt((B + 50.0 * 50.0) / 2);
+      EXPECT_NEAR(A, b.frame.amplitude_e.at(u, v), 0.25 * sigma_a) << u << "," << v;
+      worst_a = std::max(worst_a, std::abs(A - b.frame.amplitude_e.at(u, v)) / sigma_a);
+      ++compared;
+    }
+  }
+  const int corners = 177 * 145;
+  std::printf(
+      "moving camera: adaptive vs brute force worst |dd| = %.3f sigma_d, |dA| = %.3f sigma_A over "
+      "%d pixels, %lld rays, %lld corners predicted, %lld pixel-buckets supersampled\n",
+      worst, worst_a, compared, static_cast<long long>(a.stats.primary_rays),
+      static_cast<long long>(a.stats.predicted_corners),
+      static_cast<long long>(a.stats.edge_pixels));
+  EXPECT_GT(compared, 20000);
+  // Most corners of buckets 1-3 come without a ray: the corner rays (all rays less 16 per
+  // supersampled pixel-bucket) stay under 1.5 corner grids, where re-tracing every bucket traces
+  // four. Supersampled pixels are traced in every bucket (their edges move between buckets).
+  EXPECT_GT(a.stats.predicted_corners, 3 * corners * 8 / 10);
+  EXPECT_LT(a.stats.primary_rays - 16 * a.stats.edge_pixels, 3 * corners / 2);
+  EXPECT_LT(a.stats.primary_rays * 8, b.stats.primary_rays);
+  // Prediction is per corner and the traced lists are fixed: one thread gives the same bytes.
+  const Rendered one = render(adaptive, 1);
+  EXPECT_EQ(std::memcmp(one.frame.distance_m.data(), a.frame.distance_m.data(),
+                        a.frame.distance_m.size() * sizeof(float)),
+            0);
+  EXPECT_EQ(one.stats.rays, a.stats.rays);
+}
+
 // On a rough surface (5 cm facets tilted by up to ~20 deg) the error-bounded rule keeps most
 // pixels smooth (their corners' phase spread is resolved), where a normal test rejected the
 // pixels on facet edges, and the frame still matches brute force within a quarter of sigma_d.
