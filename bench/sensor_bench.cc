@@ -7,7 +7,7 @@
 //
 // Counters:
 //   fps             frames/s of the pipeline (goals: ToF >= 60, thermal >= 60, Kinect >= 15,
-//                   ToF + thermal >= 30)
+//                   ToF + thermal >= 30, ToF + thermal + Kinect >= 10)
 //   ms_per_frame    the same as a time
 //   rays_per_frame  rays the pipeline traced (ToFRenderStats / ThermalRenderStats::rays)
 //   pipeline_rays_per_s, bare_rays_per_s, ratio = pipeline / bare (goal >= 0.5): the bare
@@ -18,6 +18,8 @@
 //   texture_fraction  thermal pixels supersampled without rays on a planar patch
 //   reflection_rays_per_frame  thermal mirror rays of specular low-emissivity surfaces
 //   lamp_rays_per_frame  rays of the lamps' ambient light (pixel-centre and shadow rays)
+//   predicted_corner_fraction  ToF corners of buckets 1-3 predicted from bucket 0 without a ray
+//   refined_fraction  thermal pixels split into quarters by 5 more rays
 //   cost_factor     (local cloud, multipath) frame time over the plain mist frame's, both timed in
 //                   the same iterations.
 // All frames are at kPoseTime_s (the vehicle drives at 3 m/s, so the camera moves: every ToF
@@ -229,6 +231,8 @@ void BM_ToFMist(benchmark::State& state) {
   const double buckets = 4.0 * frame.width() * frame.height();
   state.counters["edge_fraction"] = static_cast<double>(first.edge_pixels) / buckets;
   state.counters["lamp_rays_per_frame"] = static_cast<double>(first.lamp_rays);
+  state.counters["predicted_corner_fraction"] = static_cast<double>(first.predicted_corners) /
+                                                (3.0 * (frame.width() + 1) * (frame.height() + 1));
 }
 BENCHMARK(BM_ToFMist)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
@@ -241,6 +245,8 @@ void BM_ThermalVsBareEmbree(benchmark::State& state) {
       static_cast<double>(first.edge_pixels) / static_cast<double>(first.pixels);
   state.counters["texture_fraction"] =
       static_cast<double>(first.texture_pixels) / static_cast<double>(first.pixels);
+  state.counters["refined_fraction"] =
+      static_cast<double>(first.refined_pixels) / static_cast<double>(first.pixels);
   state.counters["reflection_rays_per_frame"] = static_cast<double>(first.reflection_rays);
 }
 BENCHMARK(BM_ThermalVsBareEmbree)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
@@ -302,6 +308,25 @@ void BM_ToFPlusThermal(benchmark::State& state) {
   state.counters["rays_per_frame"] = rays_total / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_ToFPlusThermal)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// The default rig's three sensors, one frame each (DESIGN.md goal with the Kinect: >= 10 fps).
+void BM_ToFThermalKinect(benchmark::State& state) {
+  Fixture& f = GetFixture();
+  core::ToFFrame tof;
+  core::ThermalFrame thermal;
+  core::StructuredLightFrame kinect;
+  double rays_total = 0;
+  int64_t i = 0;
+  for (auto _ : state) {
+    rays_total += static_cast<double>(RenderToF(*f.tof_mist, i, &tof).rays);
+    rays_total += static_cast<double>(RenderThermal(i, &thermal).rays);
+    rays_total += static_cast<double>(RenderKinect(i, &kinect).rays);
+    ++i;
+  }
+  state.counters["fps"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays_per_frame"] = rays_total / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ToFThermalKinect)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 }  // namespace
 }  // namespace tofir

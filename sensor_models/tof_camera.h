@@ -170,7 +170,8 @@ struct ToFPngImages {
 };
 ToFPngImages ToFFrameToPngImages(const core::ToFFrame& frame);
 
-// ASCII PLY of the valid points (camera frame, m) with their amplitude (e-) as a float property.
+// Binary little-endian PLY of the valid points (camera frame, m) with their amplitude (e-) as a
+// float property, in image row order.
 void WritePointCloudPly(const core::ToFFrame& frame, std::ostream& out);
 
 }  // namespace tofir::sensors

@@ -673,7 +673,26 @@ TEST(ToFCameraTest, PngImagesAndPointCloud) {
   for (int k = 0; k < 4; ++k) EXPECT_GT(png.bucket[k].at(88, 72), 0);
   std::ostringstream ply;
   WritePointCloudPly(r.frame, ply);
-  EXPECT_NE(ply.str().find("element vertex 25344"), std::string::npos);
+  const std::string file = ply.str();
+  EXPECT_EQ(file.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_NE(file.find("element vertex 25344"), std::string::npos);
+  // The body: 25344 points of four little-endian floats, in image row order.
+  const std::string end = "end_header\n";
+  const std::size_t body = file.find(end) + end.size();
+  ASSERT_EQ(file.size() - body, 25344u * 16);
+  auto float_at = [&](std::size_t point, int field) {
+    uint32_t bits = 0;
+    for (int b = 0; b < 4; ++b) {
+      bits |= static_cast<uint32_t>(static_cast<uint8_t>(file[body + 16 * point + 4 * field + b]))
+              << (8 * b);
+    }
+    float f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+  };
+  const std::size_t p = 72 * 176 + 88;
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(float_at(p, c), r.frame.points_C.at(88, 72, c));
+  EXPECT_EQ(float_at(p, 3), r.frame.amplitude_e.at(88, 72));
   // Points lie on the wall: z = 2 in the camera frame.
   EXPECT_NEAR(r.frame.points_C.at(10, 10, 2), 2.0, 1e-3);
 }
