@@ -51,6 +51,9 @@ constexpr float kCornerTime = 0.5f;
 constexpr double kSnrHalf = 10.0;
 // Relative accuracy of the local-medium backscatter quadrature (of its dc part).
 constexpr double kBackscatterTol = 1e-5;
+// Footprints of at most this many rays keep their directions and LED intensities for the frame's
+// later buckets (n_pix x this x 32 bytes per rendering thread: 13 MB for the SR4000).
+constexpr int kCachedFootprintRays = 16;
 // Lamps adding less irradiance than this (0.2 % of the default uniform ambient) get no shadow ray.
 constexpr double kLampCutoff_w_m2 = 1e-5;
 
@@ -82,13 +85,14 @@ struct Corner {
   core::Vec3f n_W = core::Vec3f::Zero();
   Vec3 p_S = Vec3::Zero(), n_S = Vec3::Zero();  // hit point and normal in the part's frame
   double r = 0;
-  cd surface = 0;  // the surface's share of light.z
+  cd surface = 0;          // the surface's share of light.z
+  double surface_abs = 0;  // |surface|
   Light light;
 };
 
 // The camera over one bucket's integration: X_b at ray time 0, X_e at 1, rotation by slerp and
-// translation linearly between them (as Embree moves the actors). The quaternions are taken once
-// per bucket rather than per ray.
+// translation linearly between them (as Embree moves the actors). The quaternions, and the pose at
+// kCornerTime with its inverse, are taken once per bucket rather than per ray.
 class BucketMotion {
  public:
   BucketMotion() = default;
@@ -97,9 +101,13 @@ class BucketMotion {
         X_e_(X_e),
         still_(X_b.isApprox(X_e, 0)),
         q_b_(X_b.linear()),
-        q_e_(X_e.linear()) {}
+        q_e_(X_e.linear()),
+        X_corner_(At(kCornerTime)),
+        X_corner_inv_(X_corner_.inverse()) {}
 
   const Transform& begin() const { return X_b_; }
+  const Transform& AtCornerTime() const { return X_corner_; }
+  const Transform& InverseAtCornerTime() const { return X_corner_inv_; }
   Transform At(double t) const {
     if (t <= 0 || still_) return X_b_;
     if (t >= 1) return X_e_;
@@ -113,6 +121,7 @@ class BucketMotion {
   Transform X_b_ = Transform::Identity(), X_e_ = Transform::Identity();
   bool still_ = true;
   Eigen::Quaterniond q_b_ = Eigen::Quaterniond::Identity(), q_e_ = Eigen::Quaterniond::Identity();
+  Transform X_corner_ = Transform::Identity(), X_corner_inv_ = Transform::Identity().inverse();
 };
 
 // core::HashKey of keys sharing a fixed prefix (seed, stream, frame, sensor): HashKey folds the
@@ -269,6 +278,16 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
           params_.intrinsics.RayDirection(core::Vec2(u, v));
     }
   }
+  corner_led_w_sr_.resize(corner_dir_C_.size());
+  for (std::size_t c = 0; c < corner_dir_C_.size(); ++c) {
+    corner_led_w_sr_[c] = LedIntensity_w_sr(corner_dir_C_[c].z());
+  }
+  const double e_per_radiance = ElectronsPerRadiance();
+  pixel_electrons_.resize(centre_dir_C_.size());
+  for (std::size_t p = 0; p < centre_dir_C_.size(); ++p) {
+    const double c2 = centre_dir_C_[p].z() * centre_dir_C_[p].z();
+    pixel_electrons_[p] = e_per_radiance * c2 * c2;  // natural vignetting, cos^4
+  }
 }
 
 double ToFBucketOffset_s(const ToFParameters& params, int k) {
@@ -317,8 +336,9 @@ struct FrameRenderer {
   FrameRenderer(const ToFCamera& cam_, const ParticipatingMedium& medium_,
                 const scenes::World& world_, const scenes::RayScene& scene_,
                 const std::vector<core::Vec3>& corner_dir_C_,
-                const std::vector<core::Vec3>& centre_dir_C_, const ToFExposure& exposure_,
-                int threads_)
+                const std::vector<core::Vec3>& centre_dir_C_,
+                const std::vector<double>& corner_led_w_sr_, const std::vector<double>& electrons_,
+                const ToFExposure& exposure_, int threads_)
       : cam(cam_),
         P(cam_.params()),
         medium(medium_),
@@ -326,6 +346,8 @@ struct FrameRenderer {
         scene(scene_),
         corner_dir_C(corner_dir_C_),
         centre_dir_C(centre_dir_C_),
+        corner_led_w_sr(corner_led_w_sr_),
+        electrons(electrons_),
         exposure(exposure_),
         threads(threads_),
         W(cam_.params().intrinsics.width),
@@ -338,12 +360,6 @@ struct FrameRenderer {
     for (const scenes::Actor& a : world.actors) {
       part_offset.push_back(parts_before);
       parts_before += static_cast<int>(a.parts.size());
-    }
-    const double e_per_radiance = cam.ElectronsPerRadiance();
-    electrons.resize(centre_dir_C.size());
-    for (std::size_t p = 0; p < centre_dir_C.size(); ++p) {
-      const double c2 = centre_dir_C[p].z() * centre_dir_C[p].z();
-      electrons[p] = e_per_radiance * c2 * c2;  // natural vignetting, cos^4
     }
     const uint64_t frame = static_cast<uint64_t>(exposure.frame_index);
     samples_key = KeyPrefix({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
@@ -362,18 +378,24 @@ struct FrameRenderer {
   const scenes::RayScene& scene;
   const std::vector<core::Vec3>& corner_dir_C;
   const std::vector<core::Vec3>& centre_dir_C;
+  const std::vector<double>& corner_led_w_sr;  // [corner]: LED intensity towards it
+  const std::vector<double>& electrons;        // [pixel]: electrons per bucket per unit radiance
   ToFExposure exposure;
   int threads = 1;
   int W = 0, H = 0;
   double k_w = 0;                    // 4 pi f / c
   std::vector<double> reflectance;   // [material]
   std::vector<int> part_offset;      // [actor]: global index of its first part
-  std::vector<double> electrons;     // [pixel]: electrons per bucket per unit radiance
   BucketMotion camera;               // this bucket's
   std::vector<BucketMotion> parts;   // this bucket's, [global part index]
   KeyPrefix samples_key, noise_key;  // kPixelSamples and kSensorNoise keys of this frame
   mutable std::atomic<int64_t> primary{0}, edges{0}, predicted{0};
   std::vector<scenes::Ray>* ray_log = nullptr;  // ToFRenderStats::ray_log
+  // Footprint directions (camera frame) and LED intensities [pixel x spp], the same in every
+  // bucket: set by a pixel's first Footprint of the frame (footprint_ready), when cached.
+  Vec3* footprint_dir = nullptr;
+  double* footprint_led = nullptr;
+  uint8_t* footprint_ready = nullptr;  // [pixel]
   mutable std::mutex log_mutex;
 
   void Log(const scenes::Ray* rays, int count) const {
@@ -407,7 +429,10 @@ struct FrameRenderer {
   }
 
   scenes::Ray MakeRay(const Vec3& dir_C, float time) const {
-    const Transform X = camera.At(time);
+    return MakeRay(camera.At(time), dir_C, time);
+  }
+  // The ray along dir_C from camera pose X, at ray time `time`.
+  scenes::Ray MakeRay(const Transform& X, const Vec3& dir_C, float time) const {
     scenes::Ray r;
     r.origin_W = X.translation().cast<float>();
     r.direction_W = (X.linear() * dir_C).normalized().cast<float>();
@@ -417,14 +442,13 @@ struct FrameRenderer {
     return r;
   }
 
-  // The light one ray brings back: Lambertian return rho cos / (pi r^2) I xi T^2 with phase k r,
-  // the medium's backscatter along the ray (unless `backscatter` is false: the caller adds it),
-  // and the ambient light the surface reflects.
-  Light Shade(const scenes::Ray& ray, const Vec3& dir_C, const scenes::RayHit& h,
+  // The light one ray brings back (`intensity`: the LED's towards the ray): Lambertian return rho
+  // cos / (pi r^2) I xi T^2 with phase k r, the medium's backscatter along the ray (unless
+  // `backscatter` is false: the caller adds it), and the ambient light the surface reflects.
+  Light Shade(const scenes::Ray& ray, double intensity, const scenes::RayHit& h,
               bool backscatter = true, cd* surface = nullptr) const {
     Light s;
     if (surface != nullptr) *surface = 0;
-    const double intensity = cam.LedIntensity_w_sr(dir_C.z());
     const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
     const double end = h.Hit() ? h.distance_m : P.max_range_m;
     if (backscatter && !medium.empty()) {
@@ -451,17 +475,20 @@ struct FrameRenderer {
     return s;
   }
 
-  // Traces rays[0..count) in batches of kPacket and shades them, summing into *sum. With `ends`,
-  // the backscatter is left out and ends[i] receives the range ray i's backscatter runs to.
-  void TraceAndShade(const scenes::Ray* rays, const Vec3* dirs_C, int count, Light* sum,
-                     double* ends = nullptr) const {
+  // Traces the rays along dirs_C[0..count) at ray times times[0..count) in batches of kPacket
+  // and shades them (intensity: the LED's towards each), summing into *sum. With `ends`, the
+  // backscatter is left out and ends[i] receives the range ray i's backscatter runs to.
+  void TraceAndShade(const Vec3* dirs_C, const float* times, const double* intensity, int count,
+                     Light* sum, double* ends = nullptr) const {
+    scenes::Ray rays[kPacket];
     scenes::RayHit hits[kPacket];
     for (int b = 0; b < count; b += kPacket) {
       const int c = std::min(kPacket, count - b);
-      Trace(rays + b, c, hits);
-      Log(rays + b, c);
+      for (int i = 0; i < c; ++i) rays[i] = MakeRay(dirs_C[b + i], times[b + i]);
+      Trace(rays, c, hits);
+      Log(rays, c);
       for (int i = 0; i < c; ++i) {
-        *sum += Shade(rays[b + i], dirs_C[b + i], hits[i], ends == nullptr);
+        *sum += Shade(rays[i], intensity[b + i], hits[i], ends == nullptr);
         if (ends != nullptr) ends[b + i] = hits[i].Hit() ? hits[i].distance_m : P.max_range_m;
       }
     }
@@ -473,24 +500,30 @@ struct FrameRenderer {
     const int spp = P.samples_per_pixel;
     const int n = static_cast<int>(std::lround(std::sqrt(spp)));
     const int u = p % W, v = p / W;
-    scenes::Ray rays[256];
-    Vec3 dirs[256];
+    Vec3 own_dirs[256];
+    double own_intensity[256];
+    const bool cached = footprint_ready != nullptr;
+    Vec3* dirs = cached ? footprint_dir + static_cast<std::size_t>(p) * spp : own_dirs;
+    double* intensity = cached ? footprint_led + static_cast<std::size_t>(p) * spp : own_intensity;
+    if (!cached || !footprint_ready[p]) {
+      for (int j = 0; j < spp; ++j) {
+        dirs[j] = centre_dir_C[p];
+        if (spp > 1) {
+          const int sx = j % n, sy = j / n;
+          dirs[j] = P.intrinsics.RayDirection(core::Vec2(u - 0.5 + (sx + Uniform(p, j, 0)) / n,
+                                                         v - 0.5 + (sy + Uniform(p, j, 1)) / n));
+        }
+        intensity[j] = cam.LedIntensity_w_sr(dirs[j].z());
+      }
+      if (cached) footprint_ready[p] = 1;
+    }
     int perm[256];
     for (int j = 0; j < spp; ++j) perm[j] = j;
     core::Rng rng(Key(static_cast<uint64_t>(core::Stream::kPixelSamples), p, 0, 100 + bucket));
     for (int j = spp - 1; j > 0; --j) std::swap(perm[j], perm[rng.Below(j + 1)]);
+    float times[256];
     for (int j = 0; j < spp; ++j) {
-      core::Vec2 px(u, v);
-      if (spp > 1) {
-        const int sx = j % n, sy = j / n;
-        px = core::Vec2(u - 0.5 + (sx + Uniform(p, j, 0)) / n,
-                        v - 0.5 + (sy + Uniform(p, j, 1)) / n);
-        dirs[j] = P.intrinsics.RayDirection(px);
-      } else {
-        dirs[j] = centre_dir_C[p];
-      }
-      const float time = static_cast<float>((perm[j] + Uniform(p, j, 2 + bucket)) / spp);
-      rays[j] = MakeRay(dirs[j], time);
+      times[j] = static_cast<float>((perm[j] + Uniform(p, j, 2 + bucket)) / spp);
     }
     Light sum;
     // Local media: the footprint rays share one backscatter quadrature along the pixel-centre
@@ -498,20 +531,18 @@ struct FrameRenderer {
     // 4 mrad for the SR4000, against clouds of decimetres). Homogeneous media use the table.
     const bool shared = spp > 1 && !medium.empty() && !cam.backscatter_table().valid();
     double ends[256];
-    TraceAndShade(rays, dirs, spp, &sum, shared ? ends : nullptr);
+    TraceAndShade(dirs, times, intensity, spp, &sum, shared ? ends : nullptr);
     if (shared) {
       Backscatter bs[256];
-      const scenes::Ray c = MakeRay(centre_dir_C[p], 0.5f);
+      const scenes::Ray c = MakeRay(camera.AtCornerTime(), centre_dir_C[p], kCornerTime);
       medium.BackscatterQuadratureToRanges(c.origin_W.cast<double>(), c.direction_W.cast<double>(),
                                            ends, spp, k_w, P.led_overlap_distance_m,
                                            kBackscatterTol, bs);
       for (int j = 0; j < spp; ++j) {
-        const double intensity = cam.LedIntensity_w_sr(dirs[j].z());
-        sum.n += intensity * bs[j].dc;
-        sum.z += intensity * bs[j].phasor;
+        sum.n += intensity[j] * bs[j].dc;
+        sum.z += intensity[j] * bs[j].phasor;
       }
     }
-    primary += spp;
     return sum * (1.0 / spp);
   }
 
@@ -519,19 +550,31 @@ struct FrameRenderer {
   // mid-time is the bucket's mean range (a random time per corner scattered the mean of four
   // corners by a quarter of the within-bucket range change); edges that sweep over a pixel within
   // the bucket are caught by Render's sweep test.
-  scenes::Ray CornerRay(int c) const { return MakeRay(corner_dir_C[c], kCornerTime); }
+  scenes::Ray CornerRay(int c) const {
+    return MakeRay(camera.AtCornerTime(), corner_dir_C[c], kCornerTime);
+  }
 
   // The pose of the rigid part a corner hit at ray time t of this bucket (statics: identity).
   Transform PartAt(int part, float time) const {
     return part < 0 ? Transform::Identity() : parts[part].At(time);
   }
+  // The same at kCornerTime, and its inverse, from the bucket's cache.
+  const Transform& PartAtCornerTime(int part) const {
+    return part < 0 ? identity : parts[part].AtCornerTime();
+  }
+  const Transform& PartInverseAtCornerTime(int part) const {
+    return part < 0 ? identity_inverse : parts[part].InverseAtCornerTime();
+  }
+  const Transform identity = Transform::Identity();
+  const Transform identity_inverse = Transform::Identity().inverse();
 
   // The global part index of a hit (-1: static geometry).
   int PartOf(const scenes::RayHit& h) const {
     return h.actor < 0 ? -1 : part_offset[h.actor] + h.part;
   }
 
-  // Shades a corner from its ray and hit on `part`, and records where it hit in the part's frame.
+  // Shades a corner from its ray (CornerRay: at kCornerTime) and hit on `part`, and records where
+  // it hit in the part's frame.
   void SetCorner(int c, const scenes::Ray& ray, const scenes::RayHit& h, int part,
                  Corner* out) const {
     out->hit = h.Hit();
@@ -544,11 +587,12 @@ struct FrameRenderer {
     out->p_W = Vec3::Zero();
     if (out->hit) {
       out->p_W = ray.origin_W.cast<double>() + static_cast<double>(h.distance_m) * out->d_W;
-      const Transform X_SW = PartAt(out->part, ray.time).inverse();
+      const Transform& X_SW = PartInverseAtCornerTime(out->part);
       out->p_S = X_SW * out->p_W;
       out->n_S = X_SW.linear() * h.normal_W.cast<double>();
     }
-    out->light = Shade(ray, corner_dir_C[c], h, true, &out->surface);
+    out->light = Shade(ray, corner_led_w_sr[c], h, true, &out->surface);
+    out->surface_abs = std::abs(out->surface);
   }
 
   // Traces the corners listed, 16 consecutive entries per batch.
@@ -568,15 +612,15 @@ struct FrameRenderer {
           SetCorner(list[first + i], rays[i], hits[i], PartOf(hits[i]),
                     &(*corners)[list[first + i]]);
         }
-        primary += count;
       }
     });
+    primary += static_cast<int64_t>(list.size());
   }
 
-  // The phase noise sigma_phi = sqrt(B + s_r^2) / (sqrt2 A) of pixel p with light l (ambient of
-  // the lamps not included: they only add noise).
-  double PhaseSigma(int p, const Light& l) const {
-    const double A = electrons[p] * 0.5 * P.demodulation_contrast * std::abs(l.z);
+  // The phase noise sigma_phi = sqrt(B + s_r^2) / (sqrt2 A) of pixel p with light l, abs_z = |l.z|
+  // (ambient of the lamps not included: they only add noise).
+  double PhaseSigma(int p, const Light& l, double abs_z) const {
+    const double A = electrons[p] * 0.5 * P.demodulation_contrast * abs_z;
     const double B = electrons[p] * 0.5 * (l.n + l.amb);
     if (!(A > 0)) return std::numeric_limits<double>::infinity();
     return std::sqrt(B + P.read_noise_e * P.read_noise_e) / (std::sqrt(2.0) * A);
@@ -607,15 +651,15 @@ struct FrameRenderer {
     }
     if (all_miss) return true;  // the backscatter alone, a smooth function of the range limit
     const double z = std::abs(mean.z);
-    const double budget = kNoiseFraction * PhaseSigma(p, mean);
+    const double budget = kNoiseFraction * PhaseSigma(p, mean, z);
     if (!(z > 0)) return false;
     if (same) {
-      double lo = c[0]->r, hi = lo, w_lo = std::abs(c[0]->surface), w_hi = w_lo;
+      double lo = c[0]->r, hi = lo, w_lo = c[0]->surface_abs, w_hi = w_lo;
       cd s = 0;
       for (int i = 0; i < 4; ++i) {
         lo = std::min(lo, c[i]->r);
         hi = std::max(hi, c[i]->r);
-        const double w = std::abs(c[i]->surface);
+        const double w = c[i]->surface_abs;
         w_lo = std::min(w_lo, w);
         w_hi = std::max(w_hi, w);
         s += 0.25 * c[i]->surface;
@@ -653,8 +697,8 @@ struct FrameRenderer {
   bool Flow(const Corner& c0, int c, core::Vec2* flow) const {
     *flow = core::Vec2::Zero();
     if (!c0.hit) return true;
-    const Vec3 p_W = PartAt(c0.part, kCornerTime) * c0.p_S;
-    const Transform X = camera.At(kCornerTime);
+    const Vec3 p_W = PartAtCornerTime(c0.part) * c0.p_S;
+    const Transform& X = camera.AtCornerTime();
     const Vec3 p_C = X.linear().transpose() * (p_W - X.translation());
     core::Vec2 px;
     if (p_C.z() <= 0 || !P.intrinsics.Project(p_C, &px)) return false;
@@ -677,25 +721,24 @@ struct FrameRenderer {
     return (px[1] - px[0]).norm();
   }
 
-  // Predicts corner c's return in this bucket from bucket 0's corners c0: its ray meets one of
-  // the two triangles of a bucket-0 pixel around the corner's flow source that was one
-  // continuous surface away from any occlusion change (`usable`), moved rigidly to the ray's
-  // time; a miss stays a miss. False: not predictable (the caller traces it).
-  bool Predict(const std::vector<Corner>& c0, const std::vector<uint8_t>& usable, int c,
-               Corner* out) const {
+  // Predicts corner c's return in this bucket from bucket 0's corners c0 and its `flow` (Flow,
+  // which returned true): its ray meets one of the two triangles of a bucket-0 pixel around the
+  // corner's flow source that was one continuous surface away from any occlusion change
+  // (`usable`), moved rigidly to the ray's time; a miss stays a miss. False: not predictable (the
+  // caller traces it).
+  bool Predict(const std::vector<Corner>& c0, const std::vector<uint8_t>& usable,
+               const core::Vec2& flow, int c, Corner* out) const {
     const scenes::Ray ray = CornerRay(c);
     scenes::RayHit h;
     if (!c0[c].hit) {
       SetCorner(c, ray, h, -1, out);
       return true;
     }
-    core::Vec2 flow;
-    if (!Flow(c0[c], c, &flow)) return false;
     const core::Vec2 source = core::Vec2(c % (W + 1), c / (W + 1)) - flow;
     const int qu = static_cast<int>(std::floor(source.x())),
               qv = static_cast<int>(std::floor(source.y()));
     const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
-    const Transform X = PartAt(c0[c].part, ray.time);
+    const Transform& X = PartAtCornerTime(c0[c].part);
     static constexpr int kOrder[9][2] = {{0, 0},   {-1, 0}, {1, 0},  {0, -1}, {0, 1},
                                          {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
     for (const auto& step : kOrder) {
@@ -728,7 +771,6 @@ struct FrameRenderer {
         h.material = n.material;
         h.instance_id = n.instance;
         SetCorner(c, ray, h, c0[c].part, out);
-        ++predicted;
         return true;
       }
     }
@@ -943,12 +985,20 @@ struct FrameRenderer {
   mutable std::atomic<int64_t> lamp_count{0};
 };
 
-// Per-thread frame buffers (~6 MB for the SR4000), kept between frames: allocating them afresh
-// costs page faults on every frame.
+// Per-thread frame buffers (~7 MB for the SR4000), kept between frames: allocating them afresh
+// costs page faults on every frame. Render describes each.
 struct FrameBuffers {
   std::vector<Light> light[4];   // [bucket]: H x W
   std::vector<Corner> corners0;  // (H + 1) x (W + 1), bucket 0's
   std::vector<Corner> corners;   // (H + 1) x (W + 1), a later bucket's
+  std::vector<uint8_t> dynamic, patch, smooth, demote, usable;  // H x W
+  std::vector<double> lamp_amb, sweep, noise_bound;             // H x W
+  std::vector<uint8_t> need, flow_ok, trace;                    // (H + 1) x (W + 1)
+  std::vector<core::Vec2> flow;                                 // (H + 1) x (W + 1)
+  std::vector<int> traced, sampled, tiled;                      // pixel or corner lists
+  std::vector<Vec3> footprint_dir;                              // FrameRenderer's
+  std::vector<double> footprint_led;
+  std::vector<uint8_t> footprint_ready;
 };
 FrameBuffers& ThreadFrameBuffers() {
   static thread_local FrameBuffers buffers;
@@ -963,7 +1013,8 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                        ToFRenderStats* stats) const {
   const int W = params_.intrinsics.width, H = params_.intrinsics.height;
   const int n_pix = W * H;
-  FrameRenderer R(*this, medium_, world, *scene, corner_dir_C_, centre_dir_C_, exposure, threads);
+  FrameRenderer R(*this, medium_, world, *scene, corner_dir_C_, centre_dir_C_, corner_led_w_sr_,
+                  pixel_electrons_, exposure, threads);
   if (stats != nullptr) R.ray_log = stats->ray_log;
 
   // Poses and camera at the ends of each bucket's integration.
@@ -998,7 +1049,9 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   // lens distortion. Everything is dynamic when the camera moves (buckets 1-3 then predict what
   // they can from bucket 0's corners).
   const bool adaptive = params_.sampling == ToFSampling::kAdaptive;
-  std::vector<uint8_t> dynamic(n_pix, camera_static ? 0 : 1);
+  FrameBuffers& buffers = ThreadFrameBuffers();
+  std::vector<uint8_t>& dynamic = buffers.dynamic;
+  dynamic.assign(n_pix, camera_static ? 0 : 1);
   if (adaptive && camera_static) {
     for (std::size_t a = 0; a < world.actors.size(); ++a) {
       scenes::Bounds box;
@@ -1056,9 +1109,17 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   // Light per bucket and pixel (radiance units, mean over the footprint), and the footprint
   // corners of bucket 0 and of the current bucket, in buffers this thread reuses from frame to
   // frame.
-  FrameBuffers& buffers = ThreadFrameBuffers();
-  std::vector<Light>* light = buffers.light;
-  for (std::vector<Light>& l : buffers.light) l.assign(n_pix, Light{});
+  if (params_.samples_per_pixel <= kCachedFootprintRays) {
+    const std::size_t rays = static_cast<std::size_t>(n_pix) * params_.samples_per_pixel;
+    buffers.footprint_dir.resize(rays);
+    buffers.footprint_led.resize(rays);
+    buffers.footprint_ready.assign(n_pix, 0);
+    R.footprint_dir = buffers.footprint_dir.data();
+    R.footprint_led = buffers.footprint_led.data();
+    R.footprint_ready = buffers.footprint_ready.data();
+  }
+  std::vector<Light>* light = buffers.light;  // every pixel is written in every bucket
+  for (std::vector<Light>& l : buffers.light) l.resize(n_pix);
   const int CW = W + 1, CH = H + 1, n_corners = CW * CH;
   std::vector<Corner>& corners0 = buffers.corners0;
   std::vector<Corner>& corners = buffers.corners;
@@ -1067,12 +1128,15 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   int64_t dynamic_count = 0;
   for (uint8_t d : dynamic) dynamic_count += d;
   // Bucket 0's pixels that are one continuous surface of one rigid part (Smooth's `patch`).
-  std::vector<uint8_t> patch(n_pix, 0);
-  std::vector<double> lamp_amb(n_pix, 0);  // the lamps' share of `amb`, all buckets
+  std::vector<uint8_t>& patch = buffers.patch;
+  patch.assign(n_pix, 0);
+  std::vector<double>& lamp_amb = buffers.lamp_amb;  // the lamps' share of `amb`, all buckets
+  lamp_amb.assign(n_pix, 0);
   // The marked corners in 4 x 4 tiles, tile after tile, so that TraceCorners' batches are
   // compact.
-  auto tile_order = [&](const std::vector<uint8_t>& mark) {
-    std::vector<int> list;
+  auto tile_order = [&](const std::vector<uint8_t>& mark) -> const std::vector<int>& {
+    std::vector<int>& list = buffers.tiled;
+    list.clear();
     for (int ty = 0; ty < CH; ty += 4) {
       for (int tx = 0; tx < CW; tx += 4) {
         for (int j = ty; j < std::min(CH, ty + 4); ++j) {
@@ -1095,7 +1159,8 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       }
     }
     // The pixels traced in this bucket; the others keep bucket 0's light (static).
-    std::vector<int> traced;
+    std::vector<int>& traced = buffers.traced;
+    traced.clear();
     if (k == 0 || !adaptive) {
       traced.resize(n_pix);
       for (int p = 0; p < n_pix; ++p) traced[p] = p;
@@ -1117,9 +1182,11 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                             light[k][traced[i]] = R.Footprint(traced[i], k);
                           }
                         });
+      R.primary += static_cast<int64_t>(traced.size()) * params_.samples_per_pixel;
     } else {
       // The corners of the pixels to trace.
-      std::vector<uint8_t> need(n_corners, 0);
+      std::vector<uint8_t>& need = buffers.need;
+      need.assign(n_corners, 0);
       for (int p : traced) {
         const int u = p % W, v = p / W;
         need[v * CW + u] = need[v * CW + u + 1] = need[(v + 1) * CW + u] =
@@ -1130,8 +1197,10 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         R.TraceCorners(tile_order(need), &corners0);
       } else {
         // Later buckets: the flow of each corner's bucket-0 hit, px.
-        std::vector<core::Vec2> flow(n_corners, core::Vec2::Zero());
-        std::vector<uint8_t> flow_ok(n_corners, 1);
+        std::vector<core::Vec2>& flow = buffers.flow;
+        flow.assign(n_corners, core::Vec2::Zero());
+        std::vector<uint8_t>& flow_ok = buffers.flow_ok;
+        flow_ok.assign(n_corners, 1);
         core::ParallelFor(n_corners, 1024, threads, [&](int64_t b, int64_t e) {
           for (int64_t c = b; c < e; ++c) {
             if (need[c]) flow_ok[c] = R.Flow(corners0[c], static_cast<int>(c), &flow[c]);
@@ -1141,7 +1210,8 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         // the flow of the nearer side relative to the farther one: the pixels within that
         // relative flow (+ kReuseMargin_px) of such a pixel are not used for prediction (the
         // flow of a miss is unknown: the hits' own flow then).
-        std::vector<uint8_t> usable = patch;
+        std::vector<uint8_t>& usable = buffers.usable;
+        usable = patch;
         for (int p = 0; p < n_pix; ++p) {
           if (patch[p]) continue;
           const int u = p % W, v = p / W;
@@ -1170,22 +1240,34 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         }
         // Predict the corners off the border band (objects entering the view from outside are
         // unknown to bucket 0); what cannot be predicted is traced.
-        std::vector<uint8_t> trace(n_corners, 0);
+        std::vector<uint8_t>& trace = buffers.trace;
+        trace.assign(n_corners, 0);
         core::ParallelFor(n_corners, 256, threads, [&](int64_t b, int64_t e) {
+          int64_t predicted_hits = 0;
           for (int64_t c = b; c < e; ++c) {
             if (!need[c]) continue;
             const int i = static_cast<int>(c % CW), j = static_cast<int>(c / CW);
             const bool border = std::min({i, j, W - i, H - j}) < kBorderBand_px;
-            if (border || !R.Predict(corners0, usable, static_cast<int>(c), &corners[c])) {
+            if (border || !flow_ok[c] ||
+                !R.Predict(corners0, usable, flow[c], static_cast<int>(c), &corners[c])) {
               trace[c] = 1;
+            } else if (corners0[c].hit) {
+              ++predicted_hits;
             }
           }
+          R.predicted += predicted_hits;
         });
         R.TraceCorners(tile_order(trace), &corners);
       }
       // Smooth pixels take the mean of their corners; the others are supersampled.
-      std::vector<uint8_t> smooth(n_pix, 1);
-      std::vector<double> sweep(n_pix, 0);  // of the supersampled pixels' corners, px
+      std::vector<uint8_t>& smooth = buffers.smooth;
+      smooth.assign(n_pix, 1);
+      std::vector<double>& sweep = buffers.sweep;  // of the supersampled pixels' corners, px
+      sweep.assign(n_pix, 0);
+      // Of the smooth pixels when something moves: kNoiseFraction sigma_phi |Z|, what the sweep
+      // test below compares with.
+      std::vector<double>& noise_bound = buffers.noise_bound;
+      noise_bound.resize(n_pix);
       core::ParallelFor(
           static_cast<int64_t>(traced.size()), 64, threads, [&](int64_t b, int64_t e) {
             for (int64_t i = b; i < e; ++i) {
@@ -1202,6 +1284,10 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
               Light sum;
               for (const Corner* x : c) sum += x->light;
               light[k][p] = sum * 0.25;
+              if (smooth[p] && !motion_static[k]) {
+                const double z = std::abs(light[k][p].z);
+                noise_bound[p] = kNoiseFraction * R.PhaseSigma(p, light[k][p], z) * z;
+              }
             }
           });
       // Within the bucket an edge moves by +-sweep/2 about where the mid-bucket corners saw it
@@ -1209,7 +1295,8 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       // not see it: a smooth pixel within sweep/2 is supersampled unless the edge's time-averaged
       // share of its area (<= integral over t in [1/2, 1] of sweep (t - 1/2) = sweep / 8) times
       // the spread of the edge's phasors from the pixel's mean stays within the noise bound.
-      std::vector<uint8_t> demote(n_pix, 0);
+      std::vector<uint8_t>& demote = buffers.demote;
+      demote.assign(n_pix, 0);
       if (!motion_static[k]) {
         for (int p : traced) {
           if (smooth[p]) continue;
@@ -1225,15 +1312,15 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
               double spread = 0;
               for (int a : q)
                 spread = std::max(spread, std::abs(bucket_corners[a].light.z - mean.z));
-              if (std::min(1.0, sweep[p] / 8) * spread >
-                  kNoiseFraction * R.PhaseSigma(n, mean) * std::abs(mean.z)) {
+              if (std::min(1.0, sweep[p] / 8) * spread > noise_bound[n]) {
                 demote[n] = 1;
               }
             }
           }
         }
       }
-      std::vector<int> sampled;
+      std::vector<int>& sampled = buffers.sampled;
+      sampled.clear();
       for (int p : traced) {
         if (!smooth[p] || demote[p]) sampled.push_back(p);
       }
@@ -1244,6 +1331,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                           }
                         });
       R.edges += static_cast<int64_t>(sampled.size());
+      R.primary += static_cast<int64_t>(sampled.size()) * params_.samples_per_pixel;
     }
     if (params_.multipath) {
       core::ParallelFor(static_cast<int64_t>(traced.size()), 64, threads,
@@ -1292,7 +1380,6 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   const double gain = params_.full_well_e / dn_max;
   out->conversion_gain_e_per_dn = gain;
 
-  const double e_per_radiance = ElectronsPerRadiance();
   const double cd_half = 0.5 * params_.demodulation_contrast;
   const double read_var = params_.read_noise_e * params_.read_noise_e;
   const double range_per_rad =
@@ -1303,9 +1390,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     for (int64_t p = b; p < e; ++p) {
       const int u = static_cast<int>(p % W), v = static_cast<int>(p / W);
       const Vec3& dir = centre_dir_C_[p];
-      // Natural vignetting: the pixel's solid angle and the lens' projected area, cos^4.
-      const double c2 = dir.z() * dir.z();
-      const double k_pix = e_per_radiance * c2 * c2;
+      const double k_pix = pixel_electrons_[p];
       double C[4];
       bool saturated = false;
       for (int k = 0; k < 4; ++k) {

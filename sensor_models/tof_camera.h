@@ -158,6 +158,10 @@ class ToFCamera {
   HomogeneousBackscatterTable backscatter_table_;  // of medium_ up to max_range_m
   std::vector<core::Vec3> corner_dir_C_;  // (W+1) x (H+1) footprint corners, unit, camera frame
   std::vector<core::Vec3> centre_dir_C_;  // W x H pixel centres, unit, camera frame
+  std::vector<double> corner_led_w_sr_;   // LedIntensity_w_sr towards each footprint corner
+  // W x H: photo-electrons per bucket per unit radiance, ElectronsPerRadiance() x cos^4 (natural
+  // vignetting: the pixel's solid angle and the lens' projected area).
+  std::vector<double> pixel_electrons_;
 };
 
 // The 16-bit images `tofir render` writes (0 = invalid everywhere).
