@@ -292,25 +292,9 @@ void BM_ToFMultipathCost(benchmark::State& state) {
 }
 BENCHMARK(BM_ToFMultipathCost)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
-// One ToF (mist) and one thermal frame, as the rig renders them at 30 Hz.
-void BM_ToFPlusThermal(benchmark::State& state) {
-  Fixture& f = GetFixture();
-  core::ToFFrame tof;
-  core::ThermalFrame thermal;
-  double rays_total = 0;
-  int64_t i = 0;
-  for (auto _ : state) {
-    rays_total += static_cast<double>(RenderToF(*f.tof_mist, i, &tof).rays);
-    rays_total += static_cast<double>(RenderThermal(i, &thermal).rays);
-    ++i;
-  }
-  state.counters["fps"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["rays_per_frame"] = rays_total / static_cast<double>(state.iterations());
-}
-BENCHMARK(BM_ToFPlusThermal)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-
-// The default rig's three sensors, one frame each (DESIGN.md goal with the Kinect: >= 10 fps).
-void BM_ToFThermalKinect(benchmark::State& state) {
+// One ToF (mist) and one thermal frame per iteration, as the rig renders them at 30 Hz, and with
+// a Kinect frame too: the default rig's three sensors (DESIGN.md goals: >= 30 and >= 10 fps).
+void RigFrames(benchmark::State& state, bool with_kinect) {
   Fixture& f = GetFixture();
   core::ToFFrame tof;
   core::ThermalFrame thermal;
@@ -320,12 +304,17 @@ void BM_ToFThermalKinect(benchmark::State& state) {
   for (auto _ : state) {
     rays_total += static_cast<double>(RenderToF(*f.tof_mist, i, &tof).rays);
     rays_total += static_cast<double>(RenderThermal(i, &thermal).rays);
-    rays_total += static_cast<double>(RenderKinect(i, &kinect).rays);
+    if (with_kinect) rays_total += static_cast<double>(RenderKinect(i, &kinect).rays);
     ++i;
   }
   state.counters["fps"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["rays_per_frame"] = rays_total / static_cast<double>(state.iterations());
 }
+
+void BM_ToFPlusThermal(benchmark::State& state) { RigFrames(state, false); }
+BENCHMARK(BM_ToFPlusThermal)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+void BM_ToFThermalKinect(benchmark::State& state) { RigFrames(state, true); }
 BENCHMARK(BM_ToFThermalKinect)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 }  // namespace

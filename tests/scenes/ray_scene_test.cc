@@ -267,6 +267,19 @@ TEST(RaySceneTest, BatchMatchesSingleRaysAndIsThreadCountIndependent) {
   EXPECT_GT(hits, 2500);
 }
 
+// One actor ("mover", instance 1000) of one box part ("block", material 1) of size `size`.
+void AddMovingBlock(World* w, const Vec3& size) {
+  Actor a;
+  a.name = "mover";
+  a.instance_id = 1000;
+  ActorPart part;
+  part.name = "block";
+  part.mesh = MakeBox(size);
+  part.material = 1;
+  a.parts.push_back(part);
+  w->actors.push_back(a);
+}
+
 // Occlusion queries agree with the nearest-hit queries: occluded exactly when Intersect16 hits
 // within t_far (random t_far, so that many rays end short of their hit), for single rays and
 // packets, static geometry and a motion-blurred actor at random ray times.
@@ -275,15 +288,7 @@ TEST(RaySceneTest, OccludedAgreesWithIntersect) {
   AddStatic(&w, "sphere", MakeSphere(1.0, 48, 24), MakeTransform(Vec3(5, 0, 0), Vec3::Zero()), 0,
             1);
   AddStatic(&w, "floor", MakePlane(40, 40), MakeTransform(Vec3(0, 0, -1), Vec3::Zero()), 0, 3);
-  Actor a;
-  a.name = "mover";
-  a.instance_id = 1000;
-  ActorPart part;
-  part.name = "block";
-  part.mesh = MakeBox(Vec3(0.2, 2.0, 1.0));
-  part.material = 1;
-  a.parts.push_back(part);
-  w.actors.push_back(a);
+  AddMovingBlock(&w, Vec3(0.2, 2.0, 1.0));
   RayScene scene(w);
   const WorldPose t0 = OnePartPose(MakeTransform(Vec3(2, 1, 0), Vec3::Zero()));
   const WorldPose t1 = OnePartPose(MakeTransform(Vec3(3.5, -1, 0), Vec3(0, 0, 40)));
@@ -354,15 +359,7 @@ TEST(RaySceneTest, CoherentCameraPacketsUnderMotionBlurEqualSingleRays) {
   AddStatic(&w, "wall", MakeBox(Vec3(0.1, 20, 20)), MakeTransform(Vec3(6, 0, 0), Vec3::Zero()), 0,
             1);
   AddStatic(&w, "floor", MakePlane(40, 40), MakeTransform(Vec3(0, 0, -1), Vec3::Zero()), 0, 3);
-  Actor a;
-  a.name = "mover";
-  a.instance_id = 1000;
-  ActorPart part;
-  part.name = "block";
-  part.mesh = MakeBox(Vec3(0.4, 0.6, 1.5));
-  part.material = 1;
-  a.parts.push_back(part);
-  w.actors.push_back(a);
+  AddMovingBlock(&w, Vec3(0.4, 0.6, 1.5));
   RayScene scene(w);
   const WorldPose t0 = OnePartPose(MakeTransform(Vec3(3, -0.3, 0), Vec3::Zero()));
   const WorldPose t1 = OnePartPose(MakeTransform(Vec3(3, 0.3, 0), Vec3(0, 0, 10)));
