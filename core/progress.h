@@ -11,6 +11,11 @@
 
 namespace tofir::core {
 
+// Wall-clock seconds from `t` to now, on the steady clock (stage timings of runs and datasets).
+inline double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 class Progress {
  public:
   // `unit` names what is counted ("frames"); `out` is where it is written (nullptr: silent).

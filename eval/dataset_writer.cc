@@ -34,10 +34,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 core::Error FolderError(const fs::path& dir, const std::string& message) {
   return core::Error(core::Location{dir.string(), 0, 0}, message);
 }
@@ -202,7 +198,7 @@ class SessionCache {
     auto session = std::make_unique<ScenarioSession>(spec_.is_spec ? WorldVariant(spec_, world_seed)
                                                                    : spec_.base);
     session->SelectSensors(sensors_);
-    *build_s += Since(t);
+    *build_s += core::SecondsSince(t);
     entries_.push_back({world_seed, clock_, std::move(session)});
     return *entries_.back().session;
   }
@@ -492,7 +488,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
       FrameStats stats;
       session.WriteFrame(draw.time_s, static_cast<int>(k), dir.string(), o.threads, nullptr,
                          &stats);
-      summary.frames_s += Since(t);
+      summary.frames_s += core::SecondsSince(t);
       const std::vector<core::SensorCalibration>& rig_sensors = rig.calibration().sensors;
       for (std::size_t i = 0; i < rig_sensors.size(); ++i) {
         if (!session.IsSelected(static_cast<int>(i))) continue;
@@ -517,7 +513,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
         fs::remove_all(dir, ec);  // a frame without its record would only be redone
         throw;
       }
-      summary.record_s += Since(t);
+      summary.record_s += core::SecondsSince(t);
       for (const auto& [path, e] : record.files) summary.frame_bytes += e.bytes;
       written.emplace(k, std::move(record));
       ++summary.frames_written;
@@ -535,8 +531,8 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   FinishDataset(out, header, records);
   std::error_code ec;
   fs::remove_all(out / ".tofir-run", ec);
-  summary.finish_s = Since(t);
-  summary.seconds = Since(start);
+  summary.finish_s = core::SecondsSince(t);
+  summary.seconds = core::SecondsSince(start);
   return summary;
 }
 

@@ -26,10 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
 nlohmann::json Vec(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 // Each rig sensor's exposure timing (ToF: its four buckets).
@@ -298,7 +294,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   // Simulation time includes generating and compiling the MuJoCo model.
   const Clock::time_point build_start = Clock::now();
   sim::Simulator simulator(session.world(), session.scenario());
-  summary.sim_wall_s += Seconds(build_start);
+  summary.sim_wall_s += core::SecondsSince(build_start);
   session.SetPoseSource(simulator.MakePoseSource());
   const std::vector<sim::SensorTiming> timings = SensorTimings(session.rig(), options.rate_hz);
   const std::vector<sim::TimelineFrame> frames = sim::MakeTimeline(timings, duration);
@@ -307,7 +303,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   auto advance = [&](double t) {
     const Clock::time_point t0 = Clock::now();
     simulator.AdvanceTo(t);
-    summary.sim_wall_s += Seconds(t0);
+    summary.sim_wall_s += core::SecondsSince(t0);
   };
 
   // Sensor frames, each as soon as the simulation has covered its exposures.
@@ -323,7 +319,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
       session.WriteFrame(frames[f].time_s, static_cast<int>(f),
                          (out / "frames" / FrameName(static_cast<int64_t>(f))).string(),
                          options.threads);
-      summary.render_wall_s += Seconds(t0);
+      summary.render_wall_s += core::SecondsSince(t0);
       progress.Advance();
     }
     summary.frames = static_cast<int>(frames.size());
@@ -373,7 +369,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
       }
     }
     for (const std::unique_ptr<Video>& video : videos) video->Finish();
-    summary.preview_wall_s = Seconds(t0);
+    summary.preview_wall_s = core::SecondsSince(t0);
   }
 
   WriteFileAtomic((out / "events.json").string(),
@@ -382,7 +378,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   for (const sim::CollisionEvent& e : simulator.collisions()) {
     if (e.time_s < duration) ++summary.collisions;
   }
-  summary.total_wall_s = Seconds(start);
+  summary.total_wall_s = core::SecondsSince(start);
   return summary;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/paths.h"
+#include "core/progress.h"
 #include "eval/calibration_file.h"
 #include "eval/labels.h"
 #include "eval/png_io.h"
@@ -130,9 +131,6 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
                                       FrameStats* stats) {
   namespace fs = std::filesystem;
   using Clock = std::chrono::steady_clock;
-  const auto since = [](Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  };
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "gt", ec);
   if (ec) throw core::Error(core::Location{dir, 0, 0}, "cannot create folder: " + ec.message());
@@ -154,7 +152,7 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
     WritePng16(prefix + "_instance.png", gt[i].instance);
     WritePng8(prefix + "_class.png", gt[i].semantic_class);
     instances[rig_.calibration().sensors[i].name] = &gt[i].instance;
-    frame_stats.ground_truth_s[i] = since(t);
+    frame_stats.ground_truth_s[i] = core::SecondsSince(t);
   }
 
   // Sensor measurements.
@@ -173,7 +171,7 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
     request.sensor_id = static_cast<uint64_t>(i);
     request.threads = threads;
     outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
-    frame_stats.sensor_s[i] = since(t);
+    frame_stats.sensor_s[i] = core::SecondsSince(t);
   }
 
   Clock::time_point t = Clock::now();
@@ -189,14 +187,14 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
                   MakeLabels(frame, instances).dump(2) + "\n");
   WriteCalibrationFile((fs::path(dir) / "calibration.yaml").string(), rig_.calibration(),
                        believed_);
-  frame_stats.labels_s = since(t);
+  frame_stats.labels_s = core::SecondsSince(t);
 
   t = Clock::now();
   frame_stats.files = batch.Commit(threads);
   for (WrittenFile& f : frame_stats.files) {
     f.path = fs::path(f.path).lexically_relative(dir).generic_string();
   }
-  frame_stats.files_s = since(t);
+  frame_stats.files_s = core::SecondsSince(t);
   if (images != nullptr) *images = std::move(gt);
   if (stats != nullptr) *stats = std::move(frame_stats);
 }

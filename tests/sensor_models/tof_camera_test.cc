@@ -436,6 +436,41 @@ TEST(ToFCameraTest, ThreadCountDoesNotChangeTheFrame) {
   EXPECT_EQ(a.stats.rays, b.stats.rays);
 }
 
+// An adaptive frame against its brute-force reference, within the noise: at every pixel both
+// are valid or both invalid, and valid distances agree within max(1 mm, sigma_d / 4), sigma_d =
+// c / (4 sqrt2 pi f) sqrt(B) / A from the adaptive frame's electrons (30 MHz); with `amplitude`,
+// amplitudes within sigma_A / 4, sigma_A = sqrt((B + s_r^2) / 2) (s_r = 50 e-). Pixels whose
+// SNR lies within 5 % of min_snr are skipped: validity may differ only there (min_snr = 0 skips
+// none).
+struct NoiseComparison {
+  int compared = 0;    // valid pixels compared
+  double worst_d = 0;  // max |dd| / sigma_d
+  double worst_a = 0;  // max |dA| / sigma_A (with `amplitude`)
+};
+void CompareWithinNoise(const core::ToFFrame& a, const core::ToFFrame& b, double min_snr,
+                        bool amplitude, NoiseComparison* out) {
+  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
+  for (int v = 0; v < a.height(); ++v) {
+    for (int u = 0; u < a.width(); ++u) {
+      const double A = a.amplitude_e.at(u, v), B = a.offset_e.at(u, v);
+      const double snr = std::sqrt(2.0) * A / std::sqrt(B + 50.0 * 50.0);
+      if (min_snr > 0 && std::abs(snr / min_snr - 1) < 0.05) continue;
+      const double da = a.distance_m.at(u, v), db = b.distance_m.at(u, v);
+      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
+      if (!std::isfinite(da)) continue;
+      const double sigma = sigma_k * std::sqrt(B) / A;
+      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
+      out->worst_d = std::max(out->worst_d, std::abs(da - db) / sigma);
+      if (amplitude) {
+        const double sigma_a = std::sqrt((B + 50.0 * 50.0) / 2);
+        EXPECT_NEAR(A, b.amplitude_e.at(u, v), 0.25 * sigma_a) << u << "," << v;
+        out->worst_a = std::max(out->worst_a, std::abs(A - b.amplitude_e.at(u, v)) / sigma_a);
+      }
+      ++out->compared;
+    }
+  }
+}
+
 // 9. Adaptive sampling against brute force (16 rays per pixel per bucket). Both use the same
 // sub-pixel strata, so edge pixels get identical rays; smooth pixels take the mean of their four
 // corners instead of 16 jittered interior points. On a slanted face the jittered mean itself
@@ -454,27 +489,11 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
   brute.sampling = ToFSampling::kBruteForce;
   const Rendered a = RenderWorld(world, still, adaptive);
   const Rendered b = RenderWorld(world, still, brute);
-  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
-  int compared = 0;
-  double worst = 0;
-  for (int v = 0; v < a.frame.height(); ++v) {
-    for (int u = 0; u < a.frame.width(); ++u) {
-      const double A = a.frame.amplitude_e.at(u, v), B = a.frame.offset_e.at(u, v);
-      const double snr = std::sqrt(2.0) * A / std::sqrt(B + 50.0 * 50.0);
-      const double da = a.frame.distance_m.at(u, v), db = b.frame.distance_m.at(u, v);
-      // Validity may differ only where the SNR sits on the min_snr threshold.
-      if (std::abs(snr / adaptive.min_snr - 1) < 0.05) continue;
-      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
-      if (!std::isfinite(da)) continue;
-      const double sigma = sigma_k * std::sqrt(B) / A;
-      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
-      worst = std::max(worst, std::abs(da - db) / sigma);
-      ++compared;
-    }
-  }
-  std::printf("adaptive vs brute force: worst |dd| = %.3f sigma_d over %d pixels\n", worst,
-              compared);
-  EXPECT_GT(compared, 20000);
+  NoiseComparison c;
+  CompareWithinNoise(a.frame, b.frame, adaptive.min_snr, /*amplitude=*/false, &c);
+  std::printf("adaptive vs brute force: worst |dd| = %.3f sigma_d over %d pixels\n", c.worst_d,
+              c.compared);
+  EXPECT_GT(c.compared, 20000);
   // Brute force traces 4 x 16 rays per pixel; the static adaptive frame about one per pixel
   // plus 16 per edge pixel.
   EXPECT_EQ(b.stats.primary_rays, 4 * 16 * 176 * 144);
@@ -532,35 +551,16 @@ TEST(ToFCameraTest, MovingCameraMatchesBruteForceWithFewerRays) {
   };
   const Rendered a = render(adaptive, 2);
   const Rendered b = render(brute, 2);
-  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
-  int compared = 0;
-  double worst = 0, worst_a = 0;
-  for (int v = 0; v < a.frame.height(); ++v) {
-    for (int u = 0; u < a.frame.width(); ++u) {
-      const double A = a.frame.amplitude_e.at(u, v), B = a.frame.offset_e.at(u, v);
-      const double snr = std::sqrt(2.0) * A / std::sqrt(B + 50.0 * 50.0);
-      const double da = a.frame.distance_m.at(u, v), db = b.frame.distance_m.at(u, v);
-      if (std::abs(snr / adaptive.min_snr - 1) < 0.05) continue;
-      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
-      if (!std::isfinite(da)) continue;
-      const double sigma = sigma_k * std::sqrt(B) / A;
-      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
-      worst = std::max(worst, std::abs(da - db) / sigma);
-      // The amplitude too, against its noise sigma_A = sqrt(B + s_r^2) / sqrt2.
-      const double sigma_a = std::sqrt((B + 50.0 * 50.0) / 2);
-      EXPECT_NEAR(A, b.frame.amplitude_e.at(u, v), 0.25 * sigma_a) << u << "," << v;
-      worst_a = std::max(worst_a, std::abs(A - b.frame.amplitude_e.at(u, v)) / sigma_a);
-      ++compared;
-    }
-  }
+  NoiseComparison c;
+  CompareWithinNoise(a.frame, b.frame, adaptive.min_snr, /*amplitude=*/true, &c);
   const int corners = 177 * 145;
   std::printf(
       "moving camera: adaptive vs brute force worst |dd| = %.3f sigma_d, |dA| = %.3f sigma_A over "
       "%d pixels, %lld rays, %lld corners predicted, %lld pixel-buckets supersampled\n",
-      worst, worst_a, compared, static_cast<long long>(a.stats.primary_rays),
+      c.worst_d, c.worst_a, c.compared, static_cast<long long>(a.stats.primary_rays),
       static_cast<long long>(a.stats.predicted_corners),
       static_cast<long long>(a.stats.edge_pixels));
-  EXPECT_GT(compared, 20000);
+  EXPECT_GT(c.compared, 20000);
   // Most corners of buckets 1-3 come without a ray: the corner rays (all rays less 16 per
   // supersampled pixel-bucket) stay under 1.5 corner grids, where re-tracing every bucket traces
   // four. Supersampled pixels are traced in every bucket (their edges move between buckets).
@@ -587,28 +587,16 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForceOnRoughWall) {
   brute.sampling = ToFSampling::kBruteForce;
   const Rendered a = RenderWorld(world, still, adaptive);
   const Rendered b = RenderWorld(world, still, brute);
-  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
-  int compared = 0;
-  double worst = 0;
-  for (int v = 0; v < a.frame.height(); ++v) {
-    for (int u = 0; u < a.frame.width(); ++u) {
-      const double A = a.frame.amplitude_e.at(u, v), B = a.frame.offset_e.at(u, v);
-      const double da = a.frame.distance_m.at(u, v), db = b.frame.distance_m.at(u, v);
-      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
-      if (!std::isfinite(da)) continue;
-      const double sigma = sigma_k * std::sqrt(B) / A;
-      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
-      worst = std::max(worst, std::abs(da - db) / sigma);
-      ++compared;
-    }
-  }
+  NoiseComparison c;
+  // No pixel sits near the SNR threshold here, so every pixel is compared.
+  CompareWithinNoise(a.frame, b.frame, /*min_snr=*/0, /*amplitude=*/false, &c);
   const int pixels = 176 * 144;
   std::printf(
       "rough wall: adaptive vs brute force worst |dd| = %.3f sigma_d over %d pixels, "
       "%lld rays (%lld supersampled pixels)\n",
-      worst, compared, static_cast<long long>(a.stats.primary_rays),
+      c.worst_d, c.compared, static_cast<long long>(a.stats.primary_rays),
       static_cast<long long>(a.stats.edge_pixels));
-  EXPECT_EQ(compared, pixels);
+  EXPECT_EQ(c.compared, pixels);
   // Corners plus 16 rays per supersampled pixel: well under 2 rays per pixel on average (the
   // normal test supersampled most facet-edge pixels).
   EXPECT_LT(a.stats.primary_rays, 2 * pixels);
