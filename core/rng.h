@@ -15,12 +15,32 @@ inline uint64_t Mix64(uint64_t z) {
   return z ^ (z >> 31);
 }
 
+// The running hash of an ordered list of integers, h = Mix64(h ^ Mix64(k)) per element: keys
+// sharing a prefix (seed, stream, frame, sensor) fold it once and then only their own elements,
+// KeyHash({a, b}).Then(c).value() == HashKey({a, b, c}).
+class KeyHash {
+ public:
+  KeyHash() = default;
+  explicit KeyHash(std::initializer_list<uint64_t> key) {
+    for (uint64_t k : key) h_ = Mix64(h_ ^ Mix64(k));
+  }
+  KeyHash Then(uint64_t k) const { return ThenMixed(Mix64(k)); }
+  // Then(k) for mixed = Mix64(k) computed once by the caller.
+  KeyHash ThenMixed(uint64_t mixed) const {
+    KeyHash next;
+    next.h_ = Mix64(h_ ^ mixed);
+    return next;
+  }
+  uint64_t value() const { return h_; }
+  // Uniform in [0, 1) with 53 bits of the hash (UniformAt of the key).
+  double Uniform() const { return static_cast<double>(h_ >> 11) * 0x1.0p-53; }
+
+ private:
+  uint64_t h_ = 0x2545f4914f6cdd1dull;
+};
+
 // Hash of an ordered list of integers.
-inline uint64_t HashKey(std::initializer_list<uint64_t> key) {
-  uint64_t h = 0x2545f4914f6cdd1dull;
-  for (uint64_t k : key) h = Mix64(h ^ Mix64(k));
-  return h;
-}
+inline uint64_t HashKey(std::initializer_list<uint64_t> key) { return KeyHash(key).value(); }
 
 // Named streams so that different uses of one seed never share numbers.
 enum class Stream : uint64_t {
@@ -52,8 +72,6 @@ class Rng {
 };
 
 // One uniform number in [0, 1) for a full key: the per-pixel, per-sample form.
-inline double UniformAt(std::initializer_list<uint64_t> key) {
-  return static_cast<double>(HashKey(key) >> 11) * 0x1.0p-53;
-}
+inline double UniformAt(std::initializer_list<uint64_t> key) { return KeyHash(key).Uniform(); }
 
 }  // namespace tofir::core

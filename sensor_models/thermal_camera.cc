@@ -120,23 +120,22 @@ void NormalPairAt(uint64_t key, double* a, double* b) {
 }
 
 // The stratum jitter of one frame: At(pixel, sample) gives the two uniforms
-// core::UniformAt({frame key..., pixel, sample, 0 or 1}) (the same numbers), with the hash of
-// the frame key and of each sample index taken once (HashKey folds its list in order).
+// core::UniformAt({frame key..., pixel, sample, 0 or 1}) (the same numbers), with the frame key
+// folded once (core::KeyHash) and each sample and dimension index mixed once.
 class StratumJitter {
  public:
   StratumJitter(std::initializer_list<uint64_t> frame_key, int samples)
-      : prefix_(core::HashKey(frame_key)), dim_{core::Mix64(0), core::Mix64(1)} {
+      : prefix_(frame_key), dim_{core::Mix64(0), core::Mix64(1)} {
     for (int s = 0; s < samples; ++s) sample_.push_back(core::Mix64(static_cast<uint64_t>(s)));
   }
   void At(int64_t pixel, int sample, double* u0, double* u1) const {
-    const uint64_t h = core::Mix64(
-        core::Mix64(prefix_ ^ core::Mix64(static_cast<uint64_t>(pixel))) ^ sample_[sample]);
-    *u0 = static_cast<double>(core::Mix64(h ^ dim_[0]) >> 11) * 0x1.0p-53;
-    *u1 = static_cast<double>(core::Mix64(h ^ dim_[1]) >> 11) * 0x1.0p-53;
+    const core::KeyHash h = prefix_.Then(static_cast<uint64_t>(pixel)).ThenMixed(sample_[sample]);
+    *u0 = h.ThenMixed(dim_[0]).Uniform();
+    *u1 = h.ThenMixed(dim_[1]).Uniform();
   }
 
  private:
-  uint64_t prefix_;
+  core::KeyHash prefix_;
   uint64_t dim_[2];
   std::vector<uint64_t> sample_;
 };

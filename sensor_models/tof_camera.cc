@@ -124,29 +124,6 @@ class BucketMotion {
   Transform X_corner_ = Transform::Identity(), X_corner_inv_ = Transform::Identity().inverse();
 };
 
-// core::HashKey of keys sharing a fixed prefix (seed, stream, frame, sensor): HashKey folds the
-// elements in order, h = Mix64(h ^ Mix64(k)), so the state after the prefix is computed once
-// per frame and each key only folds its own elements. FrameRenderer checks the equality.
-class KeyPrefix {
- public:
-  KeyPrefix() = default;
-  explicit KeyPrefix(std::initializer_list<uint64_t> prefix) {
-    for (uint64_t k : prefix) h_ = core::Mix64(h_ ^ core::Mix64(k));
-  }
-  uint64_t Hash(uint64_t a, uint64_t b, uint64_t c) const {
-    uint64_t h = core::Mix64(h_ ^ core::Mix64(a));
-    h = core::Mix64(h ^ core::Mix64(b));
-    return core::Mix64(h ^ core::Mix64(c));
-  }
-  // core::UniformAt of the key.
-  double Uniform(uint64_t a, uint64_t b, uint64_t c) const {
-    return static_cast<double>(Hash(a, b, c) >> 11) * 0x1.0p-53;
-  }
-
- private:
-  uint64_t h_ = 0x2545f4914f6cdd1dull;  // HashKey's initial state
-};
-
 bool SameTransform(const Transform& a, const Transform& b) {
   return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() < 1e-12;
 }
@@ -362,13 +339,10 @@ struct FrameRenderer {
       parts_before += static_cast<int>(a.parts.size());
     }
     const uint64_t frame = static_cast<uint64_t>(exposure.frame_index);
-    samples_key = KeyPrefix({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
-                             frame, exposure.sensor_id});
-    noise_key = KeyPrefix({exposure.seed, static_cast<uint64_t>(core::Stream::kSensorNoise), frame,
-                           exposure.sensor_id});
-    TOFIR_CHECK(samples_key.Hash(1, 2, 3) ==
-                core::HashKey({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
-                               frame, exposure.sensor_id, 1, 2, 3}));
+    samples_key = core::KeyHash({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
+                                 frame, exposure.sensor_id});
+    noise_key = core::KeyHash({exposure.seed, static_cast<uint64_t>(core::Stream::kSensorNoise),
+                               frame, exposure.sensor_id});
   }
 
   const ToFCamera& cam;
@@ -383,12 +357,12 @@ struct FrameRenderer {
   ToFExposure exposure;
   int threads = 1;
   int W = 0, H = 0;
-  double k_w = 0;                    // 4 pi f / c
-  std::vector<double> reflectance;   // [material]
-  std::vector<int> part_offset;      // [actor]: global index of its first part
-  BucketMotion camera;               // this bucket's
-  std::vector<BucketMotion> parts;   // this bucket's, [global part index]
-  KeyPrefix samples_key, noise_key;  // kPixelSamples and kSensorNoise keys of this frame
+  double k_w = 0;                        // 4 pi f / c
+  std::vector<double> reflectance;       // [material]
+  std::vector<int> part_offset;          // [actor]: global index of its first part
+  BucketMotion camera;                   // this bucket's
+  std::vector<BucketMotion> parts;       // this bucket's, [global part index]
+  core::KeyHash samples_key, noise_key;  // kPixelSamples and kSensorNoise keys of this frame
   mutable std::atomic<int64_t> primary{0}, edges{0}, predicted{0};
   std::vector<scenes::Ray>* ray_log = nullptr;  // ToFRenderStats::ray_log
   // Footprint directions (camera frame) and LED intensities [pixel x spp], the same in every
@@ -408,16 +382,16 @@ struct FrameRenderer {
   // the two streams the camera uses.
   uint64_t Key(uint64_t stream, uint64_t pixel, uint64_t sample, uint64_t dim) const {
     if (stream == static_cast<uint64_t>(core::Stream::kPixelSamples)) {
-      return samples_key.Hash(pixel, sample, dim);
+      return samples_key.Then(pixel).Then(sample).Then(dim).value();
     }
     if (stream == static_cast<uint64_t>(core::Stream::kSensorNoise)) {
-      return noise_key.Hash(pixel, sample, dim);
+      return noise_key.Then(pixel).Then(sample).Then(dim).value();
     }
     return core::HashKey({exposure.seed, stream, static_cast<uint64_t>(exposure.frame_index),
                           exposure.sensor_id, pixel, sample, dim});
   }
   double Uniform(uint64_t pixel, uint64_t sample, uint64_t dim) const {
-    return samples_key.Uniform(pixel, sample, dim);
+    return samples_key.Then(pixel).Then(sample).Then(dim).Uniform();
   }
 
   // Nearest hits of a batch, one rtcIntersect1 each: with motion blur Embree 3.13.5's coherent

@@ -22,6 +22,17 @@ TEST(Rng, StreamsDiffer) {
 
 // Moments of 200k draws: the standard errors are 0.29/sqrt(n) ~ 6.5e-4 for the uniform mean and
 // ~2.2e-3 / 3.2e-3 for the normal mean / variance, so 5-sigma bounds are used.
+// A key folded from a shared prefix is the key hashed whole (the renderers fold each frame's
+// prefix once).
+TEST(Rng, KeyHashOfAPrefixExtendsLikeTheWholeKey) {
+  const KeyHash prefix({7, 4, 12, 1});
+  EXPECT_EQ(prefix.value(), HashKey({7, 4, 12, 1}));
+  EXPECT_EQ(prefix.Then(5).Then(0).Then(2).value(), HashKey({7, 4, 12, 1, 5, 0, 2}));
+  EXPECT_EQ(prefix.Then(5).ThenMixed(Mix64(3)).value(), HashKey({7, 4, 12, 1, 5, 3}));
+  EXPECT_EQ(prefix.Then(9).Uniform(), UniformAt({7, 4, 12, 1, 9}));
+  EXPECT_EQ(KeyHash().value(), HashKey({}));
+}
+
 TEST(Rng, UniformAndNormalMoments) {
   Rng rng(7, Stream::kSensorNoise);
   const int n = 200000;
