@@ -74,4 +74,10 @@ class Rng {
 // One uniform number in [0, 1) for a full key: the per-pixel, per-sample form.
 inline double UniformAt(std::initializer_list<uint64_t> key) { return KeyHash(key).Uniform(); }
 
+// A standard normal for a key, by Box-Muller from UniformAt({key, 1}) and UniformAt({key, 2}).
+double NormalAt(uint64_t key);
+// Both Box-Muller outputs of that pair of uniforms: two independent standard normals, *a equal
+// to NormalAt(key).
+void NormalPairAt(uint64_t key, double* a, double* b);
+
 }  // namespace tofir::core

@@ -29,7 +29,7 @@ constexpr double kPlaneTolRel = 2e-3;
 // Backscatter table spacing for homogeneous media, m (B(r) is smooth beyond the overlap
 // distance; linear interpolation errs by < 1e-4 relative there).
 constexpr double kBackscatterStep_m = 0.005;
-// The largest |N(0, 1)| that NormalPairAt returns: sqrt(-2 ln(2^-53)) for u1 = 1 - 2^-53, the
+// The largest |N(0, 1)| that core::NormalPairAt returns: sqrt(-2 ln(2^-53)) for u1 = 1 - 2^-53, the
 // largest 53-bit core::UniformAt (with a hair of slack for rounding).
 const double kMaxNormal = 1.0001 * std::sqrt(106 * std::log(2.0));
 // Scan step and margin of valid_depth_bound_m(), m.
@@ -37,14 +37,6 @@ constexpr double kBoundStep_m = 1e-3;
 constexpr double kBoundMargin_m = 0.01;
 // Noise dimensions of the keys.
 enum NoiseDim : uint64_t { kDisparity = 0, kLateral = 1 };
-
-// Two independent standard normals from one key (both Box-Muller outputs).
-void NormalPairAt(uint64_t key, double* a, double* b) {
-  const double u1 = core::UniformAt({key, 1}), u2 = core::UniformAt({key, 2});
-  const double r = std::sqrt(-2.0 * std::log1p(-u1));
-  *a = r * std::cos(2 * core::kPi * u2);
-  *b = r * std::sin(2 * core::kPi * u2);
-}
 
 // What one pixel ray hit.
 struct Sample {
@@ -429,7 +421,7 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
           const Sample& c = centre[p];
           const double sigma = LateralNoise_px(c.hit ? Incidence(c.cos_c) : 0.0);
           double du, dv;
-          NormalPairAt(key(core::Stream::kPixelSamples, p, kLateral), &du, &dv);
+          core::NormalPairAt(key(core::Stream::kPixelSamples, p, kLateral), &du, &dv);
           du *= sigma;
           dv *= sigma;
           const double len = std::hypot(du, dv);
@@ -515,7 +507,7 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
       double d = bf / z;
       if (P.noise) {
         double n1, n2;
-        NormalPairAt(key(core::Stream::kSensorNoise, p, kDisparity), &n1, &n2);
+        core::NormalPairAt(key(core::Stream::kSensorNoise, p, kDisparity), &n1, &n2);
         d += DisparityNoise_px(z, Incidence(s.cos_c)) * n1;
       }
       const double d_q = step * std::round(d / step);

@@ -105,20 +105,6 @@ constexpr double kAgcMinSpan_K = 2.0;
 constexpr uint64_t kFixedPatternFrame = ~0ull;
 enum NoiseDim : uint64_t { kTemporal = 0, kPixel = 1, kRow = 3, kCol = 4 };
 
-// Standard normal from two keyed uniforms (Box-Muller).
-double NormalAt(uint64_t key) {
-  const double u1 = core::UniformAt({key, 1}), u2 = core::UniformAt({key, 2});
-  return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2 * core::kPi * u2);
-}
-
-// Two independent standard normals from one key (both Box-Muller outputs).
-void NormalPairAt(uint64_t key, double* a, double* b) {
-  const double u1 = core::UniformAt({key, 1}), u2 = core::UniformAt({key, 2});
-  const double r = std::sqrt(-2.0 * std::log1p(-u1));
-  *a = r * std::cos(2 * core::kPi * u2);
-  *b = r * std::sin(2 * core::kPi * u2);
-}
-
 // The stratum jitter of one frame: At(pixel, sample) gives the two uniforms
 // core::UniformAt({frame key..., pixel, sample, 0 or 1}) (the same numbers), with the frame key
 // folded once (core::KeyHash) and each sample and dimension index mixed once.
@@ -500,10 +486,10 @@ std::shared_ptr<const ThermalCamera::FixedPattern> ThermalCamera::FixedPatternFo
   // Row and column offsets: [0, W) columns, [W, W + H) rows.
   fpn->row_col.assign(static_cast<std::size_t>(W) + H, 0.0);
   for (int v = 0; v < H; ++v) {
-    fpn->row_col[W + v] = dLdT * P.fpn_row_col_sigma_k * NormalAt(key(v, kRow));
+    fpn->row_col[W + v] = dLdT * P.fpn_row_col_sigma_k * core::NormalAt(key(v, kRow));
   }
   for (int u = 0; u < W; ++u) {
-    fpn->row_col[u] = dLdT * P.fpn_row_col_sigma_k * NormalAt(key(u, kCol));
+    fpn->row_col[u] = dLdT * P.fpn_row_col_sigma_k * core::NormalAt(key(u, kCol));
   }
   // Each pixel's gain and offset.
   const std::size_t n_pix = static_cast<std::size_t>(W) * H;
@@ -511,7 +497,7 @@ std::shared_ptr<const ThermalCamera::FixedPattern> ThermalCamera::FixedPatternFo
   fpn->offset.resize(n_pix);
   for (std::size_t p = 0; p < n_pix; ++p) {
     double gain_n = 0, offset_n = 0;
-    NormalPairAt(key(p, kPixel), &gain_n, &offset_n);
+    core::NormalPairAt(key(p, kPixel), &gain_n, &offset_n);
     fpn->gain[p] = P.fpn_gain_sigma * gain_n;
     fpn->offset[p] = dLdT * P.fpn_sigma_k * offset_n;
   }
@@ -841,7 +827,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         x += fpn->gain[p] * (x - L_nuc);
         x += fpn->offset[p] + fpn->row_col[u] + fpn->row_col[W + v];
         x += noise_radiance_ *
-             NormalAt(noise_key(static_cast<uint64_t>(exposure.frame_index), p, kTemporal));
+             core::NormalAt(noise_key(static_cast<uint64_t>(exposure.frame_index), p, kTemporal));
         x += drift;
       }
       raw[p] = std::clamp(std::round((x - L0) * G), 0.0, counts_max);

@@ -128,12 +128,6 @@ bool SameTransform(const Transform& a, const Transform& b) {
   return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() < 1e-12;
 }
 
-// Standard normal from two keyed uniforms (Box-Muller).
-double NormalAt(uint64_t key) {
-  const double u1 = core::UniformAt({key, 1}), u2 = core::UniformAt({key, 2});
-  return std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2 * core::kPi * u2);
-}
-
 // Poisson sample of mean `mean` from a key: Knuth's product method below 50, the normal
 // approximation (rounded) above, where its error in variance is < 1 %.
 double PoissonAt(double mean, uint64_t key) {
@@ -149,7 +143,7 @@ double PoissonAt(double mean, uint64_t key) {
     }
     return k;
   }
-  return std::max(0.0, std::round(mean + std::sqrt(mean) * NormalAt(key)));
+  return std::max(0.0, std::round(mean + std::sqrt(mean) * core::NormalAt(key)));
 }
 
 // A unit vector in the hemisphere around n, cosine-distributed, from two uniforms.
@@ -1376,7 +1370,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         double electrons = mean;
         if (params_.noise) {
           electrons = PoissonAt(mean, R.Key(noise_stream, p, k, 0)) +
-                      params_.read_noise_e * NormalAt(R.Key(noise_stream, p, k, 1));
+                      params_.read_noise_e * core::NormalAt(R.Key(noise_stream, p, k, 1));
         }
         electrons = std::clamp(electrons, 0.0, params_.full_well_e);
         if (electrons >= params_.full_well_e) saturated = true;
