@@ -286,8 +286,12 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
   };
   std::atomic<int64_t> n_lateral{0}, n_shadow{0};
 
-  // 1. Pixel-centre rays in 4 x 4 tiles (one packet each).
-  std::vector<Sample> centre(n_pix);
+  // 1. Pixel-centre rays in 4 x 4 tiles (one packet each), every pixel written. The samples
+  // (34 MB at 640 x 480) stay allocated per calling thread between frames: fresh pages would
+  // cost a page fault each on every frame.
+  static thread_local std::vector<Sample> centre_buffer;
+  centre_buffer.resize(n_pix);
+  std::vector<Sample>& centre = centre_buffer;  // the calling thread's, in every worker
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
   core::ParallelFor(static_cast<int64_t>(tiles_x) * tiles_y, 16, threads,
                     [&](int64_t b, int64_t e) {
