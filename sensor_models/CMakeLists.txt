@@ -4,6 +4,12 @@ add_library(tofir_sensor_models STATIC
   sensor_preset.cc
   participating_medium.cc
   tof_camera.cc
+  tof_bucket_reuse.cc
+  tof_frame_renderer.cc
+  tof_lamps.cc
+  tof_multipath.cc
+  tof_outputs.cc
+  tof_smooth_rule.cc
   planck.cc
   surface_temperature.cc
   thermal_camera.cc
