@@ -1,7 +1,7 @@
 // Sensor pipeline benchmarks in the default tunnel (issues 3 and 4 "Measured"): SR4000 ToF frames
 // (4 buckets, homogeneous mist of visibility 20 m), the cost factors of a local mist cloud and of
-// surface multipath, FLIR A300 thermal frames, Kinect v1 frames (same mist), and ToF + thermal
-// together, on 2 threads.
+// surface multipath, FLIR A300 thermal frames (same mist, and clear air as in the default
+// scenario), Kinect v1 frames (same mist), and ToF + thermal together, on 2 threads.
 //
 //   ninja -C build tofir_sensor_bench && build/bench/tofir_sensor_bench --benchmark_format=json
 //
@@ -18,6 +18,7 @@
 //   texture_fraction  thermal pixels supersampled without rays on a planar patch
 //   reflection_rays_per_frame  thermal mirror rays of specular low-emissivity surfaces
 //   lamp_rays_per_frame  rays of the lamps' ambient light (pixel-centre and shadow rays)
+//   ray_range_m     where the ToF's rays end in the mist (ToFCamera::RayRange_m)
 //   predicted_corner_fraction  ToF corners of buckets 1-3 predicted from bucket 0 without a ray
 //   refined_fraction  thermal pixels split into quarters by 5 more rays
 //   cost_factor     (local cloud, multipath) frame time over the plain mist frame's, both timed in
@@ -74,7 +75,7 @@ struct Fixture {
   std::unique_ptr<sensors::Rig> rig;
   int tof_index = -1, thermal_index = -1, kinect_index = -1;
   std::unique_ptr<sensors::ToFCamera> tof_mist, tof_cloud, tof_multipath;
-  std::unique_ptr<sensors::ThermalCamera> thermal;
+  std::unique_ptr<sensors::ThermalCamera> thermal, thermal_clear;  // mist; clear air
   std::unique_ptr<sensors::StructuredLightCamera> kinect;
 };
 
@@ -114,9 +115,11 @@ Fixture& GetFixture() {
     sensors::ToFParameters multipath = tof;
     multipath.multipath = true;
     fx->tof_multipath = std::make_unique<sensors::ToFCamera>(multipath, Mist(nullptr));
-    fx->thermal = std::make_unique<sensors::ThermalCamera>(
-        sensors::ThermalParameters::FromPreset(fx->rig->presets()[fx->thermal_index]),
-        Mist(nullptr));
+    const sensors::ThermalParameters thermal =
+        sensors::ThermalParameters::FromPreset(fx->rig->presets()[fx->thermal_index]);
+    fx->thermal = std::make_unique<sensors::ThermalCamera>(thermal, Mist(nullptr));
+    fx->thermal_clear = std::make_unique<sensors::ThermalCamera>(
+        thermal, sensors::ParticipatingMedium::FromConfigs({}));
     fx->kinect = std::make_unique<sensors::StructuredLightCamera>(
         sensors::StructuredLightParameters::FromPreset(fx->rig->presets()[fx->kinect_index]),
         Mist(nullptr));
@@ -145,7 +148,8 @@ sensors::ToFRenderStats RenderToF(const sensors::ToFCamera& cam, int64_t frame, 
   return stats;
 }
 
-sensors::ThermalRenderStats RenderThermal(int64_t frame, core::ThermalFrame* out,
+sensors::ThermalRenderStats RenderThermal(const sensors::ThermalCamera& cam, int64_t frame,
+                                          core::ThermalFrame* out,
                                           std::vector<scenes::Ray>* ray_log = nullptr) {
   Fixture& f = GetFixture();
   sensors::ThermalExposure exposure;
@@ -155,7 +159,7 @@ sensors::ThermalRenderStats RenderThermal(int64_t frame, core::ThermalFrame* out
   exposure.sensor_id = static_cast<uint64_t>(f.thermal_index);
   sensors::ThermalRenderStats stats;
   stats.ray_log = ray_log;
-  f.thermal->Render(
+  cam.Render(
       f.world, f.scene.get(), *f.motion,
       [&](const scenes::WorldPose& pose) { return f.rig->X_WS(f.world, pose, f.thermal_index); },
       exposure, kThreads, out, nullptr, &stats);
@@ -231,16 +235,19 @@ void BM_ToFMist(benchmark::State& state) {
   const double buckets = 4.0 * frame.width() * frame.height();
   state.counters["edge_fraction"] = static_cast<double>(first.edge_pixels) / buckets;
   state.counters["lamp_rays_per_frame"] = static_cast<double>(first.lamp_rays);
+  state.counters["ray_range_m"] = f.tof_mist->RayRange_m();
   state.counters["predicted_corner_fraction"] = static_cast<double>(first.predicted_corners) /
                                                 (3.0 * (frame.width() + 1) * (frame.height() + 1));
 }
 BENCHMARK(BM_ToFMist)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
-void BM_ThermalVsBareEmbree(benchmark::State& state) {
+// Thermal frames in mist (the ToF benchmark's) and, as the default scenario has it, in clear
+// air, where the rock's texture and every edge keep their full contrast.
+void ThermalVsBareEmbree(benchmark::State& state, const sensors::ThermalCamera& cam) {
   core::ThermalFrame frame;
   std::vector<scenes::Ray> rays;
-  const sensors::ThermalRenderStats first = RenderThermal(-1, &frame, &rays);
-  PipelineVsBare(state, rays, [&](int64_t i) { return RenderThermal(i, &frame).rays; });
+  const sensors::ThermalRenderStats first = RenderThermal(cam, -1, &frame, &rays);
+  PipelineVsBare(state, rays, [&](int64_t i) { return RenderThermal(cam, i, &frame).rays; });
   state.counters["edge_fraction"] =
       static_cast<double>(first.edge_pixels) / static_cast<double>(first.pixels);
   state.counters["texture_fraction"] =
@@ -249,7 +256,14 @@ void BM_ThermalVsBareEmbree(benchmark::State& state) {
       static_cast<double>(first.refined_pixels) / static_cast<double>(first.pixels);
   state.counters["reflection_rays_per_frame"] = static_cast<double>(first.reflection_rays);
 }
+void BM_ThermalVsBareEmbree(benchmark::State& state) {
+  ThermalVsBareEmbree(state, *GetFixture().thermal);
+}
 BENCHMARK(BM_ThermalVsBareEmbree)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+void BM_ThermalClearAir(benchmark::State& state) {
+  ThermalVsBareEmbree(state, *GetFixture().thermal_clear);
+}
+BENCHMARK(BM_ThermalClearAir)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 void BM_KinectVsBareEmbree(benchmark::State& state) {
   core::StructuredLightFrame frame;
@@ -303,7 +317,7 @@ void RigFrames(benchmark::State& state, bool with_kinect) {
   int64_t i = 0;
   for (auto _ : state) {
     rays_total += static_cast<double>(RenderToF(*f.tof_mist, i, &tof).rays);
-    rays_total += static_cast<double>(RenderThermal(i, &thermal).rays);
+    rays_total += static_cast<double>(RenderThermal(*f.thermal, i, &thermal).rays);
     if (with_kinect) rays_total += static_cast<double>(RenderKinect(i, &kinect).rays);
     ++i;
   }

@@ -160,6 +160,43 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
     const double c2 = centre_dir_C_[p].z() * centre_dir_C_[p].z();
     pixel_electrons_[p] = e_per_radiance * c2 * c2;  // natural vignetting, cos^4
   }
+  ray_range_m_ = AttenuatedRayRange_m();
+}
+
+// A ray cut at r leaves out at most |dZ| = I (1/pi + beta / (2 alpha)) xi(r) e^{-2 alpha r} / r^2
+// of a pixel's phasor Z (radiance units: a white Lambertian target facing the camera, and the
+// backscatter beyond r, int_r^inf beta e^{-2 alpha s} / s^2 ds <= beta e^{-2 alpha r} /
+// (2 alpha r^2)), which moves its phase by at most |dZ| / |Z|. Its phase noise is sigma_phi =
+// sqrt(B + s_r^2) / (sqrt2 A) with A = k (c_d / 2) |Z| and B >= k I dc(r) / 2 (the backscatter
+// before r), so the error is at most kNoiseFraction sigma_phi when
+//   |dZ| <= kNoiseFraction sqrt(k I dc(r) / 2 + s_r^2) / (sqrt2 k c_d / 2)
+// for the pixel with the largest I and k (on the axis). The left side falls and the right side
+// grows with r: bisection. Homogeneous media only: a local cloud beyond r could send back more
+// backscatter than the bound allows.
+double ToFCamera::AttenuatedRayRange_m() const {
+  const double R = params_.max_range_m;
+  const MediumCoefficients& c = medium_.homogeneous_coefficients();
+  if (!medium_.homogeneous() || !(c.alpha_nir_per_m > 0)) return R;
+  const double alpha = c.alpha_nir_per_m, beta = c.beta_pi_nir_per_msr;
+  const double I = LedIntensity_w_sr(1.0), k = ElectronsPerRadiance();
+  const double r0 = params_.led_overlap_distance_m, s_r = params_.read_noise_e;
+  const double half_cd = 0.5 * params_.demodulation_contrast;
+  auto excess = [&](double r) {
+    const double dz = I * (1 / core::kPi + beta / (2 * alpha)) * NearFieldOverlap(r, r0) *
+                      std::exp(-2 * alpha * r) / (r * r);
+    const double dc =
+        medium_.BackscatterAlong(core::Vec3::Zero(), core::Vec3::UnitZ(), r, Wavenumber_per_m(), r0)
+            .dc;
+    return dz - kNoiseFraction * std::sqrt(0.5 * k * I * dc + s_r * s_r) /
+                    (std::sqrt(2.0) * k * half_cd);
+  };
+  if (excess(R) > 0) return R;
+  double above = 0, below = R;  // excess(above) > 0 >= excess(below)
+  while (below - above > 1e-6 * R) {
+    const double mid = 0.5 * (above + below);
+    (excess(mid) > 0 ? above : below) = mid;
+  }
+  return below;
 }
 
 double ToFBucketOffset_s(const ToFParameters& params, int k) {

@@ -28,7 +28,8 @@
 //   sampling                  -        adaptive  adaptive | brute_force (docs/tof.md)
 //   multipath                 -        off       off | one_bounce (diffuse surface bounce)
 //   multipath_samples         -        16        bounce rays per pixel when on
-//   max_range_m               m        20        rays end there (MaxRangeAmplitudeBound_e)
+//   max_range_m               m        20        rays end there, or nearer in dense mist or dust
+//                                                (MaxRangeAmplitudeBound_e, RayRange_m)
 //
 // Rendering is deterministic: all noise and jitter come from core::UniformAt keyed by
 // (seed, stream, frame, sensor, pixel, sample, dimension), and pixels are independent, so
@@ -147,15 +148,24 @@ class ToFCamera {
   // the optical axis at max_range_m in clear air: every return cut off by the range limit is
   // smaller than this (it falls as 1/r^2).
   double MaxRangeAmplitudeBound_e() const;
+  // Where camera rays end, m: max_range_m, or nearer in a dense homogeneous medium, where the
+  // most a ray could still bring back from farther (a white Lambertian target facing the camera
+  // on the optical axis, and the backscatter beyond) moves any pixel's phase by at most
+  // kNoiseFraction of its own noise, the shot noise of the backscatter before it included
+  // (docs/tof.md, "Adaptive sampling rule", step 5).
+  double RayRange_m() const { return ray_range_m_; }
   // The medium's backscatter against range at this camera's wavenumber and overlap, tabulated
   // once (valid() only for homogeneous media with backscatter).
   const HomogeneousBackscatterTable& backscatter_table() const { return backscatter_table_; }
 
  private:
+  double AttenuatedRayRange_m() const;
+
   ToFParameters params_;
   ParticipatingMedium medium_;
   double led_exponent_ = 1;                        // m of cos^m
   HomogeneousBackscatterTable backscatter_table_;  // of medium_ up to max_range_m
+  double ray_range_m_ = 0;                         // RayRange_m()
   std::vector<core::Vec3> corner_dir_C_;  // (W+1) x (H+1) footprint corners, unit, camera frame
   std::vector<core::Vec3> centre_dir_C_;  // W x H pixel centres, unit, camera frame
   std::vector<double> corner_led_w_sr_;   // LedIntensity_w_sr towards each footprint corner

@@ -57,7 +57,7 @@ Light FrameRenderer::Shade(const scenes::Ray& ray, double intensity, const scene
   Light s;
   if (surface != nullptr) *surface = 0;
   const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
-  const double end = h.Hit() ? h.distance_m : P.max_range_m;
+  const double end = h.Hit() ? h.distance_m : cam.RayRange_m();
   if (backscatter && !medium.empty()) {
     const HomogeneousBackscatterTable& table = cam.backscatter_table();
     const Backscatter bs =
@@ -93,7 +93,7 @@ void FrameRenderer::TraceAndShade(const Vec3* dirs_C, const float* times, const 
     Log(rays, c);
     for (int i = 0; i < c; ++i) {
       *sum += Shade(rays[i], intensity[b + i], hits[i], ends == nullptr);
-      if (ends != nullptr) ends[b + i] = hits[i].Hit() ? hits[i].distance_m : P.max_range_m;
+      if (ends != nullptr) ends[b + i] = hits[i].Hit() ? hits[i].distance_m : cam.RayRange_m();
     }
   }
 }

@@ -150,7 +150,7 @@ struct FrameRenderer {
     r.origin_W = X.translation().cast<float>();
     r.direction_W = (X.linear() * dir_C).normalized().cast<float>();
     r.t_near = 0;
-    r.t_far = static_cast<float>(P.max_range_m);
+    r.t_far = static_cast<float>(cam.RayRange_m());
     r.time = time;
     return r;
   }

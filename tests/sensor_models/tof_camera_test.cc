@@ -234,6 +234,62 @@ TEST(ToFCameraTest, HomogeneousMistMatchesClosedFormAndShortens) {
   }
 }
 
+// Rays end nearer in dense homogeneous mist: a white wall just beyond RayRange_m, left out, would
+// move the centre pixel's phase by at most 0.1 of its noise (closed form of wall and backscatter
+// against the rendered frame and its own electrons); one just before it is rendered in full.
+TEST(ToFCameraTest, RaysEndInMistWhereWhatLiesBeyondIsBelowTheNoise) {
+  const ToFParameters p = Quiet(0.2);  // dim LED: dense mist does not saturate the buckets
+  EXPECT_EQ(ToFCamera(p).RayRange_m(), p.max_range_m);
+  ParticipatingMedium cloud;
+  cloud.AddPuff(MediumType::kMist, 20, Vec3(4, 0, 0), 1.0);
+  EXPECT_EQ(ToFCamera(p, cloud).RayRange_m(), p.max_range_m);
+  const int u = 88, v = 72;
+  const Vec3 dir_C = p.intrinsics.RayDirection(core::Vec2(u, v));
+  const Vec3 dir_W = core::R_BodyCamera() * dir_C;
+  ParticipatingMedium thin;  // still above the bound at max_range_m: nothing cut
+  thin.AddHomogeneous(MediumType::kMist, 50);
+  EXPECT_EQ(ToFCamera(p, thin).RayRange_m(), p.max_range_m);
+  double previous = p.max_range_m;
+  for (double visibility : {20.0, 10.0, 5.0}) {
+    ParticipatingMedium m;
+    m.AddHomogeneous(MediumType::kMist, visibility);
+    const ToFCamera cam(p, m);
+    const double end = cam.RayRange_m();
+    EXPECT_LT(end, previous) << visibility;
+    previous = end;
+    const double alpha = m.homogeneous_coefficients().alpha_nir_per_m;
+    const double k = cam.Wavenumber_per_m();
+    const double I = cam.LedIntensity_w_sr(dir_C.z());
+    for (double beyond : {-0.5, 0.5}) {
+      const double X = (end + beyond) * dir_C.z();  // wall plane at this x
+      scenes::World world = MakeWorld({1.0});
+      AddWall(&world, X, 0);
+      const Rendered r = RenderWorld(world, LinearMotion(), p, m);
+      const double R = PlaneDistance(p, u, v, X);
+      const std::complex<double> wall =
+          std::polar(1.0 / core::kPi * I * dir_C.z() / (R * R) *
+                         NearFieldOverlap(R, p.led_overlap_distance_m) * std::exp(-2 * alpha * R),
+                     k * R);
+      const Backscatter bs =
+          m.BackscatterAlong(Vec3::Zero(), dir_W, R, k, p.led_overlap_distance_m);
+      const double exact = std::arg(wall + I * bs.phasor);
+      const double measured = k * r.frame.distance_m.at(u, v);
+      const double dphi = std::abs(std::remainder(measured - exact, 2 * core::kPi));
+      const double A = r.frame.amplitude_e.at(u, v), B = r.frame.offset_e.at(u, v);
+      const double sigma_phi =
+          std::sqrt(B + p.read_noise_e * p.read_noise_e) / (std::sqrt(2.0) * A);
+      if (beyond < 0) {
+        EXPECT_LT(dphi, 1e-3 * k) << visibility;  // 1 mm: the wall is traced
+      } else {
+        EXPECT_LE(dphi, 0.1 * sigma_phi) << visibility;
+      }
+      std::printf(
+          "visibility %.0f m: rays end at %.2f m; wall at %+.1f m: |dphi| = %.3g sigma_phi\n",
+          visibility, end, beyond, dphi / sigma_phi);
+    }
+  }
+}
+
 // 4. A local mist cloud between camera and wall shortens only the pixels whose rays cross it.
 TEST(ToFCameraTest, LocalCloudShortensOnlyPixelsThroughIt) {
   scenes::World world = MakeWorld({0.5});
