@@ -5,7 +5,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 TOFIR := $(BUILD)/app/tofir
 
-.PHONY: all deps configure build demo test format clean models
+.PHONY: all deps configure build tofir demo test format clean models
 
 all: build
 
@@ -18,10 +18,14 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# The command-line tool alone (what demo and models need; the tests and benchmarks are not built).
+tofir: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target tofir
+
 # The default scenario simulated for 6 s (the crossing person is hit at 4.2 s), every sensor
 # rendered at 5 Hz, then the thermal ROI detector on the frames (out/demo/report.html): about
 # 1.5 minutes on 2 cores.
-demo: build
+demo: tofir
 	@$(TOFIR) run --out out/demo --duration 6 --rate 5 --report
 
 test: build
@@ -31,7 +35,7 @@ test: build
 # frames of each of the thermal detector's specs (assets/datasets/thermal_tunnel.yaml and
 # thermal_office.yaml, 20 world seeds each, thermal camera only; about 1.5 min on 2 cores), then
 # the four classifiers are trained on both, whole world seeds held out.
-models: build
+models: tofir
 	@rm -rf out/thermal_tunnel out/thermal_office
 	@$(TOFIR) dataset assets/datasets/thermal_tunnel.yaml --frames 120 --out out/thermal_tunnel
 	@$(TOFIR) dataset assets/datasets/thermal_office.yaml --frames 120 --out out/thermal_office
