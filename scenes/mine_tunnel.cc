@@ -764,7 +764,8 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
     }
   }
 
-  // Ventilation duct hung under the roof left of the crown, in 6 m sections with flanges.
+  // Ventilation duct hung under the roof left of the crown, in 6 m sections with flanges; smooth
+  // cylinders (shading normals), so that it mirrors like a duct, not a 32-sided prism.
   if (config.duct) {
     const double r = std::clamp(0.09 * t.width, 0.3, 0.6);
     const double y = 0.25 * t.width;

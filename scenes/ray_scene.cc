@@ -29,6 +29,10 @@ void OnEmbreeError(void* /*user*/, RTCError code, const char* message) {
 
 // A triangle geometry holding a copy of `mesh`.
 RTCGeometry NewTriangleGeometry(RTCDevice device, const TriangleMesh& mesh) {
+  if (!mesh.normals.empty() && mesh.normals.size() != mesh.triangles.size()) {
+    throw core::Error("mesh has " + std::to_string(mesh.normals.size()) + " normal triples for " +
+                      std::to_string(mesh.triangles.size()) + " triangles");
+  }
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   CheckEmbree("rtcNewGeometry(TRIANGLE)");
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -111,6 +115,16 @@ void ToEmbreeRay16(const Ray* rays, int count, int valid[16], RTCRay16* ray) {
   }
 }
 
+// The shading normal of triangle `primitive` at Embree's barycentric coordinates (u, v) (the
+// hit is (1 - u - v) p0 + u p1 + v p2), unnormalised, in the mesh's frame; zero when the mesh or
+// the triangle is flat.
+core::Vec3f InterpolatedNormal(const std::vector<std::array<core::Vec3f, 3>>& normals,
+                               unsigned primitive, float u, float v) {
+  if (normals.empty()) return core::Vec3f::Zero();
+  const std::array<core::Vec3f, 3>& n = normals[primitive];
+  return (1 - u - v) * n[0] + u * n[1] + v * n[2];
+}
+
 }  // namespace
 
 void ToEmbreeRay(const Ray& r, RTCRayHit* rh) {
@@ -172,7 +186,7 @@ void RayScene::Build(const World& world) {
   for (std::size_t i = 0; i < world.statics.size(); ++i) {
     const StaticObject& s = world.statics[i];
     CheckMaterial(material_class_, s.material, "static object '" + s.name + "'");
-    statics_.push_back({s.material, s.instance_id});
+    statics_.push_back({s.material, s.instance_id, s.mesh.normals});
     if (s.mesh.triangles.empty()) continue;
     RTCGeometry g = NewTriangleGeometry(device_, s.mesh);
     rtcAttachGeometryByID(static_scene_, g, static_cast<unsigned>(i));
@@ -238,6 +252,7 @@ void RayScene::AddActors(const World& world) {
       rtcAttachGeometryByID(top_, info.instance, geom_id);
       CheckEmbree("part instance");
       info.triangles = part.mesh.triangles.size();
+      info.normals = part.mesh.normals;
       triangle_count_ += info.triangles;
     }
   }
@@ -305,7 +320,7 @@ void RayScene::SetPose(const WorldPose& t0, const WorldPose* t1) {
     for (std::size_t p = 0; p < part_index_[a].size(); ++p) {
       PartInfo& info = parts_[part_index_[a][p]];
       const core::Transform& X0 = t0.X_WP[a][p];
-      info.R_WP0 = X0.linear();
+      info.X_WP0 = X0;
       info.q_WP0 = Eigen::Quaterniond(X0.linear());
       info.q_WP1 = info.q_WP0;
       if (info.instance == nullptr && !motion_blur_) continue;
@@ -336,7 +351,7 @@ void RayScene::SetPose(const WorldPose& t0, const WorldPose* t1) {
 
 core::Vec3f RayScene::PartNormalToWorld(const PartInfo& p, const core::Vec3f& n_P,
                                         float time) const {
-  if (!motion_blur_ || time <= 0.0f) return p.R_WP0.cast<float>() * n_P;
+  if (!motion_blur_ || time <= 0.0f) return p.X_WP0.linear().cast<float>() * n_P;
   return (p.q_WP0.slerp(std::min(time, 1.0f), p.q_WP1).cast<float>() * n_P);
 }
 
@@ -347,7 +362,7 @@ void RayScene::Finish(const RTCRayHit& raw, float time, RayHit* hit) const {
   hit->primitive = raw.hit.primID;
   const core::Vec3f ng(raw.hit.Ng_x, raw.hit.Ng_y, raw.hit.Ng_z);
   const unsigned inst = raw.hit.instID[0];
-  core::Vec3f n_W;
+  core::Vec3f n_W, ns_W;
   if (inst == 0 || inst == RTC_INVALID_GEOMETRY_ID) {
     // A static triangle: the static instance is the identity.
     const StaticInfo& s = statics_[raw.hit.geomID];
@@ -355,6 +370,7 @@ void RayScene::Finish(const RTCRayHit& raw, float time, RayHit* hit) const {
     hit->instance_id = s.instance_id;
     hit->static_index = static_cast<int>(raw.hit.geomID);
     n_W = ng;
+    ns_W = InterpolatedNormal(s.normals, raw.hit.primID, raw.hit.u, raw.hit.v);
   } else {
     // Ng comes back in the part's frame; rotate it into the world at the ray's time.
     const PartInfo& p = parts_[inst - 1];
@@ -363,9 +379,15 @@ void RayScene::Finish(const RTCRayHit& raw, float time, RayHit* hit) const {
     hit->actor = p.actor;
     hit->part = p.part;
     n_W = PartNormalToWorld(p, ng, time);
+    ns_W = InterpolatedNormal(p.normals, raw.hit.primID, raw.hit.u, raw.hit.v);
+    if (ns_W != core::Vec3f::Zero()) ns_W = PartNormalToWorld(p, ns_W, time);
   }
   const float len = n_W.norm();
   hit->normal_W = len > 0 ? core::Vec3f(n_W / len) : n_W;
+  // Kept on the geometric normal's side (a mesh's corner normals point outside).
+  const float len_s = ns_W.norm();
+  hit->shading_normal_W = len_s > 0 ? core::Vec3f(ns_W / len_s) : hit->normal_W;
+  if (hit->shading_normal_W.dot(hit->normal_W) < 0) hit->shading_normal_W *= -1.0f;
   hit->semantic_class = material_class_[hit->material];
 }
 
@@ -409,11 +431,66 @@ void RayScene::Intersect16(const Ray* rays, int count, RayHit* hits,
     one.hit.Ng_x = rh.hit.Ng_x[i];
     one.hit.Ng_y = rh.hit.Ng_y[i];
     one.hit.Ng_z = rh.hit.Ng_z[i];
+    one.hit.u = rh.hit.u[i];
+    one.hit.v = rh.hit.v[i];
     one.hit.primID = rh.hit.primID[i];
     one.hit.geomID = rh.hit.geomID[i];
     one.hit.instID[0] = rh.hit.instID[0][i];
     Finish(one, rays[i].time, &hits[i]);
   }
+}
+
+bool RayScene::IntersectSameTriangle(const RayHit& of, const Ray& ray, RayHit* hit) const {
+  if (!of.Hit() || motion_blur_) return false;
+  RTCGeometry g = nullptr;
+  core::Transform X_WO = core::Transform::Identity();
+  unsigned inst = 0;
+  if (of.static_index >= 0) {
+    g = rtcGetGeometry(static_scene_, static_cast<unsigned>(of.static_index));
+  } else {
+    const int k = part_index_[of.actor][of.part];
+    if (parts_[k].scene == nullptr) return false;
+    g = rtcGetGeometry(parts_[k].scene, 0);
+    X_WO = parts_[k].X_WP0;
+    inst = static_cast<unsigned>(k + 1);
+  }
+  const auto* v = static_cast<const float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
+  const auto* t =
+      static_cast<const uint32_t*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_INDEX, 0));
+  CheckEmbree("RayScene::IntersectSameTriangle");
+  core::Vec3 p[3];
+  for (int c = 0; c < 3; ++c) {
+    const float* q =
+        v + 3 * static_cast<std::size_t>(t[3 * static_cast<std::size_t>(of.primitive) + c]);
+    p[c] = core::Vec3(q[0], q[1], q[2]);
+  }
+  // Moller-Trumbore in the object's frame.
+  const core::Vec3 o = X_WO.inverse() * ray.origin_W.cast<double>();
+  const core::Vec3 d = X_WO.linear().transpose() * ray.direction_W.cast<double>();
+  const core::Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const core::Vec3 pv = d.cross(e2);
+  const double det = e1.dot(pv);
+  if (std::abs(det) < 1e-300) return false;
+  const core::Vec3 tv = o - p[0];
+  const double u = tv.dot(pv) / det;
+  if (u < 0 || u > 1) return false;
+  const core::Vec3 qv = tv.cross(e1);
+  const double w = d.dot(qv) / det, distance = e2.dot(qv) / det;
+  if (w < 0 || u + w > 1 || distance < ray.t_near || distance > ray.t_far) return false;
+  RTCRayHit raw;
+  ToEmbreeRay(ray, &raw);
+  raw.ray.tfar = static_cast<float>(distance);
+  const core::Vec3f ng = e1.cross(e2).cast<float>();  // Embree's Ng: (p1 - p0) x (p2 - p0)
+  raw.hit.Ng_x = ng.x();
+  raw.hit.Ng_y = ng.y();
+  raw.hit.Ng_z = ng.z();
+  raw.hit.u = static_cast<float>(u);
+  raw.hit.v = static_cast<float>(w);
+  raw.hit.primID = of.primitive;
+  raw.hit.geomID = of.static_index >= 0 ? static_cast<unsigned>(of.static_index) : 0;
+  raw.hit.instID[0] = inst;
+  Finish(raw, ray.time, hit);
+  return true;
 }
 
 bool RayScene::Occluded(const Ray& ray) const {

@@ -23,6 +23,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -51,11 +52,16 @@ struct RayHit {
                                                // the side from which the triangle's vertices
                                                // are counter-clockwise (outside, for
                                                // scenes/mesh.h shapes); not flipped to the ray
-  int material = -1;                           // index into World::materials
-  uint16_t instance_id = kNoInstance;          // StaticObject::instance_id or Actor::instance_id
-  int static_index = -1;                       // index into World::statics, -1 for actors
-  int actor = -1;                              // index into World::actors, -1 for statics
-  int part = -1;                               // index into Actor::parts, -1 for statics
+  // Unit shading normal, world frame: on a mesh with normals (TriangleMesh::normals) the corner
+  // normals of the hit triangle interpolated at the hit's barycentric coordinates and
+  // normalised, on the side of normal_W, not flipped to the ray; normal_W exactly on flat
+  // triangles and meshes. Geometric outputs (depth, ToF, Kinect, ground truth) use normal_W.
+  core::Vec3f shading_normal_W = core::Vec3f::Zero();
+  int material = -1;                   // index into World::materials
+  uint16_t instance_id = kNoInstance;  // StaticObject::instance_id or Actor::instance_id
+  int static_index = -1;               // index into World::statics, -1 for actors
+  int actor = -1;                      // index into World::actors, -1 for statics
+  int part = -1;                       // index into Actor::parts, -1 for statics
   SemanticClass semantic_class = SemanticClass::kNone;  // from the material
   uint32_t primitive = 0;                               // triangle index within its mesh
 
@@ -92,6 +98,12 @@ class RayScene {
   // read from rays[0..count).
   void Intersect16(const Ray* rays, int count, RayHit* hits,
                    const RayQueryOptions& options = {}) const;
+  // The hit of `ray` on the triangle that `of` hit (same object and primitive) as Intersect
+  // would report it were nothing else in the way, without a BVH query (for samples known to
+  // land on one triangle); false when the ray misses that triangle or its [t_near, t_far], when
+  // `of` is no hit, or while the scene is posed with motion blur. Equal to Intersect's hit up to
+  // rounding (about 1e-6 relative).
+  bool IntersectSameTriangle(const RayHit& of, const Ray& ray, RayHit* hit) const;
   // Occlusion (any-hit) queries: true when the ray hits anything within [t_near, t_far] at its
   // `time`, i.e. when Intersect reports a hit (up to rounding at t_far), but Embree stops at the
   // first hit found (cheaper than the nearest hit; for shadow rays). Occluded16 traces up to 16
@@ -128,18 +140,20 @@ class RayScene {
     int part = -1;
     int material = -1;
     uint16_t instance_id = kNoInstance;
-    RTCScene scene = nullptr;        // the part's own scene
-    RTCGeometry instance = nullptr;  // its instance in the top scene
-    std::size_t triangles = 0;       // of the part's mesh
-    // Rotation at time 0 and 1 (motion blur only), for turning hit normals into the world;
-    // q_WP1 is on the same hemisphere as q_WP0, as given to Embree.
-    core::Mat3 R_WP0 = core::Mat3::Identity();
+    RTCScene scene = nullptr;                         // the part's own scene
+    RTCGeometry instance = nullptr;                   // its instance in the top scene
+    std::size_t triangles = 0;                        // of the part's mesh
+    std::vector<std::array<core::Vec3f, 3>> normals;  // the mesh's shading normals, part frame
+    // Pose at time 0, and the rotations at time 0 and 1 (motion blur only), for turning hit
+    // normals into the world; q_WP1 is on the same hemisphere as q_WP0, as given to Embree.
+    core::Transform X_WP0 = core::Transform::Identity();
     Eigen::Quaterniond q_WP0 = Eigen::Quaterniond::Identity();
     Eigen::Quaterniond q_WP1 = Eigen::Quaterniond::Identity();
   };
   struct StaticInfo {
     int material = -1;
     uint16_t instance_id = kNoInstance;
+    std::vector<std::array<core::Vec3f, 3>> normals;  // the mesh's shading normals
   };
 
   void Build(const World& world);

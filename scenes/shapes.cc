@@ -1,6 +1,7 @@
 #include "scenes/shapes.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.h"
@@ -53,6 +54,7 @@ TriangleMesh MakeTube(const std::vector<Vec3>& points, double radius_m, int segm
   TOFIR_CHECK(points.size() >= 2);
   const int n = static_cast<int>(points.size());
   TriangleMesh m;
+  std::vector<Vec3f> ring_normals;  // [vertex of the rings]
   // A rotation-minimising frame carried along the polyline keeps the rings untwisted.
   const Mat3 R = FrameFromZ((points[1] - points[0]).normalized());
   Vec3 u = R.col(0), v = R.col(1);
@@ -71,20 +73,26 @@ TriangleMesh MakeTube(const std::vector<Vec3>& points, double radius_m, int segm
     v = t.cross(u);
     for (int s = 0; s < segments; ++s) {
       const double a = 2 * core::kPi * s / segments;
-      m.vertices.push_back(
-          (points[i] + radius_m * (std::cos(a) * u + std::sin(a) * v)).cast<float>());
+      const Vec3 radial = std::cos(a) * u + std::sin(a) * v;
+      m.vertices.push_back((points[i] + radius_m * radial).cast<float>());
+      ring_normals.push_back(radial.normalized().cast<float>());
     }
   }
   auto idx = [&](int ring, int s) {
     return static_cast<uint32_t>(ring * segments + (s % segments));
   };
+  // The side is smooth: each corner takes its ring point's radial direction.
+  auto add_side = [&](std::array<uint32_t, 3> t) {
+    m.triangles.push_back(t);
+    m.normals.push_back({ring_normals[t[0]], ring_normals[t[1]], ring_normals[t[2]]});
+  };
   for (int r = 0; r + 1 < n; ++r) {
     for (int s = 0; s < segments; ++s) {
-      m.triangles.push_back({idx(r, s), idx(r, s + 1), idx(r + 1, s + 1)});
-      m.triangles.push_back({idx(r, s), idx(r + 1, s + 1), idx(r + 1, s)});
+      add_side({idx(r, s), idx(r, s + 1), idx(r + 1, s + 1)});
+      add_side({idx(r, s), idx(r + 1, s + 1), idx(r + 1, s)});
     }
   }
-  // End caps as fans around their centres.
+  // End caps as flat fans around their centres.
   const uint32_t c0 = static_cast<uint32_t>(m.vertices.size());
   m.vertices.push_back(points.front().cast<float>());
   const uint32_t c1 = static_cast<uint32_t>(m.vertices.size());
@@ -93,6 +101,7 @@ TriangleMesh MakeTube(const std::vector<Vec3>& points, double radius_m, int segm
     m.triangles.push_back({c0, idx(0, s + 1), idx(0, s)});
     m.triangles.push_back({c1, idx(n - 1, s), idx(n - 1, s + 1)});
   }
+  m.normals.resize(m.triangles.size(), {Vec3f::Zero(), Vec3f::Zero(), Vec3f::Zero()});
   return m;
 }
 
@@ -207,6 +216,7 @@ TriangleMesh MakeRoundedBlock(const Vec3& size_m, int segments, int rings) {
 void ScaleMesh(const Vec3& scale, TriangleMesh* mesh) {
   const Vec3f s = scale.cast<float>();
   for (Vec3f& v : mesh->vertices) v = v.cwiseProduct(s);
+  TransformNormals(scale.asDiagonal(), mesh);
 }
 
 }  // namespace tofir::scenes

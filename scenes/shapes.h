@@ -1,7 +1,9 @@
 // Shape helpers shared by the procedural generators (mine tunnel, office, people, vehicles):
 // oriented boxes, cylinders between two points, tubes along polylines, lathes and scaled
 // primitives. Every shape is a closed TriangleMesh, counter-clockwise seen from outside, built
-// from its arguments alone (no randomness).
+// from its arguments alone (no randomness). Shapes that approximate a smooth surface carry its
+// shading normals (TriangleMesh::normals): the sides of cylinders and tubes, ellipsoids and
+// rounded blocks; boxes, beams, lathes (whose profiles may have creases) and all caps are flat.
 #pragma once
 
 #include <utility>

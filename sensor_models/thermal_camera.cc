@@ -30,8 +30,12 @@ constexpr int kPacket = 16;
 // radiance units against N = NETD dL/dT(30 C). Per pixel, with span = the spread of the four
 // corners' radiance, h = their largest distance and tau the largest corner transmittance:
 //  * mirror-like materials (specularity > 0, emissivity < 1) depend on the normal, so a corner on
-//    one needs all four on that instance and material, normals within acos(0.995) = 5.7 deg and
-//    every corner within kPlaneTol_m + kPlaneTolRel * r of the first corner's tangent plane;
+//    one needs all four on that instance and material, on a flat mesh, normals within
+//    acos(0.995) = 5.7 deg and every corner within kPlaneTol_m + kPlaneTolRel * r of the first
+//    corner's tangent plane. A curved mirror (a mesh with shading normals: the duct, pipes)
+//    always takes rays: it minifies its image by M = 1 + 2 r / (R cos) (10-200 for the duct),
+//    so its corners' mirror rays land M times further apart than a flat mirror's, and what lies
+//    between them (texture, a person 1 px wide in a pipe) escapes every corner bound;
 //  * span rule: the footprint radiance lies within [lo - d, hi + d] of the corners' (no feature
 //    between the corners, the assumption of every corner rule) with d = tau * A_m * B(h) the
 //    overshoot of the surface temperature texture, A_m = eps variation dL/dT(base + variation)
@@ -132,13 +136,18 @@ struct Corner {
   uint16_t instance = 0;
   int material = -1;
   int actor = -1, part = -1;
-  int64_t mirror = -1;  // what the first mirror ray hit (see Shader::MirrorId); -1: none traced
+  int static_index = -1;
+  uint32_t primitive = 0;  // the triangle hit
+  int64_t mirror = -1;     // what the first mirror ray hit (see Shader::MirrorId); -1: none traced
   Vec3 p_W = Vec3::Zero();
-  core::Vec3f n_W = core::Vec3f::Zero();
+  core::Vec3f n_W = core::Vec3f::Zero();   // geometric normal
+  core::Vec3f ns_W = core::Vec3f::Zero();  // shading normal (the mirror direction)
   double r = 0;
   double tau = 1;              // medium transmittance from the camera
   double mirror_radiance = 0;  // L_mirror of the mirror ray (when mirror >= 0)
   double radiance = 0;
+  // On a mesh with shading normals (a smooth surface, scenes/mesh.h) rather than a flat one.
+  bool Curved() const { return ns_W != n_W; }
 };
 
 // One frame's shading: materials, temperatures and the posed camera.
@@ -235,11 +244,18 @@ struct Shader {
         if (mirror_estimate != nullptr) {
           L_mirror = *mirror_estimate;
         } else {
+          // The mirror direction about the shading normal (whose sign does not matter), or about
+          // the geometric one where that would leave below the surface (incidence more grazing
+          // than the shading normal's tilt); n turned to the side the ray came from (inside a
+          // tube too) for that test and the origin's offset.
           Vec3 n = h.normal_W.cast<double>();
           if (n.dot(d) > 0) n = -n;
+          const Vec3 n_s = h.shading_normal_W.cast<double>();
+          Vec3 r = d - 2 * d.dot(n_s) * n_s;
+          if (r.dot(n) <= 0) r = d - 2 * d.dot(n) * n;
           scenes::Ray m;
           m.origin_W = (p_W + 1e-4 * std::max(1.0, end) * n).cast<float>();
-          m.direction_W = (d - 2 * d.dot(n) * n).normalized().cast<float>();
+          m.direction_W = r.normalized().cast<float>();
           m.t_far = static_cast<float>(P.max_range_m);
           m.time = ray.time;
           const scenes::RayHit hm = scene.Intersect(m);
@@ -266,8 +282,11 @@ struct Shader {
     c.material = h.material;
     c.actor = h.actor;
     c.part = h.part;
+    c.static_index = h.static_index;
+    c.primitive = h.primitive;
     c.r = h.distance_m;
     c.n_W = h.normal_W;
+    c.ns_W = h.shading_normal_W;
     c.p_W =
         c.hit ? Vec3((ray.origin_W + h.distance_m * ray.direction_W).cast<double>()) : Vec3::Zero();
     Detail detail;
@@ -526,18 +545,20 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   const StratumJitter jitter({exposure.seed, static_cast<uint64_t>(core::Stream::kPixelSamples),
                               static_cast<uint64_t>(exposure.frame_index), exposure.sensor_id},
                              spp);
-  // The mirror radiance for a sample on a flat mirror-like patch that at least three of the
-  // pixel's corners see: the mean of theirs, when that changes the sample by at most kSpanShare N.
+  // The mirror radiance for a sample on a flat mirror-like patch (a flat mesh) that at least
+  // three of the pixel's corners see: the mean of theirs, when that changes the sample by at most
+  // kSpanShare N.
   const double N = noise_radiance_;
   auto mirror_estimate = [&](const scenes::Ray& ray, const scenes::RayHit& h,
                              const Corner* const* corners, double* estimate) {
+    if (h.shading_normal_W != h.normal_W) return false;  // a curved mirror: its own mirror ray
     const Vec3 p_W = (ray.origin_W + h.distance_m * ray.direction_W).cast<double>();
     double lo = 0, hi = 0, sum = 0, tau = 0;
     int n = 0;
     for (int q = 0; q < 4; ++q) {
       const Corner& k = *corners[q];
-      if (!k.hit || k.mirror < 0 || k.instance != h.instance_id || k.material != h.material ||
-          static_cast<double>(k.n_W.dot(h.normal_W)) < kNormalDot ||
+      if (!k.hit || k.mirror < 0 || k.Curved() || k.instance != h.instance_id ||
+          k.material != h.material || static_cast<double>(k.n_W.dot(h.normal_W)) < kNormalDot ||
           std::abs(k.n_W.cast<double>().dot(p_W - k.p_W)) > kPlaneTol_m + kPlaneTolRel * k.r) {
         continue;
       }
@@ -562,7 +583,25 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     scenes::Ray rays[kPacket];
     scenes::RayHit hits[kPacket];
     double sum = 0;
-    int count = 0, traced = 0;
+    int count = 0, traced = 0, samples = 0;
+    // All corners on one triangle of a curved mirror: a stratum that lands on that triangle takes
+    // its hit from the triangle without a BVH query (the reference's hit up to rounding; the
+    // no-feature assumption of every corner rule), then traces its mirror ray as usual.
+    scenes::RayHit triangle;
+    bool on_triangle = corners != nullptr;
+    for (int q = 0; on_triangle && q < 4; ++q) {
+      const Corner& k = *corners[q];
+      on_triangle = k.hit && k.Curved() && S.IsMirror(k.material) &&
+                    k.static_index == corners[0]->static_index && k.actor == corners[0]->actor &&
+                    k.part == corners[0]->part && k.primitive == corners[0]->primitive;
+    }
+    if (on_triangle) {
+      triangle.distance_m = static_cast<float>(corners[0]->r);
+      triangle.static_index = corners[0]->static_index;
+      triangle.actor = corners[0]->actor;
+      triangle.part = corners[0]->part;
+      triangle.primitive = corners[0]->primitive;
+    }
     auto trace = [&] {
       scene->Intersect16(rays, count, hits);
       S.Log(rays, count);
@@ -573,6 +612,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         sum += S.Radiance(rays[k], hits[k], 0, nullptr, shared ? &estimate : nullptr);
       }
       traced += count;
+      samples += count;
       count = 0;
     };
     for (int s = 0; s < spp; ++s) {
@@ -585,12 +625,18 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         if (x < x0 || x >= x0 + w || y < y0 || y >= y0 + w) continue;
         dir = P.intrinsics.RayDirection(core::Vec2(i - m - 0.5 + x, j - m - 0.5 + y));
       }
-      rays[count++] = S.MakeRay(dir);
-      if (count == kPacket) trace();
+      rays[count] = S.MakeRay(dir);
+      scenes::RayHit direct;
+      if (on_triangle && scene->IntersectSameTriangle(triangle, rays[count], &direct)) {
+        sum += S.Radiance(rays[count], direct, 0);
+        ++samples;
+        continue;
+      }
+      if (++count == kPacket) trace();
     }
     if (count > 0) trace();
     S.primary += traced;
-    return sum / traced;
+    return sum / samples;
   };
 
   // The strata of pixel p that fall in the square [x0, x0 + w) x [y0, y0 + w) of the pixel (unit
@@ -682,11 +728,12 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         same_part = same_part && b.actor == a.actor && b.part == a.part;
       }
       if (any_mirror) {
-        // The reflected ray depends on the normal: one flat patch of one mirror-like surface.
-        if (!one_surface) return kEdge;
+        // The reflected ray depends on the normal: one flat patch of one mirror-like surface on a
+        // flat mesh (a curved mirror minifies its image: rays).
+        if (!one_surface || a.Curved()) return kEdge;
         for (int i = 1; i < 4; ++i) {
           const Corner& b = *c[i];
-          if (static_cast<double>(a.n_W.dot(b.n_W)) < kNormalDot) return kEdge;
+          if (b.Curved() || static_cast<double>(a.n_W.dot(b.n_W)) < kNormalDot) return kEdge;
           if (std::abs(a.n_W.cast<double>().dot(b.p_W - a.p_W)) > kPlaneTol_m + kPlaneTolRel * a.r)
             return kEdge;
         }

@@ -2,7 +2,8 @@
 // docs/thermal.md. Camera: the distorted pinhole model; each pixel's footprint is sampled
 // adaptively (its four corners where their radiance bounds the footprint mean within NETD/4, a
 // textured patch or four quarters where one surface's texture needs it, 16 stratified rays
-// where the radiance changes at an edge or in a mirror image, 4 in a quarter that needs them).
+// where the radiance changes at an edge or in a mirror image and on curved mirrors, 4 in a
+// quarter that needs them). Mirror rays reflect about the hit's shading normal.
 // Response: per ray the in-band radiance
 //   L = tau [eps L(T_s) + (1 - eps) L_refl] + (1 - tau) L(T_medium)
 //   L_refl = s L_mirror + (1 - s) L(T_air)        (s = Material::specularity_lwir)

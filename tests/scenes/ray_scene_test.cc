@@ -18,6 +18,7 @@
 #include "core/math.h"
 #include "core/rng.h"
 #include "scenes/mesh.h"
+#include "scenes/shapes.h"
 #include "scenes/world.h"
 #include "sim/mjcf_writer.h"
 
@@ -72,10 +73,24 @@ bool SameHit(const RayHit& a, const RayHit& b) {
   };
   for (int k = 0; k < 3; ++k) {
     if (bits(a.normal_W[k]) != bits(b.normal_W[k])) return false;
+    if (bits(a.shading_normal_W[k]) != bits(b.shading_normal_W[k])) return false;
   }
   return bits(a.distance_m) == bits(b.distance_m) && a.material == b.material &&
          a.instance_id == b.instance_id && a.static_index == b.static_index && a.actor == b.actor &&
          a.part == b.part && a.semantic_class == b.semantic_class && a.primitive == b.primitive;
+}
+
+// Two hits of one triangle agree up to rounding (one from the BVH, one without).
+void ExpectNearHit(const RayHit& a, const RayHit& b) {
+  EXPECT_NEAR(a.distance_m, b.distance_m, 1e-5 * std::max(1.0f, a.distance_m));
+  EXPECT_LT((a.normal_W - b.normal_W).norm(), 1e-5);
+  EXPECT_LT((a.shading_normal_W - b.shading_normal_W).norm(), 1e-5);
+  EXPECT_EQ(a.primitive, b.primitive);
+  EXPECT_EQ(a.static_index, b.static_index);
+  EXPECT_EQ(a.actor, b.actor);
+  EXPECT_EQ(a.part, b.part);
+  EXPECT_EQ(a.instance_id, b.instance_id);
+  EXPECT_EQ(a.material, b.material);
 }
 
 // Pose of a world with one actor of one part.
@@ -106,6 +121,8 @@ TEST(RaySceneTest, WallAtTwoMetres) {
   // The outside of the front face looks towards the camera (-x).
   EXPECT_NEAR(h.normal_W.x(), -1.0, 1e-6);
   EXPECT_NEAR(h.normal_W.norm(), 1.0, 1e-6);
+  // A flat mesh: the shading normal is the geometric one, bit for bit.
+  EXPECT_EQ(h.shading_normal_W, h.normal_W);
 
   // An oblique ray: distance 2 / cos(angle).
   const Vec3 dir = Vec3(1, 0.5, -0.3).normalized();
@@ -175,6 +192,148 @@ TEST(RaySceneTest, ActorPartFollowsSetPoseAndRotatesNormals) {
   ASSERT_TRUE(h.Hit());
   EXPECT_NEAR(h.distance_m, 10.0, 2e-6);
   EXPECT_EQ(h.instance_id, 1);
+}
+
+// The shading normal of a smooth cylinder (scenes/shapes.h: corner normals radial, caps flat).
+// Linear interpolation of radial corner normals across a side triangle is exactly radial to the
+// hit point (the hit is the same blend of the corner points), so it must be the unit vector from
+// the axis to the hit, on the geometric normal's (outer) side whether the ray comes from outside
+// or from inside the tube, within half a facet angle of the geometric normal; cap hits keep the
+// geometric normal bit for bit; single rays and packets agree.
+TEST(RaySceneTest, SmoothCylinderShadingNormalsAreRadialUnitAndOnTheOuterSide) {
+  World w = MakeEmptyWorld();
+  const Vec3 a(3, -2, 0.2), b(3, 2, -0.1);
+  const double radius = 0.5;
+  const int segments = 16;
+  AddStatic(&w, "duct", MakeCylinderBetween(a, b, radius, segments), Transform::Identity(), 0, 1);
+  RayScene scene(w);
+  const Vec3 axis = (b - a).normalized();
+  auto radial = [&](const Vec3& p) {
+    const Vec3 q = p - a;
+    return Vec3(q - q.dot(axis) * axis).normalized();
+  };
+  core::Rng rng(7);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 400; ++i) {
+    // Half from the origin (outside), half from points on the axis (inside the tube).
+    const bool inside = i % 2 == 1;
+    const Vec3 origin = inside ? Vec3(a + rng.Uniform(0.3, 0.7) * (b - a)) : Vec3::Zero();
+    const double angle = rng.Uniform(0, 2 * core::kPi);  // inside: across the tube, not to a cap
+    const Vec3 dir = inside ? Vec3(std::cos(angle), rng.Uniform(-0.5, 0.5), std::sin(angle))
+                            : Vec3(3, rng.Uniform(-1.5, 1.5), rng.Uniform(-0.35, 0.35));
+    rays.push_back(MakeRay(origin, dir));
+  }
+  std::vector<RayHit> packets(rays.size());
+  scene.IntersectBatch(rays.data(), rays.size(), packets.data(), 1);
+  const double half_facet = core::kPi / segments;
+  int outside_hits = 0, inside_hits = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const RayHit h = scene.Intersect(rays[i]);
+    ASSERT_TRUE(h.Hit());
+    EXPECT_TRUE(SameHit(h, packets[i]));
+    const Vec3 d = rays[i].direction_W.cast<double>();
+    const Vec3 p = rays[i].origin_W.cast<double>() + h.distance_m * d;
+    const Vec3 n = h.normal_W.cast<double>(), ns = h.shading_normal_W.cast<double>();
+    EXPECT_NEAR(ns.norm(), 1.0, 1e-6);
+    EXPECT_GT(ns.dot(n), std::cos(half_facet) - 1e-6);
+    EXPECT_LT((ns - radial(p)).norm(), 2e-5) << "ray " << i;
+    (n.dot(d) < 0 ? outside_hits : inside_hits)++;
+    // The same hit without the BVH, up to rounding; and the next ray's triangle is another one.
+    RayHit same;
+    ASSERT_TRUE(scene.IntersectSameTriangle(h, rays[i], &same));
+    ExpectNearHit(h, same);
+    const RayHit next = scene.Intersect(rays[(i + 2) % rays.size()]);
+    if (next.primitive != h.primitive) {
+      EXPECT_FALSE(scene.IntersectSameTriangle(h, rays[(i + 2) % rays.size()], &same));
+    }
+  }
+  EXPECT_EQ(outside_hits, 200);
+  EXPECT_EQ(inside_hits, 200);
+  // Along the axis from outside: the flat cap.
+  const RayHit cap = scene.Intersect(MakeRay(a - 2 * axis, axis));
+  ASSERT_TRUE(cap.Hit());
+  EXPECT_NEAR(cap.distance_m, 2.0, 1e-5);
+  EXPECT_EQ(cap.shading_normal_W, cap.normal_W);
+}
+
+// An actor part's shading normals turn with its pose: a unit sphere (corner normals along the
+// vertices' directions, so the interpolated normal points from the centre to the hit) moved to
+// x = 4 and turned still gives (hit - centre), in the world.
+TEST(RaySceneTest, ActorPartShadingNormalsFollowItsPose) {
+  World w = MakeEmptyWorld();
+  Actor ball;
+  ball.name = "ball";
+  ActorPart part;
+  part.mesh = MakeSphere(1.0, 24, 12);
+  part.material = 1;
+  ball.parts.push_back(part);
+  w.actors.push_back(ball);
+  RayScene scene(w);
+  const Vec3 centre(4, 0.2, -0.1);
+  scene.SetPose(OnePartPose(MakeTransform(centre, Vec3(30, -20, 75))));
+  for (double y : {-0.6, -0.2, 0.0, 0.35, 0.7}) {
+    const Ray ray = MakeRay(Vec3::Zero(), Vec3(4, y, 0.3 * y));
+    const RayHit h = scene.Intersect(ray);
+    ASSERT_TRUE(h.Hit());
+    const Vec3 p = ray.origin_W.cast<double>() + h.distance_m * ray.direction_W.cast<double>();
+    EXPECT_LT((h.shading_normal_W.cast<double>() - (p - centre).normalized()).norm(), 2e-5);
+    EXPECT_NEAR(h.shading_normal_W.norm(), 1.0, 1e-6);
+    RayHit same;
+    ASSERT_TRUE(scene.IntersectSameTriangle(h, ray, &same));
+    ExpectNearHit(h, same);
+  }
+}
+
+// TriangleMesh normals: smooth shapes carry one per triangle corner, flat ones none; appending a
+// flat mesh to a smooth one (or the reverse) gives flat (zero) corners to the flat triangles;
+// Transform turns normals with the rotation, ScaleMesh with the inverse scale; a mesh whose
+// normals do not match its triangles is refused.
+TEST(TriangleMeshTest, NormalsFollowAppendTransformAndScale) {
+  EXPECT_TRUE(MakeBox(Vec3(1, 1, 1)).normals.empty());
+  EXPECT_TRUE(
+      MakeSweptBeam({Vec3(0, 0, 0), Vec3(0, 1, 0)}, Vec3::UnitX(), 0.1, 0.2).normals.empty());
+  const TriangleMesh tube = MakeTube({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0)}, 0.1, 12);
+  ASSERT_EQ(tube.normals.size(), tube.triangles.size());
+  TriangleMesh mixed = MakeBox(Vec3(1, 1, 1));
+  const std::size_t box_triangles = mixed.triangles.size();
+  TriangleMesh cylinder = MakeCylinder(0.5, 1.0, 8);
+  mixed.Append(cylinder, MakeTransform(Vec3(0, 0, 3), Vec3(90, 0, 0)));
+  mixed.Append(MakeBox(Vec3(1, 1, 1)));
+  ASSERT_EQ(mixed.normals.size(), mixed.triangles.size());
+  for (std::size_t t = 0; t < mixed.triangles.size(); ++t) {
+    const bool from_cylinder = t >= box_triangles && t < box_triangles + cylinder.triangles.size();
+    for (int k = 0; k < 3; ++k) {
+      const Vec3f& n = mixed.normals[t][k];
+      if (!from_cylinder) {
+        EXPECT_EQ(n, Vec3f::Zero());
+        continue;
+      }
+      const Vec3f& n0 = cylinder.normals[t - box_triangles][k];
+      if (n0 == Vec3f::Zero()) {  // a cap stays flat
+        EXPECT_EQ(n, Vec3f::Zero());
+        continue;
+      }
+      // Rotated 90 deg about x: (x, y, z) -> (x, -z, y); a side normal has no axial part.
+      EXPECT_LT((n - Vec3f(n0.x(), -n0.z(), n0.y())).norm(), 1e-6);
+      EXPECT_NEAR(n.norm(), 1.0, 1e-6);
+    }
+  }
+  // An ellipsoid's normal at (a, 0, 0)-ward vertices is along x, and in general along
+  // (x / a^2, y / b^2, z / c^2): the gradient of its implicit function.
+  const Vec3 semi(2.0, 1.0, 0.5);
+  const TriangleMesh ellipsoid = MakeEllipsoid(semi, 20, 10);
+  for (std::size_t t = 0; t < ellipsoid.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 v = ellipsoid.vertices[ellipsoid.triangles[t][k]].cast<double>();
+      const Vec3 grad = v.cwiseQuotient(semi.cwiseProduct(semi)).normalized();
+      EXPECT_LT((ellipsoid.normals[t][k].cast<double>() - grad).norm(), 1e-5);
+    }
+  }
+  World w = MakeEmptyWorld();
+  TriangleMesh bad = MakeCylinder(0.5, 1.0, 8);
+  bad.normals.pop_back();
+  AddStatic(&w, "bad", bad, Transform::Identity(), 0, 1);
+  EXPECT_THROW(RayScene{w}, core::Error);
 }
 
 // Motion blur: a box moving from x = 2 to x = 4 (and turning 90 deg) during the exposure is hit

@@ -21,6 +21,7 @@
 #include "scenes/mesh.h"
 #include "scenes/mine_tunnel.h"
 #include "scenes/ray_scene.h"
+#include "scenes/shapes.h"
 #include "scenes/world.h"
 #include "sensor_models/surface_temperature.h"
 
@@ -525,6 +526,130 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelAcrossParts
   EXPECT_LT(a.stats.edge_pixels, a.stats.pixels / 40);
   EXPECT_GT(a.stats.refined_pixels, 0);
   EXPECT_LT(a.stats.rays, b.stats.rays / 6);
+}
+
+// Curved mirrors: a 32-facet galvanised duct (emissivity 0.25, 60 % mirror-like, radius 0.36 m)
+// across the view at 3 m with a flange, and a 16-facet polished aluminium pipe, in a closed room
+// with a warm "person" behind the camera and a textured wall and floor. Their shading normals
+// (scenes/shapes.h) make each a smooth convex mirror, which minifies its image (16x on the duct,
+// 80x on the pipe, where the person shows as a streak 1 px wide), so the adaptive rule traces
+// their pixels with the reference's own rays (a stratum on the one triangle all four corners hit
+// takes its hit from that triangle, equal up to rounding); it must stay within NETD/2 per pixel
+// (mean 2 mK) of the 16-spp reference, which uses the same normals. The person's reflection in the
+// duct lies where a smooth cylinder puts it (the faceted duct put it 4-5 rows off).
+TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelOnSmoothMirrors) {
+  scenes::World world = MakeWorld(kC + 20);
+  AddWall(&world, 8.0, AddMaterial(&world, 0.93, kC + 22, 0, 0.8));
+  AddBox(&world, Vec3(20, 20, 0.1), Vec3(8, 0, -1.55), AddMaterial(&world, 0.95, kC + 21, 0, 0.4),
+         2);
+  AddBox(&world, Vec3(0.3, 0.6, 1.7), Vec3(-1.5, 0.1, -0.5), AddMaterial(&world, 0.98, kC + 34), 3);
+  // The wall behind the camera and the ceiling close the room.
+  const int plaster = AddMaterial(&world, 0.93, kC + 21);
+  AddBox(&world, Vec3(0.1, 20, 20), Vec3(-3.05, 0, 0), plaster, 6);
+  AddBox(&world, Vec3(20, 20, 0.1), Vec3(8, 0, 2.05), plaster, 7);
+  auto add_tube = [&](scenes::TriangleMesh mesh, int material, uint16_t id) {
+    scenes::StaticObject s;
+    s.name = "tube" + std::to_string(id);
+    s.mesh = std::move(mesh);
+    s.material = material;
+    s.instance_id = id;
+    world.statics.push_back(std::move(s));
+  };
+  const double r = 0.36;
+  scenes::TriangleMesh duct = scenes::MakeCylinderBetween(Vec3(3, -3, 0), Vec3(3, 3, 0), r, 32);
+  duct.Append(scenes::MakeCylinderBetween(Vec3(3, -0.3, 0), Vec3(3, -0.25, 0), r + 0.03, 32));
+  add_tube(std::move(duct), AddMaterial(&world, 0.25, kC + 18, 0.6, 0.3), 4);
+  add_tube(scenes::MakeCylinderBetween(Vec3(4, -0.45, -2), Vec3(4, -0.45, 2), 0.1, 16),
+           AddMaterial(&world, 0.07, kC + 20, 0.9), 5);
+  ThermalParameters adaptive = Quiet(), brute = Quiet();
+  brute.sampling = ThermalSampling::kBruteForce;
+  const Rendered a = RenderWorld(world, adaptive), b = RenderWorld(world, brute);
+  double worst = 0, sum = 0;
+  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
+    const double d = std::abs(a.frame.temperature_K.data()[i] - b.frame.temperature_K.data()[i]);
+    worst = std::max(worst, d);
+    sum += d;
+  }
+  std::printf(
+      "smooth mirrors: adaptive %lld rays (%lld edge pixels, %lld mirror rays), brute force "
+      "%lld rays; max |dT| %.4f K, mean %.5f K\n",
+      static_cast<long long>(a.stats.rays), static_cast<long long>(a.stats.edge_pixels),
+      static_cast<long long>(a.stats.reflection_rays), static_cast<long long>(b.stats.rays), worst,
+      sum / a.frame.temperature_K.size());
+  EXPECT_LT(worst, 0.5 * adaptive.netd_k);
+  EXPECT_LT(sum / a.frame.temperature_K.size(), 0.002);
+  EXPECT_LT(a.stats.rays, b.stats.rays);
+  // The person (34 C, its front face at x = -1.35 m, z in [-1.35, 0.35] m) appears in the duct's
+  // front in the rows whose rays, reflected off a smooth cylinder (closed form in the x-z plane:
+  // the pixel column through the image centre), reach that face; the rendered band (warmer than
+  // halfway between its peak and the duct at row 100) matches them to a pixel.
+  const core::CameraIntrinsics& K = adaptive.intrinsics;
+  int expect_first = -1, expect_last = -1;
+  for (int y = 0; y < K.height; ++y) {
+    const Vec3 d = Vec3(1, 0, -(y - K.cy) / K.fy).normalized();
+    const Vec3 c(3, 0, 0);
+    const double along = d.dot(c), disc = along * along - c.squaredNorm() + r * r;
+    if (disc < 0) continue;
+    const Vec3 p = (along - std::sqrt(disc)) * d, n = (p - c) / r;
+    const Vec3 m = d - 2 * d.dot(n) * n;
+    if (m.x() >= 0) continue;
+    const double z = p.z() + (-1.35 - p.x()) / m.x() * m.z();
+    if (z < -1.35 || z > 0.35) continue;
+    if (expect_first < 0) expect_first = y;
+    expect_last = y;
+  }
+  double peak = 0;
+  for (int y = 0; y < K.height; ++y)
+    peak = std::max(peak, double(b.frame.temperature_K.at(160, y)));
+  const double half = 0.5 * (peak + b.frame.temperature_K.at(160, 100));
+  int first = -1, last = -1;
+  for (int y = 0; y < K.height; ++y) {
+    if (b.frame.temperature_K.at(160, y) < half) continue;
+    if (first < 0) first = y;
+    last = y;
+  }
+  std::printf("person in the duct: rows %d-%d, smooth cylinder %d-%d\n", first, last, expect_first,
+              expect_last);
+  EXPECT_GT(expect_last - expect_first, 10);
+  EXPECT_LE(std::abs(first - expect_first), 1);
+  EXPECT_LE(std::abs(last - expect_last), 1);
+}
+
+// Inside a smooth tube (a concave mirror, hit on its back faces): both normals turn to the ray's
+// side, so every mirror ray stays inside and, the tube and its caps being one mirror-like
+// material at one temperature, every pixel reads the closed form of kMaxBounces = 3 bounces,
+// R_k = eps L(T) + (1 - eps) (s R_(k+1) + (1 - s) L_air), R_3 = eps L(T) + (1 - eps) L_air. A
+// mirror ray sent the wrong way would leave through the wall and see the 60 C box around it.
+TEST(ThermalCameraTest, InsideASmoothTubeEveryReflectionStaysInside) {
+  scenes::World world = MakeWorld(kC + 20);
+  const double eps = 0.25, s = 0.6, T = kC + 18;
+  scenes::StaticObject tube;
+  tube.name = "tube";
+  tube.mesh = scenes::MakeCylinderBetween(Vec3(-5, 0, 0), Vec3(30, 0, 0), 1.0, 32);
+  tube.material = AddMaterial(&world, eps, T, s);
+  tube.instance_id = 1;
+  world.statics.push_back(std::move(tube));
+  const int hot = AddMaterial(&world, 1.0, kC + 60);
+  AddBox(&world, Vec3(60, 8, 0.2), Vec3(12, 0, -2.5), hot, 2);
+  AddBox(&world, Vec3(60, 8, 0.2), Vec3(12, 0, 2.5), hot, 3);
+  AddBox(&world, Vec3(60, 0.2, 8), Vec3(12, -2.5, 0), hot, 4);
+  AddBox(&world, Vec3(60, 0.2, 8), Vec3(12, 2.5, 0), hot, 5);
+  const PlanckTable planck(7.5, 13.0);
+  const double L_T = planck.Radiance(T), L_air = planck.Radiance(kC + 20);
+  double R = eps * L_T + (1 - eps) * L_air;
+  for (int k = 0; k < 3; ++k) R = eps * L_T + (1 - eps) * (s * R + (1 - s) * L_air);
+  const double expect_K = planck.Temperature_K(R);
+  for (ThermalSampling sampling : {ThermalSampling::kAdaptive, ThermalSampling::kBruteForce}) {
+    ThermalParameters p = Quiet();
+    p.sampling = sampling;
+    const Rendered r = RenderWorld(world, p);
+    double worst = 0;
+    for (std::size_t i = 0; i < r.frame.temperature_K.size(); ++i) {
+      worst = std::max(worst, std::abs(r.frame.temperature_K.data()[i] - expect_K));
+    }
+    EXPECT_LT(worst, 0.01);  // one ADC step
+    EXPECT_GT(r.stats.reflection_rays, 3 * r.stats.primary_rays / 2);
+  }
 }
 
 // 11. Timing of a simple scene (a wall and a box, noise on) on 2 threads, for the record.
