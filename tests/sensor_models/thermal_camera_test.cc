@@ -105,6 +105,21 @@ Rendered RenderWorld(const scenes::World& world, const ThermalParameters& params
   return r;
 }
 
+// Largest and mean |T_a - T_b| over two frames of one size, K.
+struct TemperatureDifference {
+  double max_K = 0, mean_K = 0;
+};
+TemperatureDifference Compare(const core::ThermalFrame& a, const core::ThermalFrame& b) {
+  TemperatureDifference d;
+  const std::size_t n = a.temperature_K.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = std::abs(a.temperature_K.data()[i] - b.temperature_K.data()[i]);
+    d.max_K = std::max(d.max_K, e);
+    d.mean_K += e / static_cast<double>(n);
+  }
+  return d;
+}
+
 double Mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -387,14 +402,9 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixel) {
   ThermalParameters adaptive = Quiet(), brute = Quiet();
   brute.sampling = ThermalSampling::kBruteForce;
   const Rendered a = RenderWorld(world, adaptive), b = RenderWorld(world, brute);
-  double worst = 0, sum = 0;
-  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
-    const double d = std::abs(a.frame.temperature_K.data()[i] - b.frame.temperature_K.data()[i]);
-    worst = std::max(worst, d);
-    sum += d;
-  }
-  EXPECT_LT(worst, 0.5 * adaptive.netd_k);
-  EXPECT_LT(sum / a.frame.temperature_K.size(), 0.002);
+  const TemperatureDifference diff = Compare(a.frame, b.frame);
+  EXPECT_LT(diff.max_K, 0.5 * adaptive.netd_k);
+  EXPECT_LT(diff.mean_K, 0.002);
   // And it needs a fraction of the rays.
   EXPECT_LT(a.stats.rays, b.stats.rays / 3);
   std::printf(
@@ -402,7 +412,7 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixel) {
       "%lld rays, %.1f ms; max |dT| %.4f K, mean %.5f K\n",
       static_cast<long long>(a.stats.rays), static_cast<long long>(a.stats.edge_pixels),
       static_cast<long long>(a.stats.reflection_rays), a.ms, static_cast<long long>(b.stats.rays),
-      b.ms, worst, sum / a.frame.temperature_K.size());
+      b.ms, diff.max_K, diff.mean_K);
 }
 
 // On a rough rock wall (5 cm facets, textured at 0.8 K) the radiance of a non-specular surface
@@ -414,18 +424,13 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelOnRoughWall
   ThermalParameters adaptive = Quiet(), brute = Quiet();
   brute.sampling = ThermalSampling::kBruteForce;
   const Rendered a = RenderWorld(world, adaptive), b = RenderWorld(world, brute);
-  double worst = 0, sum = 0;
-  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
-    const double d = std::abs(a.frame.temperature_K.data()[i] - b.frame.temperature_K.data()[i]);
-    worst = std::max(worst, d);
-    sum += d;
-  }
-  EXPECT_LT(worst, 0.5 * adaptive.netd_k);
+  const TemperatureDifference diff = Compare(a.frame, b.frame);
+  EXPECT_LT(diff.max_K, 0.5 * adaptive.netd_k);
   std::printf(
       "rough wall: adaptive %lld rays (%lld edge pixels), brute force %lld rays; max |dT| "
       "%.4f K, mean %.5f K\n",
       static_cast<long long>(a.stats.rays), static_cast<long long>(a.stats.edge_pixels),
-      static_cast<long long>(b.stats.rays), worst, sum / a.frame.temperature_K.size());
+      static_cast<long long>(b.stats.rays), diff.max_K, diff.mean_K);
   EXPECT_LT(a.stats.rays, b.stats.rays / 8);
 }
 
@@ -506,20 +511,15 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelAcrossParts
   ThermalParameters adaptive = Quiet(), brute = Quiet();
   brute.sampling = ThermalSampling::kBruteForce;
   const Rendered a = RenderWorld(world, adaptive, mist), b = RenderWorld(world, brute, mist);
-  double worst = 0, sum = 0;
-  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
-    const double d = std::abs(a.frame.temperature_K.data()[i] - b.frame.temperature_K.data()[i]);
-    worst = std::max(worst, d);
-    sum += d;
-  }
+  const TemperatureDifference diff = Compare(a.frame, b.frame);
   std::printf(
       "parts in mist: adaptive %lld rays (%lld edge, %lld texture pixels of %lld), brute force "
       "%lld rays; max |dT| %.4f K, mean %.5f K\n",
       static_cast<long long>(a.stats.rays), static_cast<long long>(a.stats.edge_pixels),
       static_cast<long long>(a.stats.texture_pixels), static_cast<long long>(a.stats.pixels),
-      static_cast<long long>(b.stats.rays), worst, sum / a.frame.temperature_K.size());
-  EXPECT_LT(worst, 0.5 * adaptive.netd_k);
-  EXPECT_LT(sum / a.frame.temperature_K.size(), 0.002);
+      static_cast<long long>(b.stats.rays), diff.max_K, diff.mean_K);
+  EXPECT_LT(diff.max_K, 0.5 * adaptive.netd_k);
+  EXPECT_LT(diff.mean_K, 0.002);
   // The rule before the span rule and the transmittance-scaled bounds supersampled 16.7 k pixels
   // here (349 k rays); now 0.8 k (188 k rays): the near end of the rough side wall is split into
   // quarters, which trace their strata only where they need them.
@@ -564,20 +564,15 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelOnSmoothMir
   ThermalParameters adaptive = Quiet(), brute = Quiet();
   brute.sampling = ThermalSampling::kBruteForce;
   const Rendered a = RenderWorld(world, adaptive), b = RenderWorld(world, brute);
-  double worst = 0, sum = 0;
-  for (std::size_t i = 0; i < a.frame.temperature_K.size(); ++i) {
-    const double d = std::abs(a.frame.temperature_K.data()[i] - b.frame.temperature_K.data()[i]);
-    worst = std::max(worst, d);
-    sum += d;
-  }
+  const TemperatureDifference diff = Compare(a.frame, b.frame);
   std::printf(
       "smooth mirrors: adaptive %lld rays (%lld edge pixels, %lld mirror rays), brute force "
       "%lld rays; max |dT| %.4f K, mean %.5f K\n",
       static_cast<long long>(a.stats.rays), static_cast<long long>(a.stats.edge_pixels),
-      static_cast<long long>(a.stats.reflection_rays), static_cast<long long>(b.stats.rays), worst,
-      sum / a.frame.temperature_K.size());
-  EXPECT_LT(worst, 0.5 * adaptive.netd_k);
-  EXPECT_LT(sum / a.frame.temperature_K.size(), 0.002);
+      static_cast<long long>(a.stats.reflection_rays), static_cast<long long>(b.stats.rays),
+      diff.max_K, diff.mean_K);
+  EXPECT_LT(diff.max_K, 0.5 * adaptive.netd_k);
+  EXPECT_LT(diff.mean_K, 0.002);
   EXPECT_LT(a.stats.rays, b.stats.rays);
   // The person (34 C, its front face at x = -1.35 m, z in [-1.35, 0.35] m) appears in the duct's
   // front in the rows whose rays, reflected off a smooth cylinder (closed form in the x-z plane:
