@@ -18,6 +18,7 @@ namespace {
 
 using core::Transform;
 using core::Vec3;
+using internal::AbsAbove;
 using internal::BucketMotion;
 using internal::cd;
 using internal::Corner;
@@ -384,10 +385,12 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       smooth.assign(n_pix, 1);
       std::vector<double>& sweep = buffers.sweep;  // of the supersampled pixels' corners, px
       sweep.assign(n_pix, 0);
-      // Of the smooth pixels when something moves: kNoiseFraction sigma_phi |Z|, what the sweep
-      // test below compares with.
+      // Of the smooth pixels the sweep test below reaches: kNoiseFraction sigma_phi |Z|, what it
+      // compares with, taken at the first visit (bound_ready).
       std::vector<double>& noise_bound = buffers.noise_bound;
       noise_bound.resize(n_pix);
+      std::vector<uint8_t>& bound_ready = buffers.bound_ready;
+      bound_ready.assign(n_pix, 0);
       core::ParallelFor(
           static_cast<int64_t>(traced.size()), 64, threads, [&](int64_t b, int64_t e) {
             for (int64_t i = b; i < e; ++i) {
@@ -404,10 +407,6 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
               Light sum;
               for (const Corner* x : c) sum += x->light;
               light[k][p] = sum * 0.25;
-              if (smooth[p] && !motion_static[k]) {
-                const double z = std::abs(light[k][p].z);
-                noise_bound[p] = kNoiseFraction * R.PhaseSigma(p, light[k][p], z) * z;
-              }
             }
           });
       // Within the bucket an edge moves by +-sweep/2 about where the mid-bucket corners saw it
@@ -418,26 +417,56 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       std::vector<uint8_t>& demote = buffers.demote;
       demote.assign(n_pix, 0);
       if (!motion_static[k]) {
+        // The reach of supersampled pixel p: rows and columns within ceil(sweep / 2).
+        auto reach = [&](int p) {
+          return static_cast<int>(std::ceil(std::min<double>(0.5 * sweep[p], W + H)));
+        };
+        // The supersampled pixels whose reach covers each row (row_reach[row_first[y] ..
+        // row_first[y + 1])), so that rows are tested in parallel, each by one thread.
+        std::vector<int>& row_first = buffers.row_first;
+        std::vector<int>& row_reach = buffers.row_reach;
+        row_first.assign(H + 1, 0);
         for (int p : traced) {
-          if (smooth[p]) continue;
-          const int u = p % W, v = p / W;
-          const int q[4] = {v * CW + u, v * CW + u + 1, (v + 1) * CW + u, (v + 1) * CW + u + 1};
-          if (!(sweep[p] > 0)) continue;
-          const int r = static_cast<int>(std::ceil(std::min<double>(0.5 * sweep[p], W + H)));
+          if (smooth[p] || !(sweep[p] > 0)) continue;
+          const int v = p / W, r = reach(p);
+          for (int y = std::max(0, v - r); y <= std::min(H - 1, v + r); ++y) ++row_first[y + 1];
+        }
+        for (int y = 0; y < H; ++y) row_first[y + 1] += row_first[y];
+        row_reach.resize(row_first[H]);
+        std::vector<int>& row_fill = buffers.row_fill;
+        row_fill.assign(row_first.begin(), row_first.end() - 1);
+        for (int p : traced) {
+          if (smooth[p] || !(sweep[p] > 0)) continue;
+          const int v = p / W, r = reach(p);
           for (int y = std::max(0, v - r); y <= std::min(H - 1, v + r); ++y) {
-            for (int x = std::max(0, u - r); x <= std::min(W - 1, u + r); ++x) {
-              const int n = y * W + x;
-              if (!smooth[n] || demote[n] || (dynamic[n] == 0 && k > 0)) continue;
-              const Light& mean = light[k][n];
-              double spread = 0;
-              for (int a : q)
-                spread = std::max(spread, std::abs(bucket_corners[a].light.z - mean.z));
-              if (std::min(1.0, sweep[p] / 8) * spread > noise_bound[n]) {
-                demote[n] = 1;
+            row_reach[row_fill[y]++] = p;
+          }
+        }
+        core::ParallelFor(H, 4, threads, [&](int64_t b, int64_t e) {
+          for (int y = static_cast<int>(b); y < e; ++y) {
+            for (int i = row_first[y]; i < row_first[y + 1]; ++i) {
+              const int p = row_reach[i], u = p % W, v = p / W, r = reach(p);
+              const int q[4] = {v * CW + u, v * CW + u + 1, (v + 1) * CW + u, (v + 1) * CW + u + 1};
+              const double share = std::min(1.0, sweep[p] / 8);
+              for (int x = std::max(0, u - r); x <= std::min(W - 1, u + r); ++x) {
+                const int n = y * W + x;
+                if (!smooth[n] || demote[n] || (dynamic[n] == 0 && k > 0)) continue;
+                if (!bound_ready[n]) {
+                  const double z = std::abs(light[k][n].z);
+                  noise_bound[n] = kNoiseFraction * R.PhaseSigma(n, light[k][n], z) * z;
+                  bound_ready[n] = 1;
+                }
+                // share x the largest |z_a - mean| above the bound: one corner above it.
+                for (int a : q) {
+                  if (AbsAbove(bucket_corners[a].light.z - light[k][n].z, share, noise_bound[n])) {
+                    demote[n] = 1;
+                    break;
+                  }
+                }
               }
             }
           }
-        }
+        });
       }
       std::vector<int>& sampled = buffers.sampled;
       sampled.clear();

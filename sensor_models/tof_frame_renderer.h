@@ -56,6 +56,18 @@ struct Light {
   Light operator*(double s) const { return {n * s, z * s, amb * s}; }
 };
 
+// Exactly scale * std::abs(z) > limit (scale >= 0, as the rule's comparisons), without the hypot
+// where the squares decide it by a relative margin of 1e-9 (their rounding errors are 1e-15).
+inline bool AbsAbove(const cd& z, double scale, double limit) {
+  const double q = scale * scale * (z.real() * z.real() + z.imag() * z.imag());
+  const double l2 = limit * limit;
+  if (limit > 0 && l2 > 1e-280 && l2 < 1e280 && q < 1e280) {
+    if (q < l2 * (1 - 1e-9)) return false;
+    if (q > l2 * (1 + 1e-9)) return true;
+  }
+  return scale * std::abs(z) > limit;
+}
+
 // A footprint corner's return: what the adaptive rule compares, its light, and where it hit in
 // the frame of the rigid part it hit (statics: the world), for predicting later buckets.
 struct Corner {
@@ -266,12 +278,13 @@ struct FrameBuffers {
   std::vector<Light> light[4];   // [bucket]: H x W
   std::vector<Corner> corners0;  // (H + 1) x (W + 1), bucket 0's
   std::vector<Corner> corners;   // (H + 1) x (W + 1), a later bucket's
-  std::vector<uint8_t> dynamic, patch, smooth, demote, usable;  // H x W
-  std::vector<double> lamp_amb, sweep, noise_bound;             // H x W
-  std::vector<uint8_t> need, flow_ok, trace;                    // (H + 1) x (W + 1)
-  std::vector<core::Vec2> flow;                                 // (H + 1) x (W + 1)
-  std::vector<int> traced, sampled, tiled;                      // pixel or corner lists
-  std::vector<Vec3> footprint_dir;                              // FrameRenderer's
+  std::vector<uint8_t> dynamic, patch, smooth, demote, usable, bound_ready;  // H x W
+  std::vector<double> lamp_amb, sweep, noise_bound;                          // H x W
+  std::vector<uint8_t> need, flow_ok, trace;                                 // (H + 1) x (W + 1)
+  std::vector<core::Vec2> flow;                                              // (H + 1) x (W + 1)
+  std::vector<int> traced, sampled, tiled;          // pixel or corner lists
+  std::vector<int> row_first, row_fill, row_reach;  // sweep test: pixels per row
+  std::vector<Vec3> footprint_dir;                  // FrameRenderer's
   std::vector<double> footprint_led;
   std::vector<uint8_t> footprint_ready;
 };

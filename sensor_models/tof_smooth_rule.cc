@@ -37,6 +37,7 @@ bool FrameRenderer::Smooth(int p, const Corner* c[4], bool* patch) const {
   const double z = std::abs(mean.z);
   const double budget = kNoiseFraction * PhaseSigma(p, mean, z);
   if (!(z > 0)) return false;
+  const double limit = budget * z;
   if (same) {
     double lo = c[0]->r, hi = lo, w_lo = c[0]->surface_abs, w_hi = w_lo;
     cd s = 0;
@@ -59,19 +60,20 @@ bool FrameRenderer::Smooth(int p, const Corner* c[4], bool* patch) const {
       const double rho_w = (w_hi - w_lo) / (w_hi + w_lo);
       const double bound = rho_w * kdr + k_w * (hi - lo) * (hi - lo) / (6 * lo) +
                            kdr * kdr * kdr / 24 + kdr * kdr / 8 + 0.5 * k_w * m;
-      if (bound * std::abs(s) <= budget * z) {
+      if (bound * std::abs(s) <= limit) {
         *patch = true;
         return true;
       }
     }
   }
-  double diameter = 0;
+  // The diameter max |z_i - z_j| is at most the limit when no pair is above it (and it is a
+  // number).
   for (int i = 0; i < 4; ++i) {
     for (int j = i + 1; j < 4; ++j) {
-      diameter = std::max(diameter, std::abs(c[i]->light.z - c[j]->light.z));
+      if (AbsAbove(c[i]->light.z - c[j]->light.z, 1.0, limit)) return false;
     }
   }
-  return diameter <= budget * z;
+  return limit >= 0;
 }
 
 }  // namespace tofir::sensors::internal

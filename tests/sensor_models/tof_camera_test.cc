@@ -3,6 +3,7 @@
 // mist, motion artefacts between buckets, mixed pixels at a step edge, the rho / r^2 amplitude
 // law, thread-count independence, adaptive sampling against brute force, and multipath.
 #include "sensor_models/tof_camera.h"
+#include "sensor_models/tof_frame_renderer.h"
 #include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
@@ -11,10 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <vector>
 
 #include "core/math.h"
+#include "core/rng.h"
 #include "scenes/mesh.h"
 #include "scenes/ray_scene.h"
 #include "scenes/world.h"
@@ -490,6 +493,38 @@ TEST(ToFCameraTest, ThreadCountDoesNotChangeTheFrame) {
   EXPECT_TRUE(same(a.frame.confidence, b.frame.confidence));
   EXPECT_TRUE(same(a.frame.points_C, b.frame.points_C));
   EXPECT_EQ(a.stats.rays, b.stats.rays);
+}
+
+// The adaptive rule's |z| comparisons without a hypot decide exactly as scale * std::abs(z) >
+// limit, so frames stay byte-identical: random phasors over 24 decades, limits at and within a
+// few ulps of the exact value (where the squares cannot decide), and zero, infinite and NaN limits.
+TEST(ToFCameraTest, AbsAboveDecidesExactlyAsTheHypot) {
+  using internal::AbsAbove;
+  using internal::cd;
+  core::Rng rng(7);
+  int ties = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const cd z = std::polar(std::pow(10.0, rng.Uniform(-14, 10)), rng.Uniform(0, 2 * core::kPi));
+    const double scale = i % 7 == 0 ? 1.0 : rng.Uniform();
+    const double exact = scale * std::abs(z);
+    double limit = exact * std::pow(10.0, rng.Uniform(-3, 3));
+    if (i % 3 == 0) {
+      limit = exact;
+      for (int u = static_cast<int>(rng.Below(9)) - 4; u != 0; u += u > 0 ? -1 : 1) {
+        limit = std::nextafter(limit, u > 0 ? 1e300 : 0.0);
+      }
+      ++ties;
+    }
+    ASSERT_EQ(AbsAbove(z, scale, limit), exact > limit) << z << " " << scale << " " << limit;
+  }
+  EXPECT_GT(ties, 60000);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const cd z : {cd(0, 0), cd(3e-9, -4e-9), cd(1e200, 1e200), cd(nan, 0)}) {
+    for (const double limit : {0.0, 5e-9, inf, nan, -1.0}) {
+      EXPECT_EQ(AbsAbove(z, 0.5, limit), 0.5 * std::abs(z) > limit) << z << " " << limit;
+    }
+  }
 }
 
 // An adaptive frame against its brute-force reference, within the noise: at every pixel both
