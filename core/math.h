@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace tofir::core {
 
@@ -31,5 +32,23 @@ Transform MakeTransform(const Vec3& translation, const Vec3& rpy_deg);
 // The fixed rotation from a body frame that looks along +x (x forward, y left, z up) to the
 // OpenCV camera frame: R_BC maps camera axes (x right, y down, z forward) into the body frame.
 Mat3 R_BodyCamera();
+
+// Moller-Trumbore: where the line o + t d meets the triangle (a, b, c), with the barycentric
+// coordinates u of b and v of c. False when the line misses the triangle or is parallel to it
+// (|det| < min_det, det = (b - a) . (d x (c - a))); t is not restricted to a ray's interval.
+inline bool IntersectLineTriangle(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b,
+                                  const Vec3& c, double min_det, double* t, double* u, double* v) {
+  const Vec3 e1 = b - a, e2 = c - a, p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::abs(det) < min_det) return false;
+  const Vec3 s = o - a;
+  *u = s.dot(p) / det;
+  if (*u < 0 || *u > 1) return false;
+  const Vec3 q = s.cross(e1);
+  *v = d.dot(q) / det;
+  if (*v < 0 || *u + *v > 1) return false;
+  *t = e2.dot(q) / det;
+  return true;
+}
 
 }  // namespace tofir::core

@@ -464,23 +464,18 @@ bool RayScene::IntersectSameTriangle(const RayHit& of, const Ray& ray, RayHit* h
         v + 3 * static_cast<std::size_t>(t[3 * static_cast<std::size_t>(of.primitive) + c]);
     p[c] = core::Vec3(q[0], q[1], q[2]);
   }
-  // Moller-Trumbore in the object's frame.
+  // In the object's frame.
   const core::Vec3 o = X_WO.inverse() * ray.origin_W.cast<double>();
   const core::Vec3 d = X_WO.linear().transpose() * ray.direction_W.cast<double>();
-  const core::Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-  const core::Vec3 pv = d.cross(e2);
-  const double det = e1.dot(pv);
-  if (std::abs(det) < 1e-300) return false;
-  const core::Vec3 tv = o - p[0];
-  const double u = tv.dot(pv) / det;
-  if (u < 0 || u > 1) return false;
-  const core::Vec3 qv = tv.cross(e1);
-  const double w = d.dot(qv) / det, distance = e2.dot(qv) / det;
-  if (w < 0 || u + w > 1 || distance < ray.t_near || distance > ray.t_far) return false;
+  double distance, u, w;
+  if (!core::IntersectLineTriangle(o, d, p[0], p[1], p[2], 1e-300, &distance, &u, &w) ||
+      distance < ray.t_near || distance > ray.t_far) {
+    return false;
+  }
   RTCRayHit raw;
   ToEmbreeRay(ray, &raw);
   raw.ray.tfar = static_cast<float>(distance);
-  const core::Vec3f ng = e1.cross(e2).cast<float>();  // Embree's Ng: (p1 - p0) x (p2 - p0)
+  const core::Vec3f ng = (p[1] - p[0]).cross(p[2] - p[0]).cast<float>();  // Embree's Ng
   raw.hit.Ng_x = ng.x();
   raw.hit.Ng_y = ng.y();
   raw.hit.Ng_z = ng.z();

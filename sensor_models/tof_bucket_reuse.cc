@@ -196,16 +196,8 @@ bool FrameRenderer::Predict(const std::vector<Corner>& c0, const std::vector<uin
     static constexpr int kTriangles[2][3] = {{0, 1, 3}, {0, 3, 2}};
     for (const auto& tri : kTriangles) {
       const Vec3 a = X * c0[q[tri[0]]].p_S, b = X * c0[q[tri[1]]].p_S, e = X * c0[q[tri[2]]].p_S;
-      // Moeller-Trumbore.
-      const Vec3 e1 = b - a, e2 = e - a, pv = d.cross(e2);
-      const double det = e1.dot(pv);
-      if (std::abs(det) < 1e-14) continue;
-      const Vec3 tv = o - a;
-      const double bu = tv.dot(pv) / det;
-      const Vec3 qv3 = tv.cross(e1);
-      const double bv = d.dot(qv3) / det;
-      if (bu < 0 || bv < 0 || bu + bv > 1) continue;
-      const double t = e2.dot(qv3) / det;
+      double t, bu, bv;
+      if (!core::IntersectLineTriangle(o, d, a, b, e, 1e-14, &t, &bu, &bv)) continue;
       if (!(t > 0 && t < ray.t_far)) continue;
       // The normal of the triangle corner nearest the hit (the facet the hit most likely lies
       // on).
