@@ -1,7 +1,8 @@
 // Sensor pipeline benchmarks in the default tunnel (issues 3 and 4 "Measured"): SR4000 ToF frames
 // (4 buckets, homogeneous mist of visibility 20 m), the cost factors of a local mist cloud and of
 // surface multipath, FLIR A300 thermal frames (same mist, and clear air as in the default
-// scenario), Kinect v1 frames (same mist), and ToF + thermal together, on 2 threads.
+// scenario), Kinect v1 frames (same mist), and ToF + thermal together, on 2 threads
+// (TOFIR_BENCH_THREADS=n for n: the pipeline and its bare-Embree baseline alike).
 //
 //   ninja -C build tofir_sensor_bench && build/bench/tofir_sensor_bench --benchmark_format=json
 //
@@ -31,6 +32,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -54,7 +56,13 @@
 namespace tofir {
 namespace {
 
-constexpr int kThreads = 2;
+// 2, or a positive TOFIR_BENCH_THREADS.
+int BenchThreads() {
+  const char* env = std::getenv("TOFIR_BENCH_THREADS");
+  const int n = env != nullptr ? std::atoi(env) : 0;
+  return n > 0 ? n : 2;
+}
+const int kThreads = BenchThreads();
 constexpr double kPoseTime_s = 3.0;     // the crossing person in front of the vehicle
 constexpr double kVisibility_m = 20.0;  // homogeneous mist
 constexpr double kCloudRadius_m = 0.8;  // local cloud, 1 sigma, kCloudAhead_m ahead of the ToF

@@ -14,6 +14,10 @@
 namespace tofir::scenes {
 namespace {
 
+// Largest turn of a part within one motion-blurred pose that Embree blends as two matrices
+// (SetPose).
+constexpr double kMatrixBlurMaxTurn_rad = 0.05;
+
 // Embree reports errors through a callback on the thread that made the failing call; the
 // message is kept per thread and turned into core::Error by CheckEmbree() after the call
 // returns (throwing through Embree's C API from inside the callback would unwind through code
@@ -330,17 +334,29 @@ void RayScene::SetPose(const WorldPose& t0, const WorldPose* t1) {
         rtcSetGeometryTimeStepCount(info.instance, 1);
         rtcSetGeometryTransform(info.instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
       } else {
-        // Two quaternion time steps: Embree slerps the rotation and lerps the translation, so a
-        // part stays rigid at every ray.time. Take the shorter arc between the rotations.
+        // Two time steps. A part that turns by more than kMatrixBlurMaxTurn_rad gets quaternion
+        // steps: Embree slerps the rotation and lerps the translation, so it stays rigid at every
+        // ray.time. Smaller turns (every part within a ToF bucket) get the two matrices, which
+        // Embree blends linearly: rigid to within theta^2 / 8 of the distance from the part's
+        // origin (3e-4 at 0.05 rad), and the top scene's commit takes a fifth of the time (70
+        // quaternion instances: 0.7 ms). Take the shorter arc between the rotations.
         const core::Transform& X1 = t1->X_WP[a][p];
         info.q_WP1 = Eigen::Quaterniond(X1.linear());
         if (info.q_WP0.dot(info.q_WP1) < 0) info.q_WP1.coeffs() = -info.q_WP1.coeffs();
         if (info.instance == nullptr) continue;
-        const RTCQuaternionDecomposition qd0 = ToQuaternionDecomposition(X0, info.q_WP0);
-        const RTCQuaternionDecomposition qd1 = ToQuaternionDecomposition(X1, info.q_WP1);
         rtcSetGeometryTimeStepCount(info.instance, 2);
-        rtcSetGeometryTransformQuaternion(info.instance, 0, &qd0);
-        rtcSetGeometryTransformQuaternion(info.instance, 1, &qd1);
+        if (info.q_WP0.angularDistance(info.q_WP1) <= kMatrixBlurMaxTurn_rad) {
+          float xfm0[12], xfm1[12];
+          ToColumnMajor3x4(X0, xfm0);
+          ToColumnMajor3x4(X1, xfm1);
+          rtcSetGeometryTransform(info.instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm0);
+          rtcSetGeometryTransform(info.instance, 1, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm1);
+        } else {
+          const RTCQuaternionDecomposition qd0 = ToQuaternionDecomposition(X0, info.q_WP0);
+          const RTCQuaternionDecomposition qd1 = ToQuaternionDecomposition(X1, info.q_WP1);
+          rtcSetGeometryTransformQuaternion(info.instance, 0, &qd0);
+          rtcSetGeometryTransformQuaternion(info.instance, 1, &qd1);
+        }
       }
       rtcCommitGeometry(info.instance);
       CheckEmbree("RayScene::SetPose");

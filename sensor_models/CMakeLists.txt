@@ -10,6 +10,7 @@ add_library(tofir_sensor_models STATIC
   tof_multipath.cc
   tof_outputs.cc
   tof_smooth_rule.cc
+  tof_surface_return_table.cc
   planck.cc
   surface_temperature.cc
   thermal_camera.cc

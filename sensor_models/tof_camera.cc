@@ -39,9 +39,10 @@ constexpr int kCachedFootprintRays = 16;
 // Confidence = SNR^2 / (SNR^2 + kSnrHalf^2): 0.5 at a phase SNR of 10 (sigma_phi = 0.1 rad).
 constexpr double kSnrHalf = 10.0;
 
-// Poisson sample of mean `mean` from a key: Knuth's product method below 50, the normal
-// approximation (rounded) above, where its error in variance is < 1 %.
-double PoissonAt(double mean, uint64_t key) {
+// Poisson sample of mean `mean`: Knuth's product method below 50 (uniforms from `key`), the
+// normal approximation (rounded) above, with `normal` a standard normal, where its error in
+// variance is < 1 %.
+double PoissonAt(double mean, uint64_t key, double normal) {
   if (!(mean > 0)) return 0;
   if (mean < 50) {
     core::Rng rng(key);
@@ -54,7 +55,7 @@ double PoissonAt(double mean, uint64_t key) {
     }
     return k;
   }
-  return std::max(0.0, std::round(mean + std::sqrt(mean) * core::NormalAt(key)));
+  return std::max(0.0, std::round(mean + std::sqrt(mean) * normal));
 }
 
 void Fit(core::ImageF* image, int w, int h, int c = 1) {
@@ -136,6 +137,8 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
   led_exponent_ = std::log(0.5) / std::log(std::cos(core::DegToRad(params_.led_half_angle_deg)));
   backscatter_table_ = HomogeneousBackscatterTable(medium_, params_.max_range_m, Wavenumber_per_m(),
                                                    params_.led_overlap_distance_m);
+  surface_table_ = SurfaceReturnTable(medium_, params_.max_range_m, Wavenumber_per_m(),
+                                      params_.led_overlap_distance_m);
   const int W = params_.intrinsics.width, H = params_.intrinsics.height;
   corner_dir_C_.resize(static_cast<std::size_t>(W + 1) * (H + 1));
   for (int j = 0; j <= H; ++j) {
@@ -150,6 +153,26 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
       centre_dir_C_[static_cast<std::size_t>(v) * W + u] =
           params_.intrinsics.RayDirection(core::Vec2(u, v));
     }
+  }
+  // The LED pattern tabulated over the cosines of the field of view, from the smallest corner
+  // cosine to 1. Hermite errs by h^4 / 384 max|I|, |I| = |m (m - 1) (m - 2) (m - 3)| I0
+  // cos^(m - 4): the node spacing h keeps that below 1e-15 I0 (tested).
+  const double i0 = params_.led_power_w * (led_exponent_ + 1) / (2 * core::kPi);
+  const double m = led_exponent_;
+  double cos_lo = 1;
+  for (const core::Vec3& d : corner_dir_C_) cos_lo = std::min(cos_lo, d.z());
+  const double d4 =
+      std::abs(m * (m - 1) * (m - 2) * (m - 3)) * std::max(1.0, std::pow(cos_lo, m - 4));
+  const double h_max = std::pow(384e-15 / std::max(d4, 1e-300), 0.25);
+  const int nodes = static_cast<int>(std::clamp(std::ceil((1 - cos_lo) / h_max), 16.0, 65536.0));
+  led_cos_lo_ = cos_lo < 1 ? cos_lo : 2;  // a degenerate field of view: pow only
+  led_cos_step_ = (1 - cos_lo) / nodes;
+  led_node_.resize(nodes + 1);
+  led_slope_.resize(nodes + 1);
+  for (int i = 0; i <= nodes; ++i) {
+    const double c = i == nodes ? 1.0 : cos_lo + i * led_cos_step_;
+    led_node_[i] = i0 * std::pow(c, m);
+    led_slope_[i] = m * led_node_[i] / c;
   }
   corner_led_w_sr_.resize(corner_dir_C_.size());
   for (std::size_t c = 0; c < corner_dir_C_.size(); ++c) {
@@ -217,7 +240,14 @@ double ToFCamera::Wavenumber_per_m() const {
 double ToFCamera::LedIntensity_w_sr(double cos_theta) const {
   if (!(cos_theta > 0)) return 0;
   const double i0 = params_.led_power_w * (led_exponent_ + 1) / (2 * core::kPi);
-  return i0 * std::pow(cos_theta, led_exponent_);
+  const double x = (cos_theta - led_cos_lo_) / led_cos_step_;
+  const int last = static_cast<int>(led_node_.size()) - 1;
+  if (!(x >= 0) || x > last) return i0 * std::pow(cos_theta, led_exponent_);
+  // Cubic Hermite on the nodes with the exact slopes I' = m I / cos.
+  const int i = std::min(static_cast<int>(x), last - 1);
+  const double t = x - i, t2 = t * t, t3 = t2 * t, h = led_cos_step_;
+  return (2 * t3 - 3 * t2 + 1) * led_node_[i] + (t3 - 2 * t2 + t) * h * led_slope_[i] +
+         (-2 * t3 + 3 * t2) * led_node_[i + 1] + (t3 - t2) * h * led_slope_[i + 1];
 }
 
 double ToFCamera::ElectronsPerRadiance() const {
@@ -330,8 +360,24 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     return list;
   };
 
-  for (int k = 0; k < 4; ++k) {
+  // The world at the corners' ray time kCornerTime of bucket k, without motion blur: the corner
+  // rays all have that time, so they go as coherent packets through the still scene (1.6x faster
+  // than single rays in the blurred one, with the same hits: docs/tof.md step 1). Then the scene
+  // is posed blurred over the bucket for everything else.
+  scenes::WorldPose corner_pose;
+  auto trace_corners_still = [&](int k, const std::vector<int>& list, std::vector<Corner>* into) {
+    corner_pose = pose_b[k];
+    for (std::size_t a = 0, i = 0; a < corner_pose.X_WP.size(); ++a) {
+      for (std::size_t q = 0; q < corner_pose.X_WP[a].size(); ++q, ++i) {
+        corner_pose.X_WP[a][q] = R.parts[i].AtCornerTime();
+      }
+    }
+    scene->SetPose(corner_pose);
+    R.TraceCorners(list, into);
     scene->SetPose(pose_b[k], &pose_e[k]);
+  };
+
+  for (int k = 0; k < 4; ++k) {
     R.camera = BucketMotion(cam_b[k], cam_e[k]);
     R.parts.clear();
     for (std::size_t a = 0; a < world.actors.size(); ++a) {
@@ -357,6 +403,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     if (traced.empty()) continue;
 
     if (!adaptive || params_.samples_per_pixel == 1) {
+      scene->SetPose(pose_b[k], &pose_e[k]);
       core::ParallelFor(static_cast<int64_t>(traced.size()), 64, threads,
                         [&](int64_t b, int64_t e) {
                           for (int64_t i = b; i < e; ++i) {
@@ -375,10 +422,10 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       }
       std::vector<Corner>& bucket_corners = k == 0 ? corners0 : corners;
       if (k == 0) {
-        R.TraceCorners(tile_order(need), &corners0);
+        trace_corners_still(k, tile_order(need), &corners0);
       } else {
         PredictCorners(R, corners0, patch, need, &buffers, &corners);
-        R.TraceCorners(tile_order(buffers.trace), &corners);
+        trace_corners_still(k, tile_order(buffers.trace), &corners);
       }
       // Smooth pixels take the mean of their corners; the others are supersampled.
       std::vector<uint8_t>& smooth = buffers.smooth;
@@ -550,8 +597,11 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
         mean = std::max(0.0, mean);
         double electrons = mean;
         if (params_.noise) {
-          electrons = PoissonAt(mean, R.Key(noise_stream, p, k, 0)) +
-                      params_.read_noise_e * core::NormalAt(R.Key(noise_stream, p, k, 1));
+          // Both Box-Muller outputs of one key: the read noise and the shot noise's normal.
+          double read, shot;
+          core::NormalPairAt(R.Key(noise_stream, p, k, 1), &read, &shot);
+          electrons =
+              PoissonAt(mean, R.Key(noise_stream, p, k, 0), shot) + params_.read_noise_e * read;
         }
         electrons = std::clamp(electrons, 0.0, params_.full_well_e);
         if (electrons >= params_.full_well_e) saturated = true;

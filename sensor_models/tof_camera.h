@@ -50,6 +50,7 @@
 #include "scenes/world.h"
 #include "sensor_models/participating_medium.h"
 #include "sensor_models/sensor_preset.h"
+#include "sensor_models/tof_surface_return_table.h"
 
 namespace tofir::sensors {
 
@@ -139,7 +140,8 @@ class ToFCamera {
   // k = 4 pi f / c: the phase of a direct return at range r is k r.
   double Wavenumber_per_m() const;
   // LED radiant intensity in W/sr at angle theta from the optical axis (cos_theta given):
-  // I0 cos^m(theta), m from the half-intensity angle, I0 = P (m + 1) / (2 pi).
+  // I0 cos^m(theta), m from the half-intensity angle, I0 = P (m + 1) / (2 pi); within the field
+  // of view from a table (1e-14 relative of the power law).
   double LedIntensity_w_sr(double cos_theta) const;
   // Photo-electrons per bucket integration per unit radiance (W m^-2 sr^-1) arriving at a pixel
   // on the optical axis: t_int QE lambda/(h c) A_lens Omega_pixel (times cos^4 off axis).
@@ -157,14 +159,20 @@ class ToFCamera {
   // The medium's backscatter against range at this camera's wavenumber and overlap, tabulated
   // once (valid() only for homogeneous media with backscatter).
   const HomogeneousBackscatterTable& backscatter_table() const { return backscatter_table_; }
+  // A surface return's range factors, tabulated once (valid() for empty or homogeneous media).
+  const SurfaceReturnTable& surface_table() const { return surface_table_; }
 
  private:
   double AttenuatedRayRange_m() const;
 
   ToFParameters params_;
   ParticipatingMedium medium_;
-  double led_exponent_ = 1;                        // m of cos^m
+  double led_exponent_ = 1;  // m of cos^m
+  // LedIntensity_w_sr's table: nodes led_cos_lo_ + i led_cos_step_, intensity and slope.
+  double led_cos_lo_ = 2, led_cos_step_ = 1;
+  std::vector<double> led_node_, led_slope_;
   HomogeneousBackscatterTable backscatter_table_;  // of medium_ up to max_range_m
+  SurfaceReturnTable surface_table_;               // of medium_ up to max_range_m
   double ray_range_m_ = 0;                         // RayRange_m()
   std::vector<core::Vec3> corner_dir_C_;  // (W+1) x (H+1) footprint corners, unit, camera frame
   std::vector<core::Vec3> centre_dir_C_;  // W x H pixel centres, unit, camera frame

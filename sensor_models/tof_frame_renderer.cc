@@ -71,11 +71,19 @@ Light FrameRenderer::Shade(const scenes::Ray& ray, double intensity, const scene
   const double r = h.distance_m;
   const double cos_s = std::abs(static_cast<double>(h.normal_W.cast<double>().dot(d)));
   const double rho = reflectance[h.material];
-  const double t = medium.empty() ? 1.0 : medium.Transmittance(o, d, 0.0, r);
-  const double L = rho / core::kPi * intensity * cos_s / (r * r) *
-                   NearFieldOverlap(r, P.led_overlap_distance_m) * t * t;
+  const SurfaceReturnTable& returns = cam.surface_table();
+  SurfaceReturn f;
+  if (returns.valid() && r <= returns.max_range_m()) {
+    f = returns.At(r);
+  } else {
+    f.t = medium.empty() ? 1.0 : medium.Transmittance(o, d, 0.0, r);
+    f.g = NearFieldOverlap(r, P.led_overlap_distance_m) * f.t * f.t / (r * r);
+    f.phase = std::polar(1.0, k_w * r);
+  }
+  const double t = f.t;
+  const double L = rho / core::kPi * intensity * cos_s * f.g;
   s.n += L;
-  const cd z = std::polar(L, k_w * r);
+  const cd z = L * f.phase;
   s.z += z;
   s.amb += rho * P.ambient_irradiance_w_m2 / core::kPi * t;
   if (surface != nullptr) *surface = z;
@@ -178,7 +186,7 @@ void FrameRenderer::TraceCorners(const std::vector<int>& list, std::vector<Corne
       const int count =
           static_cast<int>(std::min<int64_t>(kPacket, static_cast<int64_t>(list.size()) - first));
       for (int i = 0; i < count; ++i) rays[i] = CornerRay(list[first + i]);
-      Trace(rays, count, hits);
+      scene.Intersect16(rays, count, hits, scenes::RayQueryOptions{true});
       Log(rays, count);
       for (int i = 0; i < count; ++i) {
         SetCorner(list[first + i], rays[i], hits[i], PartOf(hits[i]), &(*corners)[list[first + i]]);

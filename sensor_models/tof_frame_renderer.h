@@ -215,7 +215,8 @@ struct FrameRenderer {
   void SetCorner(int c, const scenes::Ray& ray, const scenes::RayHit& h, int part,
                  Corner* out) const;
 
-  // Traces the corners listed, 16 consecutive entries per batch.
+  // Traces the corners listed, 16 consecutive entries per coherent packet (the scene posed still
+  // at kCornerTime).
   void TraceCorners(const std::vector<int>& list, std::vector<Corner>* corners) const;
 
   // The smooth rule (tof_smooth_rule.cc).

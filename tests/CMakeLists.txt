@@ -77,6 +77,8 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/sensor_preset_test.cc
     sensor_models/participating_medium_test.cc
     sensor_models/tof_camera_test.cc
+    sensor_models/tof_surface_return_table_test.cc
+    sensor_models/tof_bucket_motion_test.cc
     sensor_models/planck_test.cc
     sensor_models/thermal_camera_test.cc
     sensor_models/structured_light_camera_test.cc

@@ -711,6 +711,25 @@ TEST(ToFCameraTest, MaxRangeBoundIsTheAmplitudeOfAPerfectTargetThere) {
   EXPECT_FALSE(std::isfinite(beyond.frame.distance_m.at(88, 72)));
 }
 
+// The LED pattern I0 cos^m: tabulated over the field of view, equal to the power law to rounding.
+TEST(ToFCameraTest, LedPatternIsThePowerLaw) {
+  for (double half_angle : {30.0, 12.0, 60.0}) {
+    ToFParameters p;
+    p.led_half_angle_deg = half_angle;
+    const ToFCamera cam(p);
+    const double m = std::log(0.5) / std::log(std::cos(core::DegToRad(half_angle)));
+    const double i0 = p.led_power_w * (m + 1) / (2 * core::kPi);
+    EXPECT_NEAR(cam.LedIntensity_w_sr(std::cos(core::DegToRad(half_angle))), i0 / 2, 1e-14 * i0);
+    for (int i = 0; i <= 10000; ++i) {
+      const double c = 0.5 + 0.5 * i / 10000.0 + 1e-7 * std::sin(i);  // in and beyond the view
+      if (c > 1) continue;
+      EXPECT_NEAR(cam.LedIntensity_w_sr(c), i0 * std::pow(c, m), 1e-14 * i0) << half_angle << c;
+    }
+    EXPECT_EQ(cam.LedIntensity_w_sr(0), 0);
+    EXPECT_EQ(cam.LedIntensity_w_sr(-0.5), 0);
+  }
+}
+
 // Surface multipath (one bounce) makes a corner read longer.
 TEST(ToFCameraTest, MultipathMakesCornersReadLonger) {
   scenes::World world = MakeWorld({0.6});

@@ -1,0 +1,42 @@
+// The range factors of a ToF surface return in an empty or homogeneous medium, tabulated once per
+// camera (docs/tof.md "Light per ray"): a Lambertian return at range r is
+//   L = rho/pi I cos(theta_s) g(r),   g(r) = xi(r) T(r)^2 / r^2,   phasor L e^{i k r},
+// and the ambient light it reflects is attenuated by T(r) = e^{-alpha r}. Nodes r0 / 20 apart
+// (r0 the LED overlap distance), cubic Hermite with the exact slopes, as the backscatter table.
+#pragma once
+
+#include <complex>
+#include <vector>
+
+#include "sensor_models/participating_medium.h"
+
+namespace tofir::sensors {
+
+struct SurfaceReturn {
+  double g = 0;                   // xi T^2 / r^2, 1/m^2
+  std::complex<double> phase{1};  // e^{i k r}
+  double t = 1;                   // one-way transmittance
+};
+
+class SurfaceReturnTable {
+ public:
+  SurfaceReturnTable() = default;
+  // Empty (valid() false) when the medium has a local part (puffs or grids).
+  SurfaceReturnTable(const ParticipatingMedium& medium, double max_range_m, double wavenumber_per_m,
+                     double overlap_distance_m);
+
+  bool valid() const { return !g_.empty(); }
+  double max_range_m() const { return max_range_m_; }
+  // The factors at range_m in (0, max_range_m] (requires valid()).
+  SurfaceReturn At(double range_m) const;
+  // The same in closed form (what the nodes hold).
+  static SurfaceReturn Exact(double range_m, double alpha_per_m, double wavenumber_per_m,
+                             double overlap_distance_m);
+
+ private:
+  double max_range_m_ = 0, step_m_ = 1;
+  std::vector<double> g_, g_slope_, t_, t_slope_;          // [node]
+  std::vector<std::complex<double>> phase_, phase_slope_;  // [node]
+};
+
+}  // namespace tofir::sensors
