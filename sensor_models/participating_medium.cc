@@ -34,13 +34,26 @@ using Triple = std::array<double, 3>;
 Triple Add(const Triple& a, const Triple& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
 
 // Adaptive Simpson on a vector integrand (Lyness' criterion |S2 - S1| <= 15 tol, with the
-// Richardson correction added). fa, fm, fb are the values at a, (a+b)/2, b.
+// Richardson correction added), given the values at a, (a+b)/4, (a+b)/2, 3(a+b)/4 and b.
+template <typename F>
+Triple AdaptiveSimpsonFrom(const F& f, double a, double b, const Triple& fa, const Triple& flm,
+                           const Triple& fm, const Triple& frm, const Triple& fb,
+                           const Triple& whole, double tol, int depth);
+
+// The same from the values at a, (a+b)/2 and b.
 template <typename F>
 Triple AdaptiveSimpson(const F& f, double a, double b, const Triple& fa, const Triple& fm,
                        const Triple& fb, const Triple& whole, double tol, int depth) {
   const double m = 0.5 * (a + b);
-  const double lm = 0.5 * (a + m), rm = 0.5 * (m + b);
-  const Triple flm = f(lm), frm = f(rm);
+  return AdaptiveSimpsonFrom(f, a, b, fa, f(0.5 * (a + m)), fm, f(0.5 * (m + b)), fb, whole, tol,
+                             depth);
+}
+
+template <typename F>
+Triple AdaptiveSimpsonFrom(const F& f, double a, double b, const Triple& fa, const Triple& flm,
+                           const Triple& fm, const Triple& frm, const Triple& fb,
+                           const Triple& whole, double tol, int depth) {
+  const double m = 0.5 * (a + b);
   const double h6 = (b - a) / 12.0;  // each half has width (b - a) / 2
   Triple left, right;
   for (int i = 0; i < 3; ++i) {
@@ -60,6 +73,56 @@ Triple AdaptiveSimpson(const F& f, double a, double b, const Triple& fa, const T
   return Add(AdaptiveSimpson(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1),
              AdaptiveSimpson(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1));
 }
+
+// The integrand at the first two levels of IntegrateAdaptive over [a, b] with kFirstPanels
+// panels: v[4 p + j] at panel p's x0, its quarter point, midpoint and three-quarter point (j =
+// 0..3, computed as the recursion computes them), v[4 kFirstPanels] at b.
+constexpr int kFirstPanels = 8;
+struct FirstLevels {
+  double a = 0, b = 0;
+  Triple v[4 * kFirstPanels + 1];
+
+  template <typename F>
+  FirstLevels(const F& f, double a_, double b_) : a(a_), b(b_) {
+    const double h = (b - a) / kFirstPanels;
+    for (int p = 0; p < kFirstPanels; ++p) {
+      const double x0 = a + p * h, x1 = p + 1 == kFirstPanels ? b : a + (p + 1) * h;
+      const double m = 0.5 * (x0 + x1);
+      v[4 * p] = f(x0);
+      v[4 * p + 1] = f(0.5 * (x0 + m));
+      v[4 * p + 2] = f(m);
+      v[4 * p + 3] = f(0.5 * (m + x1));
+    }
+    v[4 * kFirstPanels] = f(b);
+  }
+  // Composite Simpson of the dc part over the 2 kFirstPanels half panels.
+  double DcEstimate() const {
+    double sum = 0;
+    const double h = (b - a) / kFirstPanels;
+    for (int p = 0; p < kFirstPanels; ++p) {
+      const double x0 = a + p * h, x1 = p + 1 == kFirstPanels ? b : a + (p + 1) * h;
+      sum += (x1 - x0) / 12.0 *
+             (v[4 * p][0] + 4 * v[4 * p + 1][0] + 2 * v[4 * p + 2][0] + 4 * v[4 * p + 3][0] +
+              v[4 * p + 4][0]);
+    }
+    return sum;
+  }
+  // IntegrateAdaptive(f, a, b, kFirstPanels, tol) from these values.
+  template <typename F>
+  Triple Integrate(const F& f, double tol) const {
+    Triple total = {0, 0, 0};
+    const double h = (b - a) / kFirstPanels;
+    for (int p = 0; p < kFirstPanels; ++p) {
+      const double x0 = a + p * h, x1 = p + 1 == kFirstPanels ? b : a + (p + 1) * h;
+      const Triple* q = &v[4 * p];
+      Triple whole;
+      for (int i = 0; i < 3; ++i) whole[i] = (x1 - x0) / 6.0 * (q[0][i] + 4 * q[2][i] + q[4][i]);
+      total = Add(total, AdaptiveSimpsonFrom(f, x0, x1, q[0], q[1], q[2], q[3], q[4], whole,
+                                             tol / kFirstPanels, 40));
+    }
+    return total;
+  }
+};
 
 // Integral of f over [a, b] split into `panels` starting panels, each refined adaptively.
 template <typename F>
@@ -490,15 +553,15 @@ void ParticipatingMedium::BackscatterQuadratureToRanges(const core::Vec3& o, con
     return {v, v * std::cos(k * r), v * std::sin(k * r)};
   };
 
-  // Absolute tolerance from a coarse estimate of the dc integral to the largest range.
+  // Absolute tolerance from a coarse estimate of the dc integral to the largest range: Simpson on
+  // the points of the adaptive integration's first two levels, which an interval integrated
+  // whole then starts from.
+  std::vector<FirstLevels> first;
+  first.reserve(intervals.size());
   double scale = 0;
   for (const auto& [a, b] : intervals) {
-    const int n = 32;
-    const double h = (b - a) / n;
-    for (int i = 0; i <= n; ++i) {
-      const double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
-      scale += w * f(a + i * h)[0] * h / 3.0;
-    }
+    first.emplace_back(f, a, b);
+    scale += first.back().DcEstimate();
   }
   if (!(scale > 0)) return;
   const double tol = rel_tol * scale;
@@ -513,11 +576,16 @@ void ParticipatingMedium::BackscatterQuadratureToRanges(const core::Vec3& o, con
   for (int i : order) {
     const double stop = ranges_m[i];
     if (stop > done) {
-      for (const auto& [a, b] : intervals) {
+      for (std::size_t j = 0; j < intervals.size(); ++j) {
+        const auto& [a, b] = intervals[j];
         const double lo = std::max(a, done), hi = std::min(b, stop);
         if (!(hi > lo)) continue;
-        const double share = lo == a && hi == b ? 1.0 : (hi - lo) / (b - a);
-        const int panels = std::max(1, static_cast<int>(std::ceil(8 * share)));
+        if (lo == a && hi == b) {
+          total = Add(total, first[j].Integrate(f, tol));
+          continue;
+        }
+        const double share = (hi - lo) / (b - a);
+        const int panels = std::max(1, static_cast<int>(std::ceil(kFirstPanels * share)));
         total = Add(total, IntegrateAdaptive(f, lo, hi, panels, tol * share));
       }
       done = stop;
