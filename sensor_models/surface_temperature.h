@@ -46,6 +46,20 @@ constexpr int kTemperatureNoiseOctaves = 3;
 // The fractal value noise n(p) in [-1, 1] of the header comment, for a key.
 double TemperatureNoise(const core::Vec3& p_m, uint64_t key);
 
+// True bounds of n over an axis-aligned box of the object frame, from the lattice values of the
+// cells it touches (each octave's term is a known quintic-fade blend of its cell's 8 values): per
+// octave o, its term's (w_o n_o / sum w) largest |second derivative| along any direction and its
+// range (max - min); and the steepest slope |grad n| of the sum. An octave whose box spans more
+// than 2 cells along an axis takes the cell-independent worst case.
+struct NoiseBounds {
+  std::array<double, kTemperatureNoiseOctaves> curvature_per_m2{};
+  std::array<double, kTemperatureNoiseOctaves> range{};
+  double gradient_per_m = 0;
+};
+NoiseBounds TemperatureNoiseBounds(const core::Vec3& lo_m, const core::Vec3& hi_m, uint64_t key);
+// The cell-independent worst case of TemperatureNoiseBounds (any box, any key).
+NoiseBounds WorstTemperatureNoiseBounds();
+
 // The temperatures of one world's materials.
 class SurfaceTemperatures {
  public:
@@ -55,6 +69,8 @@ class SurfaceTemperatures {
   double Base_K(int material) const { return base_K_[material]; }
   // Temperature at a point of the object's own frame (see the header comment), K.
   double At_K(int material, const core::Vec3& p_object_m) const;
+  // TemperatureNoiseBounds of material `id`'s noise over a box of the object frame.
+  NoiseBounds NoiseBoundsIn(int material, const core::Vec3& lo_m, const core::Vec3& hi_m) const;
 
  private:
   std::vector<double> base_K_;       // [material]

@@ -39,23 +39,29 @@ constexpr int kPacket = 16;
 //  * span rule: the footprint radiance lies within [lo - d, hi + d] of the corners' (no feature
 //    between the corners, the assumption of every corner rule) with d = tau * A_m * B(h) the
 //    overshoot of the surface temperature texture, A_m = eps variation dL/dT(base + variation)
-//    the material's texture amplitude and B(h) = sum_o w_o min(2, kTextureErrorC (h /
-//    lambda_o)^2) (value noise with a quintic fade: |n_o''| <= 34.6 w_o / lambda_o^2, and a
-//    function exceeds its corner values by <= h^2 |f''| / 8 and its corner mean misses its
-//    footprint mean by <= h^2 |f''| / 6 <= 5.8 w_o (h / lambda_o)^2). Both means lie in that
+//    the material's texture amplitude and B(h) = sum_o min(R_o, h^2 C_o / 6) (a function
+//    exceeds its corner values by <= h^2 |f''| / 8 and its corner mean misses its footprint mean
+//    by <= h^2 |f''| / 6), with C_o and R_o the largest |second derivative| along any direction
+//    and the range of octave o's term w_o n_o: in general <= 36 w_o / lambda_o^2 and 2 w_o
+//    (value noise with a quintic fade), and where that fails on one part of one surface those
+//    of the lattice cells the corners' box (padded by off) touches, from their actual values
+//    (TemperatureNoiseBounds, typically a third of the worst case). Both means lie in that
 //    range, so they differ by <= span + d: smooth when span + d <= kSpanShare N, whatever the
 //    instances and materials (a continuous surface split into parts, a far wall in mist);
 //  * on one non-mirror surface the texture alone bounds the corner-mean error: smooth when
-//    tau A_m B(h) <= kTextureNetdShare N, or when k h <= 1 and span k h / 12 <= kSmoothError N
+//    tau A_m (B(h) + |grad n| off / 2) <= kTextureNetdShare N (the corner mean of the bilinear
+//    patch below, and the patch's offset from the surface), or when k h <= 1 and
+//    span k h / 12 <= kSmoothError N
 //    (a sinusoid of the finest wavenumber k: the corner mean misses by <= span k h / 12);
 //  * otherwise a pixel on one part of one non-mirror surface is supersampled without rays, its
-//    strata on the bilinear patch of the corner points shaded directly, when tau A_m |grad n|max
-//    off / 2 <= kTextureNetdShare N, with off the largest distance of a corner from another
-//    corner's tangent plane: a surface that bends once (or evenly) between the corners leaves
-//    their chords by <= off / 2, and the texture moves by at most that bound;
+//    strata on the bilinear patch of the corner points shaded directly, when tau A_m |grad n|
+//    off / 2 <= kTextureNetdShare N (|grad n| bounded as C_o), off the largest distance of a
+//    corner from another corner's tangent plane: a surface that bends once (or evenly) between
+//    the corners leaves their chords by <= off / 2, and the texture moves by at most that bound;
 //  * failing that (one part of one non-mirror surface), five more rays (centre, edge midpoints)
 //    split it into four squares, each classified as a pixel; a square that needs rays traces
-//    the strata that fall in it (the reference's own rays);
+//    the strata that fall in it (the reference's own rays); not tried (rays) where they would
+//    not pay (kHopelessQuarters);
 //  * edge pixels trace the 16 strata; a sample on a flat mirror-like patch that at least three
 //    corners see (same instance, material and plane) takes the mean of their mirror radiance
 //    instead of a mirror ray when tau (1 - eps) s times their spread is <= kSpanShare N (the
@@ -64,34 +70,27 @@ constexpr double kNormalDot = 0.995;
 constexpr double kPlaneTol_m = 1e-3;
 constexpr double kPlaneTolRel = 1e-3;
 constexpr double kSmoothError = 0.1;
-constexpr double kTextureErrorC = 6.0;
 constexpr double kTextureNetdShare = 0.25;
 constexpr double kSpanShare = 0.25;
 
-// The steepest slope of the normalised temperature noise: per octave a trilinear blend of
-// lattice values in [-1, 1] with a quintic fade (slope <= 15/8 per lattice step) changes by at
-// most 2 * 15/8 / lambda_o along each axis, sqrt(3) times that in any direction; weighted as
-// the octaves' amplitudes (1, 1/2, 1/4 over their sum).
-constexpr double kMaxNoiseGradient_per_m = [] {
-  double sum = 0, norm = 0, weight = 1, lambda = kTemperatureNoiseWavelength_m;
-  for (int o = 0; o < kTemperatureNoiseOctaves; ++o, weight *= 0.5, lambda *= 0.5) {
-    sum += weight * 1.7320508075688772 * 3.75 / lambda;
-    norm += weight;
-  }
-  return sum / norm;
-}();
+// Quarters are not tried where the pixel's patch error exceeds this many times its limit and the
+// texture bound of a half-size footprint its limit too (at most one quarter of four then passes,
+// ~20 rays against 16 traced whole; cost only, both paths stay within the tolerance).
+constexpr double kHopelessQuarters = 8;
+// Added to the padding of a footprint's box for the noise bounds: more than the float rounding
+// of hit points within the camera's range.
+constexpr double kBoxRounding_m = 1e-4;
 constexpr double kFinestWavenumber_per_m =
     2 * core::kPi * (1 << (kTemperatureNoiseOctaves - 1)) / kTemperatureNoiseWavelength_m;
-// B(h) of the rule above: the bound on the corner-mean error (and on the overshoot of the
-// corner values) of the normalised temperature noise over a footprint of diameter h.
-double TextureBound(double h) {
-  double bound = 0, weight = 1, norm = 0, lambda = kTemperatureNoiseWavelength_m;
-  for (int o = 0; o < kTemperatureNoiseOctaves; ++o, weight *= 0.5, lambda *= 0.5) {
-    norm += weight;
-    const double x = h / lambda;
-    bound += weight * std::min(2.0, kTextureErrorC * x * x);
+// B(h) of the rule above for these bounds of the normalised temperature noise: the bound on the
+// corner-mean error (and on the overshoot of the corner values) over a footprint of diameter h,
+// per octave the smaller of its range and h^2 |n_o''| / 6.
+double TextureBound(double h, const NoiseBounds& noise) {
+  double bound = 0;
+  for (int o = 0; o < kTemperatureNoiseOctaves; ++o) {
+    bound += std::min(noise.range[o], h * h * noise.curvature_per_m2[o] / 6);
   }
-  return bound / norm;
+  return bound;
 }
 // Mirror reflections traced at most this deep; beyond, the surroundings at air temperature.
 constexpr int kMaxBounces = 3;
@@ -703,6 +702,7 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     // is not resolved by the corners (texture_patch); kRefine: one non-mirror surface that is
     // neither (refine); kEdge: rays (footprint).
     enum Kind { kSmooth, kTexture, kRefine, kEdge };
+    const NoiseBounds worst_noise = WorstTemperatureNoiseBounds();
     auto classify = [&](const Corner* c[4]) {
       const Corner& a = *c[0];
       double lo = a.radiance, hi = a.radiance, h = 0, off_plane = 0, amplitude = 0;
@@ -738,19 +738,40 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
             return kEdge;
         }
       }
-      const double texture = amplitude * TextureBound(h);
+      // The noise bounds: the worst case of any cell, or, where that fails the span rule on one
+      // part of one surface, those of the cells the corners' box touches, padded by off_plane
+      // (the surface between the corners leaves their chords by <= off_plane / 2) and by the
+      // rounding of the hit points (float rays).
+      NoiseBounds noise = worst_noise;
+      double texture = amplitude * TextureBound(h, noise);
+      if (hi - lo + texture > kSpanShare * N && one_surface && same_part && a.hit &&
+          amplitude > 0) {
+        Vec3 box_lo = Vec3::Constant(std::numeric_limits<double>::infinity()), box_hi = -box_lo;
+        for (int i = 0; i < 4; ++i) {
+          const Vec3 p = a.actor >= 0 ? Vec3(S.X_PW[a.actor][a.part] * c[i]->p_W) : c[i]->p_W;
+          box_lo = box_lo.cwiseMin(p);
+          box_hi = box_hi.cwiseMax(p);
+        }
+        const Vec3 pad = Vec3::Constant(off_plane + kBoxRounding_m);
+        noise = S.temps.NoiseBoundsIn(a.material, box_lo - pad, box_hi + pad);
+        texture = amplitude * TextureBound(h, noise);
+      }
       if (hi - lo + texture <= kSpanShare * N) return kSmooth;
       if (!one_surface || !same_mirror) return kEdge;
-      if (!any_mirror && texture <= kTextureNetdShare * N) return kSmooth;
+      const double patch_error = amplitude * noise.gradient_per_m * 0.5 * off_plane;
+      if (!any_mirror && texture + patch_error <= kTextureNetdShare * N) return kSmooth;
       const double kh = kFinestWavenumber_per_m * h;
       if (kh <= 1 && (hi - lo) * kh / 12 <= kSmoothError * N) return kSmooth;
       // The bilinear patch stays within off_plane / 2 of the surface, which moves the texture by
       // at most amplitude * |grad n| * off_plane / 2.
       if (!a.hit || any_mirror || !same_part) return kEdge;
-      const double patch_error = amplitude * kMaxNoiseGradient_per_m * 0.5 * off_plane;
       if (patch_error <= kTextureNetdShare * N) return kTexture;
       // Quarters: the texture bound falls as h^2 and the patch's offset at least as h, so most
       // quarters of one surface pass where the pixel fails (5 + 4 k rays for k that do not).
+      if (patch_error > kHopelessQuarters * kTextureNetdShare * N &&
+          amplitude * TextureBound(0.5 * h, noise) > kTextureNetdShare * N) {
+        return kEdge;
+      }
       return kRefine;
     };
     // A kRefine pixel split into four squares by five more rays (its centre and edge midpoints),

@@ -81,6 +81,7 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/tof_bucket_motion_test.cc
     sensor_models/planck_test.cc
     sensor_models/thermal_camera_test.cc
+    sensor_models/surface_temperature_test.cc
     sensor_models/structured_light_camera_test.cc
   LIBS tofir_sensor_models tofir_sim)
 

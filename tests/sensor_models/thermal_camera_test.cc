@@ -437,7 +437,9 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelOnRoughWall
 // In a rough, grazing mine drift (5 cm rock mesh, supports, bolts, puddles) the adaptive frame
 // matches 16 samples per pixel within NETD/2 in all but 0.1 % of the pixels, with a mean
 // difference far below NETD. The few worse pixels (up to ~80 mK) straddle a depth step inside
-// one instance (rock in front of rock), which the corner rule cannot see (docs/thermal.md).
+// one instance (rock in front of rock) or a 6 mm weld-mesh wire between the corners of a rock
+// pixel, which the corner rule cannot see (docs/thermal.md). In this clear air the per-cell
+// noise bounds and the quarters' cost rule leave 58 % of brute force's rays (77 % before).
 TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelInATunnel) {
   core::WorldConfig config;
   config.length_m = 40;
@@ -476,7 +478,7 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelInATunnel) 
   EXPECT_LT(p999, 0.5 * Quiet().netd_k);
   EXPECT_LT(mean, 0.02 * Quiet().netd_k);
   EXPECT_GT(r[0].stats.texture_pixels, 0);
-  EXPECT_LT(r[0].stats.rays, r[1].stats.rays);
+  EXPECT_LT(r[0].stats.rays, 2 * r[1].stats.rays / 3);
 }
 
 // The default tunnel's problem case (docs/thermal.md): a continuous back wall split into tiles of
@@ -521,8 +523,9 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelAcrossParts
   EXPECT_LT(diff.max_K, 0.5 * adaptive.netd_k);
   EXPECT_LT(diff.mean_K, 0.002);
   // The rule before the span rule and the transmittance-scaled bounds supersampled 16.7 k pixels
-  // here (349 k rays); now 0.8 k (188 k rays): the near end of the rough side wall is split into
-  // quarters, which trace their strata only where they need them.
+  // here (349 k rays); now 0.8 k (188 k rays, 135 k with the noise bounds of the cells a
+  // footprint touches): the near end of the rough side wall is split into quarters, which trace
+  // their strata only where they need them.
   EXPECT_LT(a.stats.edge_pixels, a.stats.pixels / 40);
   EXPECT_GT(a.stats.refined_pixels, 0);
   EXPECT_LT(a.stats.rays, b.stats.rays / 6);
