@@ -607,40 +607,31 @@ HomogeneousBackscatterTable::HomogeneousBackscatterTable(const ParticipatingMedi
   const int n = std::max(2, static_cast<int>(std::ceil(max_range_m / (overlap_distance_m / 20))));
   max_range_m_ = max_range_m;
   step_m_ = max_range_m / n;
-  dc_.resize(n + 1);
-  dc_slope_.resize(n + 1);
-  phasor_.resize(n + 1);
-  phasor_slope_.resize(n + 1);
+  nodes_.resize(n + 1);
   const core::Vec3 o = core::Vec3::Zero(), d = core::Vec3::UnitX();  // any ray: homogeneous
   const double beta = c.beta_pi_nir_per_msr, two_alpha = 2 * c.alpha_nir_per_m;
   for (int i = 0; i <= n; ++i) {
     const double r = i == n ? max_range_m : i * step_m_;
     const Backscatter b = medium.BackscatterAlong(o, d, r, k, overlap_distance_m);
-    dc_[i] = b.dc;
-    phasor_[i] = b.phasor;
+    Node& node = nodes_[i];
+    node.dc = b.dc;
+    node.phasor = b.phasor;
     // The integrand at r; xi / r^2 -> 1 / r0^2 at the lens.
     const double geo = r < 1e-6 * overlap_distance_m
                            ? 1.0 / (overlap_distance_m * overlap_distance_m)
                            : NearFieldOverlap(r, overlap_distance_m) / (r * r);
-    dc_slope_[i] = beta * geo * std::exp(-two_alpha * r);
-    phasor_slope_[i] = dc_slope_[i] * std::polar(1.0, k * r);
+    node.dc_slope = beta * geo * std::exp(-two_alpha * r);
+    node.phasor_slope = node.dc_slope * std::polar(1.0, k * r);
   }
 }
 
-Backscatter HomogeneousBackscatterTable::At(double range_m) const {
-  const double x = std::clamp(range_m, 0.0, max_range_m_) / step_m_;
-  const int last = static_cast<int>(dc_.size()) - 2;
-  const int i = std::min(static_cast<int>(x), last);
-  const double t = x - i, h = step_m_;
-  // Cubic Hermite basis on [node i, node i + 1].
-  const double t2 = t * t, t3 = t2 * t;
-  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,
-               h11 = t3 - t2;
-  Backscatter b;
-  b.dc = h00 * dc_[i] + h10 * h * dc_slope_[i] + h01 * dc_[i + 1] + h11 * h * dc_slope_[i + 1];
-  b.phasor = h00 * phasor_[i] + (h10 * h) * phasor_slope_[i] + h01 * phasor_[i + 1] +
-             (h11 * h) * phasor_slope_[i + 1];
-  return b;
+Backscatter HomogeneousBackscatterTable::At(const HermiteWeights& w) const {
+  const Node &a = nodes_[w.i], &b = nodes_[w.i + 1];
+  Backscatter out;
+  out.dc = w.h00 * a.dc + w.h10 * a.dc_slope + w.h01 * b.dc + w.h11 * b.dc_slope;
+  out.phasor =
+      w.h00 * a.phasor + w.h10 * a.phasor_slope + w.h01 * b.phasor + w.h11 * b.phasor_slope;
+  return out;
 }
 
 }  // namespace tofir::sensors

@@ -35,6 +35,7 @@
 // form (exponential integrals, see BackscatterHomogeneous).
 #pragma once
 
+#include <algorithm>
 #include <complex>
 #include <vector>
 
@@ -159,6 +160,26 @@ class ParticipatingMedium {
   std::vector<Grid> grids_;
 };
 
+// Where a range falls on a table's uniform nodes and the cubic Hermite weights there: node i,
+// value weights h00 (node i) and h01 (node i + 1), slope weights h10 and h11 (times the node
+// spacing). range_m is clamped to [0, max_range_m]; nodes 0 .. last, step_m apart.
+struct HermiteWeights {
+  int i = 0;
+  double h00 = 1, h10 = 0, h01 = 0, h11 = 0;
+};
+inline HermiteWeights HermiteWeightsAt(double range_m, double max_range_m, double step_m,
+                                       int last) {
+  const double x = std::clamp(range_m, 0.0, max_range_m) / step_m;
+  HermiteWeights w;
+  w.i = std::min(static_cast<int>(x), last - 1);
+  const double t = x - w.i, t2 = t * t, t3 = t2 * t;
+  w.h00 = 2 * t3 - 3 * t2 + 1;
+  w.h10 = (t3 - 2 * t2 + t) * step_m;
+  w.h01 = -2 * t3 + 3 * t2;
+  w.h11 = (t3 - t2) * step_m;
+  return w;
+}
+
 // The homogeneous backscatter along a ray against its range R in [0, max_range_m], for one
 // wavenumber and overlap distance: the closed form (BackscatterAlong) evaluated once on nodes
 // h = r0 / 20 apart and interpolated by cubic Hermite with the exact slopes d/dR = integrand at R.
@@ -173,15 +194,25 @@ class HomogeneousBackscatterTable {
   HomogeneousBackscatterTable(const ParticipatingMedium& medium, double max_range_m,
                               double wavenumber_per_m, double overlap_distance_m);
 
-  bool valid() const { return !dc_.empty(); }
+  bool valid() const { return !nodes_.empty(); }
   double max_range_m() const { return max_range_m_; }
+  double step_m() const { return step_m_; }
   // The backscatter to range_m in [0, max_range_m] (requires valid()).
-  Backscatter At(double range_m) const;
+  Backscatter At(double range_m) const { return At(Weights(range_m)); }
+  // The same in two steps: where range_m falls on the nodes (the weights serve any table with
+  // the same max_range_m and step_m), and the interpolation there.
+  HermiteWeights Weights(double range_m) const {
+    return HermiteWeightsAt(range_m, max_range_m_, step_m_, static_cast<int>(nodes_.size()) - 1);
+  }
+  Backscatter At(const HermiteWeights& w) const;
 
  private:
+  struct Node {
+    double dc, dc_slope;
+    std::complex<double> phasor, phasor_slope;
+  };
   double max_range_m_ = 0, step_m_ = 1;
-  std::vector<double> dc_, dc_slope_;                        // [node]
-  std::vector<std::complex<double>> phasor_, phasor_slope_;  // [node]
+  std::vector<Node> nodes_;
 };
 
 // Closed form of the homogeneous backscatter integral (see BackscatterHomogeneous in the .cc):

@@ -28,6 +28,7 @@ using internal::kNoiseFraction;
 using internal::kPacket;
 using internal::Light;
 using internal::MarkDynamicPixels;
+using internal::Modulus;
 using internal::PredictCorners;
 using internal::SameTransform;
 using internal::ThreadFrameBuffers;
@@ -139,6 +140,9 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
                                                    params_.led_overlap_distance_m);
   surface_table_ = SurfaceReturnTable(medium_, params_.max_range_m, Wavenumber_per_m(),
                                       params_.led_overlap_distance_m);
+  tables_share_nodes_ = backscatter_table_.valid() && surface_table_.valid() &&
+                        backscatter_table_.max_range_m() == surface_table_.max_range_m() &&
+                        backscatter_table_.step_m() == surface_table_.step_m();
   const int W = params_.intrinsics.width, H = params_.intrinsics.height;
   corner_dir_C_.resize(static_cast<std::size_t>(W + 1) * (H + 1));
   for (int j = 0; j <= H; ++j) {
@@ -499,7 +503,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                 const int n = y * W + x;
                 if (!smooth[n] || demote[n] || (dynamic[n] == 0 && k > 0)) continue;
                 if (!bound_ready[n]) {
-                  const double z = std::abs(light[k][n].z);
+                  const double z = Modulus(light[k][n].z);
                   noise_bound[n] = kNoiseFraction * R.PhaseSigma(n, light[k][n], z) * z;
                   bound_ready[n] = 1;
                 }
@@ -613,7 +617,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       const double y = C[3] - C[1], x = C[0] - C[2];
       double phi = std::atan2(y, x);
       if (phi < 0) phi += 2 * core::kPi;
-      const double A = 0.5 * std::hypot(x, y);
+      const double A = 0.5 * std::sqrt(x * x + y * y);
       const double B = 0.25 * (C[0] + C[1] + C[2] + C[3]);
       const double snr = std::sqrt(2.0) * A / std::sqrt(std::max(B + read_var, 1e-30));
       out->amplitude_e.at(u, v) = static_cast<float>(A);

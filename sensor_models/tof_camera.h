@@ -161,6 +161,8 @@ class ToFCamera {
   const HomogeneousBackscatterTable& backscatter_table() const { return backscatter_table_; }
   // A surface return's range factors, tabulated once (valid() for empty or homogeneous media).
   const SurfaceReturnTable& surface_table() const { return surface_table_; }
+  // Both tables valid on the same nodes (one HermiteWeights serves both).
+  bool tables_share_nodes() const { return tables_share_nodes_; }
 
  private:
   double AttenuatedRayRange_m() const;
@@ -173,7 +175,8 @@ class ToFCamera {
   std::vector<double> led_node_, led_slope_;
   HomogeneousBackscatterTable backscatter_table_;  // of medium_ up to max_range_m
   SurfaceReturnTable surface_table_;               // of medium_ up to max_range_m
-  double ray_range_m_ = 0;                         // RayRange_m()
+  bool tables_share_nodes_ = false;
+  double ray_range_m_ = 0;                // RayRange_m()
   std::vector<core::Vec3> corner_dir_C_;  // (W+1) x (H+1) footprint corners, unit, camera frame
   std::vector<core::Vec3> centre_dir_C_;  // W x H pixel centres, unit, camera frame
   std::vector<double> corner_led_w_sr_;   // LedIntensity_w_sr towards each footprint corner

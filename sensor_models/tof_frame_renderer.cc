@@ -58,11 +58,15 @@ Light FrameRenderer::Shade(const scenes::Ray& ray, double intensity, const scene
   if (surface != nullptr) *surface = 0;
   const Vec3 o = ray.origin_W.cast<double>(), d = ray.direction_W.cast<double>();
   const double end = h.Hit() ? h.distance_m : cam.RayRange_m();
+  // Both tables on the same nodes: one set of weights at the ray's end for both.
+  const SurfaceReturnTable& returns = cam.surface_table();
+  const bool tabulated = returns.valid() && end <= returns.max_range_m();
+  const HermiteWeights w = tabulated ? returns.Weights(end) : HermiteWeights{};
   if (backscatter && !medium.empty()) {
     const HomogeneousBackscatterTable& table = cam.backscatter_table();
     const Backscatter bs =
         table.valid() && end <= table.max_range_m()
-            ? table.At(end)
+            ? (tabulated && cam.tables_share_nodes() ? table.At(w) : table.At(end))
             : medium.BackscatterAlong(o, d, end, k_w, P.led_overlap_distance_m, kBackscatterTol);
     s.n += intensity * bs.dc;
     s.z += intensity * bs.phasor;
@@ -71,21 +75,19 @@ Light FrameRenderer::Shade(const scenes::Ray& ray, double intensity, const scene
   const double r = h.distance_m;
   const double cos_s = std::abs(static_cast<double>(h.normal_W.cast<double>().dot(d)));
   const double rho = reflectance[h.material];
-  const SurfaceReturnTable& returns = cam.surface_table();
   SurfaceReturn f;
-  if (returns.valid() && r <= returns.max_range_m()) {
-    f = returns.At(r);
+  if (tabulated) {
+    f = returns.At(w);
   } else {
     f.t = medium.empty() ? 1.0 : medium.Transmittance(o, d, 0.0, r);
     f.g = NearFieldOverlap(r, P.led_overlap_distance_m) * f.t * f.t / (r * r);
     f.phase = std::polar(1.0, k_w * r);
   }
-  const double t = f.t;
   const double L = rho / core::kPi * intensity * cos_s * f.g;
   s.n += L;
   const cd z = L * f.phase;
   s.z += z;
-  s.amb += rho * P.ambient_irradiance_w_m2 / core::kPi * t;
+  s.amb += rho * P.ambient_irradiance_w_m2 / core::kPi * f.t;
   if (surface != nullptr) *surface = z;
   return s;
 }
@@ -173,7 +175,7 @@ void FrameRenderer::SetCorner(int c, const scenes::Ray& ray, const scenes::RayHi
     out->n_S = X_SW.linear() * h.normal_W.cast<double>();
   }
   out->light = Shade(ray, corner_led_w_sr[c], h, true, &out->surface);
-  out->surface_abs = std::abs(out->surface);
+  out->surface_abs = Modulus(out->surface);
 }
 
 void FrameRenderer::TraceCorners(const std::vector<int>& list, std::vector<Corner>* corners) const {

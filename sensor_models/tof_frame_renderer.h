@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <complex>
 #include <cstdint>
 #include <mutex>
@@ -55,6 +56,10 @@ struct Light {
   }
   Light operator*(double s) const { return {n * s, z * s, amb * s}; }
 };
+
+// |z| as the square root of the squared modulus: within 2 ulp of std::abs (a hypot), at a
+// fraction of its cost, for the magnitudes of light here (far from overflow and underflow).
+inline double Modulus(const cd& z) { return std::sqrt(z.real() * z.real() + z.imag() * z.imag()); }
 
 // Exactly scale * std::abs(z) > limit (scale >= 0, as the rule's comparisons), without the hypot
 // where the squares decide it by a relative margin of 1e-9 (their rounding errors are 1e-15).

@@ -34,7 +34,7 @@ bool FrameRenderer::Smooth(int p, const Corner* c[4], bool* patch) const {
            c[i]->material == c[0]->material && c[i]->part == c[0]->part;
   }
   if (all_miss) return true;  // the backscatter alone, a smooth function of the range limit
-  const double z = std::abs(mean.z);
+  const double z = Modulus(mean.z);
   const double budget = kNoiseFraction * PhaseSigma(p, mean, z);
   if (!(z > 0)) return false;
   const double limit = budget * z;
@@ -60,7 +60,7 @@ bool FrameRenderer::Smooth(int p, const Corner* c[4], bool* patch) const {
       const double rho_w = (w_hi - w_lo) / (w_hi + w_lo);
       const double bound = rho_w * kdr + k_w * (hi - lo) * (hi - lo) / (6 * lo) +
                            kdr * kdr * kdr / 24 + kdr * kdr / 8 + 0.5 * k_w * m;
-      if (bound * std::abs(s) <= limit) {
+      if (bound * Modulus(s) <= limit) {
         *patch = true;
         return true;
       }

@@ -22,12 +22,7 @@ SurfaceReturnTable::SurfaceReturnTable(const ParticipatingMedium& medium, double
   const int n = std::max(2, static_cast<int>(std::ceil(max_range_m / (r0 / 20))));
   max_range_m_ = max_range_m;
   step_m_ = max_range_m / n;
-  g_.resize(n + 1);
-  g_slope_.resize(n + 1);
-  t_.resize(n + 1);
-  t_slope_.resize(n + 1);
-  phase_.resize(n + 1);
-  phase_slope_.resize(n + 1);
+  nodes_.resize(n + 1);
   for (int i = 0; i <= n; ++i) {
     const double r = i == n ? max_range_m : i * step_m_;
     // g = h(x) e^{-2 alpha r} / r0^2 with x = r / r0 and h(x) = ((1 - e^{-x}) / x)^2, so
@@ -43,28 +38,22 @@ SurfaceReturnTable::SurfaceReturnTable(const ParticipatingMedium& medium, double
       h = (one_minus / x) * (one_minus / x);
       dlog_h = 2 * (e / one_minus - 1 / x);
     }
-    t_[i] = std::exp(-alpha * r);
-    t_slope_[i] = -alpha * t_[i];
-    g_[i] = h * t_[i] * t_[i] / (r0 * r0);
-    g_slope_[i] = g_[i] * (dlog_h / r0 - 2 * alpha);
-    phase_[i] = std::polar(1.0, k * r);
-    phase_slope_[i] = std::complex<double>(0, k) * phase_[i];
+    Node& node = nodes_[i];
+    node.t = std::exp(-alpha * r);
+    node.t_slope = -alpha * node.t;
+    node.g = h * node.t * node.t / (r0 * r0);
+    node.g_slope = node.g * (dlog_h / r0 - 2 * alpha);
+    node.phase = std::polar(1.0, k * r);
+    node.phase_slope = std::complex<double>(0, k) * node.phase;
   }
 }
 
-SurfaceReturn SurfaceReturnTable::At(double range_m) const {
-  const double x = std::clamp(range_m, 0.0, max_range_m_) / step_m_;
-  const int last = static_cast<int>(g_.size()) - 2;
-  const int i = std::min(static_cast<int>(x), last);
-  const double t = x - i, h = step_m_;
-  const double t2 = t * t, t3 = t2 * t;
-  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = (t3 - 2 * t2 + t) * h, h01 = -2 * t3 + 3 * t2,
-               h11 = (t3 - t2) * h;
+SurfaceReturn SurfaceReturnTable::At(const HermiteWeights& w) const {
+  const Node &a = nodes_[w.i], &b = nodes_[w.i + 1];
   SurfaceReturn s;
-  s.g = h00 * g_[i] + h10 * g_slope_[i] + h01 * g_[i + 1] + h11 * g_slope_[i + 1];
-  s.t = h00 * t_[i] + h10 * t_slope_[i] + h01 * t_[i + 1] + h11 * t_slope_[i + 1];
-  s.phase =
-      h00 * phase_[i] + h10 * phase_slope_[i] + h01 * phase_[i + 1] + h11 * phase_slope_[i + 1];
+  s.g = w.h00 * a.g + w.h10 * a.g_slope + w.h01 * b.g + w.h11 * b.g_slope;
+  s.t = w.h00 * a.t + w.h10 * a.t_slope + w.h01 * b.t + w.h11 * b.t_slope;
+  s.phase = w.h00 * a.phase + w.h10 * a.phase_slope + w.h01 * b.phase + w.h11 * b.phase_slope;
   return s;
 }
 

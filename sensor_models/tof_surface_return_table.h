@@ -25,18 +25,28 @@ class SurfaceReturnTable {
   SurfaceReturnTable(const ParticipatingMedium& medium, double max_range_m, double wavenumber_per_m,
                      double overlap_distance_m);
 
-  bool valid() const { return !g_.empty(); }
+  bool valid() const { return !nodes_.empty(); }
   double max_range_m() const { return max_range_m_; }
+  double step_m() const { return step_m_; }
   // The factors at range_m in (0, max_range_m] (requires valid()).
-  SurfaceReturn At(double range_m) const;
+  SurfaceReturn At(double range_m) const { return At(Weights(range_m)); }
+  // The same in two steps, as HomogeneousBackscatterTable (whose weights serve this table too
+  // when both have the same max_range_m and step_m).
+  HermiteWeights Weights(double range_m) const {
+    return HermiteWeightsAt(range_m, max_range_m_, step_m_, static_cast<int>(nodes_.size()) - 1);
+  }
+  SurfaceReturn At(const HermiteWeights& w) const;
   // The same in closed form (what the nodes hold).
   static SurfaceReturn Exact(double range_m, double alpha_per_m, double wavenumber_per_m,
                              double overlap_distance_m);
 
  private:
+  struct Node {
+    double g, g_slope, t, t_slope;
+    std::complex<double> phase, phase_slope;
+  };
   double max_range_m_ = 0, step_m_ = 1;
-  std::vector<double> g_, g_slope_, t_, t_slope_;          // [node]
-  std::vector<std::complex<double>> phase_, phase_slope_;  // [node]
+  std::vector<Node> nodes_;
 };
 
 }  // namespace tofir::sensors
