@@ -11,6 +11,8 @@
 //                   ToF + thermal >= 30, ToF + thermal + Kinect >= 10)
 //   ms_per_frame    the same as a time
 //   rays_per_frame  rays the pipeline traced (ToFRenderStats / ThermalRenderStats::rays)
+//   bare_fps        frames/s bare Embree alone would reach on the frame's rays (a ratio of 1:
+//                   the ceiling of any pipeline that traces these rays on this machine)
 //   pipeline_rays_per_s, bare_rays_per_s, ratio = pipeline / bare (goal >= 0.5): the bare
 //                   baseline is a rtcIntersect1 loop over exactly the rays the pipeline traced
 //                   (recorded once through the stats' ray_log), timed in the same iterations on
@@ -232,6 +234,7 @@ void PipelineVsBare(benchmark::State& state, const std::vector<scenes::Ray>& ray
   state.counters["bare_rays_per_s"] = n * static_cast<double>(rays.size()) / bare_s;
   state.counters["ratio"] =
       state.counters["pipeline_rays_per_s"] / state.counters["bare_rays_per_s"];
+  state.counters["bare_fps"] = n / bare_s;
 }
 
 void BM_ToFMist(benchmark::State& state) {
