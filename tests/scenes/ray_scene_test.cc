@@ -439,6 +439,38 @@ void AddMovingBlock(World* w, const Vec3& size) {
   w->actors.push_back(a);
 }
 
+// A small turn within the blurred pose (below 0.05 rad: Embree blends the two matrices) stays
+// within the stated theta^2 / 8 of the lever arm of the rigid (slerp) pose at every ray time.
+TEST(RaySceneTest, MotionBlurOfASmallTurnStaysRigidWithinItsBound) {
+  World w = MakeEmptyWorld();
+  Actor a;
+  a.name = "mover";
+  a.instance_id = 1000;
+  ActorPart part;
+  part.name = "block";
+  part.mesh = MakeBox(Vec3(0.2, 2.0, 1.0));
+  part.material = 1;
+  a.parts.push_back(part);
+  w.actors.push_back(a);
+  RayScene scene(w);
+  const double turn = 0.04;  // rad
+  const WorldPose t0 = OnePartPose(MakeTransform(Vec3(2, 0, 0), Vec3::Zero()));
+  const WorldPose t1 =
+      OnePartPose(MakeTransform(Vec3(2.1, 0, 0), Vec3(0, 0, turn * 180 / core::kPi)));
+  scene.SetPose(t0, &t1);
+  for (const double y : {-0.8, 0.0, 0.3, 0.8}) {
+    for (const float t : {0.0f, 0.25f, 0.5f, 0.9f, 1.0f}) {
+      const RayHit h = scene.Intersect(MakeRay(Vec3(0, y, 0), Vec3::UnitX(), t));
+      ASSERT_TRUE(h.Hit());
+      // The rigid pose at t: centre (2 + 0.1 t, 0), turned t * turn; the ray along +x at height y
+      // meets its -x face, the plane (p - c) . n = -0.1 with n = (cos, sin).
+      const double a_t = t * turn, cx = 2 + 0.1 * t;
+      const double x = cx + (-0.1 - y * std::sin(a_t)) / std::cos(a_t);
+      EXPECT_NEAR(h.distance_m, x, turn * turn / 8 * std::abs(y) + 2e-5) << y << " " << t;
+    }
+  }
+}
+
 // Occlusion queries agree with the nearest-hit queries: occluded exactly when Intersect16 hits
 // within t_far (random t_far, so that many rays end short of their hit), for single rays and
 // packets, static geometry and a motion-blurred actor at random ray times.
