@@ -158,26 +158,7 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
           params_.intrinsics.RayDirection(core::Vec2(u, v));
     }
   }
-  // The LED pattern tabulated over the cosines of the field of view, from the smallest corner
-  // cosine to 1. Hermite errs by h^4 / 384 max|I|, |I| = |m (m - 1) (m - 2) (m - 3)| I0
-  // cos^(m - 4): the node spacing h keeps that below 1e-15 I0 (tested).
-  const double i0 = params_.led_power_w * (led_exponent_ + 1) / (2 * core::kPi);
-  const double m = led_exponent_;
-  double cos_lo = 1;
-  for (const core::Vec3& d : corner_dir_C_) cos_lo = std::min(cos_lo, d.z());
-  const double d4 =
-      std::abs(m * (m - 1) * (m - 2) * (m - 3)) * std::max(1.0, std::pow(cos_lo, m - 4));
-  const double h_max = std::pow(384e-15 / std::max(d4, 1e-300), 0.25);
-  const int nodes = static_cast<int>(std::clamp(std::ceil((1 - cos_lo) / h_max), 16.0, 65536.0));
-  led_cos_lo_ = cos_lo < 1 ? cos_lo : 2;  // a degenerate field of view: pow only
-  led_cos_step_ = (1 - cos_lo) / nodes;
-  led_node_.resize(nodes + 1);
-  led_slope_.resize(nodes + 1);
-  for (int i = 0; i <= nodes; ++i) {
-    const double c = i == nodes ? 1.0 : cos_lo + i * led_cos_step_;
-    led_node_[i] = i0 * std::pow(c, m);
-    led_slope_[i] = m * led_node_[i] / c;
-  }
+  TabulateLedPattern();
   corner_led_w_sr_.resize(corner_dir_C_.size());
   for (std::size_t c = 0; c < corner_dir_C_.size(); ++c) {
     corner_led_w_sr_[c] = LedIntensity_w_sr(corner_dir_C_[c].z());
@@ -239,6 +220,29 @@ double ToFCamera::UnambiguousRange_m() const {
 
 double ToFCamera::Wavenumber_per_m() const {
   return 4 * core::kPi * params_.modulation_mhz * 1e6 / core::kSpeedOfLight_mps;
+}
+
+void ToFCamera::TabulateLedPattern() {
+  // Over the cosines c of the field of view, from the smallest corner cosine to 1. Hermite errs by
+  // h^4 / 384 max|d4I/dc4| with |d4I/dc4| = |m (m - 1) (m - 2) (m - 3)| I0 c^(m - 4): the node
+  // spacing h keeps that below 1e-15 I0 (tested).
+  const double i0 = params_.led_power_w * (led_exponent_ + 1) / (2 * core::kPi);
+  const double m = led_exponent_;
+  double cos_lo = 1;
+  for (const core::Vec3& d : corner_dir_C_) cos_lo = std::min(cos_lo, d.z());
+  const double d4 =
+      std::abs(m * (m - 1) * (m - 2) * (m - 3)) * std::max(1.0, std::pow(cos_lo, m - 4));
+  const double h_max = std::pow(384e-15 / std::max(d4, 1e-300), 0.25);
+  const int nodes = static_cast<int>(std::clamp(std::ceil((1 - cos_lo) / h_max), 16.0, 65536.0));
+  led_cos_lo_ = cos_lo < 1 ? cos_lo : 2;  // a degenerate field of view: pow only
+  led_cos_step_ = (1 - cos_lo) / nodes;
+  led_node_.resize(nodes + 1);
+  led_slope_.resize(nodes + 1);
+  for (int i = 0; i <= nodes; ++i) {
+    const double c = i == nodes ? 1.0 : cos_lo + i * led_cos_step_;
+    led_node_[i] = i0 * std::pow(c, m);
+    led_slope_[i] = m * led_node_[i] / c;
+  }
 }
 
 double ToFCamera::LedIntensity_w_sr(double cos_theta) const {

@@ -166,6 +166,8 @@ class ToFCamera {
 
  private:
   double AttenuatedRayRange_m() const;
+  // Fills LedIntensity_w_sr's table (needs corner_dir_C_).
+  void TabulateLedPattern();
 
   ToFParameters params_;
   ParticipatingMedium medium_;
