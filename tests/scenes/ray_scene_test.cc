@@ -443,15 +443,7 @@ void AddMovingBlock(World* w, const Vec3& size) {
 // within the stated theta^2 / 8 of the lever arm of the rigid (slerp) pose at every ray time.
 TEST(RaySceneTest, MotionBlurOfASmallTurnStaysRigidWithinItsBound) {
   World w = MakeEmptyWorld();
-  Actor a;
-  a.name = "mover";
-  a.instance_id = 1000;
-  ActorPart part;
-  part.name = "block";
-  part.mesh = MakeBox(Vec3(0.2, 2.0, 1.0));
-  part.material = 1;
-  a.parts.push_back(part);
-  w.actors.push_back(a);
+  AddMovingBlock(&w, Vec3(0.2, 2.0, 1.0));
   RayScene scene(w);
   const double turn = 0.04;  // rad
   const WorldPose t0 = OnePartPose(MakeTransform(Vec3(2, 0, 0), Vec3::Zero()));
