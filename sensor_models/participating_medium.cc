@@ -79,29 +79,28 @@ Triple AdaptiveSimpsonFrom(const F& f, double a, double b, const Triple& fa, con
 // 0..3, computed as the recursion computes them), v[4 kFirstPanels] at b.
 constexpr int kFirstPanels = 8;
 struct FirstLevels {
-  double a = 0, b = 0;
+  double x[kFirstPanels + 1];  // panel ends, as IntegrateAdaptive computes them
   Triple v[4 * kFirstPanels + 1];
 
   template <typename F>
-  FirstLevels(const F& f, double a_, double b_) : a(a_), b(b_) {
+  FirstLevels(const F& f, double a, double b) {
     const double h = (b - a) / kFirstPanels;
+    for (int p = 0; p < kFirstPanels; ++p) x[p] = a + p * h;
+    x[kFirstPanels] = b;
     for (int p = 0; p < kFirstPanels; ++p) {
-      const double x0 = a + p * h, x1 = p + 1 == kFirstPanels ? b : a + (p + 1) * h;
-      const double m = 0.5 * (x0 + x1);
-      v[4 * p] = f(x0);
-      v[4 * p + 1] = f(0.5 * (x0 + m));
+      const double m = 0.5 * (x[p] + x[p + 1]);
+      v[4 * p] = f(x[p]);
+      v[4 * p + 1] = f(0.5 * (x[p] + m));
       v[4 * p + 2] = f(m);
-      v[4 * p + 3] = f(0.5 * (m + x1));
+      v[4 * p + 3] = f(0.5 * (m + x[p + 1]));
     }
     v[4 * kFirstPanels] = f(b);
   }
   // Composite Simpson of the dc part over the 2 kFirstPanels half panels.
   double DcEstimate() const {
     double sum = 0;
-    const double h = (b - a) / kFirstPanels;
     for (int p = 0; p < kFirstPanels; ++p) {
-      const double x0 = a + p * h, x1 = p + 1 == kFirstPanels ? b : a + (p + 1) * h;
-      sum += (x1 - x0) / 12.0 *
+      sum += (x[p + 1] - x[p]) / 12.0 *
              (v[4 * p][0] + 4 * v[4 * p + 1][0] + 2 * v[4 * p + 2][0] + 4 * v[4 * p + 3][0] +
               v[4 * p + 4][0]);
     }
@@ -111,13 +110,13 @@ struct FirstLevels {
   template <typename F>
   Triple Integrate(const F& f, double tol) const {
     Triple total = {0, 0, 0};
-    const double h = (b - a) / kFirstPanels;
     for (int p = 0; p < kFirstPanels; ++p) {
-      const double x0 = a + p * h, x1 = p + 1 == kFirstPanels ? b : a + (p + 1) * h;
       const Triple* q = &v[4 * p];
       Triple whole;
-      for (int i = 0; i < 3; ++i) whole[i] = (x1 - x0) / 6.0 * (q[0][i] + 4 * q[2][i] + q[4][i]);
-      total = Add(total, AdaptiveSimpsonFrom(f, x0, x1, q[0], q[1], q[2], q[3], q[4], whole,
+      for (int i = 0; i < 3; ++i) {
+        whole[i] = (x[p + 1] - x[p]) / 6.0 * (q[0][i] + 4 * q[2][i] + q[4][i]);
+      }
+      total = Add(total, AdaptiveSimpsonFrom(f, x[p], x[p + 1], q[0], q[1], q[2], q[3], q[4], whole,
                                              tol / kFirstPanels, 40));
     }
     return total;

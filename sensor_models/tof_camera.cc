@@ -252,10 +252,10 @@ double ToFCamera::LedIntensity_w_sr(double cos_theta) const {
   const int last = static_cast<int>(led_node_.size()) - 1;
   if (!(x >= 0) || x > last) return i0 * std::pow(cos_theta, led_exponent_);
   // Cubic Hermite on the nodes with the exact slopes I' = m I / cos.
-  const int i = std::min(static_cast<int>(x), last - 1);
-  const double t = x - i, t2 = t * t, t3 = t2 * t, h = led_cos_step_;
-  return (2 * t3 - 3 * t2 + 1) * led_node_[i] + (t3 - 2 * t2 + t) * h * led_slope_[i] +
-         (-2 * t3 + 3 * t2) * led_node_[i + 1] + (t3 - t2) * h * led_slope_[i + 1];
+  const HermiteWeights w =
+      HermiteWeightsAt(cos_theta - led_cos_lo_, 1 - led_cos_lo_, led_cos_step_, last);
+  return w.h00 * led_node_[w.i] + w.h10 * led_slope_[w.i] + w.h01 * led_node_[w.i + 1] +
+         w.h11 * led_slope_[w.i + 1];
 }
 
 double ToFCamera::ElectronsPerRadiance() const {
