@@ -47,6 +47,7 @@ set(TOFIR_SOURCE_ASSETS "${CMAKE_SOURCE_DIR}/assets")
 include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(scenes)
 add_subdirectory(sensor_models)
 add_subdirectory(sim)

@@ -7,16 +7,16 @@
 
 #include "core/paths.h"
 #include "core/threading.h"
-#include "eval/calibration_study.h"
-#include "eval/dataset_manifest.h"
-#include "eval/png_io.h"
-#include "eval/previews.h"
-#include "eval/scenario_session.h"
-#include "eval/thermal_eval.h"
-#include "scenes/gltf_io.h"
-#include "scenes/material.h"
-#include "scenes/world_builder.h"
-#include "sensor_models/sensor_preset.h"
+#include "eval/dataset/dataset_manifest.h"
+#include "eval/report/previews.h"
+#include "eval/run/scenario_session.h"
+#include "eval/studies/calibration_study.h"
+#include "eval/studies/thermal_eval.h"
+#include "io/png_io.h"
+#include "scenes/gltf/gltf_io.h"
+#include "scenes/world/material.h"
+#include "scenes/world/world_builder.h"
+#include "sensor_models/rig/sensor_preset.h"
 
 namespace tofir::app {
 namespace {
@@ -99,8 +99,8 @@ int Demo(const CommandOptions& options) {
     for (int i = 0; i < session.rig().size(); ++i) {
       const core::SensorCalibration& sensor = session.rig().calibration().sensors[i];
       const std::string stem = (previews / (frame_name + "_" + sensor.name)).string();
-      eval::WritePng8(stem + "_depth.png", eval::ColorizeDepth(gt[i].depth_m));
-      eval::WritePng8(stem + "_instances.png", eval::ColorizeInstances(gt[i].instance));
+      io::WritePng8(stem + "_depth.png", eval::ColorizeDepth(gt[i].depth_m));
+      io::WritePng8(stem + "_instances.png", eval::ColorizeInstances(gt[i].instance));
     }
   }
   const std::string glb = (fs::path(out) / "world.glb").string();

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "core/error.h"
-#include "eval/contact_sheet.h"
-#include "eval/dataset_writer.h"
+#include "eval/dataset/dataset_writer.h"
+#include "eval/report/contact_sheet.h"
 
 namespace tofir::app {
 namespace {

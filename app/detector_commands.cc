@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "eval/thermal_eval.h"
-#include "eval/thermal_scenes.h"
-#include "eval/thermal_training.h"
+#include "eval/studies/thermal_eval.h"
+#include "eval/studies/thermal_scenes.h"
+#include "eval/studies/thermal_training.h"
 
 namespace tofir::app {
 namespace {

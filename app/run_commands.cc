@@ -6,9 +6,9 @@
 #include <string>
 
 #include "core/paths.h"
-#include "eval/scenario_run.h"
-#include "eval/scenario_session.h"
-#include "eval/thermal_eval.h"
+#include "eval/run/scenario_run.h"
+#include "eval/run/scenario_session.h"
+#include "eval/studies/thermal_eval.h"
 
 namespace tofir::app {
 namespace {

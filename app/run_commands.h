@@ -1,5 +1,5 @@
 // `tofir run` and `tofir preview`: a whole scenario simulated with MuJoCo, its sensors rendered
-// on the time line, events and previews written (eval/scenario_run.h, docs/cli.md).
+// on the time line, events and previews written (eval/run/scenario_run.h, docs/cli.md).
 #pragma once
 
 #include <CLI/CLI.hpp>

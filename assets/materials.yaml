@@ -1,7 +1,7 @@
 # The tofir material library (DESIGN.md "Scenes"). Scenarios and generators refer to these by
 # name. Each entry:
 #   name             unique name (no '#': "<material>#<object>" names derived materials)
-#   class            semantic class written into class images (scenes/material.h)
+#   class            semantic class written into class images (scenes/world/material.h)
 #   reflectance_nir  Lambertian albedo at 850 nm, [0, 1]
 #   emissivity       LWIR (7.5-13 um) emissivity, [0, 1]
 #   specularity_lwir fraction of the LWIR reflection that is mirror-like, [0, 1], default 0

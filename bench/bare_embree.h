@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/threading.h"
-#include "scenes/ray_scene.h"
+#include "scenes/world/ray_scene.h"
 
 namespace tofir::bench {
 

@@ -41,15 +41,15 @@
 #include "bench/bare_embree.h"
 #include "core/paths.h"
 #include "core/scenario.h"
-#include "eval/dataset_manifest.h"
-#include "eval/dataset_writer.h"
-#include "eval/png_io.h"
-#include "eval/scenario_session.h"
-#include "scenes/ray_scene.h"
-#include "sensor_models/ground_truth_camera.h"
-#include "sensor_models/participating_medium.h"
-#include "sensor_models/rig.h"
-#include "sensor_models/tof_camera.h"
+#include "eval/dataset/dataset_manifest.h"
+#include "eval/dataset/dataset_writer.h"
+#include "eval/run/scenario_session.h"
+#include "io/png_io.h"
+#include "scenes/world/ray_scene.h"
+#include "sensor_models/ground_truth/ground_truth_camera.h"
+#include "sensor_models/media/participating_medium.h"
+#include "sensor_models/rig/rig.h"
+#include "sensor_models/tof/tof_camera.h"
 
 namespace tofir {
 namespace {
@@ -217,8 +217,8 @@ const std::vector<std::pair<std::string, cv::Mat>>& FramePngs() {
   return *images;
 }
 
-// BM_PngSettings: the frame's PNGs encoded on one thread by tofir (eval/png_io.h: OpenCV's fast
-// path, through FileBatch, so hashing and writing are included) against OpenCV at compression
+// BM_PngSettings: the frame's PNGs encoded on one thread by tofir (io/png_io.h: OpenCV's fast
+// path, through io::FileBatch, so hashing and writing are included) against OpenCV at compression
 // level 3 (libpng's adaptive filters; tofir's setting before): CPU ms and bytes of each, per frame.
 void BM_PngSettings(benchmark::State& state) {
   const auto& images = FramePngs();
@@ -232,22 +232,22 @@ void BM_PngSettings(benchmark::State& state) {
     std::filesystem::create_directories(folder.path());
     const std::clock_t t0 = std::clock();
     {
-      eval::FileBatch batch;
+      io::FileBatch batch;
       for (const auto& [name, mat] : images) {
         const std::string path = (folder.path() / name).string();
         if (mat.depth() == CV_16U) {
           core::ImageU16 image(mat.cols, mat.rows);
           std::memcpy(image.data(), mat.data, image.size() * sizeof(uint16_t));
-          eval::WritePng16(path, image);
+          io::WritePng16(path, image);
         } else {
           core::ImageU8 image(mat.cols, mat.rows, mat.channels());
           cv::Mat rgb = mat;
           if (mat.channels() == 3) cv::cvtColor(mat, rgb, cv::COLOR_BGR2RGB);
           std::memcpy(image.data(), rgb.data, image.size());
-          eval::WritePng8(path, image);
+          io::WritePng8(path, image);
         }
       }
-      for (const eval::WrittenFile& f : batch.Commit(1)) now_bytes += static_cast<double>(f.bytes);
+      for (const io::WrittenFile& f : batch.Commit(1)) now_bytes += static_cast<double>(f.bytes);
     }
     const std::clock_t t1 = std::clock();
     for (const auto& [name, mat] : images) {

@@ -2,7 +2,7 @@
 // forward pass against cv::PCA::project + cv::ml::ANN_MLP::predict on the same network and
 // inputs, classifications/s of each of the four classifiers, and a 320 x 240 frame through window
 // segmentation + MLP classification of every ROI.
-// Inputs are the analytic people and objects of tests/detector/synthetic_thermal.h.
+// Inputs are the analytic people and objects of tests/detector/thermal/synthetic_thermal.h.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -12,10 +12,10 @@
 #include <opencv2/objdetect.hpp>
 #include <string>
 
-#include "detector/mlp_classifier.h"
-#include "detector/thermal_classifier.h"
-#include "detector/thermal_detector.h"
-#include "tests/detector/synthetic_thermal.h"
+#include "detector/thermal/mlp_classifier.h"
+#include "detector/thermal/thermal_classifier.h"
+#include "detector/thermal/thermal_detector.h"
+#include "tests/detector/thermal/synthetic_thermal.h"
 
 namespace tofir::detector {
 namespace {

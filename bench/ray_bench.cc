@@ -21,12 +21,12 @@
 #include "core/paths.h"
 #include "core/scenario.h"
 #include "core/threading.h"
-#include "scenes/material.h"
-#include "scenes/ray_scene.h"
-#include "scenes/world.h"
-#include "scenes/world_builder.h"
-#include "sensor_models/ground_truth_camera.h"
-#include "sensor_models/rig.h"
+#include "scenes/world/material.h"
+#include "scenes/world/ray_scene.h"
+#include "scenes/world/world.h"
+#include "scenes/world/world_builder.h"
+#include "sensor_models/ground_truth/ground_truth_camera.h"
+#include "sensor_models/rig/rig.h"
 
 namespace tofir {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "core/paths.h"
 #include "core/scenario.h"
-#include "scenes/material.h"
-#include "scenes/world_builder.h"
+#include "scenes/world/material.h"
+#include "scenes/world/world_builder.h"
 #include "sim/simulator.h"
 
 namespace tofir {

@@ -1,30 +1,25 @@
-# SHA-256 for dataset manifests (eval/sha256.h).
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-
 add_library(tofir_eval
-  calibration_file.cc
-  calibration_study.cc
-  coco_export.cc
-  contact_sheet.cc
-  dataset_manifest.cc
-  dataset_spec.cc
-  dataset_writer.cc
-  labels.cc
-  png_io.cc
-  scenario_run.cc
-  scenario_session.cc
-  sha256.cc
-  sensor_outputs.cc
-  previews.cc
-  roc.cc
-  roi_labels.cc
-  thermal_data.cc
-  thermal_scenes.cc
-  thermal_training.cc
-  thermal_eval.cc
-  report_html.cc
+  dataset/calibration_file.cc
+  dataset/coco_export.cc
+  dataset/dataset_manifest.cc
+  dataset/dataset_spec.cc
+  dataset/dataset_writer.cc
+  dataset/labels.cc
+  dataset/sensor_outputs.cc
+  metrics/roc.cc
+  metrics/roi_labels.cc
+  report/contact_sheet.cc
+  report/previews.cc
+  report/report_html.cc
+  run/scenario_run.cc
+  run/scenario_session.cc
+  studies/calibration_study.cc
+  studies/thermal_data.cc
+  studies/thermal_eval.cc
+  studies/thermal_scenes.cc
+  studies/thermal_training.cc
 )
 target_link_libraries(tofir_eval
-  PUBLIC tofir_core tofir_scenes tofir_sensor_models tofir_sim tofir_detector
+  PUBLIC tofir_core tofir_io tofir_scenes tofir_sensor_models tofir_sim tofir_detector
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE ${OpenCV_LIBS} OpenSSL::Crypto tofir_warnings)
+  PRIVATE ${OpenCV_LIBS} tofir_warnings)

@@ -1,18 +1,18 @@
 add_library(tofir_scenes
-  calibration_target.cc
-  gltf_io.cc
-  material.cc
-  mesh.cc
-  mine_tunnel.cc
-  office.cc
-  person.cc
-  primitives_world.cc
-  ray_scene.cc
-  scripted_motion.cc
-  shapes.cc
-  vehicle.cc
-  world.cc
-  world_builder.cc
+  actors/person.cc
+  actors/scripted_motion.cc
+  actors/vehicle.cc
+  generators/calibration_target.cc
+  generators/mine_tunnel.cc
+  generators/office.cc
+  generators/primitives_world.cc
+  gltf/gltf_io.cc
+  world/material.cc
+  world/mesh.cc
+  world/ray_scene.cc
+  world/shapes.cc
+  world/world.cc
+  world/world_builder.cc
 )
 target_link_libraries(tofir_scenes
   PUBLIC tofir_core embree

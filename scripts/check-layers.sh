@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The layer rules of DESIGN.md: a layer never includes a header from a layer to its right, and
-# detector/ includes core only (it must never see ground truth).
+# The layer rules of docs/architecture.md: a layer never includes a header from a layer that
+# depends on it, io/ (generic file formats) includes core only, and detector/ includes core only
+# (it must never see ground truth).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -14,10 +15,11 @@ check() {  # folder, forbidden layers...
     fi
   done
 }
-check core scenes sensor_models sim detector eval app
+check core io scenes sensor_models sim detector eval app
+check io scenes sensor_models sim detector eval app
 check scenes sensor_models sim detector eval app
 check sensor_models sim detector eval app
 check sim sensor_models detector eval app
-check detector scenes sensor_models sim eval app
+check detector io scenes sensor_models sim eval app
 check eval app
 exit $status

@@ -1,20 +1,20 @@
 add_library(tofir_sensor_models STATIC
-  ground_truth_camera.cc
-  rig.cc
-  sensor_preset.cc
-  participating_medium.cc
-  tof_camera.cc
-  tof_bucket_reuse.cc
-  tof_frame_renderer.cc
-  tof_lamps.cc
-  tof_multipath.cc
-  tof_outputs.cc
-  tof_smooth_rule.cc
-  tof_surface_return_table.cc
-  planck.cc
-  surface_temperature.cc
-  thermal_camera.cc
-  structured_light_camera.cc
+  ground_truth/ground_truth_camera.cc
+  media/participating_medium.cc
+  rig/rig.cc
+  rig/sensor_preset.cc
+  structured_light/structured_light_camera.cc
+  thermal/planck.cc
+  thermal/surface_temperature.cc
+  thermal/thermal_camera.cc
+  tof/tof_bucket_reuse.cc
+  tof/tof_camera.cc
+  tof/tof_frame_renderer.cc
+  tof/tof_lamps.cc
+  tof/tof_multipath.cc
+  tof/tof_outputs.cc
+  tof/tof_smooth_rule.cc
+  tof/tof_surface_return_table.cc
 )
 target_link_libraries(tofir_sensor_models
   PUBLIC tofir_core tofir_scenes

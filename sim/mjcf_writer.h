@@ -2,10 +2,10 @@
 // 2.2.2 from memory. Used by the simulation (the MuJoCo model generated from the World) and by
 // the independent cross-checks of the ray scene (mj_ray, MuJoCo's OpenGL renderer).
 //
-// Conventions: tofir primitives (scenes/mesh.h) give full extents; MJCF sizes are half-extents.
-// The helpers below (BoxGeom, SphereGeom, ...) take tofir's convention and convert. Transforms
-// are written as pos + quat (w x y z) with 17 significant digits, mesh vertices with 9 (exact for
-// float), so what MuJoCo sees is bit-for-bit the geometry Embree sees.
+// Conventions: tofir primitives (scenes/world/mesh.h) give full extents; MJCF sizes are
+// half-extents. The helpers below (BoxGeom, SphereGeom, ...) take tofir's convention and convert.
+// Transforms are written as pos + quat (w x y z) with 17 significant digits, mesh vertices with 9
+// (exact for float), so what MuJoCo sees is bit-for-bit the geometry Embree sees.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/math.h"
-#include "scenes/mesh.h"
+#include "scenes/world/mesh.h"
 
 namespace tofir::sim {
 
@@ -120,7 +120,7 @@ class MjcfWriter {
   std::vector<MjcfBody> bodies_;
 };
 
-// Geoms in tofir's size conventions (scenes/mesh.h), placed by X_BG.
+// Geoms in tofir's size conventions (scenes/world/mesh.h), placed by X_BG.
 MjcfGeom BoxGeom(const std::string& name, const core::Vec3& size_m, const core::Transform& X_BG);
 MjcfGeom SphereGeom(const std::string& name, double radius_m, const core::Transform& X_BG);
 // Capsule along the geom's z: `length_m` between the hemisphere centres (as MakeCapsule).

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/math.h"
-#include "scenes/world.h"
+#include "scenes/world/world.h"
 
 namespace tofir::sim {
 

@@ -11,7 +11,7 @@
 
 #include "core/image.h"
 #include "core/math.h"
-#include "scenes/world.h"
+#include "scenes/world/world.h"
 #include "sim/offscreen_renderer.h"
 #include "sim/sim_model.h"
 

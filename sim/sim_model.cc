@@ -7,8 +7,8 @@
 #include <numeric>
 
 #include "core/error.h"
-#include "scenes/material.h"
-#include "scenes/person.h"
+#include "scenes/actors/person.h"
+#include "scenes/world/material.h"
 
 namespace tofir::sim {
 namespace {

@@ -36,8 +36,8 @@
 
 #include "core/math.h"
 #include "core/scenario.h"
-#include "scenes/vehicle.h"
-#include "scenes/world.h"
+#include "scenes/actors/vehicle.h"
+#include "scenes/world/world.h"
 #include "sim/mjcf_writer.h"
 
 namespace tofir::sim {

@@ -21,8 +21,8 @@
 
 #include "core/math.h"
 #include "core/scenario.h"
-#include "scenes/scripted_motion.h"
-#include "scenes/world.h"
+#include "scenes/actors/scripted_motion.h"
+#include "scenes/world/world.h"
 #include "sim/pose_track.h"
 #include "sim/sim_model.h"
 #include "sim/vehicle_controller.h"

@@ -29,19 +29,19 @@ add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 
 tofir_add_tests(tofir_detector_tests
   SOURCES
-    detector/thermal_classifier_test.cc
-    detector/thermal_segmentation_test.cc
+    detector/thermal/thermal_classifier_test.cc
+    detector/thermal/thermal_segmentation_test.cc
   LIBS tofir_detector)
 
 tofir_add_tests(tofir_eval_tests
   SOURCES
-    eval/calibration_file_test.cc
-    eval/calibration_study_test.cc
-    eval/dataset_spec_test.cc
-    eval/scenario_session_test.cc
-    eval/labels_test.cc
-    eval/scenario_run_test.cc
-    eval/thermal_eval_test.cc
+    eval/dataset/calibration_file_test.cc
+    eval/studies/calibration_study_test.cc
+    eval/dataset/dataset_spec_test.cc
+    eval/run/scenario_session_test.cc
+    eval/dataset/labels_test.cc
+    eval/run/scenario_run_test.cc
+    eval/studies/thermal_eval_test.cc
   LIBS tofir_eval ${OpenCV_LIBS})
 
 tofir_add_tests(tofir_app_tests
@@ -53,14 +53,14 @@ add_dependencies(tofir_app_tests tofir)
 
 tofir_add_tests(tofir_scenes_tests
   SOURCES
-    scenes/gltf_io_test.cc
-    scenes/material_test.cc
-    scenes/mine_tunnel_test.cc
-    scenes/office_test.cc
-    scenes/person_test.cc
-    scenes/primitives_world_test.cc
-    scenes/ray_scene_test.cc
-    scenes/world_builder_test.cc
+    scenes/gltf/gltf_io_test.cc
+    scenes/world/material_test.cc
+    scenes/generators/mine_tunnel_test.cc
+    scenes/generators/office_test.cc
+    scenes/actors/person_test.cc
+    scenes/generators/primitives_world_test.cc
+    scenes/world/ray_scene_test.cc
+    scenes/world/world_builder_test.cc
     tools/gltf_props.cc
   LIBS tofir_scenes tofir_sim nlohmann_json::nlohmann_json)
 
@@ -72,17 +72,17 @@ target_compile_definitions(tofir_make_gltf_props PRIVATE TOFIR_SOURCE_DIR="${CMA
 
 tofir_add_tests(tofir_sensor_models_tests
   SOURCES
-    sensor_models/ground_truth_camera_test.cc
-    sensor_models/rig_test.cc
-    sensor_models/sensor_preset_test.cc
-    sensor_models/participating_medium_test.cc
-    sensor_models/tof_camera_test.cc
-    sensor_models/tof_surface_return_table_test.cc
-    sensor_models/tof_bucket_motion_test.cc
-    sensor_models/planck_test.cc
-    sensor_models/thermal_camera_test.cc
-    sensor_models/surface_temperature_test.cc
-    sensor_models/structured_light_camera_test.cc
+    sensor_models/ground_truth/ground_truth_camera_test.cc
+    sensor_models/rig/rig_test.cc
+    sensor_models/rig/sensor_preset_test.cc
+    sensor_models/media/participating_medium_test.cc
+    sensor_models/tof/tof_camera_test.cc
+    sensor_models/tof/tof_surface_return_table_test.cc
+    sensor_models/tof/tof_bucket_motion_test.cc
+    sensor_models/thermal/planck_test.cc
+    sensor_models/thermal/thermal_camera_test.cc
+    sensor_models/thermal/surface_temperature_test.cc
+    sensor_models/structured_light/structured_light_camera_test.cc
   LIBS tofir_sensor_models tofir_sim)
 
 tofir_add_tests(tofir_sim_tests

@@ -1,6 +1,6 @@
 # Rig calibration study (docs/calibration.md): a world-mounted rig with the SR4000 ToF camera and
 # the FLIR A300 thermal camera a few centimetres apart, looking along +x at a far wall. The
-# checkerboard target is added by `tofir calibrate` (eval/calibration_study.h) in many poses
+# checkerboard target is added by `tofir calibrate` (eval/studies/calibration_study.h) in many poses
 # between 0.8 and 2.5 m; the wall at 6 m only gives both cameras a quiet background (a dim ToF
 # return, and air temperature in LWIR).
 name: calibration

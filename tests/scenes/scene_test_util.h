@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/rng.h"
-#include "scenes/world.h"
+#include "scenes/world/world.h"
 
 namespace tofir::scenes::testing {
 

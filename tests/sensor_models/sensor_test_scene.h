@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "core/math.h"
-#include "scenes/world.h"
+#include "scenes/world/world.h"
 
 namespace tofir::testing {
 

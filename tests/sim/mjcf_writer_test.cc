@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "core/math.h"
-#include "scenes/mesh.h"
+#include "scenes/world/mesh.h"
 
 namespace tofir::sim {
 namespace {

@@ -12,8 +12,8 @@
 
 #include "core/error.h"
 #include "core/scenario.h"
-#include "scenes/person.h"
-#include "scenes/world_builder.h"
+#include "scenes/actors/person.h"
+#include "scenes/world/world_builder.h"
 
 namespace tofir::sim {
 namespace {

@@ -1,7 +1,7 @@
 #include "tests/tools/gltf_props.h"
 
 #include "core/math.h"
-#include "scenes/mesh.h"
+#include "scenes/world/mesh.h"
 
 namespace tofir::testing {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "scenes/world.h"
+#include "scenes/world/world.h"
 
 namespace tofir::testing {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "scenes/gltf_io.h"
+#include "scenes/gltf/gltf_io.h"
 #include "tests/tools/gltf_props.h"
 
 int main(int argc, char** argv) {

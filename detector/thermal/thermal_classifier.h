@@ -1,0 +1,78 @@
+// One interface for the ROI classifiers of the thermal pipeline (Dickens et al.): is this region
+// a single person? Implementations, by registry name:
+//   template  mean 30 x 12 template, sum of absolute differences, threshold
+//   parzen    Parzen window (hypercube) on five ROI features, decision offset in (-1, 1)
+//   mlp       20 x 48 resample -> PCA(80) -> MLP 80-12-1, sigmoid, best of three trainings
+//   svm       the same PCA features -> RBF SVM, C and gamma chosen on validation data
+// Models are versioned cv::FileStorage YAML files (docs/detector.md); training is deterministic
+// for a given data set and seed.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "detector/thermal/thermal_roi.h"
+
+namespace tofir::detector {
+
+// Model files: `format: tofir_thermal_classifier`, `version`, `type`, then the model's keys.
+// Version 2 writes every matrix in FileStorage's base64 mode (binary, exact: float32 stays
+// float32); version 1 (text matrices, same keys) is still read. Version 3 changed what the
+// template's keys mean (peak-normalised patches), so template files before it are refused
+// (OldestFormatVersion). A path ending in ".gz" is gzip-compressed (OpenCV FileStorage), as
+// the default model files are (kModelFileSuffix).
+constexpr int kClassifierFormatVersion = 3;
+constexpr int kOldestClassifierFormatVersion = 1;
+constexpr const char* kModelFileSuffix = ".yml.gz";
+
+// ROIs with binary labels: 1 a single person, 0 anything else (group, partial, no person).
+struct LabelledRois {
+  std::vector<RoiSample> rois;
+  std::vector<int> labels;
+  int positives() const;
+};
+
+class ThermalClassifier {
+ public:
+  virtual ~ThermalClassifier() = default;
+  virtual std::string Name() const = 0;
+  // Trains on `train`, choosing hyper-parameters on `validation`; both need both classes.
+  virtual void Train(const LabelledRois& train, const LabelledRois& validation, uint64_t seed) = 0;
+  // Larger is more person-like.
+  virtual double Score(const RoiSample& roi) const = 0;
+  // A person when Score > threshold().
+  virtual double threshold() const = 0;
+  // A score at or below this means "never a person" whatever the threshold (the Parzen window's
+  // zero density outside every training window); -inf when every score can be accepted.
+  virtual double ScoreFloor() const { return -std::numeric_limits<double>::infinity(); }
+  // The oldest model file version whose keys this classifier reads with today's meaning.
+  virtual int OldestFormatVersion() const { return kOldestClassifierFormatVersion; }
+  bool IsPerson(const RoiSample& roi) const { return Score(roi) > threshold(); }
+
+  // The model's own keys, below the file's header (thermal_classifier.cc).
+  virtual void Write(cv::FileStorage& fs) const = 0;
+  // Reads what Write wrote; core::Error naming `file` and the key otherwise.
+  virtual void Read(const cv::FileNode& model, const std::string& file) = 0;
+};
+
+// Registry: "template", "parzen", "mlp", "svm" (in that order).
+const std::vector<std::string>& ClassifierNames();
+// core::Error listing the names for an unknown one.
+std::unique_ptr<ThermalClassifier> MakeClassifier(const std::string& name);
+
+void SaveClassifier(const ThermalClassifier& classifier, const std::string& path);
+// core::Error naming the file and the offending key for a missing, foreign, wrong-version or
+// damaged file.
+std::unique_ptr<ThermalClassifier> LoadClassifier(const std::string& path);
+
+// Helpers for Read(): the named node, or core::Error "file: model key 'key' missing / wrong".
+cv::Mat ReadMatKey(const cv::FileNode& model, const std::string& key, const std::string& file,
+                   int rows, int cols);  // rows/cols < 0: any
+double ReadRealKey(const cv::FileNode& model, const std::string& key, const std::string& file);
+
+}  // namespace tofir::detector

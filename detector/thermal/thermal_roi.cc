@@ -1,0 +1,68 @@
+#include "detector/thermal/thermal_roi.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace tofir::detector {
+
+RoiSample MakeRoiSample(const ThermalIntensity& intensity, const Roi& roi) {
+  RoiSample sample;
+  sample.box = roi.box;
+  sample.mask = roi.mask;
+  sample.area_px = roi.area_px;
+  sample.patch = cv::Mat(roi.box.size(), CV_32F);
+  const float lo = static_cast<float>(intensity.lo);
+  const float scale = static_cast<float>(1.0 / (intensity.hi - intensity.lo));
+  for (int y = 0; y < roi.box.height; ++y) {
+    const float* in = intensity.image.ptr<float>(roi.box.y + y) + roi.box.x;
+    const uint8_t* m = roi.mask.ptr<uint8_t>(y);
+    float* out = sample.patch.ptr<float>(y);
+    for (int x = 0; x < roi.box.width; ++x) {
+      const float v = std::clamp((in[x] - lo) * scale, 0.0f, 1.0f);
+      out[x] = (m[x] != 0 && std::isfinite(in[x])) ? v : 0.0f;
+    }
+  }
+  return sample;
+}
+
+void ResamplePatch(const RoiSample& roi, int width, int height, float* out) {
+  cv::Mat dst(height, width, CV_32F, out);
+  cv::resize(roi.patch, dst, dst.size(), 0, 0, cv::INTER_LINEAR);
+}
+
+RoiFeatures ComputeRoiFeatures(const RoiSample& roi) {
+  constexpr int kBins = 16;
+  int histogram[kBins] = {};
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (int y = 0; y < roi.patch.rows; ++y) {
+    const float* p = roi.patch.ptr<float>(y);
+    const uint8_t* m = roi.mask.ptr<uint8_t>(y);
+    for (int x = 0; x < roi.patch.cols; ++x) {
+      if (m[x] == 0) continue;
+      sum += p[x];
+      sum2 += static_cast<double>(p[x]) * p[x];
+      ++histogram[std::min(kBins - 1, static_cast<int>(p[x] * kBins))];
+      ++n;
+    }
+  }
+  RoiFeatures f{};
+  if (n == 0) return f;
+  const double mean = sum / n;
+  f[0] = mean;
+  f[1] = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+  f[2] = static_cast<double>(roi.box.height) / roi.box.width;
+  double entropy = 0;
+  for (int count : histogram) {
+    if (count == 0) continue;
+    const double p = static_cast<double>(count) / n;
+    entropy -= p * std::log2(p);
+  }
+  f[3] = entropy;
+  f[4] = static_cast<double>(n) / (static_cast<double>(roi.box.width) * roi.box.height);
+  return f;
+}
+
+}  // namespace tofir::detector

@@ -1,0 +1,202 @@
+#include "eval/run/scenario_session.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+
+#include "core/paths.h"
+#include "core/progress.h"
+#include "eval/dataset/calibration_file.h"
+#include "eval/dataset/labels.h"
+#include "io/png_io.h"
+#include "scenes/world/world_builder.h"
+
+namespace tofir::eval {
+
+core::Scenario LoadScenarioOrDefault(const std::string& path) {
+  return core::LoadScenarioFile(path.empty() ? core::DefaultScenarioPath() : path);
+}
+
+ScenarioSession::ScenarioSession(core::Scenario scenario)
+    : scenario_(std::move(scenario)),
+      world_(scenes::BuildWorld(scenario_, scenes::MaterialLibrary::Default())),
+      motion_(scenes::MakeScriptedMotion(world_, scenario_)),
+      rig_(scenario_),
+      believed_(core::BelievedCalibration(rig_.calibration(), scenario_.calibration_error)),
+      ray_scene_(std::make_unique<scenes::RayScene>(world_)) {
+  for (const sensors::SensorPreset& preset : rig_.presets()) {
+    cameras_.emplace_back(preset.intrinsics, preset.max_range_m);
+  }
+  MakeSensorOutputs();
+  selected_.assign(cameras_.size(), true);
+}
+
+void ScenarioSession::MakeSensorOutputs() {
+  const sensors::ParticipatingMedium medium =
+      sensors::ParticipatingMedium::FromConfigs(scenario_.media);
+  outputs_.clear();
+  for (const sensors::SensorPreset& preset : rig_.presets()) {
+    outputs_.push_back(MakeSensorOutput(preset, medium));
+  }
+}
+
+void ScenarioSession::ReplaceDynamic(core::Scenario scenario) {
+  TOFIR_CHECK(scenario.world.type == scenario_.world.type && scenario.seed == scenario_.seed);
+  TOFIR_CHECK(scenario.rig.sensors.size() == scenario_.rig.sensors.size());
+  for (std::size_t i = 0; i < scenario.rig.sensors.size(); ++i) {
+    TOFIR_CHECK(scenario.rig.sensors[i].name == scenario_.rig.sensors[i].name);
+  }
+  scenario_ = std::move(scenario);
+  world_.air_temperature_K = core::CelsiusToKelvin(scenario_.world.air_temperature_c);
+  world_.rock_temperature_K = core::CelsiusToKelvin(scenario_.world.rock_temperature_c);
+  scenes::AddScenarioActors(scenario_, &world_);
+  ray_scene_->ReplaceActors(world_);
+  motion_ = scenes::MakeScriptedMotion(world_, scenario_);
+  believed_ = core::BelievedCalibration(rig_.calibration(), scenario_.calibration_error);
+  MakeSensorOutputs();
+}
+
+void ScenarioSession::SetPoseSource(std::unique_ptr<scenes::PoseSource> poses) {
+  TOFIR_CHECK(poses != nullptr);
+  motion_ = std::move(poses);
+}
+
+void ScenarioSession::SelectSensors(const std::vector<std::string>& names) {
+  const std::vector<core::SensorCalibration>& sensors = rig_.calibration().sensors;
+  selected_.assign(sensors.size(), names.empty());
+  for (const std::string& name : names) {
+    const auto it = std::find_if(sensors.begin(), sensors.end(),
+                                 [&](const core::SensorCalibration& s) { return s.name == name; });
+    if (it == sensors.end()) {
+      std::string known;
+      for (const core::SensorCalibration& s : sensors)
+        known += (known.empty() ? "" : ", ") + s.name;
+      throw core::Error(core::Location{scenario_.source, 0, 0},
+                        "unknown sensor '" + name + "'; the rig has: " + known);
+    }
+    selected_[it - sensors.begin()] = true;
+  }
+}
+
+void ScenarioSession::RenderGroundTruthOf(int sensor, double time_s, int threads,
+                                          sensors::GroundTruthImages* out) {
+  const double t = time_s + rig_.calibration().sensors[sensor].time_offset_s;
+  const scenes::WorldPose pose = motion_->PoseAt(t);
+  ray_scene_->SetPose(pose);
+  cameras_[sensor].Render(*ray_scene_, rig_.X_WS(world_, pose, sensor), threads, out);
+}
+
+std::vector<sensors::GroundTruthImages> ScenarioSession::RenderGroundTruth(double time_s,
+                                                                           int threads) {
+  std::vector<sensors::GroundTruthImages> images(cameras_.size());
+  for (int i = 0; i < rig_.size(); ++i) {
+    if (selected_[i]) RenderGroundTruthOf(i, time_s, threads, &images[i]);
+  }
+  return images;
+}
+
+void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::string& dir,
+                                 int threads, std::vector<sensors::GroundTruthImages>* images,
+                                 FrameStats* stats) {
+  namespace fs = std::filesystem;
+  fs::path target = fs::path(dir).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  std::error_code ec;
+  if (fs::exists(target, ec)) {
+    // An existing folder is written into; every file still appears whole (atomic renames).
+    WriteFrameFiles(time_s, frame_index, target.string(), threads, images, stats);
+    return;
+  }
+  // A new folder appears whole or not at all: fill a staging sibling, then rename it.
+  const fs::path staging =
+      target.parent_path() / (target.filename().string() + ".partial" + io::UniqueNameSuffix());
+  fs::remove_all(staging, ec);
+  try {
+    WriteFrameFiles(time_s, frame_index, staging.string(), threads, images, stats);
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  fs::rename(staging, target, ec);
+  if (ec) {
+    fs::remove_all(staging, ec);
+    throw core::Error(core::Location{dir, 0, 0}, "cannot create folder: " + ec.message());
+  }
+}
+
+void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std::string& dir,
+                                      int threads, std::vector<sensors::GroundTruthImages>* images,
+                                      FrameStats* stats) {
+  namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "gt", ec);
+  if (ec) throw core::Error(core::Location{dir, 0, 0}, "cannot create folder: " + ec.message());
+  FrameStats frame_stats;
+  frame_stats.ground_truth_s.assign(rig_.size(), 0.0);
+  frame_stats.sensor_s.assign(rig_.size(), 0.0);
+  // Everything below is queued and written at once by batch.Commit.
+  io::FileBatch batch;
+
+  std::vector<sensors::GroundTruthImages> gt(cameras_.size());
+  InstanceImages instances;
+  for (int i = 0; i < rig_.size(); ++i) {
+    if (!selected_[i]) continue;
+    const Clock::time_point t = Clock::now();
+    RenderGroundTruthOf(i, time_s, threads, &gt[i]);
+    const std::string prefix = (fs::path(dir) / "gt" / rig_.calibration().sensors[i].name).string();
+    io::WritePng16(prefix + "_depth_mm.png", sensors::MetresToMillimetres(gt[i].depth_m));
+    io::WritePng16(prefix + "_distance_mm.png", sensors::MetresToMillimetres(gt[i].distance_m));
+    io::WritePng16(prefix + "_instance.png", gt[i].instance);
+    io::WritePng8(prefix + "_class.png", gt[i].semantic_class);
+    instances[rig_.calibration().sensors[i].name] = &gt[i].instance;
+    frame_stats.ground_truth_s[i] = core::SecondsSince(t);
+  }
+
+  // Sensor measurements.
+  for (int i = 0; i < rig_.size(); ++i) {
+    if (outputs_[i] == nullptr || !selected_[i]) continue;
+    const Clock::time_point t = Clock::now();
+    const core::SensorCalibration& sensor = rig_.calibration().sensors[i];
+    SensorFrameRequest request;
+    request.world = &world_;
+    request.scene = ray_scene_.get();
+    request.poses = motion_.get();
+    request.X_WC = [this, i](const scenes::WorldPose& pose) { return rig_.X_WS(world_, pose, i); };
+    request.time_s = time_s + sensor.time_offset_s;
+    request.frame_index = frame_index;
+    request.seed = scenario_.seed;
+    request.sensor_id = static_cast<uint64_t>(i);
+    request.threads = threads;
+    outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
+    frame_stats.sensor_s[i] = core::SecondsSince(t);
+  }
+
+  Clock::time_point t = Clock::now();
+  const scenes::WorldPose pose = motion_->PoseAt(time_s);
+  FrameContext frame;
+  frame.scenario = &scenario_;
+  frame.world = &world_;
+  frame.pose = &pose;
+  frame.rig = &rig_.calibration();
+  frame.X_WR = rig_.X_WR(world_, pose);
+  frame.frame_index = frame_index;
+  io::WriteFileAtomic((fs::path(dir) / "labels.json").string(),
+                      MakeLabels(frame, instances).dump(2) + "\n");
+  WriteCalibrationFile((fs::path(dir) / "calibration.yaml").string(), rig_.calibration(),
+                       believed_);
+  frame_stats.labels_s = core::SecondsSince(t);
+
+  t = Clock::now();
+  frame_stats.files = batch.Commit(threads);
+  for (io::WrittenFile& f : frame_stats.files) {
+    f.path = fs::path(f.path).lexically_relative(dir).generic_string();
+  }
+  frame_stats.files_s = core::SecondsSince(t);
+  if (images != nullptr) *images = std::move(gt);
+  if (stats != nullptr) *stats = std::move(frame_stats);
+}
+
+}  // namespace tofir::eval

@@ -1,0 +1,10 @@
+# Generic file formats, no physics: atomic files, PNG 8/16 (OpenCV), SHA-256 (OpenSSL).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+
+add_library(tofir_io STATIC
+  png_io.cc
+  sha256.cc
+)
+target_link_libraries(tofir_io
+  PUBLIC tofir_core
+  PRIVATE ${OpenCV_LIBS} OpenSSL::Crypto TBB::tbb tofir_warnings)

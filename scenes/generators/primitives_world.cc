@@ -1,0 +1,130 @@
+#include "scenes/generators/primitives_world.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/config_reader.h"
+#include "core/error.h"
+
+namespace tofir::scenes {
+namespace {
+
+std::string ObjectName(const core::PrimitiveObjectConfig& object, std::size_t index) {
+  return object.name.empty() ? "object" + std::to_string(index) : object.name;
+}
+
+[[noreturn]] void Fail(const core::PrimitiveObjectConfig& object, std::size_t index,
+                       const std::string& message) {
+  throw core::Error(object.where, "world.objects[" + std::to_string(index) + "] (" +
+                                      ObjectName(object, index) + "): " + message);
+}
+
+void CheckObject(const core::PrimitiveObjectConfig& object, std::size_t index) {
+  const core::Vec3& s = object.size_m;
+  auto positive = [&](double v, const char* what) {
+    if (!(v > 0) || !std::isfinite(v)) {
+      Fail(object, index, std::string("size_m ") + what + " must be > 0, got " + std::to_string(v));
+    }
+  };
+  if (object.shape == "box") {
+    positive(s.x(), "x");
+    positive(s.y(), "y");
+    positive(s.z(), "z");
+  } else if (object.shape == "plane") {
+    positive(s.x(), "x");
+    positive(s.y(), "y");
+  } else if (object.shape == "sphere") {
+    positive(s.x(), "x (diameter)");
+  } else if (object.shape == "capsule") {
+    positive(s.x(), "x (diameter)");
+    positive(s.z(), "z (length)");
+    if (s.z() < s.x()) {
+      Fail(object, index,
+           "a capsule's length size_m.z (" + std::to_string(s.z()) +
+               ") must be at least its diameter size_m.x (" + std::to_string(s.x()) + ")");
+    }
+  } else {
+    Fail(object, index,
+         "shape must be one of box | plane | sphere | capsule, got '" + object.shape + "'");
+  }
+}
+
+}  // namespace
+
+TriangleMesh MakePrimitiveMesh(const core::PrimitiveObjectConfig& object) {
+  const core::Vec3& s = object.size_m;
+  TriangleMesh mesh;
+  if (object.shape == "box") {
+    mesh = MakeBox(s);
+  } else if (object.shape == "plane") {
+    mesh = MakePlane(s.x(), s.y());
+  } else if (object.shape == "sphere") {
+    mesh = MakeSphere(0.5 * s.x(), 64, 32);
+  } else if (object.shape == "capsule") {
+    mesh = MakeCapsule(0.5 * s.x(), s.z() - s.x(), 48, 12);
+  } else {
+    throw core::Error(object.where, "unknown shape '" + object.shape + "'");
+  }
+  mesh.Transform(core::MakeTransform(object.pose_m, object.rpy_deg));
+  return mesh;
+}
+
+void GeneratePrimitivesWorld(const core::WorldConfig& config, uint64_t /*seed*/, World* world) {
+  if (config.objects.size() > 999) {
+    throw core::Error(config.where, "world.objects holds " + std::to_string(config.objects.size()) +
+                                        " objects; at most 999 fit the static instance ids");
+  }
+  for (std::size_t i = 0; i < config.objects.size(); ++i) {
+    const core::PrimitiveObjectConfig& object = config.objects[i];
+    CheckObject(object, i);
+    const std::string name = ObjectName(object, i);
+    int material = world->materials.Find(object.material);
+    if (material < 0) {
+      std::string message = "unknown material '" + object.material + "'";
+      std::vector<std::string> names;
+      for (const Material& m : world->materials.all()) names.push_back(m.name);
+      const std::string nearest = core::NearestWord(object.material, names);
+      if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
+      message += "; known:";
+      for (const auto& n : names) message += " " + n;
+      Fail(object, i, message);
+    }
+    // Overrides make a material of this object's own.
+    if (object.reflectance_nir || object.emissivity || object.temperature_c) {
+      Material derived = world->materials[material];
+      derived.name = object.material + "#" + name;
+      if (object.reflectance_nir) {
+        if (!(*object.reflectance_nir >= 0 && *object.reflectance_nir <= 1)) {
+          Fail(object, i, "reflectance_nir must be in [0, 1]");
+        }
+        derived.reflectance_nir = *object.reflectance_nir;
+      }
+      if (object.emissivity) {
+        if (!(*object.emissivity >= 0 && *object.emissivity <= 1)) {
+          Fail(object, i, "emissivity must be in [0, 1]");
+        }
+        derived.emissivity = *object.emissivity;
+      }
+      if (object.temperature_c) {
+        derived.temperature_source = TemperatureSource::kFixed;
+        derived.temperature_K = core::CelsiusToKelvin(*object.temperature_c);
+        derived.offset_K = 0;
+      }
+      if (world->materials.Find(derived.name) >= 0) {
+        Fail(object, i,
+             "two objects are named '" + name +
+                 "' with overrides of the same material; give them distinct names");
+      }
+      material = world->materials.Add(derived);
+    }
+    StaticObject s;
+    s.name = name;
+    s.mesh = MakePrimitiveMesh(object);
+    s.material = material;
+    s.instance_id = static_cast<uint16_t>(i + 1);
+    world->statics.push_back(std::move(s));
+  }
+}
+
+}  // namespace tofir::scenes

@@ -1,0 +1,188 @@
+// The four ROI classifiers on synthetic people and not-people (synthetic_thermal.h): each beats
+// chance by a wide margin on held-out ROIs, saves and loads to identical scores, trains
+// deterministically; the fast PCA + MLP path equals OpenCV's; bad model files are clear errors.
+#include "detector/thermal/thermal_classifier.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "detector/thermal/mlp_classifier.h"
+#include "detector/thermal/parzen_classifier.h"
+#include "detector/thermal/validation.h"
+#include "tests/detector/thermal/synthetic_thermal.h"
+#include "tests/test_util.h"
+
+namespace tofir::detector {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Data {
+  LabelledRois train, validation, test;
+};
+
+// Disjoint seeds: the held-out ROIs share no noise or geometry with the training ones.
+const Data& SharedData() {
+  static const Data data = [] {
+    Data d;
+    d.train = testing::SyntheticRois(11, 360);
+    d.validation = testing::SyntheticRois(12, 160);
+    d.test = testing::SyntheticRois(13, 240);
+    return d;
+  }();
+  return data;
+}
+
+std::vector<double> Scores(const ThermalClassifier& c, const LabelledRois& rois) {
+  std::vector<double> scores;
+  for (const RoiSample& roi : rois.rois) scores.push_back(c.Score(roi));
+  return scores;
+}
+
+fs::path DetectorDir(const std::string& name) {
+  const fs::path dir = fs::path(TOFIR_TEST_BINARY_DIR) / "test_tmp" / "detector" / name;
+  fs::create_directories(dir);
+  return dir;
+}
+
+class EachClassifier : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EachClassifier, BeatsChanceOnHeldOutDataAndSavesExactly) {
+  const Data& data = SharedData();
+  ASSERT_GT(data.test.positives(), 40);
+  std::unique_ptr<ThermalClassifier> c = MakeClassifier(GetParam());
+  c->Train(data.train, data.validation, 7);
+  const std::vector<double> scores = Scores(*c, data.test);
+  // Chance is 0.5. The synthetic people are clearly shaped: the learnt classifiers separate them
+  // almost perfectly; the mean template (one fixed shape against people of every width and arm
+  // spread) is weaker, as in the paper, but still far from chance (0.93 here).
+  const double auc = RankAuc(scores, data.test.labels);
+  EXPECT_GT(auc, GetParam() == "template" ? 0.85 : 0.95) << GetParam();
+  // Decisions at the trained threshold: Youden's J = TPR - FPR well above chance (0).
+  double tp = 0, fp = 0;
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    if (scores[i] > c->threshold()) (data.test.labels[i] != 0 ? tp : fp) += 1;
+  }
+  const double negatives = static_cast<double>(scores.size()) - data.test.positives();
+  EXPECT_GT(tp / data.test.positives() - fp / negatives, 0.5) << GetParam();
+  std::printf("%s: held-out AUC %.4f, TPR %.3f, FPR %.3f\n", GetParam().c_str(), auc,
+              tp / data.test.positives(), fp / negatives);
+
+  // Plain and gzip-compressed files (the default models' form): identical scores.
+  for (const char* suffix : {".yml", kModelFileSuffix}) {
+    const fs::path file = DetectorDir("save") / (GetParam() + suffix);
+    SaveClassifier(*c, file.string());
+    const std::unique_ptr<ThermalClassifier> loaded = LoadClassifier(file.string());
+    EXPECT_EQ(loaded->Name(), GetParam()) << suffix;
+    EXPECT_EQ(loaded->threshold(), c->threshold()) << suffix;
+    EXPECT_EQ(Scores(*loaded, data.test), scores) << suffix;
+  }
+  // Version 1 (matrices as text, same keys) is still read, with the same scores, except by the
+  // template, whose keys changed meaning in version 3: refused, naming the version.
+  const fs::path v1 = DetectorDir("save") / (GetParam() + "_v1.yml");
+  {
+    cv::FileStorage out(v1.string(), cv::FileStorage::WRITE);
+    out << "format"
+        << "tofir_thermal_classifier"
+        << "version" << 1 << "type" << GetParam();
+    out << "model"
+        << "{";
+    c->Write(out);
+    out << "}";
+  }
+  if (c->OldestFormatVersion() > 1) {
+    try {
+      LoadClassifier(v1.string());
+      ADD_FAILURE() << "old " << GetParam() << " file read";
+    } catch (const core::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("version >= "), std::string::npos) << e.what();
+    }
+  } else {
+    EXPECT_EQ(Scores(*LoadClassifier(v1.string()), data.test), scores);
+  }
+}
+
+TEST_P(EachClassifier, TrainingIsDeterministic) {
+  const Data& data = SharedData();
+  std::unique_ptr<ThermalClassifier> a = MakeClassifier(GetParam());
+  std::unique_ptr<ThermalClassifier> b = MakeClassifier(GetParam());
+  a->Train(data.train, data.validation, 3);
+  b->Train(data.train, data.validation, 3);
+  EXPECT_EQ(Scores(*a, data.test), Scores(*b, data.test));
+}
+
+INSTANTIATE_TEST_SUITE_P(Thermal, EachClassifier, ::testing::ValuesIn(ClassifierNames()));
+
+TEST(MlpClassifier, FastPathEqualsOpenCvPcaAndAnnMlp) {
+  const Data& data = SharedData();
+  MlpClassifier mlp;
+  mlp.Train(data.train, data.validation, 5);
+  const cv::Mat inputs = PcaFeatures::Inputs(data.test.rois);
+  const std::vector<float> reference = mlp.ScoreOpenCv(inputs);
+  ASSERT_EQ(reference.size(), data.test.rois.size());
+  double max_diff = 0;
+  for (int i = 0; i < inputs.rows; ++i) {
+    max_diff = std::max(
+        max_diff,
+        std::abs(static_cast<double>(mlp.ScoreInput(inputs.ptr<float>(i)) - reference[i])));
+  }
+  // Float rounding of a 960-term dot product on inputs in [0, 1]: well below 1e-5.
+  EXPECT_LT(max_diff, 1e-5);
+}
+
+TEST(ParzenClassifier, FiniteWindowCapsTheTruePositiveRate) {
+  const Data& data = SharedData();
+  ParzenClassifier parzen;
+  parzen.Train(data.train, data.validation, 1);
+  // An ROI unlike any training ROI (a 1 x 40 px sliver) falls outside every window: score 0,
+  // rejected by every admissible offset.
+  RoiSample odd;
+  odd.box = cv::Rect(0, 0, 40, 1);
+  odd.patch = cv::Mat(1, 40, CV_32F, cv::Scalar(1.0f));
+  odd.mask = cv::Mat(1, 40, CV_8U, cv::Scalar(255));
+  odd.area_px = 40;
+  EXPECT_EQ(parzen.Score(odd), parzen.ScoreFloor());
+  parzen.set_offset(-0.999);
+  EXPECT_FALSE(parzen.IsPerson(odd));
+  EXPECT_THROW(parzen.set_offset(1.0), core::Error);
+}
+
+void ExpectLoadError(const std::string& contents, const std::string& needle) {
+  const fs::path file = DetectorDir("bad") / "model.yml";
+  std::ofstream(file) << contents;
+  try {
+    LoadClassifier(file.string());
+    ADD_FAILURE() << "no error for: " << contents;
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
+  EXPECT_THROW(LoadClassifier("/nonexistent/model.yml"), core::Error);
+  ExpectLoadError("%YAML:1.0\n---\nformat: other\n", "format");
+  ExpectLoadError("%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 9\n", "version");
+  ExpectLoadError("%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 1\ntype: knn\n",
+                  "type");
+  ExpectLoadError(
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 3\ntype: template\nmodel:\n"
+      "  threshold: 0.5\n",
+      "model.template");
+  ExpectLoadError(
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 2\ntype: template\nmodel:\n"
+      "  threshold: 0.5\n",
+      "needs version >= 3");
+  ExpectLoadError(
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 1\ntype: parzen\nmodel:\n"
+      "  window_h: 1.0\n  offset: 1.5\n",
+      "model.offset");
+  ExpectLoadError("this is: [not: yaml", "");
+}
+
+}  // namespace
+}  // namespace tofir::detector

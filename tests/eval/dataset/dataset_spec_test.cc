@@ -1,0 +1,223 @@
+#include "eval/dataset/dataset_spec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "core/error.h"
+
+namespace tofir::eval {
+namespace {
+
+// A base scenario inline: a mine tunnel (never built here) with a vehicle-mounted rig.
+const std::string kBase = R"(base:
+  name: t
+  duration_s: 10
+  world: {type: mine_tunnel, length_m: 60}
+  vehicle: {start_m: [5, 0, 0], heading_deg: 0, speed_mps: 2}
+  rig:
+    pose_m: [4, 0, 2]
+    sensors: [{name: tof, model: sr4000}]
+)";
+
+DatasetSpec Spec(const std::string& text) {
+  return ReadDatasetSpec(core::ConfigNode::LoadString(text, "s.yaml"), text);
+}
+
+core::Error SpecError(const std::string& text) {
+  try {
+    Spec(text);
+  } catch (const core::Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return core::Error("no error");
+}
+
+TEST(DatasetSpec, PlainScenarioFramesFollowItsTimeLine) {
+  const std::string text = kBase.substr(kBase.find('\n') + 1);  // the base alone, de-indented
+  std::string scenario;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t end = text.find('\n', i);
+    scenario += text.substr(i + 2, end - i - 2) + "\n";
+    i = end + 1;
+  }
+  const DatasetSpec spec = Spec(scenario);
+  EXPECT_FALSE(spec.is_spec);
+  const FrameDraw f = DrawFrame(spec, 15, 30.0);
+  EXPECT_DOUBLE_EQ(f.time_s, 0.5);
+  EXPECT_EQ(f.scenario.people.size(), 0u);
+}
+
+// Draws stay inside their distributions, each frame depends on its index alone, and a world
+// seed always gives the same world keys.
+TEST(DatasetSpec, FramesAreIndependentAndInRange) {
+  const DatasetSpec spec = Spec(kBase + R"(seed: 5
+world_seeds: {first: 10, count: 3}
+time_s: {uniform: [1, 3]}
+world:
+  length_m: {uniform: [40, 80]}
+  muck_piles: {int_uniform: [0, 3]}
+  rock_temperature_c: {choice: [26, 27.5, 29]}
+vehicle: {speed_mps: {uniform: [0, 4]}}
+people:
+  count: {int_uniform: [1, 4]}
+  ahead_m: {uniform: [3, 20]}
+  lateral_m: {uniform: [-2, 2]}
+  height_m: {normal: [1.75, 0.1], min: 1.5, max: 2.0}
+  pose: {choice: [standing, crouching], weights: [3, 1]}
+  hard_hat_probability: 1
+media: {probability: 1, type: dust, visibility_m: {log_uniform: [5, 50]}}
+)");
+  std::set<uint64_t> seeds;
+  std::set<int> counts;
+  for (int64_t k = 0; k < 200; ++k) {
+    const FrameDraw f = DrawFrame(spec, k, 30.0);
+    const core::Scenario& s = f.scenario;
+    seeds.insert(f.world_seed);
+    EXPECT_EQ(s.seed, f.world_seed);
+    EXPECT_GE(f.time_s, 1.0);
+    EXPECT_LE(f.time_s, 3.0);
+    EXPECT_GE(s.world.length_m, 40.0);
+    EXPECT_LE(s.world.length_m, 80.0);
+    EXPECT_TRUE(s.world.rock_temperature_c == 26 || s.world.rock_temperature_c == 27.5 ||
+                s.world.rock_temperature_c == 29);
+    ASSERT_TRUE(s.vehicle.has_value());
+    EXPECT_LE(s.vehicle->speed_mps, 4.0);
+    counts.insert(static_cast<int>(s.people.size()));
+    // People stand 3..20 m ahead of the rig (vehicle x + 4 m) and within 2 m of its axis.
+    const double rig_x = 5 + s.vehicle->speed_mps * f.time_s + 4;
+    for (const core::PersonConfig& p : s.people) {
+      EXPECT_GE(p.start_m.x() - rig_x, 3.0 - 1e-9);
+      EXPECT_LE(p.start_m.x() - rig_x, 20.0 + 1e-9);
+      EXPECT_LE(std::abs(p.start_m.y()), 2.0 + 1e-9);
+      EXPECT_GE(p.height_m, 1.5);
+      EXPECT_LE(p.height_m, 2.0);
+      EXPECT_TRUE(p.pose == "standing" || p.pose == "crouching");
+      EXPECT_TRUE(p.hard_hat);
+    }
+    ASSERT_EQ(s.media.size(), 1u);
+    EXPECT_EQ(s.media[0].type, "dust");
+    EXPECT_GE(s.media[0].visibility_m, 5.0);
+    EXPECT_LE(s.media[0].visibility_m, 50.0);
+    // The world keys depend on the world seed alone.
+    const core::Scenario variant = WorldVariant(spec, f.world_seed);
+    EXPECT_EQ(variant.world.length_m, s.world.length_m);
+    EXPECT_EQ(variant.world.muck_piles, s.world.muck_piles);
+  }
+  EXPECT_EQ(seeds, (std::set<uint64_t>{10, 11, 12}));
+  EXPECT_EQ(counts, (std::set<int>{1, 2, 3, 4}));
+  // Same index, same frame, whatever was drawn before.
+  const FrameDraw a = DrawFrame(spec, 7, 30.0), b = DrawFrame(spec, 7, 30.0);
+  EXPECT_EQ(a.time_s, b.time_s);
+  ASSERT_EQ(a.scenario.people.size(), b.scenario.people.size());
+  EXPECT_EQ(a.scenario.people[0].start_m, b.scenario.people[0].start_m);
+  EXPECT_NE(DrawFrame(spec, 8, 30.0).time_s, a.time_s);
+}
+
+// Each section draws from its own stream: removing air_temperature_c (the first per-frame draw
+// after the world seed) leaves each frame's world seed, time, people and medium unchanged.
+TEST(DatasetSpec, RemovingOneSectionLeavesTheOthersUnchanged) {
+  const std::string rest = R"(
+  rock_temperature_c: {uniform: [20, 30]}
+vehicle: {speed_mps: {uniform: [0, 4]}}
+people:
+  count: {int_uniform: [0, 4]}
+  ahead_m: {uniform: [3, 20]}
+  lateral_m: {uniform: [-2, 2]}
+  heading_deg: {uniform: [-180, 180]}
+  height_m: {normal: [1.75, 0.1], min: 1.5, max: 2.0}
+  pose: {choice: [standing, walking, crouching]}
+  clothing: {choice: [overalls, reflective_vest]}
+  hard_hat_probability: 0.5
+media: {probability: 0.5, type: {choice: [mist, dust]}, visibility_m: {uniform: [5, 50]},
+        local_probability: 0.5, radius_m: {uniform: [1, 3]}}
+)";
+  const std::string head = kBase + R"(seed: 9
+world_seeds: [1, 2, 3]
+time_s: {uniform: [0, 5]}
+world:
+  length_m: {uniform: [40, 80]})";
+  const DatasetSpec with = Spec(head + "\n  air_temperature_c: {uniform: [5, 25]}" + rest);
+  const DatasetSpec without = Spec(head + rest);
+  ASSERT_TRUE(with.air_temperature_c.has_value());
+  ASSERT_FALSE(without.air_temperature_c.has_value());
+  int people = 0, media = 0;
+  for (int64_t k = 0; k < 50; ++k) {
+    const FrameDraw a = DrawFrame(with, k, 30.0), b = DrawFrame(without, k, 30.0);
+    EXPECT_EQ(a.world_seed, b.world_seed) << k;
+    EXPECT_EQ(a.time_s, b.time_s) << k;
+    EXPECT_EQ(a.scenario.world.length_m, b.scenario.world.length_m) << k;
+    EXPECT_EQ(a.scenario.world.rock_temperature_c, b.scenario.world.rock_temperature_c) << k;
+    EXPECT_EQ(a.scenario.vehicle->speed_mps, b.scenario.vehicle->speed_mps) << k;
+    ASSERT_EQ(a.scenario.people.size(), b.scenario.people.size()) << k;
+    for (std::size_t i = 0; i < a.scenario.people.size(); ++i) {
+      const core::PersonConfig &p = a.scenario.people[i], &q = b.scenario.people[i];
+      EXPECT_EQ(p.start_m, q.start_m) << k;
+      EXPECT_EQ(p.heading_deg, q.heading_deg) << k;
+      EXPECT_EQ(p.height_m, q.height_m) << k;
+      EXPECT_EQ(p.pose, q.pose) << k;
+      EXPECT_EQ(p.clothing, q.clothing) << k;
+      EXPECT_EQ(p.hard_hat, q.hard_hat) << k;
+      EXPECT_EQ(p.start_time_s, q.start_time_s) << k;
+      EXPECT_EQ(p.waypoints_m, q.waypoints_m) << k;
+      ++people;
+    }
+    ASSERT_EQ(a.scenario.media.size(), b.scenario.media.size()) << k;
+    for (std::size_t i = 0; i < a.scenario.media.size(); ++i) {
+      const core::MediumConfig &m = a.scenario.media[i], &n = b.scenario.media[i];
+      EXPECT_EQ(m.type, n.type) << k;
+      EXPECT_EQ(m.visibility_m, n.visibility_m) << k;
+      EXPECT_EQ(m.center_m, n.center_m) << k;
+      EXPECT_EQ(m.radius_m, n.radius_m) << k;
+      ++media;
+    }
+  }
+  // The comparison saw people and media.
+  EXPECT_GT(people, 20);
+  EXPECT_GT(media, 5);
+  // And the air temperature did vary.
+  EXPECT_NE(DrawFrame(with, 0, 30.0).scenario.world.air_temperature_c,
+            DrawFrame(with, 1, 30.0).scenario.world.air_temperature_c);
+}
+
+TEST(DatasetSpec, ErrorsNameTheKeyAndPlace) {
+  core::Error e = SpecError(kBase + "people:\n  cuont: 2\n");
+  EXPECT_EQ(e.where().line, 10);
+  EXPECT_EQ(e.where().column, 3);
+  EXPECT_NE(std::string(e.what()).find("count"), std::string::npos) << e.what();
+
+  e = SpecError(kBase + "world:\n  length_m: {uniform: [80, 40]}\n");
+  EXPECT_NE(std::string(e.what()).find("low <= high"), std::string::npos) << e.what();
+
+  e = SpecError(kBase + "world:\n  muck_piles: {uniform: [0, 3]}\n");
+  EXPECT_NE(std::string(e.what()).find("integer"), std::string::npos) << e.what();
+
+  e = SpecError(kBase + "people:\n  pose: {choice: [standing, walkng]}\n");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'walking'"), std::string::npos) << e.what();
+
+  e = SpecError(kBase + "time_s: {uniform: [0, 20]}\n");
+  EXPECT_NE(std::string(e.what()).find("time_s draws must lie in [0, 10]"), std::string::npos)
+      << e.what();
+
+  e = SpecError(kBase + "world:\n  desks: 3\n");
+  EXPECT_NE(std::string(e.what()).find("office key"), std::string::npos) << e.what();
+}
+
+// The scenario reader's tunnel wall mesh budget (20 M triangles) holds at each distribution's
+// maximum: a 2000 m tunnel at 0.05 m resolution (about 29 M) is refused at the key.
+TEST(DatasetSpec, WorldDrawsKeepTheTriangleBudget) {
+  const core::Error e = SpecError(kBase + "world:\n  length_m: {uniform: [100, 2000]}\n");
+  EXPECT_EQ(e.where().line, 10);
+  EXPECT_EQ(e.where().column, 13);  // the value, as for range errors
+  EXPECT_NE(std::string(e.what()).find("length_m"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("at most 20 M"), std::string::npos) << e.what();
+
+  const DatasetSpec ok = Spec(kBase + "world:\n  length_m: {uniform: [100, 1000]}\n");
+  for (const uint64_t seed : ok.world_seeds) EXPECT_NO_THROW(CheckWorldVariant(ok, seed));
+}
+
+}  // namespace
+}  // namespace tofir::eval
