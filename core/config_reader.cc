@@ -20,13 +20,22 @@ std::string Describe(const YAML::Node& node) {
   return "'" + node.Scalar() + "'";
 }
 
+}  // namespace
+
 std::string FormatNumber(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
 
-}  // namespace
+std::string JoinWords(const std::vector<std::string>& words, std::string_view separator) {
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (i) out += separator;
+    out += words[i];
+  }
+  return out;
+}
 
 bool Range::Contains(double v) const {
   if (!std::isfinite(v)) return false;

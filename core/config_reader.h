@@ -102,6 +102,11 @@ class ConfigNode {
   std::string path_;  // key path; also names this map's known-key set in shared_
 };
 
+// A number as messages show it (the shortest of iostream's default format: 0.1, 1e+06).
+std::string FormatNumber(double v);
+// The words with `separator` between them ("a | b | c").
+std::string JoinWords(const std::vector<std::string>& words, std::string_view separator);
+
 // Levenshtein distance, and the candidate nearest to `word` (empty when none is close).
 int EditDistance(std::string_view a, std::string_view b);
 std::string NearestWord(std::string_view word, const std::vector<std::string>& candidates);

@@ -52,18 +52,6 @@ const std::vector<std::string>& GeneratorKeys(const std::string& type) {
   return kPrimitivesKeys;
 }
 
-std::string FormatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-std::string Join(const std::vector<std::string>& words, const char* separator) {
-  std::string s;
-  for (std::size_t i = 0; i < words.size(); ++i) s += (i ? separator : "") + words[i];
-  return s;
-}
-
 // Declares the keys a map accepts and rejects every other key (with a suggestion) or a key
 // given twice.
 void AcceptKeys(const ConfigNode& node, const std::vector<std::string>& keys) {
@@ -431,10 +419,10 @@ Scenario ReadScenario(const ConfigNode& root) {
                                                     "vehicle", "rig",   "calibration_error"};
   if (root.IsNull()) {
     throw Error(Location{root.file(), 1, 1}, "the scenario is empty; expected a map with keys " +
-                                                 Join(kTopKeys, ", ") + " (at least rig)");
+                                                 JoinWords(kTopKeys, ", ") + " (at least rig)");
   }
   if (!root.IsMap()) {
-    root.Fail("must be a map with keys " + Join(kTopKeys, ", ") + ", got " +
+    root.Fail("must be a map with keys " + JoinWords(kTopKeys, ", ") + ", got " +
               (root.IsSequence() ? std::string("a list") : "a single value"));
   }
   AcceptKeys(root, kTopKeys);

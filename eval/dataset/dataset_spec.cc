@@ -24,12 +24,6 @@ const std::vector<std::string> kClothing = {"overalls", "reflective_vest", "offi
 const std::vector<std::string> kCarrying = {"none", "tripod", "toolbox"};
 const std::vector<std::string> kMediaTypes = {"mist", "dust"};
 
-std::string Format(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // The tunnel wall mesh budget of core/scenario.cc (ReadMineTunnel): (length / res) rings of
 // (perimeter / res) vertices, two triangles each, at most 20 M.
 constexpr double kMaxTunnelTriangles = 2e7;
@@ -112,7 +106,8 @@ NumberDistribution ReadNumber(const ConfigNode& parent, const std::string& key, 
       d.b = ab[1];
       if (kind == "normal") {
         d.kind = Kind::kNormal;
-        if (!(d.b >= 0)) n.FailKey(kind, "needs a standard deviation >= 0, got " + Format(d.b));
+        if (!(d.b >= 0))
+          n.FailKey(kind, "needs a standard deviation >= 0, got " + core::FormatNumber(d.b));
         if (!n.Has("min") || !n.Has("max")) {
           n.Fail("normal needs min and max (draws are clamped to [min, max])");
         }
@@ -121,8 +116,8 @@ NumberDistribution ReadNumber(const ConfigNode& parent, const std::string& key, 
         if (!(d.lo <= d.hi)) n.FailKey("max", "must be >= min");
       } else {
         if (!(d.a <= d.b)) {
-          n.FailKey(kind, "needs [low, high] with low <= high, got [" + Format(d.a) + ", " +
-                              Format(d.b) + "]");
+          n.FailKey(kind, "needs [low, high] with low <= high, got [" + core::FormatNumber(d.a) +
+                              ", " + core::FormatNumber(d.b) + "]");
         }
         d.kind = kind == "uniform"       ? Kind::kUniform
                  : kind == "log_uniform" ? Kind::kLogUniform
@@ -147,7 +142,7 @@ NumberDistribution ReadNumber(const ConfigNode& parent, const std::string& key, 
   }
   if (!range.Contains(d.Min()) || !range.Contains(d.Max())) {
     parent.FailKey(key, "draws must lie " + range.ToString() + ", but they range over [" +
-                            Format(d.Min()) + ", " + Format(d.Max()) + "]");
+                            core::FormatNumber(d.Min()) + ", " + core::FormatNumber(d.Max()) + "]");
   }
   return d;
 }
@@ -247,11 +242,12 @@ void ReadWorldSection(const ConfigNode& n, DatasetSpec* spec) {
     }
     const double triangles = TunnelTriangles(largest);
     if (!drawn.empty() && triangles > kMaxTunnelTriangles) {
-      n.FailKey(drawn, "draws up to a " + Format(largest.length_m) + " x " +
-                           Format(largest.width_m) + " x " + Format(largest.height_m) +
-                           " m tunnel, about " + Format(std::round(triangles / 1e6)) +
+      n.FailKey(drawn, "draws up to a " + core::FormatNumber(largest.length_m) + " x " +
+                           core::FormatNumber(largest.width_m) + " x " +
+                           core::FormatNumber(largest.height_m) + " m tunnel, about " +
+                           core::FormatNumber(std::round(triangles / 1e6)) +
                            " M wall triangles at the base's mesh_resolution_m of " +
-                           Format(largest.mesh_resolution_m) +
+                           core::FormatNumber(largest.mesh_resolution_m) +
                            " m; at most 20 M are allowed (lower the maximum or use a coarser "
                            "resolution in the base scenario)");
     }
@@ -469,9 +465,10 @@ void CheckWorldVariant(const DatasetSpec& spec, uint64_t world_seed) {
   if (triangles > kMaxTunnelTriangles) {
     throw core::Error(core::Location{spec.source, 0, 0},
                       "world seed " + std::to_string(world_seed) + " draws a " +
-                          Format(s.world.length_m) + " x " + Format(s.world.width_m) + " x " +
-                          Format(s.world.height_m) + " m tunnel, about " +
-                          Format(std::round(triangles / 1e6)) +
+                          core::FormatNumber(s.world.length_m) + " x " +
+                          core::FormatNumber(s.world.width_m) + " x " +
+                          core::FormatNumber(s.world.height_m) + " m tunnel, about " +
+                          core::FormatNumber(std::round(triangles / 1e6)) +
                           " M wall triangles; at most 20 M are allowed");
   }
 }

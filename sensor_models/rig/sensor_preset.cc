@@ -161,18 +161,6 @@ std::vector<ParameterSpec> ThermalSpecs() {
   };
 }
 
-std::string Join(const std::vector<std::string>& words, const char* sep) {
-  std::string out;
-  for (std::size_t i = 0; i < words.size(); ++i) out += (i ? sep : "") + words[i];
-  return out;
-}
-
-std::string FormatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 std::string ArityText(int arity) {
   if (arity == 0) return "a list of numbers";
   if (arity == 1) return "a number";
@@ -188,10 +176,10 @@ void CheckNumbers(const ParameterSpec& spec, const std::vector<double>& v, const
   }
   for (double x : v) {
     if (spec.kind == ParameterKind::kInteger && x != std::floor(x)) {
-      fail("must be an integer, got " + FormatNumber(x));
+      fail("must be an integer, got " + core::FormatNumber(x));
     }
     if (!spec.range.Contains(x)) {
-      fail("must be " + spec.range.ToString() + ", got " + FormatNumber(x));
+      fail("must be " + spec.range.ToString() + ", got " + core::FormatNumber(x));
     }
   }
 }
@@ -200,7 +188,8 @@ template <typename Fail>
 void CheckText(const ParameterSpec& spec, const std::string& text, const Fail& fail) {
   if (spec.choices.empty()) return;
   if (std::find(spec.choices.begin(), spec.choices.end(), text) != spec.choices.end()) return;
-  std::string message = "must be one of " + Join(spec.choices, " | ") + ", got '" + text + "'";
+  std::string message =
+      "must be one of " + core::JoinWords(spec.choices, " | ") + ", got '" + text + "'";
   const std::string nearest = core::NearestWord(text, spec.choices);
   if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
   fail(message);
@@ -298,7 +287,7 @@ SensorPreset ReadSensorPreset(const core::ConfigNode& root, const std::string& m
   SensorPreset p;
   p.model = model;
   if (!root.Has("type")) {
-    root.FailKey("type", "is required: one of " + Join(Types(), " | "));
+    root.FailKey("type", "is required: one of " + core::JoinWords(Types(), " | "));
   }
   p.type = root.GetEnum("type", "", Types());
   for (const ParameterSpec& spec : SensorParameterSpecs(p.type)) {
@@ -348,7 +337,7 @@ SensorPreset LoadSensorPreset(const std::string& model) {
     std::string message = "unknown sensor model '" + model + "'";
     const std::string nearest = core::NearestWord(model, known);
     if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
-    message += "; known models: " + Join(known, ", ");
+    message += "; known models: " + core::JoinWords(known, ", ");
     throw core::Error(message);
   }
   return LoadSensorPresetFile(core::AssetPath("sensors/" + model + ".yaml"));
@@ -370,7 +359,7 @@ void ApplyOverrides(const std::map<std::string, core::OverrideValue>& overrides,
       std::string message = who + ": '" + key + "' is not a parameter of this model";
       const std::string nearest = core::NearestWord(key, keys);
       if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
-      message += "; parameters: " + Join(keys, " ");
+      message += "; parameters: " + core::JoinWords(keys, " ");
       throw core::Error(value.where, message);
     }
     if (!spec->overridable) fail("cannot be overridden (it decides which parameters exist)");
