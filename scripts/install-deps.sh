@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian package tofir needs (see ../shared/DEPS.md). Idempotent: packages that
-# are already present are skipped, and nothing is done when all are there.
+# Installs every Debian package tofir needs (the list below; docs/architecture.md says which layer
+# uses what). Idempotent: packages that are already present are skipped, and nothing is done
+# when all are there.
 set -euo pipefail
 
 packages=(

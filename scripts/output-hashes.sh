@@ -7,7 +7,7 @@
 #
 # `check` prints every file that differs, is missing or is new, and exits 1 when any does.
 # Wall-clock timings go to stdout (--json), never into these files, so every file is hashed whole.
-# About 4 minutes on 2 cores.
+# About 90 seconds on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-check}
