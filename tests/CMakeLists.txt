@@ -27,8 +27,15 @@ tofir_add_tests(tofir_core_tests
 add_test(NAME format_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
 add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 
+tofir_add_tests(tofir_io_tests
+  SOURCES
+    io/png_io_test.cc
+    io/sha256_test.cc
+  LIBS tofir_io ${OpenCV_LIBS})
+
 tofir_add_tests(tofir_detector_tests
   SOURCES
+    detector/thermal/pca_features_test.cc
     detector/thermal/thermal_classifier_test.cc
     detector/thermal/thermal_segmentation_test.cc
   LIBS tofir_detector)
@@ -36,6 +43,7 @@ tofir_add_tests(tofir_detector_tests
 tofir_add_tests(tofir_eval_tests
   SOURCES
     eval/dataset/calibration_file_test.cc
+    eval/dataset/coco_export_test.cc
     eval/studies/calibration_study_test.cc
     eval/dataset/dataset_spec_test.cc
     eval/run/scenario_session_test.cc
@@ -90,7 +98,9 @@ tofir_add_tests(tofir_sim_tests
     sim/mjcf_writer_test.cc
     sim/pose_track_test.cc
     sim/simulator_test.cc
-  LIBS tofir_sim)
+    sim/sim_model_test.cc
+    sim/vehicle_controller_test.cc
+  LIBS tofir_sim tofir_test_world)
 
 # The seeds' finding (issue 3): drilling mist shortens the ToF distance to a support base.
 add_test(NAME mist_support_study
@@ -109,3 +119,7 @@ foreach(case formats determinism resume errors)
   set_tests_properties(dataset_${case} PROPERTIES ENVIRONMENT
                        "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets" TIMEOUT 300)
 endforeach()
+
+# Inline analytic scenes: a world from a scenario YAML string (tests/inline_world.h).
+add_library(tofir_test_world STATIC inline_world.cc)
+target_link_libraries(tofir_test_world PUBLIC tofir_scenes PRIVATE tofir_warnings)
