@@ -167,27 +167,27 @@ TEST(CocoExport, ImageFileIsTheMeasurementElseTheGroundTruthDepth) {
   EXPECT_EQ(CocoImageFile(files, "thermal"), "");
 }
 
+// MakeCoco over `frames` fails with a core::Error at `file` whose message holds `what`.
+void ExpectCocoErrorAt(const fs::path& dir, const std::vector<FrameRecord>& frames,
+                       const fs::path& file, const std::string& what) {
+  try {
+    MakeCoco(dir.string(), frames, "tof", "v");
+    FAIL() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.where().file, file.string());
+    EXPECT_NE(e.message().find(what), std::string::npos) << e.what();
+  }
+}
+
 TEST(CocoExport, MalformedLabelsAndNonPngImagesAreErrorsNamingTheFile) {
   const fs::path dir = testing::TempDir("coco_export_errors");
   std::vector<FrameRecord> frames = {WriteFrame(dir, 0, {{"tof_amplitude.png", {8, 8}}}, {})};
   const fs::path labels = dir / FrameDirName(0) / "labels.json";
   std::ofstream(labels.string()) << "{\"people\": [";
-  try {
-    MakeCoco(dir.string(), frames, "tof", "v");
-    FAIL() << "no error";
-  } catch (const core::Error& e) {
-    EXPECT_EQ(e.where().file, labels.string());
-    EXPECT_NE(e.message().find("malformed"), std::string::npos) << e.what();
-  }
+  ExpectCocoErrorAt(dir, frames, labels, "malformed");
   const fs::path image = dir / FrameDirName(0) / "tof_amplitude.png";
   std::ofstream(image.string()) << "not a png at all, but long enough";
-  try {
-    MakeCoco(dir.string(), frames, "tof", "v");
-    FAIL() << "no error";
-  } catch (const core::Error& e) {
-    EXPECT_EQ(e.where().file, image.string());
-    EXPECT_NE(e.message().find("not a PNG"), std::string::npos) << e.what();
-  }
+  ExpectCocoErrorAt(dir, frames, image, "not a PNG");
 }
 
 }  // namespace
