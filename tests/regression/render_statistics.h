@@ -19,8 +19,8 @@
 namespace tofir::testing {
 
 // The scene every reference render sees, as an inline primitives scenario: a back wall at 3 m
-// filling both fields of view, a warm box at 2.2 m and a hot sphere at 1.6 m, so that the images
-// hold flat regions, depth and temperature edges (mixed pixels) and a curved surface.
+// filling both fields of view, a warm box whose face is at 2.2 m and a hot sphere at 1.8 m, so that
+// the images hold flat regions, depth and temperature edges (mixed pixels) and a curved surface.
 extern const char* const kReferenceScene;
 
 // The sensors rendered: "tof" gives the images "tof_distance_m" and "tof_amplitude_e" (176 x 144,
