@@ -147,6 +147,9 @@ TEST(PcaFeatures, FileStorageRoundTripProjectsIdentically) {
   }
   PcaFeatures g;
   cv::FileStorage fs(path, cv::FileStorage::READ);
+  for (const char* key : {"pca_mean", "pca_eigenvectors", "pca_eigenvalues"}) {
+    EXPECT_FALSE(fs[key].empty()) << key;
+  }
   g.Read(fs.root(), path);
   const cv::Mat inputs = PcaFeatures::Inputs(RandomRois(5, 11).rois);
   for (int i = 0; i < inputs.rows; ++i) {
@@ -154,6 +157,27 @@ TEST(PcaFeatures, FileStorageRoundTripProjectsIdentically) {
     f.Project(inputs.ptr<float>(i), a.data());
     g.Project(inputs.ptr<float>(i), b.data());
     EXPECT_EQ(a, b);  // float32 matrices are stored exactly
+  }
+}
+
+// A model whose matrices have the wrong shape is refused, naming the file and the key.
+TEST(PcaFeatures, ReadRefusesWrongShapesNamingFileAndKey) {
+  const std::string path = (testing::TempDir("pca_features_bad") / "pca.yml").string();
+  {
+    cv::FileStorage fs(path, cv::FileStorage::WRITE);
+    fs << "pca_mean" << cv::Mat(1, kN - 1, CV_32F, cv::Scalar(0)) << "pca_eigenvectors"
+       << cv::Mat(kK, kN, CV_32F, cv::Scalar(0)) << "pca_eigenvalues"
+       << cv::Mat(kK, 1, CV_32F, cv::Scalar(1));
+  }
+  cv::FileStorage fs(path, cv::FileStorage::READ);
+  PcaFeatures f;
+  try {
+    f.Read(fs.root(), path);
+    FAIL() << "no error";
+  } catch (const core::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("pca_mean"), std::string::npos) << what;
   }
 }
 
