@@ -73,6 +73,7 @@ target_compile_definitions(tofir_make_gltf_props PRIVATE TOFIR_SOURCE_DIR="${CMA
 tofir_add_tests(tofir_sensor_models_tests
   SOURCES
     sensor_models/ground_truth/ground_truth_camera_test.cc
+    sensor_models/rig/parameter_schema_test.cc
     sensor_models/rig/rig_test.cc
     sensor_models/rig/sensor_preset_test.cc
     sensor_models/media/participating_medium_test.cc
@@ -83,7 +84,16 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/thermal/thermal_camera_test.cc
     sensor_models/thermal/surface_temperature_test.cc
     sensor_models/structured_light/structured_light_camera_test.cc
+    tools/doc_tables.cc
   LIBS tofir_sensor_models tofir_sim)
+
+# The parameter tables of docs/ are generated from the sensor parameter schemas
+# (tests/tools/doc_tables.h); the test fails while a table and its schema differ. Regenerate:
+#   cmake --build build --target tofir_doc_tables && build/tests/tofir_doc_tables --write
+add_executable(tofir_doc_tables tools/doc_tables_main.cc tools/doc_tables.cc)
+target_link_libraries(tofir_doc_tables PRIVATE tofir_sensor_models tofir_warnings)
+target_compile_definitions(tofir_doc_tables PRIVATE TOFIR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME docs_parameter_tables COMMAND tofir_doc_tables --check ${CMAKE_SOURCE_DIR})
 
 tofir_add_tests(tofir_sim_tests
   SOURCES

@@ -1,6 +1,8 @@
 # FLIR A300 radiometric LWIR camera, 25 deg lens. Sources: FLIR A300 datasheet (resolution,
 # field of view, frame rate, NETD, accuracy, band, f-number, focal length, detector pitch,
 # dynamic range); values marked "estimate" are not published.
+# Every key (all are required), its unit, allowed values, default and meaning: the "Parameters"
+# table of docs/thermal.md, generated from ThermalParameters::Describe.
 type: thermal
 description: FLIR A300 uncooled microbolometer, 7.5-13 um, 25 x 18.8 deg lens
 

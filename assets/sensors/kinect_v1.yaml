@@ -1,6 +1,8 @@
 # Microsoft Kinect v1 (PrimeSense) structured-light depth camera. Sources: Khoshelham & Elberink
 # 2012 (f about 580 px, baseline about 7.5 cm, 1/8 px disparity), Nguyen, Izadi & Lovell 2012
 # (noise models); values marked "estimate" are model parameters without a datasheet value.
+# Every key (all are required), its unit, allowed values, default and meaning: the "Parameters"
+# table of docs/structured_light.md, generated from StructuredLightParameters::Describe.
 type: structured_light
 description: Microsoft Kinect v1 structured-light depth camera (IR camera, 640 x 480)
 

@@ -1,6 +1,8 @@
 # CSEM/MESA SwissRanger SR3100 (SR3000 family, 20 MHz), the camera of the Stanford person
 # detector. Sources: SR3000 datasheet and manual (resolution, field of view, frequencies, pixel
 # pitch, wavelength); values marked "estimate" are not published.
+# Every key (all are required), its unit, allowed values, default and meaning: the "Parameters"
+# table of docs/tof.md, generated from ToFParameters::Describe.
 type: tof
 description: SwissRanger SR3100 continuous-wave ToF camera (SR3000 family)
 

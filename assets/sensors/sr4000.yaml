@@ -1,6 +1,8 @@
 # MESA Imaging SwissRanger SR4000, 5 m model (30 MHz). Sources: MESA SR4000 datasheet (resolution,
 # field of view, frequencies, accuracy, pixel pitch, wavelength); values marked "estimate" are
 # not published and are starting points for the ToF response model.
+# Every key (all are required), its unit, allowed values, default and meaning: the "Parameters"
+# table of docs/tof.md, generated from ToFParameters::Describe.
 type: tof
 description: MESA SwissRanger SR4000 continuous-wave ToF camera, 5 m model
 

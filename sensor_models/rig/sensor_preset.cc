@@ -3,162 +3,38 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
+#include <functional>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "core/paths.h"
+#include "sensor_models/structured_light/structured_light_camera.h"
+#include "sensor_models/thermal/thermal_camera.h"
+#include "sensor_models/tof/tof_camera.h"
 
 namespace tofir::sensors {
 namespace {
 
 using core::Range;
 
-ParameterSpec Number(std::string key, int arity, Range range, std::string unit,
-                     std::string meaning) {
-  ParameterSpec s;
-  s.key = std::move(key);
-  s.kind = ParameterKind::kNumber;
-  s.arity = arity;
-  s.range = range;
-  s.unit = std::move(unit);
-  s.meaning = std::move(meaning);
-  return s;
-}
-
-ParameterSpec Integer(std::string key, Range range, std::string unit, std::string meaning) {
-  ParameterSpec s = Number(std::move(key), 1, range, std::move(unit), std::move(meaning));
-  s.kind = ParameterKind::kInteger;
-  return s;
-}
-
-ParameterSpec Text(std::string key, std::vector<std::string> choices, std::string meaning) {
-  ParameterSpec s;
-  s.key = std::move(key);
-  s.kind = ParameterKind::kText;
-  s.arity = 1;
-  s.choices = std::move(choices);
-  s.unit = "-";
-  s.meaning = std::move(meaning);
-  return s;
-}
-
 const std::vector<std::string>& Types() {
   static const std::vector<std::string> types = {"structured_light", "thermal", "tof"};
   return types;
 }
 
-// Keys of every preset: the camera.
-std::vector<ParameterSpec> CameraSpecs() {
-  ParameterSpec type = Text("type", Types(), "sensor type; decides the physics keys");
-  type.overridable = false;
-  return {
-      type,
-      Text("description", {}, "free text"),
-      Integer("width_px", Range::Closed(1, 8192), "px", "image width"),
-      Integer("height_px", Range::Closed(1, 8192), "px", "image height"),
-      Number("hfov_deg", 1, Range::Open(0, 180), "deg", "horizontal field of view"),
-      Number("vfov_deg", 1, Range::Open(0, 180), "deg", "vertical field of view"),
-      Number("distortion", 5, Range::Closed(-10, 10), "-", "OpenCV k1 k2 p1 p2 k3"),
-      Number("rate_hz", 1, Range{0, 1000, true, false}, "Hz", "frame rate"),
-      Number("time_offset_s", 1, Range::Closed(-10, 10), "s", "start of the first exposure"),
-      Number("max_range_m", 1, Range{0, 1e5, true, false}, "m", "rays are traced this far"),
-  };
+// Each type's Describe list (the parameter structs' schemas).
+template <typename P>
+std::vector<ParameterSpec> Collect() {
+  schema_internal::SpecCollector collector;
+  P::Describe(&collector);
+  return collector.specs;
 }
 
-std::vector<ParameterSpec> TofSpecs() {
-  return {
-      Number("modulation_mhz", 1, Range{0, 1000, true, false}, "MHz",
-             "modulation frequency; unambiguous range c / (2 f)"),
-      Number("modulation_choices_mhz", 0, Range{0, 1000, true, false}, "MHz",
-             "frequencies the camera can be set to"),
-      Number("integration_time_s", 1, Range{0, 1, true, false}, "s",
-             "integration time of each of the four buckets"),
-      Number("readout_time_s", 1, Range::Closed(0, 1), "s", "readout time after each bucket"),
-      Number("focal_length_mm", 1, Range::Positive(), "mm", "lens focal length"),
-      Number("pixel_pitch_um", 1, Range::Positive(), "um", "pixel pitch"),
-      Number("led_wavelength_nm", 1, Range::Positive(), "nm", "illumination wavelength"),
-      Number("led_power_w", 1, Range::Positive(), "W", "optical power of the LED array"),
-      Number("led_half_angle_deg", 1, Range::Open(0, 90), "deg",
-             "half angle of the illumination cone"),
-      Number("full_well_e", 1, Range::Positive(), "e-", "electrons per bucket at saturation"),
-      Number("read_noise_e", 1, Range::NonNegative(), "e-", "read noise per bucket, RMS"),
-      Integer("adc_bits", Range::Closed(1, 32), "bit", "ADC resolution"),
-      Number("accuracy_m", 1, Range::NonNegative(), "m", "datasheet absolute accuracy"),
-      Number("noise_sigma_m", 1, Range::NonNegative(), "m", "datasheet repeatability (1 sigma)"),
-      Number("f_number", 1, Range::Positive(), "-", "lens aperture (f-number)"),
-      Number("quantum_efficiency", 1, Range{0, 1, true, false}, "-",
-             "quantum efficiency x fill factor at the LED wavelength"),
-      Number("demodulation_contrast", 1, Range{0, 1, true, false}, "-",
-             "modulation depth of the correlation buckets (Lange 2000)"),
-      Number("led_overlap_distance_m", 1, Range::Positive(), "m",
-             "near-field overlap of LED cone and view: xi = (1 - exp(-r / r0))^2"),
-      Number("ambient_irradiance_w_m2", 1, Range::NonNegative(), "W/m^2",
-             "in-band ambient irradiance on surfaces (mine lamps, cap lamps)"),
-      Number("min_snr", 1, Range::NonNegative(), "-",
-             "phase SNR sqrt(2) A / sqrt(B + read^2) below which a pixel is invalid"),
-      Integer("samples_per_pixel", Range::Closed(1, 256), "-",
-              "footprint rays per pixel per bucket (a square number: n x n strata)"),
-      Text("sampling", {"adaptive", "brute_force"},
-           "adaptive: extra rays only at edges and per bucket only where the scene moves"),
-      Text("multipath", {"off", "one_bounce"}, "one diffuse surface bounce (secondary rays)"),
-      Integer("multipath_samples", Range::Closed(1, 1024), "-", "bounce rays per pixel"),
-  };
-}
-
-std::vector<ParameterSpec> StructuredLightSpecs() {
-  return {
-      Number("baseline_m", 1, Range::Positive(), "m", "projector to IR camera baseline"),
-      Number("disparity_step_px", 1, Range::Positive(), "px", "disparity quantisation"),
-      Number("valid_range_m", 2, Range::Positive(), "m", "nearest and farthest valid depth"),
-      Number("axial_noise_coeffs", 3, Range::Any(), "m, 1/m, m",
-             "Nguyen 2012: sigma_z = a + b (z - c)^2 with [a, b, c]"),
-      Number("axial_noise_angle_coeff", 1, Range::NonNegative(), "m^1.5",
-             "Nguyen 2012: angle term (k / sqrt z) theta^2 / (pi/2 - theta)^2 of sigma_z"),
-      Number("lateral_noise_coeffs_px", 2, Range::NonNegative(), "px",
-             "Nguyen 2012: sigma_L = a + b theta / (pi/2 - theta) px with [a, b]"),
-      Number("max_incidence_deg", 1, Range::Open(0, 90), "deg",
-             "incidence at the camera or the projector beyond which a pixel is invalid"),
-      Number("projector_wavelength_nm", 1, Range::Positive(), "nm", "pattern wavelength"),
-      Number("contrast_threshold", 1, Range::Closed(0, 1), "-",
-             "pattern contrast S / (S + B) below which a pixel drops out"),
-      Number("overlap_distance_m", 1, Range::Positive(), "m",
-             "near-field overlap of projector beam and camera view in the backscatter B"),
-  };
-}
-
-std::vector<ParameterSpec> ThermalSpecs() {
-  return {
-      Number("band_um", 2, Range::Positive(), "um", "spectral band, lower and upper wavelength"),
-      Number("netd_k", 1, Range::NonNegative(), "K", "noise-equivalent temperature difference"),
-      Number("accuracy_k", 1, Range::NonNegative(), "K", "datasheet absolute accuracy"),
-      Number("focal_length_mm", 1, Range::Positive(), "mm", "lens focal length"),
-      Number("f_number", 1, Range::Positive(), "-", "lens f-number"),
-      Number("pixel_pitch_um", 1, Range::Positive(), "um", "detector pitch"),
-      Number("psf_sigma_px", 1, Range::NonNegative(), "px",
-             "Gaussian blur beyond diffraction (defocus), 1 sigma; adds in quadrature to "
-             "0.42 lambda N / pitch"),
-      Number("vignetting", 1, Range::Closed(0, 1), "-", "relative signal loss in the corners"),
-      Number("fpn_sigma_k", 1, Range::NonNegative(), "K",
-             "per-pixel offset fixed-pattern noise after NUC, 1 sigma"),
-      Number("fpn_row_col_sigma_k", 1, Range::NonNegative(), "K",
-             "row and column offset fixed-pattern noise, 1 sigma each"),
-      Number("fpn_gain_sigma", 1, Range{0, 0.5, true, false}, "-",
-             "per-pixel relative gain residual after NUC, 1 sigma"),
-      Number("time_constant_s", 1, Range::NonNegative(), "s", "microbolometer thermal time"),
-      Integer("adc_bits", Range::Closed(1, 32), "bit", "ADC resolution"),
-      Text("output_mode", {"radiometric", "relative"},
-           "apparent temperature, or automatic gain/offset without absolute scale"),
-      Number("range_k", 2, Range::Positive(), "K",
-             "calibrated temperature range mapped onto the counts (lower, upper)"),
-      Number("drift_k", 1, Range::NonNegative(), "K", "relative mode: slow offset drift amplitude"),
-      Number("drift_period_s", 1, Range::Positive(), "s", "relative mode: period of the drift"),
-      Number("agc_time_constant_s", 1, Range::NonNegative(), "s",
-             "relative mode: smoothing of the automatic gain/offset"),
-      Integer("samples_per_pixel", Range::Closed(1, 256), "-",
-              "footprint rays of a supersampled pixel (a square number: n x n strata)"),
-      Text("sampling", {"adaptive", "brute_force"},
-           "adaptive: extra rays only where material, instance, depth or radiance changes"),
-  };
+std::vector<ParameterSpec> DescribedSpecs(const std::string& type) {
+  if (type == "tof") return Collect<ToFParameters>();
+  if (type == "thermal") return Collect<ThermalParameters>();
+  if (type == "structured_light") return Collect<StructuredLightParameters>();
+  return {};
 }
 
 std::string ArityText(int arity) {
@@ -167,32 +43,11 @@ std::string ArityText(int arity) {
   return "a list of " + std::to_string(arity) + " numbers";
 }
 
-// Checks numbers against a spec; `fail` throws with a message.
-template <typename Fail>
-void CheckNumbers(const ParameterSpec& spec, const std::vector<double>& v, const Fail& fail) {
-  if (spec.arity == 0 ? v.empty() : static_cast<int>(v.size()) != spec.arity) {
-    fail("must be " + ArityText(spec.arity) + ", got " + std::to_string(v.size()) +
-         (v.size() == 1 ? " number" : " numbers"));
-  }
-  for (double x : v) {
-    if (spec.kind == ParameterKind::kInteger && x != std::floor(x)) {
-      fail("must be an integer, got " + core::FormatNumber(x));
-    }
-    if (!spec.range.Contains(x)) {
-      fail("must be " + spec.range.ToString() + ", got " + core::FormatNumber(x));
-    }
-  }
-}
-
-template <typename Fail>
-void CheckText(const ParameterSpec& spec, const std::string& text, const Fail& fail) {
-  if (spec.choices.empty()) return;
-  if (std::find(spec.choices.begin(), spec.choices.end(), text) != spec.choices.end()) return;
-  std::string message =
-      "must be one of " + core::JoinWords(spec.choices, " | ") + ", got '" + text + "'";
-  const std::string nearest = core::NearestWord(text, spec.choices);
-  if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
-  fail(message);
+std::string NumbersText(const std::vector<double>& v) {
+  if (v.size() == 1) return core::FormatNumber(v[0]);
+  std::vector<std::string> words;
+  for (double x : v) words.push_back(core::FormatNumber(x));
+  return "[" + core::JoinWords(words, ", ") + "]";
 }
 
 const ParameterSpec* FindSpec(const std::string& type, const std::string& key) {
@@ -231,16 +86,180 @@ bool ValidModelName(const std::string& model) {
 
 std::vector<std::string> SensorTypes() { return Types(); }
 
+ParameterSpec NumberParam(std::string key, int arity) {
+  ParameterSpec s;
+  s.key = std::move(key);
+  s.kind = ParameterKind::kNumber;
+  s.arity = arity;
+  return s;
+}
+
+ParameterSpec IntegerParam(std::string key) {
+  ParameterSpec s = NumberParam(std::move(key), 1);
+  s.kind = ParameterKind::kInteger;
+  return s;
+}
+
+ParameterSpec TextParam(std::string key) {
+  ParameterSpec s;
+  s.key = std::move(key);
+  s.kind = ParameterKind::kText;
+  return s;
+}
+
+ParameterSpec& ParameterSpec::Increasing() {
+  return Require(
+      [](const std::vector<double>& v) {
+        return std::adjacent_find(v.begin(), v.end(), std::greater_equal<double>()) == v.end();
+      },
+      "increasing");
+}
+
+ParameterSpec& ParameterSpec::SquareNumber() {
+  return Require(
+      [](const std::vector<double>& v) {
+        const double n = std::round(std::sqrt(v.at(0)));
+        return n * n == v[0];
+      },
+      "a square number (n x n strata)");
+}
+
+namespace camera_keys {
+ParameterSpec WidthPx() {
+  return IntegerParam("width_px").Unit("px").Within(Range::Closed(1, 8192)).Meaning("image width");
+}
+ParameterSpec HeightPx() {
+  return IntegerParam("height_px")
+      .Unit("px")
+      .Within(Range::Closed(1, 8192))
+      .Meaning("image height");
+}
+ParameterSpec HfovDeg() {
+  return NumberParam("hfov_deg")
+      .Unit("deg")
+      .Within(Range::Open(0, 180))
+      .Meaning("horizontal field of view: fx = (W/2) / tan(hfov/2)");
+}
+ParameterSpec VfovDeg() {
+  return NumberParam("vfov_deg")
+      .Unit("deg")
+      .Within(Range::Open(0, 180))
+      .Meaning("vertical field of view: fy = (H/2) / tan(vfov/2)");
+}
+ParameterSpec Distortion() {
+  return NumberParam("distortion", 5)
+      .Within(Range::Closed(-10, 10))
+      .Meaning("OpenCV k1 k2 p1 p2 k3");
+}
+ParameterSpec RateHz() {
+  return NumberParam("rate_hz")
+      .Unit("Hz")
+      .Within(Range{0, 1000, true, false})
+      .Meaning("frame rate");
+}
+ParameterSpec TimeOffsetS() {
+  return NumberParam("time_offset_s")
+      .Unit("s")
+      .Within(Range::Closed(-10, 10))
+      .Meaning("start of the first exposure after t = 0");
+}
+ParameterSpec MaxRangeM() {
+  return NumberParam("max_range_m")
+      .Unit("m")
+      .Within(Range{0, 1e5, true, false})
+      .Meaning("rays are traced this far; nothing beyond is seen");
+}
+}  // namespace camera_keys
+
+const std::vector<ParameterSpec>& CameraParameterSpecs() {
+  static const std::vector<ParameterSpec> specs = {
+      TextParam("type").Choices(Types()).NotOverridable().Meaning(
+          "sensor type; decides the physics keys"),
+      TextParam("description").Meaning("free text"),
+      camera_keys::WidthPx(),
+      camera_keys::HeightPx(),
+      camera_keys::HfovDeg(),
+      camera_keys::VfovDeg(),
+      camera_keys::Distortion(),
+      camera_keys::RateHz(),
+      camera_keys::TimeOffsetS(),
+      camera_keys::MaxRangeM(),
+  };
+  return specs;
+}
+
+void CheckParameterValue(const ParameterSpec& spec, const PresetValue& value,
+                         const std::function<void(const std::string&)>& fail) {
+  if (spec.kind == ParameterKind::kText) {
+    if (spec.choices.empty()) return;
+    const std::string& text = value.text;
+    if (std::find(spec.choices.begin(), spec.choices.end(), text) != spec.choices.end()) return;
+    std::string message =
+        "must be one of " + core::JoinWords(spec.choices, " | ") + ", got '" + text + "'";
+    const std::string nearest = core::NearestWord(text, spec.choices);
+    if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
+    fail(message);
+    return;
+  }
+  const std::vector<double>& v = value.numbers;
+  if (spec.arity == 0 ? v.empty() : static_cast<int>(v.size()) != spec.arity) {
+    fail("must be " + ArityText(spec.arity) + ", got " + std::to_string(v.size()) +
+         (v.size() == 1 ? " number" : " numbers"));
+  }
+  for (double x : v) {
+    if (spec.kind == ParameterKind::kInteger && x != std::floor(x)) {
+      fail("must be an integer, got " + core::FormatNumber(x));
+    }
+    if (!spec.range.Contains(x)) {
+      fail("must be " + spec.range.ToString() + ", got " + core::FormatNumber(x));
+    }
+  }
+  if (spec.requirement.holds && !spec.requirement.holds(v)) {
+    fail("must be " + spec.requirement.text + ", got " + NumbersText(v));
+  }
+}
+
+namespace schema_internal {
+
+void SpecCollector::Add(const ParameterSpec& spec) {
+  // A default must pass its own checks (and exist).
+  PresetValue value{spec.default_numbers, spec.default_text, {}};
+  CheckParameterValue(spec, value, [&](const std::string& message) {
+    throw std::logic_error("the schema default of " + spec.key + " " + message);
+  });
+  specs.push_back(spec);
+}
+
+void FailParameter(const SensorPreset* preset, const std::string& key, const std::string& message) {
+  if (preset == nullptr) throw core::Error(key + " " + message);
+  const auto it = preset->parameters.find(key);
+  throw core::Error(it == preset->parameters.end() ? core::Location{} : it->second.where,
+                    "sensor model '" + preset->model + "': " + key + " " + message);
+}
+
+void CheckIntrinsics(const core::CameraIntrinsics& k) {
+  if (!(k.width >= 1 && k.height >= 1 && k.fx > 0 && k.fy > 0)) {
+    throw core::Error(
+        "intrinsics must have a positive size (width_px, height_px) and focal length");
+  }
+}
+
+}  // namespace schema_internal
+
 const std::vector<ParameterSpec>& SensorParameterSpecs(const std::string& type) {
   static const std::map<std::string, std::vector<ParameterSpec>> specs = [] {
     std::map<std::string, std::vector<ParameterSpec>> m;
-    const std::vector<std::pair<std::string, std::vector<ParameterSpec>>> physics = {
-        {"tof", TofSpecs()},
-        {"structured_light", StructuredLightSpecs()},
-        {"thermal", ThermalSpecs()}};
-    for (const auto& [name, keys] : physics) {
-      std::vector<ParameterSpec> all = CameraSpecs();
-      all.insert(all.end(), keys.begin(), keys.end());
+    for (const std::string& name : Types()) {
+      std::vector<ParameterSpec> all(CameraParameterSpecs().begin(),
+                                     CameraParameterSpecs().begin() + 2);  // type, description
+      all[0].default_text = name;
+      const std::vector<ParameterSpec> described = DescribedSpecs(name);
+      all.insert(all.end(), described.begin(), described.end());
+      // Every type lists the camera keys first, in order.
+      TOFIR_CHECK(all.size() >= CameraParameterSpecs().size());
+      for (std::size_t i = 0; i < CameraParameterSpecs().size(); ++i) {
+        TOFIR_CHECK(all[i].key == CameraParameterSpecs()[i].key);
+      }
       m[name] = all;
     }
     return m;
@@ -248,6 +267,25 @@ const std::vector<ParameterSpec>& SensorParameterSpecs(const std::string& type) 
   static const std::vector<ParameterSpec> none;
   const auto it = specs.find(type);
   return it == specs.end() ? none : it->second;
+}
+
+const SensorPreset& DefaultSensorPreset(const std::string& type) {
+  static const std::map<std::string, SensorPreset> presets = [] {
+    std::map<std::string, SensorPreset> m;
+    for (const std::string& name : Types()) {
+      SensorPreset& p = m[name];
+      p.model = "default_" + name;
+      p.type = name;
+      for (const ParameterSpec& spec : SensorParameterSpecs(name)) {
+        p.parameters[spec.key] = PresetValue{spec.default_numbers, spec.default_text, {}};
+      }
+      Derive(&p);
+    }
+    return m;
+  }();
+  const auto it = presets.find(type);
+  if (it == presets.end()) throw core::Error("unknown sensor type '" + type + "'");
+  return it->second;
 }
 
 const ParameterSpec& SensorPreset::Spec(const std::string& key) const {
@@ -294,20 +332,17 @@ SensorPreset ReadSensorPreset(const core::ConfigNode& root, const std::string& m
     const core::ConfigNode child = root.Child(spec.key);  // required: presets list every key
     PresetValue value;
     value.where = child.location();
-    auto fail = [&](const std::string& message) { child.Fail(message); };
     if (spec.kind == ParameterKind::kText) {
       value.text = child.As<std::string>();
-      CheckText(spec, value.text, fail);
     } else if (spec.arity == 1) {
       value.numbers = {spec.kind == ParameterKind::kInteger
                            ? static_cast<double>(child.As<int64_t>())
                            : child.As<double>()};
-      CheckNumbers(spec, value.numbers, fail);
     } else {
-      if (!child.IsSequence()) fail("must be " + ArityText(spec.arity));
+      if (!child.IsSequence()) child.Fail("must be " + ArityText(spec.arity));
       value.numbers = child.As<std::vector<double>>();
-      CheckNumbers(spec, value.numbers, fail);
     }
+    CheckParameterValue(spec, value, [&](const std::string& message) { child.Fail(message); });
     p.parameters[spec.key] = value;
   }
   root.Finish();
@@ -368,12 +403,11 @@ void ApplyOverrides(const std::map<std::string, core::OverrideValue>& overrides,
     if (spec->kind == ParameterKind::kText) {
       if (!value.is_text) fail("must be text, got a number");
       v.text = value.text;
-      CheckText(*spec, v.text, fail);
     } else {
       if (value.is_text) fail("must be " + ArityText(spec->arity) + ", got '" + value.text + "'");
       v.numbers = value.numbers;
-      CheckNumbers(*spec, v.numbers, fail);
     }
+    CheckParameterValue(*spec, v, fail);
     preset->parameters[key] = v;
   }
   Derive(preset);

@@ -114,56 +114,15 @@ void Dilate(std::vector<uint8_t>* mask, int W, int H, int r) {
 
 }  // namespace
 
-StructuredLightParameters StructuredLightParameters::FromPreset(const SensorPreset& preset) {
-  if (preset.type != "structured_light") {
-    throw core::Error("sensor model '" + preset.model + "' is " + preset.type +
-                      ", not structured_light");
-  }
-  StructuredLightParameters p;
-  p.intrinsics = preset.intrinsics;
-  p.max_range_m = preset.max_range_m;
-  p.baseline_m = preset.Number("baseline_m");
-  p.disparity_step_px = preset.Number("disparity_step_px");
-  const std::vector<double>& range = preset.Numbers("valid_range_m");
-  p.valid_range_m = {range[0], range[1]};
-  const std::vector<double>& axial = preset.Numbers("axial_noise_coeffs");
-  p.axial_noise_coeffs = {axial[0], axial[1], axial[2]};
-  p.axial_noise_angle_coeff = preset.Number("axial_noise_angle_coeff");
-  const std::vector<double>& lateral = preset.Numbers("lateral_noise_coeffs_px");
-  p.lateral_noise_coeffs_px = {lateral[0], lateral[1]};
-  p.max_incidence_deg = preset.Number("max_incidence_deg");
-  p.projector_wavelength_nm = preset.Number("projector_wavelength_nm");
-  p.contrast_threshold = preset.Number("contrast_threshold");
-  p.overlap_distance_m = preset.Number("overlap_distance_m");
-  try {
-    p.Validate();
-  } catch (const core::Error& e) {
-    throw core::Error("sensor model '" + preset.model + "': " + e.message());
-  }
-  return p;
+StructuredLightParameters::StructuredLightParameters() {
+  LoadParameters(DefaultSensorPreset("structured_light"), this);
 }
 
-void StructuredLightParameters::Validate() const {
-  auto require = [](bool ok, const char* key, const std::string& what) {
-    if (!ok) throw core::Error(std::string(key) + " must be " + what);
-  };
-  require(intrinsics.width > 0 && intrinsics.height > 0, "width_px/height_px", "> 0");
-  require(intrinsics.fx > 0, "hfov_deg", "such that fx > 0");
-  require(max_range_m > 0, "max_range_m", "> 0");
-  require(baseline_m > 0, "baseline_m", "> 0");
-  require(disparity_step_px > 0, "disparity_step_px", "> 0");
-  require(valid_range_m[0] > 0 && valid_range_m[1] > valid_range_m[0], "valid_range_m",
-          "two increasing depths > 0");
-  require(axial_noise_coeffs[0] >= 0 && axial_noise_coeffs[1] >= 0, "axial_noise_coeffs",
-          "[a >= 0, c1 >= 0, z0]");
-  require(axial_noise_angle_coeff >= 0, "axial_noise_angle_coeff", ">= 0");
-  require(lateral_noise_coeffs_px[0] >= 0 && lateral_noise_coeffs_px[1] >= 0,
-          "lateral_noise_coeffs_px", ">= 0");
-  require(max_incidence_deg > 0 && max_incidence_deg < 90, "max_incidence_deg", "in (0, 90)");
-  require(projector_wavelength_nm > 0, "projector_wavelength_nm", "> 0");
-  require(contrast_threshold >= 0 && contrast_threshold <= 1, "contrast_threshold", "in [0, 1]");
-  require(overlap_distance_m > 0, "overlap_distance_m", "> 0");
+StructuredLightParameters StructuredLightParameters::FromPreset(const SensorPreset& preset) {
+  return ParametersFromPreset<StructuredLightParameters>(preset, "structured_light");
 }
+
+void StructuredLightParameters::Validate() const { CheckParameters(*this); }
 
 StructuredLightCamera::StructuredLightCamera(const StructuredLightParameters& params,
                                              ParticipatingMedium medium)

@@ -24,21 +24,10 @@
 // a different disparity at every depth, so they average out). The medium changes which pixels
 // are valid, never their disparity: the depth stays unbiased.
 //
-//   parameter                  units   default (kinect_v1)  meaning / source
-//   baseline_m                 m       0.075         b (Khoshelham & Elberink 2012)
-//   disparity_step_px          px      0.125         1/8 px (Khoshelham & Elberink 2012)
-//   valid_range_m              m       0.8 4.0       default mode (near mode 0.4/0.5-3 m; up to
-//                                                    ~6 m with OpenNI's extended range)
-//   axial_noise_coeffs         m, 1/m, m  0.0012 0.0019 0.4  [a, c1, z0] (Nguyen 2012)
-//   axial_noise_angle_coeff    m^1.5   0.0001        c2 (Nguyen 2012, fit for 10-60 deg)
-//   lateral_noise_coeffs_px    px      0.8 0.035     [l0, l1] (Nguyen 2012)
-//   max_incidence_deg          deg     80            grazing limit at camera and projector
-//                                                    (estimate: Nguyen 2012 measured to ~80 deg)
-//   projector_wavelength_nm    nm      830           pattern wavelength (informational)
-//   contrast_threshold         -       0.1           C below which the pixel drops out (estimate)
-//   overlap_distance_m         m       0.1           r0 of the projector-camera overlap xi(s) in
-//                                                    B (estimate, about the baseline's scale)
-//   max_range_m                m       10            rays end there (camera key)
+// Parameters: StructuredLightParameters::Describe below, one list of every preset key with its
+// unit, default (the Kinect v1), allowed values, meaning and source; docs/structured_light.md's
+// table is generated from it.
+//
 // Focal length f = fx of the intrinsics (580 px from the preset's field of view).
 //
 // Rendering is deterministic: noise and jitter come from core::UniformAt keyed by
@@ -63,28 +52,123 @@
 namespace tofir::sensors {
 
 struct StructuredLightParameters {
-  core::CameraIntrinsics intrinsics =
-      core::CameraIntrinsics::FromFov(640, 480, 57.7732, 44.9589);  // f = 580 px
-  double max_range_m = 10;
-  double baseline_m = 0.075;
-  double disparity_step_px = 0.125;
-  std::array<double, 2> valid_range_m{0.8, 4.0};
-  std::array<double, 3> axial_noise_coeffs{0.0012, 0.0019, 0.4};
-  double axial_noise_angle_coeff = 0.0001;
-  std::array<double, 2> lateral_noise_coeffs_px{0.8, 0.035};
-  double max_incidence_deg = 80;
-  double projector_wavelength_nm = 830;
-  double contrast_threshold = 0.1;
-  double overlap_distance_m = 0.1;
+  // Defaults, ranges and sources of the preset keys: Describe() below.
+  core::CameraIntrinsics intrinsics;  // derived from the camera keys (SensorPreset)
+  double max_range_m;
+  double baseline_m;
+  double disparity_step_px;
+  std::array<double, 2> valid_range_m;
+  std::array<double, 3> axial_noise_coeffs;
+  double axial_noise_angle_coeff;
+  std::array<double, 2> lateral_noise_coeffs_px;
+  double max_incidence_deg;
+  double projector_wavelength_nm;
+  double contrast_threshold;
+  double overlap_distance_m;
   // Axial (disparity) and lateral noise; off gives the noise-free quantised disparity.
   bool noise = true;
 
+  // The defaults of Describe (the Kinect v1).
+  StructuredLightParameters();
   // From a `structured_light` preset (after scenario overrides); core::Error if the preset is
-  // not structured_light.
+  // not structured_light, or at the value's file:line:col when a value is out of range.
   static StructuredLightParameters FromPreset(const SensorPreset& preset);
   // core::Error naming the parameter when a value is out of range.
   void Validate() const;
+
+  // The preset keys of a `structured_light` sensor (parameter_schema.h), in preset order.
+  template <typename Schema>
+  static void Describe(Schema* s);
 };
+
+template <typename Schema>
+void StructuredLightParameters::Describe(Schema* s) {
+  using core::Range;
+  using P = StructuredLightParameters;
+  s->Visit(
+      camera_keys::WidthPx().Default(640).Source("IR depth image (Khoshelham & Elberink 2012)"));
+  s->Visit(camera_keys::HeightPx().Default(480).Source("Khoshelham & Elberink 2012"));
+  s->Visit(camera_keys::HfovDeg().Default(57.7732).Source(
+      "from f = 580 px (Khoshelham & Elberink 2012): 2 atan(320 / 580)"));
+  s->Visit(camera_keys::VfovDeg().Default(44.9589).Source(
+      "from f = 580 px (Khoshelham & Elberink 2012): 2 atan(240 / 580)"));
+  s->Visit(camera_keys::Distortion().Default({0, 0, 0, 0, 0}).Source("ideal lens"));
+  s->Visit(camera_keys::RateHz().Default(30).Source("Microsoft"));
+  s->Visit(camera_keys::TimeOffsetS().Default(0));
+  s->Visit(camera_keys::MaxRangeM().Default(10).Source(
+               "choice: no valid depth beyond the valid range anyway"),
+           &P::max_range_m);
+  s->Visit(NumberParam("baseline_m")
+               .Unit("m")
+               .Default(0.075)
+               .Within(Range::Positive())
+               .Meaning("b: projector to IR camera baseline")
+               .Source("Khoshelham & Elberink 2012"),
+           &P::baseline_m);
+  s->Visit(NumberParam("disparity_step_px")
+               .Unit("px")
+               .Default(0.125)
+               .Within(Range::Positive())
+               .Meaning("disparity quantisation (1/8 px)")
+               .Source("Khoshelham & Elberink 2012"),
+           &P::disparity_step_px);
+  s->Visit(NumberParam("valid_range_m", 2)
+               .Unit("m")
+               .Default({0.8, 4.0})
+               .Within(Range::Positive())
+               .Increasing()
+               .Meaning("nearest and farthest valid depth (the disparity search range)")
+               .Source("default mode; near mode ~0.5 m, extended range ~6 m (OpenNI)"),
+           &P::valid_range_m);
+  s->Visit(NumberParam("axial_noise_coeffs", 3)
+               .Unit("m, 1/m, m")
+               .Default({0.0012, 0.0019, 0.4})
+               .Require([](const std::vector<double>& v) { return v[0] >= 0 && v[1] >= 0; },
+                        "[a, c1, z0] with a, c1 >= 0")
+               .Meaning("[a, c1, z0] of sigma_z = a + c1 (z - z0)^2 + angle term")
+               .Source("Nguyen, Izadi & Lovell 2012"),
+           &P::axial_noise_coeffs);
+  s->Visit(NumberParam("axial_noise_angle_coeff")
+               .Unit("m^1.5")
+               .Default(0.0001)
+               .Within(Range::NonNegative())
+               .Meaning("c2 of sigma_z's angle term (c2 / sqrt z) theta^2 / (pi/2 - theta)^2")
+               .Source("Nguyen 2012, fit for 10-60 deg"),
+           &P::axial_noise_angle_coeff);
+  s->Visit(NumberParam("lateral_noise_coeffs_px", 2)
+               .Unit("px")
+               .Default({0.8, 0.035})
+               .Within(Range::NonNegative())
+               .Meaning("[l0, l1] of sigma_L = l0 + l1 theta / (pi/2 - theta)")
+               .Source("Nguyen 2012"),
+           &P::lateral_noise_coeffs_px);
+  s->Visit(NumberParam("max_incidence_deg")
+               .Unit("deg")
+               .Default(80)
+               .Within(Range::Open(0, 90))
+               .Meaning("incidence at the camera or the projector beyond which a pixel is invalid")
+               .Source("estimate: Nguyen 2012 measured to ~80 deg"),
+           &P::max_incidence_deg);
+  s->Visit(NumberParam("projector_wavelength_nm")
+               .Unit("nm")
+               .Default(830)
+               .Within(Range::Positive())
+               .Meaning("pattern wavelength (informational; media use the 850 nm coefficients)"),
+           &P::projector_wavelength_nm);
+  s->Visit(NumberParam("contrast_threshold")
+               .Default(0.1)
+               .Within(Range::Closed(0, 1))
+               .Meaning("pattern contrast C = S / (S + B) below which a pixel drops out")
+               .Source("estimate"),
+           &P::contrast_threshold);
+  s->Visit(NumberParam("overlap_distance_m")
+               .Unit("m")
+               .Default(0.1)
+               .Within(Range::Positive())
+               .Meaning("r0 of the projector-camera overlap xi(s) in the medium backscatter B")
+               .Source("estimate, of the order of the baseline"),
+           &P::overlap_distance_m);
+}
 
 // Which frame to render and the key of its random numbers.
 struct StructuredLightExposure {

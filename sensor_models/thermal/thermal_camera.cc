@@ -318,69 +318,15 @@ void FitF(core::ImageF* image, int w, int h) {
 
 }  // namespace
 
+ThermalParameters::ThermalParameters() { LoadParameters(DefaultSensorPreset("thermal"), this); }
+
 ThermalParameters ThermalParameters::FromPreset(const SensorPreset& preset) {
-  if (preset.type != "thermal") {
-    throw core::Error("sensor model '" + preset.model + "' is " + preset.type + ", not thermal");
-  }
-  ThermalParameters p;
-  p.intrinsics = preset.intrinsics;
-  p.max_range_m = preset.max_range_m;
-  const std::vector<double>& band = preset.Numbers("band_um");
-  p.band_um = {band[0], band[1]};
-  p.netd_k = preset.Number("netd_k");
-  p.accuracy_k = preset.Number("accuracy_k");
-  p.focal_length_mm = preset.Number("focal_length_mm");
-  p.f_number = preset.Number("f_number");
-  p.pixel_pitch_um = preset.Number("pixel_pitch_um");
-  p.psf_sigma_px = preset.Number("psf_sigma_px");
-  p.vignetting = preset.Number("vignetting");
-  p.fpn_sigma_k = preset.Number("fpn_sigma_k");
-  p.fpn_row_col_sigma_k = preset.Number("fpn_row_col_sigma_k");
-  p.fpn_gain_sigma = preset.Number("fpn_gain_sigma");
-  p.time_constant_s = preset.Number("time_constant_s");
-  p.adc_bits = static_cast<int>(preset.Number("adc_bits"));
-  const std::vector<double>& range = preset.Numbers("range_k");
-  p.range_k = {range[0], range[1]};
-  p.output_mode = preset.Text("output_mode") == "relative" ? core::ThermalMode::kRelative
-                                                           : core::ThermalMode::kRadiometric;
-  p.drift_k = preset.Number("drift_k");
-  p.drift_period_s = preset.Number("drift_period_s");
-  p.agc_time_constant_s = preset.Number("agc_time_constant_s");
-  p.samples_per_pixel = static_cast<int>(preset.Number("samples_per_pixel"));
-  p.sampling = preset.Text("sampling") == "brute_force" ? ThermalSampling::kBruteForce
-                                                        : ThermalSampling::kAdaptive;
-  try {
-    p.Validate();
-  } catch (const core::Error& e) {
-    throw core::Error("sensor model '" + preset.model + "': " + e.message());
-  }
-  return p;
+  return ParametersFromPreset<ThermalParameters>(preset, "thermal");
 }
 
 void ThermalParameters::Validate() const {
-  auto require = [](bool ok, const char* key, const std::string& what) {
-    if (!ok) throw core::Error(std::string(key) + " must be " + what);
-  };
-  require(intrinsics.width > 0 && intrinsics.height > 0, "width_px/height_px", "> 0");
-  require(max_range_m > 0, "max_range_m", "> 0");
-  require(band_um[0] > 0 && band_um[1] > band_um[0], "band_um", "two increasing wavelengths > 0");
+  CheckParameters(*this);
   spectral_response.Validate();
-  require(netd_k >= 0 && accuracy_k >= 0, "netd_k/accuracy_k", ">= 0");
-  require(focal_length_mm > 0 && f_number > 0 && pixel_pitch_um > 0,
-          "focal_length_mm/f_number/pixel_pitch_um", "> 0");
-  require(psf_sigma_px >= 0 && psf_sigma_px <= 20, "psf_sigma_px", "in [0, 20]");
-  require(vignetting >= 0 && vignetting < 1, "vignetting", "in [0, 1)");
-  require(
-      fpn_sigma_k >= 0 && fpn_row_col_sigma_k >= 0 && fpn_gain_sigma >= 0 && fpn_gain_sigma < 0.5,
-      "fpn_sigma_k/fpn_row_col_sigma_k/fpn_gain_sigma", ">= 0 (gain < 0.5)");
-  require(time_constant_s >= 0, "time_constant_s", ">= 0");
-  require(adc_bits >= 8 && adc_bits <= 16, "adc_bits", "in [8, 16] (16-bit counts images)");
-  require(range_k[0] > 0 && range_k[1] > range_k[0], "range_k", "two increasing temperatures > 0");
-  require(drift_k >= 0 && drift_period_s > 0, "drift_k/drift_period_s", ">= 0 / > 0");
-  require(agc_time_constant_s >= 0, "agc_time_constant_s", ">= 0");
-  const int n = static_cast<int>(std::lround(std::sqrt(samples_per_pixel)));
-  require(samples_per_pixel >= 1 && samples_per_pixel <= 256 && n * n == samples_per_pixel,
-          "samples_per_pixel", "a square number in [1, 256] (n x n strata)");
 }
 
 std::vector<double> GaussianKernel(double sigma_px) {

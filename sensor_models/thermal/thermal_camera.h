@@ -15,33 +15,9 @@
 // vignetting, temporal (NETD) and fixed-pattern noise, 14-bit ADC, then either the radiometric
 // calibration (apparent temperature) or automatic gain/offset (relative counts).
 //
-//   parameter             units  default (A300)   meaning / source
-//   band_um               um     7.5 13           spectral band (datasheet)
-//   netd_k                K      0.05             temporal noise, 1 sigma, at 30 C (datasheet)
-//   accuracy_k            K      2                datasheet accuracy (informational only)
-//   focal_length_mm       mm     18               (datasheet)
-//   f_number              -      1.3              (datasheet); diffraction sigma 0.42 lambda N
-//   pixel_pitch_um        um     25               (datasheet)
-//   psf_sigma_px          px     0.7              extra Gaussian blur (defocus, aberrations),
-//                                                 added in quadrature to diffraction (estimate)
-//   vignetting            -      0.1              signal loss in the image corners, model
-//                                                 V = 1 - v (rho / rho_corner)^2 (estimate)
-//   fpn_sigma_k           K      0.02             per-pixel offset residual after NUC (estimate)
-//   fpn_row_col_sigma_k   K      0.01             row and column offset residuals (estimate)
-//   fpn_gain_sigma        -      0.005            per-pixel relative gain residual (estimate)
-//   time_constant_s       s      0.012            bolometer thermal time constant (estimate);
-//                                                 0 = no lag
-//   adc_bits              bit    14               (datasheet)
-//   range_k               K      253.15 393.15    calibrated range -20..120 C (datasheet; the
-//                                                 0..350 C range is an override)
-//   output_mode           -      radiometric      radiometric | relative
-//   drift_k               K      0.5              relative mode: amplitude of the slow offset
-//                                                 drift (no shutter correction; estimate)
-//   drift_period_s        s      600              relative mode: period of that drift (estimate)
-//   agc_time_constant_s   s      1.0              relative mode: AGC smoothing (estimate)
-//   samples_per_pixel     -      16               footprint rays of a supersampled pixel (n x n)
-//   sampling              -      adaptive         adaptive | brute_force
-//   max_range_m           m      500              rays end there (camera key)
+// Parameters: ThermalParameters::Describe below, one list of every preset key with its unit,
+// default (the FLIR A300), allowed values, meaning and source; docs/thermal.md's table is
+// generated from it.
 //
 // Rendering is deterministic: jitter and noise come from core::UniformAt keyed by
 // (seed, stream, frame, sensor, pixel, sample, dimension); the fixed pattern by (seed, sensor,
@@ -70,38 +46,205 @@ namespace tofir::sensors {
 enum class ThermalSampling { kAdaptive, kBruteForce };
 
 struct ThermalParameters {
-  core::CameraIntrinsics intrinsics = core::CameraIntrinsics::FromFov(320, 240, 25.0, 18.8);
-  double max_range_m = 500;
-  std::array<double, 2> band_um{7.5, 13.0};
-  SpectralResponse spectral_response;  // empty = flat over the band
-  double netd_k = 0.05;
-  double accuracy_k = 2.0;
-  double focal_length_mm = 18;
-  double f_number = 1.3;
-  double pixel_pitch_um = 25;
-  double psf_sigma_px = 0.7;
-  double vignetting = 0.1;
-  double fpn_sigma_k = 0.02;
-  double fpn_row_col_sigma_k = 0.01;
-  double fpn_gain_sigma = 0.005;
-  double time_constant_s = 0.012;
-  int adc_bits = 14;
-  std::array<double, 2> range_k{253.15, 393.15};
-  core::ThermalMode output_mode = core::ThermalMode::kRadiometric;
-  double drift_k = 0.5;
-  double drift_period_s = 600;
-  double agc_time_constant_s = 1.0;
-  int samples_per_pixel = 16;
-  ThermalSampling sampling = ThermalSampling::kAdaptive;
+  // Defaults, ranges and sources of the preset keys: Describe() below.
+  core::CameraIntrinsics intrinsics;  // derived from the camera keys (SensorPreset)
+  double max_range_m;
+  std::array<double, 2> band_um;
+  SpectralResponse spectral_response;  // not a preset key; empty = flat over the band
+  double netd_k;
+  double accuracy_k;
+  double focal_length_mm;
+  double f_number;
+  double pixel_pitch_um;
+  double psf_sigma_px;
+  double vignetting;
+  double fpn_sigma_k;
+  double fpn_row_col_sigma_k;
+  double fpn_gain_sigma;
+  double time_constant_s;
+  int adc_bits;
+  std::array<double, 2> range_k;
+  core::ThermalMode output_mode;
+  double drift_k;
+  double drift_period_s;
+  double agc_time_constant_s;
+  int samples_per_pixel;
+  ThermalSampling sampling;
   // Temporal noise, fixed-pattern noise and drift; off gives the ideal detector (the ADC still
   // quantises: counts are integers).
   bool noise = true;
 
-  // From a `thermal` preset (after scenario overrides); core::Error if the preset is not thermal.
+  // The defaults of Describe (the FLIR A300).
+  ThermalParameters();
+  // From a `thermal` preset (after scenario overrides); core::Error if the preset is not
+  // thermal, or at the value's file:line:col when a value is out of range.
   static ThermalParameters FromPreset(const SensorPreset& preset);
   // core::Error naming the parameter when a value is out of range.
   void Validate() const;
+
+  // The preset keys of a `thermal` sensor (parameter_schema.h), in preset order.
+  template <typename Schema>
+  static void Describe(Schema* s);
 };
+
+template <typename Schema>
+void ThermalParameters::Describe(Schema* s) {
+  using core::Range;
+  using P = ThermalParameters;
+  s->Visit(camera_keys::WidthPx().Default(320).Source("datasheet"));
+  s->Visit(camera_keys::HeightPx().Default(240).Source("datasheet"));
+  s->Visit(camera_keys::HfovDeg().Default(25.0).Source(
+      "datasheet, 25 deg lens (f = 18 mm; fx = 160 / tan(12.5 deg) = 721.7 px)"));
+  s->Visit(camera_keys::VfovDeg().Default(18.8).Source("datasheet"));
+  s->Visit(camera_keys::Distortion().Default({0, 0, 0, 0, 0}).Source("ideal lens"));
+  s->Visit(
+      camera_keys::RateHz().Default(30).Source("datasheet: 30 Hz version (a 9 Hz version exists)"));
+  s->Visit(camera_keys::TimeOffsetS().Default(0));
+  s->Visit(camera_keys::MaxRangeM().Default(500).Source("choice: LWIR sees the whole drift"),
+           &P::max_range_m);
+  s->Visit(NumberParam("band_um", 2)
+               .Unit("um")
+               .Default({7.5, 13.0})
+               .Within(Range::Positive())
+               .Increasing()
+               .Meaning("spectral band, lower and upper wavelength")
+               .Source("datasheet spectral range"),
+           &P::band_um);
+  s->Visit(NumberParam("netd_k")
+               .Unit("K")
+               .Default(0.05)
+               .Within(Range::NonNegative())
+               .Meaning("noise-equivalent temperature difference: temporal noise, 1 sigma, at 30 C")
+               .Source("datasheet: < 50 mK at 30 C"),
+           &P::netd_k);
+  s->Visit(NumberParam("accuracy_k")
+               .Unit("K")
+               .Default(2.0)
+               .Within(Range::NonNegative())
+               .Meaning("absolute accuracy (informational: no systematic calibration error is "
+                        "simulated)")
+               .Source("datasheet: +-2 C or +-2 % of reading"),
+           &P::accuracy_k);
+  s->Visit(NumberParam("focal_length_mm")
+               .Unit("mm")
+               .Default(18)
+               .Within(Range::Positive())
+               .Meaning("lens focal length")
+               .Source("datasheet"),
+           &P::focal_length_mm);
+  s->Visit(NumberParam("f_number")
+               .Default(1.3)
+               .Within(Range::Positive())
+               .Meaning("lens f-number; diffraction sigma 0.42 lambda N")
+               .Source("datasheet"),
+           &P::f_number);
+  s->Visit(NumberParam("pixel_pitch_um")
+               .Unit("um")
+               .Default(25)
+               .Within(Range::Positive())
+               .Meaning("detector pitch")
+               .Source("datasheet"),
+           &P::pixel_pitch_um);
+  s->Visit(NumberParam("psf_sigma_px")
+               .Unit("px")
+               .Default(0.7)
+               .Within(Range::Closed(0, 20))
+               .Meaning("Gaussian blur beyond diffraction (defocus, aberrations), 1 sigma; adds in "
+                        "quadrature to 0.42 lambda N / pitch (0.224 px at 10.25 um)")
+               .Source("estimate"),
+           &P::psf_sigma_px);
+  s->Visit(NumberParam("vignetting")
+               .Default(0.1)
+               .Within(Range{0, 1, false, true})
+               .Meaning("relative signal loss in the corners, V = 1 - v (rho / rho_corner)^2")
+               .Source("estimate"),
+           &P::vignetting);
+  s->Visit(NumberParam("fpn_sigma_k")
+               .Unit("K")
+               .Default(0.02)
+               .Within(Range::NonNegative())
+               .Meaning("per-pixel offset fixed-pattern noise after non-uniformity correction "
+                        "(NUC), 1 sigma")
+               .Source("estimate"),
+           &P::fpn_sigma_k);
+  s->Visit(NumberParam("fpn_row_col_sigma_k")
+               .Unit("K")
+               .Default(0.01)
+               .Within(Range::NonNegative())
+               .Meaning("row and column offset fixed-pattern noise, 1 sigma each")
+               .Source("estimate"),
+           &P::fpn_row_col_sigma_k);
+  s->Visit(NumberParam("fpn_gain_sigma")
+               .Default(0.005)
+               .Within(Range{0, 0.5, false, true})
+               .Meaning("per-pixel relative gain residual about the 30 C NUC point, 1 sigma")
+               .Source("estimate"),
+           &P::fpn_gain_sigma);
+  s->Visit(NumberParam("time_constant_s")
+               .Unit("s")
+               .Default(0.012)
+               .Within(Range::NonNegative())
+               .Meaning("microbolometer thermal time constant; 0 = no lag")
+               .Source("estimate: typical microbolometer"),
+           &P::time_constant_s);
+  s->Visit(IntegerParam("adc_bits")
+               .Unit("bit")
+               .Default(14)
+               .Within(Range::Closed(8, 16))
+               .Meaning("ADC resolution (the counts images are 16-bit)")
+               .Source("datasheet: 14-bit dynamic range"),
+           &P::adc_bits);
+  s->Visit(TextParam("output_mode")
+               .Default("radiometric")
+               .Meaning("apparent temperature, or automatic gain/offset without absolute scale "
+                        "(relative mimics the Stanford camera)"),
+           &P::output_mode,
+           TextChoices<core::ThermalMode>{{"radiometric", core::ThermalMode::kRadiometric},
+                                          {"relative", core::ThermalMode::kRelative}});
+  s->Visit(NumberParam("range_k", 2)
+               .Unit("K")
+               .Default({253.15, 393.15})
+               .Within(Range::Positive())
+               .Increasing()
+               .Meaning("calibrated temperature range mapped onto the counts (lower, upper)")
+               .Source("datasheet: -20 to +120 C (0 to +350 C is the other range)"),
+           &P::range_k);
+  s->Visit(NumberParam("drift_k")
+               .Unit("K")
+               .Default(0.5)
+               .Within(Range::NonNegative())
+               .Meaning("relative mode: amplitude of the slow offset drift")
+               .Source("estimate: no shutter correction"),
+           &P::drift_k);
+  s->Visit(NumberParam("drift_period_s")
+               .Unit("s")
+               .Default(600)
+               .Within(Range::Positive())
+               .Meaning("relative mode: period of the drift")
+               .Source("estimate"),
+           &P::drift_period_s);
+  s->Visit(NumberParam("agc_time_constant_s")
+               .Unit("s")
+               .Default(1.0)
+               .Within(Range::NonNegative())
+               .Meaning("relative mode: smoothing of the automatic gain/offset")
+               .Source("estimate"),
+           &P::agc_time_constant_s);
+  s->Visit(IntegerParam("samples_per_pixel")
+               .Default(16)
+               .Within(Range::Closed(1, 256))
+               .SquareNumber()
+               .Meaning("footprint rays of a supersampled (edge) pixel")
+               .Source("choice"),
+           &P::samples_per_pixel);
+  s->Visit(TextParam("sampling")
+               .Default("adaptive")
+               .Meaning("adaptive: extra rays only where material, instance, depth or radiance "
+                        "changes (docs/thermal.md)"),
+           &P::sampling,
+           TextChoices<ThermalSampling>{{"adaptive", ThermalSampling::kAdaptive},
+                                        {"brute_force", ThermalSampling::kBruteForce}});
+}
 
 // Which frame to render and the key of its random numbers.
 struct ThermalExposure {

@@ -67,69 +67,13 @@ void Fit(core::ImageF* image, int w, int h, int c = 1) {
 
 }  // namespace
 
+ToFParameters::ToFParameters() { LoadParameters(DefaultSensorPreset("tof"), this); }
+
 ToFParameters ToFParameters::FromPreset(const SensorPreset& preset) {
-  if (preset.type != "tof") {
-    throw core::Error("sensor model '" + preset.model + "' is " + preset.type + ", not tof");
-  }
-  ToFParameters p;
-  p.intrinsics = preset.intrinsics;
-  p.max_range_m = preset.max_range_m;
-  p.modulation_mhz = preset.Number("modulation_mhz");
-  p.integration_time_s = preset.Number("integration_time_s");
-  p.readout_time_s = preset.Number("readout_time_s");
-  p.focal_length_mm = preset.Number("focal_length_mm");
-  p.pixel_pitch_um = preset.Number("pixel_pitch_um");
-  p.f_number = preset.Number("f_number");
-  p.quantum_efficiency = preset.Number("quantum_efficiency");
-  p.demodulation_contrast = preset.Number("demodulation_contrast");
-  p.led_wavelength_nm = preset.Number("led_wavelength_nm");
-  p.led_power_w = preset.Number("led_power_w");
-  p.led_half_angle_deg = preset.Number("led_half_angle_deg");
-  p.led_overlap_distance_m = preset.Number("led_overlap_distance_m");
-  p.ambient_irradiance_w_m2 = preset.Number("ambient_irradiance_w_m2");
-  p.full_well_e = preset.Number("full_well_e");
-  p.read_noise_e = preset.Number("read_noise_e");
-  p.adc_bits = static_cast<int>(preset.Number("adc_bits"));
-  p.min_snr = preset.Number("min_snr");
-  p.samples_per_pixel = static_cast<int>(preset.Number("samples_per_pixel"));
-  p.sampling =
-      preset.Text("sampling") == "brute_force" ? ToFSampling::kBruteForce : ToFSampling::kAdaptive;
-  p.multipath = preset.Text("multipath") == "one_bounce";
-  p.multipath_samples = static_cast<int>(preset.Number("multipath_samples"));
-  try {
-    p.Validate();
-  } catch (const core::Error& e) {
-    throw core::Error("sensor model '" + preset.model + "': " + e.message());
-  }
-  return p;
+  return ParametersFromPreset<ToFParameters>(preset, "tof");
 }
 
-void ToFParameters::Validate() const {
-  auto require = [](bool ok, const char* key, const std::string& what) {
-    if (!ok) throw core::Error(std::string(key) + " must be " + what);
-  };
-  require(intrinsics.width > 0 && intrinsics.height > 0, "width_px/height_px", "> 0");
-  require(max_range_m > 0, "max_range_m", "> 0");
-  require(modulation_mhz > 0, "modulation_mhz", "> 0");
-  require(integration_time_s > 0, "integration_time_s", "> 0");
-  require(readout_time_s >= 0, "readout_time_s", ">= 0");
-  require(focal_length_mm > 0 && pixel_pitch_um > 0 && f_number > 0,
-          "focal_length_mm/pixel_pitch_um/f_number", "> 0");
-  require(quantum_efficiency > 0 && quantum_efficiency <= 1, "quantum_efficiency", "in (0, 1]");
-  require(demodulation_contrast > 0 && demodulation_contrast <= 1, "demodulation_contrast",
-          "in (0, 1]");
-  require(led_power_w > 0 && led_wavelength_nm > 0, "led_power_w/led_wavelength_nm", "> 0");
-  require(led_half_angle_deg > 0 && led_half_angle_deg < 90, "led_half_angle_deg", "in (0, 90)");
-  require(led_overlap_distance_m > 0, "led_overlap_distance_m", "> 0");
-  require(ambient_irradiance_w_m2 >= 0, "ambient_irradiance_w_m2", ">= 0");
-  require(full_well_e > 0 && read_noise_e >= 0, "full_well_e/read_noise_e", "positive");
-  require(adc_bits >= 1 && adc_bits <= 32, "adc_bits", "in [1, 32]");
-  require(min_snr >= 0, "min_snr", ">= 0");
-  const int n = static_cast<int>(std::lround(std::sqrt(samples_per_pixel)));
-  require(samples_per_pixel >= 1 && samples_per_pixel <= 256 && n * n == samples_per_pixel,
-          "samples_per_pixel", "a square number in [1, 256] (n x n strata)");
-  require(multipath_samples >= 1 && multipath_samples <= 1024, "multipath_samples", "in [1, 1024]");
-}
+void ToFParameters::Validate() const { CheckParameters(*this); }
 
 ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
     : params_(params), medium_(std::move(medium)) {

@@ -6,30 +6,8 @@
 // bucket's times (motion artefacts) and Embree motion blur inside it, then photo-electron noise,
 // saturation, ADC and demodulation into distance, depth, amplitude, offset and confidence.
 //
-//   parameter                 units    default (SR4000)  meaning / source
-//   modulation_mhz            MHz      30        f; unambiguous range c/(2f) (datasheet)
-//   integration_time_s        s        0.003     per bucket (estimate; camera allows 0.3-25.8 ms)
-//   readout_time_s            s        0.001     after each bucket (estimate)
-//   focal_length_mm           mm       10        lens (datasheet)
-//   pixel_pitch_um            um       40        pixel pitch (datasheet)
-//   f_number                  -        1.4       lens aperture (estimate)
-//   quantum_efficiency        -        0.25      QE x fill factor at 850 nm (estimate)
-//   demodulation_contrast     -        0.5       c_d: bucket modulation depth (Lange 2000: 0.4-0.6)
-//   led_wavelength_nm         nm       850       (datasheet)
-//   led_power_w               W        1.0       optical power of the LED array (estimate)
-//   led_half_angle_deg        deg      30        half-intensity half angle of I = I0 cos^m
-//   led_overlap_distance_m    m        0.1       r0 of the near-field overlap xi (estimate)
-//   ambient_irradiance_w_m2   W/m^2    0.005     in-band ambient irradiance on surfaces (lamps)
-//   full_well_e               e-       100000    saturation per bucket (estimate)
-//   read_noise_e              e-       50        RMS per bucket (estimate)
-//   adc_bits                  bit      14        ADC resolution (estimate)
-//   min_snr                   -        3         valid when 1/sigma_phi = sqrt2 A/sqrt(B+s_r^2) >=
-//   it samples_per_pixel         -        16        footprint rays per pixel per bucket (square)
-//   sampling                  -        adaptive  adaptive | brute_force (docs/tof.md)
-//   multipath                 -        off       off | one_bounce (diffuse surface bounce)
-//   multipath_samples         -        16        bounce rays per pixel when on
-//   max_range_m               m        20        rays end there, or nearer in dense mist or dust
-//                                                (MaxRangeAmplitudeBound_e, RayRange_m)
+// Parameters: ToFParameters::Describe below, one list of every preset key with its unit, default
+// (the SR4000), allowed values, meaning and source; docs/tof.md's table is generated from it.
 //
 // Rendering is deterministic: all noise and jitter come from core::UniformAt keyed by
 // (seed, stream, frame, sensor, pixel, sample, dimension), and pixels are independent, so
@@ -57,37 +35,218 @@ namespace tofir::sensors {
 enum class ToFSampling { kAdaptive, kBruteForce };
 
 struct ToFParameters {
-  core::CameraIntrinsics intrinsics = core::CameraIntrinsics::FromFov(176, 144, 43.6, 34.6);
-  double max_range_m = 20;
-  double modulation_mhz = 30;
-  double integration_time_s = 0.003;
-  double readout_time_s = 0.001;
-  double focal_length_mm = 10;
-  double pixel_pitch_um = 40;
-  double f_number = 1.4;
-  double quantum_efficiency = 0.25;
-  double demodulation_contrast = 0.5;
-  double led_wavelength_nm = 850;
-  double led_power_w = 1.0;
-  double led_half_angle_deg = 30;
-  double led_overlap_distance_m = 0.1;
-  double ambient_irradiance_w_m2 = 0.005;
-  double full_well_e = 100000;
-  double read_noise_e = 50;
-  int adc_bits = 14;
-  double min_snr = 3;
-  int samples_per_pixel = 16;
-  ToFSampling sampling = ToFSampling::kAdaptive;
-  bool multipath = false;
-  int multipath_samples = 16;
+  // Defaults, ranges and sources of the preset keys: Describe() below.
+  core::CameraIntrinsics intrinsics;  // derived from the camera keys (SensorPreset)
+  double max_range_m;
+  double modulation_mhz;
+  double integration_time_s;
+  double readout_time_s;
+  double focal_length_mm;
+  double pixel_pitch_um;
+  double f_number;
+  double quantum_efficiency;
+  double demodulation_contrast;
+  double led_wavelength_nm;
+  double led_power_w;
+  double led_half_angle_deg;
+  double led_overlap_distance_m;
+  double ambient_irradiance_w_m2;
+  double full_well_e;
+  double read_noise_e;
+  int adc_bits;
+  double min_snr;
+  int samples_per_pixel;
+  ToFSampling sampling;
+  bool multipath;
+  int multipath_samples;
   // Shot noise, read noise and ADC quantisation; off gives the ideal electrons (saturation stays).
   bool noise = true;
 
-  // From a `tof` preset (after scenario overrides); core::Error if the preset is not tof.
+  // The defaults of Describe (the SR4000).
+  ToFParameters();
+  // From a `tof` preset (after scenario overrides); core::Error if the preset is not tof, or at
+  // the value's file:line:col when a value is out of range.
   static ToFParameters FromPreset(const SensorPreset& preset);
   // core::Error naming the parameter when a value is out of range.
   void Validate() const;
+
+  // The preset keys of a `tof` sensor (parameter_schema.h), in preset order.
+  template <typename Schema>
+  static void Describe(Schema* s);
 };
+
+template <typename Schema>
+void ToFParameters::Describe(Schema* s) {
+  using core::Range;
+  using P = ToFParameters;
+  s->Visit(camera_keys::WidthPx().Default(176).Source("datasheet"));
+  s->Visit(camera_keys::HeightPx().Default(144).Source("datasheet"));
+  s->Visit(camera_keys::HfovDeg().Default(43.6).Source("datasheet, standard lens (f = 10 mm)"));
+  s->Visit(camera_keys::VfovDeg().Default(34.6).Source("datasheet, standard lens (f = 10 mm)"));
+  s->Visit(camera_keys::Distortion().Default({0, 0, 0, 0, 0}).Source("ideal lens"));
+  s->Visit(camera_keys::RateHz().Default(30).Source("the camera runs up to 54 frames/s"));
+  s->Visit(camera_keys::TimeOffsetS().Default(0));
+  s->Visit(camera_keys::MaxRangeM().Default(20).Source(
+               "choice: traced beyond the 4.997 m unambiguous range (far returns wrap)"),
+           &P::max_range_m);
+  s->Visit(NumberParam("modulation_mhz")
+               .Unit("MHz")
+               .Default(30)
+               .Within(Range{0, 1000, true, false})
+               .Meaning("modulation frequency f; unambiguous range c / (2 f) (4.997 m at 30 MHz)")
+               .Source("datasheet (29/30/31 MHz; 14.5/15/15.5 MHz)"),
+           &P::modulation_mhz);
+  s->Visit(NumberParam("modulation_choices_mhz", 0)
+               .Unit("MHz")
+               .Default({29, 30, 31})
+               .Within(Range{0, 1000, true, false})
+               .Meaning("frequencies the camera can be set to (informational)")
+               .Source("datasheet: selectable to run several cameras together"));
+  s->Visit(NumberParam("integration_time_s")
+               .Unit("s")
+               .Default(0.003)
+               .Within(Range{0, 1, true, false})
+               .Meaning("integration time of each of the four buckets")
+               .Source("estimate of the default; the camera allows 0.3-25.8 ms"),
+           &P::integration_time_s);
+  s->Visit(NumberParam("readout_time_s")
+               .Unit("s")
+               .Default(0.001)
+               .Within(Range::Closed(0, 1))
+               .Meaning("readout time after each bucket")
+               .Source("estimate"),
+           &P::readout_time_s);
+  s->Visit(NumberParam("focal_length_mm")
+               .Unit("mm")
+               .Default(10)
+               .Within(Range::Positive())
+               .Meaning("lens focal length")
+               .Source("datasheet"),
+           &P::focal_length_mm);
+  s->Visit(NumberParam("pixel_pitch_um")
+               .Unit("um")
+               .Default(40)
+               .Within(Range::Positive())
+               .Meaning("pixel pitch")
+               .Source("datasheet"),
+           &P::pixel_pitch_um);
+  s->Visit(NumberParam("led_wavelength_nm")
+               .Unit("nm")
+               .Default(850)
+               .Within(Range::Positive())
+               .Meaning("illumination wavelength")
+               .Source("datasheet"),
+           &P::led_wavelength_nm);
+  s->Visit(NumberParam("led_power_w")
+               .Unit("W")
+               .Default(1.0)
+               .Within(Range::Positive())
+               .Meaning("optical power of the LED array")
+               .Source("estimate"),
+           &P::led_power_w);
+  s->Visit(NumberParam("led_half_angle_deg")
+               .Unit("deg")
+               .Default(30)
+               .Within(Range::Open(0, 90))
+               .Meaning("half-intensity half angle of the illumination, I = I0 cos^m")
+               .Source("estimate: the cone covers the 54 deg diagonal"),
+           &P::led_half_angle_deg);
+  s->Visit(NumberParam("full_well_e")
+               .Unit("e-")
+               .Default(100000)
+               .Within(Range::Positive())
+               .Meaning("electrons per bucket at saturation")
+               .Source("estimate"),
+           &P::full_well_e);
+  s->Visit(NumberParam("read_noise_e")
+               .Unit("e-")
+               .Default(50)
+               .Within(Range::NonNegative())
+               .Meaning("read noise per bucket, RMS")
+               .Source("estimate"),
+           &P::read_noise_e);
+  s->Visit(IntegerParam("adc_bits")
+               .Unit("bit")
+               .Default(14)
+               .Within(Range::Closed(1, 32))
+               .Meaning("ADC resolution")
+               .Source("estimate"),
+           &P::adc_bits);
+  s->Visit(NumberParam("accuracy_m")
+               .Unit("m")
+               .Default(0.010)
+               .Within(Range::NonNegative())
+               .Meaning("absolute accuracy (informational)")
+               .Source("datasheet: +-10 mm"));
+  s->Visit(NumberParam("noise_sigma_m")
+               .Unit("m")
+               .Default(0.004)
+               .Within(Range::NonNegative())
+               .Meaning("repeatability, 1 sigma (informational)")
+               .Source("datasheet: 4 mm at 2 m, 99 % reflectance"));
+  s->Visit(NumberParam("f_number")
+               .Default(1.4)
+               .Within(Range::Positive())
+               .Meaning("lens aperture (f-number)")
+               .Source("estimate; not published"),
+           &P::f_number);
+  s->Visit(NumberParam("quantum_efficiency")
+               .Default(0.25)
+               .Within(Range{0, 1, true, false})
+               .Meaning("quantum efficiency x fill factor at the LED wavelength")
+               .Source("estimate for CCD/CMOS lock-in pixels"),
+           &P::quantum_efficiency);
+  s->Visit(NumberParam("demodulation_contrast")
+               .Default(0.5)
+               .Within(Range{0, 1, true, false})
+               .Meaning("c_d: modulation depth of the correlation buckets")
+               .Source("estimate; Lange 2000: 0.4-0.6 at 20 MHz"),
+           &P::demodulation_contrast);
+  s->Visit(
+      NumberParam("led_overlap_distance_m")
+          .Unit("m")
+          .Default(0.1)
+          .Within(Range::Positive())
+          .Meaning("r0 of the near-field overlap of LED cone and view, xi = (1 - exp(-r/r0))^2")
+          .Source("estimate: the LEDs ring the lens at ~3 cm"),
+      &P::led_overlap_distance_m);
+  s->Visit(NumberParam("ambient_irradiance_w_m2")
+               .Unit("W/m^2")
+               .Default(0.005)
+               .Within(Range::NonNegative())
+               .Meaning("in-band (850 nm filter) ambient irradiance on surfaces, besides the lamps")
+               .Source("estimate: dim mine"),
+           &P::ambient_irradiance_w_m2);
+  s->Visit(NumberParam("min_snr")
+               .Default(3)
+               .Within(Range::NonNegative())
+               .Meaning("phase SNR sqrt(2) A / sqrt(B + read^2) below which a pixel is invalid")
+               .Source("choice: sigma_phi < 0.33 rad"),
+           &P::min_snr);
+  s->Visit(IntegerParam("samples_per_pixel")
+               .Default(16)
+               .Within(Range::Closed(1, 256))
+               .SquareNumber()
+               .Meaning("footprint rays per pixel per bucket where a pixel is supersampled")
+               .Source("choice"),
+           &P::samples_per_pixel);
+  s->Visit(TextParam("sampling")
+               .Default("adaptive")
+               .Meaning("adaptive: extra rays only at edges and per bucket only where the scene "
+                        "moves (docs/tof.md)"),
+           &P::sampling,
+           TextChoices<ToFSampling>{{"adaptive", ToFSampling::kAdaptive},
+                                    {"brute_force", ToFSampling::kBruteForce}});
+  s->Visit(TextParam("multipath")
+               .Default("off")
+               .Meaning("one diffuse surface bounce (secondary rays), for studies"),
+           &P::multipath, TextChoices<bool>{{"off", false}, {"one_bounce", true}});
+  s->Visit(IntegerParam("multipath_samples")
+               .Default(16)
+               .Within(Range::Closed(1, 1024))
+               .Meaning("bounce rays per pixel when multipath is on"),
+           &P::multipath_samples);
+}
 
 // What one Render did.
 struct ToFRenderStats {
