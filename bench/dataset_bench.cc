@@ -281,8 +281,8 @@ void BM_ToFPointCloudPly(benchmark::State& state) {
   TOFIR_CHECK(index >= 0);
   const sensors::ToFCamera camera(sensors::ToFParameters::FromPreset(rig.presets()[index]),
                                   sensors::ParticipatingMedium());
-  sensors::ToFExposure exposure;
-  exposure.start_s = kPoseTime_s;
+  sensors::Exposure exposure;
+  exposure.time_s = kPoseTime_s;
   exposure.seed = f.session->scenario().seed;
   exposure.sensor_id = static_cast<uint64_t>(index);
   core::ToFFrame frame;

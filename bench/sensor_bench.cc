@@ -35,6 +35,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -87,6 +88,8 @@ struct Fixture {
   std::unique_ptr<sensors::ToFCamera> tof_mist, tof_cloud, tof_multipath;
   std::unique_ptr<sensors::ThermalCamera> thermal, thermal_clear;  // mist; clear air
   std::unique_ptr<sensors::StructuredLightCamera> kinect;
+  // Each camera's workspace, kept between frames as a pipeline keeps it.
+  std::map<const sensors::Sensor*, std::unique_ptr<sensors::SensorWorkspace>> workspaces;
 };
 
 sensors::ParticipatingMedium Mist(const core::Vec3* center) {
@@ -141,11 +144,18 @@ Fixture& GetFixture() {
   return *f;
 }
 
+// The workspace of a camera of the fixture, made on first use.
+sensors::SensorWorkspace* WorkspaceOf(const sensors::Sensor& camera) {
+  std::unique_ptr<sensors::SensorWorkspace>& w = GetFixture().workspaces[&camera];
+  if (w == nullptr) w = camera.MakeWorkspace();
+  return w.get();
+}
+
 sensors::ToFRenderStats RenderToF(const sensors::ToFCamera& cam, int64_t frame, core::ToFFrame* out,
                                   std::vector<scenes::Ray>* ray_log = nullptr) {
   Fixture& f = GetFixture();
-  sensors::ToFExposure exposure;
-  exposure.start_s = kPoseTime_s;
+  sensors::Exposure exposure;
+  exposure.time_s = kPoseTime_s;
   exposure.frame_index = frame;
   exposure.seed = f.scenario.seed;
   exposure.sensor_id = static_cast<uint64_t>(f.tof_index);
@@ -154,7 +164,7 @@ sensors::ToFRenderStats RenderToF(const sensors::ToFCamera& cam, int64_t frame, 
   cam.Render(
       f.world, f.scene.get(), *f.motion,
       [&](const scenes::WorldPose& pose) { return f.rig->X_WS(f.world, pose, f.tof_index); },
-      exposure, kThreads, out, &stats);
+      exposure, kThreads, out, &stats, WorkspaceOf(cam));
   return stats;
 }
 
@@ -162,7 +172,7 @@ sensors::ThermalRenderStats RenderThermal(const sensors::ThermalCamera& cam, int
                                           core::ThermalFrame* out,
                                           std::vector<scenes::Ray>* ray_log = nullptr) {
   Fixture& f = GetFixture();
-  sensors::ThermalExposure exposure;
+  sensors::Exposure exposure;
   exposure.time_s = kPoseTime_s;
   exposure.frame_index = frame;
   exposure.seed = f.scenario.seed;
@@ -172,14 +182,14 @@ sensors::ThermalRenderStats RenderThermal(const sensors::ThermalCamera& cam, int
   cam.Render(
       f.world, f.scene.get(), *f.motion,
       [&](const scenes::WorldPose& pose) { return f.rig->X_WS(f.world, pose, f.thermal_index); },
-      exposure, kThreads, out, nullptr, &stats);
+      exposure, kThreads, out, nullptr, &stats, WorkspaceOf(cam));
   return stats;
 }
 
 sensors::StructuredLightRenderStats RenderKinect(int64_t frame, core::StructuredLightFrame* out,
                                                  std::vector<scenes::Ray>* ray_log = nullptr) {
   Fixture& f = GetFixture();
-  sensors::StructuredLightExposure exposure;
+  sensors::Exposure exposure;
   exposure.time_s = kPoseTime_s;
   exposure.frame_index = frame;
   exposure.seed = f.scenario.seed;
@@ -189,7 +199,7 @@ sensors::StructuredLightRenderStats RenderKinect(int64_t frame, core::Structured
   f.kinect->Render(
       f.world, f.scene.get(), *f.motion,
       [&](const scenes::WorldPose& pose) { return f.rig->X_WS(f.world, pose, f.kinect_index); },
-      exposure, kThreads, out, &stats);
+      exposure, kThreads, out, &stats, nullptr, WorkspaceOf(*f.kinect));
   return stats;
 }
 

@@ -3,6 +3,7 @@ add_library(tofir_sensor_models STATIC
   media/participating_medium.cc
   rig/rig.cc
   rig/sensor_preset.cc
+  sensor.cc
   structured_light/structured_light_camera.cc
   thermal/planck.cc
   thermal/surface_temperature.cc

@@ -4,41 +4,51 @@
 //   thermal           <sensor>_cK.png (radiometric) or <sensor>_counts.png (relative),
 //                     <sensor>_preview.png
 //   structured_light  <sensor>_depth_mm.png
-// One class per type behind one interface, chosen by the preset's `type`.
+// The sensor comes from sensors::MakeSensor and its file writer from SensorFileWriters, both by
+// the preset's `type`.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 
-#include "scenes/world/ray_scene.h"
-#include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
 #include "sensor_models/rig/sensor_preset.h"
-#include "sensor_models/tof/tof_camera.h"
+#include "sensor_models/sensor.h"
 
 namespace tofir::eval {
 
 // What one sensor needs to render a frame.
 struct SensorFrameRequest {
-  const scenes::World* world = nullptr;
-  scenes::RayScene* scene = nullptr;
-  const scenes::PoseSource* poses = nullptr;
-  sensors::CameraPoseFn X_WC;  // camera in the world for a world pose
-  double time_s = 0;           // the frame time plus the sensor's time offset
-  int64_t frame_index = 0;
-  uint64_t seed = 0;
-  uint64_t sensor_id = 0;  // index in the rig
-  int threads = 0;
+  sensors::RenderContext context;  // world, scene, poses, camera pose, threads
+  sensors::Exposure exposure;      // time: the frame time plus the sensor's time offset
+  // true: the sensor's state carries over from its previous frame (`tofir run`: thermal
+  // bolometer lag and AGC smoothing); false: the frame renders from a fresh state (datasets,
+  // `tofir render`: every frame independent).
+  bool carry_state = false;
 };
 
+// Writes a sensor frame's files as `prefix` + "_<product>.<ext>".
+using SensorFileWriter = void (*)(const sensors::SensorFrame& frame, const std::string& prefix);
+// The file writer of each sensor type with a measurement model, by preset `type` (one line per
+// type, as sensors::SensorRegistry).
+const std::map<std::string, SensorFileWriter>& SensorFileWriters();
+
+// One rig sensor: its model, the state and workspace it renders with, and its file writer.
 class SensorOutput {
  public:
-  virtual ~SensorOutput() = default;
+  SensorOutput(std::unique_ptr<sensors::Sensor> sensor, SensorFileWriter write);
   // Renders the frame and writes its files as `prefix` + "_<product>.<ext>".
-  virtual void RenderAndWrite(const SensorFrameRequest& request, const std::string& prefix) = 0;
+  void RenderAndWrite(const SensorFrameRequest& request, const std::string& prefix);
+
+ private:
+  std::unique_ptr<sensors::Sensor> sensor_;
+  std::unique_ptr<sensors::SensorState> state_;  // carried between frames (carry_state)
+  std::unique_ptr<sensors::SensorWorkspace> workspace_;
+  SensorFileWriter write_;
 };
 
-// The writer for a preset's type; nullptr for types without a measurement model.
+// The output of a preset's type; nullptr for types without a measurement model.
 std::unique_ptr<SensorOutput> MakeSensorOutput(const sensors::SensorPreset& preset,
                                                const sensors::ParticipatingMedium& medium);
 

@@ -15,7 +15,7 @@
 #include "eval/dataset/labels.h"
 #include "eval/run/scenario_session.h"
 #include "io/png_io.h"
-#include "sensor_models/tof/tof_camera.h"
+#include "sensor_models/sensor.h"
 #include "sim/previews.h"
 #include "sim/simulator.h"
 #include "sim/timeline.h"
@@ -28,7 +28,7 @@ using Clock = std::chrono::steady_clock;
 
 nlohmann::json Vec(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-// Each rig sensor's exposure timing (ToF: its four buckets).
+// Each rig sensor's exposure timing (sensors::Sensor::ExposureWindows: the ToF's four buckets).
 std::vector<sim::SensorTiming> SensorTimings(const sensors::Rig& rig, double rate_override_hz) {
   std::vector<sim::SensorTiming> timings;
   for (int i = 0; i < rig.size(); ++i) {
@@ -37,13 +37,13 @@ std::vector<sim::SensorTiming> SensorTimings(const sensors::Rig& rig, double rat
     t.name = c.name;
     t.rate_hz = rate_override_hz > 0 ? rate_override_hz : c.rate_hz;
     t.time_offset_s = c.time_offset_s;
-    const sensors::SensorPreset& preset = rig.presets()[i];
-    if (preset.type == "tof") {
-      const sensors::ToFParameters p = sensors::ToFParameters::FromPreset(preset);
+    // The sensor's exposure windows (the ToF's four buckets); the default single window for
+    // types without a measurement model.
+    const std::unique_ptr<sensors::Sensor> sensor = sensors::MakeSensor(rig.presets()[i], {});
+    if (sensor != nullptr) {
       t.windows.clear();
-      for (int k = 0; k < 4; ++k) {
-        const double begin = sensors::ToFBucketOffset_s(p, k);
-        t.windows.push_back({begin, begin + p.integration_time_s});
+      for (const sensors::ExposureWindow& w : sensor->ExposureWindows()) {
+        t.windows.push_back({w.begin_s, w.end_s});
       }
     }
     timings.push_back(t);
@@ -283,96 +283,124 @@ nlohmann::json RunSummary::ToJson() const {
           {"video_codec", video_codec}};
 }
 
+namespace {
+
+// Simulates up to time t; the wall time counts as simulation time.
+void AdvanceSimulation(double t, sim::Simulator* simulator, RunSummary* summary) {
+  const Clock::time_point t0 = Clock::now();
+  simulator->AdvanceTo(t);
+  summary->sim_wall_s += core::SecondsSince(t0);
+}
+
+// Sensor frames, each as soon as the simulation has covered its exposures.
+void WriteSensorFrames(const std::vector<sim::SensorTiming>& timings,
+                       const std::vector<sim::TimelineFrame>& frames, const fs::path& out,
+                       const RunOptions& options, ScenarioSession* session,
+                       sim::Simulator* simulator, RunSummary* summary) {
+  core::Progress progress("run " + session->scenario().name, static_cast<int64_t>(frames.size()),
+                          "frames", options.progress ? stderr : nullptr);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    AdvanceSimulation(frames[f].end_s(), simulator, summary);
+    std::vector<std::string> names;
+    for (const sim::Exposure& e : frames[f].exposures) names.push_back(timings[e.sensor].name);
+    session->SelectSensors(names);
+    const Clock::time_point t0 = Clock::now();
+    session->WriteFrame(frames[f].time_s, static_cast<int>(f),
+                        (out / "frames" / FrameName(static_cast<int64_t>(f))).string(),
+                        options.threads);
+    summary->render_wall_s += core::SecondsSince(t0);
+    progress.Advance();
+  }
+  summary->frames = static_cast<int>(frames.size());
+}
+
+// The preview marks at time t: the vehicle path so far (a point every path_every steps, from
+// *next_step on) and the collisions until t.
+void UpdatePreviewMarks(const sim::Simulator& simulator, double t, std::size_t path_every,
+                        std::size_t* next_step, sim::PreviewMarks* marks) {
+  const sim::PoseTrack& track = simulator.track();
+  for (; *next_step < track.size() && track.time_s(*next_step) <= t; *next_step += path_every) {
+    marks->vehicle_path_m.push_back(track.Step(*next_step).X_WV.translation());
+  }
+  marks->collisions_m.clear();
+  marks->hit_actors.clear();
+  for (const sim::CollisionEvent& e : simulator.collisions()) {
+    if (e.time_s > t) continue;
+    marks->collisions_m.push_back(e.position_m);
+    marks->hit_actors.push_back(e.actor);
+  }
+}
+
+// Previews from the track: a PNG per view and preview frame, and an MP4 per view.
+void WritePreviews(const ScenarioSession& session, const sim::Simulator& simulator, double duration,
+                   const fs::path& out, const RunOptions& options, RunSummary* summary) {
+  const Clock::time_point t0 = Clock::now();
+  sim::PreviewRenderer previews(simulator.model(), session.world(), options.preview_width,
+                                options.preview_height);
+  std::vector<std::unique_ptr<Video>> videos;
+  for (sim::PreviewView view : previews.views()) {
+    fs::create_directories(out / "previews" / sim::PreviewViewName(view));
+    videos.push_back(std::make_unique<Video>(
+        (out / "previews" / (std::string(sim::PreviewViewName(view)) + ".mp4")).string(),
+        options.preview_fps, options.preview_width, options.preview_height));
+    summary->video_codec = videos.back()->codec();
+  }
+  sim::PreviewMarks marks;
+  std::size_t next_step = 0;
+  const std::size_t path_every =
+      std::max<std::size_t>(1, static_cast<std::size_t>(0.1 / simulator.timestep_s()));
+  for (int64_t k = 0;; ++k) {
+    const double t = static_cast<double>(k) / options.preview_fps;
+    if (t >= duration) break;
+    UpdatePreviewMarks(simulator, t, path_every, &next_step, &marks);
+    const scenes::WorldPose pose = simulator.track().PoseAt(t);
+    const std::vector<sim::PreviewView> views = previews.views();
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const core::ImageU8 image = previews.Render(pose, marks, views[v]);
+      io::WritePng8(
+          (out / "previews" / sim::PreviewViewName(views[v]) / (FrameName(k) + ".png")).string(),
+          image);
+      videos[v]->Write(image);
+    }
+  }
+  for (const std::unique_ptr<Video>& video : videos) video->Finish();
+  summary->preview_wall_s = core::SecondsSince(t0);
+}
+
+}  // namespace
+
 RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options) {
   const Clock::time_point start = Clock::now();
   RunSummary summary;
   const double duration = options.duration_s > 0 ? options.duration_s : scenario.duration_s;
   const fs::path out(options.out_dir);
+  // The output folder, cleared of an earlier run's outputs.
   PrepareOutDir(out, options.force);
 
+  // World, rig and sensors; the MuJoCo model (its build counts as simulation time), whose track
+  // the sensors render from.
   ScenarioSession session(scenario);
-  // Simulation time includes generating and compiling the MuJoCo model.
   const Clock::time_point build_start = Clock::now();
   sim::Simulator simulator(session.world(), session.scenario());
   summary.sim_wall_s += core::SecondsSince(build_start);
   session.SetPoseSource(simulator.MakePoseSource());
+
+  // The time line of every sensor's exposures.
   const std::vector<sim::SensorTiming> timings = SensorTimings(session.rig(), options.rate_hz);
   const std::vector<sim::TimelineFrame> frames = sim::MakeTimeline(timings, duration);
   io::WriteFileAtomic((out / "timeline.json").string(),
                       TimelineJson(frames, timings).dump(2) + "\n");
 
-  auto advance = [&](double t) {
-    const Clock::time_point t0 = Clock::now();
-    simulator.AdvanceTo(t);
-    summary.sim_wall_s += core::SecondsSince(t0);
-  };
-
-  // Sensor frames, each as soon as the simulation has covered its exposures.
+  // Sensor frames as the simulation goes, then the simulation to its end.
   if (options.sensor_frames) {
-    core::Progress progress("run " + scenario.name, static_cast<int64_t>(frames.size()), "frames",
-                            options.progress ? stderr : nullptr);
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      advance(frames[f].end_s());
-      std::vector<std::string> names;
-      for (const sim::Exposure& e : frames[f].exposures) names.push_back(timings[e.sensor].name);
-      session.SelectSensors(names);
-      const Clock::time_point t0 = Clock::now();
-      session.WriteFrame(frames[f].time_s, static_cast<int>(f),
-                         (out / "frames" / FrameName(static_cast<int64_t>(f))).string(),
-                         options.threads);
-      summary.render_wall_s += core::SecondsSince(t0);
-      progress.Advance();
-    }
-    summary.frames = static_cast<int>(frames.size());
+    WriteSensorFrames(timings, frames, out, options, &session, &simulator, &summary);
   }
-  advance(duration);
+  AdvanceSimulation(duration, &simulator, &summary);
 
-  // Previews from the track.
-  if (options.previews) {
-    const Clock::time_point t0 = Clock::now();
-    sim::PreviewRenderer previews(simulator.model(), session.world(), options.preview_width,
-                                  options.preview_height);
-    const sim::PoseTrack& track = simulator.track();
-    std::vector<std::unique_ptr<Video>> videos;
-    for (sim::PreviewView view : previews.views()) {
-      fs::create_directories(out / "previews" / sim::PreviewViewName(view));
-      videos.push_back(std::make_unique<Video>(
-          (out / "previews" / (std::string(sim::PreviewViewName(view)) + ".mp4")).string(),
-          options.preview_fps, options.preview_width, options.preview_height));
-      summary.video_codec = videos.back()->codec();
-    }
-    sim::PreviewMarks marks;
-    std::size_t next_step = 0;
-    const std::size_t path_every =
-        std::max<std::size_t>(1, static_cast<std::size_t>(0.1 / simulator.timestep_s()));
-    for (int64_t k = 0;; ++k) {
-      const double t = static_cast<double>(k) / options.preview_fps;
-      if (t >= duration) break;
-      // The path so far (a point every 0.1 s) and the collisions until t.
-      for (; next_step < track.size() && track.time_s(next_step) <= t; next_step += path_every) {
-        marks.vehicle_path_m.push_back(track.Step(next_step).X_WV.translation());
-      }
-      marks.collisions_m.clear();
-      marks.hit_actors.clear();
-      for (const sim::CollisionEvent& e : simulator.collisions()) {
-        if (e.time_s > t) continue;
-        marks.collisions_m.push_back(e.position_m);
-        marks.hit_actors.push_back(e.actor);
-      }
-      const scenes::WorldPose pose = track.PoseAt(t);
-      const std::vector<sim::PreviewView> views = previews.views();
-      for (std::size_t v = 0; v < views.size(); ++v) {
-        const core::ImageU8 image = previews.Render(pose, marks, views[v]);
-        io::WritePng8(
-            (out / "previews" / sim::PreviewViewName(views[v]) / (FrameName(k) + ".png")).string(),
-            image);
-        videos[v]->Write(image);
-      }
-    }
-    for (const std::unique_ptr<Video>& video : videos) video->Finish();
-    summary.preview_wall_s = core::SecondsSince(t0);
-  }
+  // Previews of the whole track.
+  if (options.previews) WritePreviews(session, simulator, duration, out, options, &summary);
 
+  // Events and the summary.
   io::WriteFileAtomic((out / "events.json").string(),
                       EventsJson(session, simulator, duration).dump(2) + "\n");
   summary.sim_steps = simulator.steps();

@@ -161,15 +161,18 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
     const Clock::time_point t = Clock::now();
     const core::SensorCalibration& sensor = rig_.calibration().sensors[i];
     SensorFrameRequest request;
-    request.world = &world_;
-    request.scene = ray_scene_.get();
-    request.poses = motion_.get();
-    request.X_WC = [this, i](const scenes::WorldPose& pose) { return rig_.X_WS(world_, pose, i); };
-    request.time_s = time_s + sensor.time_offset_s;
-    request.frame_index = frame_index;
-    request.seed = scenario_.seed;
-    request.sensor_id = static_cast<uint64_t>(i);
-    request.threads = threads;
+    request.context.world = &world_;
+    request.context.scene = ray_scene_.get();
+    request.context.poses = motion_.get();
+    request.context.X_WC = [this, i](const scenes::WorldPose& pose) {
+      return rig_.X_WS(world_, pose, i);
+    };
+    request.context.threads = threads;
+    request.exposure.time_s = time_s + sensor.time_offset_s;
+    request.exposure.frame_index = frame_index;
+    request.exposure.seed = scenario_.seed;
+    request.exposure.sensor_id = static_cast<uint64_t>(i);
+    request.carry_state = carry_sensor_state_;
     outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
     frame_stats.sensor_s[i] = core::SecondsSince(t);
   }

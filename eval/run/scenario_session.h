@@ -55,6 +55,11 @@ class ScenarioSession {
   // labels); empty: all. core::Error naming the unknown sensor and the rig's sensors otherwise.
   void SelectSensors(const std::vector<std::string>& names);
   bool IsSelected(int sensor) const { return selected_[sensor]; }
+  // Whether each sensor's state (thermal bolometer lag and AGC smoothing) carries from one
+  // WriteFrame to the next, which must then come in increasing time (`tofir run`); off by
+  // default: every frame renders from a fresh state (datasets, `tofir render`). ReplaceDynamic
+  // starts the states afresh.
+  void CarrySensorState(bool carry) { carry_sensor_state_ = carry; }
 
   // Ground truth of every selected rig sensor for a frame at time_s; each sensor sees the world
   // at time_s + its time offset. Results are in rig order (empty images for unselected ones).
@@ -85,6 +90,7 @@ class ScenarioSession {
   std::vector<sensors::GroundTruthCamera> cameras_;     // per rig sensor
   std::vector<std::unique_ptr<SensorOutput>> outputs_;  // per rig sensor; null: no model
   std::vector<bool> selected_;                          // per rig sensor
+  bool carry_sensor_state_ = false;
 };
 
 }  // namespace tofir::eval

@@ -323,10 +323,13 @@ CalibrationStudyResult RunCalibrationStudy(const core::Scenario& scenario, int p
 
   const sensors::ParticipatingMedium medium =
       sensors::ParticipatingMedium::FromConfigs(scenario.media);
-  const sensors::ToFCamera tof_camera(sensors::ToFParameters::FromPreset(rig.presets()[tof.index]),
-                                      medium);
-  const sensors::ThermalCamera thermal_camera(
-      sensors::ThermalParameters::FromPreset(rig.presets()[thermal.index]), medium);
+  const std::unique_ptr<sensors::Sensor> tof_camera =
+      sensors::MakeSensor(rig.presets()[tof.index], medium);
+  const std::unique_ptr<sensors::Sensor> thermal_camera =
+      sensors::MakeSensor(rig.presets()[thermal.index], medium);
+  const std::unique_ptr<sensors::SensorWorkspace> tof_workspace = tof_camera->MakeWorkspace();
+  const std::unique_ptr<sensors::SensorWorkspace> thermal_workspace =
+      thermal_camera->MakeWorkspace();
   const core::Transform X_WS_tof = rig.X_WS(world, base_pose, tof.index);
   const core::Transform X_WS_thermal = rig.X_WS(world, base_pose, thermal.index);
 
@@ -395,30 +398,32 @@ CalibrationStudyResult RunCalibrationStudy(const core::Scenario& scenario, int p
     const FixedPoseSource source(world_pose);
 
     // ToF amplitude (the NIR grey image).
-    core::ToFFrame tof_frame;
-    sensors::ToFExposure tof_exposure;
+    sensors::SensorFrame tof_sensor_frame;
+    sensors::Exposure tof_exposure;
     tof_exposure.frame_index = i;
     tof_exposure.seed = scenario.seed;
     tof_exposure.sensor_id = static_cast<uint64_t>(tof.index);
-    tof_camera.Render(
-        world, &ray_scene, source,
-        [&](const scenes::WorldPose& p) { return rig.X_WS(world, p, tof.index); }, tof_exposure,
-        threads, &tof_frame);
+    tof_camera->Render(
+        {&world, &ray_scene, &source,
+         [&](const scenes::WorldPose& p) { return rig.X_WS(world, p, tof.index); }, threads},
+        tof_exposure, nullptr, tof_workspace.get(), &tof_sensor_frame);
+    const core::ToFFrame& tof_frame = std::get<core::ToFFrame>(tof_sensor_frame);
     for (uint8_t v : tof_frame.saturated.values()) pose.tof_saturated_pixels += v != 0;
     const std::vector<float>& amp = tof_frame.amplitude_e.values();
     const cv::Mat tof_u8 =
         ToU8(tof_frame.amplitude_e, Percentile(amp, 0.01), Percentile(amp, 0.995), false);
 
     // Thermal apparent temperature (counts in relative mode), with the heat-diffusion blur.
-    core::ThermalFrame thermal_frame;
-    sensors::ThermalExposure thermal_exposure;
+    sensors::SensorFrame thermal_sensor_frame;
+    sensors::Exposure thermal_exposure;
     thermal_exposure.frame_index = i;
     thermal_exposure.seed = scenario.seed;
     thermal_exposure.sensor_id = static_cast<uint64_t>(thermal.index);
-    thermal_camera.Render(
-        world, &ray_scene, source,
-        [&](const scenes::WorldPose& p) { return rig.X_WS(world, p, thermal.index); },
-        thermal_exposure, threads, &thermal_frame);
+    thermal_camera->Render(
+        {&world, &ray_scene, &source,
+         [&](const scenes::WorldPose& p) { return rig.X_WS(world, p, thermal.index); }, threads},
+        thermal_exposure, nullptr, thermal_workspace.get(), &thermal_sensor_frame);
+    const core::ThermalFrame& thermal_frame = std::get<core::ThermalFrame>(thermal_sensor_frame);
     core::ImageF signal(thermal_frame.width(), thermal_frame.height());
     for (int y = 0; y < signal.height(); ++y) {
       for (int x = 0; x < signal.width(); ++x) {

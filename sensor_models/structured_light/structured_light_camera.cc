@@ -50,6 +50,11 @@ struct Sample {
   double cos_c = 0;            // cosine of the incidence at the camera
 };
 
+// The pixel samples kept between frames.
+struct StructuredLightWorkspace final : SensorWorkspace {
+  std::vector<Sample> centre;  // H x W
+};
+
 Sample MakeSample(const scenes::Ray& ray, const scenes::RayHit& h) {
   Sample s;
   s.dir_W = ray.direction_W.cast<double>();
@@ -242,12 +247,32 @@ double StructuredLightCamera::HomogeneousBackscatter(double range_m) const {
   return backscatter_table_[i] + f * (backscatter_table_[i + 1] - backscatter_table_[i]);
 }
 
+std::unique_ptr<SensorWorkspace> StructuredLightCamera::MakeWorkspace() const {
+  return std::make_unique<StructuredLightWorkspace>();
+}
+
+void StructuredLightCamera::Render(const RenderContext& context, const Exposure& exposure,
+                                   SensorState*, SensorWorkspace* workspace,
+                                   SensorFrame* frame) const {
+  if (!std::holds_alternative<core::StructuredLightFrame>(*frame)) {
+    frame->emplace<core::StructuredLightFrame>();
+  }
+  Render(*context.world, context.scene, *context.poses, context.X_WC, exposure, context.threads,
+         &std::get<core::StructuredLightFrame>(*frame), nullptr, nullptr, workspace);
+}
+
 void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                                    const scenes::PoseSource& poses, const CameraPoseFn& X_WC_fn,
-                                   const StructuredLightExposure& exposure, int threads,
+                                   const Exposure& exposure, int threads,
                                    core::StructuredLightFrame* out,
                                    StructuredLightRenderStats* stats,
-                                   StructuredLightDiagnostics* diagnostics) const {
+                                   StructuredLightDiagnostics* diagnostics,
+                                   SensorWorkspace* workspace) const {
+  std::unique_ptr<SensorWorkspace> local_workspace;
+  std::vector<Sample>& centre_buffer =
+      WorkspaceOr<StructuredLightWorkspace>(workspace, &local_workspace, [&] {
+        return MakeWorkspace();
+      }).centre;
   const StructuredLightParameters& P = params_;
   const int W = P.intrinsics.width, H = P.intrinsics.height;
   const std::size_t n_pix = static_cast<std::size_t>(W) * H;
@@ -287,11 +312,10 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
   std::atomic<int64_t> n_lateral{0}, n_shadow{0};
 
   // 1. Pixel-centre rays in 4 x 4 tiles (one packet each), every pixel written. The samples
-  // (34 MB at 640 x 480) stay allocated per calling thread between frames: fresh pages would
+  // (34 MB at 640 x 480) stay allocated in the workspace between frames: fresh pages would
   // cost a page fault each on every frame.
-  static thread_local std::vector<Sample> centre_buffer;
   centre_buffer.resize(n_pix);
-  std::vector<Sample>& centre = centre_buffer;  // the calling thread's, in every worker
+  std::vector<Sample>& centre = centre_buffer;
   const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
   core::ParallelFor(static_cast<int64_t>(tiles_x) * tiles_y, 16, threads,
                     [&](int64_t b, int64_t e) {

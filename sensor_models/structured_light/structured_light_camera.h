@@ -48,6 +48,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/camera_model.h"
@@ -58,7 +59,7 @@
 #include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
 #include "sensor_models/rig/sensor_preset.h"
-#include "sensor_models/tof/tof_camera.h"  // CameraPoseFn
+#include "sensor_models/sensor.h"
 
 namespace tofir::sensors {
 
@@ -84,14 +85,6 @@ struct StructuredLightParameters {
   static StructuredLightParameters FromPreset(const SensorPreset& preset);
   // core::Error naming the parameter when a value is out of range.
   void Validate() const;
-};
-
-// Which frame to render and the key of its random numbers.
-struct StructuredLightExposure {
-  double time_s = 0;  // the scene is posed at this time
-  int64_t frame_index = 0;
-  uint64_t seed = 0;       // scenario seed
-  uint64_t sensor_id = 0;  // index of the sensor in the rig
 };
 
 // Why a pixel has no depth (simulation diagnostics; the sensor itself reports only 0).
@@ -124,7 +117,7 @@ struct StructuredLightDiagnostics {
                           // ones included); 1 elsewhere with a return, 0 without
 };
 
-class StructuredLightCamera {
+class StructuredLightCamera final : public Sensor {
  public:
   explicit StructuredLightCamera(const StructuredLightParameters& params,
                                  ParticipatingMedium medium = {});
@@ -132,10 +125,18 @@ class StructuredLightCamera {
   // Renders one frame: poses the scene at exposure.time_s (scene->SetPose), traces the pixel,
   // lateral-noise and shadow rays and forms depth and disparity. `world` is the world `scene`
   // was built from (materials). `out` (and `diagnostics`) are resized when their size differs.
+  // `workspace` (from MakeWorkspace; nullptr: a temporary one) holds the pixel samples between
+  // frames.
   void Render(const scenes::World& world, scenes::RayScene* scene, const scenes::PoseSource& poses,
-              const CameraPoseFn& X_WC, const StructuredLightExposure& exposure, int threads,
+              const CameraPoseFn& X_WC, const Exposure& exposure, int threads,
               core::StructuredLightFrame* out, StructuredLightRenderStats* stats = nullptr,
-              StructuredLightDiagnostics* diagnostics = nullptr) const;
+              StructuredLightDiagnostics* diagnostics = nullptr,
+              SensorWorkspace* workspace = nullptr) const;
+
+  // Sensor: one snapshot window; no state.
+  std::unique_ptr<SensorWorkspace> MakeWorkspace() const override;
+  void Render(const RenderContext& context, const Exposure& exposure, SensorState* state,
+              SensorWorkspace* workspace, SensorFrame* frame) const override;
 
   const StructuredLightParameters& params() const { return params_; }
   const ParticipatingMedium& medium() const { return medium_; }

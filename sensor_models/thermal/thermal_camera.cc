@@ -444,7 +444,6 @@ ThermalCamera::ThermalCamera(const ThermalParameters& params, ParticipatingMediu
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) vignetting_[static_cast<std::size_t>(v) * W + u] = Vignetting(u, v);
   }
-  fpn_cache_ = std::make_shared<FixedPatternCache>();
   corner_dir_C_.resize(static_cast<std::size_t>(Wp + 1) * (Hp + 1));
   for (int j = 0; j <= Hp; ++j) {
     for (int i = 0; i <= Wp; ++i) {
@@ -478,19 +477,38 @@ double ThermalCamera::Vignetting(int u, int v) const {
   return rho_c2 > 0 ? 1 - params_.vignetting * rho2 / rho_c2 : 1.0;
 }
 
-// The last fixed pattern computed, shared by copies of the camera.
-struct ThermalCamera::FixedPatternCache {
-  std::mutex mutex;
-  std::shared_ptr<const FixedPattern> last;
+// The buffers a Render keeps between frames: the footprint corners of the adaptive sampler
+// (~7 MB for the A300; every corner is written before it is read) and the fixed pattern of the
+// last (seed, sensor) (it never changes from frame to frame).
+struct ThermalCamera::Workspace final : SensorWorkspace {
+  std::vector<Corner> corners;  // (Wp + 1) x (Hp + 1)
+  FixedPattern fpn;
 };
 
-std::shared_ptr<const ThermalCamera::FixedPattern> ThermalCamera::FixedPatternFor(
-    uint64_t seed, uint64_t sensor_id) const {
-  {
-    const std::lock_guard<std::mutex> lock(fpn_cache_->mutex);
-    const std::shared_ptr<const FixedPattern>& last = fpn_cache_->last;
-    if (last != nullptr && last->seed == seed && last->sensor_id == sensor_id) return last;
+std::unique_ptr<SensorState> ThermalCamera::MakeState() const {
+  return std::make_unique<ThermalState>();
+}
+
+std::unique_ptr<SensorWorkspace> ThermalCamera::MakeWorkspace() const {
+  return std::make_unique<Workspace>();
+}
+
+void ThermalCamera::Render(const RenderContext& context, const Exposure& exposure,
+                           SensorState* state, SensorWorkspace* workspace,
+                           SensorFrame* frame) const {
+  ThermalState* thermal_state = nullptr;
+  if (state != nullptr) {
+    thermal_state = dynamic_cast<ThermalState*>(state);
+    TOFIR_CHECK(thermal_state != nullptr);
   }
+  if (!std::holds_alternative<core::ThermalFrame>(*frame)) frame->emplace<core::ThermalFrame>();
+  Render(*context.world, context.scene, *context.poses, context.X_WC, exposure, context.threads,
+         &std::get<core::ThermalFrame>(*frame), thermal_state, nullptr, workspace);
+}
+
+void ThermalCamera::FixedPatternFor(uint64_t seed, uint64_t sensor_id,
+                                    FixedPattern* pattern) const {
+  if (pattern->valid && pattern->seed == seed && pattern->sensor_id == sensor_id) return;
   const ThermalParameters& P = params_;
   const int W = P.intrinsics.width, H = P.intrinsics.height;
   const double dLdT = planck_.Derivative(kReference_K);
@@ -498,7 +516,7 @@ std::shared_ptr<const ThermalCamera::FixedPattern> ThermalCamera::FixedPatternFo
   auto key = [&](uint64_t pixel, uint64_t dim) {
     return core::HashKey({seed, noise_stream, kFixedPatternFrame, sensor_id, pixel, 0, dim});
   };
-  auto fpn = std::make_shared<FixedPattern>();
+  FixedPattern* fpn = pattern;
   fpn->seed = seed;
   fpn->sensor_id = sensor_id;
   // Row and column offsets: [0, W) columns, [W, W + H) rows.
@@ -519,15 +537,17 @@ std::shared_ptr<const ThermalCamera::FixedPattern> ThermalCamera::FixedPatternFo
     fpn->gain[p] = P.fpn_gain_sigma * gain_n;
     fpn->offset[p] = dLdT * P.fpn_sigma_k * offset_n;
   }
-  const std::lock_guard<std::mutex> lock(fpn_cache_->mutex);
-  fpn_cache_->last = fpn;
-  return fpn;
+  fpn->valid = true;
 }
 
 void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                            const scenes::PoseSource& poses, const CameraPoseFn& X_WC,
-                           const ThermalExposure& exposure, int threads, core::ThermalFrame* out,
-                           ThermalState* state, ThermalRenderStats* stats) const {
+                           const Exposure& exposure, int threads, core::ThermalFrame* out,
+                           ThermalState* state, ThermalRenderStats* stats,
+                           SensorWorkspace* workspace) const {
+  std::unique_ptr<SensorWorkspace> local_workspace;
+  Workspace& buffers =
+      WorkspaceOr<Workspace>(workspace, &local_workspace, [&] { return MakeWorkspace(); });
   const ThermalParameters& P = params_;
   const int W = P.intrinsics.width, H = P.intrinsics.height, m = margin_;
   const int Wp = W + 2 * m, Hp = H + 2 * m, CW = Wp + 1, CH = Hp + 1;
@@ -669,11 +689,9 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
       for (int64_t p = b; p < e; ++p) radiance[p] = footprint(static_cast<int>(p), nullptr);
     });
   } else {
-    // Footprint corners in 4 x 4 packets, in a buffer the calling thread keeps between frames
-    // (~7 MB for the A300, whose fresh allocation costs page faults every frame; every corner is
-    // written before it is read). The worker threads reach it through the reference.
-    static thread_local std::vector<Corner> thread_corners;
-    std::vector<Corner>& corners = thread_corners;
+    // Footprint corners in 4 x 4 packets, in the workspace's buffer (kept between frames: a fresh
+    // allocation costs page faults every frame).
+    std::vector<Corner>& corners = buffers.corners;
     corners.resize(static_cast<std::size_t>(CW) * CH);
     const int tiles_x = (CW + 3) / 4, tiles_y = (CH + 3) / 4;
     core::ParallelFor(
@@ -882,10 +900,10 @@ void ThermalCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   auto noise_key = [&](uint64_t frame, uint64_t pixel, uint64_t dim) {
     return core::HashKey({exposure.seed, noise_stream, frame, exposure.sensor_id, pixel, 0, dim});
   };
-  // The residual fixed pattern of this (seed, sensor), in radiance units (cached: it never
-  // changes from frame to frame).
-  std::shared_ptr<const FixedPattern> fpn;
-  if (P.noise) fpn = FixedPatternFor(exposure.seed, exposure.sensor_id);
+  // The residual fixed pattern of this (seed, sensor), in radiance units (kept in the workspace:
+  // it never changes from frame to frame).
+  const FixedPattern* fpn = &buffers.fpn;
+  if (P.noise) FixedPatternFor(exposure.seed, exposure.sensor_id, &buffers.fpn);
   std::vector<double> raw(n_pix);
   core::ParallelFor(static_cast<int64_t>(n_pix), 256, threads, [&](int64_t b, int64_t e) {
     for (int64_t p = b; p < e; ++p) {

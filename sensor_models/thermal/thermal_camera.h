@@ -62,8 +62,8 @@
 #include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
 #include "sensor_models/rig/sensor_preset.h"
+#include "sensor_models/sensor.h"
 #include "sensor_models/thermal/planck.h"
-#include "sensor_models/tof/tof_camera.h"  // CameraPoseFn
 
 namespace tofir::sensors {
 
@@ -103,14 +103,6 @@ struct ThermalParameters {
   void Validate() const;
 };
 
-// Which frame to render and the key of its random numbers.
-struct ThermalExposure {
-  double time_s = 0;  // the scene is posed at this time (readout of the frame)
-  int64_t frame_index = 0;
-  uint64_t seed = 0;       // scenario seed
-  uint64_t sensor_id = 0;  // index of the sensor in the rig
-};
-
 // What one Render did.
 struct ThermalRenderStats {
   int64_t rays = 0;             // all rays traced
@@ -129,14 +121,14 @@ struct ThermalRenderStats {
 // State a camera carries from frame to frame (held by the caller, MuJoCo style): the bolometer
 // signal for the time-constant lag and the AGC limits of relative mode. A default-constructed
 // state means "no history": the first frame starts settled.
-struct ThermalState {
+struct ThermalState final : SensorState {
   bool valid = false;
   double time_s = 0;              // time of the last frame, s
   std::vector<double> signal;     // lagged optical radiance (H x W), W m^-2 sr^-1
   double agc_lo = 0, agc_hi = 0;  // smoothed AGC limits, raw counts
 };
 
-class ThermalCamera {
+class ThermalCamera final : public Sensor {
  public:
   explicit ThermalCamera(const ThermalParameters& params, ParticipatingMedium medium = {});
 
@@ -144,10 +136,18 @@ class ThermalCamera {
   // the film. `world` is the world `scene` was built from (materials, temperatures). With a
   // `state`, the bolometer lag and AGC smoothing use the previous frame and the state is
   // updated; frames must then come in increasing time. `out` is resized when its size differs.
+  // `workspace` (from MakeWorkspace; nullptr: a temporary one) holds the footprint corners and
+  // the fixed pattern of the last (seed, sensor) between frames.
   void Render(const scenes::World& world, scenes::RayScene* scene, const scenes::PoseSource& poses,
-              const CameraPoseFn& X_WC, const ThermalExposure& exposure, int threads,
+              const CameraPoseFn& X_WC, const Exposure& exposure, int threads,
               core::ThermalFrame* out, ThermalState* state = nullptr,
-              ThermalRenderStats* stats = nullptr) const;
+              ThermalRenderStats* stats = nullptr, SensorWorkspace* workspace = nullptr) const;
+
+  // Sensor: one snapshot window; the state is a ThermalState.
+  std::unique_ptr<SensorState> MakeState() const override;
+  std::unique_ptr<SensorWorkspace> MakeWorkspace() const override;
+  void Render(const RenderContext& context, const Exposure& exposure, SensorState* state,
+              SensorWorkspace* workspace, SensorFrame* frame) const override;
 
   const ThermalParameters& params() const { return params_; }
   const ParticipatingMedium& medium() const { return medium_; }
@@ -178,17 +178,17 @@ class ThermalCamera {
   // The residual fixed pattern of one (seed, sensor) in radiance units: per-pixel relative
   // gain and offset (H x W), column then row offsets (W + H).
   struct FixedPattern {
+    bool valid = false;
     uint64_t seed = 0, sensor_id = 0;
     std::vector<double> gain, offset, row_col;
   };
-  struct FixedPatternCache;
-  // The pattern of (seed, sensor_id), computed once and kept for the following frames.
-  std::shared_ptr<const FixedPattern> FixedPatternFor(uint64_t seed, uint64_t sensor_id) const;
+  struct Workspace;
+  // The pattern of (seed, sensor_id) in `pattern`, computed unless it already holds it.
+  void FixedPatternFor(uint64_t seed, uint64_t sensor_id, FixedPattern* pattern) const;
 
-  std::vector<double> vignetting_;                // H x W: Vignetting(u, v)
-  std::shared_ptr<FixedPatternCache> fpn_cache_;  // shared by copies; thread-safe
-  std::vector<core::Vec3> corner_dir_C_;          // (Wp + 1) x (Hp + 1) footprint corners, unit
-  std::vector<core::Vec3> centre_dir_C_;          // Wp x Hp pixel centres, unit (Wp = W + 2 margin)
+  std::vector<double> vignetting_;        // H x W: Vignetting(u, v)
+  std::vector<core::Vec3> corner_dir_C_;  // (Wp + 1) x (Hp + 1) footprint corners, unit
+  std::vector<core::Vec3> centre_dir_C_;  // Wp x Hp pixel centres, unit (Wp = W + 2 margin)
 };
 
 // The normalised 1-D Gaussian of a sigma in pixels, integrated over each pixel, radius

@@ -31,11 +31,10 @@ using internal::MarkDynamicPixels;
 using internal::Modulus;
 using internal::PredictCorners;
 using internal::SameTransform;
-using internal::ThreadFrameBuffers;
 
 constexpr double kPlanck_Js = 6.62607015e-34;
 // Footprints of at most this many rays keep their directions and LED intensities for the frame's
-// later buckets (n_pix x this x 32 bytes per rendering thread: 13 MB for the SR4000).
+// later buckets (n_pix x this x 32 bytes per workspace: 13 MB for the SR4000).
 constexpr int kCachedFootprintRays = 16;
 // Confidence = SNR^2 / (SNR^2 + kSnrHalf^2): 0.5 at a phase SNR of 10 (sigma_phi = 0.1 rad).
 constexpr double kSnrHalf = 10.0;
@@ -58,6 +57,11 @@ double PoissonAt(double mean, uint64_t key, double normal) {
   }
   return std::max(0.0, std::round(mean + std::sqrt(mean) * normal));
 }
+
+// The frame buffers kept between frames (FrameBuffers).
+struct ToFWorkspace final : SensorWorkspace {
+  FrameBuffers buffers;
+};
 
 void Fit(core::ImageF* image, int w, int h, int c = 1) {
   if (image->width() != w || image->height() != h || image->channels() != c) {
@@ -214,6 +218,26 @@ double ToFBucketOffset_s(const ToFParameters& params, int k) {
 
 double ToFCamera::BucketOffset_s(int k) const { return ToFBucketOffset_s(params_, k); }
 
+std::vector<ExposureWindow> ToFCamera::ExposureWindows() const {
+  std::vector<ExposureWindow> windows;
+  for (int k = 0; k < 4; ++k) {
+    const double begin = BucketOffset_s(k);
+    windows.push_back({begin, begin + params_.integration_time_s});
+  }
+  return windows;
+}
+
+std::unique_ptr<SensorWorkspace> ToFCamera::MakeWorkspace() const {
+  return std::make_unique<ToFWorkspace>();
+}
+
+void ToFCamera::Render(const RenderContext& context, const Exposure& exposure, SensorState*,
+                       SensorWorkspace* workspace, SensorFrame* frame) const {
+  if (!std::holds_alternative<core::ToFFrame>(*frame)) frame->emplace<core::ToFFrame>();
+  Render(*context.world, context.scene, *context.poses, context.X_WC, exposure, context.threads,
+         &std::get<core::ToFFrame>(*frame), nullptr, workspace);
+}
+
 double ToFCamera::UnambiguousRange_m() const {
   return core::kSpeedOfLight_mps / (2e6 * params_.modulation_mhz);
 }
@@ -278,8 +302,8 @@ double ToFCamera::MaxRangeAmplitudeBound_e() const {
 
 void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
                        const scenes::PoseSource& poses, const CameraPoseFn& X_WC,
-                       const ToFExposure& exposure, int threads, core::ToFFrame* out,
-                       ToFRenderStats* stats) const {
+                       const Exposure& exposure, int threads, core::ToFFrame* out,
+                       ToFRenderStats* stats, SensorWorkspace* workspace) const {
   const int W = params_.intrinsics.width, H = params_.intrinsics.height;
   const int n_pix = W * H;
   FrameRenderer R(*this, medium_, world, *scene, corner_dir_C_, centre_dir_C_, corner_led_w_sr_,
@@ -290,7 +314,7 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   std::vector<scenes::WorldPose> pose_b(4), pose_e(4);
   std::vector<Transform> cam_b(4), cam_e(4);
   for (int k = 0; k < 4; ++k) {
-    const double tb = exposure.start_s + BucketOffset_s(k);
+    const double tb = exposure.time_s + BucketOffset_s(k);
     pose_b[k] = poses.PoseAt(tb);
     pose_e[k] = poses.PoseAt(tb + params_.integration_time_s);
     cam_b[k] = X_WC(pose_b[k]);
@@ -318,7 +342,10 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
   // lens distortion. Everything is dynamic when the camera moves (buckets 1-3 then predict what
   // they can from bucket 0's corners).
   const bool adaptive = params_.sampling == ToFSampling::kAdaptive;
-  FrameBuffers& buffers = ThreadFrameBuffers();
+  std::unique_ptr<SensorWorkspace> local_workspace;
+  FrameBuffers& buffers = WorkspaceOr<ToFWorkspace>(workspace, &local_workspace, [&] {
+                            return MakeWorkspace();
+                          }).buffers;
   std::vector<uint8_t>& dynamic = buffers.dynamic;
   dynamic.assign(n_pix, camera_static ? 0 : 1);
   if (adaptive && camera_static) {
@@ -575,8 +602,8 @@ void ToFCamera::Render(const scenes::World& world, scenes::RayScene* scene,
     out->saturated = core::ImageU8(W, H);
   }
   out->frame_index = exposure.frame_index;
-  out->time_s = exposure.start_s;
-  for (int k = 0; k < 4; ++k) out->bucket_start_s[k] = exposure.start_s + BucketOffset_s(k);
+  out->time_s = exposure.time_s;
+  for (int k = 0; k < 4; ++k) out->bucket_start_s[k] = exposure.time_s + BucketOffset_s(k);
   out->integration_time_s = params_.integration_time_s;
   out->modulation_mhz = params_.modulation_mhz;
   out->unambiguous_range_m = UnambiguousRange_m();

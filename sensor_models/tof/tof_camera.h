@@ -50,6 +50,7 @@
 #include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
 #include "sensor_models/rig/sensor_preset.h"
+#include "sensor_models/sensor.h"
 #include "sensor_models/tof/tof_surface_return_table.h"
 
 namespace tofir::sensors {
@@ -104,32 +105,28 @@ struct ToFRenderStats {
   std::vector<scenes::Ray>* ray_log = nullptr;
 };
 
-// Which frame to render and the key of its random numbers.
-struct ToFExposure {
-  double start_s = 0;  // start of bucket 0's integration
-  int64_t frame_index = 0;
-  uint64_t seed = 0;       // scenario seed
-  uint64_t sensor_id = 0;  // index of the sensor in the rig
-};
-
-// The camera frame (OpenCV) in the world for a world pose: X_WC, e.g. Rig::X_WS.
-using CameraPoseFn = std::function<core::Transform(const scenes::WorldPose&)>;
-
 // Start of bucket k's integration relative to the exposure start, s: each bucket integrates for
 // integration_time_s, then reads out for readout_time_s.
 double ToFBucketOffset_s(const ToFParameters& params, int k);
 
-class ToFCamera {
+class ToFCamera final : public Sensor {
  public:
   explicit ToFCamera(const ToFParameters& params, ParticipatingMedium medium = {});
 
-  // Renders one frame. Bucket k integrates over [start + k (t_int + t_ro), ... + t_int]: the
-  // scene is posed at that interval's ends (scene->SetPose with motion blur), so `scene` is left
-  // posed for bucket 3. `world` is the world `scene` was built from (materials, actor bounds).
-  // `out` is resized when its size differs.
+  // Renders one frame. Bucket k integrates over [t + k (t_int + t_ro), ... + t_int] with t =
+  // exposure.time_s: the scene is posed at that interval's ends (scene->SetPose with motion
+  // blur), so `scene` is left posed for bucket 3. `world` is the world `scene` was built from
+  // (materials, actor bounds). `out` is resized when its size differs. `workspace` (from
+  // MakeWorkspace; nullptr: a temporary one) holds the frame buffers between frames.
   void Render(const scenes::World& world, scenes::RayScene* scene, const scenes::PoseSource& poses,
-              const CameraPoseFn& X_WC, const ToFExposure& exposure, int threads,
-              core::ToFFrame* out, ToFRenderStats* stats = nullptr) const;
+              const CameraPoseFn& X_WC, const Exposure& exposure, int threads, core::ToFFrame* out,
+              ToFRenderStats* stats = nullptr, SensorWorkspace* workspace = nullptr) const;
+
+  // Sensor: the four buckets' integration windows; no state.
+  std::vector<ExposureWindow> ExposureWindows() const override;
+  std::unique_ptr<SensorWorkspace> MakeWorkspace() const override;
+  void Render(const RenderContext& context, const Exposure& exposure, SensorState* state,
+              SensorWorkspace* workspace, SensorFrame* frame) const override;
 
   const ToFParameters& params() const { return params_; }
   const ParticipatingMedium& medium() const { return medium_; }

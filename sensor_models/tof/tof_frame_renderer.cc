@@ -21,7 +21,7 @@ FrameRenderer::FrameRenderer(const ToFCamera& cam_, const ParticipatingMedium& m
                              const std::vector<core::Vec3>& corner_dir_C_,
                              const std::vector<core::Vec3>& centre_dir_C_,
                              const std::vector<double>& corner_led_w_sr_,
-                             const std::vector<double>& electrons_, const ToFExposure& exposure_,
+                             const std::vector<double>& electrons_, const Exposure& exposure_,
                              int threads_)
     : cam(cam_),
       P(cam_.params()),
@@ -196,11 +196,6 @@ void FrameRenderer::TraceCorners(const std::vector<int>& list, std::vector<Corne
     }
   });
   primary += static_cast<int64_t>(list.size());
-}
-
-FrameBuffers& ThreadFrameBuffers() {
-  static thread_local FrameBuffers buffers;
-  return buffers;
 }
 
 }  // namespace tofir::sensors::internal

@@ -98,7 +98,7 @@ struct FrameRenderer {
                 const std::vector<core::Vec3>& corner_dir_C_,
                 const std::vector<core::Vec3>& centre_dir_C_,
                 const std::vector<double>& corner_led_w_sr_, const std::vector<double>& electrons_,
-                const ToFExposure& exposure_, int threads_);
+                const Exposure& exposure_, int threads_);
 
   const ToFCamera& cam;
   const ToFParameters& P;
@@ -109,7 +109,7 @@ struct FrameRenderer {
   const std::vector<core::Vec3>& centre_dir_C;
   const std::vector<double>& corner_led_w_sr;  // [corner]: LED intensity towards it
   const std::vector<double>& electrons;        // [pixel]: electrons per bucket per unit radiance
-  ToFExposure exposure;
+  Exposure exposure;
   int threads = 1;
   int W = 0, H = 0;
   double k_w = 0;                        // 4 pi f / c
@@ -278,8 +278,8 @@ struct FrameRenderer {
                    const std::vector<scenes::NirLamp>& lamps, double* amb) const;
 };
 
-// Per-thread frame buffers (~7 MB for the SR4000), kept between frames: allocating them afresh
-// costs page faults on every frame. Render describes each.
+// The frame buffers of a ToF workspace (~7 MB for the SR4000), kept between frames: allocating
+// them afresh costs page faults on every frame. Render describes each.
 struct FrameBuffers {
   std::vector<Light> light[4];   // [bucket]: H x W
   std::vector<Corner> corners0;  // (H + 1) x (W + 1), bucket 0's
@@ -294,6 +294,5 @@ struct FrameBuffers {
   std::vector<double> footprint_led;
   std::vector<uint8_t> footprint_ready;
 };
-FrameBuffers& ThreadFrameBuffers();
 
 }  // namespace tofir::sensors::internal

@@ -78,7 +78,7 @@ Rendered RenderWorld(const scenes::World& world, const StructuredLightParameters
   scenes::RayScene scene(world);
   StructuredLightCamera cam(params, std::move(medium));
   Rendered r;
-  StructuredLightExposure exposure;
+  Exposure exposure;
   exposure.frame_index = frame_index;
   exposure.seed = 7;
   const auto t0 = std::chrono::steady_clock::now();
@@ -492,7 +492,7 @@ TEST(StructuredLightCameraTest, DepthImageInMillimetres) {
   for (int i = 0; i < 3; ++i) {
     cam.Render(
         world, &scene, NoMotion(), [](const scenes::WorldPose&) { return CameraAtOrigin(); },
-        StructuredLightExposure{}, 1, &frame);
+        Exposure{}, 1, &frame);
   }
   const double cpu_ms = 1e3 * (std::clock() - c0) / CLOCKS_PER_SEC / 3;
   std::printf(

@@ -93,7 +93,7 @@ Rendered RenderWorld(const scenes::World& world, const ThermalParameters& params
   scenes::RayScene scene(world);
   ThermalCamera cam(params, std::move(medium));
   Rendered r;
-  ThermalExposure exposure;
+  Exposure exposure;
   exposure.time_s = time_s;
   exposure.frame_index = frame_index;
   exposure.seed = 5;
@@ -455,7 +455,7 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelInATunnel) 
     ThermalParameters p = Quiet();
     p.sampling = k == 0 ? ThermalSampling::kAdaptive : ThermalSampling::kBruteForce;
     ThermalCamera cam(p);
-    ThermalExposure exposure;
+    Exposure exposure;
     exposure.seed = 5;
     cam.Render(
         world, &scene, NoMotion(), [&](const scenes::WorldPose&) { return X_WC; }, exposure, 2,
@@ -659,7 +659,7 @@ TEST(ThermalCameraTest, SimpleSceneTiming) {
   ThermalCamera cam{ThermalParameters()};
   core::ThermalFrame frame;
   ThermalRenderStats stats;
-  ThermalExposure e;
+  Exposure e;
   const auto pose = [](const scenes::WorldPose&) { return CameraAtOrigin(); };
   cam.Render(world, &scene, NoMotion(), pose, e, 2, &frame, nullptr, &stats);  // warm up
   const int n = 10;

@@ -114,8 +114,8 @@ Rendered RenderWorld(const scenes::World& world, const LinearMotion& motion,
   scenes::RayScene scene(world);
   ToFCamera cam(params, std::move(medium));
   Rendered r;
-  ToFExposure exposure;
-  exposure.start_s = start_s;
+  Exposure exposure;
+  exposure.time_s = start_s;
   exposure.seed = 7;
   cam.Render(
       world, &scene, motion, [](const scenes::WorldPose&) { return CameraAtOrigin(); }, exposure,
@@ -635,7 +635,7 @@ TEST(ToFCameraTest, MovingCameraMatchesBruteForceWithFewerRays) {
     scenes::RayScene scene(world);
     const ToFCamera cam(p);
     Rendered r;
-    ToFExposure exposure;
+    Exposure exposure;
     exposure.seed = 7;
     cam.Render(world, &scene, motion, X_WC, exposure, threads, &r.frame, &r.stats);
     return r;
