@@ -378,12 +378,14 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   PrepareOutDir(out, options.force);
 
   // World, rig and sensors; the MuJoCo model (its build counts as simulation time), whose track
-  // the sensors render from.
+  // the sensors render from. Each sensor's state (the thermal bolometer lag and AGC smoothing)
+  // carries from frame to frame.
   ScenarioSession session(scenario);
   const Clock::time_point build_start = Clock::now();
   sim::Simulator simulator(session.world(), session.scenario());
   summary.sim_wall_s += core::SecondsSince(build_start);
   session.SetPoseSource(simulator.MakePoseSource());
+  session.CarrySensorState(true);
 
   // The time line of every sensor's exposures.
   const std::vector<sim::SensorTiming> timings = SensorTimings(session.rig(), options.rate_hz);
