@@ -1,4 +1,5 @@
 add_library(tofir_sensor_models STATIC
+  camera/ray_tables.cc
   ground_truth/ground_truth_camera.cc
   media/participating_medium.cc
   rig/rig.cc

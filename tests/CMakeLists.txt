@@ -72,6 +72,7 @@ target_compile_definitions(tofir_make_gltf_props PRIVATE TOFIR_SOURCE_DIR="${CMA
 
 tofir_add_tests(tofir_sensor_models_tests
   SOURCES
+    sensor_models/camera/ray_tables_test.cc
     sensor_models/ground_truth/ground_truth_camera_test.cc
     sensor_models/rig/rig_test.cc
     sensor_models/rig/sensor_preset_test.cc

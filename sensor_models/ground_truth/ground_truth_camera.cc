@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/threading.h"
+#include "sensor_models/camera/ray_tables.h"
 
 namespace tofir::sensors {
 
@@ -17,13 +18,7 @@ GroundTruthCamera::GroundTruthCamera(const core::CameraIntrinsics& intrinsics, d
   }
   if (!(max_range_m > 0)) throw core::Error("ground-truth camera needs max_range_m > 0");
   // Pixel centres through the distortion model, computed once: undistorting iterates.
-  directions_C_.resize(static_cast<std::size_t>(intrinsics.width) * intrinsics.height);
-  for (int v = 0; v < intrinsics.height; ++v) {
-    for (int u = 0; u < intrinsics.width; ++u) {
-      directions_C_[static_cast<std::size_t>(v) * intrinsics.width + u] =
-          intrinsics.RayDirection(core::Vec2(u, v));
-    }
-  }
+  directions_C_ = PixelCentreDirections(intrinsics);
 }
 
 void GroundTruthCamera::MakeRays(const core::Transform& X_WC, float time,

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/threading.h"
+#include "sensor_models/camera/ray_tables.h"
 #include "sensor_models/ground_truth/ground_truth_camera.h"  // MetresToMillimetres
 
 namespace tofir::sensors {
@@ -174,14 +175,7 @@ StructuredLightCamera::StructuredLightCamera(const StructuredLightParameters& pa
                                              ParticipatingMedium medium)
     : params_(params), medium_(std::move(medium)) {
   params_.Validate();
-  const int W = params_.intrinsics.width, H = params_.intrinsics.height;
-  centre_dir_C_.resize(static_cast<std::size_t>(W) * H);
-  for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      centre_dir_C_[static_cast<std::size_t>(v) * W + u] =
-          params_.intrinsics.RayDirection(core::Vec2(u, v));
-    }
-  }
+  centre_dir_C_ = PixelCentreDirections(params_.intrinsics);
   lateral_radius_px_ =
       static_cast<int>(std::ceil(3 * LateralNoise_px(core::DegToRad(params_.max_incidence_deg))));
   // Disparity limits of the valid range (a hair of slack so that b f / z_max itself counts).

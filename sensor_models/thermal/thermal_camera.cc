@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/threading.h"
+#include "sensor_models/camera/ray_tables.h"
 #include "sensor_models/thermal/surface_temperature.h"
 
 namespace tofir::sensors {
@@ -439,25 +440,12 @@ ThermalCamera::ThermalCamera(const ThermalParameters& params, ParticipatingMediu
   counts_per_radiance_ = (std::ldexp(1.0, params_.adc_bits) - 1) /
                          (planck_.Radiance(params_.range_k[1]) - range_lo_radiance_);
   const int W = params_.intrinsics.width, H = params_.intrinsics.height, m = margin_;
-  const int Wp = W + 2 * m, Hp = H + 2 * m;
   vignetting_.resize(static_cast<std::size_t>(W) * H);
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) vignetting_[static_cast<std::size_t>(v) * W + u] = Vignetting(u, v);
   }
-  corner_dir_C_.resize(static_cast<std::size_t>(Wp + 1) * (Hp + 1));
-  for (int j = 0; j <= Hp; ++j) {
-    for (int i = 0; i <= Wp; ++i) {
-      corner_dir_C_[static_cast<std::size_t>(j) * (Wp + 1) + i] =
-          params_.intrinsics.RayDirection(core::Vec2(i - m - 0.5, j - m - 0.5));
-    }
-  }
-  centre_dir_C_.resize(static_cast<std::size_t>(Wp) * Hp);
-  for (int j = 0; j < Hp; ++j) {
-    for (int i = 0; i < Wp; ++i) {
-      centre_dir_C_[static_cast<std::size_t>(j) * Wp + i] =
-          params_.intrinsics.RayDirection(core::Vec2(i - m, j - m));
-    }
-  }
+  corner_dir_C_ = FootprintCornerDirections(params_.intrinsics, m);
+  centre_dir_C_ = PixelCentreDirections(params_.intrinsics, m);
 }
 
 double ThermalCamera::DiffractionSigma_px() const {

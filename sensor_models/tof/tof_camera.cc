@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/threading.h"
+#include "sensor_models/camera/ray_tables.h"
 #include "sensor_models/tof/tof_bucket_reuse.h"
 #include "sensor_models/tof/tof_frame_renderer.h"
 
@@ -147,21 +148,8 @@ ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
   tables_share_nodes_ = backscatter_table_.valid() && surface_table_.valid() &&
                         backscatter_table_.max_range_m() == surface_table_.max_range_m() &&
                         backscatter_table_.step_m() == surface_table_.step_m();
-  const int W = params_.intrinsics.width, H = params_.intrinsics.height;
-  corner_dir_C_.resize(static_cast<std::size_t>(W + 1) * (H + 1));
-  for (int j = 0; j <= H; ++j) {
-    for (int i = 0; i <= W; ++i) {
-      corner_dir_C_[static_cast<std::size_t>(j) * (W + 1) + i] =
-          params_.intrinsics.RayDirection(core::Vec2(i - 0.5, j - 0.5));
-    }
-  }
-  centre_dir_C_.resize(static_cast<std::size_t>(W) * H);
-  for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      centre_dir_C_[static_cast<std::size_t>(v) * W + u] =
-          params_.intrinsics.RayDirection(core::Vec2(u, v));
-    }
-  }
+  corner_dir_C_ = FootprintCornerDirections(params_.intrinsics);
+  centre_dir_C_ = PixelCentreDirections(params_.intrinsics);
   TabulateLedPattern();
   corner_led_w_sr_.resize(corner_dir_C_.size());
   for (std::size_t c = 0; c < corner_dir_C_.size(); ++c) {
