@@ -1,8 +1,10 @@
 add_library(tofir_sensor_models STATIC
+  camera/ray_tables.cc
   ground_truth/ground_truth_camera.cc
   media/participating_medium.cc
   rig/rig.cc
   rig/sensor_preset.cc
+  sensor.cc
   structured_light/structured_light_camera.cc
   thermal/planck.cc
   thermal/surface_temperature.cc

@@ -80,6 +80,7 @@ target_compile_definitions(tofir_make_gltf_props PRIVATE TOFIR_SOURCE_DIR="${CMA
 
 tofir_add_tests(tofir_sensor_models_tests
   SOURCES
+    sensor_models/camera/ray_tables_test.cc
     sensor_models/ground_truth/ground_truth_camera_test.cc
     sensor_models/rig/parameter_schema_test.cc
     sensor_models/rig/rig_test.cc
@@ -93,6 +94,7 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/thermal/surface_temperature_test.cc
     sensor_models/structured_light/structured_light_camera_test.cc
     tools/doc_tables.cc
+    sensor_models/sensor_test.cc
   LIBS tofir_sensor_models tofir_sim)
 
 # The parameter tables of docs/ are generated from the sensor parameter schemas
