@@ -56,7 +56,7 @@ RenderedImages RenderReferenceImages(const std::string& sensor, uint64_t seed) {
   RenderedImages images;
   if (sensor == "tof") {
     core::ToFFrame frame;
-    sensors::ToFExposure exposure;
+    sensors::Exposure exposure;
     exposure.seed = seed;
     tof.Render(scene.world, &ray_scene, *motion, X_WC, exposure, kThreads, &frame);
     images["tof_distance_m"] = frame.distance_m;
@@ -64,7 +64,7 @@ RenderedImages RenderReferenceImages(const std::string& sensor, uint64_t seed) {
   } else {
     TOFIR_CHECK(sensor == "thermal");
     core::ThermalFrame frame;
-    sensors::ThermalExposure exposure;
+    sensors::Exposure exposure;
     exposure.seed = seed;
     thermal.Render(scene.world, &ray_scene, *motion, X_WC, exposure, kThreads, &frame);
     images["thermal_temperature_K"] = frame.temperature_K;
