@@ -2,8 +2,10 @@
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 add_library(tofir_io STATIC
+  atomic_file.cc
   png_io.cc
   sha256.cc
+  write_times.cc
 )
 target_link_libraries(tofir_io
   PUBLIC tofir_core

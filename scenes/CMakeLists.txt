@@ -6,7 +6,10 @@ add_library(tofir_scenes
   generators/mine_tunnel.cc
   generators/office.cc
   generators/primitives_world.cc
-  gltf/gltf_io.cc
+  gltf/gltf_export.cc
+  gltf/gltf_import.cc
+  gltf/gltf_import_checks.cc
+  gltf/gltf_schema.cc
   world/material.cc
   world/mesh.cc
   world/ray_scene.cc
@@ -16,5 +19,5 @@ add_library(tofir_scenes
 )
 target_link_libraries(tofir_scenes
   PUBLIC tofir_core embree
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json tofir_warnings)
+  PRIVATE tofir_io TBB::tbb nlohmann_json::nlohmann_json tofir_warnings)
 target_include_directories(tofir_scenes PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})

@@ -27,6 +27,11 @@ tofir_add_tests(tofir_core_tests
 add_test(NAME format_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
 add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 
+tofir_add_tests(tofir_io_tests
+  SOURCES
+    io/atomic_file_test.cc
+  LIBS tofir_io)
+
 tofir_add_tests(tofir_detector_tests
   SOURCES
     detector/thermal/thermal_classifier_test.cc

@@ -24,8 +24,10 @@
 #include "eval/dataset/dataset_manifest.h"
 #include "eval/dataset/dataset_spec.h"
 #include "eval/run/scenario_session.h"
+#include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "io/sha256.h"
+#include "io/write_times.h"
 #include "sensor_models/rig/rig.h"
 
 namespace tofir::eval {
@@ -603,22 +605,19 @@ void MergeDatasets(const std::vector<std::string>& shards, const std::string& ou
   for (const auto& [k, source] : frames) {
     const fs::path from = source.first->dir / FrameDirName(k);
     const fs::path to = out / FrameDirName(k);
-    const fs::path staging = to.string() + ".partial" + io::UniqueNameSuffix();
+    const fs::path staging = io::StagingPathFor(to.string());
     fs::remove_all(staging, ec);
     fs::copy(from, staging, fs::copy_options::recursive, ec);
     if (ec) {
+      const std::string reason = ec.message();  // before the removal below resets ec
       fs::remove_all(staging, ec);
-      throw FolderError(from, "cannot copy frame: " + ec.message());
+      throw FolderError(from, "cannot copy frame: " + reason);
     }
     if (!FolderMatches(staging.string(), source.second->files)) {
       fs::remove_all(staging, ec);
       throw FolderError(from, "does not match the checksums in its shard's manifest");
     }
-    fs::rename(staging, to, ec);
-    if (ec) {
-      fs::remove_all(staging, ec);
-      throw FolderError(to, "cannot create folder: " + ec.message());
-    }
+    io::CommitFolder(staging.string(), to.string());
     records.push_back(*source.second);
   }
   io::WriteFileAtomic((out / "calibration.yaml").string(),

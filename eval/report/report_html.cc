@@ -1,7 +1,7 @@
 #include "eval/report/report_html.h"
 
 #include "core/markup.h"
-#include "io/png_io.h"
+#include "io/atomic_file.h"
 
 namespace tofir::eval {
 

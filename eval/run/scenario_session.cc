@@ -10,6 +10,7 @@
 #include "core/progress.h"
 #include "eval/dataset/calibration_file.h"
 #include "eval/dataset/labels.h"
+#include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "scenes/world/world_builder.h"
 
@@ -110,20 +111,15 @@ void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::stri
     return;
   }
   // A new folder appears whole or not at all: fill a staging sibling, then rename it.
-  const fs::path staging =
-      target.parent_path() / (target.filename().string() + ".partial" + io::UniqueNameSuffix());
+  const std::string staging = io::StagingPathFor(target.string());
   fs::remove_all(staging, ec);
   try {
-    WriteFrameFiles(time_s, frame_index, staging.string(), threads, images, stats);
+    WriteFrameFiles(time_s, frame_index, staging, threads, images, stats);
   } catch (...) {
     fs::remove_all(staging, ec);
     throw;
   }
-  fs::rename(staging, target, ec);
-  if (ec) {
-    fs::remove_all(staging, ec);
-    throw core::Error(core::Location{dir, 0, 0}, "cannot create folder: " + ec.message());
-  }
+  io::CommitFolder(staging, target.string());
 }
 
 void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std::string& dir,

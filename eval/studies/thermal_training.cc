@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "detector/thermal/thermal_roi.h"
-#include "io/png_io.h"
+#include "io/atomic_file.h"
 
 namespace tofir::eval {
 namespace fs = std::filesystem;
