@@ -16,48 +16,48 @@
 
 namespace {
 
+using tofir::app::CommandOptions;
+using tofir::app::CommandTable;
+
 constexpr int kUsageError = 2;
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// `validate`, `render` and `export-gltf`: one scenario in, its checks, frame or world out.
+void AddScenarioCommands(CLI::App& app, CommandTable& table, CommandOptions* options) {
   using namespace tofir::app;
-  CommandOptions options;
-  CommandTable table;
-
-  CLI::App app{
-      "tofir: a testbed for detecting people with a time-of-flight camera fused with a thermal "
-      "camera, in simulated mine tunnels and offices.",
-      "tofir"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", tofir::core::Version());
-
   CLI::App* validate = app.add_subcommand(
       "validate",
       "Check a scenario file strictly (keys, types, ranges, materials, sensor "
       "presets) and build its world; prints a summary, exits 2 on the first error.");
-  AddScenarioArgument(validate, &options.scenario);
-  AddThreadsOption(validate, &options.threads);
+  AddScenarioArgument(validate, &options->scenario);
+  AddThreadsOption(validate, &options->threads);
 
   CLI::App* render =
       app.add_subcommand("render",
                          "Render one dataset frame of a scenario at a time: DIR/labels.json, "
                          "DIR/gt/<sensor>_{depth_mm,distance_mm,instance,class}.png and "
                          "DIR/calibration.yaml.");
-  AddScenarioArgument(render, &options.scenario);
-  render->add_option("--time", options.time_s, "simulation time in s (default 0)")->check(kTime);
-  render->add_option("--out", options.out, "output folder (created)")->required();
-  AddThreadsOption(render, &options.threads);
+  AddScenarioArgument(render, &options->scenario);
+  render->add_option("--time", options->time_s, "simulation time in s (default 0)")->check(kTime);
+  render->add_option("--out", options->out, "output folder (created)")->required();
+  AddThreadsOption(render, &options->threads);
 
   CLI::App* gltf =
       app.add_subcommand("export-gltf",
                          "Export the world of a scenario, posed at a time, as binary glTF 2.0 with "
                          "sensor properties in the materials' extras.");
-  AddScenarioArgument(gltf, &options.scenario);
-  gltf->add_option("--time", options.time_s, "simulation time in s (default 0)")->check(kTime);
-  gltf->add_option("--out", options.out, "output .glb file")->required();
-  AddThreadsOption(gltf, &options.threads);
+  AddScenarioArgument(gltf, &options->scenario);
+  gltf->add_option("--time", options->time_s, "simulation time in s (default 0)")->check(kTime);
+  gltf->add_option("--out", options->out, "output .glb file")->required();
+  AddThreadsOption(gltf, &options->threads);
 
+  table.Add(validate, [options] { return Validate(*options); });
+  table.Add(render, [options] { return Render(*options); });
+  table.Add(gltf, [options] { return ExportGltf(*options); });
+}
+
+// `info`, `demo` and `calibrate`: what tofir holds, a quick look, the calibration study.
+void AddShowcaseCommands(CLI::App& app, CommandTable& table, CommandOptions* options) {
+  using namespace tofir::app;
   CLI::App* info =
       app.add_subcommand("info", "Print the version, sensor presets, world types and materials.");
 
@@ -65,10 +65,10 @@ int main(int argc, char** argv) {
       "demo",
       "The main job of `make demo`: render the ground truth of a scenario at a few "
       "times, export its world as glTF and write colour-mapped previews.");
-  AddScenarioArgument(demo, &options.scenario);
-  demo->add_option("--out", options.out, "output folder (default out/demo)");
-  demo->add_option("--times", options.times_s, "frame times in s (default 0 2 4 6)")->check(kTime);
-  AddThreadsOption(demo, &options.threads);
+  AddScenarioArgument(demo, &options->scenario);
+  demo->add_option("--out", options->out, "output folder (default out/demo)");
+  demo->add_option("--times", options->times_s, "frame times in s (default 0 2 4 6)")->check(kTime);
+  AddThreadsOption(demo, &options->threads);
 
   CLI::App* calibrate = app.add_subcommand(
       "calibrate",
@@ -76,23 +76,19 @@ int main(int argc, char** argv) {
       "ToF and thermal cameras, calibrate them with OpenCV (calibrateCamera, stereoCalibrate) and "
       "report recovered intrinsics and ToF-to-thermal extrinsics against the truth "
       "(DIR/report.json, DIR/poses/*.png; docs/calibration.md).");
-  AddScenarioArgument(calibrate, &options.scenario);
-  calibrate->add_option("--poses", options.poses, "number of target poses (default 20)")
+  AddScenarioArgument(calibrate, &options->scenario);
+  calibrate->add_option("--poses", options->poses, "number of target poses (default 20)")
       ->check(CLI::Range(3, 1000));
-  calibrate->add_option("--out", options.out, "output folder (created)")->required();
-  AddThreadsOption(calibrate, &options.threads);
+  calibrate->add_option("--out", options->out, "output folder (created)")->required();
+  AddThreadsOption(calibrate, &options->threads);
 
-  table.Add(validate, [&] { return Validate(options); });
-  table.Add(render, [&] { return Render(options); });
-  table.Add(gltf, [&] { return ExportGltf(options); });
-  table.Add(info, [&] { return Info(options); });
-  table.Add(demo, [&] { return Demo(options); });
-  table.Add(calibrate, [&] { return Calibrate(options); });
-  // Command groups in their own files (app/cli_common.h).
-  AddDatasetCommands(app, table);
-  AddRunCommands(app, table);
-  AddDetectorCommands(app, table);
+  table.Add(info, [options] { return Info(*options); });
+  table.Add(demo, [options] { return Demo(*options); });
+  table.Add(calibrate, [options] { return Calibrate(*options); });
+}
 
+// Parses the command line and runs the command parsed; returns the exit status.
+int ParseAndRun(CLI::App& app, const CommandTable& table, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -107,7 +103,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const CommandFn run = table.Parsed();
+    const tofir::app::CommandFn run = table.Parsed();
     if (run) return run();
   } catch (const tofir::core::Error& e) {
     std::fprintf(stderr, "tofir: error: %s\n", e.what());
@@ -117,4 +113,28 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CommandOptions options;
+  CommandTable table;
+
+  CLI::App app{
+      "tofir: a testbed for detecting people with a time-of-flight camera fused with a thermal "
+      "camera, in simulated mine tunnels and offices.",
+      "tofir"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", tofir::core::Version());
+
+  // The commands, in the order `tofir --help` lists them; groups in their own files
+  // (app/cli_common.h).
+  AddScenarioCommands(app, table, &options);
+  AddShowcaseCommands(app, table, &options);
+  tofir::app::AddDatasetCommands(app, table);
+  tofir::app::AddRunCommands(app, table);
+  tofir::app::AddDetectorCommands(app, table);
+
+  return ParseAndRun(app, table, argc, argv);
 }

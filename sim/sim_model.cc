@@ -215,21 +215,23 @@ ProxyCapsule FitCapsule(const scenes::TriangleMesh& mesh) {
   return c;
 }
 
-SimModel BuildSimModel(const scenes::World& world, const core::Scenario& scenario,
-                       const SimModelOptions& options) {
-  SimModel sim;
-  MjcfWriter writer("tofir_" + scenario.name);
-  writer.SetTimestep(options.timestep_s);
-  writer.SetCone("elliptic");
+namespace {
+
+// The model's options and the offscreen buffer for rendering it.
+void SetUpWriter(const SimModelOptions& options, MjcfWriter* writer) {
+  writer->SetTimestep(options.timestep_s);
+  writer->SetCone("elliptic");
   MjcfVisual visual;
   visual.offscreen_width = 1280;
   visual.offscreen_height = 720;
   visual.offscreen_samples = 4;
   visual.znear_m = 0.05;
   visual.zfar_m = 500;
-  writer.SetVisual(visual);
+  writer->SetVisual(visual);
+}
 
-  // Ground, sized to the world with room to drive out of it.
+// Ground, sized to the world with room to drive out of it.
+void AddGround(const scenes::World& world, const core::Scenario& scenario, MjcfWriter* writer) {
   const scenes::Bounds bounds = world.ComputeBounds();
   const Vec3 lo = bounds.Empty() ? Vec3(-50, -50, 0) : bounds.lo;
   const Vec3 hi = bounds.Empty() ? Vec3(50, 50, 0) : bounds.hi;
@@ -241,17 +243,19 @@ SimModel BuildSimModel(const scenes::World& world, const core::Scenario& scenari
   ground.conaffinity = 0;
   ground.friction = {friction, 0.005, 0.0001};
   ground.rgba = {0.3, 0.3, 0.32, 1};
-  writer.AddWorldGeom(ground);
+  writer->AddWorldGeom(ground);
+}
 
-  // Static proxies.
-  const core::WorldConfig& wc = scenario.world;
+// Static proxies: the enclosure of a tunnel or office (from the world config), the primitives
+// of a primitives world, else boxes around the world's static pieces.
+void AddStaticProxies(const scenes::World& world, const core::WorldConfig& wc, MjcfWriter* writer) {
   if (wc.type == "mine_tunnel") {
-    AddEnclosure(wc.length_m, wc.width_m, wc.height_m, &writer);
+    AddEnclosure(wc.length_m, wc.width_m, wc.height_m, writer);
   } else if (wc.type == "office") {
-    AddEnclosure(wc.size_m.x(), wc.size_m.y(), wc.size_m.z(), &writer);
+    AddEnclosure(wc.size_m.x(), wc.size_m.y(), wc.size_m.z(), writer);
   }
   if (wc.type == "primitives") {
-    AddPrimitives(wc, &writer);
+    AddPrimitives(wc, writer);
   } else {
     // Nothing but the vehicle collides with statics: boxes above it are left out.
     double reach_m = 0;
@@ -260,12 +264,37 @@ SimModel BuildSimModel(const scenes::World& world, const core::Scenario& scenari
         reach_m = std::max(reach_m, MeshBounds(part.mesh).hi.z());
       }
     }
-    AddStaticPieces(world, reach_m + 0.5, &writer);
+    AddStaticPieces(world, reach_m + 0.5, writer);
   }
+}
 
-  // People: a mocap body per part.
-  sim.part_mocap.resize(world.actors.size());
-  sim.part_capsule.resize(world.actors.size());
+// A mocap body holding the capsule of one person part.
+MjcfBody PersonPartBody(const std::string& name, const ProxyCapsule& c) {
+  MjcfBody body;
+  body.name = name;
+  body.mocap = true;
+  // The capsule's z axis along p0 -> p1.
+  Transform X_PG = Transform::Identity();
+  const Vec3 axis = c.p1 - c.p0;
+  if (axis.norm() > 1e-9) {
+    X_PG.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis).toRotationMatrix();
+  }
+  X_PG.translation() = 0.5 * (c.p0 + c.p1);
+  MjcfGeom g = CapsuleGeom(body.name, c.radius_m, std::max(1e-4, axis.norm()), X_PG);
+  g.contype = kPersonBit;
+  g.conaffinity = kVehicleBit;
+  g.gap_m = kDetectOnlyGap_m;
+  g.group = kPersonGroup;
+  g.rgba = {0.95, 0.55, 0.1, 1};
+  body.geoms.push_back(g);
+  return body;
+}
+
+// People: a mocap body per part. Returns the body name prefix of each actor ("" for actors that
+// are not people).
+std::vector<std::string> AddPeople(const scenes::World& world, MjcfWriter* writer, SimModel* sim) {
+  sim->part_mocap.resize(world.actors.size());
+  sim->part_capsule.resize(world.actors.size());
   std::vector<std::string> person_body_prefix(world.actors.size());
   for (std::size_t a = 0; a < world.actors.size(); ++a) {
     const scenes::Actor& actor = world.actors[a];
@@ -273,174 +302,184 @@ SimModel BuildSimModel(const scenes::World& world, const core::Scenario& scenari
     person_body_prefix[a] = "person_" + actor.name + "_";
     for (const scenes::ActorPart& part : actor.parts) {
       const ProxyCapsule c = FitCapsule(part.mesh);
-      MjcfBody body;
-      body.name = person_body_prefix[a] + part.name;
-      body.mocap = true;
-      // The capsule's z axis along p0 -> p1.
-      Transform X_PG = Transform::Identity();
-      const Vec3 axis = c.p1 - c.p0;
-      if (axis.norm() > 1e-9) {
-        X_PG.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis).toRotationMatrix();
-      }
-      X_PG.translation() = 0.5 * (c.p0 + c.p1);
-      MjcfGeom g = CapsuleGeom(body.name, c.radius_m, std::max(1e-4, axis.norm()), X_PG);
-      g.contype = kPersonBit;
-      g.conaffinity = kVehicleBit;
-      g.gap_m = kDetectOnlyGap_m;
-      g.group = kPersonGroup;
-      g.rgba = {0.95, 0.55, 0.1, 1};
-      body.geoms.push_back(g);
-      writer.AddBody(body);
-      sim.part_capsule[a].push_back(c);
+      writer->AddBody(PersonPartBody(person_body_prefix[a] + part.name, c));
+      sim->part_capsule[a].push_back(c);
     }
   }
+  return person_body_prefix;
+}
 
-  // The vehicle.
-  if (scenario.vehicle && world.vehicle_actor >= 0) {
-    const core::VehicleConfig& vc = *scenario.vehicle;
-    const scenes::VehicleType type = scenes::ParseVehicleType(vc.type, vc.where);
-    sim.vehicle = scenes::MakeVehicle(type, world.materials);
-    const VehicleMass mass = VehicleMassOf(type);
-    const scenes::VehicleModel& vm = sim.vehicle;
-    MjcfBody chassis;
-    chassis.name = "vehicle";
-    chassis.X_PB = Translation(Vec3(vc.start_m.x(), vc.start_m.y(), 0));
-    chassis.X_PB.linear() =
-        Eigen::AngleAxisd(core::DegToRad(vc.heading_deg), Vec3::UnitZ()).toRotationMatrix();
-    chassis.free_joint = true;
-    const int n_wheels = static_cast<int>(vm.wheels.size());
-    chassis.mass_kg = mass.total_kg - n_wheels * mass.wheel_kg;
-    const Vec3 extent = vm.bounds.hi - vm.bounds.lo;
-    chassis.inertia_size_m = extent;
-    // A two-wheeled robot balances on its axle (x = 0) and a caster: its centre of mass lies
-    // between them, half way to the front caster, so that it rests on the caster; others have
-    // it at the middle of their bounds (inside the wheelbase).
-    const double front_caster_x = 0.75 * vm.bounds.hi.x();
-    const double com_x =
-        n_wheels < 3 ? 0.5 * front_caster_x : 0.5 * (vm.bounds.lo.x() + vm.bounds.hi.x());
-    chassis.inertia_pos_m = Vec3(com_x, 0, mass.com_height_m);
-    for (std::size_t p = 0; p < vm.parts.size(); ++p) {
-      if (std::find(vm.wheels.begin(), vm.wheels.end(), static_cast<int>(p)) != vm.wheels.end()) {
-        continue;
-      }
-      const scenes::Bounds b = MeshBounds(vm.parts[p].mesh);
-      ProxyBox box;
-      box.X_BB = vm.X_VP[p] * Translation(0.5 * (b.lo + b.hi));
-      box.size_m = (b.hi - b.lo).cwiseMax(Vec3::Constant(0.01));
-      // The collision box stops kChassisClearance_m above the ground plane (the rendered
-      // office robot's body reaches down to z = 0 around its caster), so that it touches the
-      // ground only when the vehicle tips, never while it drives level.
-      ProxyBox collide = box;
-      const double bottom = box.X_BB.translation().z() - 0.5 * box.size_m.z();
-      if (bottom < kChassisClearance_m) {
-        const double top = bottom + box.size_m.z();
-        const double lo = std::min(kChassisClearance_m, top - 0.01);
-        collide.size_m.z() = top - lo;
-        collide.X_BB.translation().z() = 0.5 * (top + lo);
-      }
-      MjcfGeom g = BoxGeom("vehicle_" + vm.parts[p].name, collide.size_m, collide.X_BB);
-      g.contype = kVehicleBit;
-      g.conaffinity = kStaticBit | kPersonBit | kGroundBit;
-      g.group = kVehicleGroup;
-      g.rgba = {0.9, 0.75, 0.1, 1};
-      chassis.geoms.push_back(g);
-      sim.vehicle_boxes.push_back(box);
+// The chassis: a free body at the start pose, with the mass of the vehicle less its wheels.
+// `front_caster_x`: where a two-wheeled robot's front caster sits.
+MjcfBody ChassisBody(const core::VehicleConfig& vc, const scenes::VehicleModel& vm,
+                     const VehicleMass& mass, double front_caster_x) {
+  MjcfBody chassis;
+  chassis.name = "vehicle";
+  chassis.X_PB = Translation(Vec3(vc.start_m.x(), vc.start_m.y(), 0));
+  chassis.X_PB.linear() =
+      Eigen::AngleAxisd(core::DegToRad(vc.heading_deg), Vec3::UnitZ()).toRotationMatrix();
+  chassis.free_joint = true;
+  const int n_wheels = static_cast<int>(vm.wheels.size());
+  chassis.mass_kg = mass.total_kg - n_wheels * mass.wheel_kg;
+  const Vec3 extent = vm.bounds.hi - vm.bounds.lo;
+  chassis.inertia_size_m = extent;
+  // A two-wheeled robot balances on its axle (x = 0) and a caster: its centre of mass lies
+  // between them, half way to the front caster, so that it rests on the caster; others have
+  // it at the middle of their bounds (inside the wheelbase).
+  const double com_x =
+      n_wheels < 3 ? 0.5 * front_caster_x : 0.5 * (vm.bounds.lo.x() + vm.bounds.hi.x());
+  chassis.inertia_pos_m = Vec3(com_x, 0, mass.com_height_m);
+  return chassis;
+}
+
+// A collision box per part that is not a wheel; the boxes (uncut) also go to sim->vehicle_boxes.
+void AddChassisBoxes(const scenes::VehicleModel& vm, MjcfBody* chassis, SimModel* sim) {
+  for (std::size_t p = 0; p < vm.parts.size(); ++p) {
+    if (std::find(vm.wheels.begin(), vm.wheels.end(), static_cast<int>(p)) != vm.wheels.end()) {
+      continue;
     }
-    if (n_wheels < 3) {
-      // A frictionless caster under the front, where the centre of mass rests, keeps a
-      // two-wheeled robot level; a second one under the rear, 1 cm clear of the ground, stops
-      // it tipping backwards when it accelerates hard.
-      MjcfGeom caster =
-          SphereGeom("vehicle_caster", 0.05, Translation(Vec3(front_caster_x, 0, 0.05)));
-      caster.contype = kVehicleBit;
-      caster.conaffinity = kGroundBit;
-      caster.friction = {0, 0, 0};
-      caster.condim = 1;  // frictionless whatever the ground's friction (priority over it)
-      caster.priority = 1;
-      caster.group = kVehicleGroup;
-      chassis.geoms.push_back(caster);
-      MjcfGeom rear = caster;
-      rear.name = "vehicle_rear_caster";
-      rear.X_BG = Translation(Vec3(0.75 * vm.bounds.lo.x(), 0, 0.06));
-      chassis.geoms.push_back(rear);
+    const scenes::Bounds b = MeshBounds(vm.parts[p].mesh);
+    ProxyBox box;
+    box.X_BB = vm.X_VP[p] * Translation(0.5 * (b.lo + b.hi));
+    box.size_m = (b.hi - b.lo).cwiseMax(Vec3::Constant(0.01));
+    // The collision box stops kChassisClearance_m above the ground plane (the rendered
+    // office robot's body reaches down to z = 0 around its caster), so that it touches the
+    // ground only when the vehicle tips, never while it drives level.
+    ProxyBox collide = box;
+    const double bottom = box.X_BB.translation().z() - 0.5 * box.size_m.z();
+    if (bottom < kChassisClearance_m) {
+      const double top = bottom + box.size_m.z();
+      const double lo = std::min(kChassisClearance_m, top - 0.01);
+      collide.size_m.z() = top - lo;
+      collide.X_BB.translation().z() = 0.5 * (top + lo);
     }
-    for (int w : vm.wheels) {
-      const scenes::Bounds b = MeshBounds(vm.parts[w].mesh);
-      const double width = b.hi.y() - b.lo.y();
-      MjcfBody wheel;
-      wheel.name = "vehicle_" + vm.parts[w].name;
-      wheel.X_PB = vm.X_VP[w];
-      wheel.mass_kg = mass.wheel_kg;
-      wheel.inertia_size_m = Vec3(2 * vm.wheel_radius_m, width, 2 * vm.wheel_radius_m);
-      wheel.hinges.push_back({wheel.name + "_axle", Vec3::UnitY()});
-      Transform X_BG = Transform::Identity();
-      X_BG.linear() = Eigen::AngleAxisd(-0.5 * core::kPi, Vec3::UnitX()).toRotationMatrix();
-      MjcfGeom tyre;
-      tyre.name = wheel.name;
-      tyre.type = "cylinder";
-      tyre.size = Vec3(vm.wheel_radius_m, 0.5 * width, 0);
-      tyre.X_BG = X_BG;
-      tyre.contype = kVehicleBit;
-      tyre.conaffinity = kStaticBit | kPersonBit | kGroundBit;
-      tyre.friction = {vc.friction, 0.005, 0.0001};
-      tyre.group = kVehicleGroup;
-      tyre.rgba = {0.1, 0.1, 0.1, 1};
-      wheel.geoms.push_back(tyre);
-      chassis.children.push_back(wheel);
-      ProxyBox box;
-      box.X_BB = vm.X_VP[w] * Translation(0.5 * (b.lo + b.hi));
-      box.size_m = b.hi - b.lo;
-      sim.vehicle_boxes.push_back(box);
-    }
-    if (scenario.rig.mount == "vehicle") {
-      const Transform X_VR = core::MakeTransform(scenario.rig.pose_m, scenario.rig.rpy_deg);
-      chassis.sites.push_back({"rig", X_VR, 0.05});
-      MjcfCamera camera;
-      camera.name = "rig";
-      camera.X_BC = X_VR;
-      camera.X_BC.linear() = X_VR.linear() * core::R_BodyCamera();
-      camera.fovy_deg = 50;
-      chassis.cameras.push_back(camera);
-    }
-    writer.AddBody(chassis);
+    MjcfGeom g = BoxGeom("vehicle_" + vm.parts[p].name, collide.size_m, collide.X_BB);
+    g.contype = kVehicleBit;
+    g.conaffinity = kStaticBit | kPersonBit | kGroundBit;
+    g.group = kVehicleGroup;
+    g.rgba = {0.9, 0.75, 0.1, 1};
+    chassis->geoms.push_back(g);
+    sim->vehicle_boxes.push_back(box);
   }
+}
 
-  sim.xml = writer.Xml();
-  sim.model = LoadModelFromXml(sim.xml);
-  const mjModel* m = sim.model.get();
+// A frictionless caster under the front, where the centre of mass rests, keeps a two-wheeled
+// robot level; a second one under the rear, 1 cm clear of the ground, stops it tipping
+// backwards when it accelerates hard.
+void AddCasters(const scenes::VehicleModel& vm, double front_caster_x, MjcfBody* chassis) {
+  MjcfGeom caster = SphereGeom("vehicle_caster", 0.05, Translation(Vec3(front_caster_x, 0, 0.05)));
+  caster.contype = kVehicleBit;
+  caster.conaffinity = kGroundBit;
+  caster.friction = {0, 0, 0};
+  caster.condim = 1;  // frictionless whatever the ground's friction (priority over it)
+  caster.priority = 1;
+  caster.group = kVehicleGroup;
+  chassis->geoms.push_back(caster);
+  MjcfGeom rear = caster;
+  rear.name = "vehicle_rear_caster";
+  rear.X_BG = Translation(Vec3(0.75 * vm.bounds.lo.x(), 0, 0.06));
+  chassis->geoms.push_back(rear);
+}
 
-  // Addresses.
-  if (scenario.vehicle && world.vehicle_actor >= 0) {
-    sim.chassis_body = mj_name2id(m, mjOBJ_BODY, "vehicle");
-    TOFIR_CHECK(sim.chassis_body >= 0);
-    const int joint = m->body_jntadr[sim.chassis_body];
-    sim.chassis_qpos = m->jnt_qposadr[joint];
-    sim.chassis_dof = m->jnt_dofadr[joint];
-    sim.mass_kg = 0;
-    for (int b = sim.chassis_body; b < m->nbody; ++b) {
-      if (b == sim.chassis_body || m->body_parentid[b] == sim.chassis_body) {
-        sim.mass_kg += m->body_mass[b];
-      }
+// A wheel: a body hinged on its axle (y) holding a cylinder tyre; its bounding box also goes to
+// sim->vehicle_boxes.
+MjcfBody WheelBody(const scenes::VehicleModel& vm, int w, const VehicleMass& mass, double friction,
+                   SimModel* sim) {
+  const scenes::Bounds b = MeshBounds(vm.parts[w].mesh);
+  const double width = b.hi.y() - b.lo.y();
+  MjcfBody wheel;
+  wheel.name = "vehicle_" + vm.parts[w].name;
+  wheel.X_PB = vm.X_VP[w];
+  wheel.mass_kg = mass.wheel_kg;
+  wheel.inertia_size_m = Vec3(2 * vm.wheel_radius_m, width, 2 * vm.wheel_radius_m);
+  wheel.hinges.push_back({wheel.name + "_axle", Vec3::UnitY()});
+  Transform X_BG = Transform::Identity();
+  X_BG.linear() = Eigen::AngleAxisd(-0.5 * core::kPi, Vec3::UnitX()).toRotationMatrix();
+  MjcfGeom tyre;
+  tyre.name = wheel.name;
+  tyre.type = "cylinder";
+  tyre.size = Vec3(vm.wheel_radius_m, 0.5 * width, 0);
+  tyre.X_BG = X_BG;
+  tyre.contype = kVehicleBit;
+  tyre.conaffinity = kStaticBit | kPersonBit | kGroundBit;
+  tyre.friction = {friction, 0.005, 0.0001};
+  tyre.group = kVehicleGroup;
+  tyre.rgba = {0.1, 0.1, 0.1, 1};
+  wheel.geoms.push_back(tyre);
+  ProxyBox box;
+  box.X_BB = vm.X_VP[w] * Translation(0.5 * (b.lo + b.hi));
+  box.size_m = b.hi - b.lo;
+  sim->vehicle_boxes.push_back(box);
+  return wheel;
+}
+
+// A rig mounted on the vehicle: a site and a camera on the chassis.
+void AddRigCamera(const core::RigConfig& rig, MjcfBody* chassis) {
+  const Transform X_VR = core::MakeTransform(rig.pose_m, rig.rpy_deg);
+  chassis->sites.push_back({"rig", X_VR, 0.05});
+  MjcfCamera camera;
+  camera.name = "rig";
+  camera.X_BC = X_VR;
+  camera.X_BC.linear() = X_VR.linear() * core::R_BodyCamera();
+  camera.fovy_deg = 50;
+  chassis->cameras.push_back(camera);
+}
+
+// The vehicle: a free chassis with collision boxes (and casters when it has two wheels), a
+// hinged body per wheel, and the rig camera when the rig rides on it.
+void AddVehicle(const core::Scenario& scenario, const scenes::World& world, MjcfWriter* writer,
+                SimModel* sim) {
+  const core::VehicleConfig& vc = *scenario.vehicle;
+  const scenes::VehicleType type = scenes::ParseVehicleType(vc.type, vc.where);
+  sim->vehicle = scenes::MakeVehicle(type, world.materials);
+  const VehicleMass mass = VehicleMassOf(type);
+  const scenes::VehicleModel& vm = sim->vehicle;
+  const double front_caster_x = 0.75 * vm.bounds.hi.x();
+  MjcfBody chassis = ChassisBody(vc, vm, mass, front_caster_x);
+  AddChassisBoxes(vm, &chassis, sim);
+  if (vm.wheels.size() < 3) AddCasters(vm, front_caster_x, &chassis);
+  for (int w : vm.wheels) chassis.children.push_back(WheelBody(vm, w, mass, vc.friction, sim));
+  if (scenario.rig.mount == "vehicle") AddRigCamera(scenario.rig, &chassis);
+  writer->AddBody(chassis);
+}
+
+// Addresses of the chassis and wheels in the compiled model, and the vehicle's total mass.
+void FindVehicle(const mjModel* m, SimModel* sim) {
+  sim->chassis_body = mj_name2id(m, mjOBJ_BODY, "vehicle");
+  TOFIR_CHECK(sim->chassis_body >= 0);
+  const int joint = m->body_jntadr[sim->chassis_body];
+  sim->chassis_qpos = m->jnt_qposadr[joint];
+  sim->chassis_dof = m->jnt_dofadr[joint];
+  sim->mass_kg = 0;
+  for (int b = sim->chassis_body; b < m->nbody; ++b) {
+    if (b == sim->chassis_body || m->body_parentid[b] == sim->chassis_body) {
+      sim->mass_kg += m->body_mass[b];
     }
-    for (int w : sim.vehicle.wheels) {
-      const std::string name = "vehicle_" + sim.vehicle.parts[w].name;
-      const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
-      TOFIR_CHECK(body >= 0);
-      const int j = m->body_jntadr[body];
-      sim.wheel_body.push_back(body);
-      sim.wheel_qpos.push_back(m->jnt_qposadr[j]);
-      sim.wheel_dof.push_back(m->jnt_dofadr[j]);
-      sim.wheel_inertia_kgm2 = m->body_inertia[3 * body + 1];
-    }
-    sim.rig_camera = mj_name2id(m, mjOBJ_CAMERA, "rig");
   }
-  sim.geom_person_actor.assign(m->ngeom, -1);
-  sim.geom_vehicle.assign(m->ngeom, false);
+  for (int w : sim->vehicle.wheels) {
+    const std::string name = "vehicle_" + sim->vehicle.parts[w].name;
+    const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
+    TOFIR_CHECK(body >= 0);
+    const int j = m->body_jntadr[body];
+    sim->wheel_body.push_back(body);
+    sim->wheel_qpos.push_back(m->jnt_qposadr[j]);
+    sim->wheel_dof.push_back(m->jnt_dofadr[j]);
+    sim->wheel_inertia_kgm2 = m->body_inertia[3 * body + 1];
+  }
+  sim->rig_camera = mj_name2id(m, mjOBJ_CAMERA, "rig");
+}
+
+// Which geoms belong to the vehicle, and to which person; the mocap id of every person part.
+void MapGeomsAndMocap(const scenes::World& world,
+                      const std::vector<std::string>& person_body_prefix, const mjModel* m,
+                      SimModel* sim) {
+  sim->geom_person_actor.assign(m->ngeom, -1);
+  sim->geom_vehicle.assign(m->ngeom, false);
   for (int g = 0; g < m->ngeom; ++g) {
     const int body = m->geom_bodyid[g];
-    if (sim.chassis_body >= 0 &&
-        (body == sim.chassis_body || m->body_parentid[body] == sim.chassis_body)) {
-      sim.geom_vehicle[g] = true;
+    if (sim->chassis_body >= 0 &&
+        (body == sim->chassis_body || m->body_parentid[body] == sim->chassis_body)) {
+      sim->geom_vehicle[g] = true;
     }
   }
   for (std::size_t a = 0; a < world.actors.size(); ++a) {
@@ -449,12 +488,37 @@ SimModel BuildSimModel(const scenes::World& world, const core::Scenario& scenari
       const std::string name = person_body_prefix[a] + part.name;
       const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
       TOFIR_CHECK(body >= 0 && m->body_mocapid[body] >= 0);
-      sim.part_mocap[a].push_back(m->body_mocapid[body]);
+      sim->part_mocap[a].push_back(m->body_mocapid[body]);
       for (int g = 0; g < m->ngeom; ++g) {
-        if (m->geom_bodyid[g] == body) sim.geom_person_actor[g] = static_cast<int>(a);
+        if (m->geom_bodyid[g] == body) sim->geom_person_actor[g] = static_cast<int>(a);
       }
     }
   }
+}
+
+}  // namespace
+
+SimModel BuildSimModel(const scenes::World& world, const core::Scenario& scenario,
+                       const SimModelOptions& options) {
+  SimModel sim;
+  const bool has_vehicle = scenario.vehicle && world.vehicle_actor >= 0;
+
+  // The MJCF document: options, ground, static proxies, people, vehicle.
+  MjcfWriter writer("tofir_" + scenario.name);
+  SetUpWriter(options, &writer);
+  AddGround(world, scenario, &writer);
+  AddStaticProxies(world, scenario.world, &writer);
+  const std::vector<std::string> person_body_prefix = AddPeople(world, &writer, &sim);
+  if (has_vehicle) AddVehicle(scenario, world, &writer, &sim);
+
+  // Compiled by MuJoCo.
+  sim.xml = writer.Xml();
+  sim.model = LoadModelFromXml(sim.xml);
+  const mjModel* m = sim.model.get();
+
+  // Addresses in the compiled model.
+  if (has_vehicle) FindVehicle(m, &sim);
+  MapGeomsAndMocap(world, person_body_prefix, m, &sim);
   sim.ground_geom = mj_name2id(m, mjOBJ_GEOM, "ground");
   sim.roof_group = kRoofGroup;
   return sim;

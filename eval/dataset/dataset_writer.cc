@@ -393,14 +393,141 @@ nlohmann::json DatasetSummary::ToJson() const {
             {"file_write", cpu_write_s * per_frame}}}};
 }
 
-DatasetSummary WriteDataset(const DatasetOptions& o) {
-  const Clock::time_point start = Clock::now();
-  DatasetSummary summary;
-  summary.out = o.out;
+namespace {
+
+void CheckFrameOptions(const DatasetOptions& o) {
   if (o.frames <= 0) throw core::Error("--frames must be at least 1");
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
     throw core::Error("--shard i/N needs 0 <= i < N");
   }
+}
+
+// A plain scenario must last long enough for the frames asked for.
+void CheckDuration(const DatasetSpec& spec, int64_t frame_count, double rate_hz) {
+  if (spec.is_spec) return;
+  const double last_s = static_cast<double>(frame_count - 1) / rate_hz;
+  if (last_s > spec.base.duration_s + 1e-9) {
+    std::ostringstream m;
+    m << frame_count << " frames at " << rate_hz << " Hz reach t = " << last_s
+      << " s, beyond the scenario's duration_s of " << spec.base.duration_s
+      << " s (use fewer frames or a longer scenario)";
+    throw core::Error(core::Location{spec.source, 0, 0}, m.str());
+  }
+}
+
+// The shard's frames, drawn up front and rendered grouped by world seed (groups in the order of
+// their first frame, frames in index order within one): each world is built once, and only
+// the worlds the shard uses are. Frames are independent, so the bytes do not depend on the
+// order they are rendered in. Returns (world seed, frame) in render order.
+std::vector<std::pair<uint64_t, int64_t>> RenderOrder(const DatasetSpec& spec,
+                                                      const std::vector<int64_t>& frames,
+                                                      double rate_hz) {
+  std::vector<std::pair<uint64_t, int64_t>> order;
+  std::map<uint64_t, std::size_t> group;  // world seed -> rank of its first frame
+  for (const int64_t k : frames) {
+    const uint64_t seed = DrawFrame(spec, k, rate_hz).world_seed;
+    group.emplace(seed, group.size());
+    order.emplace_back(seed, k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
+    return group.at(a.first) < group.at(b.first);
+  });
+  for (const auto& [seed, rank] : group) CheckWorldVariant(spec, seed);
+  return order;
+}
+
+// Whether the output folder exists; throws when it is something else than a folder.
+bool OutputFolderExists(const fs::path& out) {
+  std::error_code exists_ec;
+  const bool out_existed = fs::exists(out, exists_ec);
+  if (out_existed && !fs::is_directory(out, exists_ec)) {
+    throw FolderError(out, "exists and is not a folder");
+  }
+  return out_existed;
+}
+
+// Frames already complete (resume): a record and a folder that matches it.
+std::set<int64_t> CompleteFrames(const fs::path& out, const std::vector<int64_t>& frames,
+                                 const std::map<int64_t, FrameRecord>& known) {
+  std::set<int64_t> complete;
+  for (const int64_t k : frames) {
+    const auto it = known.find(k);
+    if (it != known.end() && FolderMatches((out / FrameDirName(k)).string(), it->second.files)) {
+      complete.insert(k);
+    }
+  }
+  return complete;
+}
+
+// The stage times of one frame, into the summary (per sensor for the selected sensors).
+void AddFrameStats(const sensors::Rig& rig, const ScenarioSession& session, const FrameStats& stats,
+                   DatasetSummary* summary) {
+  const std::vector<core::SensorCalibration>& rig_sensors = rig.calibration().sensors;
+  for (std::size_t i = 0; i < rig_sensors.size(); ++i) {
+    if (!session.IsSelected(static_cast<int>(i))) continue;
+    summary->ground_truth_s[rig_sensors[i].name] += stats.ground_truth_s[i];
+    summary->render_s[rig_sensors[i].name] += stats.sensor_s[i];
+  }
+  summary->labels_s += stats.labels_s;
+  summary->files_s += stats.files_s;
+}
+
+// The record of a frame just written holds the checksums taken while writing (the files are not
+// read back); the folder must hold those files and no others. Written to .tofir-run/records.
+FrameRecord WriteRecord(const fs::path& out, int64_t k, const FrameDraw& draw,
+                        const FrameStats& stats) {
+  const fs::path dir = out / FrameDirName(k);
+  FrameRecord record;
+  record.index = k;
+  record.time_s = draw.time_s;
+  record.world_seed = draw.world_seed;
+  for (const io::WrittenFile& f : stats.files) record.files[f.path] = {f.sha256, f.bytes};
+  TOFIR_CHECK(FileNames(dir) == ListedNames(record.files));
+  try {
+    io::WriteFileAtomic(RecordPath(out, k).string(), record.ToJson().dump(1) + "\n");
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(dir, ec);  // a frame without its record would only be redone
+    throw;
+  }
+  return record;
+}
+
+// Renders frame k of world `world_seed` into its folder (replacing what a killed run left) and
+// writes its record.
+FrameRecord WriteDatasetFrame(const DatasetSpec& spec, const sensors::Rig& rig,
+                              const DatasetOptions& o, const fs::path& out, uint64_t world_seed,
+                              int64_t k, double rate_hz, SessionCache* cache,
+                              DatasetSummary* summary) {
+  const fs::path dir = out / FrameDirName(k);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  fs::remove(RecordPath(out, k), ec);
+
+  const FrameDraw draw = DrawFrame(spec, k, rate_hz);
+  TOFIR_CHECK(draw.world_seed == world_seed);
+  ScenarioSession& session = cache->Get(draw.world_seed, &summary->build_s);
+  if (spec.is_spec) session.ReplaceDynamic(draw.scenario);
+  Clock::time_point t = Clock::now();
+  FrameStats stats;
+  session.WriteFrame(draw.time_s, static_cast<int>(k), dir.string(), o.threads, nullptr, &stats);
+  summary->frames_s += core::SecondsSince(t);
+  AddFrameStats(rig, session, stats, summary);
+
+  t = Clock::now();
+  FrameRecord record = WriteRecord(out, k, draw, stats);
+  summary->record_s += core::SecondsSince(t);
+  for (const auto& [path, e] : record.files) summary->frame_bytes += e.bytes;
+  return record;
+}
+
+}  // namespace
+
+DatasetSummary WriteDataset(const DatasetOptions& o) {
+  const Clock::time_point start = Clock::now();
+  DatasetSummary summary;
+  summary.out = o.out;
+  CheckFrameOptions(o);
 
   // Everything that can be wrong with the input fails here, before the output folder is touched.
   const DatasetSpec spec = LoadDatasetSpec(o.source);
@@ -412,43 +539,14 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   const std::vector<std::string> sensor_names =
       SelectedSensors(rig, rig_scenario.source, o.sensors);
   const double rate_hz = rig.calibration().sensors.front().rate_hz;
-  if (!spec.is_spec) {
-    const double last_s = static_cast<double>(o.frames - 1) / rate_hz;
-    if (last_s > spec.base.duration_s + 1e-9) {
-      std::ostringstream m;
-      m << o.frames << " frames at " << rate_hz << " Hz reach t = " << last_s
-        << " s, beyond the scenario's duration_s of " << spec.base.duration_s
-        << " s (use fewer frames or a longer scenario)";
-      throw core::Error(core::Location{spec.source, 0, 0}, m.str());
-    }
-  }
+  CheckDuration(spec, o.frames, rate_hz);
   const DatasetHeader header = MakeHeader(spec, o, sensor_names);
-
-  // The shard's frames, drawn up front and rendered grouped by world seed (groups in the order of
-  // their first frame, frames in index order within one): each world is built once, and only
-  // the worlds the shard uses are. Frames are independent, so the bytes do not depend on the
-  // order they are rendered in.
   const std::vector<int64_t> frames = header.ShardFrames();
-  std::vector<std::pair<uint64_t, int64_t>> order;  // (world seed, frame), render order
-  {
-    std::map<uint64_t, std::size_t> group;  // world seed -> rank of its first frame
-    for (const int64_t k : frames) {
-      const uint64_t seed = DrawFrame(spec, k, rate_hz).world_seed;
-      group.emplace(seed, group.size());
-      order.emplace_back(seed, k);
-    }
-    std::stable_sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
-      return group.at(a.first) < group.at(b.first);
-    });
-    for (const auto& [seed, rank] : group) CheckWorldVariant(spec, seed);
-  }
+  const std::vector<std::pair<uint64_t, int64_t>> order = RenderOrder(spec, frames, rate_hz);
 
+  // The output folder, locked; what a previous run left is checked against the header.
   const fs::path out(o.out);
-  std::error_code exists_ec;
-  const bool out_existed = fs::exists(out, exists_ec);
-  if (out_existed && !fs::is_directory(out, exists_ec)) {
-    throw FolderError(out, "exists and is not a folder");
-  }
+  const bool out_existed = OutputFolderExists(out);
   // Held until the run ends (its .tofir-run, lock included, is removed while it is held). A folder
   // holding nothing but .tofir-run/lock still counts as fresh (IsFreshFolder).
   const RunLock lock(out);
@@ -457,68 +555,23 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
       (out / "calibration.yaml").string(), rig.calibration(),
       core::BelievedCalibration(rig.calibration(), rig_scenario.calibration_error));
 
+  // The frames in render order. Frames already complete (resume) are kept, not rendered;
+  // progress and its rate count only the frames rendered now.
   SessionCache cache(spec, o.sensors);
   std::map<int64_t, FrameRecord> written;  // by frame index
   const io::WriteTimes before = io::CumulativeWriteTimes();
   {
-    // Frames already complete (resume) are kept, not rendered; progress and its rate count only
-    // the frames rendered now.
-    std::set<int64_t> complete;
-    for (const int64_t k : frames) {
-      const auto it = known.find(k);
-      if (it != known.end() && FolderMatches((out / FrameDirName(k)).string(), it->second.files)) {
-        complete.insert(k);
-      }
-    }
+    const std::set<int64_t> complete = CompleteFrames(out, frames, known);
     core::Progress progress("dataset", static_cast<int64_t>(frames.size() - complete.size()),
                             "frames", o.progress);
     for (const auto& [world_seed, k] : order) {
-      const fs::path dir = out / FrameDirName(k);
       if (complete.count(k)) {
         written.emplace(k, known.at(k));
         ++summary.frames_skipped;
         continue;
       }
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-      fs::remove(RecordPath(out, k), ec);
-
-      const FrameDraw draw = DrawFrame(spec, k, rate_hz);
-      TOFIR_CHECK(draw.world_seed == world_seed);
-      ScenarioSession& session = cache.Get(draw.world_seed, &summary.build_s);
-      if (spec.is_spec) session.ReplaceDynamic(draw.scenario);
-      Clock::time_point t = Clock::now();
-      FrameStats stats;
-      session.WriteFrame(draw.time_s, static_cast<int>(k), dir.string(), o.threads, nullptr,
-                         &stats);
-      summary.frames_s += core::SecondsSince(t);
-      const std::vector<core::SensorCalibration>& rig_sensors = rig.calibration().sensors;
-      for (std::size_t i = 0; i < rig_sensors.size(); ++i) {
-        if (!session.IsSelected(static_cast<int>(i))) continue;
-        summary.ground_truth_s[rig_sensors[i].name] += stats.ground_truth_s[i];
-        summary.render_s[rig_sensors[i].name] += stats.sensor_s[i];
-      }
-      summary.labels_s += stats.labels_s;
-      summary.files_s += stats.files_s;
-
-      // The record holds the checksums taken while writing (the files are not read back); the
-      // folder must hold those files and no others.
-      t = Clock::now();
-      FrameRecord record;
-      record.index = k;
-      record.time_s = draw.time_s;
-      record.world_seed = draw.world_seed;
-      for (const io::WrittenFile& f : stats.files) record.files[f.path] = {f.sha256, f.bytes};
-      TOFIR_CHECK(FileNames(dir) == ListedNames(record.files));
-      try {
-        io::WriteFileAtomic(RecordPath(out, k).string(), record.ToJson().dump(1) + "\n");
-      } catch (...) {
-        fs::remove_all(dir, ec);  // a frame without its record would only be redone
-        throw;
-      }
-      summary.record_s += core::SecondsSince(t);
-      for (const auto& [path, e] : record.files) summary.frame_bytes += e.bytes;
-      written.emplace(k, std::move(record));
+      written.emplace(
+          k, WriteDatasetFrame(spec, rig, o, out, world_seed, k, rate_hz, &cache, &summary));
       ++summary.frames_written;
       progress.Advance();
     }
@@ -530,6 +583,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   summary.cpu_hash_s = after.hash_s - before.hash_s;
   summary.cpu_write_s = after.write_s - before.write_s;
 
+  // COCO files and the manifest; the run's own folder goes.
   const Clock::time_point t = Clock::now();
   FinishDataset(out, header, records);
   std::error_code ec;
@@ -539,39 +593,35 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   return summary;
 }
 
-void MergeDatasets(const std::vector<std::string>& shards, const std::string& out_dir) {
-  if (shards.empty()) throw core::Error("dataset merge needs at least one shard folder");
-  const fs::path out(out_dir);
-  std::error_code ec;
-  if (fs::exists(out, ec) && !IsEmptyFolder(out)) {
-    throw FolderError(out, "is not empty; merge into a new folder");
-  }
+namespace {
 
-  // Every shard must be a finished part of the same dataset.
-  struct Shard {
-    fs::path dir;
-    DatasetHeader header;
-    std::vector<FrameRecord> frames;
-    std::string calibration_sha256;
-  };
-  std::vector<Shard> parts;
-  for (const std::string& s : shards) {
-    Shard part;
-    part.dir = s;
-    const nlohmann::json manifest = ReadManifest(s);
-    try {
-      part.header = DatasetHeader::FromJson(manifest);
-      part.frames = ManifestFrames(manifest);
-      part.calibration_sha256 = manifest.at("files").at("calibration.yaml").at("sha256");
-    } catch (const nlohmann::json::exception& e) {
-      throw FolderError(fs::path(s) / "manifest.json",
-                        std::string("malformed manifest: ") + e.what());
-    }
-    parts.push_back(std::move(part));
+// A finished shard of a dataset, as its manifest describes it.
+struct Shard {
+  fs::path dir;
+  DatasetHeader header;
+  std::vector<FrameRecord> frames;
+  std::string calibration_sha256;
+};
+
+Shard ReadShard(const std::string& s) {
+  Shard part;
+  part.dir = s;
+  const nlohmann::json manifest = ReadManifest(s);
+  try {
+    part.header = DatasetHeader::FromJson(manifest);
+    part.frames = ManifestFrames(manifest);
+    part.calibration_sha256 = manifest.at("files").at("calibration.yaml").at("sha256");
+  } catch (const nlohmann::json::exception& e) {
+    throw FolderError(fs::path(s) / "manifest.json",
+                      std::string("malformed manifest: ") + e.what());
   }
-  DatasetHeader merged = parts.front().header;
-  merged.shard_index = 0;
-  merged.shard_count = 1;
+  return part;
+}
+
+// Every shard must be a part of the same dataset, each frame in exactly one of them. Returns
+// the shard and record of every frame, in frame order.
+std::map<int64_t, std::pair<const Shard*, const FrameRecord*>> FramesOfShards(
+    const std::vector<Shard>& parts, const DatasetHeader& merged) {
   std::map<int64_t, std::pair<const Shard*, const FrameRecord*>> frames;
   for (const Shard& part : parts) {
     DatasetHeader h = part.header;
@@ -598,26 +648,50 @@ void MergeDatasets(const std::vector<std::string>& shards, const std::string& ou
                         " is in none of the shards given; merge needs every shard");
     }
   }
+  return frames;
+}
 
-  // Copy each frame into a staging folder, check it against its shard's manifest, rename.
+// Copies a frame folder into a staging folder, checks it against its shard's record, renames.
+void CopyFrame(const fs::path& from, const fs::path& to, const FrameRecord& record) {
+  const fs::path staging = io::StagingPathFor(to.string());
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::copy(from, staging, fs::copy_options::recursive, ec);
+  if (ec) {
+    const std::string reason = ec.message();  // before the removal below resets ec
+    fs::remove_all(staging, ec);
+    throw FolderError(from, "cannot copy frame: " + reason);
+  }
+  if (!FolderMatches(staging.string(), record.files)) {
+    fs::remove_all(staging, ec);
+    throw FolderError(from, "does not match the checksums in its shard's manifest");
+  }
+  io::CommitFolder(staging.string(), to.string());
+}
+
+}  // namespace
+
+void MergeDatasets(const std::vector<std::string>& shards, const std::string& out_dir) {
+  if (shards.empty()) throw core::Error("dataset merge needs at least one shard folder");
+  const fs::path out(out_dir);
+  std::error_code ec;
+  if (fs::exists(out, ec) && !IsEmptyFolder(out)) {
+    throw FolderError(out, "is not empty; merge into a new folder");
+  }
+
+  // Every shard must be a finished part of the same dataset.
+  std::vector<Shard> parts;
+  for (const std::string& s : shards) parts.push_back(ReadShard(s));
+  DatasetHeader merged = parts.front().header;
+  merged.shard_index = 0;
+  merged.shard_count = 1;
+  const auto frames = FramesOfShards(parts, merged);
+
+  // Each frame copied and checked, then the calibration, COCO files and manifest.
   MakeFolder(out / "frames");
   std::vector<FrameRecord> records;
   for (const auto& [k, source] : frames) {
-    const fs::path from = source.first->dir / FrameDirName(k);
-    const fs::path to = out / FrameDirName(k);
-    const fs::path staging = io::StagingPathFor(to.string());
-    fs::remove_all(staging, ec);
-    fs::copy(from, staging, fs::copy_options::recursive, ec);
-    if (ec) {
-      const std::string reason = ec.message();  // before the removal below resets ec
-      fs::remove_all(staging, ec);
-      throw FolderError(from, "cannot copy frame: " + reason);
-    }
-    if (!FolderMatches(staging.string(), source.second->files)) {
-      fs::remove_all(staging, ec);
-      throw FolderError(from, "does not match the checksums in its shard's manifest");
-    }
-    io::CommitFolder(staging.string(), to.string());
+    CopyFrame(source.first->dir / FrameDirName(k), out / FrameDirName(k), *source.second);
     records.push_back(*source.second);
   }
   io::WriteFileAtomic((out / "calibration.yaml").string(),

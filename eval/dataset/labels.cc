@@ -96,80 +96,113 @@ int UnoccludedPixelCount(const scenes::Actor& actor, const std::vector<Transform
   return cv::countNonZero(mask);
 }
 
+namespace {
+
+// Where the frame's rig and vehicle are, for the labels of every person.
+struct RigAndVehicle {
+  Transform X_RW;   // world in the rig
+  Transform X_VW;   // world in the vehicle
+  DangerZone zone;  // in the vehicle frame
+};
+
+// Each joint (the origin of a part) in the world and the rig.
+json JointsJson(const scenes::Actor& actor, const std::vector<Transform>& X_WP,
+                const Transform& X_RW) {
+  json joints = json::object();
+  for (std::size_t p = 0; p < actor.parts.size(); ++p) {
+    const Vec3 joint_W = X_WP[p].translation();
+    joints[actor.parts[p].name] = {{"world_m", ToJson(joint_W)}, {"rig_m", ToJson(X_RW * joint_W)}};
+  }
+  return joints;
+}
+
+// A person in one sensor: the 2D box from its instance image, and the visible fraction against
+// the unoccluded area.
+json SensorLabel(const FrameContext& frame, const scenes::Actor& actor,
+                 const std::vector<Transform>& X_WP, const core::SensorCalibration& sensor,
+                 const core::ImageU16& instance) {
+  int x0 = instance.width(), y0 = instance.height(), x1 = -1, y1 = -1, visible = 0;
+  for (int y = 0; y < instance.height(); ++y) {
+    for (int x = 0; x < instance.width(); ++x) {
+      if (instance.at(x, y) != actor.instance_id) continue;
+      ++visible;
+      x0 = std::min(x0, x);
+      y0 = std::min(y0, y);
+      x1 = std::max(x1, x);
+      y1 = std::max(y1, y);
+    }
+  }
+  const int unoccluded = UnoccludedPixelCount(actor, X_WP, sensor, frame.X_WR * sensor.X_RS);
+  json s;
+  s["visible_pixels"] = visible;
+  s["visible_fraction"] =
+      visible == 0 ? 0.0 : std::min(1.0, static_cast<double>(visible) / std::max(1, unoccluded));
+  if (visible > 0) {
+    s["box_xywh_px"] = json::array({x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  } else {
+    s["box_xywh_px"] = nullptr;
+  }
+  return s;
+}
+
+// The labels of person actor `a`: who, the 3D box, range, danger zone, joints, and per sensor
+// that has an instance image its 2D box.
+json PersonLabel(const FrameContext& frame, const InstanceImages& instances, std::size_t a,
+                 const RigAndVehicle& frames) {
+  const scenes::World& world = *frame.world;
+  const scenes::WorldPose& pose = *frame.pose;
+  const scenes::Actor& actor = world.actors[a];
+  const std::vector<Transform>& X_WP = pose.X_WP[a];
+  const Transform& X_WB = pose.X_WA[a];
+  const scenes::Bounds body_bounds = PosedBounds(actor, X_WP, X_WB.inverse());
+  const Vec3 centre_W = X_WB * (0.5 * (body_bounds.lo + body_bounds.hi));
+
+  json person;
+  person["name"] = actor.name;
+  person["instance_id"] = actor.instance_id;
+  if (actor.person_index >= 0) {
+    const core::PersonConfig& config = frame.scenario->people[actor.person_index];
+    person["pose"] = config.pose;
+    person["clothing"] = config.clothing;
+    person["carrying"] = config.carrying;
+    person["hard_hat"] = config.hard_hat;
+    person["height_m"] = config.height_m;
+  }
+  person["box3d_world"] = Box3d(body_bounds, X_WB);
+  person["box3d_rig"] = Box3d(body_bounds, frames.X_RW * X_WB);
+  person["range_m"] = (frames.X_RW * centre_W).norm();
+  person["in_danger_zone"] =
+      world.vehicle_actor >= 0 && frames.zone.Contains(frames.X_VW * centre_W);
+  person["joints"] = JointsJson(actor, X_WP, frames.X_RW);
+
+  json sensors = json::object();
+  for (const core::SensorCalibration& sensor : frame.rig->sensors) {
+    const auto it = instances.find(sensor.name);
+    if (it == instances.end() || it->second == nullptr) continue;
+    sensors[sensor.name] = SensorLabel(frame, actor, X_WP, sensor, *it->second);
+  }
+  person["sensors"] = sensors;
+  return person;
+}
+
+}  // namespace
+
 json MakeLabels(const FrameContext& frame, const InstanceImages& instances) {
   const scenes::World& world = *frame.world;
   const scenes::WorldPose& pose = *frame.pose;
   const Transform X_RW = frame.X_WR.inverse();
   const DangerZone zone = ComputeDangerZone(*frame.scenario, world, pose);
   const Transform X_VW = pose.X_WV.inverse();
+  const RigAndVehicle frames{X_RW, X_VW, zone};
 
+  // Every person in the world.
   json people = json::array();
   for (std::size_t a = 0; a < world.actors.size(); ++a) {
-    const scenes::Actor& actor = world.actors[a];
-    if (actor.kind != scenes::ActorKind::kPerson) continue;
-    const std::vector<Transform>& X_WP = pose.X_WP[a];
-    const Transform& X_WB = pose.X_WA[a];
-    const scenes::Bounds body_bounds = PosedBounds(actor, X_WP, X_WB.inverse());
-    const Vec3 centre_W = X_WB * (0.5 * (body_bounds.lo + body_bounds.hi));
-
-    json person;
-    person["name"] = actor.name;
-    person["instance_id"] = actor.instance_id;
-    if (actor.person_index >= 0) {
-      const core::PersonConfig& config = frame.scenario->people[actor.person_index];
-      person["pose"] = config.pose;
-      person["clothing"] = config.clothing;
-      person["carrying"] = config.carrying;
-      person["hard_hat"] = config.hard_hat;
-      person["height_m"] = config.height_m;
-    }
-    person["box3d_world"] = Box3d(body_bounds, X_WB);
-    person["box3d_rig"] = Box3d(body_bounds, X_RW * X_WB);
-    person["range_m"] = (X_RW * centre_W).norm();
-    person["in_danger_zone"] = world.vehicle_actor >= 0 && zone.Contains(X_VW * centre_W);
-
-    json joints = json::object();
-    for (std::size_t p = 0; p < actor.parts.size(); ++p) {
-      const Vec3 joint_W = X_WP[p].translation();
-      joints[actor.parts[p].name] = {{"world_m", ToJson(joint_W)},
-                                     {"rig_m", ToJson(X_RW * joint_W)}};
-    }
-    person["joints"] = joints;
-
-    // 2D boxes from each sensor's instance image, visible fraction against the unoccluded area.
-    json sensors = json::object();
-    for (const core::SensorCalibration& sensor : frame.rig->sensors) {
-      const auto it = instances.find(sensor.name);
-      if (it == instances.end() || it->second == nullptr) continue;
-      const core::ImageU16& instance = *it->second;
-      int x0 = instance.width(), y0 = instance.height(), x1 = -1, y1 = -1, visible = 0;
-      for (int y = 0; y < instance.height(); ++y) {
-        for (int x = 0; x < instance.width(); ++x) {
-          if (instance.at(x, y) != actor.instance_id) continue;
-          ++visible;
-          x0 = std::min(x0, x);
-          y0 = std::min(y0, y);
-          x1 = std::max(x1, x);
-          y1 = std::max(y1, y);
-        }
-      }
-      const int unoccluded = UnoccludedPixelCount(actor, X_WP, sensor, frame.X_WR * sensor.X_RS);
-      json s;
-      s["visible_pixels"] = visible;
-      s["visible_fraction"] =
-          visible == 0 ? 0.0
-                       : std::min(1.0, static_cast<double>(visible) / std::max(1, unoccluded));
-      if (visible > 0) {
-        s["box_xywh_px"] = json::array({x0, y0, x1 - x0 + 1, y1 - y0 + 1});
-      } else {
-        s["box_xywh_px"] = nullptr;
-      }
-      sensors[sensor.name] = s;
-    }
-    person["sensors"] = sensors;
-    people.push_back(person);
+    if (world.actors[a].kind != scenes::ActorKind::kPerson) continue;
+    people.push_back(PersonLabel(frame, instances, a, frames));
   }
 
+  // The frame, where the rig is, the people.
   json labels;
   labels["frame"] = frame.frame_index;
   labels["time_s"] = pose.time_s;

@@ -141,84 +141,79 @@ void DrawBoxes(const nlohmann::json& labels, const fs::path& labels_path, const 
   }
 }
 
-}  // namespace
-
-void WriteContactSheet(const std::string& dataset_dir, int64_t frame, const std::string& out_png) {
-  const fs::path dir(dataset_dir);
-  const fs::path frame_dir = dir / FrameDirName(frame);
-  std::error_code ec;
-  if (!fs::is_directory(frame_dir, ec)) {
-    throw core::Error(core::Location{frame_dir.string(), 0, 0}, "no such frame in the dataset");
-  }
+nlohmann::json ReadFrameLabels(const fs::path& frame_dir) {
   nlohmann::json labels;
-  {
-    std::ifstream in(frame_dir / "labels.json");
-    try {
-      labels = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw core::Error(core::Location{(frame_dir / "labels.json").string(), 0, 0},
-                        std::string("cannot read labels: ") + e.what());
-    }
+  std::ifstream in(frame_dir / "labels.json");
+  try {
+    labels = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw core::Error(core::Location{(frame_dir / "labels.json").string(), 0, 0},
+                      std::string("cannot read labels: ") + e.what());
   }
+  return labels;
+}
 
-  std::vector<std::vector<Tile>> rows;
-  for (const std::string& s : FrameSensors(dir, frame_dir)) {
-    std::vector<Tile> row;
-    const auto add = [&](const std::string& title, cv::Mat bgr) {
-      if (!bgr.empty()) row.push_back({s, s + " " + title, std::move(bgr)});
-    };
-    const auto file = [&](const std::string& name) { return ReadPng(frame_dir / name); };
-    cv::Mat m;
-    if (!(m = file(s + "_distance_mm.png")).empty()) {
-      add("distance", ColorDepth(m));
-    } else if (!(m = file(s + "_depth_mm.png")).empty()) {
-      add("depth", ColorDepth(m));
-    }
-    if (!(m = file(s + "_amplitude.png")).empty()) add("amplitude", ColorScaled(m, -1));
-    if (!(m = file(s + "_cK.png")).empty())
-      add("temperature", ColorScaled(m, cv::COLORMAP_INFERNO));
-    if (!(m = file(s + "_counts.png")).empty()) {
-      add("counts", ColorScaled(m, cv::COLORMAP_INFERNO));
-    }
-    if (!(m = file("gt/" + s + "_instance.png")).empty()) {
-      add("instances", ToMat(ColorizeInstances(ToImage(m))));
-    }
-    if (!(m = file("gt/" + s + "_class.png")).empty()) {
-      cv::Mat scaled;
-      m.convertTo(scaled, CV_8UC1, 12.0);
-      cv::Mat bgr;
-      cv::applyColorMap(scaled, bgr, cv::COLORMAP_JET);
-      bgr.setTo(cv::Scalar(0, 0, 0), m == 0);
-      add("classes", bgr);
-    }
-    if (!row.empty()) rows.push_back(std::move(row));
-  }
-  if (rows.empty()) {
-    throw core::Error(core::Location{frame_dir.string(), 0, 0}, "has no sensor images to show");
-  }
+// The class image in false colour, class 0 (nothing) black.
+cv::Mat ColorClasses(const cv::Mat& m) {
+  cv::Mat scaled;
+  m.convertTo(scaled, CV_8UC1, 12.0);
+  cv::Mat bgr;
+  cv::applyColorMap(scaled, bgr, cv::COLORMAP_JET);
+  bgr.setTo(cv::Scalar(0, 0, 0), m == 0);
+  return bgr;
+}
 
-  // Tiles scaled to one height, rows stacked and padded to the widest.
-  std::vector<cv::Mat> row_images;
+// The tiles of one sensor: range (distance, else depth), amplitude, temperature, counts, then
+// its ground-truth instances and classes; images the frame does not hold are left out.
+std::vector<Tile> SensorTiles(const fs::path& frame_dir, const std::string& s) {
+  std::vector<Tile> row;
+  const auto add = [&](const std::string& title, cv::Mat bgr) {
+    if (!bgr.empty()) row.push_back({s, s + " " + title, std::move(bgr)});
+  };
+  const auto file = [&](const std::string& name) { return ReadPng(frame_dir / name); };
+  cv::Mat m;
+  if (!(m = file(s + "_distance_mm.png")).empty()) {
+    add("distance", ColorDepth(m));
+  } else if (!(m = file(s + "_depth_mm.png")).empty()) {
+    add("depth", ColorDepth(m));
+  }
+  if (!(m = file(s + "_amplitude.png")).empty()) add("amplitude", ColorScaled(m, -1));
+  if (!(m = file(s + "_cK.png")).empty()) add("temperature", ColorScaled(m, cv::COLORMAP_INFERNO));
+  if (!(m = file(s + "_counts.png")).empty()) {
+    add("counts", ColorScaled(m, cv::COLORMAP_INFERNO));
+  }
+  if (!(m = file("gt/" + s + "_instance.png")).empty()) {
+    add("instances", ToMat(ColorizeInstances(ToImage(m))));
+  }
+  if (!(m = file("gt/" + s + "_class.png")).empty()) add("classes", ColorClasses(m));
+  return row;
+}
+
+// One row of tiles scaled to one height, each with its boxes and title, side by side. Boxes are
+// drawn after scaling so that they stay one pixel wide.
+cv::Mat JoinRow(const std::vector<Tile>& row, const nlohmann::json& labels,
+                const fs::path& frame_dir) {
+  std::vector<cv::Mat> scaled;
+  for (const Tile& t : row) {
+    cv::Mat s;
+    const int w = std::max(1, t.bgr.cols * kTileHeight / t.bgr.rows);
+    cv::resize(t.bgr, s, cv::Size(w, kTileHeight), 0, 0, cv::INTER_NEAREST);
+    DrawBoxes(labels, frame_dir / "labels.json", t.sensor,
+              static_cast<double>(kTileHeight) / t.bgr.rows, &s);
+    cv::putText(s, t.title, cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(255, 255, 255), 1);
+    cv::copyMakeBorder(s, s, 2, 2, 2, 2, cv::BORDER_CONSTANT, cv::Scalar(40, 40, 40));
+    scaled.push_back(s);
+  }
+  cv::Mat joined;
+  cv::hconcat(scaled, joined);
+  return joined;
+}
+
+// Rows stacked and padded to the widest, as an RGB image.
+core::ImageU8 StackRows(std::vector<cv::Mat> row_images) {
   int width = 0;
-  for (const std::vector<Tile>& row : rows) {
-    std::vector<cv::Mat> scaled;
-    // Boxes are drawn after scaling so that they stay one pixel wide.
-    for (const Tile& t : row) {
-      cv::Mat s;
-      const int w = std::max(1, t.bgr.cols * kTileHeight / t.bgr.rows);
-      cv::resize(t.bgr, s, cv::Size(w, kTileHeight), 0, 0, cv::INTER_NEAREST);
-      DrawBoxes(labels, frame_dir / "labels.json", t.sensor,
-                static_cast<double>(kTileHeight) / t.bgr.rows, &s);
-      cv::putText(s, t.title, cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                  cv::Scalar(255, 255, 255), 1);
-      cv::copyMakeBorder(s, s, 2, 2, 2, 2, cv::BORDER_CONSTANT, cv::Scalar(40, 40, 40));
-      scaled.push_back(s);
-    }
-    cv::Mat joined;
-    cv::hconcat(scaled, joined);
-    width = std::max(width, joined.cols);
-    row_images.push_back(joined);
-  }
+  for (const cv::Mat& r : row_images) width = std::max(width, r.cols);
   for (cv::Mat& r : row_images) {
     cv::copyMakeBorder(r, r, 0, 0, 0, width - r.cols, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
   }
@@ -228,7 +223,35 @@ void WriteContactSheet(const std::string& dataset_dir, int64_t frame, const std:
   cv::cvtColor(sheet, rgb, cv::COLOR_BGR2RGB);
   core::ImageU8 image(rgb.cols, rgb.rows, 3);
   std::copy(rgb.data, rgb.data + rgb.total() * 3, image.data());
-  io::WritePng8(out_png, image);
+  return image;
+}
+
+}  // namespace
+
+void WriteContactSheet(const std::string& dataset_dir, int64_t frame, const std::string& out_png) {
+  // The frame and its labels.
+  const fs::path dir(dataset_dir);
+  const fs::path frame_dir = dir / FrameDirName(frame);
+  std::error_code ec;
+  if (!fs::is_directory(frame_dir, ec)) {
+    throw core::Error(core::Location{frame_dir.string(), 0, 0}, "no such frame in the dataset");
+  }
+  const nlohmann::json labels = ReadFrameLabels(frame_dir);
+
+  // A row of tiles per sensor that has images.
+  std::vector<std::vector<Tile>> rows;
+  for (const std::string& s : FrameSensors(dir, frame_dir)) {
+    std::vector<Tile> row = SensorTiles(frame_dir, s);
+    if (!row.empty()) rows.push_back(std::move(row));
+  }
+  if (rows.empty()) {
+    throw core::Error(core::Location{frame_dir.string(), 0, 0}, "has no sensor images to show");
+  }
+
+  // Tiles scaled to one height, rows stacked and padded to the widest.
+  std::vector<cv::Mat> row_images;
+  for (const std::vector<Tile>& row : rows) row_images.push_back(JoinRow(row, labels, frame_dir));
+  io::WritePng8(out_png, StackRows(std::move(row_images)));
 }
 
 }  // namespace tofir::eval

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world_builder.h"
@@ -288,221 +289,222 @@ CalibrationStudyResult RunCalibrationStudy(const core::Scenario& scenario, int p
   return RunCalibrationStudy(scenario, poses, out_dir, threads, CalibrationStudyOptions{});
 }
 
-CalibrationStudyResult RunCalibrationStudy(const core::Scenario& scenario, int poses,
-                                           const std::string& out_dir, int threads,
-                                           const CalibrationStudyOptions& options) {
-  namespace fs = std::filesystem;
-  options.Validate();
-  if (poses < 3 || poses > 1000) {
-    throw core::Error("calibration study: --poses must be in [3, 1000], got " +
-                      std::to_string(poses));
-  }
+namespace {
 
-  // The world of the scenario plus the target, posed per view on top of its t = 0 pose.
-  const sensors::Rig rig(scenario);
-  CameraRun tof, thermal;
+// The rig's first ToF and first thermal sensor, with their true intrinsics.
+void FindCameras(const core::Scenario& scenario, const sensors::Rig& rig, CameraRun* tof,
+                 CameraRun* thermal) {
   for (int i = 0; i < rig.size(); ++i) {
     const std::string& type = rig.presets()[i].type;
-    if (type == "tof" && tof.index < 0) tof.index = i;
-    if (type == "thermal" && thermal.index < 0) thermal.index = i;
+    if (type == "tof" && tof->index < 0) tof->index = i;
+    if (type == "thermal" && thermal->index < 0) thermal->index = i;
   }
-  if (tof.index < 0 || thermal.index < 0) {
+  if (tof->index < 0 || thermal->index < 0) {
     throw core::Error(scenario.rig.where,
                       "calibration study: the rig needs a tof and a thermal sensor");
   }
-  const core::SensorCalibration& tof_cal = rig.calibration().sensors[tof.index];
-  const core::SensorCalibration& thermal_cal = rig.calibration().sensors[thermal.index];
-  tof.truth = tof_cal.intrinsics;
-  thermal.truth = thermal_cal.intrinsics;
+  tof->truth = rig.calibration().sensors[tof->index].intrinsics;
+  thermal->truth = rig.calibration().sensors[thermal->index].intrinsics;
+}
 
-  scenes::World world = scenes::BuildWorld(scenario, scenes::MaterialLibrary::Default());
-  const std::unique_ptr<scenes::PoseSource> motion = scenes::MakeScriptedMotion(world, scenario);
-  const scenes::WorldPose base_pose = motion->PoseAt(0);
-  const int target_actor = scenes::AddCalibrationTarget(options.target, &world);
-  scenes::RayScene ray_scene(world);
+// What every view is rendered from: the world of the scenario plus the target, posed per view
+// on top of its t = 0 pose, and the two cameras where the rig holds them at t = 0.
+struct StudyScene {
+  StudyScene(const core::Scenario& scenario, const sensors::Rig& rig, int tof_index,
+             int thermal_index, const CalibrationStudyOptions& options)
+      : world(scenes::BuildWorld(scenario, scenes::MaterialLibrary::Default())),
+        base_pose(scenes::MakeScriptedMotion(world, scenario)->PoseAt(0)),
+        target_actor(scenes::AddCalibrationTarget(options.target, &world)),
+        ray_scene(world),
+        medium(sensors::ParticipatingMedium::FromConfigs(scenario.media)),
+        tof_camera(sensors::ToFParameters::FromPreset(rig.presets()[tof_index]), medium),
+        thermal_camera(sensors::ThermalParameters::FromPreset(rig.presets()[thermal_index]),
+                       medium),
+        X_WS_tof(rig.X_WS(world, base_pose, tof_index)),
+        X_WS_thermal(rig.X_WS(world, base_pose, thermal_index)) {}
 
-  const sensors::ParticipatingMedium medium =
-      sensors::ParticipatingMedium::FromConfigs(scenario.media);
-  const sensors::ToFCamera tof_camera(sensors::ToFParameters::FromPreset(rig.presets()[tof.index]),
-                                      medium);
-  const sensors::ThermalCamera thermal_camera(
-      sensors::ThermalParameters::FromPreset(rig.presets()[thermal.index]), medium);
-  const core::Transform X_WS_tof = rig.X_WS(world, base_pose, tof.index);
-  const core::Transform X_WS_thermal = rig.X_WS(world, base_pose, thermal.index);
+  scenes::World world;
+  scenes::WorldPose base_pose;
+  int target_actor;
+  scenes::RayScene ray_scene;
+  sensors::ParticipatingMedium medium;
+  sensors::ToFCamera tof_camera;
+  sensors::ThermalCamera thermal_camera;
+  core::Transform X_WS_tof, X_WS_thermal;
+};
 
-  const std::vector<core::Vec3> corners_T = scenes::CalibrationTargetCorners(options.target);
-  const cv::Size pattern(options.target.inner_cols, options.target.inner_rows);
-  std::vector<cv::Point3f> board;  // OpenCV's board frame: x right, y down along the rows
-  for (int r = 0; r < pattern.height; ++r) {
-    for (int c = 0; c < pattern.width; ++c) {
-      board.emplace_back(static_cast<float>(c * options.target.square_m),
-                         static_cast<float>(r * options.target.square_m), 0.0f);
+// The inner corners in OpenCV's board frame: x right, y down along the rows.
+std::vector<cv::Point3f> BoardPoints(const scenes::CalibrationTargetSpec& target) {
+  std::vector<cv::Point3f> board;
+  for (int r = 0; r < target.inner_rows; ++r) {
+    for (int c = 0; c < target.inner_cols; ++c) {
+      board.emplace_back(static_cast<float>(c * target.square_m),
+                         static_cast<float>(r * target.square_m), 0.0f);
     }
   }
+  return board;
+}
 
-  std::error_code ec;
-  const fs::path out(out_dir);
-  fs::create_directories(out / "poses", ec);
-  if (ec) throw core::Error(core::Location{out_dir, 0, 0}, "cannot create folder: " + ec.message());
-
-  CalibrationStudyResult result;
-  result.poses = poses;
+// Draws the target pose of view `i` that shows the whole board to both cameras.
+CalibrationPose DrawPose(uint64_t seed, int i, const CalibrationStudyOptions& options,
+                         const StudyScene& scene, const CameraRun& tof, const CameraRun& thermal) {
   const double deg = M_PI / 180.0;
   const core::CameraIntrinsics& kt = thermal.truth;
-  for (int i = 0; i < poses; ++i) {
-    // Draw a pose that shows the whole board to both cameras.
-    CalibrationPose pose;
-    bool placed = false;
-    for (int attempt = 0; attempt < kMaxTries && !placed; ++attempt) {
-      core::Rng rng(core::HashKey({scenario.seed, kPoseStreamTag, static_cast<uint64_t>(i),
-                                   static_cast<uint64_t>(attempt)}));
-      const double d = rng.Uniform(options.min_distance_m, options.max_distance_m);
-      const double xn = rng.Uniform(-0.35, 0.35) * kt.width / kt.fx;
-      const double yn = rng.Uniform(-0.35, 0.35) * kt.height / kt.fy;
-      // Facing the thermal camera (T's x = camera x, T's y = camera up, T's z toward the
-      // camera), then tilted about T's x and y and rolled about its normal.
-      const core::Mat3 R_CT_facing = core::Vec3(1, -1, -1).asDiagonal();
-      const core::Mat3 R_tilt =
-          (Eigen::AngleAxisd(rng.Uniform(-1, 1) * options.max_tilt_deg * deg, core::Vec3::UnitX()) *
-           Eigen::AngleAxisd(rng.Uniform(-1, 1) * options.max_tilt_deg * deg, core::Vec3::UnitY()) *
-           Eigen::AngleAxisd(rng.Uniform(-1, 1) * options.max_roll_deg * deg, core::Vec3::UnitZ()))
-              .toRotationMatrix();
-      core::Transform X_CT = core::Transform::Identity();
-      X_CT.linear() = R_CT_facing * R_tilt;
-      X_CT.translation() = core::Vec3(xn * d, yn * d, d);
-      const core::Transform X_WT = X_WS_thermal * X_CT;
-      if (BoardInside(options.target, X_WT, thermal.truth, X_WS_thermal, 65,
-                      options.min_square_px) &&
-          BoardInside(options.target, X_WT, tof.truth, X_WS_tof, 65, options.min_square_px)) {
-        pose.X_WT = X_WT;
-        pose.distance_m = X_CT.translation().norm();
-        pose.tilt_deg =
-            std::acos(
-                std::clamp(X_CT.linear().col(2).dot(-X_CT.translation().normalized()), -1.0, 1.0)) /
-            deg;
-        placed = true;
-      }
+  CalibrationPose pose;
+  for (int attempt = 0; attempt < kMaxTries; ++attempt) {
+    core::Rng rng(core::HashKey(
+        {seed, kPoseStreamTag, static_cast<uint64_t>(i), static_cast<uint64_t>(attempt)}));
+    const double d = rng.Uniform(options.min_distance_m, options.max_distance_m);
+    const double xn = rng.Uniform(-0.35, 0.35) * kt.width / kt.fx;
+    const double yn = rng.Uniform(-0.35, 0.35) * kt.height / kt.fy;
+    // Facing the thermal camera (T's x = camera x, T's y = camera up, T's z toward the
+    // camera), then tilted about T's x and y and rolled about its normal.
+    const core::Mat3 R_CT_facing = core::Vec3(1, -1, -1).asDiagonal();
+    const core::Mat3 R_tilt =
+        (Eigen::AngleAxisd(rng.Uniform(-1, 1) * options.max_tilt_deg * deg, core::Vec3::UnitX()) *
+         Eigen::AngleAxisd(rng.Uniform(-1, 1) * options.max_tilt_deg * deg, core::Vec3::UnitY()) *
+         Eigen::AngleAxisd(rng.Uniform(-1, 1) * options.max_roll_deg * deg, core::Vec3::UnitZ()))
+            .toRotationMatrix();
+    core::Transform X_CT = core::Transform::Identity();
+    X_CT.linear() = R_CT_facing * R_tilt;
+    X_CT.translation() = core::Vec3(xn * d, yn * d, d);
+    const core::Transform X_WT = scene.X_WS_thermal * X_CT;
+    if (BoardInside(options.target, X_WT, thermal.truth, scene.X_WS_thermal, 65,
+                    options.min_square_px) &&
+        BoardInside(options.target, X_WT, tof.truth, scene.X_WS_tof, 65, options.min_square_px)) {
+      pose.X_WT = X_WT;
+      pose.distance_m = X_CT.translation().norm();
+      pose.tilt_deg = std::acos(std::clamp(
+                          X_CT.linear().col(2).dot(-X_CT.translation().normalized()), -1.0, 1.0)) /
+                      deg;
+      return pose;
     }
-    if (!placed) {
-      throw core::Error("calibration study: no pose of the " + std::to_string(pattern.width) +
-                        " x " + std::to_string(pattern.height) +
-                        " target fits both fields of view between " +
-                        std::to_string(options.min_distance_m) + " and " +
-                        std::to_string(options.max_distance_m) + " m; use a smaller target");
-    }
-    scenes::WorldPose world_pose = base_pose;
-    scenes::PoseCalibrationTarget(target_actor, pose.X_WT, &world_pose);
-    const FixedPoseSource source(world_pose);
-
-    // ToF amplitude (the NIR grey image).
-    core::ToFFrame tof_frame;
-    sensors::ToFExposure tof_exposure;
-    tof_exposure.frame_index = i;
-    tof_exposure.seed = scenario.seed;
-    tof_exposure.sensor_id = static_cast<uint64_t>(tof.index);
-    tof_camera.Render(
-        world, &ray_scene, source,
-        [&](const scenes::WorldPose& p) { return rig.X_WS(world, p, tof.index); }, tof_exposure,
-        threads, &tof_frame);
-    for (uint8_t v : tof_frame.saturated.values()) pose.tof_saturated_pixels += v != 0;
-    const std::vector<float>& amp = tof_frame.amplitude_e.values();
-    const cv::Mat tof_u8 =
-        ToU8(tof_frame.amplitude_e, Percentile(amp, 0.01), Percentile(amp, 0.995), false);
-
-    // Thermal apparent temperature (counts in relative mode), with the heat-diffusion blur.
-    core::ThermalFrame thermal_frame;
-    sensors::ThermalExposure thermal_exposure;
-    thermal_exposure.frame_index = i;
-    thermal_exposure.seed = scenario.seed;
-    thermal_exposure.sensor_id = static_cast<uint64_t>(thermal.index);
-    thermal_camera.Render(
-        world, &ray_scene, source,
-        [&](const scenes::WorldPose& p) { return rig.X_WS(world, p, thermal.index); },
-        thermal_exposure, threads, &thermal_frame);
-    core::ImageF signal(thermal_frame.width(), thermal_frame.height());
-    for (int y = 0; y < signal.height(); ++y) {
-      for (int x = 0; x < signal.width(); ++x) {
-        signal.at(x, y) = thermal_frame.temperature_K.empty()
-                              ? static_cast<float>(thermal_frame.counts.at(x, y))
-                              : thermal_frame.temperature_K.at(x, y);
-      }
-    }
-    {
-      // Out-of-range pixels take the coldest valid value before blurring.
-      const float fill = static_cast<float>(Percentile(signal.values(), 0.0));
-      for (float& v : signal.values()) {
-        if (!std::isfinite(v)) v = fill;
-      }
-      const double z = (X_WS_thermal.inverse() * pose.X_WT).translation().z();
-      const double sigma_px = options.heat_blur_sigma_m * kt.fx / z;
-      if (sigma_px > 0.05) {
-        cv::Mat m(signal.height(), signal.width(), CV_32FC1, signal.data());
-        cv::GaussianBlur(m, m, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REPLICATE);
-      }
-    }
-    const cv::Mat thermal_u8 =
-        ToU8(signal, Percentile(signal.values(), 0.005), Percentile(signal.values(), 0.995), true);
-
-    // Detect, and compare with the true projections of the corners.
-    std::vector<cv::Point2f> found_tof, found_thermal;
-    pose.found_tof = DetectCorners(tof_u8, pattern, &found_tof);
-    pose.found_thermal = DetectCorners(thermal_u8, pattern, &found_thermal);
-    for (auto [run, found, X_WS, rms] :
-         {std::make_tuple(&tof, &found_tof, &X_WS_tof, &pose.tof_corner_error_rms_px),
-          std::make_tuple(&thermal, &found_thermal, &X_WS_thermal,
-                          &pose.thermal_corner_error_rms_px)}) {
-      double sum_sq = 0;
-      for (std::size_t k = 0; k < found->size(); ++k) {
-        core::Vec2 px;
-        TOFIR_CHECK(ProjectWorld(run->truth, *X_WS, pose.X_WT * corners_T[k], &px));
-        sum_sq += (px - core::Vec2((*found)[k].x, (*found)[k].y)).squaredNorm();
-      }
-      run->sum_sq_corner_error += sum_sq;
-      run->corner_count += static_cast<int>(found->size());
-      *rms = found->empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(found->size()));
-      run->corners.push_back(*found);
-    }
-
-    if (options.write_images) {
-      char name[64];
-      std::snprintf(name, sizeof(name), "pose_%03d", i);
-      io::WritePng8((out / "poses" / (std::string(name) + "_tof.png")).string(), FromMat(tof_u8));
-      io::WritePng8((out / "poses" / (std::string(name) + "_thermal.png")).string(),
-                    FromMat(thermal_u8));
-    }
-    result.pose_list.push_back(pose);
   }
+  throw core::Error(
+      "calibration study: no pose of the " + std::to_string(options.target.inner_cols) + " x " +
+      std::to_string(options.target.inner_rows) + " target fits both fields of view between " +
+      std::to_string(options.min_distance_m) + " and " + std::to_string(options.max_distance_m) +
+      " m; use a smaller target");
+}
 
-  // Intrinsics per camera, then the extrinsics from the poses both cameras found.
-  result.tof = Calibrate(tof_cal.name, tof_cal.model, board, options.estimate_distortion, &tof);
-  result.thermal =
-      Calibrate(thermal_cal.name, thermal_cal.model, board, options.estimate_distortion, &thermal);
+// Renders view `i` with one of the rig's cameras (ToF or thermal) into *frame.
+template <typename Exposure, typename Camera, typename Frame>
+void RenderView(const Camera& camera, StudyScene* scene, const sensors::Rig& rig, int index,
+                const scenes::PoseSource& source, int i, uint64_t seed, int threads, Frame* frame) {
+  Exposure exposure;
+  exposure.frame_index = i;
+  exposure.seed = seed;
+  exposure.sensor_id = static_cast<uint64_t>(index);
+  camera.Render(
+      scene->world, &scene->ray_scene, source,
+      [&](const scenes::WorldPose& p) { return rig.X_WS(scene->world, p, index); }, exposure,
+      threads, frame);
+}
+
+// The ToF amplitude of view `i` (the NIR grey image) as 8 bits; counts its saturated pixels.
+cv::Mat RenderToFView(StudyScene* scene, const sensors::Rig& rig, int tof_index,
+                      const scenes::PoseSource& source, int i, uint64_t seed, int threads,
+                      CalibrationPose* pose) {
+  core::ToFFrame tof_frame;
+  RenderView<sensors::ToFExposure>(scene->tof_camera, scene, rig, tof_index, source, i, seed,
+                                   threads, &tof_frame);
+  for (uint8_t v : tof_frame.saturated.values()) pose->tof_saturated_pixels += v != 0;
+  const std::vector<float>& amp = tof_frame.amplitude_e.values();
+  return ToU8(tof_frame.amplitude_e, Percentile(amp, 0.01), Percentile(amp, 0.995), false);
+}
+
+// The thermal apparent temperature of view `i` (counts in relative mode), with the
+// heat-diffusion blur, as 8 bits (warm dark).
+cv::Mat RenderThermalView(StudyScene* scene, const sensors::Rig& rig, int thermal_index,
+                          const core::CameraIntrinsics& kt, const scenes::PoseSource& source, int i,
+                          uint64_t seed, int threads, const CalibrationPose& pose,
+                          double heat_blur_sigma_m) {
+  core::ThermalFrame thermal_frame;
+  RenderView<sensors::ThermalExposure>(scene->thermal_camera, scene, rig, thermal_index, source, i,
+                                       seed, threads, &thermal_frame);
+  core::ImageF signal(thermal_frame.width(), thermal_frame.height());
+  for (int y = 0; y < signal.height(); ++y) {
+    for (int x = 0; x < signal.width(); ++x) {
+      signal.at(x, y) = thermal_frame.temperature_K.empty()
+                            ? static_cast<float>(thermal_frame.counts.at(x, y))
+                            : thermal_frame.temperature_K.at(x, y);
+    }
+  }
+  // Out-of-range pixels take the coldest valid value before blurring.
+  const float fill = static_cast<float>(Percentile(signal.values(), 0.0));
+  for (float& v : signal.values()) {
+    if (!std::isfinite(v)) v = fill;
+  }
+  const double z = (scene->X_WS_thermal.inverse() * pose.X_WT).translation().z();
+  const double sigma_px = heat_blur_sigma_m * kt.fx / z;
+  if (sigma_px > 0.05) {
+    cv::Mat m(signal.height(), signal.width(), CV_32FC1, signal.data());
+    cv::GaussianBlur(m, m, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REPLICATE);
+  }
+  return ToU8(signal, Percentile(signal.values(), 0.005), Percentile(signal.values(), 0.995), true);
+}
+
+// Corners found in one camera's image, compared with the true projections of the target's
+// corners (corners_T); adds them to the camera's run. Returns the RMS error in pixels.
+double ScoreCorners(const std::vector<cv::Point2f>& found, const core::Transform& X_WS,
+                    const core::Transform& X_WT, const std::vector<core::Vec3>& corners_T,
+                    CameraRun* run) {
+  double sum_sq = 0;
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    core::Vec2 px;
+    TOFIR_CHECK(ProjectWorld(run->truth, X_WS, X_WT * corners_T[k], &px));
+    sum_sq += (px - core::Vec2(found[k].x, found[k].y)).squaredNorm();
+  }
+  run->sum_sq_corner_error += sum_sq;
+  run->corner_count += static_cast<int>(found.size());
+  run->corners.push_back(found);
+  return found.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(found.size()));
+}
+
+void WritePoseImages(const std::filesystem::path& out, int i, const cv::Mat& tof_u8,
+                     const cv::Mat& thermal_u8) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "pose_%03d", i);
+  io::WritePng8((out / "poses" / (std::string(name) + "_tof.png")).string(), FromMat(tof_u8));
+  io::WritePng8((out / "poses" / (std::string(name) + "_thermal.png")).string(),
+                FromMat(thermal_u8));
+}
+
+// The extrinsics from the poses both cameras found, with the intrinsics held fixed, and their
+// error against the truth.
+void CalibrateExtrinsics(const std::vector<cv::Point3f>& board,
+                         const core::SensorCalibration& tof_cal,
+                         const core::SensorCalibration& thermal_cal, CameraRun* tof,
+                         CameraRun* thermal, CalibrationStudyResult* result) {
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image_tof, image_thermal;
-  for (int i = 0; i < poses; ++i) {
-    if (tof.corners[i].empty() || thermal.corners[i].empty()) continue;
+  for (int i = 0; i < result->poses; ++i) {
+    if (tof->corners[i].empty() || thermal->corners[i].empty()) continue;
     object.push_back(board);
-    image_tof.push_back(tof.corners[i]);
-    image_thermal.push_back(thermal.corners[i]);
+    image_tof.push_back(tof->corners[i]);
+    image_thermal.push_back(thermal->corners[i]);
   }
-  result.stereo_views = static_cast<int>(object.size());
-  if (result.stereo_views < 1) {
+  result->stereo_views = static_cast<int>(object.size());
+  if (result->stereo_views < 1) {
     throw core::Error("calibration study: no pose was found by both cameras; use more poses");
   }
   cv::Mat R, T, E, F;
-  result.stereo_rms_px = cv::stereoCalibrate(
-      object, image_tof, image_thermal, tof.K, tof.D, thermal.K, thermal.D,
-      cv::Size(tof.truth.width, tof.truth.height), R, T, E, F, cv::CALIB_FIX_INTRINSIC,
+  result->stereo_rms_px = cv::stereoCalibrate(
+      object, image_tof, image_thermal, tof->K, tof->D, thermal->K, thermal->D,
+      cv::Size(tof->truth.width, tof->truth.height), R, T, E, F, cv::CALIB_FIX_INTRINSIC,
       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-9));
-  result.X_thermal_tof_estimated = FromCv(R, T);
-  result.X_thermal_tof_true = thermal_cal.X_RS.inverse() * tof_cal.X_RS;
-  result.translation_error_mm = 1000.0 * (result.X_thermal_tof_estimated.translation() -
-                                          result.X_thermal_tof_true.translation())
-                                             .norm();
-  result.rotation_error_deg = AngleDeg(result.X_thermal_tof_estimated.linear() *
-                                       result.X_thermal_tof_true.linear().transpose());
+  result->X_thermal_tof_estimated = FromCv(R, T);
+  result->X_thermal_tof_true = thermal_cal.X_RS.inverse() * tof_cal.X_RS;
+  result->translation_error_mm = 1000.0 * (result->X_thermal_tof_estimated.translation() -
+                                           result->X_thermal_tof_true.translation())
+                                              .norm();
+  result->rotation_error_deg = AngleDeg(result->X_thermal_tof_estimated.linear() *
+                                        result->X_thermal_tof_true.linear().transpose());
+}
 
-  // report.json
+// report.json
+nlohmann::json ReportJson(const core::Scenario& scenario, const CalibrationStudyOptions& options,
+                          const CalibrationStudyResult& result) {
   nlohmann::json pose_json = nlohmann::json::array();
   for (const CalibrationPose& p : result.pose_list) {
     pose_json.push_back({{"distance_m", p.distance_m},
@@ -515,28 +517,93 @@ CalibrationStudyResult RunCalibrationStudy(const core::Scenario& scenario, int p
                          {"X_WT", TransformJson(p.X_WT)}});
   }
   const scenes::CalibrationTargetSpec& spec = options.target;
-  const nlohmann::json report = {
-      {"scenario", scenario.source},
-      {"poses", result.poses},
-      {"stereo_views", result.stereo_views},
-      {"target",
-       {{"inner_rows", spec.inner_rows},
-        {"inner_cols", spec.inner_cols},
-        {"square_m", spec.square_m},
-        {"border_m", spec.border_m},
-        {"heat_blur_sigma_m", options.heat_blur_sigma_m}}},
-      {"estimate_distortion", options.estimate_distortion},
-      {"tof", CameraJson(result.tof)},
-      {"thermal", CameraJson(result.thermal)},
-      {"extrinsics",
-       {{"frame", "ToF camera in the thermal camera: p_thermal = R p_tof + t"},
-        {"truth", TransformJson(result.X_thermal_tof_true)},
-        {"estimated", TransformJson(result.X_thermal_tof_estimated)},
-        {"translation_error_mm", result.translation_error_mm},
-        {"rotation_error_deg", result.rotation_error_deg},
-        {"stereo_rms_px", result.stereo_rms_px}}},
-      {"pose_list", pose_json}};
-  io::WriteFileAtomic((out / "report.json").string(), report.dump(2) + "\n");
+  return {{"scenario", scenario.source},
+          {"poses", result.poses},
+          {"stereo_views", result.stereo_views},
+          {"target",
+           {{"inner_rows", spec.inner_rows},
+            {"inner_cols", spec.inner_cols},
+            {"square_m", spec.square_m},
+            {"border_m", spec.border_m},
+            {"heat_blur_sigma_m", options.heat_blur_sigma_m}}},
+          {"estimate_distortion", options.estimate_distortion},
+          {"tof", CameraJson(result.tof)},
+          {"thermal", CameraJson(result.thermal)},
+          {"extrinsics",
+           {{"frame", "ToF camera in the thermal camera: p_thermal = R p_tof + t"},
+            {"truth", TransformJson(result.X_thermal_tof_true)},
+            {"estimated", TransformJson(result.X_thermal_tof_estimated)},
+            {"translation_error_mm", result.translation_error_mm},
+            {"rotation_error_deg", result.rotation_error_deg},
+            {"stereo_rms_px", result.stereo_rms_px}}},
+          {"pose_list", pose_json}};
+}
+
+}  // namespace
+
+CalibrationStudyResult RunCalibrationStudy(const core::Scenario& scenario, int poses,
+                                           const std::string& out_dir, int threads,
+                                           const CalibrationStudyOptions& options) {
+  namespace fs = std::filesystem;
+  options.Validate();
+  if (poses < 3 || poses > 1000) {
+    throw core::Error("calibration study: --poses must be in [3, 1000], got " +
+                      std::to_string(poses));
+  }
+
+  // The two cameras, the scene and the board.
+  const sensors::Rig rig(scenario);
+  CameraRun tof, thermal;
+  FindCameras(scenario, rig, &tof, &thermal);
+  const core::SensorCalibration& tof_cal = rig.calibration().sensors[tof.index];
+  const core::SensorCalibration& thermal_cal = rig.calibration().sensors[thermal.index];
+  StudyScene scene(scenario, rig, tof.index, thermal.index, options);
+  const std::vector<core::Vec3> corners_T = scenes::CalibrationTargetCorners(options.target);
+  const cv::Size pattern(options.target.inner_cols, options.target.inner_rows);
+  const std::vector<cv::Point3f> board = BoardPoints(options.target);
+
+  std::error_code ec;
+  const fs::path out(out_dir);
+  fs::create_directories(out / "poses", ec);
+  if (ec) throw core::Error(core::Location{out_dir, 0, 0}, "cannot create folder: " + ec.message());
+
+  CalibrationStudyResult result;
+  result.poses = poses;
+  for (int i = 0; i < poses; ++i) {
+    // A pose of the target that both cameras see whole.
+    CalibrationPose pose = DrawPose(scenario.seed, i, options, scene, tof, thermal);
+    scenes::WorldPose world_pose = scene.base_pose;
+    scenes::PoseCalibrationTarget(scene.target_actor, pose.X_WT, &world_pose);
+    const FixedPoseSource source(world_pose);
+
+    // Both images.
+    const cv::Mat tof_u8 =
+        RenderToFView(&scene, rig, tof.index, source, i, scenario.seed, threads, &pose);
+    const cv::Mat thermal_u8 =
+        RenderThermalView(&scene, rig, thermal.index, thermal.truth, source, i, scenario.seed,
+                          threads, pose, options.heat_blur_sigma_m);
+
+    // Detect, and compare with the true projections of the corners.
+    std::vector<cv::Point2f> found_tof, found_thermal;
+    pose.found_tof = DetectCorners(tof_u8, pattern, &found_tof);
+    pose.found_thermal = DetectCorners(thermal_u8, pattern, &found_thermal);
+    pose.tof_corner_error_rms_px =
+        ScoreCorners(found_tof, scene.X_WS_tof, pose.X_WT, corners_T, &tof);
+    pose.thermal_corner_error_rms_px =
+        ScoreCorners(found_thermal, scene.X_WS_thermal, pose.X_WT, corners_T, &thermal);
+
+    if (options.write_images) WritePoseImages(out, i, tof_u8, thermal_u8);
+    result.pose_list.push_back(pose);
+  }
+
+  // Intrinsics per camera, then the extrinsics from the poses both cameras found.
+  result.tof = Calibrate(tof_cal.name, tof_cal.model, board, options.estimate_distortion, &tof);
+  result.thermal =
+      Calibrate(thermal_cal.name, thermal_cal.model, board, options.estimate_distortion, &thermal);
+  CalibrateExtrinsics(board, tof_cal, thermal_cal, &tof, &thermal, &result);
+
+  io::WriteFileAtomic((out / "report.json").string(),
+                      ReportJson(scenario, options, result).dump(2) + "\n");
   return result;
 }
 

@@ -23,7 +23,7 @@
 #include "eval/run/scenario_session.h"
 #include "eval/studies/thermal_scenes.h"
 #include "eval/studies/thermal_training.h"
-#include "io/png_io.h"
+#include "io/atomic_file.h"
 
 namespace tofir::eval {
 namespace fs = std::filesystem;
@@ -189,41 +189,26 @@ StressResult RunStress(const ThermalSceneOptions& base, int frames, int threads,
   return result;
 }
 
-}  // namespace
+using Models = std::vector<std::unique_ptr<detector::ThermalClassifier>>;
 
-std::string EvalThermal(const ThermalEvalOptions& options) {
-  std::vector<std::string> dirs;
-  std::vector<Split> split;
-  std::vector<std::string> worlds;
-  ReadSplit(options.data_dirs, &dirs, &split, &worlds);
-  const std::string data_dir = JoinDataDirs(options.data_dirs);
-  const auto models = LoadThermalModels(options.models_dir);
-  const fs::path out(options.out_dir);
-  fs::create_directories(out);
-  const detector::SegmentationConfig config;
-  const RoiSet test = CollectRois(dirs, split, Split::kTest, config);
-  const int positives = test.rois.positives();
-  if (positives == 0 || positives == static_cast<int>(test.rois.rois.size())) {
-    throw core::Error(data_dir + ": the held-out test frames give " + std::to_string(positives) +
-                      " single-person ROIs of " + std::to_string(test.rois.rois.size()) +
-                      "; ROC needs both classes");
-  }
-  const int threads = cv::getNumThreads();
-  cv::setNumThreads(1);  // speeds are per core
-
-  HtmlReport report("tofir: thermal ROI detector (Dickens et al.) on synthetic frames");
-  nlohmann::json summary;
+// One paragraph on the data: frames, held-out frames and test ROIs by category.
+std::string DataParagraph(const std::string& data_dir, const std::vector<std::string>& dirs,
+                          const std::vector<Split>& split, const RoiSet& test) {
   int test_frames = 0;
   for (Split s : split) test_frames += s == Split::kTest;
-  report.Paragraph(data_dir + ": " + std::to_string(dirs.size()) + " thermal frames, " +
-                   std::to_string(test_frames) + " held out (worlds never seen in training); " +
-                   std::to_string(test.rois.rois.size()) + " test ROIs: " +
-                   std::to_string(test.Count(RoiCategory::kSinglePerson)) + " single people, " +
-                   std::to_string(test.Count(RoiCategory::kGroup)) + " groups, " +
-                   std::to_string(test.Count(RoiCategory::kPartialPerson)) + " partial people, " +
-                   std::to_string(test.Count(RoiCategory::kNotPerson)) + " not people.");
+  return data_dir + ": " + std::to_string(dirs.size()) + " thermal frames, " +
+         std::to_string(test_frames) + " held out (worlds never seen in training); " +
+         std::to_string(test.rois.rois.size()) +
+         " test ROIs: " + std::to_string(test.Count(RoiCategory::kSinglePerson)) +
+         " single people, " + std::to_string(test.Count(RoiCategory::kGroup)) + " groups, " +
+         std::to_string(test.Count(RoiCategory::kPartialPerson)) + " partial people, " +
+         std::to_string(test.Count(RoiCategory::kNotPerson)) + " not people.";
+}
 
-  // ROC per classifier.
+// ROC and speed per classifier on the held-out test ROIs: roc_<name>.csv, scores_<name>.csv,
+// the two tables and the ROC plot. Returns the console lines.
+std::string EvaluateClassifiers(const Models& models, const RoiSet& test, const fs::path& out,
+                                HtmlReport* report, nlohmann::json* summary) {
   std::vector<std::vector<std::string>> roc_rows, speed_rows;
   std::vector<std::string> names;
   std::string console;
@@ -243,12 +228,12 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
     const double tpr1 = TprAtFpr(curve, 0.01), tpr5 = TprAtFpr(curve, 0.05);
     const double max_tpr = MaxTpr(scores, test.rois.labels, model->ScoreFloor());
     const double speed = MeasureSpeed(*model, test.rois);
-    summary["classifiers"][name] = {{"auc", auc},
-                                    {"tpr_at_fpr_1pct", tpr1},
-                                    {"tpr_at_fpr_5pct", tpr5},
-                                    {"max_tpr", max_tpr},
-                                    {"classifications_per_s", speed},
-                                    {"paper_matlab_per_s", kPaperSpeed.at(name)}};
+    (*summary)["classifiers"][name] = {{"auc", auc},
+                                       {"tpr_at_fpr_1pct", tpr1},
+                                       {"tpr_at_fpr_5pct", tpr5},
+                                       {"max_tpr", max_tpr},
+                                       {"classifications_per_s", speed},
+                                       {"paper_matlab_per_s", kPaperSpeed.at(name)}};
     roc_rows.push_back(
         {name, Fmt("%.4f", auc), Fmt("%.3f", tpr1), Fmt("%.3f", tpr5), Fmt("%.3f", max_tpr)});
     speed_rows.push_back({name, Fmt("%.0f", speed), Fmt("%.0f", kPaperSpeed.at(name)),
@@ -256,16 +241,68 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
     console += "  " + name + ": AUC " + Fmt("%.4f", auc) + ", " + Fmt("%.0f", speed) +
                " classifications/s\n";
   }
-  report.Heading("ROC of the four classifiers (held-out test ROIs)");
-  report.Table({"classifier", "AUC", "TPR at FPR 1 %", "TPR at FPR 5 %", "max TPR"}, roc_rows);
+  report->Heading("ROC of the four classifiers (held-out test ROIs)");
+  report->Table({"classifier", "AUC", "TPR at FPR 1 %", "TPR at FPR 5 %", "max TPR"}, roc_rows);
   const std::string svg = PlotRoc(out, names);
-  if (!svg.empty()) report.Svg(svg, "ROC curves (roc_<classifier>.csv)");
-  report.Heading(
+  if (!svg.empty()) report->Svg(svg, "ROC curves (roc_<classifier>.csv)");
+  report->Heading(
       "Classifier speed (per CPU second of one thread, patch resampling and features included)");
-  report.Table({"classifier", "classifications/s (tofir)", "paper (MATLAB, P4 2.8 GHz)", "ratio"},
-               speed_rows);
+  report->Table({"classifier", "classifications/s (tofir)", "paper (MATLAB, P4 2.8 GHz)", "ratio"},
+                speed_rows);
+  return console;
+}
 
-  // Segmentation comparison over all frames (segmentation is not trained).
+// Adds one frame's segmentation to its row: ROIs, spurious ROIs, and the findable people that
+// some ROI holds.
+void ScoreSegmentation(const ThermalFrameData& frame, const std::vector<detector::Roi>& rois,
+                       SegmentationRow* row) {
+  std::vector<int> per_person(frame.people.size(), 0);
+  for (const detector::Roi& roi : rois) {
+    const RoiTruth truth = LabelRoi(frame, roi);
+    ++row->rois;
+    if (truth.category == RoiCategory::kNotPerson) {
+      ++row->spurious;
+    } else if (truth.person >= 0) {
+      ++per_person[truth.person];
+    }
+  }
+  for (std::size_t p = 0; p < frame.people.size(); ++p) {
+    if (!Findable(frame.people[p])) continue;
+    ++row->people;
+    row->person_rois += per_person[p];
+    row->found += per_person[p] > 0;
+  }
+}
+
+// The segmentation table (one row per method/environment), also into the summary.
+void ReportSegmentation(const std::map<std::string, SegmentationRow>& seg, HtmlReport* report,
+                        nlohmann::json* summary) {
+  std::vector<std::vector<std::string>> seg_rows;
+  for (const auto& [key, row] : seg) {
+    seg_rows.push_back(
+        {key, std::to_string(row.frames), std::to_string(row.people),
+         Fmt("%.2f", row.people ? static_cast<double>(row.person_rois) / row.people : 0),
+         Fmt("%.2f", row.people ? static_cast<double>(row.found) / row.people : 0),
+         Fmt("%.2f", static_cast<double>(row.spurious) / std::max(1, row.frames)),
+         Fmt("%.0f", row.frames / std::max(1e-9, row.seconds))});
+    (*summary)["segmentation"][key] = {
+        {"frames", row.frames},
+        {"people", row.people},
+        {"rois_per_person", row.people ? static_cast<double>(row.person_rois) / row.people : 0},
+        {"people_found", row.found},
+        {"spurious_rois", row.spurious}};
+  }
+  report->Heading("Segmentation: window vs Otsu vs edge + intensity (all frames)");
+  report->Table({"method/environment", "frames", "people (>=70 % visible)", "ROIs per person",
+                 "people with an ROI", "spurious ROIs per frame", "frames per CPU s"},
+                seg_rows);
+}
+
+// Segmentation comparison over all frames (segmentation is not trained), with example frames:
+// the first test frame of each held-out world (at most 4), window segmentation + MLP decisions.
+void CompareSegmentation(const std::vector<std::string>& dirs, const std::vector<Split>& split,
+                         const std::vector<std::string>& worlds, const Models& models,
+                         HtmlReport* report, nlohmann::json* summary) {
   std::map<std::string, SegmentationRow> seg;  // key: method/environment
   std::vector<std::string> examples;
   std::set<std::string> example_worlds;  // one example per held-out world
@@ -281,23 +318,7 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
       SegmentationRow& row = seg[std::string(m) + "/" + frame.Environment()];
       row.seconds += ThreadCpuSeconds() - t0;
       ++row.frames;
-      std::vector<int> per_person(frame.people.size(), 0);
-      for (const detector::Roi& roi : rois) {
-        const RoiTruth truth = LabelRoi(frame, roi);
-        ++row.rois;
-        if (truth.category == RoiCategory::kNotPerson) {
-          ++row.spurious;
-        } else if (truth.person >= 0) {
-          ++per_person[truth.person];
-        }
-      }
-      for (std::size_t p = 0; p < frame.people.size(); ++p) {
-        if (!Findable(frame.people[p])) continue;
-        ++row.people;
-        row.person_rois += per_person[p];
-        row.found += per_person[p] > 0;
-      }
-      // Example frames: the first test frames of each environment, window + MLP decisions.
+      ScoreSegmentation(frame, rois, &row);
       if (std::string(m) == "window" && split[i] == Split::kTest && examples.size() < 4 &&
           example_worlds.insert(worlds[i]).second) {
         std::vector<bool> person;
@@ -308,122 +329,157 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
       }
     }
   }
-  std::vector<std::vector<std::string>> seg_rows;
-  for (const auto& [key, row] : seg) {
-    seg_rows.push_back(
-        {key, std::to_string(row.frames), std::to_string(row.people),
-         Fmt("%.2f", row.people ? static_cast<double>(row.person_rois) / row.people : 0),
-         Fmt("%.2f", row.people ? static_cast<double>(row.found) / row.people : 0),
-         Fmt("%.2f", static_cast<double>(row.spurious) / std::max(1, row.frames)),
-         Fmt("%.0f", row.frames / std::max(1e-9, row.seconds))});
-    summary["segmentation"][key] = {
-        {"frames", row.frames},
-        {"people", row.people},
-        {"rois_per_person", row.people ? static_cast<double>(row.person_rois) / row.people : 0},
-        {"people_found", row.found},
-        {"spurious_rois", row.spurious}};
-  }
-  report.Heading("Segmentation: window vs Otsu vs edge + intensity (all frames)");
-  report.Table({"method/environment", "frames", "people (>=70 % visible)", "ROIs per person",
-                "people with an ROI", "spurious ROIs per frame", "frames per CPU s"},
-               seg_rows);
-  report.Heading("Example test frames (window segmentation, MLP: green person, red not)");
-  for (const std::string& png : examples) report.Png(png, "");
+  ReportSegmentation(seg, report, summary);
+  report->Heading("Example test frames (window segmentation, MLP: green person, red not)");
+  for (const std::string& png : examples) report->Png(png, "");
+}
 
-  // Stress: recall of window + each classifier on freshly rendered tunnel scenes.
-  if (options.stress_frames > 0) {
-    const fs::path tmp = out / "stress_tmp";
-    std::vector<std::vector<std::string>> stress_rows;
-    auto add = [&](const std::string& sweep, const std::string& level, ThermalSceneOptions o) {
-      const StressResult r = RunStress(o, options.stress_frames, options.threads, models, tmp);
-      auto rate = [&](int n) { return r.people ? static_cast<double>(n) / r.people : 0.0; };
-      std::vector<std::string> row = {sweep, level, std::to_string(r.frames),
-                                      std::to_string(r.people), Fmt("%.2f", rate(r.segmented))};
-      nlohmann::json j = {
-          {"frames", r.frames}, {"people", r.people}, {"segmented", rate(r.segmented)}};
-      for (std::size_t m = 0; m < models.size(); ++m) {
-        row.push_back(Fmt("%.2f", rate(r.detected[m])) + " / " +
-                      Fmt("%.2f", static_cast<double>(r.false_alarms[m]) / std::max(1, r.frames)));
-        j[models[m]->Name()] = {{"recall", rate(r.detected[m])},
-                                {"false_alarms", r.false_alarms[m]}};
-      }
-      stress_rows.push_back(row);
-      summary["stress"][sweep][level] = j;
-    };
-    // Rock towards the window at deep-mine air (29 C dry bulb).
-    for (double rock : {24.0, 26.0, 27.5, 29.0}) {
-      ThermalSceneOptions o;
-      o.rock_temperature_c = rock;
-      o.air_temperature_c = 29.0;
-      add("rock temperature", Fmt("%.1f C", rock), o);
-    }
-    // Falling air temperature: clothing cools towards the air and leaves the window.
-    for (double air : {29.0, 25.0, 20.0, 15.0, 5.0}) {
-      ThermalSceneOptions o;
-      o.rock_temperature_c = std::min(air, 24.0);
-      o.air_temperature_c = air;
-      add("air temperature", Fmt("%.0f C", air), o);
-    }
-    for (double vis : {0.0, 50.0, 20.0, 8.0, 3.0}) {
-      ThermalSceneOptions o;
-      o.rock_temperature_c = 24.0;
-      o.air_temperature_c = 29.0;
-      if (vis > 0) o.mist_visibility_m = vis;
-      add("mist visibility", vis > 0 ? Fmt("%.0f m", vis) : std::string("clear"), o);
-    }
-    // Relative (AGC) mode: counts without absolute scale, the window adapted to each image.
-    for (bool office : {false, true}) {
-      for (bool relative : {false, true}) {
-        ThermalSceneOptions o;
-        o.office = office;
-        o.relative = relative;
-        if (!office) {
-          o.rock_temperature_c = 24.0;
-          o.air_temperature_c = 29.0;
-        }
-        add(office ? "camera mode (office)" : "camera mode (tunnel, air 29 C)",
-            relative ? "relative, adapted window" : "radiometric", o);
-      }
-    }
-    fs::remove_all(tmp);
-    report.Heading("Stress: recall of the full pipeline (scenes rendered for this report)");
-    report.Paragraph(
-        "Tunnel scenes unless marked office. People at least 70 % visible; 'segmented': some "
-        "window ROI holds them; per classifier recall / false alarms per frame at the trained "
-        "threshold. Relative mode: the camera's AGC counts, segmented with the window adapted to "
-        "the image (docs/detector.md) and scored by the same models, which were trained on "
-        "radiometric frames.");
-    std::vector<std::string> header = {"sweep", "level", "frames", "people", "segmented"};
-    for (const auto& m : models) header.push_back(m->Name());
-    report.Table(header, stress_rows);
-  }
-  cv::setNumThreads(threads);
+// One level of one stress sweep: the scenes' options.
+struct StressCase {
+  std::string sweep, level;
+  ThermalSceneOptions scene;
+};
 
-  report.Heading("Differences from the paper, and why");
-  report.Paragraph(PaperComparison(summary["classifiers"]));
-  report.Paragraph(
+// The stress sweeps, in report order.
+std::vector<StressCase> StressCases() {
+  std::vector<StressCase> cases;
+  // Rock towards the window at deep-mine air (29 C dry bulb).
+  for (double rock : {24.0, 26.0, 27.5, 29.0}) {
+    ThermalSceneOptions o;
+    o.rock_temperature_c = rock;
+    o.air_temperature_c = 29.0;
+    cases.push_back({"rock temperature", Fmt("%.1f C", rock), o});
+  }
+  // Falling air temperature: clothing cools towards the air and leaves the window.
+  for (double air : {29.0, 25.0, 20.0, 15.0, 5.0}) {
+    ThermalSceneOptions o;
+    o.rock_temperature_c = std::min(air, 24.0);
+    o.air_temperature_c = air;
+    cases.push_back({"air temperature", Fmt("%.0f C", air), o});
+  }
+  for (double vis : {0.0, 50.0, 20.0, 8.0, 3.0}) {
+    ThermalSceneOptions o;
+    o.rock_temperature_c = 24.0;
+    o.air_temperature_c = 29.0;
+    if (vis > 0) o.mist_visibility_m = vis;
+    cases.push_back({"mist visibility", vis > 0 ? Fmt("%.0f m", vis) : std::string("clear"), o});
+  }
+  // Relative (AGC) mode: counts without absolute scale, the window adapted to each image.
+  for (bool office : {false, true}) {
+    for (bool relative : {false, true}) {
+      ThermalSceneOptions o;
+      o.office = office;
+      o.relative = relative;
+      if (!office) {
+        o.rock_temperature_c = 24.0;
+        o.air_temperature_c = 29.0;
+      }
+      cases.push_back({office ? "camera mode (office)" : "camera mode (tunnel, air 29 C)",
+                       relative ? "relative, adapted window" : "radiometric", o});
+    }
+  }
+  return cases;
+}
+
+// The table row and summary entry of one stress case.
+std::vector<std::string> StressRow(const StressCase& c, const StressResult& r, const Models& models,
+                                   nlohmann::json* summary) {
+  auto rate = [&](int n) { return r.people ? static_cast<double>(n) / r.people : 0.0; };
+  std::vector<std::string> row = {c.sweep, c.level, std::to_string(r.frames),
+                                  std::to_string(r.people), Fmt("%.2f", rate(r.segmented))};
+  nlohmann::json j = {{"frames", r.frames}, {"people", r.people}, {"segmented", rate(r.segmented)}};
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    row.push_back(Fmt("%.2f", rate(r.detected[m])) + " / " +
+                  Fmt("%.2f", static_cast<double>(r.false_alarms[m]) / std::max(1, r.frames)));
+    j[models[m]->Name()] = {{"recall", rate(r.detected[m])}, {"false_alarms", r.false_alarms[m]}};
+  }
+  (*summary)["stress"][c.sweep][c.level] = j;
+  return row;
+}
+
+// Stress: recall of window + each classifier on freshly rendered tunnel scenes.
+void RunStressSweeps(const ThermalEvalOptions& options, const Models& models, const fs::path& out,
+                     HtmlReport* report, nlohmann::json* summary) {
+  const fs::path tmp = out / "stress_tmp";
+  std::vector<std::vector<std::string>> stress_rows;
+  for (const StressCase& c : StressCases()) {
+    const StressResult r = RunStress(c.scene, options.stress_frames, options.threads, models, tmp);
+    stress_rows.push_back(StressRow(c, r, models, summary));
+  }
+  fs::remove_all(tmp);
+  report->Heading("Stress: recall of the full pipeline (scenes rendered for this report)");
+  report->Paragraph(
+      "Tunnel scenes unless marked office. People at least 70 % visible; 'segmented': some "
+      "window ROI holds them; per classifier recall / false alarms per frame at the trained "
+      "threshold. Relative mode: the camera's AGC counts, segmented with the window adapted to "
+      "the image (docs/detector.md) and scored by the same models, which were trained on "
+      "radiometric frames.");
+  std::vector<std::string> header = {"sweep", "level", "frames", "people", "segmented"};
+  for (const auto& m : models) header.push_back(m->Name());
+  report->Table(header, stress_rows);
+}
+
+void ReportDifferencesFromPaper(const nlohmann::json& classifiers, HtmlReport* report) {
+  report->Heading("Differences from the paper, and why");
+  report->Paragraph(PaperComparison(classifiers));
+  report->Paragraph(
       "Data: synthetic frames from tofir's thermal renderer with exact ground-truth labels; the "
       "paper used 1800 hand-labelled ROIs from one indoor corridor, split at random. Here test "
       "(and validation) frames come from worlds never seen in training, which is much harder: "
       "frames of one world are near copies of each other, so a random frame split would reward "
       "memorising worlds (the MLP, with 80 x 12 weights, suffers most from the honest split).");
-  report.Paragraph(
+  report->Paragraph(
       "Template: the paper does not say how the regions' intensities are scaled. Compared as "
       "window-scaled temperatures, the averaged person is a dim blur and dim uniform regions at "
       "air temperature match it better than real people (AUC below 0.5); tofir divides each "
       "30 x 12 patch by its peak, so the template compares thermal patterns, not temperatures.");
-  report.Paragraph(
+  report->Paragraph(
       "Segmentation: the 26.8-37 C window keeps whole people only when their clothing is warm, "
       "i.e. the air is near skin temperature; in cooler air only skin survives and people "
       "fall apart into heads and hands (partial ROIs). Warm deep-mine air (27-31 C) puts every "
       "surface at air temperature (supports, ducts, machines) into the window too, so spurious "
       "ROIs are far more common than in the paper's corridor, and rock or mist at or above "
       "26.8 C turns the whole frame into one region (the stress table).");
-  report.Paragraph(
+  report->Paragraph(
       "Classifiers: OpenCV's ANN_MLP with its symmetric sigmoid (tanh-like) units and "
       "back-propagation; RBF SVM by OpenCV (libsvm SMO). Thresholds are chosen on validation "
       "(largest TPR - FPR). Speeds are C++ on one core of a current CPU, not MATLAB on a 2.8 GHz "
       "Pentium 4; the MLP path folds PCA and the first layer into one 12 x 960 matrix.");
+}
+
+}  // namespace
+
+std::string EvalThermal(const ThermalEvalOptions& options) {
+  // The frames with their split, the trained models and the held-out test ROIs.
+  std::vector<std::string> dirs;
+  std::vector<Split> split;
+  std::vector<std::string> worlds;
+  ReadSplit(options.data_dirs, &dirs, &split, &worlds);
+  const std::string data_dir = JoinDataDirs(options.data_dirs);
+  const auto models = LoadThermalModels(options.models_dir);
+  const fs::path out(options.out_dir);
+  fs::create_directories(out);
+  const detector::SegmentationConfig config;
+  const RoiSet test = CollectRois(dirs, split, Split::kTest, config);
+  const int positives = test.rois.positives();
+  if (positives == 0 || positives == static_cast<int>(test.rois.rois.size())) {
+    throw core::Error(data_dir + ": the held-out test frames give " + std::to_string(positives) +
+                      " single-person ROIs of " + std::to_string(test.rois.rois.size()) +
+                      "; ROC needs both classes");
+  }
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);  // speeds are per core
+
+  // The report: data, classifiers, segmentation, stress, differences from the paper.
+  HtmlReport report("tofir: thermal ROI detector (Dickens et al.) on synthetic frames");
+  nlohmann::json summary;
+  report.Paragraph(DataParagraph(data_dir, dirs, split, test));
+  const std::string console = EvaluateClassifiers(models, test, out, &report, &summary);
+  CompareSegmentation(dirs, split, worlds, models, &report, &summary);
+  if (options.stress_frames > 0) RunStressSweeps(options, models, out, &report, &summary);
+  cv::setNumThreads(threads);
+  ReportDifferencesFromPaper(summary["classifiers"], &report);
+
   report.Write((out / "report.html").string());
   io::WriteFileAtomic((out / "summary.json").string(), summary.dump(2) + "\n");
   return "evaluated " + std::to_string(test.rois.rois.size()) + " held-out ROIs:\n" + console +
