@@ -29,6 +29,7 @@ add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 
 tofir_add_tests(tofir_io_tests
   SOURCES
+    io/atomic_file_test.cc
     io/png_io_test.cc
     io/sha256_test.cc
   LIBS tofir_io ${OpenCV_LIBS})
