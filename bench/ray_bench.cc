@@ -46,7 +46,7 @@ double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 
 core::Scenario BenchScenario() {
   core::Scenario s = core::LoadScenarioFile(core::DefaultScenarioPath());
-  s.world.length_m = kTunnelLength_m;
+  scenes::SetGeneratorNumber("length_m", kTunnelLength_m, &s.world);
   return s;
 }
 

@@ -13,44 +13,9 @@
 namespace tofir::core {
 namespace {
 
-// Plausible temperature bounds in Celsius: deep-mine and office air, rock, and hot objects such
-// as engines and exhausts.
+// Plausible air temperatures in Celsius: deep-mine and office air.
 const Range kAirTemperatureC = Range::Closed(-50, 60);
-const Range kRockTemperatureC = Range::Closed(-50, 100);
-const Range kObjectTemperatureC = Range::Closed(-50, 200);
 const Range kAngleDeg = Range::Closed(-360, 360);
-const Range kUnit = Range::Closed(0, 1);
-const std::vector<std::string> kPoses = {"standing",  "walking",     "sitting",
-                                         "crouching", "arms_raised", "bending"};
-
-// Above this estimated number of wall triangles a tunnel would need several GB for its mesh and
-// BVH; the memory goal is < 1 GB for a 200 m tunnel at 5 cm (about 3 M triangles).
-constexpr double kMaxTunnelTriangles = 2e7;
-
-const std::vector<std::string> kWorldTypes = {"mine_tunnel", "office", "primitives"};
-const std::vector<std::string> kCommonWorldKeys = {"type", "air_temperature_c"};
-const std::vector<std::string> kMineKeys = {"length_m",
-                                            "width_m",
-                                            "height_m",
-                                            "roughness_m",
-                                            "mesh_resolution_m",
-                                            "rock_temperature_c",
-                                            "support_spacing_m",
-                                            "support_type",
-                                            "lamp_spacing_m",
-                                            "cubby_spacing_m",
-                                            "duct",
-                                            "rails",
-                                            "muck_piles",
-                                            "parked_machines"};
-const std::vector<std::string> kOfficeKeys = {"size_m", "desks"};
-const std::vector<std::string> kPrimitivesKeys = {"objects"};
-
-const std::vector<std::string>& GeneratorKeys(const std::string& type) {
-  if (type == "mine_tunnel") return kMineKeys;
-  if (type == "office") return kOfficeKeys;
-  return kPrimitivesKeys;
-}
 
 // Declares the keys a map accepts and rejects every other key (with a suggestion) or a key
 // given twice.
@@ -80,16 +45,6 @@ std::string GetIdentifier(const ConfigNode& node, const std::string& key, const 
   return value;
 }
 
-// A spacing where 0 turns the feature off and anything else must be at least 1 m (so that a
-// typo cannot ask for a support every millimetre).
-double GetSpacing(const ConfigNode& node, const std::string& key, double fallback) {
-  const double v = node.GetDouble(key, fallback, Range::NonNegative());
-  if (v != 0.0 && v < 1.0) {
-    node.FailKey(key, "must be 0 (none) or >= 1, got " + FormatNumber(v));
-  }
-  return v;
-}
-
 // Parses a whole string as a finite number.
 bool ParseNumber(const std::string& s, double* out) {
   if (s.empty()) return false;
@@ -100,134 +55,19 @@ bool ParseNumber(const std::string& s, double* out) {
   return true;
 }
 
-void ReadMineTunnel(const ConfigNode& n, WorldConfig* w) {
-  w->length_m = n.GetDouble("length_m", w->length_m, Range::Closed(10, 2000));
-  w->width_m = n.GetDouble("width_m", w->width_m, Range::Closed(2, 20));
-  w->height_m = n.GetDouble("height_m", w->height_m, Range::Closed(2, 10));
-  w->roughness_m = n.GetDouble("roughness_m", w->roughness_m, Range::Closed(0, 0.5));
-  w->mesh_resolution_m =
-      n.GetDouble("mesh_resolution_m", w->mesh_resolution_m, Range::Closed(0.01, 1));
-  w->rock_temperature_c =
-      n.GetDouble("rock_temperature_c", w->rock_temperature_c, kRockTemperatureC);
-  w->support_spacing_m = GetSpacing(n, "support_spacing_m", w->support_spacing_m);
-  w->support_type = n.GetEnum("support_type", w->support_type, {"steel", "timber"});
-  w->lamp_spacing_m = GetSpacing(n, "lamp_spacing_m", w->lamp_spacing_m);
-  w->cubby_spacing_m = GetSpacing(n, "cubby_spacing_m", w->cubby_spacing_m);
-  w->duct = n.Get<bool>("duct", w->duct);
-  w->rails = n.Get<bool>("rails", w->rails);
-  w->muck_piles = n.GetInt("muck_piles", w->muck_piles, 0, 100);
-  w->parked_machines = n.GetInt("parked_machines", w->parked_machines, 0, 20);
-
-  // Wall mesh budget: (length / res) rings of (perimeter / res) vertices, two triangles each.
-  const double perimeter_m = 2.0 * (w->width_m + w->height_m);
-  const double triangles =
-      2.0 * (w->length_m / w->mesh_resolution_m) * (perimeter_m / w->mesh_resolution_m);
-  if (triangles > kMaxTunnelTriangles) {
-    n.FailKey("mesh_resolution_m",
-              "of " + FormatNumber(w->mesh_resolution_m) + " m gives about " +
-                  FormatNumber(std::round(triangles / 1e6)) +
-                  " M wall triangles for this tunnel; at most 20 M are allowed (use a coarser "
-                  "resolution or a shorter tunnel)");
-  }
+WorldSectionReader& InstalledWorldSectionReader() {
+  static WorldSectionReader reader = nullptr;
+  return reader;
 }
 
-void ReadOffice(const ConfigNode& n, WorldConfig* w) {
-  if (n.Has("size_m")) {
-    const ConfigNode size = n.Child("size_m");
-    const Vec3 v = size.As<Vec3>();
-    if (!Range::Closed(2, 200).Contains(v.x()) || !Range::Closed(2, 200).Contains(v.y()) ||
-        !Range::Closed(2, 10).Contains(v.z())) {
-      size.Fail("must be [x, y, height] with x, y in [2, 200] and height in [2, 10], got [" +
-                FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) +
-                "]");
-    }
-    w->size_m = v;
-  }
-  w->desks = n.GetInt("desks", w->desks, 0, 200);
-}
-
-PrimitiveObjectConfig ReadObject(const ConfigNode& n, std::size_t index) {
-  AcceptKeys(n, {"name", "shape", "size_m", "pose_m", "rpy_deg", "material", "reflectance_nir",
-                 "emissivity", "temperature_c"});
-  PrimitiveObjectConfig o;
-  o.where = n.location();
-  o.name = n.Has("name") ? GetIdentifier(n, "name", "name") : "object" + std::to_string(index);
-  if (!n.Has("shape")) n.FailKey("shape", "is required (box | plane | sphere | capsule)");
-  o.shape = n.GetEnum("shape", "", {"box", "plane", "sphere", "capsule"});
-  if (n.Has("size_m")) {
-    const ConfigNode size = n.Child("size_m");
-    const Vec3 s = n.GetVector3("size_m", o.size_m, Range::NonNegative());
-    // Which extents a shape uses, and so which must be positive.
-    bool ok = true;
-    std::string need;
-    if (o.shape == "box") {
-      ok = s.x() > 0 && s.y() > 0 && s.z() > 0;
-      need = "all three extents > 0";
-    } else if (o.shape == "plane") {
-      ok = s.x() > 0 && s.y() > 0;
-      need = "x and y extents > 0";
-    } else if (o.shape == "sphere") {
-      ok = s.x() > 0;
-      need = "a diameter (first component) > 0";
-    } else {
-      ok = s.x() > 0 && s.z() >= s.x();
-      need = "a diameter (first component) > 0 and a total length (third) >= the diameter";
-    }
-    if (!ok) size.Fail("of a " + o.shape + " needs " + need);
-    o.size_m = s;
-  }
-  o.pose_m = n.GetVector3("pose_m", o.pose_m);
-  o.rpy_deg = n.GetVector3("rpy_deg", o.rpy_deg, kAngleDeg);
-  if (n.Has("material")) o.material = GetIdentifier(n, "material", "material name");
-  if (n.Has("reflectance_nir")) o.reflectance_nir = n.GetDouble("reflectance_nir", kUnit);
-  if (n.Has("emissivity")) o.emissivity = n.GetDouble("emissivity", kUnit);
-  if (n.Has("temperature_c")) o.temperature_c = n.GetDouble("temperature_c", kObjectTemperatureC);
-  return o;
-}
-
-void ReadPrimitives(const ConfigNode& n, WorldConfig* w) {
-  const std::string need = "must list at least one object for world.type primitives";
-  if (!n.Has("objects")) n.FailKey("objects", need);
-  const std::vector<ConfigNode> items = n.Child("objects").Items();
-  if (items.empty()) n.FailKey("objects", need);
-  std::set<std::string> names;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    w->objects.push_back(ReadObject(items[i], i));
-    if (!names.insert(w->objects.back().name).second) {
-      items[i].FailKey("name", "'" + w->objects.back().name + "' is used by an earlier object");
-    }
-  }
-}
-
+// The keys every world has; the generator's reader (SetWorldSectionReader) reads the rest of `n`,
+// so `n` is not finished here.
 WorldConfig ReadWorld(const ConfigNode& n) {
   WorldConfig w;
   w.where = n.location();
-  // The accepted keys depend on the type, so the type comes first.
-  w.type = n.GetEnum("type", w.type, kWorldTypes);
-  const std::vector<std::string>& own = GeneratorKeys(w.type);
-  for (const std::string& key : n.Keys()) {
-    for (const std::string& other : kWorldTypes) {
-      if (other == w.type) continue;
-      const std::vector<std::string>& keys = GeneratorKeys(other);
-      const bool theirs = std::find(keys.begin(), keys.end(), key) != keys.end();
-      const bool ours = std::find(own.begin(), own.end(), key) != own.end();
-      if (theirs && !ours) {
-        n.FailKey(key, "is a parameter of world.type " + other + ", not of " + w.type);
-      }
-    }
-  }
-  std::vector<std::string> accepted = kCommonWorldKeys;
-  accepted.insert(accepted.end(), own.begin(), own.end());
-  AcceptKeys(n, accepted);
-
+  w.section = n;
+  if (n.Has("type")) w.type = n.Get<std::string>("type");
   w.air_temperature_c = n.GetDouble("air_temperature_c", w.air_temperature_c, kAirTemperatureC);
-  if (w.type == "mine_tunnel") {
-    ReadMineTunnel(n, &w);
-  } else if (w.type == "office") {
-    ReadOffice(n, &w);
-  } else {
-    ReadPrimitives(n, &w);
-  }
   return w;
 }
 
@@ -236,7 +76,7 @@ MediumConfig ReadMedium(const ConfigNode& n) {
   MediumConfig m;
   m.where = n.location();
   if (!n.Has("type")) n.FailKey("type", "is required (mist | dust)");
-  m.type = n.GetEnum("type", m.type, {"mist", "dust"});
+  m.type = n.GetEnum("type", m.type, MediumTypeNames().names());
   m.visibility_m = n.GetDouble("visibility_m", Range::Positive());
   if (n.Has("center_m")) {
     m.center_m = n.GetVector3("center_m", Vec3::Zero());
@@ -272,10 +112,10 @@ PersonConfig ReadPerson(const ConfigNode& n, std::size_t index) {
   }
   // A person who has somewhere to go walks unless told otherwise.
   const std::string default_pose = p.waypoints_m.empty() ? "standing" : "walking";
-  p.pose = n.GetEnum("pose", default_pose, kPoses);
+  p.pose = n.GetEnum("pose", default_pose, PersonPoseNames().names());
   p.height_m = n.GetDouble("height_m", p.height_m, Range::Closed(1.0, 2.3));
-  p.clothing = n.GetEnum("clothing", p.clothing, {"overalls", "reflective_vest", "office", "coat"});
-  p.carrying = n.GetEnum("carrying", p.carrying, {"none", "tripod", "toolbox"});
+  p.clothing = n.GetEnum("clothing", p.clothing, ClothingNames().names());
+  p.carrying = n.GetEnum("carrying", p.carrying, CarryingNames().names());
   p.hard_hat = n.Get<bool>("hard_hat", p.hard_hat);
   p.heading_deg = n.GetDouble("heading_deg", p.heading_deg, kAngleDeg);
   p.start_time_s = n.GetDouble("start_time_s", p.start_time_s, Range::NonNegative());
@@ -286,7 +126,7 @@ PersonConfig ReadPerson(const ConfigNode& n, std::size_t index) {
       e.where = item.location();
       e.time_s = item.GetDouble("time_s", Range::NonNegative());
       if (!item.Has("pose")) item.FailKey("pose", "is required (the pose from time_s on)");
-      e.pose = item.GetEnum("pose", "", kPoses);
+      e.pose = item.GetEnum("pose", "", PersonPoseNames().names());
       if (!p.events.empty() && e.time_s <= p.events.back().time_s) {
         item.FailKey("time_s", "must be later than the previous event's " +
                                    FormatNumber(p.events.back().time_s) + " s, got " +
@@ -413,6 +253,54 @@ CalibrationErrorConfig ReadCalibrationError(const ConfigNode& n) {
 
 }  // namespace
 
+std::string NotOneOfMessage(const std::string& name, const std::vector<std::string>& allowed) {
+  std::string message = "must be one of " + JoinWords(allowed, " | ") + ", got '" + name + "'";
+  const std::string nearest = NearestWord(name, allowed);
+  if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
+  return message;
+}
+
+const NameTable<PersonPose>& PersonPoseNames() {
+  static const NameTable<PersonPose> kTable = {
+      {"standing", PersonPose::kStanding},      {"walking", PersonPose::kWalking},
+      {"sitting", PersonPose::kSitting},        {"crouching", PersonPose::kCrouching},
+      {"arms_raised", PersonPose::kArmsRaised}, {"bending", PersonPose::kBending}};
+  return kTable;
+}
+
+const NameTable<Clothing>& ClothingNames() {
+  static const NameTable<Clothing> kTable = {{"overalls", Clothing::kOveralls},
+                                             {"reflective_vest", Clothing::kReflectiveVest},
+                                             {"office", Clothing::kOffice},
+                                             {"coat", Clothing::kCoat}};
+  return kTable;
+}
+
+const NameTable<Carrying>& CarryingNames() {
+  static const NameTable<Carrying> kTable = {
+      {"none", Carrying::kNone}, {"tripod", Carrying::kTripod}, {"toolbox", Carrying::kToolbox}};
+  return kTable;
+}
+
+const NameTable<MediumType>& MediumTypeNames() {
+  static const NameTable<MediumType> kTable = {{"mist", MediumType::kMist},
+                                               {"dust", MediumType::kDust}};
+  return kTable;
+}
+
+const std::vector<std::string>& CommonWorldKeys() {
+  static const std::vector<std::string> kKeys = {"type", "air_temperature_c"};
+  return kKeys;
+}
+
+Range AirTemperatureRangeC() { return kAirTemperatureC; }
+
+void SetWorldSectionReader(WorldSectionReader reader) { InstalledWorldSectionReader() = reader; }
+
+std::string ReadIdentifier(const ConfigNode& node, const std::string& key, const char* what) {
+  return GetIdentifier(node, key, what);
+}
+
 Scenario ReadScenario(const ConfigNode& root) {
   static const std::vector<std::string> kTopKeys = {"name",    "seed",  "duration_s",
                                                     "world",   "media", "people",
@@ -440,6 +328,9 @@ Scenario ReadScenario(const ConfigNode& root) {
     s.world = ReadWorld(root.Child("world"));
   } else {
     s.world.where = root.location();
+  }
+  if (const WorldSectionReader read_generator_keys = InstalledWorldSectionReader()) {
+    read_generator_keys(&s.world);
   }
   if (root.Has("media")) {
     for (const ConfigNode& item : root.Child("media").Items()) s.media.push_back(ReadMedium(item));

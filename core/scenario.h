@@ -2,10 +2,13 @@
 // strict reader. Units are in the names; temperatures ending in _c are Celsius as in the files.
 #pragma once
 
+#include <any>
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config_reader.h"
@@ -13,50 +16,96 @@
 
 namespace tofir::core {
 
-// One analytic object of a `primitives` world.
-struct PrimitiveObjectConfig {
-  std::string name;             // optional label; default "object<i>"
-  std::string shape;            // box | plane | sphere | capsule
-  Vec3 size_m = Vec3(1, 1, 1);  // box: full extents; plane: (x, y, unused); sphere: (diameter,
-                                // -, -); capsule: (diameter, -, total length along z)
-  Vec3 pose_m = Vec3::Zero();   // centre in the world frame
-  Vec3 rpy_deg = Vec3::Zero();  // orientation, R = Rz(yaw) Ry(pitch) Rx(roll); a plane faces its
-                                // local +z, so (0, -90, 0) faces a camera looking along +x
-  std::string material = "concrete";      // name in assets/materials.yaml
-  std::optional<double> reflectance_nir;  // overrides of the material, [0, 1]
-  std::optional<double> emissivity;       // [0, 1]
-  std::optional<double> temperature_c;    // fixed surface temperature
+// "must be one of a | b | c, got 'x' (did you mean 'y'?)": what a name outside `allowed` gets.
+std::string NotOneOfMessage(const std::string& name, const std::vector<std::string>& allowed);
+
+// A name table: the scenario names of an enum's values, in the order messages list them. Each
+// enum a scenario names has one table, defined next to the enum; the scenario reader, scenes'
+// builders and dataset specs all read names through it.
+template <typename Enum>
+class NameTable {
+ public:
+  NameTable(std::initializer_list<std::pair<const char*, Enum>> entries) {
+    for (const auto& [name, value] : entries) {
+      names_.push_back(name);
+      values_.push_back(value);
+    }
+  }
+  // Every name, in table order.
+  const std::vector<std::string>& names() const { return names_; }
+  // The value named `name`; core::Error at `where` listing the names (and the nearest) otherwise.
+  Enum Parse(const std::string& name, const Location& where, const std::string& what) const {
+    for (std::size_t i = 0; i < names_.size(); ++i) {
+      if (names_[i] == name) return values_[i];
+    }
+    throw Error(where, what + " " + NotOneOfMessage(name, names_));
+  }
+  const std::string& Name(Enum value) const {
+    for (std::size_t i = 0; i < values_.size(); ++i) {
+      if (values_[i] == value) return names_[i];
+    }
+    return names_.front();
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<Enum> values_;
+};
+
+// How a person stands or moves (scenes/actors/person.h builds each).
+enum class PersonPose : uint8_t {
+  kStanding,
+  kWalking,  // gait cycle driven by gait_phase in [0, 1)
+  kSitting,  // thighs horizontal, seat (hip joint) at knee height
+  kCrouching,
+  kBending,  // trunk bent forward at the waist, arms hanging
+  kArmsRaised,
+};
+enum class Clothing : uint8_t { kOveralls, kReflectiveVest, kOffice, kCoat };
+enum class Carrying : uint8_t { kNone, kTripod, kToolbox };
+enum class MediumType : uint8_t { kMist, kDust };
+
+// standing | walking | sitting | crouching | arms_raised | bending
+const NameTable<PersonPose>& PersonPoseNames();
+// overalls | reflective_vest | office | coat
+const NameTable<Clothing>& ClothingNames();
+// none | tripod | toolbox
+const NameTable<Carrying>& CarryingNames();
+// mist | dust
+const NameTable<MediumType>& MediumTypeNames();
+
+// The world section. Core reads the keys every world has (type, air_temperature_c); the
+// generator that `type` names (scenes/world/world_builder.h) reads and validates every other key
+// from `section` when the world is built or checked (scenes::CheckWorldConfig), so its errors
+// still name file:line:col. Core never lists a generator's keys.
+struct WorldConfig {
+  std::string type = "mine_tunnel";  // a registered generator: mine_tunnel | office | primitives
+  double air_temperature_c = 24.0;
+  std::optional<ConfigNode> section;  // the world map as written; absent: generator defaults
+  // The generator's config when code set it (a dataset's drawn world, a benchmark's longer
+  // tunnel): a scenes::MineTunnelConfig, OfficeConfig or PrimitivesConfig. Empty: the generator
+  // reads `section`.
+  std::any generator_config;
   Location where;
 };
 
-struct WorldConfig {
-  std::string type = "mine_tunnel";  // mine_tunnel | office | primitives
-  double air_temperature_c = 24.0;
-  // mine_tunnel
-  double length_m = 120.0;
-  double width_m = 5.0;
-  double height_m = 4.0;
-  double roughness_m = 0.08;        // RMS displacement of the rock walls
-  double mesh_resolution_m = 0.05;  // wall mesh spacing
-  double rock_temperature_c = 24.0;
-  double support_spacing_m = 12.0;     // 0 = no supports
-  std::string support_type = "steel";  // steel | timber
-  double lamp_spacing_m = 25.0;        // 0 = no lamps
-  double cubby_spacing_m = 40.0;       // 0 = no side cubbies
-  bool duct = true;                    // ventilation duct along the roof
-  bool rails = false;
-  int muck_piles = 2;
-  int parked_machines = 1;
-  // office
-  Vec3 size_m = Vec3(16, 10, 3);  // room extents x, y, height
-  int desks = 6;
-  // primitives
-  std::vector<PrimitiveObjectConfig> objects;
-  Location where;
-};
+// Reads and validates a world section's generator keys into world->generator_config. scenes/
+// installs its generator registry here (scenes/world/world_builder.cc), so that ReadScenario
+// rejects a bad world key right after the world section's own keys, before later sections; a
+// program without scenes/ keeps the section unread.
+using WorldSectionReader = void (*)(WorldConfig* world);
+void SetWorldSectionReader(WorldSectionReader reader);
+
+// The keys of the world section that core reads, and the range of air_temperature_c.
+const std::vector<std::string>& CommonWorldKeys();
+Range AirTemperatureRangeC();
+
+// A name that becomes part of output file names (letters, digits and '_') at node[key];
+// core::Error calling it a `what` otherwise.
+std::string ReadIdentifier(const ConfigNode& node, const std::string& key, const char* what);
 
 struct MediumConfig {
-  std::string type = "mist";     // mist | dust
+  std::string type = "mist";     // MediumTypeNames()
   double visibility_m = 20.0;    // meteorological optical range
   std::optional<Vec3> center_m;  // local cloud centre; homogeneous when absent
   double radius_m = 0.0;         // local cloud radius (1-sigma of the Gaussian puff)
@@ -76,11 +125,10 @@ struct PersonConfig {
   Vec3 start_m = Vec3::Zero();    // feet position (z is ignored; people stand on the floor)
   std::vector<Vec3> waypoints_m;  // visited in order after start
   double speed_mps = 1.4;
-  std::string pose = "standing";  // standing | walking | sitting | crouching | arms_raised |
-                                  // bending
+  std::string pose = "standing";  // PersonPoseNames()
   double height_m = 1.75;
-  std::string clothing = "overalls";    // overalls | reflective_vest | office | coat
-  std::string carrying = "none";        // none | tripod | toolbox
+  std::string clothing = "overalls";    // ClothingNames()
+  std::string carrying = "none";        // CarryingNames()
   bool hard_hat = false;                // hard hat with cap lamp
   double heading_deg = 0.0;             // facing when not walking
   double start_time_s = 0.0;            // when the person starts walking

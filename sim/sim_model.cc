@@ -8,7 +8,11 @@
 
 #include "core/error.h"
 #include "scenes/actors/person.h"
+#include "scenes/generators/mine_tunnel.h"
+#include "scenes/generators/office.h"
+#include "scenes/generators/primitives_world.h"
 #include "scenes/world/material.h"
+#include "scenes/world/world_builder.h"
 
 namespace tofir::sim {
 namespace {
@@ -100,9 +104,9 @@ void AddEnclosure(double length, double width, double height, MjcfWriter* writer
                               kRoofGroup, rock));
 }
 
-void AddPrimitives(const core::WorldConfig& config, MjcfWriter* writer) {
+void AddPrimitives(const scenes::PrimitivesConfig& config, MjcfWriter* writer) {
   const std::array<double, 4> grey = {0.6, 0.6, 0.6, 1};
-  for (const core::PrimitiveObjectConfig& o : config.objects) {
+  for (const scenes::PrimitiveObjectConfig& o : config.objects) {
     const Transform X = core::MakeTransform(o.pose_m, o.rpy_deg);
     MjcfGeom g;
     if (o.shape == "box") {
@@ -246,12 +250,14 @@ SimModel BuildSimModel(const scenes::World& world, const core::Scenario& scenari
   // Static proxies.
   const core::WorldConfig& wc = scenario.world;
   if (wc.type == "mine_tunnel") {
-    AddEnclosure(wc.length_m, wc.width_m, wc.height_m, &writer);
+    const auto c = scenes::GeneratorConfigAs<scenes::MineTunnelConfig>(wc);
+    AddEnclosure(c.length_m, c.width_m, c.height_m, &writer);
   } else if (wc.type == "office") {
-    AddEnclosure(wc.size_m.x(), wc.size_m.y(), wc.size_m.z(), &writer);
+    const auto c = scenes::GeneratorConfigAs<scenes::OfficeConfig>(wc);
+    AddEnclosure(c.size_m.x(), c.size_m.y(), c.size_m.z(), &writer);
   }
   if (wc.type == "primitives") {
-    AddPrimitives(wc, &writer);
+    AddPrimitives(scenes::GeneratorConfigAs<scenes::PrimitivesConfig>(wc), &writer);
   } else {
     // Nothing but the vehicle collides with statics: boxes above it are left out.
     double reach_m = 0;

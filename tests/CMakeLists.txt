@@ -61,6 +61,7 @@ tofir_add_tests(tofir_scenes_tests
     scenes/generators/primitives_world_test.cc
     scenes/world/ray_scene_test.cc
     scenes/world/world_builder_test.cc
+    scenes/world/world_config_test.cc
     tools/gltf_props.cc
   LIBS tofir_scenes tofir_sim nlohmann_json::nlohmann_json)
 

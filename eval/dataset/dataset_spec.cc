@@ -8,6 +8,8 @@
 #include "core/error.h"
 #include "core/math.h"
 #include "io/png_io.h"
+#include "scenes/generators/mine_tunnel.h"
+#include "scenes/world/world_builder.h"
 
 namespace tofir::eval {
 namespace {
@@ -15,23 +17,6 @@ namespace {
 using core::ConfigNode;
 using core::Range;
 using Kind = NumberDistribution::Kind;
-
-// The words the scenario reader accepts (core/scenario.cc), so that every drawn scenario is one
-// the reader would accept too.
-const std::vector<std::string> kPoses = {"standing",  "walking",     "sitting",
-                                         "crouching", "arms_raised", "bending"};
-const std::vector<std::string> kClothing = {"overalls", "reflective_vest", "office", "coat"};
-const std::vector<std::string> kCarrying = {"none", "tripod", "toolbox"};
-const std::vector<std::string> kMediaTypes = {"mist", "dust"};
-
-// The tunnel wall mesh budget of core/scenario.cc (ReadMineTunnel): (length / res) rings of
-// (perimeter / res) vertices, two triangles each, at most 20 M.
-constexpr double kMaxTunnelTriangles = 2e7;
-
-double TunnelTriangles(const core::WorldConfig& w) {
-  const double perimeter_m = 2.0 * (w.width_m + w.height_m);
-  return 2.0 * (w.length_m / w.mesh_resolution_m) * (perimeter_m / w.mesh_resolution_m);
-}
 
 void AcceptKeys(const ConfigNode& node, const std::vector<std::string>& keys) {
   for (const std::string& key : keys) node.Has(key);
@@ -174,80 +159,85 @@ WordDistribution ReadWord(const ConfigNode& parent, const std::string& key,
   return d;
 }
 
-// The world keys a spec may draw per world seed, with the range the scenario reader allows.
-struct WorldKey {
-  const char* name;
-  const char* world_type;  // nullptr: every type
-  Range range;
-  bool integer;
-};
-const std::vector<WorldKey> kWorldKeys = {
-    {"length_m", "mine_tunnel", Range::Closed(10, 2000), false},
-    {"width_m", "mine_tunnel", Range::Closed(2, 20), false},
-    {"height_m", "mine_tunnel", Range::Closed(2, 10), false},
-    {"roughness_m", "mine_tunnel", Range::Closed(0, 0.5), false},
-    {"support_spacing_m", "mine_tunnel", Range::Closed(0, 1e6), false},
-    {"lamp_spacing_m", "mine_tunnel", Range::Closed(0, 1e6), false},
-    {"cubby_spacing_m", "mine_tunnel", Range::Closed(0, 1e6), false},
-    {"muck_piles", "mine_tunnel", Range::Closed(0, 100), true},
-    {"parked_machines", "mine_tunnel", Range::Closed(0, 20), true},
-    {"desks", "office", Range::Closed(0, 200), true},
-};
-
-void SetWorldKey(const std::string& key, double v, core::WorldConfig* w) {
-  if (key == "length_m") w->length_m = v;
-  if (key == "width_m") w->width_m = v;
-  if (key == "height_m") w->height_m = v;
-  if (key == "roughness_m") w->roughness_m = v;
-  if (key == "support_spacing_m") w->support_spacing_m = v;
-  if (key == "lamp_spacing_m") w->lamp_spacing_m = v;
-  if (key == "cubby_spacing_m") w->cubby_spacing_m = v;
-  if (key == "muck_piles") w->muck_piles = static_cast<int>(v);
-  if (key == "parked_machines") w->parked_machines = static_cast<int>(v);
-  if (key == "desks") w->desks = static_cast<int>(v);
+// Keys of a generator's schema that a spec does not draw per world seed: the mesh resolution
+// stays the base's (the wall mesh budget below is checked at it) and the rock temperature is
+// drawn per frame.
+bool DrawnPerWorldSeed(const scenes::ConfigKey& k) {
+  return k.numeric && k.key != "mesh_resolution_m" && k.key != "rock_temperature_c";
 }
 
+// The schema key `key` of world.type `type`, if it has one.
+const scenes::ConfigKey* FindKey(const std::vector<scenes::ConfigKey>& schema,
+                                 const std::string& key) {
+  for (const scenes::ConfigKey& k : schema) {
+    if (k.key == key) return &k;
+  }
+  return nullptr;
+}
+
+// A distribution at n[key] whose every draw the generator's schema accepts.
+NumberDistribution ReadGeneratorNumber(const ConfigNode& n, const scenes::ConfigKey& k) {
+  const NumberDistribution d = ReadNumber(n, k.key, k.range, k.integer);
+  // Spacings: 0 turns the feature off, anything else must be at least 1 m (as in scenarios).
+  if (k.spacing && d.Min() < 1 && !(d.kind == Kind::kFixed && d.a == 0)) {
+    n.FailKey(k.key, "draws must be >= 1 m (a fixed 0 turns the feature off)");
+  }
+  return d;
+}
+
+// The world section of a spec: air and rock temperature per frame, and the generator keys drawn
+// per world seed, each validated through the schema of the base world's generator.
 void ReadWorldSection(const ConfigNode& n, DatasetSpec* spec) {
+  const std::string& base_type = spec->base.world.type;
+  const std::vector<scenes::ConfigKey> base_schema = scenes::WorldGeneratorSchema(base_type);
+  // The accepted keys: the temperatures, and every drawable key of every generator (a key of
+  // another generator is rejected below, naming it).
+  std::vector<std::pair<std::string, std::string>> drawable;  // (key, world type)
   std::vector<std::string> keys = {"air_temperature_c", "rock_temperature_c"};
-  for (const WorldKey& k : kWorldKeys) keys.push_back(k.name);
+  for (const std::string& type : scenes::WorldGeneratorNames()) {
+    for (const scenes::ConfigKey& k : scenes::WorldGeneratorSchema(type)) {
+      if (!DrawnPerWorldSeed(k)) continue;
+      drawable.emplace_back(k.key, type);
+      keys.push_back(k.key);
+    }
+  }
   AcceptKeys(n, keys);
   if (n.Has("air_temperature_c")) {
-    spec->air_temperature_c = ReadNumber(n, "air_temperature_c", Range::Closed(-50, 60));
+    spec->air_temperature_c = ReadNumber(n, "air_temperature_c", core::AirTemperatureRangeC());
   }
   if (n.Has("rock_temperature_c")) {
-    spec->rock_temperature_c = ReadNumber(n, "rock_temperature_c", Range::Closed(-50, 100));
-  }
-  for (const WorldKey& k : kWorldKeys) {
-    if (!n.Has(k.name)) continue;
-    if (k.world_type != nullptr && spec->base.world.type != k.world_type) {
-      n.FailKey(k.name, std::string("is a ") + k.world_type + " key but the base world is '" +
-                            spec->base.world.type + "'");
+    const scenes::ConfigKey* k = FindKey(base_schema, "rock_temperature_c");
+    if (k == nullptr) {
+      n.FailKey("rock_temperature_c",
+                "is a mine_tunnel key but the base world is '" + base_type + "'");
     }
-    const NumberDistribution d = ReadNumber(n, k.name, k.range, k.integer);
-    // Spacings: 0 turns the feature off, anything else must be at least 1 m (as in scenarios).
-    if (std::string(k.name).find("spacing") != std::string::npos && d.Min() < 1 &&
-        !(d.kind == Kind::kFixed && d.a == 0)) {
-      n.FailKey(k.name, "draws must be >= 1 m (a fixed 0 turns the feature off)");
-    }
-    spec->world.emplace_back(k.name, d);
+    spec->rock_temperature_c = ReadGeneratorNumber(n, *k);
   }
-  // The scenario reader's wall mesh budget, at the largest tunnel the distributions can draw.
-  if (spec->base.world.type == "mine_tunnel") {
+  for (const auto& [key, type] : drawable) {
+    if (!n.Has(key)) continue;
+    const scenes::ConfigKey* k = FindKey(base_schema, key);
+    if (k == nullptr) {
+      n.FailKey(key, "is a " + type + " key but the base world is '" + base_type + "'");
+    }
+    spec->world.emplace_back(key, ReadGeneratorNumber(n, *k));
+  }
+  // The generator's wall mesh budget, at the largest tunnel the distributions can draw.
+  if (base_type == "mine_tunnel") {
     core::WorldConfig largest = spec->base.world;
     std::string drawn;  // the first drawn size key, named in the error
     for (const auto& [key, d] : spec->world) {
       if (key != "length_m" && key != "width_m" && key != "height_m") continue;
-      SetWorldKey(key, d.Max(), &largest);
+      scenes::SetGeneratorNumber(key, d.Max(), &largest);
       if (drawn.empty()) drawn = key;
     }
-    const double triangles = TunnelTriangles(largest);
-    if (!drawn.empty() && triangles > kMaxTunnelTriangles) {
-      n.FailKey(drawn, "draws up to a " + core::FormatNumber(largest.length_m) + " x " +
-                           core::FormatNumber(largest.width_m) + " x " +
-                           core::FormatNumber(largest.height_m) + " m tunnel, about " +
-                           core::FormatNumber(std::round(triangles / 1e6)) +
+    const auto c = scenes::GeneratorConfigAs<scenes::MineTunnelConfig>(largest);
+    const double triangles = scenes::MineTunnelWallTriangles(c);
+    if (!drawn.empty() && triangles > scenes::kMaxTunnelWallTriangles) {
+      n.FailKey(drawn, "draws up to a " + core::FormatNumber(c.length_m) + " x " +
+                           core::FormatNumber(c.width_m) + " x " + core::FormatNumber(c.height_m) +
+                           " m tunnel, about " + core::FormatNumber(std::round(triangles / 1e6)) +
                            " M wall triangles at the base's mesh_resolution_m of " +
-                           core::FormatNumber(largest.mesh_resolution_m) +
+                           core::FormatNumber(c.mesh_resolution_m) +
                            " m; at most 20 M are allowed (lower the maximum or use a coarser "
                            "resolution in the base scenario)");
     }
@@ -265,9 +255,9 @@ PeopleSpec ReadPeopleSection(const ConfigNode& n) {
   if (n.Has("height_m")) p.height_m = ReadNumber(n, "height_m", Range::Closed(1.0, 2.3));
   if (n.Has("speed_mps")) p.speed_mps = ReadNumber(n, "speed_mps", Range{0, 10, true, false});
   if (n.Has("gait_time_s")) p.gait_time_s = ReadNumber(n, "gait_time_s", Range::Closed(0, 1000));
-  if (n.Has("pose")) p.pose = ReadWord(n, "pose", kPoses);
-  if (n.Has("clothing")) p.clothing = ReadWord(n, "clothing", kClothing);
-  if (n.Has("carrying")) p.carrying = ReadWord(n, "carrying", kCarrying);
+  if (n.Has("pose")) p.pose = ReadWord(n, "pose", core::PersonPoseNames().names());
+  if (n.Has("clothing")) p.clothing = ReadWord(n, "clothing", core::ClothingNames().names());
+  if (n.Has("carrying")) p.carrying = ReadWord(n, "carrying", core::CarryingNames().names());
   p.hard_hat_probability =
       n.GetDouble("hard_hat_probability", p.hard_hat_probability, Range::Closed(0, 1));
   return p;
@@ -278,7 +268,7 @@ MediaSpec ReadMediaSection(const ConfigNode& n) {
                  "radius_m"});
   MediaSpec m;
   m.probability = n.GetDouble("probability", 1.0, Range::Closed(0, 1));
-  if (n.Has("type")) m.type = ReadWord(n, "type", kMediaTypes);
+  if (n.Has("type")) m.type = ReadWord(n, "type", core::MediumTypeNames().names());
   if (n.Has("visibility_m")) m.visibility_m = ReadNumber(n, "visibility_m", Range::Positive());
   m.local_probability = n.GetDouble("local_probability", 0.0, Range::Closed(0, 1));
   if (n.Has("ahead_m")) m.ahead_m = ReadNumber(n, "ahead_m", Range::Closed(-1000, 1000));
@@ -375,6 +365,7 @@ DatasetSpec ReadDatasetSpec(const ConfigNode& root, const std::string& text) {
   if (std::find(keys.begin(), keys.end(), "base") == keys.end()) {
     // A plain scenario: its frames follow its own time line.
     spec.base = core::ReadScenario(root);
+    scenes::ResolveGeneratorConfig(&spec.base.world);
     spec.seed = spec.base.seed;
     spec.world_seeds = {spec.base.seed};
     return spec;
@@ -399,6 +390,8 @@ DatasetSpec ReadDatasetSpec(const ConfigNode& root, const std::string& text) {
     spec.base_text = io::ReadFileText(spec.base_file);
     spec.base = core::LoadScenarioString(spec.base_text, spec.base_file);
   }
+  // The base world's generator keys, checked now (and read once for every frame).
+  scenes::ResolveGeneratorConfig(&spec.base.world);
   spec.seed = root.Get<uint64_t>("seed", 1);
 
   // World variants: a list of seeds, or {first, count}.
@@ -452,7 +445,7 @@ core::Scenario WorldVariant(const DatasetSpec& spec, uint64_t world_seed) {
   // leaves the others' draws unchanged.
   for (const auto& [key, d] : spec.world) {
     core::Rng rng(core::HashKey({world_seed, kDatasetStream, kTagWorld, NameKey(key)}));
-    SetWorldKey(key, d.Draw(rng), &s.world);
+    scenes::SetGeneratorNumber(key, d.Draw(rng), &s.world);
   }
   return s;
 }
@@ -461,17 +454,105 @@ void CheckWorldVariant(const DatasetSpec& spec, uint64_t world_seed) {
   if (!spec.is_spec) return;
   const core::Scenario s = WorldVariant(spec, world_seed);
   if (s.world.type != "mine_tunnel") return;
-  const double triangles = TunnelTriangles(s.world);
-  if (triangles > kMaxTunnelTriangles) {
+  const auto c = scenes::GeneratorConfigAs<scenes::MineTunnelConfig>(s.world);
+  const double triangles = scenes::MineTunnelWallTriangles(c);
+  if (triangles > scenes::kMaxTunnelWallTriangles) {
     throw core::Error(core::Location{spec.source, 0, 0},
                       "world seed " + std::to_string(world_seed) + " draws a " +
-                          core::FormatNumber(s.world.length_m) + " x " +
-                          core::FormatNumber(s.world.width_m) + " x " +
-                          core::FormatNumber(s.world.height_m) + " m tunnel, about " +
+                          core::FormatNumber(c.length_m) + " x " + core::FormatNumber(c.width_m) +
+                          " x " + core::FormatNumber(c.height_m) + " m tunnel, about " +
                           core::FormatNumber(std::round(triangles / 1e6)) +
                           " M wall triangles; at most 20 M are allowed");
   }
 }
+
+namespace {
+
+// One frame's draw context: the section streams of frame k and where the rig is at the frame
+// time.
+struct FrameContext {
+  const DatasetSpec& spec;
+  uint64_t k;
+  double time_s;
+  core::Vec2 rig_W;
+  double yaw;
+  core::Vec2 forward, left;
+  core::Location where;
+  core::Rng Section(uint64_t tag) const {
+    return core::Rng(core::HashKey({spec.seed, kDatasetStream, k, tag}));
+  }
+};
+
+// Person i of the frame, from its own stream (seed, frame, person, i).
+core::PersonConfig DrawPerson(const FrameContext& c, const PeopleSpec& ps, int i) {
+  const DatasetSpec& spec = c.spec;
+  const uint64_t k = c.k;
+  const core::Vec2 &rig_W = c.rig_W, &forward = c.forward, &left = c.left;
+  const double yaw = c.yaw;
+  const core::Location& where = c.where;
+  core::Rng rng(
+      core::HashKey({spec.seed, kDatasetStream, k, kTagPerson, static_cast<uint64_t>(i)}));
+  core::PersonConfig p;
+  p.name = "person" + std::to_string(i);
+  p.where = where;
+  const core::Vec2 at = rig_W + ps.ahead_m.Draw(rng) * forward + ps.lateral_m.Draw(rng) * left;
+  p.heading_deg = WrapDeg(core::RadToDeg(yaw) + ps.heading_deg.Draw(rng));
+  p.height_m = ps.height_m.Draw(rng);
+  p.pose = ps.pose.Draw(rng);
+  p.clothing = ps.clothing.Draw(rng);
+  p.carrying = ps.carrying.Draw(rng);
+  p.hard_hat = rng.Uniform() < ps.hard_hat_probability;
+  const double walk_speed = ps.speed_mps.Draw(rng);
+  const double gait_s = ps.gait_time_s.Draw(rng);
+  p.start_m = core::Vec3(at.x(), at.y(), 0);
+  if (p.pose == "walking") {
+    // Walking along the heading: started early enough to be at `at` at the frame time, so
+    // that the gait phase varies from person to person.
+    const double h = core::DegToRad(p.heading_deg);
+    const core::Vec2 dir(std::cos(h), std::sin(h));
+    p.speed_mps = walk_speed;
+    p.start_time_s = std::max(0.0, c.time_s - gait_s);
+    const core::Vec2 start = at - walk_speed * (c.time_s - p.start_time_s) * dir;
+    const core::Vec2 goal = at + 100.0 * dir;
+    p.start_m = core::Vec3(start.x(), start.y(), 0);
+    p.waypoints_m = {core::Vec3(goal.x(), goal.y(), 0)};
+  }
+  return p;
+}
+
+// The people of the frame: a drawn count, each drawn from its own stream.
+void DrawPeople(const FrameContext& c, const PeopleSpec& ps, core::Scenario* scenario) {
+  core::Scenario& s = *scenario;
+  s.people.clear();
+  core::Rng count_rng = c.Section(kTagPeople);
+  const int count = static_cast<int>(ps.count.Draw(count_rng));
+  for (int i = 0; i < count; ++i) s.people.push_back(DrawPerson(c, ps, i));
+}
+
+// At most one medium, present with the spec's probability.
+void DrawMedium(const FrameContext& frame, const MediaSpec& ms, core::Scenario* scenario) {
+  core::Scenario& s = *scenario;
+  const core::Vec2 &rig_W = frame.rig_W, &forward = frame.forward;
+  const core::Location& where = frame.where;
+  core::Rng rng = frame.Section(kTagMedia);
+  const bool present = rng.Uniform() < ms.probability;
+  core::MediumConfig m;
+  m.where = where;
+  m.type = ms.type.Draw(rng);
+  m.visibility_m = ms.visibility_m.Draw(rng);
+  const bool local = rng.Uniform() < ms.local_probability;
+  const core::Vec2 c = rig_W + ms.ahead_m.Draw(rng) * forward;
+  const double height = ms.height_m.Draw(rng);
+  const double radius = ms.radius_m.Draw(rng);
+  if (local) {
+    m.center_m = core::Vec3(c.x(), c.y(), height);
+    m.radius_m = radius;
+  }
+  s.media.clear();
+  if (present) s.media.push_back(m);
+}
+
+}  // namespace
 
 FrameDraw DrawFrame(const DatasetSpec& spec, int64_t index, double frame_rate_hz) {
   FrameDraw f;
@@ -501,7 +582,7 @@ FrameDraw DrawFrame(const DatasetSpec& spec, int64_t index, double frame_rate_hz
   }
   if (spec.rock_temperature_c) {
     core::Rng rng = section(kTagRock);
-    s.world.rock_temperature_c = spec.rock_temperature_c->Draw(rng);
+    scenes::SetGeneratorNumber("rock_temperature_c", spec.rock_temperature_c->Draw(rng), &s.world);
   }
   {
     core::Rng rng = section(kTagTime);
@@ -517,62 +598,10 @@ FrameDraw DrawFrame(const DatasetSpec& spec, int64_t index, double frame_rate_hz
   RigAt(s, f.time_s, &rig_W, &yaw);
   const core::Vec2 forward(std::cos(yaw), std::sin(yaw)), left(-std::sin(yaw), std::cos(yaw));
 
-  if (spec.people) {
-    const PeopleSpec& ps = *spec.people;
-    s.people.clear();
-    core::Rng count_rng = section(kTagPeople);
-    const int count = static_cast<int>(ps.count.Draw(count_rng));
-    for (int i = 0; i < count; ++i) {
-      core::Rng rng(
-          core::HashKey({spec.seed, kDatasetStream, k, kTagPerson, static_cast<uint64_t>(i)}));
-      core::PersonConfig p;
-      p.name = "person" + std::to_string(i);
-      p.where = where;
-      const core::Vec2 at = rig_W + ps.ahead_m.Draw(rng) * forward + ps.lateral_m.Draw(rng) * left;
-      p.heading_deg = WrapDeg(core::RadToDeg(yaw) + ps.heading_deg.Draw(rng));
-      p.height_m = ps.height_m.Draw(rng);
-      p.pose = ps.pose.Draw(rng);
-      p.clothing = ps.clothing.Draw(rng);
-      p.carrying = ps.carrying.Draw(rng);
-      p.hard_hat = rng.Uniform() < ps.hard_hat_probability;
-      const double walk_speed = ps.speed_mps.Draw(rng);
-      const double gait_s = ps.gait_time_s.Draw(rng);
-      p.start_m = core::Vec3(at.x(), at.y(), 0);
-      if (p.pose == "walking") {
-        // Walking along the heading: started early enough to be at `at` at the frame time, so
-        // that the gait phase varies from person to person.
-        const double h = core::DegToRad(p.heading_deg);
-        const core::Vec2 dir(std::cos(h), std::sin(h));
-        p.speed_mps = walk_speed;
-        p.start_time_s = std::max(0.0, f.time_s - gait_s);
-        const core::Vec2 start = at - walk_speed * (f.time_s - p.start_time_s) * dir;
-        const core::Vec2 goal = at + 100.0 * dir;
-        p.start_m = core::Vec3(start.x(), start.y(), 0);
-        p.waypoints_m = {core::Vec3(goal.x(), goal.y(), 0)};
-      }
-      s.people.push_back(p);
-    }
-  }
-
-  if (spec.media) {
-    const MediaSpec& ms = *spec.media;
-    core::Rng rng = section(kTagMedia);
-    const bool present = rng.Uniform() < ms.probability;
-    core::MediumConfig m;
-    m.where = where;
-    m.type = ms.type.Draw(rng);
-    m.visibility_m = ms.visibility_m.Draw(rng);
-    const bool local = rng.Uniform() < ms.local_probability;
-    const core::Vec2 c = rig_W + ms.ahead_m.Draw(rng) * forward;
-    const double height = ms.height_m.Draw(rng);
-    const double radius = ms.radius_m.Draw(rng);
-    if (local) {
-      m.center_m = core::Vec3(c.x(), c.y(), height);
-      m.radius_m = radius;
-    }
-    s.media.clear();
-    if (present) s.media.push_back(m);
-  }
+  const FrameContext context{spec, k, f.time_s, rig_W, yaw, forward, left, where};
+  // The people and the medium, each from its own stream.
+  if (spec.people) DrawPeople(context, *spec.people, &s);
+  if (spec.media) DrawMedium(context, *spec.media, &s);
   return f;
 }
 

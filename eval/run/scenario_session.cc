@@ -50,7 +50,7 @@ void ScenarioSession::ReplaceDynamic(core::Scenario scenario) {
   }
   scenario_ = std::move(scenario);
   world_.air_temperature_K = core::CelsiusToKelvin(scenario_.world.air_temperature_c);
-  world_.rock_temperature_K = core::CelsiusToKelvin(scenario_.world.rock_temperature_c);
+  world_.rock_temperature_K = core::CelsiusToKelvin(scenes::RockTemperatureC(scenario_.world));
   scenes::AddScenarioActors(scenario_, &world_);
   ray_scene_->ReplaceActors(world_);
   motion_ = scenes::MakeScriptedMotion(world_, scenario_);

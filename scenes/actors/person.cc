@@ -252,34 +252,15 @@ TriangleMesh Toolbox() {
 }  // namespace
 
 PersonPose ParsePersonPose(const std::string& name, const core::Location& where) {
-  if (name == "standing") return PersonPose::kStanding;
-  if (name == "walking") return PersonPose::kWalking;
-  if (name == "sitting") return PersonPose::kSitting;
-  if (name == "crouching") return PersonPose::kCrouching;
-  if (name == "bending") return PersonPose::kBending;
-  if (name == "arms_raised") return PersonPose::kArmsRaised;
-  throw core::Error(where,
-                    "pose must be one of standing | walking | sitting | crouching | "
-                    "bending | arms_raised, got '" +
-                        name + "'");
+  return core::PersonPoseNames().Parse(name, where, "pose");
 }
 
 Clothing ParseClothing(const std::string& name, const core::Location& where) {
-  if (name == "overalls") return Clothing::kOveralls;
-  if (name == "reflective_vest") return Clothing::kReflectiveVest;
-  if (name == "office") return Clothing::kOffice;
-  if (name == "coat") return Clothing::kCoat;
-  throw core::Error(where,
-                    "clothing must be one of overalls | reflective_vest | office | coat, "
-                    "got '" +
-                        name + "'");
+  return core::ClothingNames().Parse(name, where, "clothing");
 }
 
 Carrying ParseCarrying(const std::string& name, const core::Location& where) {
-  if (name == "none") return Carrying::kNone;
-  if (name == "tripod") return Carrying::kTripod;
-  if (name == "toolbox") return Carrying::kToolbox;
-  throw core::Error(where, "carrying must be one of none | tripod | toolbox, got '" + name + "'");
+  return core::CarryingNames().Parse(name, where, "carrying");
 }
 
 PersonSpec PersonSpecFromConfig(const core::PersonConfig& config) {

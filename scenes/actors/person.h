@@ -35,20 +35,14 @@
 
 namespace tofir::scenes {
 
-enum class PersonPose : uint8_t {
-  kStanding,
-  kWalking,  // gait cycle driven by gait_phase in [0, 1)
-  kSitting,  // thighs horizontal, seat (hip joint) at knee height
-  kCrouching,
-  kBending,  // trunk bent forward at the waist, arms hanging
-  kArmsRaised,
-};
+// The person enums and their name tables live in core/scenario.h, next to the scenario reader
+// that reads the names.
+using core::Carrying;
+using core::Clothing;
+using core::PersonPose;
 
-enum class Clothing : uint8_t { kOveralls, kReflectiveVest, kOffice, kCoat };
-enum class Carrying : uint8_t { kNone, kTripod, kToolbox };
-
-// Parse the scenario's names ("walking", "reflective_vest", "tripod", ...); unknown names throw
-// core::Error at `where` listing the allowed names.
+// The scenario's names ("walking", "reflective_vest", "tripod", ...) through the name tables of
+// core/scenario.h; unknown names throw core::Error at `where` listing the allowed names.
 PersonPose ParsePersonPose(const std::string& name, const core::Location& where = {});
 Clothing ParseClothing(const std::string& name, const core::Location& where = {});
 Carrying ParseCarrying(const std::string& name, const core::Location& where = {});

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config_reader.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/threading.h"
@@ -372,44 +373,7 @@ TriangleMesh FloorPatch(const Tunnel& t, const Floor& floor, double x0, double x
 // ---------------------------------------------------------------------------------------------
 // Generation
 
-void Validate(const core::WorldConfig& c) {
-  auto fail = [&](const std::string& m) { throw core::Error(c.where, "world." + m); };
-  if (!(c.length_m >= 5 && c.length_m <= 5000)) fail("length_m must be in [5, 5000]");
-  if (!(c.width_m >= 2 && c.width_m <= 30)) fail("width_m must be in [2, 30]");
-  if (!(c.height_m >= 2 && c.height_m <= 20)) fail("height_m must be in [2, 20]");
-  if (!(c.roughness_m >= 0 && c.roughness_m <= 0.05 * std::min(c.width_m, c.height_m))) {
-    fail(
-        "roughness_m must be in [0, 0.05 * min(width_m, height_m)] (the rock is displaced by up "
-        "to 3 x roughness)");
-  }
-  if (!(c.mesh_resolution_m >= 0.01 && c.mesh_resolution_m <= 2)) {
-    fail("mesh_resolution_m must be in [0.01, 2]");
-  }
-  if (!(c.support_spacing_m == 0 || c.support_spacing_m >= 1)) {
-    fail("support_spacing_m must be 0 (none) or >= 1");
-  }
-  if (!(c.lamp_spacing_m == 0 || c.lamp_spacing_m >= 1)) {
-    fail("lamp_spacing_m must be 0 (none) or >= 1");
-  }
-  if (!(c.cubby_spacing_m == 0 || c.cubby_spacing_m >= 1)) {
-    fail("cubby_spacing_m must be 0 (none) or >= 1");
-  }
-  if (c.support_type != "steel" && c.support_type != "timber") {
-    fail("support_type must be steel | timber, got '" + c.support_type + "'");
-  }
-  if (c.muck_piles < 0 || c.muck_piles > 100) fail("muck_piles must be in [0, 100]");
-  if (c.parked_machines < 0 || c.parked_machines > 50) fail("parked_machines must be in [0, 50]");
-  // Rock grid estimate: perimeter about width + 2 * height, two triangles per cell.
-  const double cells = (c.length_m / c.mesh_resolution_m) *
-                       ((c.width_m + 2 * c.height_m + 2 * kBelowFloor) / c.mesh_resolution_m);
-  if (2 * cells > 60e6) {
-    fail("mesh_resolution_m " + std::to_string(c.mesh_resolution_m) + " gives about " +
-         std::to_string(static_cast<int64_t>(2 * cells / 1e6)) +
-         " M rock triangles for this drift; the limit is 60 M (raise mesh_resolution_m)");
-  }
-}
-
-Tunnel MakeTunnel(const core::WorldConfig& c) {
+Tunnel MakeTunnel(const MineTunnelConfig& c) {
   Tunnel t;
   t.length = c.length_m;
   t.width = c.width_m;
@@ -432,7 +396,7 @@ Tunnel MakeTunnel(const core::WorldConfig& c) {
   return t;
 }
 
-void PlaceCubbies(const core::WorldConfig& c, Tunnel* t) {
+void PlaceCubbies(const MineTunnelConfig& c, Tunnel* t) {
   if (c.cubby_spacing_m <= 0) return;
   for (int k = 0;; ++k) {
     const double xc = c.cubby_spacing_m * (k + 0.5);
@@ -670,41 +634,26 @@ void AddParkedMachine(const VehicleModel& model, const core::Transform& X_WV,
   }
 }
 
-}  // namespace
-
-double MineTunnelSpringHeight(const core::WorldConfig& config) {
-  return config.height_m - RiseOf(config.width_m, config.height_m);
+// The rock tube (walls and roof) and the drift floor.
+void AddRockAndFloor(const Tunnel& t, const Profile& profile, const FractalNoise& rock_noise,
+                     const Floor& floor, int threads, StaticBuilder* out) {
+  out->Add("rock", RockMesh(t, profile, rock_noise, threads), "rock");
+  const double half = t.hw + t.floor_margin;
+  const int64_t rows = CountFor(t.length + 2 * t.extension, t.floor_dx);
+  const int64_t cols = CountFor(2 * half, t.floor_res);
+  const double dy = 2 * half / (cols - 1);
+  out->Add("floor",
+           Grid(rows, cols, false, threads,
+                [&](int64_t i, int64_t j) {
+                  const double x = -t.extension + i * t.floor_dx;
+                  const double y = -half + j * dy;
+                  return Vec3(x, y, floor.Height(x, y));
+                }),
+           "wet_floor");
 }
 
-void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* world, int threads) {
-  Validate(config);
-  Tunnel t = MakeTunnel(config);
-  PlaceCubbies(config, &t);
-  PlacePuddles(t, seed, &t.puddles);
-  const Profile profile(t.hw, t.spring, t.rise);
-  const FractalNoise rock_noise(core::Rng(seed, core::Stream::kWorld, kSubRockNoise).NextU64(), 4.0,
-                                6, 0.5, 2 * t.res);
-  const FractalNoise end_noise(core::Rng(seed, core::Stream::kWorld, kSubEndNoise).NextU64(), 4.0,
-                               6, 0.5, 2 * t.res);
-  const Floor floor(t, seed);
-  StaticBuilder out(world, config.where);
-
-  // Rock walls and roof, the floor, the two end faces.
-  out.Add("rock", RockMesh(t, profile, rock_noise, threads), "rock");
-  {
-    const double half = t.hw + t.floor_margin;
-    const int64_t rows = CountFor(t.length + 2 * t.extension, t.floor_dx);
-    const int64_t cols = CountFor(2 * half, t.floor_res);
-    const double dy = 2 * half / (cols - 1);
-    out.Add("floor",
-            Grid(rows, cols, false, threads,
-                 [&](int64_t i, int64_t j) {
-                   const double x = -t.extension + i * t.floor_dx;
-                   const double y = -half + j * dy;
-                   return Vec3(x, y, floor.Height(x, y));
-                 }),
-            "wet_floor");
-  }
+// The two end faces: the back wall at x = 0 and the face at length_m.
+void AddEndFaces(const Tunnel& t, const FractalNoise& end_noise, int threads, StaticBuilder* out) {
   for (int end = 0; end < 2; ++end) {
     const double x_end = end == 0 ? 0.0 : t.length;
     const double half = t.hw + kClip * t.sigma + 0.1;
@@ -718,24 +667,30 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
       const double d = std::clamp(t.sigma * end_noise(y + 1000.0 * end, z), -limit, limit);
       return Vec3(x_end + outward * d, y, z);
     });
-    out.Add(end == 0 ? "back_wall" : "face", std::move(face), "rock");
+    out->Add(end == 0 ? "back_wall" : "face", std::move(face), "rock");
   }
-  // Floors of the side openings, continuing the drift floor beyond its edges.
+}
+
+// Floors of the side openings, continuing the drift floor beyond its edges.
+void AddCubbyFloors(const Tunnel& t, const Floor& floor, int threads, StaticBuilder* out) {
   for (std::size_t k = 0; k < t.cubbies.size(); ++k) {
     const Cubby& cb = t.cubbies[k];
-    const uint16_t id = out.NewId("cubby floor");
+    const uint16_t id = out->NewId("cubby floor");
     for (int side : {1, -1}) {
       if (cb.side != 0 && cb.side != side) continue;
       const double y_in = t.hw + t.floor_margin, y_out = t.hw + cb.depth + t.floor_margin;
       const double x0 = cb.x0 - t.transition - t.res, x1 = cb.x1 + t.transition + t.res;
       TriangleMesh patch = side > 0 ? FloorPatch(t, floor, x0, x1, y_in, y_out, threads)
                                     : FloorPatch(t, floor, x0, x1, -y_out, -y_in, threads);
-      out.Add("cubby_floor_" + std::to_string(k) + (side > 0 ? "_l" : "_r"), std::move(patch),
-              "mud", id);
+      out->Add("cubby_floor_" + std::to_string(k) + (side > 0 ? "_l" : "_r"), std::move(patch),
+               "mud", id);
     }
   }
-  // Puddles: water planes a little above the bottom of their bowls; where the floor is higher
-  // it hides the water, so the shoreline follows the floor.
+}
+
+// Puddles: water planes a little above the bottom of their bowls; where the floor is higher it
+// hides the water, so the shoreline follows the floor.
+void AddPuddles(const Tunnel& t, const Floor& floor, StaticBuilder* out) {
   for (std::size_t k = 0; k < t.puddles.size(); ++k) {
     const Puddle& p = t.puddles[k];
     const double level = floor.WaterLevel(p);
@@ -748,223 +703,297 @@ void GenerateMineTunnel(const core::WorldConfig& config, uint64_t seed, World* w
           Vec3(p.x + 1.1 * p.a * std::cos(a), p.y + 1.1 * p.b * std::sin(a), level).cast<float>());
     }
     for (uint32_t s = 0; s < n; ++s) water.triangles.push_back({0, 1 + s, 1 + (s + 1) % n});
-    out.Add("puddle_" + std::to_string(k), std::move(water), "puddle_water");
+    out->Add("puddle_" + std::to_string(k), std::move(water), "puddle_water");
   }
+}
 
-  // Ground support: bolts and mesh in the roof, arch or timber sets.
-  out.Add("roof_bolts", RoofBolts(t, profile, rock_noise, config.support_spacing_m), "bolt_steel");
-  out.Add("roof_mesh", RoofMesh(t, profile, rock_noise), "galvanised_mesh");
+// Ground support: bolts and mesh in the roof, arch or timber sets.
+void AddGroundSupport(const MineTunnelConfig& config, const Tunnel& t, const Profile& profile,
+                      const FractalNoise& rock_noise, StaticBuilder* out) {
+  out->Add("roof_bolts", RoofBolts(t, profile, rock_noise, config.support_spacing_m), "bolt_steel");
+  out->Add("roof_mesh", RoofMesh(t, profile, rock_noise), "galvanised_mesh");
   if (config.support_spacing_m > 0) {
     const bool steel = config.support_type == "steel";
     for (int k = 1; k * config.support_spacing_m <= t.length - 0.5; ++k) {
       const double x = k * config.support_spacing_m;
       char name[32];
       std::snprintf(name, sizeof(name), "support_%03d", k);
-      out.Add(name, steel ? SteelSet(t, x) : TimberSet(t, x), steel ? "steel_support" : "timber");
+      out->Add(name, steel ? SteelSet(t, x) : TimberSet(t, x), steel ? "steel_support" : "timber");
     }
   }
+}
 
-  // Ventilation duct hung under the roof left of the crown, in 6 m sections with flanges; smooth
-  // cylinders (shading normals), so that it mirrors like a duct, not a 32-sided prism.
-  if (config.duct) {
-    const double r = std::clamp(0.09 * t.width, 0.3, 0.6);
-    const double y = 0.25 * t.width;
-    double zc = 1e9;
-    for (int k = -8; k <= 8; ++k) {
-      const double phi = 0.5 * core::kPi * k / 8;
-      zc = std::min(zc, EnvelopeZ(t, y + r * std::sin(phi), t.envelope) - r * std::cos(phi));
-    }
-    TriangleMesh duct;
-    for (double x = 0.5; x < t.length - 0.5; x += 6.0) {
-      const double x1 = std::min(x + 6.0, t.length - 0.5);
-      duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x1 - 0.01, y, zc), r, 32));
-      duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x + 0.05, y, zc), r + 0.03, 32));
-    }
-    out.Add("vent_duct", std::move(duct), "galvanised_duct");
+// Ventilation duct hung under the roof left of the crown, in 6 m sections with flanges; smooth
+// cylinders (shading normals), so that it mirrors like a duct, not a 32-sided prism.
+void AddDuct(const Tunnel& t, StaticBuilder* out) {
+  const double r = std::clamp(0.09 * t.width, 0.3, 0.6);
+  const double y = 0.25 * t.width;
+  double zc = 1e9;
+  for (int k = -8; k <= 8; ++k) {
+    const double phi = 0.5 * core::kPi * k / 8;
+    zc = std::min(zc, EnvelopeZ(t, y + r * std::sin(phi), t.envelope) - r * std::cos(phi));
   }
-
-  // Services: pipes on brackets on the right wall, cables on hangers on the left wall.
-  {
-    const double wall = t.hw - t.inset;       // rock clearance line
-    const double inside = t.hw - t.envelope;  // inside the supports
-    const double x0 = 0.5, x1 = t.length - 0.5;
-    TriangleMesh air, water, brackets;
-    // Heights for a drift with its spring line at 3 m or more, scaled down in lower ones.
-    const double r_air = 0.075, r_water = 0.05;
-    // Above head height (people step aside against the walls), below the cables' level.
-    const double z_air = std::min({2.0, 0.67 * t.spring, EnvelopeZ(t, inside, t.envelope) - 0.35});
-    const double z_water =
-        std::min({2.25, 0.75 * t.spring, EnvelopeZ(t, inside, t.envelope) - 0.1});
-    for (double x = x0; x < x1; x += 6.0) {
-      const double xe = std::min(x + 6.0, x1);
-      air.Append(MakeCylinderBetween(Vec3(x, -(inside - r_air), z_air),
-                                     Vec3(xe, -(inside - r_air), z_air), r_air, 16));
-      water.Append(MakeCylinderBetween(Vec3(x, -(inside - r_water), z_water),
-                                       Vec3(xe, -(inside - r_water), z_water), r_water, 12));
-    }
-    for (double x = x0 + 1.5; x < x1; x += 3.0) {
-      brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_air - r_air - 0.04),
-                                     Vec3(x + 0.03, -(inside - 2 * r_air), z_air - r_air)));
-      brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_water - r_water - 0.04),
-                                     Vec3(x + 0.03, -(inside - 2 * r_water), z_water - r_water)));
-    }
-    out.Add("air_pipe", std::move(air), "pvc_pipe");
-    out.Add("water_pipe", std::move(water), "steel_pipe");
-    out.Add("pipe_brackets", std::move(brackets), "rusted_steel");
-    const double span = 3.0;
-    const std::array<double, 2> cable_r = {0.025, 0.018};
-    const double cable_top = EnvelopeZ(t, inside, t.envelope) - 0.1;
-    const std::array<double, 2> cable_z = {std::min({2.2, 0.75 * t.spring, cable_top}),
-                                           std::min({2.05, 0.7 * t.spring, cable_top - 0.15})};
-    TriangleMesh hangers;
-    for (int c = 0; c < 2; ++c) {
-      const double y = inside - cable_r[c];
-      out.Add(c == 0 ? "cable_a" : "cable_b",
-              MakeTube(SaggingCable(x0, x1, y, cable_z[c], span, 0.08), cable_r[c], 8),
-              "rubber_cable");
-    }
-    for (double x = x0; x <= x1 + 1e-9; x += span) {
-      hangers.Append(MakeBoxBetween(Vec3(x - 0.01, inside - 0.06, cable_z[1] - 0.03),
-                                    Vec3(x + 0.01, wall, cable_z[0] + 0.05)));
-    }
-    out.Add("cable_hangers", std::move(hangers), "rusted_steel");
+  TriangleMesh duct;
+  for (double x = 0.5; x < t.length - 0.5; x += 6.0) {
+    const double x1 = std::min(x + 6.0, t.length - 0.5);
+    duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x1 - 0.01, y, zc), r, 32));
+    duct.Append(MakeCylinderBetween(Vec3(x, y, zc), Vec3(x + 0.05, y, zc), r + 0.03, 32));
   }
+  out->Add("vent_duct", std::move(duct), "galvanised_duct");
+}
 
-  // Rails on timber sleepers along the centre line.
-  if (config.rails) {
-    TriangleMesh rails, sleepers;
-    const double gauge_half = 0.45, top = 0.07;
-    for (double x = 0.5; x < t.length - 0.5; x += 0.7) {
-      const double z0 = floor.Height(x, 0) - 0.06;
-      sleepers.Append(
-          MakeBoxBetween(Vec3(x - 0.1, -0.75, std::min(z0, top - 0.1)), Vec3(x + 0.1, 0.75, top)));
-    }
-    for (double x = 0.3; x < t.length - 0.3; x += 10.0) {
-      const double xe = std::min(x + 10.0, t.length - 0.3);
-      for (double sign : {1.0, -1.0}) {
-        rails.Append(MakeBoxBetween(Vec3(x, sign * gauge_half - 0.035, top),
-                                    Vec3(xe - 0.005, sign * gauge_half + 0.035, top + 0.12)));
-      }
-    }
-    out.Add("rails", std::move(rails), "rusted_steel");
-    out.Add("sleepers", std::move(sleepers), "timber");
+// Services: pipes on brackets on the right wall, cables on hangers on the left wall.
+void AddServices(const Tunnel& t, StaticBuilder* out) {
+  const double wall = t.hw - t.inset;       // rock clearance line
+  const double inside = t.hw - t.envelope;  // inside the supports
+  const double x0 = 0.5, x1 = t.length - 0.5;
+  TriangleMesh air, water, brackets;
+  // Heights for a drift with its spring line at 3 m or more, scaled down in lower ones.
+  const double r_air = 0.075, r_water = 0.05;
+  // Above head height (people step aside against the walls), below the cables' level.
+  const double z_air = std::min({2.0, 0.67 * t.spring, EnvelopeZ(t, inside, t.envelope) - 0.35});
+  const double z_water = std::min({2.25, 0.75 * t.spring, EnvelopeZ(t, inside, t.envelope) - 0.1});
+  for (double x = x0; x < x1; x += 6.0) {
+    const double xe = std::min(x + 6.0, x1);
+    air.Append(MakeCylinderBetween(Vec3(x, -(inside - r_air), z_air),
+                                   Vec3(xe, -(inside - r_air), z_air), r_air, 16));
+    water.Append(MakeCylinderBetween(Vec3(x, -(inside - r_water), z_water),
+                                     Vec3(xe, -(inside - r_water), z_water), r_water, 12));
   }
+  for (double x = x0 + 1.5; x < x1; x += 3.0) {
+    brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_air - r_air - 0.04),
+                                   Vec3(x + 0.03, -(inside - 2 * r_air), z_air - r_air)));
+    brackets.Append(MakeBoxBetween(Vec3(x - 0.03, -wall, z_water - r_water - 0.04),
+                                   Vec3(x + 0.03, -(inside - 2 * r_water), z_water - r_water)));
+  }
+  out->Add("air_pipe", std::move(air), "pvc_pipe");
+  out->Add("water_pipe", std::move(water), "steel_pipe");
+  out->Add("pipe_brackets", std::move(brackets), "rusted_steel");
+  const double span = 3.0;
+  const std::array<double, 2> cable_r = {0.025, 0.018};
+  const double cable_top = EnvelopeZ(t, inside, t.envelope) - 0.1;
+  const std::array<double, 2> cable_z = {std::min({2.2, 0.75 * t.spring, cable_top}),
+                                         std::min({2.05, 0.7 * t.spring, cable_top - 0.15})};
+  TriangleMesh hangers;
+  for (int c = 0; c < 2; ++c) {
+    const double y = inside - cable_r[c];
+    out->Add(c == 0 ? "cable_a" : "cable_b",
+             MakeTube(SaggingCable(x0, x1, y, cable_z[c], span, 0.08), cable_r[c], 8),
+             "rubber_cable");
+  }
+  for (double x = x0; x <= x1 + 1e-9; x += span) {
+    hangers.Append(MakeBoxBetween(Vec3(x - 0.01, inside - 0.06, cable_z[1] - 0.03),
+                                  Vec3(x + 0.01, wall, cable_z[0] + 0.05)));
+  }
+  out->Add("cable_hangers", std::move(hangers), "rusted_steel");
+}
 
-  // Lamps under the roof right of the crown, moved off any support they would hit.
-  if (config.lamp_spacing_m > 0) {
-    const double y = -0.2 * t.width;
-    const double z_top = EnvelopeZ(t, y, t.envelope);
-    for (int k = 0; (k + 0.5) * config.lamp_spacing_m < t.length - 0.5; ++k) {
-      double x = (k + 0.5) * config.lamp_spacing_m;
-      if (config.support_spacing_m > 0) {
-        const double ks = std::round(x / config.support_spacing_m);
-        if (std::abs(x - ks * config.support_spacing_m) < 0.6) x += 0.8;
-      }
-      const uint16_t id = out.NewId("lamp");
-      const std::string name = "lamp_" + std::to_string(k);
-      out.Add(name + "_housing",
-              MakeBoxBetween(Vec3(x - 0.3, y - 0.08, z_top - 0.08), Vec3(x + 0.3, y + 0.08, z_top)),
-              "lamp_housing", id);
-      out.Add(name,
-              MakeCylinderBetween(Vec3(x - 0.27, y, z_top - 0.115),
-                                  Vec3(x + 0.27, y, z_top - 0.115), 0.035, 12),
-              "lamp_glass", id);
-      world->lamps.push_back(MineLamp(Vec3(x, y, z_top - 0.16)));
+// Rails on timber sleepers along the centre line.
+void AddRails(const Tunnel& t, const Floor& floor, StaticBuilder* out) {
+  TriangleMesh rails, sleepers;
+  const double gauge_half = 0.45, top = 0.07;
+  for (double x = 0.5; x < t.length - 0.5; x += 0.7) {
+    const double z0 = floor.Height(x, 0) - 0.06;
+    sleepers.Append(
+        MakeBoxBetween(Vec3(x - 0.1, -0.75, std::min(z0, top - 0.1)), Vec3(x + 0.1, 0.75, top)));
+  }
+  for (double x = 0.3; x < t.length - 0.3; x += 10.0) {
+    const double xe = std::min(x + 10.0, t.length - 0.3);
+    for (double sign : {1.0, -1.0}) {
+      rails.Append(MakeBoxBetween(Vec3(x, sign * gauge_half - 0.035, top),
+                                  Vec3(xe - 0.005, sign * gauge_half + 0.035, top + 0.12)));
     }
   }
+  out->Add("rails", std::move(rails), "rusted_steel");
+  out->Add("sleepers", std::move(sleepers), "timber");
+}
 
-  // Parked machines in the cubbies they fit in, else along the left wall.
+// Lamps under the roof right of the crown, moved off any support they would hit.
+void AddLamps(const MineTunnelConfig& config, const Tunnel& t, StaticBuilder* out,
+              std::vector<NirLamp>* lamps) {
+  const double y = -0.2 * t.width;
+  const double z_top = EnvelopeZ(t, y, t.envelope);
+  for (int k = 0; (k + 0.5) * config.lamp_spacing_m < t.length - 0.5; ++k) {
+    double x = (k + 0.5) * config.lamp_spacing_m;
+    if (config.support_spacing_m > 0) {
+      const double ks = std::round(x / config.support_spacing_m);
+      if (std::abs(x - ks * config.support_spacing_m) < 0.6) x += 0.8;
+    }
+    const uint16_t id = out->NewId("lamp");
+    const std::string name = "lamp_" + std::to_string(k);
+    out->Add(name + "_housing",
+             MakeBoxBetween(Vec3(x - 0.3, y - 0.08, z_top - 0.08), Vec3(x + 0.3, y + 0.08, z_top)),
+             "lamp_housing", id);
+    out->Add(name,
+             MakeCylinderBetween(Vec3(x - 0.27, y, z_top - 0.115), Vec3(x + 0.27, y, z_top - 0.115),
+                                 0.035, 12),
+             "lamp_glass", id);
+    lamps->push_back(MineLamp(Vec3(x, y, z_top - 0.16)));
+  }
+}
+
+// Parked machines in the cubbies they fit in (marking them used), else along the left wall.
+void AddParkedMachines(const MineTunnelConfig& config, uint64_t seed, const Floor& floor,
+                       const World& world, Tunnel* tunnel, StaticBuilder* out) {
+  Tunnel& t = *tunnel;
   const VehicleModel machine =
-      MakeVehicle(VehicleType::kUtility, world->materials, ParkedMachineMaterials());
+      MakeVehicle(VehicleType::kUtility, world.materials, ParkedMachineMaterials());
   const Vec3 msize = machine.bounds.hi - machine.bounds.lo;
-  {
-    core::Rng rng(seed, core::Stream::kWorld, kSubMachines);
-    for (int k = 0; k < config.parked_machines; ++k) {
-      const double heading_flip = rng.Uniform() < 0.5 ? 0.0 : 180.0;
-      double heading = heading_flip;
-      Vec3 centre;  // of the machine's footprint
-      bool placed = false;
-      const double roof = t.cubby_height - t.transition - kClip * t.sigma;
-      for (Cubby& cb : t.cubbies) {
-        if (cb.used || roof < msize.z() + 0.1) continue;
-        const double opening = cb.x1 - cb.x0 - 2 * t.transition;
-        const double depth = cb.depth - kClip * t.sigma;
-        const int side = cb.side == 0 ? 1 : cb.side;
-        if (opening >= msize.x() + 0.4 && depth >= msize.y() + 0.3) {
-          centre = Vec3(0.5 * (cb.x0 + cb.x1), side * (t.hw + 0.5 * cb.depth), 0);
-        } else if (opening >= msize.y() + 0.6 && depth >= msize.x() + 0.6) {
-          centre = Vec3(0.5 * (cb.x0 + cb.x1), side * (t.hw + 0.5 * cb.depth), 0);
-          heading += 90;
-        } else {
-          continue;
-        }
-        cb.used = true;
-        placed = true;
-        break;
+  core::Rng rng(seed, core::Stream::kWorld, kSubMachines);
+  for (int k = 0; k < config.parked_machines; ++k) {
+    const double heading_flip = rng.Uniform() < 0.5 ? 0.0 : 180.0;
+    double heading = heading_flip;
+    Vec3 centre;  // of the machine's footprint
+    bool placed = false;
+    const double roof = t.cubby_height - t.transition - kClip * t.sigma;
+    for (Cubby& cb : t.cubbies) {
+      if (cb.used || roof < msize.z() + 0.1) continue;
+      const double opening = cb.x1 - cb.x0 - 2 * t.transition;
+      const double depth = cb.depth - kClip * t.sigma;
+      const int side = cb.side == 0 ? 1 : cb.side;
+      if (opening >= msize.x() + 0.4 && depth >= msize.y() + 0.3) {
+        centre = Vec3(0.5 * (cb.x0 + cb.x1), side * (t.hw + 0.5 * cb.depth), 0);
+      } else if (opening >= msize.y() + 0.6 && depth >= msize.x() + 0.6) {
+        centre = Vec3(0.5 * (cb.x0 + cb.x1), side * (t.hw + 0.5 * cb.depth), 0);
+        heading += 90;
+      } else {
+        continue;
       }
-      if (!placed) {
-        // Along the left wall, leaving a 2 m lane beside it and clear of the cables above.
-        const double lane = 2 * (t.hw - t.envelope) - 0.1 - msize.y();
-        if (lane < 1.5 || t.length < msize.x() + 2.0 ||
-            EnvelopeZ(t, t.hw - t.envelope, t.envelope) < msize.z() + 0.1) {
-          char size[64];
-          std::snprintf(size, sizeof(size), "%.1f m wide, %.2f m tall", msize.y(), msize.z());
-          throw core::Error(config.where,
-                            std::string("world.parked_machines: a parked machine (") + size +
-                                ") fits neither in a cubby nor beside the wall of this drift "
-                                "with a 1.5 m lane left; use a wider drift, cubbies, or "
-                                "parked_machines: 0");
-        }
-        const double margin = 0.5 * msize.x() + 1.0;
-        const double x = rng.Uniform(std::min(margin, 0.5 * t.length),
-                                     std::max(t.length - margin, 0.5 * t.length));
-        centre = Vec3(x, t.hw - t.envelope - 0.1 - 0.5 * msize.y(), 0);
-      }
-      // The footprint centre sits at `centre`; the body frame is at the rear axle.
-      const Vec3 mid = 0.5 * (machine.bounds.lo + machine.bounds.hi);
-      const Mat3 R = core::RotationFromRpyDeg(Vec3(0, 0, heading));
-      centre.z() = floor.Height(centre.x(), centre.y());
-      core::Transform X_WV = core::Transform::Identity();
-      X_WV.linear() = R;
-      X_WV.translation() = centre - R * Vec3(mid.x(), mid.y(), 0);
-      AddParkedMachine(machine, X_WV, "machine_" + std::to_string(k), world->materials, &out);
+      cb.used = true;
+      placed = true;
+      break;
     }
+    if (!placed) {
+      // Along the left wall, leaving a 2 m lane beside it and clear of the cables above.
+      const double lane = 2 * (t.hw - t.envelope) - 0.1 - msize.y();
+      if (lane < 1.5 || t.length < msize.x() + 2.0 ||
+          EnvelopeZ(t, t.hw - t.envelope, t.envelope) < msize.z() + 0.1) {
+        char size[64];
+        std::snprintf(size, sizeof(size), "%.1f m wide, %.2f m tall", msize.y(), msize.z());
+        throw core::Error(config.where,
+                          std::string("world.parked_machines: a parked machine (") + size +
+                              ") fits neither in a cubby nor beside the wall of this drift "
+                              "with a 1.5 m lane left; use a wider drift, cubbies, or "
+                              "parked_machines: 0");
+      }
+      const double margin = 0.5 * msize.x() + 1.0;
+      const double x = rng.Uniform(std::min(margin, 0.5 * t.length),
+                                   std::max(t.length - margin, 0.5 * t.length));
+      centre = Vec3(x, t.hw - t.envelope - 0.1 - 0.5 * msize.y(), 0);
+    }
+    // The footprint centre sits at `centre`; the body frame is at the rear axle.
+    const Vec3 mid = 0.5 * (machine.bounds.lo + machine.bounds.hi);
+    const Mat3 R = core::RotationFromRpyDeg(Vec3(0, 0, heading));
+    centre.z() = floor.Height(centre.x(), centre.y());
+    core::Transform X_WV = core::Transform::Identity();
+    X_WV.linear() = R;
+    X_WV.translation() = centre - R * Vec3(mid.x(), mid.y(), 0);
+    AddParkedMachine(machine, X_WV, "machine_" + std::to_string(k), world.materials, out);
   }
+}
 
-  // Muck piles in the remaining cubbies, else against the right wall between supports.
-  {
-    core::Rng rng(seed, core::Stream::kWorld, kSubMuck);
-    const FractalNoise muck_noise(core::Rng(seed, core::Stream::kWorld, kSubMuckNoise).NextU64(),
-                                  0.8, 3, 0.5, 2 * t.floor_res);
-    for (int k = 0; k < config.muck_piles; ++k) {
-      double xc = 0, yc = 0, r = 0, h = 0;
-      bool placed = false;
-      for (Cubby& cb : t.cubbies) {
-        if (cb.used) continue;
-        const int side = cb.side == 0 ? (rng.Uniform() < 0.5 ? 1 : -1) : cb.side;
-        r = std::min({1.8, 0.45 * (cb.x1 - cb.x0), 0.8 * cb.depth});
-        h = std::min(1.2, t.cubby_height - 0.6);
-        xc = 0.5 * (cb.x0 + cb.x1);
-        yc = side * (t.hw + cb.depth - 0.35 * r);
-        cb.used = placed = true;
-        break;
-      }
-      if (!placed) {
-        r = rng.Uniform(1.0, 1.4);
-        h = rng.Uniform(0.5, 0.8);
-        if (config.support_spacing_m > 2 * r + 0.5) {
-          const int gaps = std::max(1, static_cast<int>(t.length / config.support_spacing_m) - 1);
-          xc = config.support_spacing_m * (1 + static_cast<int>(rng.Below(gaps)) + 0.5);
-        } else {
-          xc = rng.Uniform(r + 1, std::max(r + 1, t.length - r - 1));
-        }
-        xc = std::clamp(xc, r + 1, std::max(r + 1, t.length - r - 1));
-        yc = -(t.hw - 0.15 * r);
-      }
-      out.Add("muck_pile_" + std::to_string(k),
-              MuckPile(t, floor, muck_noise, xc, yc, r, h, threads), "muck");
+// Muck piles in the remaining cubbies, else against the right wall between supports.
+void AddMuckPiles(const MineTunnelConfig& config, uint64_t seed, const Floor& floor, int threads,
+                  Tunnel* tunnel, StaticBuilder* out) {
+  Tunnel& t = *tunnel;
+  core::Rng rng(seed, core::Stream::kWorld, kSubMuck);
+  const FractalNoise muck_noise(core::Rng(seed, core::Stream::kWorld, kSubMuckNoise).NextU64(), 0.8,
+                                3, 0.5, 2 * t.floor_res);
+  for (int k = 0; k < config.muck_piles; ++k) {
+    double xc = 0, yc = 0, r = 0, h = 0;
+    bool placed = false;
+    for (Cubby& cb : t.cubbies) {
+      if (cb.used) continue;
+      const int side = cb.side == 0 ? (rng.Uniform() < 0.5 ? 1 : -1) : cb.side;
+      r = std::min({1.8, 0.45 * (cb.x1 - cb.x0), 0.8 * cb.depth});
+      h = std::min(1.2, t.cubby_height - 0.6);
+      xc = 0.5 * (cb.x0 + cb.x1);
+      yc = side * (t.hw + cb.depth - 0.35 * r);
+      cb.used = placed = true;
+      break;
     }
+    if (!placed) {
+      r = rng.Uniform(1.0, 1.4);
+      h = rng.Uniform(0.5, 0.8);
+      if (config.support_spacing_m > 2 * r + 0.5) {
+        const int gaps = std::max(1, static_cast<int>(t.length / config.support_spacing_m) - 1);
+        xc = config.support_spacing_m * (1 + static_cast<int>(rng.Below(gaps)) + 0.5);
+      } else {
+        xc = rng.Uniform(r + 1, std::max(r + 1, t.length - r - 1));
+      }
+      xc = std::clamp(xc, r + 1, std::max(r + 1, t.length - r - 1));
+      yc = -(t.hw - 0.15 * r);
+    }
+    out->Add("muck_pile_" + std::to_string(k),
+             MuckPile(t, floor, muck_noise, xc, yc, r, h, threads), "muck");
   }
+}
+
+}  // namespace
+
+const std::vector<std::string>& SupportTypeNames() {
+  static const std::vector<std::string> kNames = {"steel", "timber"};
+  return kNames;
+}
+
+double MineTunnelWallTriangles(const MineTunnelConfig& config) {
+  const double perimeter_m = 2.0 * (config.width_m + config.height_m);
+  return 2.0 * (config.length_m / config.mesh_resolution_m) *
+         (perimeter_m / config.mesh_resolution_m);
+}
+
+std::optional<ConfigProblem> MineTunnelConfig::CrossKeyProblem() const {
+  const double triangles = MineTunnelWallTriangles(*this);
+  if (triangles > kMaxTunnelWallTriangles) {
+    return ConfigProblem{"mesh_resolution_m",
+                         "of " + core::FormatNumber(mesh_resolution_m) + " m gives about " +
+                             core::FormatNumber(std::round(triangles / 1e6)) +
+                             " M wall triangles for this tunnel; at most 20 M are allowed (use a "
+                             "coarser resolution or a shorter tunnel)"};
+  }
+  if (!(roughness_m <= 0.05 * std::min(width_m, height_m))) {
+    return ConfigProblem{"roughness_m",
+                         "must be in [0, 0.05 * min(width_m, height_m)] (the rock is displaced by "
+                         "up to 3 x roughness)"};
+  }
+  return std::nullopt;
+}
+
+double MineTunnelSpringHeight(const MineTunnelConfig& config) {
+  return config.height_m - RiseOf(config.width_m, config.height_m);
+}
+
+void GenerateMineTunnel(const MineTunnelConfig& config, uint64_t seed, World* world, int threads) {
+  ValidateConfigOrThrow(config);
+  // Dimensions, side openings and puddles: what every surface below depends on.
+  Tunnel t = MakeTunnel(config);
+  PlaceCubbies(config, &t);
+  PlacePuddles(t, seed, &t.puddles);
+  // The cross-section, the rock and end-face noise fields and the floor surface.
+  const Profile profile(t.hw, t.spring, t.rise);
+  const FractalNoise rock_noise(core::Rng(seed, core::Stream::kWorld, kSubRockNoise).NextU64(), 4.0,
+                                6, 0.5, 2 * t.res);
+  const FractalNoise end_noise(core::Rng(seed, core::Stream::kWorld, kSubEndNoise).NextU64(), 4.0,
+                               6, 0.5, 2 * t.res);
+  const Floor floor(t, seed);
+  StaticBuilder out(world, config.where);
+
+  // The drift's surfaces: rock walls and roof, the floor, the two end faces, the floors of the
+  // side openings and the puddles on the floor.
+  AddRockAndFloor(t, profile, rock_noise, floor, threads, &out);
+  AddEndFaces(t, end_noise, threads, &out);
+  AddCubbyFloors(t, floor, threads, &out);
+  AddPuddles(t, floor, &out);
+  // Ground support in the roof and along the drift.
+  AddGroundSupport(config, t, profile, rock_noise, &out);
+  // Infrastructure: duct, pipes and cables, rails, lamps.
+  if (config.duct) AddDuct(t, &out);
+  AddServices(t, &out);
+  if (config.rails) AddRails(t, floor, &out);
+  if (config.lamp_spacing_m > 0) AddLamps(config, t, &out, &world->lamps);
+  // Objects on the floor: parked machines first (they take the cubbies they fit), then muck.
+  AddParkedMachines(config, seed, floor, *world, &t, &out);
+  AddMuckPiles(config, seed, floor, threads, &t, &out);
 }
 
 }  // namespace tofir::scenes

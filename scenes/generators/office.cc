@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config_reader.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "scenes/world/shapes.h"
@@ -179,7 +180,21 @@ void AddPlant(StaticBuilder* out, const std::string& name, const Vec3& at, core:
 
 }  // namespace
 
-void GenerateOffice(const core::WorldConfig& config, uint64_t seed, World* world) {
+void ReadRoomSize(const core::ConfigNode& parent, const char* key, core::Vec3* size_m) {
+  if (!parent.Has(key)) return;
+  const core::ConfigNode size = parent.Child(key);
+  const Vec3 v = size.As<Vec3>();
+  const core::Range xy = core::Range::Closed(2, 200), height = core::Range::Closed(2, 10);
+  if (!xy.Contains(v.x()) || !xy.Contains(v.y()) || !height.Contains(v.z())) {
+    size.Fail("must be [x, y, height] with x, y in [2, 200] and height in [2, 10], got [" +
+              core::FormatNumber(v.x()) + ", " + core::FormatNumber(v.y()) + ", " +
+              core::FormatNumber(v.z()) + "]");
+  }
+  *size_m = v;
+}
+
+void GenerateOffice(const OfficeConfig& config, uint64_t seed, World* world) {
+  ValidateConfigOrThrow(config);
   const double Lx = config.size_m.x(), Ly = config.size_m.y(), H = config.size_m.z();
   if (!(Lx >= 2 && Lx <= 200 && Ly >= 2 && Ly <= 200 && H >= 2 && H <= 10)) {
     throw core::Error(config.where, "world.size_m must be x, y in [2, 200] and z in [2, 10] m");

@@ -20,14 +20,36 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
-#include "core/scenario.h"
+#include "core/config_reader.h"
+#include "core/math.h"
+#include "scenes/world/generator_config.h"
 #include "scenes/world/world.h"
 
 namespace tofir::scenes {
 
+// Reads parent[key] as a room size [x, y, height] with x, y in [2, 200] and height in [2, 10].
+void ReadRoomSize(const core::ConfigNode& parent, const char* key, core::Vec3* size_m);
+
+// The config of `world.type: office`: the keys of docs/scenario.md, listed once in Visit.
+struct OfficeConfig {
+  core::Vec3 size_m = core::Vec3(16, 10, 3);  // room extents x, y, height
+  int desks = 6;
+  core::Location where;  // of the world section: generation errors point here
+
+  template <typename V>
+  void Visit(V* v) {
+    v->Custom("size_m", &size_m, ReadRoomSize, "m", "`" + VectorText(size_m) + "`",
+              "x, y in [2, 200]; height in [2, 10]",
+              "room extents: length (x), width (y), ceiling height");
+    v->Integer("desks", &desks, 0, 200, "desks, each with chair, monitor and PC");
+  }
+  std::optional<ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
+};
+
 // Fills world->statics. Throws core::Error at config.where when size_m is out of range or the
 // desks do not fit (the message gives the most that fit).
-void GenerateOffice(const core::WorldConfig& config, uint64_t seed, World* world);
+void GenerateOffice(const OfficeConfig& config, uint64_t seed, World* world);
 
 }  // namespace tofir::scenes

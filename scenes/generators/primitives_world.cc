@@ -1,26 +1,28 @@
 #include "scenes/generators/primitives_world.h"
 
 #include <cmath>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "core/config_reader.h"
 #include "core/error.h"
+#include "core/scenario.h"
 
 namespace tofir::scenes {
 namespace {
 
-std::string ObjectName(const core::PrimitiveObjectConfig& object, std::size_t index) {
+std::string ObjectName(const PrimitiveObjectConfig& object, std::size_t index) {
   return object.name.empty() ? "object" + std::to_string(index) : object.name;
 }
 
-[[noreturn]] void Fail(const core::PrimitiveObjectConfig& object, std::size_t index,
+[[noreturn]] void Fail(const PrimitiveObjectConfig& object, std::size_t index,
                        const std::string& message) {
   throw core::Error(object.where, "world.objects[" + std::to_string(index) + "] (" +
                                       ObjectName(object, index) + "): " + message);
 }
 
-void CheckObject(const core::PrimitiveObjectConfig& object, std::size_t index) {
+void CheckObject(const PrimitiveObjectConfig& object, std::size_t index) {
   const core::Vec3& s = object.size_m;
   auto positive = [&](double v, const char* what) {
     if (!(v > 0) || !std::isfinite(v)) {
@@ -50,9 +52,72 @@ void CheckObject(const core::PrimitiveObjectConfig& object, std::size_t index) {
   }
 }
 
+const core::Range kUnit = core::Range::Closed(0, 1);
+const core::Range kAngleDeg = core::Range::Closed(-360, 360);
+// Fixed surface temperatures in Celsius up to hot objects such as engines and exhausts.
+const core::Range kObjectTemperatureC = core::Range::Closed(-50, 200);
+
+PrimitiveObjectConfig ReadObject(const core::ConfigNode& n, std::size_t index) {
+  for (const char* key : {"name", "shape", "size_m", "pose_m", "rpy_deg", "material",
+                          "reflectance_nir", "emissivity", "temperature_c"}) {
+    n.Has(key);
+  }
+  n.Finish();
+  PrimitiveObjectConfig o;
+  o.where = n.location();
+  o.name =
+      n.Has("name") ? core::ReadIdentifier(n, "name", "name") : "object" + std::to_string(index);
+  if (!n.Has("shape")) n.FailKey("shape", "is required (box | plane | sphere | capsule)");
+  o.shape = n.GetEnum("shape", "", {"box", "plane", "sphere", "capsule"});
+  if (n.Has("size_m")) {
+    const core::ConfigNode size = n.Child("size_m");
+    const core::Vec3 s = n.GetVector3("size_m", o.size_m, core::Range::NonNegative());
+    // Which extents a shape uses, and so which must be positive.
+    bool ok = true;
+    std::string need;
+    if (o.shape == "box") {
+      ok = s.x() > 0 && s.y() > 0 && s.z() > 0;
+      need = "all three extents > 0";
+    } else if (o.shape == "plane") {
+      ok = s.x() > 0 && s.y() > 0;
+      need = "x and y extents > 0";
+    } else if (o.shape == "sphere") {
+      ok = s.x() > 0;
+      need = "a diameter (first component) > 0";
+    } else {
+      ok = s.x() > 0 && s.z() >= s.x();
+      need = "a diameter (first component) > 0 and a total length (third) >= the diameter";
+    }
+    if (!ok) size.Fail("of a " + o.shape + " needs " + need);
+    o.size_m = s;
+  }
+  o.pose_m = n.GetVector3("pose_m", o.pose_m);
+  o.rpy_deg = n.GetVector3("rpy_deg", o.rpy_deg, kAngleDeg);
+  if (n.Has("material")) o.material = core::ReadIdentifier(n, "material", "material name");
+  if (n.Has("reflectance_nir")) o.reflectance_nir = n.GetDouble("reflectance_nir", kUnit);
+  if (n.Has("emissivity")) o.emissivity = n.GetDouble("emissivity", kUnit);
+  if (n.Has("temperature_c")) o.temperature_c = n.GetDouble("temperature_c", kObjectTemperatureC);
+  return o;
+}
+
 }  // namespace
 
-TriangleMesh MakePrimitiveMesh(const core::PrimitiveObjectConfig& object) {
+void ReadPrimitiveObjects(const core::ConfigNode& parent, const char* key,
+                          std::vector<PrimitiveObjectConfig>* objects) {
+  const std::string need = "must list at least one object for world.type primitives";
+  if (!parent.Has(key)) parent.FailKey(key, need);
+  const std::vector<core::ConfigNode> items = parent.Child(key).Items();
+  if (items.empty()) parent.FailKey(key, need);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    objects->push_back(ReadObject(items[i], i));
+    if (!names.insert(objects->back().name).second) {
+      items[i].FailKey("name", "'" + objects->back().name + "' is used by an earlier object");
+    }
+  }
+}
+
+TriangleMesh MakePrimitiveMesh(const PrimitiveObjectConfig& object) {
   const core::Vec3& s = object.size_m;
   TriangleMesh mesh;
   if (object.shape == "box") {
@@ -70,13 +135,13 @@ TriangleMesh MakePrimitiveMesh(const core::PrimitiveObjectConfig& object) {
   return mesh;
 }
 
-void GeneratePrimitivesWorld(const core::WorldConfig& config, uint64_t /*seed*/, World* world) {
+void GeneratePrimitivesWorld(const PrimitivesConfig& config, uint64_t /*seed*/, World* world) {
   if (config.objects.size() > 999) {
     throw core::Error(config.where, "world.objects holds " + std::to_string(config.objects.size()) +
                                         " objects; at most 999 fit the static instance ids");
   }
   for (std::size_t i = 0; i < config.objects.size(); ++i) {
-    const core::PrimitiveObjectConfig& object = config.objects[i];
+    const PrimitiveObjectConfig& object = config.objects[i];
     CheckObject(object, i);
     const std::string name = ObjectName(object, i);
     int material = world->materials.Find(object.material);

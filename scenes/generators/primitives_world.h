@@ -18,18 +18,58 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
 
-#include "core/scenario.h"
+#include "core/config_reader.h"
+#include "core/math.h"
+#include "scenes/world/generator_config.h"
 #include "scenes/world/world.h"
 
 namespace tofir::scenes {
 
+// One analytic object of a `primitives` world (the per-object keys of docs/scenario.md).
+struct PrimitiveObjectConfig {
+  std::string name;                         // optional label; default "object<i>"
+  std::string shape;                        // box | plane | sphere | capsule
+  core::Vec3 size_m = core::Vec3(1, 1, 1);  // box: full extents; plane: (x, y, unused); sphere:
+                                            // (diameter, -, -); capsule: (diameter, -, total
+                                            // length along z)
+  core::Vec3 pose_m = core::Vec3::Zero();   // centre in the world frame
+  core::Vec3 rpy_deg = core::Vec3::Zero();  // orientation, R = Rz(yaw) Ry(pitch) Rx(roll); a
+                                            // plane faces its local +z, so (0, -90, 0) faces a
+                                            // camera looking along +x
+  std::string material = "concrete";        // name in assets/materials.yaml
+  std::optional<double> reflectance_nir;    // overrides of the material, [0, 1]
+  std::optional<double> emissivity;         // [0, 1]
+  std::optional<double> temperature_c;      // fixed surface temperature
+  core::Location where;
+};
+
+// Reads parent[key], the list of objects (at least one, unique names).
+void ReadPrimitiveObjects(const core::ConfigNode& parent, const char* key,
+                          std::vector<PrimitiveObjectConfig>* objects);
+
+// The config of `world.type: primitives`.
+struct PrimitivesConfig {
+  std::vector<PrimitiveObjectConfig> objects;
+  core::Location where;
+
+  template <typename V>
+  void Visit(V* v) {
+    v->Custom("objects", &objects, ReadPrimitiveObjects, "list", "**required**",
+              "at least one object", "the objects, see the table below");
+  }
+  std::optional<ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
+};
+
 // Fills world->statics (and adds derived materials to world->materials). Errors are core::Error
 // at the object's `where`: unknown shape or material (listing the known names), sizes <= 0, a
 // capsule shorter than its diameter, more than 999 objects.
-void GeneratePrimitivesWorld(const core::WorldConfig& config, uint64_t seed, World* world);
+void GeneratePrimitivesWorld(const PrimitivesConfig& config, uint64_t seed, World* world);
 
 // The mesh of one object in the world frame (exposed for tests and glTF tools).
-TriangleMesh MakePrimitiveMesh(const core::PrimitiveObjectConfig& object);
+TriangleMesh MakePrimitiveMesh(const PrimitiveObjectConfig& object);
 
 }  // namespace tofir::scenes

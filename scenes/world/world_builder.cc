@@ -27,29 +27,56 @@ Registry& GetRegistry() {
   static Registry registry;
   static std::once_flag builtins;
   std::call_once(builtins, [] {
-    registry.generators["mine_tunnel"] = [](const core::WorldConfig& c, uint64_t seed, World* w) {
-      GenerateMineTunnel(c, seed, w);
-    };
-    registry.generators["office"] = GenerateOffice;
-    registry.generators["primitives"] = GeneratePrimitivesWorld;
+    registry.generators["mine_tunnel"] = MakeWorldGenerator<MineTunnelConfig>(
+        [](const MineTunnelConfig& c, uint64_t seed, World* w) { GenerateMineTunnel(c, seed, w); });
+    registry.generators["office"] = MakeWorldGenerator<OfficeConfig>(GenerateOffice);
+    registry.generators["primitives"] =
+        MakeWorldGenerator<PrimitivesConfig>(GeneratePrimitivesWorld);
   });
   return registry;
 }
 
-WorldGenerator FindGenerator(const core::WorldConfig& config) {
+// The generator of world.type, or core::Error at the type key (the world map without one).
+WorldGenerator FindGenerator(const core::WorldConfig& world) {
   Registry& r = GetRegistry();
   std::lock_guard<std::mutex> lock(r.mutex);
-  const auto it = r.generators.find(config.type);
+  const auto it = r.generators.find(world.type);
   if (it != r.generators.end()) return it->second;
   std::vector<std::string> names;
   for (const auto& kv : r.generators) names.push_back(kv.first);
-  std::string message = "world.type must be one of";
-  for (std::size_t i = 0; i < names.size(); ++i) message += (i ? " | " : " ") + names[i];
-  message += ", got '" + config.type + "'";
-  const std::string nearest = core::NearestWord(config.type, names);
-  if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
-  throw core::Error(config.where, message);
+  const std::string message = core::NotOneOfMessage(world.type, names);
+  if (world.section && world.section->Has("type")) world.section->FailKey("type", message);
+  throw core::Error(world.where, "world.type " + message);
 }
+
+bool HasKey(const std::vector<ConfigKey>& schema, const std::string& key) {
+  for (const ConfigKey& k : schema) {
+    if (k.key == key) return true;
+  }
+  return false;
+}
+
+// Rejects a key of another type's generator (naming that type), then any other unknown key.
+void AcceptGeneratorKeys(const core::WorldConfig& world, const WorldGenerator& own) {
+  const core::ConfigNode& n = *world.section;
+  for (const std::string& key : n.Keys()) {
+    for (const std::string& other : WorldGeneratorNames()) {
+      if (other == world.type || HasKey(own.schema, key)) continue;
+      if (HasKey(WorldGeneratorSchema(other), key)) {
+        n.FailKey(key, "is a parameter of world.type " + other + ", not of " + world.type);
+      }
+    }
+  }
+  for (const std::string& key : core::CommonWorldKeys()) n.Has(key);
+  for (const ConfigKey& k : own.schema) n.Has(k.key);
+  n.Finish();
+}
+
+// Every program that links the world builder reads generator keys while it loads a scenario.
+const bool kWorldSectionReaderInstalled = [] {
+  core::SetWorldSectionReader(&ResolveGeneratorConfig);
+  return true;
+}();
 
 }  // namespace
 
@@ -67,14 +94,46 @@ std::vector<std::string> WorldGeneratorNames() {
   return names;
 }
 
+std::vector<ConfigKey> WorldGeneratorSchema(const std::string& type) {
+  core::WorldConfig world;
+  world.type = type;
+  return FindGenerator(world).schema;
+}
+
+std::any ReadGeneratorConfig(const core::WorldConfig& world) {
+  if (world.generator_config.has_value()) return world.generator_config;
+  const WorldGenerator generator = FindGenerator(world);
+  if (!world.section) return generator.defaults(world.where);
+  AcceptGeneratorKeys(world, generator);
+  return generator.read(*world.section);
+}
+
+void ResolveGeneratorConfig(core::WorldConfig* world) {
+  world->generator_config = ReadGeneratorConfig(*world);
+}
+
+void SetGeneratorNumber(const std::string& key, double value, core::WorldConfig* world) {
+  ResolveGeneratorConfig(world);
+  if (!FindGenerator(*world).set_number(key, value, &world->generator_config)) {
+    throw core::Error(world->where,
+                      "world." + key + " is not a numeric key of world.type " + world->type);
+  }
+}
+
+double RockTemperatureC(const core::WorldConfig& world) {
+  if (world.type != "mine_tunnel") return 24.0;
+  return GeneratorConfigAs<MineTunnelConfig>(world).rock_temperature_c;
+}
+
 World BuildWorld(const core::Scenario& scenario, const MaterialLibrary& materials) {
+  const std::any config = ReadGeneratorConfig(scenario.world);
   World world;
   world.type = scenario.world.type;
   world.seed = scenario.seed;
   world.materials = materials;
   world.air_temperature_K = core::CelsiusToKelvin(scenario.world.air_temperature_c);
-  world.rock_temperature_K = core::CelsiusToKelvin(scenario.world.rock_temperature_c);
-  FindGenerator(scenario.world)(scenario.world, scenario.seed, &world);
+  world.rock_temperature_K = core::CelsiusToKelvin(RockTemperatureC(scenario.world));
+  FindGenerator(scenario.world).generate(config, scenario.seed, &world);
   AddScenarioActors(scenario, &world);
   return world;
 }

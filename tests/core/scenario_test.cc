@@ -58,19 +58,6 @@ TEST(ScenarioErrors, UnknownTopLevelKeySuggestsNearest) {
       "duration_s media name people rig seed vehicle world");
 }
 
-TEST(ScenarioErrors, MisspelledNestedKeySuggestsNearest) {
-  ExpectError(
-      "world:\n"
-      "  type: mine_tunnel\n"
-      "  lenth_m: 100\n" +
-          kWorldRig,
-      3, 3,
-      "world.lenth_m is not a known key (did you mean 'length_m'?); allowed: "
-      "air_temperature_c cubby_spacing_m duct height_m lamp_spacing_m length_m "
-      "mesh_resolution_m muck_piles parked_machines rails rock_temperature_c "
-      "roughness_m support_spacing_m support_type type width_m");
-}
-
 TEST(ScenarioErrors, PoseEventsMustIncreaseAndNamePoses) {
   ExpectError(
       "people:\n"
@@ -171,12 +158,40 @@ TEST(ScenarioErrors, BadEnumSuggestsNearest) {
       "arms_raised | bending, got 'sittin' (did you mean 'sitting'?)");
 }
 
-TEST(ScenarioErrors, BadWorldType) {
+// One name table per enum: the reader, scenes' person builder and dataset specs parse through it.
+TEST(NameTables, ParseNamesAndSuggestTheNearest) {
+  EXPECT_EQ(PersonPoseNames().Parse("arms_raised", {}, "pose"), PersonPose::kArmsRaised);
+  EXPECT_EQ(ClothingNames().Parse("reflective_vest", {}, "clothing"), Clothing::kReflectiveVest);
+  EXPECT_EQ(CarryingNames().Parse("toolbox", {}, "carrying"), Carrying::kToolbox);
+  EXPECT_EQ(MediumTypeNames().Parse("dust", {}, "type"), MediumType::kDust);
+  EXPECT_EQ(PersonPoseNames().Name(PersonPose::kBending), "bending");
+  try {
+    PersonPoseNames().Parse("crouchng", Location{"p.yaml", 3, 9}, "pose");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "p.yaml:3:9: pose must be one of standing | walking | sitting | crouching | "
+              "arms_raised | bending, got 'crouchng' (did you mean 'crouching'?)");
+  }
+  try {
+    ClothingNames().Parse("helmet", {}, "clothing");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    // Nothing is near enough to suggest.
+    EXPECT_EQ(e.message(),
+              "clothing must be one of overalls | reflective_vest | office | coat, got 'helmet'");
+  }
+}
+
+TEST(ScenarioErrors, BadClothingAndCarryingSuggestNearest) {
   ExpectError(
-      "world:\n"
-      "  type: tunnel\n" +
+      "people:\n"
+      "  - start_m: [10, 0, 0]\n"
+      "    carrying: tripd\n" +
           kWorldRig,
-      2, 9, "world.type must be one of mine_tunnel | office | primitives, got 'tunnel'");
+      3, 15,
+      "people[0].carrying must be one of none | tripod | toolbox, got 'tripd' (did you mean "
+      "'tripod'?)");
 }
 
 TEST(ScenarioErrors, ListOfWrongLength) {
@@ -271,45 +286,6 @@ TEST(ScenarioErrors, RadiusWithoutCenter) {
       "center_m is homogeneous and has no radius");
 }
 
-TEST(ScenarioErrors, OfficeKeyInMineWorld) {
-  ExpectError(
-      "world:\n"
-      "  type: mine_tunnel\n"
-      "  length_m: 80\n"
-      "  desks: 4\n" +
-          kWorldRig,
-      4, 10, "world.desks is a parameter of world.type office, not of mine_tunnel");
-}
-
-TEST(ScenarioErrors, MineKeyInDefaultTypedWorld) {
-  // Without a type the world is a mine tunnel, so office keys are still rejected.
-  ExpectError(
-      "world:\n"
-      "  size_m: [10, 8, 3]\n" +
-          kWorldRig,
-      2, 11, "world.size_m is a parameter of world.type office, not of mine_tunnel");
-}
-
-TEST(ScenarioErrors, PrimitivesWorldWithoutObjects) {
-  ExpectError(
-      "world:\n"
-      "  type: primitives\n"
-      "  objects: []\n" +
-          kWorldRig,
-      3, 12, "world.objects must list at least one object for world.type primitives");
-}
-
-TEST(ScenarioErrors, PlaneWithoutArea) {
-  ExpectError(
-      "world:\n"
-      "  type: primitives\n"
-      "  objects:\n"
-      "    - shape: plane\n"
-      "      size_m: [4, 0, 0]\n" +
-          kWorldRig,
-      5, 15, "world.objects[0].size_m of a plane needs x and y extents > 0");
-}
-
 TEST(ScenarioErrors, MountVehicleWithoutVehicle) {
   ExpectError(
       "rig:\n"
@@ -385,25 +361,6 @@ TEST(ScenarioErrors, DuplicateOverride) {
       7, 7, "rig.sensors[0].modulation_mhz is given twice");
 }
 
-TEST(ScenarioErrors, SpacingBelowOneMetre) {
-  ExpectError(
-      "world:\n"
-      "  support_spacing_m: 0.5\n" +
-          kWorldRig,
-      2, 22, "world.support_spacing_m must be 0 (none) or >= 1, got 0.5");
-}
-
-TEST(ScenarioErrors, TunnelMeshTooFine) {
-  ExpectError(
-      "world:\n"
-      "  length_m: 2000\n"
-      "  mesh_resolution_m: 0.01\n" +
-          kWorldRig,
-      3, 22,
-      "world.mesh_resolution_m of 0.01 m gives about 720 M wall triangles for this "
-      "tunnel; at most 20 M are allowed (use a coarser resolution or a shorter tunnel)");
-}
-
 TEST(ScenarioErrors, PersonWithWaypointsButNoSpeed) {
   ExpectError(
       "people:\n"
@@ -468,11 +425,7 @@ TEST(Scenario, MinimalScenarioGetsDefaults) {
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.duration_s, 10.0);
   EXPECT_EQ(s.world.type, "mine_tunnel");
-  EXPECT_EQ(s.world.length_m, 120.0);
-  EXPECT_EQ(s.world.width_m, 5.0);
-  EXPECT_EQ(s.world.height_m, 4.0);
-  EXPECT_EQ(s.world.support_spacing_m, 12.0);
-  EXPECT_TRUE(s.world.duct);
+  EXPECT_EQ(s.world.air_temperature_c, 24.0);
   EXPECT_TRUE(s.media.empty());
   EXPECT_TRUE(s.people.empty());
   EXPECT_FALSE(s.vehicle.has_value());
@@ -556,18 +509,8 @@ TEST(Scenario, SensorOverridesKeepValuesAndLocations) {
   EXPECT_EQ(tof.overrides.at("multipath").text, "true");
 }
 
-TEST(Scenario, PrimitivesAndLocalMedium) {
+TEST(Scenario, LocalMedium) {
   const Scenario s = LoadScenarioString(
-      "world:\n"
-      "  type: primitives\n"
-      "  objects:\n"
-      "    - shape: sphere\n"
-      "      size_m: [0.5, 0, 0]\n"
-      "      pose_m: [3, 0, 1]\n"
-      "      temperature_c: 37\n"
-      "    - name: floor\n"
-      "      shape: plane\n"
-      "      size_m: [10, 10, 0]\n"
       "media:\n"
       "  - type: mist\n"
       "    visibility_m: 8\n"
@@ -575,20 +518,31 @@ TEST(Scenario, PrimitivesAndLocalMedium) {
       "    radius_m: 1.5\n" +
           kWorldRig,
       "p.yaml");
-  ASSERT_EQ(s.world.objects.size(), 2u);
-  EXPECT_EQ(s.world.objects[0].name, "object0");
-  EXPECT_EQ(s.world.objects[0].shape, "sphere");
-  EXPECT_EQ(s.world.objects[0].material, "concrete");
-  ASSERT_TRUE(s.world.objects[0].temperature_c.has_value());
-  EXPECT_EQ(*s.world.objects[0].temperature_c, 37.0);
-  EXPECT_FALSE(s.world.objects[0].emissivity.has_value());
-  EXPECT_EQ(s.world.objects[0].where.ToString(), "p.yaml:4:7");
-  EXPECT_EQ(s.world.objects[1].name, "floor");
   ASSERT_EQ(s.media.size(), 1u);
   ASSERT_TRUE(s.media[0].center_m.has_value());
   EXPECT_EQ(*s.media[0].center_m, Vec3(3, 0, 1));
   EXPECT_EQ(s.media[0].radius_m, 1.5);
   EXPECT_EQ(s.media[0].visibility_m, 8.0);
+}
+
+// Core reads the keys every world has and keeps the section, with its locations, for the
+// generator (scenes/world/world_builder.h), which reads and rejects the rest.
+TEST(Scenario, WorldSectionIsKeptForTheGenerator) {
+  const Scenario s = LoadScenarioString(
+      "world:\n"
+      "  type: office\n"
+      "  air_temperature_c: 21\n"
+      "  desks: 3\n" +
+          kWorldRig,
+      "w.yaml");
+  EXPECT_EQ(s.world.type, "office");
+  EXPECT_EQ(s.world.air_temperature_c, 21.0);
+  EXPECT_EQ(s.world.where.ToString(), "w.yaml:2:3");
+  ASSERT_TRUE(s.world.section.has_value());
+  EXPECT_EQ(s.world.section->Get<int>("desks"), 3);
+  EXPECT_FALSE(s.world.generator_config.has_value());
+  const Scenario plain = LoadScenarioString(kWorldRig, "min.yaml");
+  EXPECT_FALSE(plain.world.section.has_value());
 }
 
 // Every shipped scenario loads.
@@ -609,7 +563,6 @@ TEST(ShippedScenarios, AllLoad) {
 TEST(ShippedScenarios, DefaultMine) {
   const Scenario s = LoadScenarioFile(ScenarioPath("mine_default.yaml"));
   EXPECT_EQ(s.world.type, "mine_tunnel");
-  EXPECT_EQ(s.world.length_m, 120.0);
   ASSERT_TRUE(s.vehicle.has_value());
   EXPECT_EQ(s.vehicle->type, "lhd");
   EXPECT_EQ(s.vehicle->start_m, Vec3(5, 0, 0));
@@ -648,60 +601,6 @@ TEST(ShippedScenarios, DefaultMine) {
   EXPECT_NEAR(y_at_arrival, 0.0, 0.3);
   // The person is still walking (has not reached the far side) at that moment.
   EXPECT_LT(std::abs(y_at_arrival), std::abs(crossing.waypoints_m[0].y()));
-}
-
-TEST(ShippedScenarios, DrillMistNearSupport) {
-  const Scenario s = LoadScenarioFile(ScenarioPath("mine_drill_mist.yaml"));
-  ASSERT_EQ(s.media.size(), 1u);
-  const MediumConfig& mist = s.media[0];
-  EXPECT_EQ(mist.type, "mist");
-  ASSERT_TRUE(mist.center_m.has_value());
-  EXPECT_GT(mist.radius_m, 0.0);
-  EXPECT_NEAR(mist.visibility_m, 10.0, 1e-12);
-  // Supports stand at multiples of support_spacing_m; the cloud is centred on one of them.
-  const double k = mist.center_m->x() / s.world.support_spacing_m;
-  EXPECT_NEAR(k, std::round(k), 1e-9);
-  // Someone is inside the cloud's 1-sigma radius (horizontally).
-  bool someone_near = false;
-  for (const PersonConfig& p : s.people) {
-    someone_near |= (p.start_m.head<2>() - mist.center_m->head<2>()).norm() < mist.radius_m;
-  }
-  EXPECT_TRUE(someone_near);
-  EXPECT_EQ(s.rig.mount, "vehicle");
-  EXPECT_TRUE(s.vehicle.has_value());
-}
-
-TEST(ShippedScenarios, OfficeHasSittingAndStandingPeople) {
-  const Scenario s = LoadScenarioFile(ScenarioPath("office.yaml"));
-  EXPECT_EQ(s.world.type, "office");
-  EXPECT_GT(s.world.desks, 0);
-  ASSERT_TRUE(s.vehicle.has_value());
-  EXPECT_EQ(s.vehicle->type, "office_robot");
-  int sitting = 0, standing = 0;
-  for (const PersonConfig& p : s.people) {
-    sitting += p.pose == "sitting";
-    standing += p.pose == "standing";
-  }
-  EXPECT_GE(sitting, 1);
-  EXPECT_GE(standing, 1);
-}
-
-TEST(ShippedScenarios, WallAtTwoMetres) {
-  const Scenario s = LoadScenarioFile(ScenarioPath("wall_2m.yaml"));
-  EXPECT_EQ(s.world.type, "primitives");
-  EXPECT_EQ(s.rig.mount, "world");
-  ASSERT_EQ(s.rig.sensors.size(), 1u);
-  ASSERT_EQ(s.world.objects.size(), 1u);
-  const PrimitiveObjectConfig& wall = s.world.objects[0];
-  EXPECT_EQ(wall.shape, "box");
-  EXPECT_EQ(wall.rpy_deg, Vec3::Zero());
-  // The sensor looks along +x; the wall's near face is 2.000 m ahead of its optical centre.
-  const SensorConfig& tof = s.rig.sensors[0];
-  EXPECT_EQ(tof.rpy_deg, Vec3::Zero());
-  EXPECT_EQ(s.rig.rpy_deg, Vec3::Zero());
-  const double sensor_x = s.rig.pose_m.x() + tof.pose_m.x();
-  const double face_x = wall.pose_m.x() - 0.5 * wall.size_m.x();
-  EXPECT_NEAR(face_x - sensor_x, 2.0, 1e-12);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "core/error.h"
+#include "scenes/generators/mine_tunnel.h"
+#include "scenes/world/world_builder.h"
 
 namespace tofir::eval {
 namespace {
@@ -21,6 +23,11 @@ const std::string kBase = R"(base:
     pose_m: [4, 0, 2]
     sensors: [{name: tof, model: sr4000}]
 )";
+
+// The drawn tunnel of a frame's scenario.
+scenes::MineTunnelConfig Tunnel(const core::Scenario& s) {
+  return scenes::GeneratorConfigAs<scenes::MineTunnelConfig>(s.world);
+}
 
 DatasetSpec Spec(const std::string& text) {
   return ReadDatasetSpec(core::ConfigNode::LoadString(text, "s.yaml"), text);
@@ -80,10 +87,10 @@ media: {probability: 1, type: dust, visibility_m: {log_uniform: [5, 50]}}
     EXPECT_EQ(s.seed, f.world_seed);
     EXPECT_GE(f.time_s, 1.0);
     EXPECT_LE(f.time_s, 3.0);
-    EXPECT_GE(s.world.length_m, 40.0);
-    EXPECT_LE(s.world.length_m, 80.0);
-    EXPECT_TRUE(s.world.rock_temperature_c == 26 || s.world.rock_temperature_c == 27.5 ||
-                s.world.rock_temperature_c == 29);
+    EXPECT_GE(Tunnel(s).length_m, 40.0);
+    EXPECT_LE(Tunnel(s).length_m, 80.0);
+    EXPECT_TRUE(Tunnel(s).rock_temperature_c == 26 || Tunnel(s).rock_temperature_c == 27.5 ||
+                Tunnel(s).rock_temperature_c == 29);
     ASSERT_TRUE(s.vehicle.has_value());
     EXPECT_LE(s.vehicle->speed_mps, 4.0);
     counts.insert(static_cast<int>(s.people.size()));
@@ -104,8 +111,8 @@ media: {probability: 1, type: dust, visibility_m: {log_uniform: [5, 50]}}
     EXPECT_LE(s.media[0].visibility_m, 50.0);
     // The world keys depend on the world seed alone.
     const core::Scenario variant = WorldVariant(spec, f.world_seed);
-    EXPECT_EQ(variant.world.length_m, s.world.length_m);
-    EXPECT_EQ(variant.world.muck_piles, s.world.muck_piles);
+    EXPECT_EQ(Tunnel(variant).length_m, Tunnel(s).length_m);
+    EXPECT_EQ(Tunnel(variant).muck_piles, Tunnel(s).muck_piles);
   }
   EXPECT_EQ(seeds, (std::set<uint64_t>{10, 11, 12}));
   EXPECT_EQ(counts, (std::set<int>{1, 2, 3, 4}));
@@ -149,8 +156,8 @@ world:
     const FrameDraw a = DrawFrame(with, k, 30.0), b = DrawFrame(without, k, 30.0);
     EXPECT_EQ(a.world_seed, b.world_seed) << k;
     EXPECT_EQ(a.time_s, b.time_s) << k;
-    EXPECT_EQ(a.scenario.world.length_m, b.scenario.world.length_m) << k;
-    EXPECT_EQ(a.scenario.world.rock_temperature_c, b.scenario.world.rock_temperature_c) << k;
+    EXPECT_EQ(Tunnel(a.scenario).length_m, Tunnel(b.scenario).length_m) << k;
+    EXPECT_EQ(Tunnel(a.scenario).rock_temperature_c, Tunnel(b.scenario).rock_temperature_c) << k;
     EXPECT_EQ(a.scenario.vehicle->speed_mps, b.scenario.vehicle->speed_mps) << k;
     ASSERT_EQ(a.scenario.people.size(), b.scenario.people.size()) << k;
     for (std::size_t i = 0; i < a.scenario.people.size(); ++i) {

@@ -25,9 +25,8 @@ using testing::FindStatic;
 using testing::HashStatics;
 
 // A short, coarse drift keeps the tests fast; the features are the same as in long ones.
-core::WorldConfig SmallTunnel() {
-  core::WorldConfig c;
-  c.type = "mine_tunnel";
+MineTunnelConfig SmallTunnel() {
+  MineTunnelConfig c;
   c.length_m = 40;
   c.mesh_resolution_m = 0.1;
   c.support_spacing_m = 8;
@@ -39,7 +38,7 @@ core::WorldConfig SmallTunnel() {
   return c;
 }
 
-World Generate(const core::WorldConfig& c, uint64_t seed, int threads = 0) {
+World Generate(const MineTunnelConfig& c, uint64_t seed, int threads = 0) {
   World w;
   w.materials = MaterialLibrary::Default();
   GenerateMineTunnel(c, seed, &w, threads);
@@ -47,7 +46,7 @@ World Generate(const core::WorldConfig& c, uint64_t seed, int threads = 0) {
 }
 
 TEST(MineTunnel, SameSeedSameWorldBitForBitOnAnyThreadCount) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.cubby_spacing_m = 15;
   const World a = Generate(c, 5, 1), b = Generate(c, 5, 2), d = Generate(c, 5, 0);
   EXPECT_EQ(HashStatics(a), HashStatics(b));
@@ -58,7 +57,7 @@ TEST(MineTunnel, SameSeedSameWorldBitForBitOnAnyThreadCount) {
 }
 
 TEST(MineTunnel, EveryObjectNamedValidAndWithAStaticInstanceId) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.cubby_spacing_m = 12;
   const World w = Generate(c, 3);
   std::set<std::string> names;
@@ -87,7 +86,7 @@ TEST(MineTunnel, EveryObjectNamedValidAndWithAStaticInstanceId) {
 // 3 sigma + 2 resolution), |y| <= width/2 + 3 sigma, crown at height +- 3 sigma: displacements
 // are clipped at 3 x roughness.
 TEST(MineTunnel, BoundsMatchLengthWidthHeightWithinRoughness) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   const World w = Generate(c, 11);
   const double sigma = c.roughness_m, clip = 3 * sigma, ext = clip + 2 * c.mesh_resolution_m;
   const Bounds rock = FindStatic(w, "rock")->mesh.ComputeBounds();
@@ -117,7 +116,7 @@ TEST(MineTunnel, BoundsMatchLengthWidthHeightWithinRoughness) {
 // about 2 x 25 x 2 independent 4 m cells per wall band: the RMS estimate has a ~10 % standard
 // error; 25 % is a 2.5-sigma bound.
 TEST(MineTunnel, WallDisplacementRmsIsTheRoughness) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.length_m = 100;
   c.roughness_m = 0.1;
   const World w = Generate(c, 21);
@@ -139,7 +138,7 @@ TEST(MineTunnel, WallDisplacementRmsIsTheRoughness) {
 }
 
 TEST(MineTunnel, SmoothWallsWithoutRoughness) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.roughness_m = 0;
   const World w = Generate(c, 1);
   const Bounds rock = FindStatic(w, "rock")->mesh.ComputeBounds();
@@ -151,7 +150,7 @@ TEST(MineTunnel, SmoothWallsWithoutRoughness) {
 // 0.25 m (timber) thick along x; they stay inside the rock's innermost point.
 TEST(MineTunnel, SupportsAtTheSpacing) {
   for (const char* type : {"steel", "timber"}) {
-    core::WorldConfig c = SmallTunnel();
+    MineTunnelConfig c = SmallTunnel();
     c.support_type = type;
     c.support_spacing_m = 7.5;
     const World w = Generate(c, 2);
@@ -175,7 +174,7 @@ TEST(MineTunnel, SupportsAtTheSpacing) {
 }
 
 TEST(MineTunnel, LampsAtTheirSpacingAreHotAndUnderTheRoof) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.support_spacing_m = 0;
   c.lamp_spacing_m = 10;
   const World w = Generate(c, 2);
@@ -209,7 +208,7 @@ TEST(MineTunnel, LampsAtTheirSpacingAreHotAndUnderTheRoof) {
 
 // Services and the duct stay inside the supports, so nothing pierces the steel sets.
 TEST(MineTunnel, InfrastructureInsideTheSupports) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   const World w = Generate(c, 4);
   const double inner = 0.5 * c.width_m - 3 * c.roughness_m - 0.03 - 0.15;
   for (const char* name : {"air_pipe", "water_pipe", "cable_a", "cable_b", "vent_duct"}) {
@@ -235,7 +234,7 @@ TEST(MineTunnel, InfrastructureInsideTheSupports) {
 // the rock is pushed out by the cubby depth there, and a parked machine with a hot engine
 // stands in the first cubby.
 TEST(MineTunnel, CubbiesCrossCutsAndParkedMachine) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.length_m = 70;
   c.cubby_spacing_m = 20;  // openings at x = 10 (left), 30 (right), 50 (cross-cut)
   c.muck_piles = 1;
@@ -288,7 +287,7 @@ TEST(MineTunnel, CubbiesCrossCutsAndParkedMachine) {
 }
 
 TEST(MineTunnel, OutOfRangeParametersAreLocatedErrors) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.where = core::Location{"scenario.yaml", 4, 3};
   c.mesh_resolution_m = 0.002;
   try {
@@ -313,7 +312,7 @@ TEST(MineTunnel, ExtremeParametersGiveValidMeshes) {
   for (double width : {2.0, 20.0}) {
     for (double height : {2.0, 10.0}) {
       for (double rough : {0.0, 0.05 * std::min(width, height)}) {
-        core::WorldConfig c;
+        MineTunnelConfig c;
         c.length_m = 12;
         c.width_m = width;
         c.height_m = height;
@@ -343,7 +342,7 @@ TEST(MineTunnel, ExtremeParametersGiveValidMeshes) {
     }
   }
   // A machine that fits nowhere is an error, not a machine in the wall.
-  core::WorldConfig narrow;
+  MineTunnelConfig narrow;
   narrow.length_m = 20;
   narrow.width_m = 3;
   narrow.cubby_spacing_m = 0;
@@ -359,7 +358,7 @@ TEST(MineTunnel, ExtremeParametersGiveValidMeshes) {
 // The performance contract: a 200 m drift at the default 5 cm resolution, all default features.
 // Reported, not asserted on time (machines differ); memory is asserted under 1 GB.
 TEST(MineTunnel, Default200mTunnelSizeTimeAndMemory) {
-  core::WorldConfig c;  // defaults: 5 x 4 m, 8 cm roughness, 5 cm mesh, all features
+  MineTunnelConfig c;  // defaults: 5 x 4 m, 8 cm roughness, 5 cm mesh, all features
   c.length_m = 200;
   World w;
   w.materials = MaterialLibrary::Default();

@@ -19,16 +19,15 @@ using testing::CountPrefix;
 using testing::FindStatic;
 using testing::HashStatics;
 
-World Generate(const core::WorldConfig& c, uint64_t seed) {
+World Generate(const OfficeConfig& c, uint64_t seed) {
   World w;
   w.materials = MaterialLibrary::Default();
   GenerateOffice(c, seed, &w);
   return w;
 }
 
-core::WorldConfig Office(int desks) {
-  core::WorldConfig c;
-  c.type = "office";
+OfficeConfig Office(int desks) {
+  OfficeConfig c;
   c.size_m = core::Vec3(16, 10, 3);
   c.desks = desks;
   return c;
@@ -50,7 +49,7 @@ TEST(Office, HonoursTheDesksCount) {
 }
 
 TEST(Office, TooManyDesksIsALocatedError) {
-  core::WorldConfig c = Office(11);  // 16 x 10 m holds at most 2 rows x 5 columns
+  OfficeConfig c = Office(11);  // 16 x 10 m holds at most 2 rows x 5 columns
   c.where = core::Location{"office.yaml", 9, 3};
   try {
     Generate(c, 1);
@@ -84,7 +83,7 @@ TEST(Office, DeskLayoutMatchesTheDocumentedRows) {
 }
 
 TEST(Office, RoomPlanesFloorCeilingAndWalls) {
-  const core::WorldConfig c = Office(6);
+  const OfficeConfig c = Office(6);
   const World w = Generate(c, 3);
   const double hy = 0.5 * c.size_m.y();
   EXPECT_NEAR(FindStatic(w, "floor")->mesh.ComputeBounds().hi.z(), 0, 1e-6);
@@ -143,7 +142,7 @@ TEST(Office, DeterministicAndSeedDependent) {
 }
 
 TEST(Office, SmallRoomWithoutKitchen) {
-  core::WorldConfig c = Office(1);
+  OfficeConfig c = Office(1);
   c.size_m = core::Vec3(5, 4, 2.5);
   const World w = Generate(c, 1);
   EXPECT_EQ(FindStatic(w, "wall_kitchen"), nullptr);

@@ -18,9 +18,9 @@ using core::Vec3;
 // Vertices are floats: coordinates of a few metres are exact to ~1e-6 m.
 constexpr double kEps = 2e-6;
 
-core::PrimitiveObjectConfig Object(const std::string& shape, const Vec3& size, const Vec3& pose,
-                                   const Vec3& rpy = Vec3::Zero()) {
-  core::PrimitiveObjectConfig o;
+PrimitiveObjectConfig Object(const std::string& shape, const Vec3& size, const Vec3& pose,
+                             const Vec3& rpy = Vec3::Zero()) {
+  PrimitiveObjectConfig o;
   o.shape = shape;
   o.size_m = size;
   o.pose_m = pose;
@@ -28,9 +28,8 @@ core::PrimitiveObjectConfig Object(const std::string& shape, const Vec3& size, c
   return o;
 }
 
-World Generate(const std::vector<core::PrimitiveObjectConfig>& objects) {
-  core::WorldConfig c;
-  c.type = "primitives";
+World Generate(const std::vector<PrimitiveObjectConfig>& objects) {
+  PrimitivesConfig c;
   c.objects = objects;
   World w;
   w.materials = MaterialLibrary::Default();
@@ -118,15 +117,15 @@ TEST(PrimitivesWorld, CapsuleDiameterXTotalLengthZ) {
 }
 
 TEST(PrimitivesWorld, OverridesMakeADerivedMaterial) {
-  core::PrimitiveObjectConfig plate = Object("box", Vec3(0.01, 1, 1), Vec3(1, 0, 1));
+  PrimitiveObjectConfig plate = Object("box", Vec3(0.01, 1, 1), Vec3(1, 0, 1));
   plate.name = "plate";
   plate.material = "matte_white";
   plate.emissivity = 0.95;
   plate.temperature_c = 37.0;
-  core::PrimitiveObjectConfig wall = Object("box", Vec3(0.1, 4, 4), Vec3(3, 0, 1));
+  PrimitiveObjectConfig wall = Object("box", Vec3(0.1, 4, 4), Vec3(3, 0, 1));
   wall.name = "wall";
   wall.reflectance_nir = 0.2;
-  core::PrimitiveObjectConfig plain = Object("sphere", Vec3(1, 1, 1), Vec3(0, 3, 1));
+  PrimitiveObjectConfig plain = Object("sphere", Vec3(1, 1, 1), Vec3(0, 3, 1));
   plain.material = "skin";
   const World w = Generate({plate, wall, plain});
   const Material& p = w.materials[w.statics[0].material];
@@ -147,7 +146,7 @@ TEST(PrimitivesWorld, OverridesMakeADerivedMaterial) {
   EXPECT_EQ(w.materials.Find("concrete"), MaterialLibrary::Default().Find("concrete"));
 }
 
-void ExpectError(const core::PrimitiveObjectConfig& o, const std::string& fragment) {
+void ExpectError(const PrimitiveObjectConfig& o, const std::string& fragment) {
   try {
     Generate({Object("box", Vec3(1, 1, 1), Vec3(0, 0, 0)), o});
     FAIL() << "expected an error with '" << fragment << "'";
@@ -160,7 +159,7 @@ void ExpectError(const core::PrimitiveObjectConfig& o, const std::string& fragme
 }
 
 TEST(PrimitivesWorld, ErrorsNameTheObjectsLocation) {
-  core::PrimitiveObjectConfig o = Object("box", Vec3(1, 1, 1), Vec3(0, 0, 0));
+  PrimitiveObjectConfig o = Object("box", Vec3(1, 1, 1), Vec3(0, 0, 0));
   o.where = core::Location{"scene.yaml", 12, 7};
   o.material = "concret";
   ExpectError(o, "unknown material 'concret' (did you mean 'concrete'?); known: rock");

@@ -14,6 +14,9 @@
 #include "scenes/actors/person.h"
 #include "scenes/actors/scripted_motion.h"
 #include "scenes/actors/vehicle.h"
+#include "scenes/generators/mine_tunnel.h"
+#include "scenes/generators/office.h"
+#include "scenes/generators/primitives_world.h"
 #include "tests/scenes/scene_test_util.h"
 
 namespace tofir::scenes {
@@ -27,12 +30,13 @@ core::Scenario PrimitivesScenario() {
   s.seed = 4;
   s.world.type = "primitives";
   s.world.air_temperature_c = 21;
-  s.world.rock_temperature_c = 27;
-  core::PrimitiveObjectConfig floor;
+  PrimitivesConfig world;
+  PrimitiveObjectConfig floor;
   floor.name = "floor";
   floor.shape = "plane";
   floor.size_m = Vec3(40, 40, 0);
-  s.world.objects.push_back(floor);
+  world.objects.push_back(floor);
+  s.world.generator_config = world;
   core::PersonConfig walker;
   walker.name = "walker";
   walker.start_m = Vec3(0, 0, 0.7);  // z is ignored: feet on the floor
@@ -64,7 +68,7 @@ TEST(WorldBuilder, ActorsInScenarioOrderWithInstanceIds) {
   EXPECT_EQ(w.type, "primitives");
   EXPECT_EQ(w.seed, 4u);
   EXPECT_DOUBLE_EQ(w.air_temperature_K, 294.15);
-  EXPECT_DOUBLE_EQ(w.rock_temperature_K, 300.15);
+  EXPECT_DOUBLE_EQ(w.rock_temperature_K, 297.15);  // rock is a mine tunnel's; 24 C elsewhere
   ASSERT_EQ(w.statics.size(), 1u);
   ASSERT_EQ(w.actors.size(), 3u);
   EXPECT_EQ(w.actors[0].name, "walker");
@@ -111,19 +115,28 @@ TEST(WorldBuilder, CapLampIsALampThatMovesWithTheHead) {
   }
 }
 
+// A generator without keys.
+struct SingleBoxConfig {
+  core::Location where;
+  template <typename V>
+  void Visit(V*) {}
+  std::optional<ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
+};
+
 TEST(WorldBuilder, RegistryBuiltinsCustomAndUnknownType) {
   const std::vector<std::string> names = WorldGeneratorNames();
   for (const char* n : {"mine_tunnel", "office", "primitives"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
-  RegisterWorldGenerator("test_single_box", [](const core::WorldConfig&, uint64_t, World* w) {
-    StaticObject s;
-    s.name = "box";
-    s.mesh = MakeBox(Vec3(1, 1, 1));
-    s.material = w->materials.Id("rock");
-    s.instance_id = 1;
-    w->statics.push_back(std::move(s));
-  });
+  RegisterWorldGenerator("test_single_box", MakeWorldGenerator<SingleBoxConfig>(
+                                                [](const SingleBoxConfig&, uint64_t, World* w) {
+                                                  StaticObject s;
+                                                  s.name = "box";
+                                                  s.mesh = MakeBox(Vec3(1, 1, 1));
+                                                  s.material = w->materials.Id("rock");
+                                                  s.instance_id = 1;
+                                                  w->statics.push_back(std::move(s));
+                                                }));
   core::Scenario s;
   s.world.type = "test_single_box";
   const World w = BuildWorld(s, MaterialLibrary::Default());
@@ -144,12 +157,16 @@ TEST(WorldBuilder, RegistryBuiltinsCustomAndUnknownType) {
 TEST(WorldBuilder, MineAndOfficeThroughTheRegistry) {
   core::Scenario s;
   s.world.type = "mine_tunnel";
-  s.world.length_m = 20;
-  s.world.mesh_resolution_m = 0.2;
+  MineTunnelConfig tunnel;
+  tunnel.length_m = 20;
+  tunnel.mesh_resolution_m = 0.2;
+  s.world.generator_config = tunnel;
   const World mine = BuildWorld(s, MaterialLibrary::Default());
   EXPECT_NE(testing::FindStatic(mine, "rock"), nullptr);
   s.world.type = "office";
-  s.world.desks = 2;
+  OfficeConfig office_config;
+  office_config.desks = 2;
+  s.world.generator_config = office_config;
   const World office = BuildWorld(s, MaterialLibrary::Default());
   EXPECT_EQ(testing::CountPrefix(office, "desk_"), 2);
 }

@@ -441,7 +441,7 @@ TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelOnRoughWall
 // pixel, which the corner rule cannot see (docs/thermal.md). In this clear air the per-cell
 // noise bounds and the quarters' cost rule leave 58 % of brute force's rays (77 % before).
 TEST(ThermalCameraTest, AdaptiveSamplingMatchesSixteenSamplesPerPixelInATunnel) {
-  core::WorldConfig config;
+  scenes::MineTunnelConfig config;
   config.length_m = 40;
   scenes::World world;
   world.type = "mine_tunnel";
