@@ -213,6 +213,47 @@ TEST(DatasetSpec, ErrorsNameTheKeyAndPlace) {
   EXPECT_NE(std::string(e.what()).find("office key"), std::string::npos) << e.what();
 }
 
+// World draws go through the base generator's schema: a drawn range outside the generator's
+// range is an error at the spec's key, and a key of another generator names it.
+TEST(DatasetSpec, WorldDrawsAreValidatedThroughTheGeneratorSchema) {
+  core::Error e = SpecError(kBase + "world:\n  width_m: {uniform: [3, 25]}\n");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:10:12");  // the value, as for range errors
+  EXPECT_EQ(e.message(), "world.width_m draws must lie in [2, 20], but they range over [3, 25]");
+  e = SpecError(kBase + "world:\n  parked_machines: {int_uniform: [0, 30]}\n");
+  EXPECT_EQ(e.message(),
+            "world.parked_machines draws must lie in [0, 20], but they range over [0, 30]");
+  e = SpecError(kBase + "world:\n  lamp_spacing_m: {uniform: [0.5, 20]}\n");
+  EXPECT_EQ(e.message(),
+            "world.lamp_spacing_m draws must be >= 1 m (a fixed 0 turns the feature off)");
+  const std::string office_base = R"(base:
+  world: {type: office}
+  rig:
+    mount: world
+    sensors: [{name: tof, model: sr4000}]
+)";
+  e = SpecError(office_base + "world:\n  rock_temperature_c: 20\n");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:7:23");
+  EXPECT_EQ(e.message(),
+            "world.rock_temperature_c is a mine_tunnel key but the base world is 'office'");
+  e = SpecError(office_base + "world:\n  desks: {int_uniform: [2, 300]}\n");
+  EXPECT_EQ(e.message(), "world.desks draws must lie in [0, 200], but they range over [2, 300]");
+}
+
+// A base scenario's world is read by its generator when the spec loads (file:line:col of the base).
+TEST(DatasetSpec, BaseWorldKeysAreCheckedAtLoad) {
+  const core::Error e = SpecError(R"(base:
+  world: {type: mine_tunnel, lenght_m: 60}
+  rig:
+    mount: world
+    sensors: [{name: tof, model: sr4000}]
+)");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:2:30");
+  EXPECT_NE(std::string(e.what()).find("base.world.lenght_m is not a known key (did you mean "
+                                       "'length_m'?)"),
+            std::string::npos)
+      << e.what();
+}
+
 // The scenario reader's tunnel wall mesh budget (20 M triangles) holds at each distribution's
 // maximum: a 2000 m tunnel at 0.05 m resolution (about 29 M) is refused at the key.
 TEST(DatasetSpec, WorldDrawsKeepTheTriangleBudget) {

@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "core/config_reader.h"
 #include "core/error.h"
 #include "core/math.h"
 #include "scenes/world/material.h"
@@ -23,6 +24,49 @@ namespace {
 using testing::CountPrefix;
 using testing::FindStatic;
 using testing::HashStatics;
+
+// The config reader: defaults for absent keys, and located errors.
+core::Error ReadError(const std::string& text) {
+  try {
+    ReadConfig<MineTunnelConfig>(core::ConfigNode::LoadString(text, "w.yaml"));
+  } catch (const core::Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for " << text;
+  return core::Error("no error");
+}
+
+TEST(MineTunnelConfig, ReaderDefaultsRangesAndCrossKeyRules) {
+  const MineTunnelConfig c =
+      ReadConfig<MineTunnelConfig>(core::ConfigNode::LoadString("width_m: 6\n", "w.yaml"));
+  EXPECT_EQ(c.width_m, 6.0);
+  EXPECT_EQ(c.length_m, 120.0);
+  EXPECT_EQ(c.support_type, "steel");
+  EXPECT_EQ(c.where.ToString(), "w.yaml:1:1");
+  core::Error e = ReadError("length_m: 4\n");
+  EXPECT_EQ(std::string(e.what()), "w.yaml:1:11: length_m must be in [10, 2000], got 4");
+  e = ReadError("height_m: 12\n");  // the intersection of the reader's and generator's ranges
+  EXPECT_EQ(e.message(), "height_m must be in [2, 10], got 12");
+  e = ReadError("support_type: timbre\n");
+  EXPECT_EQ(e.message(),
+            "support_type must be one of steel | timber, got 'timbre' (did you mean 'timber'?)");
+  e = ReadError("width_m: 2\nheight_m: 2\nroughness_m: 0.2\n");
+  EXPECT_EQ(std::string(e.what()),
+            "w.yaml:3:14: roughness_m must be in [0, 0.05 * min(width_m, height_m)] (the rock is "
+            "displaced by up to 3 x roughness)");
+  // A config set in code is checked against the same list.
+  MineTunnelConfig wide;
+  wide.width_m = 25;
+  wide.where = core::Location{"s.yaml", 2, 3};
+  World w;
+  w.materials = MaterialLibrary::Default();
+  try {
+    GenerateMineTunnel(wide, 1, &w);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& err) {
+    EXPECT_EQ(std::string(err.what()), "s.yaml:2:3: world.width_m must be in [2, 20], got 25");
+  }
+}
 
 // A short, coarse drift keeps the tests fast; the features are the same as in long ones.
 MineTunnelConfig SmallTunnel() {

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "core/config_reader.h"
 #include "core/error.h"
 #include "core/math.h"
 #include "scenes/world/material.h"
@@ -31,6 +32,27 @@ OfficeConfig Office(int desks) {
   c.size_m = core::Vec3(16, 10, 3);
   c.desks = desks;
   return c;
+}
+
+TEST(OfficeConfig, ReaderDefaultsAndRanges) {
+  const OfficeConfig c =
+      ReadConfig<OfficeConfig>(core::ConfigNode::LoadString("desks: 4\n", "o.yaml"));
+  EXPECT_EQ(c.desks, 4);
+  EXPECT_EQ(c.size_m, core::Vec3(16, 10, 3));
+  try {
+    ReadConfig<OfficeConfig>(core::ConfigNode::LoadString("size_m: [10, 8, 12]\n", "o.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "o.yaml:1:9: size_m must be [x, y, height] with x, y in [2, 200] and height in "
+              "[2, 10], got [10, 8, 12]");
+  }
+  try {
+    ReadConfig<OfficeConfig>(core::ConfigNode::LoadString("desks: 201\n", "o.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "o.yaml:1:8: desks must be an integer in [0, 200], got 201");
+  }
 }
 
 core::Vec3 Centre(const StaticObject& s) {
