@@ -249,6 +249,133 @@ TriangleMesh Toolbox() {
   return m;
 }
 
+// The materials of a person's body parts: skin, the clothing of trunk, arms and legs, boots.
+struct BodyMaterials {
+  int skin, cloth, top, shank_cloth, boots;
+};
+
+BodyMaterials PersonMaterials(const PersonSpec& spec, const MaterialLibrary& materials) {
+  const int skin = materials.Id("skin");
+  const int cloth = materials.Id(ClothingMaterial(spec.clothing));
+  const int top =
+      spec.clothing == Clothing::kReflectiveVest ? materials.Id("reflective_vest") : cloth;
+  // A coat covers the thighs; trousers below it are office wear.
+  const int shank_cloth = spec.clothing == Clothing::kCoat ? materials.Id("office_wear") : cloth;
+  const int boots = materials.Id("boots");
+  return {skin, cloth, top, shank_cloth, boots};
+}
+
+// Pelvis, torso, neck and head.
+void MakeTrunkAndHead(const PersonSpec& spec, const BodyMaterials& m,
+                      std::vector<ActorPart>* parts) {
+  const double H = spec.height_m;
+  const double b = spec.build;
+  const int skin = m.skin, cloth = m.cloth, top = m.top;
+  // Pelvis from just below the hip joints to above the lumbar joint, and the torso from below
+  // the lumbar joint to just above the shoulders: the rounded ends overlap by 0.05 H on each
+  // side of the joint so that the waist does not pinch when the trunk bends.
+  {
+    const double z0 = -0.04 * H, z1 = (kLumbarAboveHip + 0.05) * H;
+    (*parts)[kPelvis].mesh =
+        MakeRoundedBlock(Vec3(kPelvisDepth * H * b, kPelvisWidth * H * b, z1 - z0));
+    (*parts)[kPelvis].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * (z0 + z1))));
+    (*parts)[kPelvis].material = cloth;
+  }
+  {
+    const double z0 = -0.05 * H;
+    const double z1 = (kShoulderHeight - kHipHeight - kLumbarAboveHip + 0.02) * H;
+    (*parts)[kTorso].mesh =
+        MakeRoundedBlock(Vec3(kTorsoDepth * H * b, kTorsoWidth * H * b, z1 - z0));
+    (*parts)[kTorso].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * (z0 + z1))));
+    (*parts)[kTorso].material = top;
+  }
+  {
+    const double len = (kChinHeight - kShoulderHeight) * H;
+    (*parts)[kNeck].mesh = MakeCapsule(kNeckRadius * H * b, len, 12, 3);
+    (*parts)[kNeck].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * len)));
+    (*parts)[kNeck].material = skin;
+  }
+  {
+    (*parts)[kHead].mesh = MakeEllipsoid(kHeadSemiAxes * H, 20, 12);
+    (*parts)[kHead].mesh.Transform(MakeX(Mat3::Identity(), kHeadCentre * H));
+    (*parts)[kHead].material = skin;
+  }
+}
+
+// Both arms (upper arm, forearm, hand) and both legs (thigh, shank, foot).
+void MakeLimbs(const PersonSpec& spec, const BodyMaterials& m, std::vector<ActorPart>* parts) {
+  const double H = spec.height_m;
+  const double b = spec.build;
+  const int skin = m.skin, cloth = m.cloth, top = m.top, shank_cloth = m.shank_cloth;
+  const int boots = m.boots;
+  for (int side = 0; side < 2; ++side) {
+    const int arm = side == 0 ? kUpperArmL : kUpperArmR;
+    const int leg = side == 0 ? kUpperLegL : kUpperLegR;
+    (*parts)[arm].mesh = Limb(kUpperArm * H, kUpperArmRadius * H * b);
+    (*parts)[arm].material = top;
+    (*parts)[arm + 1].mesh = Limb(kForearm * H, kForearmRadius * H * b);
+    (*parts)[arm + 1].material = top;
+    // Hand: a flat rounded block, thin across the palm (y).
+    (*parts)[arm + 2].mesh = MakeRoundedBlock(Vec3(0.050 * H, 0.022 * H * b, kHand * H), 10, 3);
+    (*parts)[arm + 2].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, -0.5 * kHand * H)));
+    (*parts)[arm + 2].material = skin;
+    (*parts)[leg].mesh = Limb(kThigh * H, kThighRadius * H * b);
+    (*parts)[leg].material = cloth;
+    (*parts)[leg + 1].mesh = Limb(kShank * H, kShankRadius * H * b);
+    (*parts)[leg + 1].material = shank_cloth;
+    // Foot: heel a quarter of the foot length behind the ankle, sole at ankle height below it.
+    const double fl = kFootLength * H;
+    (*parts)[leg + 2].mesh =
+        MakeBoxBetween(Vec3(-0.25 * fl, -0.5 * kFootWidth * H * b, -kAnkleHeight * H),
+                       Vec3(0.75 * fl, 0.5 * kFootWidth * H * b, 0.0));
+    (*parts)[leg + 2].material = boots;
+  }
+}
+
+// Hair: an ellipsoid over the back and top of the skull, its top level with the head's.
+ActorPart MakeHair(double H, const MaterialLibrary& materials) {
+  ActorPart hair;
+  hair.name = "hair";
+  const Vec3 semi(kHeadSemiAxes.x() * H * 1.03, kHeadSemiAxes.y() * H * 1.05, 0.060 * H);
+  hair.mesh = MakeEllipsoid(semi, 20, 10);
+  hair.mesh.Transform(MakeX(
+      Mat3::Identity(),
+      Vec3(kHeadCentre.x() * H - 0.008, 0, (kHeadCentre.z() + kHeadSemiAxes.z()) * H - semi.z())));
+  hair.material = materials.Id("hair");
+  return hair;
+}
+
+// The accessories present: hard hat with cap lamp, a tripod or a toolbox.
+void AddAccessories(const PersonSpec& spec, const MaterialLibrary& materials,
+                    std::vector<ActorPart>* parts) {
+  const double H = spec.height_m;
+  if (spec.hard_hat) {
+    ActorPart hat;
+    hat.name = "hard_hat";
+    hat.mesh = HardHat(H);
+    hat.material = materials.Id("hard_hat_plastic");
+    parts->push_back(std::move(hat));
+    ActorPart lamp;
+    lamp.name = "cap_lamp";
+    lamp.mesh = CapLamp(H);
+    lamp.material = materials.Id("cap_lamp");
+    parts->push_back(std::move(lamp));
+  }
+  if (spec.carrying == Carrying::kTripod) {
+    ActorPart tripod;
+    tripod.name = "tripod";
+    tripod.mesh = Tripod(H);
+    tripod.material = materials.Id("tripod_aluminium");
+    parts->push_back(std::move(tripod));
+  } else if (spec.carrying == Carrying::kToolbox) {
+    ActorPart box;
+    box.name = "toolbox";
+    box.mesh = Toolbox();
+    box.material = materials.Id("toolbox");
+    parts->push_back(std::move(box));
+  }
+}
+
 }  // namespace
 
 PersonPose ParsePersonPose(const std::string& name, const core::Location& where) {
@@ -287,105 +414,15 @@ const char* PersonSegmentName(int segment) {
 
 std::vector<ActorPart> MakePersonParts(const PersonSpec& spec, const MaterialLibrary& materials) {
   TOFIR_CHECK(spec.height_m > 0 && spec.build > 0);
-  const double H = spec.height_m;
-  const double b = spec.build;
-  const int skin = materials.Id("skin");
-  const int cloth = materials.Id(ClothingMaterial(spec.clothing));
-  const int top =
-      spec.clothing == Clothing::kReflectiveVest ? materials.Id("reflective_vest") : cloth;
-  // A coat covers the thighs; trousers below it are office wear.
-  const int shank_cloth = spec.clothing == Clothing::kCoat ? materials.Id("office_wear") : cloth;
-  const int boots = materials.Id("boots");
-
+  const BodyMaterials body = PersonMaterials(spec, materials);
+  // The 16 segments in PersonSegment order: trunk and head, then the limbs.
   std::vector<ActorPart> parts(kSegmentCount);
   for (int i = 0; i < kSegmentCount; ++i) parts[i].name = PersonSegmentName(i);
-  // Pelvis from just below the hip joints to above the lumbar joint, and the torso from below
-  // the lumbar joint to just above the shoulders: the rounded ends overlap by 0.05 H on each
-  // side of the joint so that the waist does not pinch when the trunk bends.
-  {
-    const double z0 = -0.04 * H, z1 = (kLumbarAboveHip + 0.05) * H;
-    parts[kPelvis].mesh =
-        MakeRoundedBlock(Vec3(kPelvisDepth * H * b, kPelvisWidth * H * b, z1 - z0));
-    parts[kPelvis].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * (z0 + z1))));
-    parts[kPelvis].material = cloth;
-  }
-  {
-    const double z0 = -0.05 * H;
-    const double z1 = (kShoulderHeight - kHipHeight - kLumbarAboveHip + 0.02) * H;
-    parts[kTorso].mesh = MakeRoundedBlock(Vec3(kTorsoDepth * H * b, kTorsoWidth * H * b, z1 - z0));
-    parts[kTorso].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * (z0 + z1))));
-    parts[kTorso].material = top;
-  }
-  {
-    const double len = (kChinHeight - kShoulderHeight) * H;
-    parts[kNeck].mesh = MakeCapsule(kNeckRadius * H * b, len, 12, 3);
-    parts[kNeck].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, 0.5 * len)));
-    parts[kNeck].material = skin;
-  }
-  {
-    parts[kHead].mesh = MakeEllipsoid(kHeadSemiAxes * H, 20, 12);
-    parts[kHead].mesh.Transform(MakeX(Mat3::Identity(), kHeadCentre * H));
-    parts[kHead].material = skin;
-  }
-  for (int side = 0; side < 2; ++side) {
-    const int arm = side == 0 ? kUpperArmL : kUpperArmR;
-    const int leg = side == 0 ? kUpperLegL : kUpperLegR;
-    parts[arm].mesh = Limb(kUpperArm * H, kUpperArmRadius * H * b);
-    parts[arm].material = top;
-    parts[arm + 1].mesh = Limb(kForearm * H, kForearmRadius * H * b);
-    parts[arm + 1].material = top;
-    // Hand: a flat rounded block, thin across the palm (y).
-    parts[arm + 2].mesh = MakeRoundedBlock(Vec3(0.050 * H, 0.022 * H * b, kHand * H), 10, 3);
-    parts[arm + 2].mesh.Transform(MakeX(Mat3::Identity(), Vec3(0, 0, -0.5 * kHand * H)));
-    parts[arm + 2].material = skin;
-    parts[leg].mesh = Limb(kThigh * H, kThighRadius * H * b);
-    parts[leg].material = cloth;
-    parts[leg + 1].mesh = Limb(kShank * H, kShankRadius * H * b);
-    parts[leg + 1].material = shank_cloth;
-    // Foot: heel a quarter of the foot length behind the ankle, sole at ankle height below it.
-    const double fl = kFootLength * H;
-    parts[leg + 2].mesh =
-        MakeBoxBetween(Vec3(-0.25 * fl, -0.5 * kFootWidth * H * b, -kAnkleHeight * H),
-                       Vec3(0.75 * fl, 0.5 * kFootWidth * H * b, 0.0));
-    parts[leg + 2].material = boots;
-  }
-  // Hair: an ellipsoid over the back and top of the skull, its top level with the head's.
-  {
-    ActorPart hair;
-    hair.name = "hair";
-    const Vec3 semi(kHeadSemiAxes.x() * H * 1.03, kHeadSemiAxes.y() * H * 1.05, 0.060 * H);
-    hair.mesh = MakeEllipsoid(semi, 20, 10);
-    hair.mesh.Transform(
-        MakeX(Mat3::Identity(), Vec3(kHeadCentre.x() * H - 0.008, 0,
-                                     (kHeadCentre.z() + kHeadSemiAxes.z()) * H - semi.z())));
-    hair.material = materials.Id("hair");
-    parts.push_back(std::move(hair));
-  }
-  if (spec.hard_hat) {
-    ActorPart hat;
-    hat.name = "hard_hat";
-    hat.mesh = HardHat(H);
-    hat.material = materials.Id("hard_hat_plastic");
-    parts.push_back(std::move(hat));
-    ActorPart lamp;
-    lamp.name = "cap_lamp";
-    lamp.mesh = CapLamp(H);
-    lamp.material = materials.Id("cap_lamp");
-    parts.push_back(std::move(lamp));
-  }
-  if (spec.carrying == Carrying::kTripod) {
-    ActorPart tripod;
-    tripod.name = "tripod";
-    tripod.mesh = Tripod(H);
-    tripod.material = materials.Id("tripod_aluminium");
-    parts.push_back(std::move(tripod));
-  } else if (spec.carrying == Carrying::kToolbox) {
-    ActorPart box;
-    box.name = "toolbox";
-    box.mesh = Toolbox();
-    box.material = materials.Id("toolbox");
-    parts.push_back(std::move(box));
-  }
+  MakeTrunkAndHead(spec, body, &parts);
+  MakeLimbs(spec, body, &parts);
+  // Hair, then the accessories.
+  parts.push_back(MakeHair(spec.height_m, materials));
+  AddAccessories(spec, materials, &parts);
   return parts;
 }
 
