@@ -7,6 +7,8 @@
 #include <string>
 
 #include "core/error.h"
+#include "scenes/generators/mine_tunnel.h"
+#include "scenes/world/world_builder.h"
 
 namespace tofir::eval {
 namespace {
@@ -21,6 +23,11 @@ const std::string kBase = R"(base:
     pose_m: [4, 0, 2]
     sensors: [{name: tof, model: sr4000}]
 )";
+
+// The drawn tunnel of a frame's scenario.
+scenes::MineTunnelConfig Tunnel(const core::Scenario& s) {
+  return scenes::GeneratorConfigAs<scenes::MineTunnelConfig>(s.world);
+}
 
 DatasetSpec Spec(const std::string& text) {
   return ReadDatasetSpec(core::ConfigNode::LoadString(text, "s.yaml"), text);
@@ -80,10 +87,10 @@ media: {probability: 1, type: dust, visibility_m: {log_uniform: [5, 50]}}
     EXPECT_EQ(s.seed, f.world_seed);
     EXPECT_GE(f.time_s, 1.0);
     EXPECT_LE(f.time_s, 3.0);
-    EXPECT_GE(s.world.length_m, 40.0);
-    EXPECT_LE(s.world.length_m, 80.0);
-    EXPECT_TRUE(s.world.rock_temperature_c == 26 || s.world.rock_temperature_c == 27.5 ||
-                s.world.rock_temperature_c == 29);
+    EXPECT_GE(Tunnel(s).length_m, 40.0);
+    EXPECT_LE(Tunnel(s).length_m, 80.0);
+    EXPECT_TRUE(Tunnel(s).rock_temperature_c == 26 || Tunnel(s).rock_temperature_c == 27.5 ||
+                Tunnel(s).rock_temperature_c == 29);
     ASSERT_TRUE(s.vehicle.has_value());
     EXPECT_LE(s.vehicle->speed_mps, 4.0);
     counts.insert(static_cast<int>(s.people.size()));
@@ -104,8 +111,8 @@ media: {probability: 1, type: dust, visibility_m: {log_uniform: [5, 50]}}
     EXPECT_LE(s.media[0].visibility_m, 50.0);
     // The world keys depend on the world seed alone.
     const core::Scenario variant = WorldVariant(spec, f.world_seed);
-    EXPECT_EQ(variant.world.length_m, s.world.length_m);
-    EXPECT_EQ(variant.world.muck_piles, s.world.muck_piles);
+    EXPECT_EQ(Tunnel(variant).length_m, Tunnel(s).length_m);
+    EXPECT_EQ(Tunnel(variant).muck_piles, Tunnel(s).muck_piles);
   }
   EXPECT_EQ(seeds, (std::set<uint64_t>{10, 11, 12}));
   EXPECT_EQ(counts, (std::set<int>{1, 2, 3, 4}));
@@ -149,8 +156,8 @@ world:
     const FrameDraw a = DrawFrame(with, k, 30.0), b = DrawFrame(without, k, 30.0);
     EXPECT_EQ(a.world_seed, b.world_seed) << k;
     EXPECT_EQ(a.time_s, b.time_s) << k;
-    EXPECT_EQ(a.scenario.world.length_m, b.scenario.world.length_m) << k;
-    EXPECT_EQ(a.scenario.world.rock_temperature_c, b.scenario.world.rock_temperature_c) << k;
+    EXPECT_EQ(Tunnel(a.scenario).length_m, Tunnel(b.scenario).length_m) << k;
+    EXPECT_EQ(Tunnel(a.scenario).rock_temperature_c, Tunnel(b.scenario).rock_temperature_c) << k;
     EXPECT_EQ(a.scenario.vehicle->speed_mps, b.scenario.vehicle->speed_mps) << k;
     ASSERT_EQ(a.scenario.people.size(), b.scenario.people.size()) << k;
     for (std::size_t i = 0; i < a.scenario.people.size(); ++i) {
@@ -204,6 +211,47 @@ TEST(DatasetSpec, ErrorsNameTheKeyAndPlace) {
 
   e = SpecError(kBase + "world:\n  desks: 3\n");
   EXPECT_NE(std::string(e.what()).find("office key"), std::string::npos) << e.what();
+}
+
+// World draws go through the base generator's schema: a drawn range outside the generator's
+// range is an error at the spec's key, and a key of another generator names it.
+TEST(DatasetSpec, WorldDrawsAreValidatedThroughTheGeneratorSchema) {
+  core::Error e = SpecError(kBase + "world:\n  width_m: {uniform: [3, 25]}\n");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:10:12");  // the value, as for range errors
+  EXPECT_EQ(e.message(), "world.width_m draws must lie in [2, 20], but they range over [3, 25]");
+  e = SpecError(kBase + "world:\n  parked_machines: {int_uniform: [0, 30]}\n");
+  EXPECT_EQ(e.message(),
+            "world.parked_machines draws must lie in [0, 20], but they range over [0, 30]");
+  e = SpecError(kBase + "world:\n  lamp_spacing_m: {uniform: [0.5, 20]}\n");
+  EXPECT_EQ(e.message(),
+            "world.lamp_spacing_m draws must be >= 1 m (a fixed 0 turns the feature off)");
+  const std::string office_base = R"(base:
+  world: {type: office}
+  rig:
+    mount: world
+    sensors: [{name: tof, model: sr4000}]
+)";
+  e = SpecError(office_base + "world:\n  rock_temperature_c: 20\n");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:7:23");
+  EXPECT_EQ(e.message(),
+            "world.rock_temperature_c is a mine_tunnel key but the base world is 'office'");
+  e = SpecError(office_base + "world:\n  desks: {int_uniform: [2, 300]}\n");
+  EXPECT_EQ(e.message(), "world.desks draws must lie in [0, 200], but they range over [2, 300]");
+}
+
+// A base scenario's world is read by its generator when the spec loads (file:line:col of the base).
+TEST(DatasetSpec, BaseWorldKeysAreCheckedAtLoad) {
+  const core::Error e = SpecError(R"(base:
+  world: {type: mine_tunnel, lenght_m: 60}
+  rig:
+    mount: world
+    sensors: [{name: tof, model: sr4000}]
+)");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:2:30");
+  EXPECT_NE(std::string(e.what()).find("base.world.lenght_m is not a known key (did you mean "
+                                       "'length_m'?)"),
+            std::string::npos)
+      << e.what();
 }
 
 // The scenario reader's tunnel wall mesh budget (20 M triangles) holds at each distribution's

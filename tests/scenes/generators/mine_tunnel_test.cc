@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "core/config_reader.h"
 #include "core/error.h"
 #include "core/math.h"
 #include "scenes/world/material.h"
@@ -24,10 +25,52 @@ using testing::CountPrefix;
 using testing::FindStatic;
 using testing::HashStatics;
 
+// The config reader: defaults for absent keys, and located errors.
+core::Error ReadError(const std::string& text) {
+  try {
+    ReadConfig<MineTunnelConfig>(core::ConfigNode::LoadString(text, "w.yaml"));
+  } catch (const core::Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for " << text;
+  return core::Error("no error");
+}
+
+TEST(MineTunnelConfig, ReaderDefaultsRangesAndCrossKeyRules) {
+  const MineTunnelConfig c =
+      ReadConfig<MineTunnelConfig>(core::ConfigNode::LoadString("width_m: 6\n", "w.yaml"));
+  EXPECT_EQ(c.width_m, 6.0);
+  EXPECT_EQ(c.length_m, 120.0);
+  EXPECT_EQ(c.support_type, "steel");
+  EXPECT_EQ(c.where.ToString(), "w.yaml:1:1");
+  core::Error e = ReadError("length_m: 4\n");
+  EXPECT_EQ(std::string(e.what()), "w.yaml:1:11: length_m must be in [10, 2000], got 4");
+  e = ReadError("height_m: 12\n");  // the intersection of the reader's and generator's ranges
+  EXPECT_EQ(e.message(), "height_m must be in [2, 10], got 12");
+  e = ReadError("support_type: timbre\n");
+  EXPECT_EQ(e.message(),
+            "support_type must be one of steel | timber, got 'timbre' (did you mean 'timber'?)");
+  e = ReadError("width_m: 2\nheight_m: 2\nroughness_m: 0.2\n");
+  EXPECT_EQ(std::string(e.what()),
+            "w.yaml:3:14: roughness_m must be in [0, 0.05 * min(width_m, height_m)] (the rock is "
+            "displaced by up to 3 x roughness)");
+  // A config set in code is checked against the same list.
+  MineTunnelConfig wide;
+  wide.width_m = 25;
+  wide.where = core::Location{"s.yaml", 2, 3};
+  World w;
+  w.materials = MaterialLibrary::Default();
+  try {
+    GenerateMineTunnel(wide, 1, &w);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& err) {
+    EXPECT_EQ(std::string(err.what()), "s.yaml:2:3: world.width_m must be in [2, 20], got 25");
+  }
+}
+
 // A short, coarse drift keeps the tests fast; the features are the same as in long ones.
-core::WorldConfig SmallTunnel() {
-  core::WorldConfig c;
-  c.type = "mine_tunnel";
+MineTunnelConfig SmallTunnel() {
+  MineTunnelConfig c;
   c.length_m = 40;
   c.mesh_resolution_m = 0.1;
   c.support_spacing_m = 8;
@@ -39,7 +82,7 @@ core::WorldConfig SmallTunnel() {
   return c;
 }
 
-World Generate(const core::WorldConfig& c, uint64_t seed, int threads = 0) {
+World Generate(const MineTunnelConfig& c, uint64_t seed, int threads = 0) {
   World w;
   w.materials = MaterialLibrary::Default();
   GenerateMineTunnel(c, seed, &w, threads);
@@ -47,7 +90,7 @@ World Generate(const core::WorldConfig& c, uint64_t seed, int threads = 0) {
 }
 
 TEST(MineTunnel, SameSeedSameWorldBitForBitOnAnyThreadCount) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.cubby_spacing_m = 15;
   const World a = Generate(c, 5, 1), b = Generate(c, 5, 2), d = Generate(c, 5, 0);
   EXPECT_EQ(HashStatics(a), HashStatics(b));
@@ -58,7 +101,7 @@ TEST(MineTunnel, SameSeedSameWorldBitForBitOnAnyThreadCount) {
 }
 
 TEST(MineTunnel, EveryObjectNamedValidAndWithAStaticInstanceId) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.cubby_spacing_m = 12;
   const World w = Generate(c, 3);
   std::set<std::string> names;
@@ -87,7 +130,7 @@ TEST(MineTunnel, EveryObjectNamedValidAndWithAStaticInstanceId) {
 // 3 sigma + 2 resolution), |y| <= width/2 + 3 sigma, crown at height +- 3 sigma: displacements
 // are clipped at 3 x roughness.
 TEST(MineTunnel, BoundsMatchLengthWidthHeightWithinRoughness) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   const World w = Generate(c, 11);
   const double sigma = c.roughness_m, clip = 3 * sigma, ext = clip + 2 * c.mesh_resolution_m;
   const Bounds rock = FindStatic(w, "rock")->mesh.ComputeBounds();
@@ -117,7 +160,7 @@ TEST(MineTunnel, BoundsMatchLengthWidthHeightWithinRoughness) {
 // about 2 x 25 x 2 independent 4 m cells per wall band: the RMS estimate has a ~10 % standard
 // error; 25 % is a 2.5-sigma bound.
 TEST(MineTunnel, WallDisplacementRmsIsTheRoughness) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.length_m = 100;
   c.roughness_m = 0.1;
   const World w = Generate(c, 21);
@@ -139,7 +182,7 @@ TEST(MineTunnel, WallDisplacementRmsIsTheRoughness) {
 }
 
 TEST(MineTunnel, SmoothWallsWithoutRoughness) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.roughness_m = 0;
   const World w = Generate(c, 1);
   const Bounds rock = FindStatic(w, "rock")->mesh.ComputeBounds();
@@ -151,7 +194,7 @@ TEST(MineTunnel, SmoothWallsWithoutRoughness) {
 // 0.25 m (timber) thick along x; they stay inside the rock's innermost point.
 TEST(MineTunnel, SupportsAtTheSpacing) {
   for (const char* type : {"steel", "timber"}) {
-    core::WorldConfig c = SmallTunnel();
+    MineTunnelConfig c = SmallTunnel();
     c.support_type = type;
     c.support_spacing_m = 7.5;
     const World w = Generate(c, 2);
@@ -175,7 +218,7 @@ TEST(MineTunnel, SupportsAtTheSpacing) {
 }
 
 TEST(MineTunnel, LampsAtTheirSpacingAreHotAndUnderTheRoof) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.support_spacing_m = 0;
   c.lamp_spacing_m = 10;
   const World w = Generate(c, 2);
@@ -209,7 +252,7 @@ TEST(MineTunnel, LampsAtTheirSpacingAreHotAndUnderTheRoof) {
 
 // Services and the duct stay inside the supports, so nothing pierces the steel sets.
 TEST(MineTunnel, InfrastructureInsideTheSupports) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   const World w = Generate(c, 4);
   const double inner = 0.5 * c.width_m - 3 * c.roughness_m - 0.03 - 0.15;
   for (const char* name : {"air_pipe", "water_pipe", "cable_a", "cable_b", "vent_duct"}) {
@@ -235,7 +278,7 @@ TEST(MineTunnel, InfrastructureInsideTheSupports) {
 // the rock is pushed out by the cubby depth there, and a parked machine with a hot engine
 // stands in the first cubby.
 TEST(MineTunnel, CubbiesCrossCutsAndParkedMachine) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.length_m = 70;
   c.cubby_spacing_m = 20;  // openings at x = 10 (left), 30 (right), 50 (cross-cut)
   c.muck_piles = 1;
@@ -288,7 +331,7 @@ TEST(MineTunnel, CubbiesCrossCutsAndParkedMachine) {
 }
 
 TEST(MineTunnel, OutOfRangeParametersAreLocatedErrors) {
-  core::WorldConfig c = SmallTunnel();
+  MineTunnelConfig c = SmallTunnel();
   c.where = core::Location{"scenario.yaml", 4, 3};
   c.mesh_resolution_m = 0.002;
   try {
@@ -313,7 +356,7 @@ TEST(MineTunnel, ExtremeParametersGiveValidMeshes) {
   for (double width : {2.0, 20.0}) {
     for (double height : {2.0, 10.0}) {
       for (double rough : {0.0, 0.05 * std::min(width, height)}) {
-        core::WorldConfig c;
+        MineTunnelConfig c;
         c.length_m = 12;
         c.width_m = width;
         c.height_m = height;
@@ -343,7 +386,7 @@ TEST(MineTunnel, ExtremeParametersGiveValidMeshes) {
     }
   }
   // A machine that fits nowhere is an error, not a machine in the wall.
-  core::WorldConfig narrow;
+  MineTunnelConfig narrow;
   narrow.length_m = 20;
   narrow.width_m = 3;
   narrow.cubby_spacing_m = 0;
@@ -359,7 +402,7 @@ TEST(MineTunnel, ExtremeParametersGiveValidMeshes) {
 // The performance contract: a 200 m drift at the default 5 cm resolution, all default features.
 // Reported, not asserted on time (machines differ); memory is asserted under 1 GB.
 TEST(MineTunnel, Default200mTunnelSizeTimeAndMemory) {
-  core::WorldConfig c;  // defaults: 5 x 4 m, 8 cm roughness, 5 cm mesh, all features
+  MineTunnelConfig c;  // defaults: 5 x 4 m, 8 cm roughness, 5 cm mesh, all features
   c.length_m = 200;
   World w;
   w.materials = MaterialLibrary::Default();

@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "core/config_reader.h"
 #include "core/error.h"
 #include "core/math.h"
 #include "scenes/world/material.h"
@@ -19,19 +20,39 @@ using testing::CountPrefix;
 using testing::FindStatic;
 using testing::HashStatics;
 
-World Generate(const core::WorldConfig& c, uint64_t seed) {
+World Generate(const OfficeConfig& c, uint64_t seed) {
   World w;
   w.materials = MaterialLibrary::Default();
   GenerateOffice(c, seed, &w);
   return w;
 }
 
-core::WorldConfig Office(int desks) {
-  core::WorldConfig c;
-  c.type = "office";
+OfficeConfig Office(int desks) {
+  OfficeConfig c;
   c.size_m = core::Vec3(16, 10, 3);
   c.desks = desks;
   return c;
+}
+
+TEST(OfficeConfig, ReaderDefaultsAndRanges) {
+  const OfficeConfig c =
+      ReadConfig<OfficeConfig>(core::ConfigNode::LoadString("desks: 4\n", "o.yaml"));
+  EXPECT_EQ(c.desks, 4);
+  EXPECT_EQ(c.size_m, core::Vec3(16, 10, 3));
+  try {
+    ReadConfig<OfficeConfig>(core::ConfigNode::LoadString("size_m: [10, 8, 12]\n", "o.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "o.yaml:1:9: size_m must be [x, y, height] with x, y in [2, 200] and height in "
+              "[2, 10], got [10, 8, 12]");
+  }
+  try {
+    ReadConfig<OfficeConfig>(core::ConfigNode::LoadString("desks: 201\n", "o.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "o.yaml:1:8: desks must be an integer in [0, 200], got 201");
+  }
 }
 
 core::Vec3 Centre(const StaticObject& s) {
@@ -50,7 +71,7 @@ TEST(Office, HonoursTheDesksCount) {
 }
 
 TEST(Office, TooManyDesksIsALocatedError) {
-  core::WorldConfig c = Office(11);  // 16 x 10 m holds at most 2 rows x 5 columns
+  OfficeConfig c = Office(11);  // 16 x 10 m holds at most 2 rows x 5 columns
   c.where = core::Location{"office.yaml", 9, 3};
   try {
     Generate(c, 1);
@@ -84,7 +105,7 @@ TEST(Office, DeskLayoutMatchesTheDocumentedRows) {
 }
 
 TEST(Office, RoomPlanesFloorCeilingAndWalls) {
-  const core::WorldConfig c = Office(6);
+  const OfficeConfig c = Office(6);
   const World w = Generate(c, 3);
   const double hy = 0.5 * c.size_m.y();
   EXPECT_NEAR(FindStatic(w, "floor")->mesh.ComputeBounds().hi.z(), 0, 1e-6);
@@ -143,7 +164,7 @@ TEST(Office, DeterministicAndSeedDependent) {
 }
 
 TEST(Office, SmallRoomWithoutKitchen) {
-  core::WorldConfig c = Office(1);
+  OfficeConfig c = Office(1);
   c.size_m = core::Vec3(5, 4, 2.5);
   const World w = Generate(c, 1);
   EXPECT_EQ(FindStatic(w, "wall_kitchen"), nullptr);
