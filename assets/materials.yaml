@@ -1,4 +1,4 @@
-# The tofir material library (DESIGN.md "Scenes"). Scenarios and generators refer to these by
+# The tofir material library (docs/architecture.md). Scenarios and generators refer to these by
 # name. Each entry:
 #   name             unique name (no '#': "<material>#<object>" names derived materials)
 #   class            semantic class written into class images (scenes/world/material.h)
@@ -11,7 +11,7 @@
 #   variation_K      amplitude of spatial temperature noise, default 0
 #   insulation       clothing only: 0 = at skin temperature, 1 = at air temperature
 #
-# Emissivities follow the DESIGN.md reference values: skin 0.98, textiles ~0.90, black cloth
+# Emissivities follow the reference values of docs/references.md: skin 0.98, textiles ~0.90, black cloth
 # 0.98, oil paint 0.94, concrete 0.92, slate/rock 0.90-0.97, polished aluminium 0.05-0.09, rusted
 # steel 0.7-0.95, glass 0.97 (opaque and mirror-like in LWIR), water 0.96. Oxidised/painted
 # steel 0.8, galvanised sheet ~0.25, rubber 0.94-0.95, PVC 0.92, wood 0.90, anodised

@@ -1,4 +1,4 @@
-// Thermal detector benchmarks (DESIGN.md "Performance goals"), one core: the folded PCA + MLP
+// Thermal detector benchmarks (docs/architecture.md), one core: the folded PCA + MLP
 // forward pass against cv::PCA::project + cv::ml::ANN_MLP::predict on the same network and
 // inputs, classifications/s of each of the four classifiers, and a 320 x 240 frame through window
 // segmentation + MLP classification of every ROI.

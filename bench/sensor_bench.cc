@@ -328,7 +328,7 @@ void BM_ToFMultipathCost(benchmark::State& state) {
 BENCHMARK(BM_ToFMultipathCost)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 // One ToF (mist) and one thermal frame per iteration, as the rig renders them at 30 Hz, and with
-// a Kinect frame too: the default rig's three sensors (DESIGN.md goals: >= 30 and >= 10 fps).
+// a Kinect frame too: the default rig's three sensors (earlier goals: >= 30 and >= 10 fps).
 void RigFrames(benchmark::State& state, bool with_kinect) {
   Fixture& f = GetFixture();
   core::ToFFrame tof;

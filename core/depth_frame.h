@@ -1,4 +1,4 @@
-// The frame a structured-light depth camera (Kinect v1) delivers (DESIGN.md "Structured light
+// The frame a structured-light depth camera (Kinect v1) delivers (docs/structured_light.md
 // (Kinect v1)"): what the sensor gives the detector, no ground truth. Written by
 // sensors::StructuredLightCamera (docs/structured_light.md).
 //

@@ -1,4 +1,4 @@
-// Frames and transforms (DESIGN.md "Coordinates"): world x forward along the drift, y left,
+// Frames and transforms (docs/architecture.md): world x forward along the drift, y left,
 // z up, metres; camera frames follow OpenCV (x right, y down, z forward). A transform X_AB maps
 // points from frame B into frame A: p_A = X_AB * p_B.
 #pragma once

@@ -1,4 +1,4 @@
-// Counter-based random numbers (DESIGN.md "Determinism"): every value is a pure function of a
+// Counter-based random numbers (docs/architecture.md): every value is a pure function of a
 // key (seed, stream, frame, sensor, pixel, sample, dimension), so results never depend on
 // thread scheduling. The mixer is SplitMix64's finaliser applied to a running hash of the key.
 #pragma once

@@ -1,4 +1,4 @@
-// A scenario file (DESIGN.md "Scenario files", docs/scenario.md): plain structs read by one
+// A scenario file (docs/scenario.md): plain structs read by one
 // strict reader. Units are in the names; temperatures ending in _c are Celsius as in the files.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The frame a thermal (LWIR microbolometer) camera delivers (DESIGN.md "Thermal camera (FLIR
+// The frame a thermal (LWIR microbolometer) camera delivers (docs/thermal.md
 // A300)"): what the camera gives the detector, no ground truth. Written by
 // sensors::ThermalCamera (docs/thermal.md).
 //

@@ -1,4 +1,4 @@
-// The frame a continuous-wave ToF camera delivers (DESIGN.md "Continuous-wave ToF"): what the
+// The frame a continuous-wave ToF camera delivers (docs/tof.md): what the
 // SwissRanger gives the detector, no ground truth. Written by sensors::ToFCamera.
 //
 // Buckets are the four correlation samples C_k (k = 0..3 at phase offsets k pi/2) after shot

@@ -1,5 +1,5 @@
 # The detector sees sensor frames and the believed calibration only: it links core (and OpenCV,
-# Eigen), never scenes/sim/sensor_models/eval (DESIGN.md "Layers").
+# Eigen), never scenes/sim/sensor_models/eval (docs/architecture.md).
 add_library(tofir_detector STATIC
   thermal/mlp_classifier.cc
   thermal/parzen_classifier.cc

@@ -1,5 +1,5 @@
 // Headless rendering with MuJoCo's OpenGL renderer into an OSMesa (software GL) context: the
-// previews of DESIGN.md "Simulation" and the OpenGL depth buffer that cross-checks the Embree
+// previews of docs/architecture.md and the OpenGL depth buffer that cross-checks the Embree
 // ground-truth camera. No display is needed.
 //
 // One OffscreenRenderer owns one OSMesa context and one mjrContext for one model; OpenGL

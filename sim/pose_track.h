@@ -1,5 +1,5 @@
 // The recorded motion of a simulation: the pose of every rigid part of every actor at each step,
-// answered for any time by interpolation (DESIGN.md "Data flow": the sensors render from it).
+// answered for any time by interpolation (docs/architecture.md: the sensors render from it).
 // Between two recorded steps positions are interpolated linearly and rotations by slerp, so a
 // ToF bucket a few milliseconds long sees the motion of the simulation, not of a script.
 #pragma once

@@ -1,4 +1,4 @@
-// Previews for people to look at (DESIGN.md "Simulation"): a chase view behind the vehicle, a
+// Previews for people to look at (docs/architecture.md): a chase view behind the vehicle, a
 // top view and a visible-light view from the rig, rendered headless by MuJoCo's renderer into an
 // OSMesa context from a recorded pose (so any time of a PoseTrack can be shown). The collision
 // proxies are drawn (walls, boxes, capsules; the roof is hidden), with marks: the vehicle's path

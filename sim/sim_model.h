@@ -1,4 +1,4 @@
-// The MuJoCo model generated from a World and its scenario (DESIGN.md "Simulation"):
+// The MuJoCo model generated from a World and its scenario (docs/architecture.md):
 //
 // - ground: a plane at z = 0 (the rendered floor's ruts are not modelled);
 // - static collision proxies: the enclosure of a mine_tunnel or office (side walls, end walls and

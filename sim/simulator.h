@@ -1,4 +1,4 @@
-// The simulation of a scenario (DESIGN.md "Simulation", "Data flow" step 1): MuJoCo steps the
+// The simulation of a scenario (docs/architecture.md, "Data flow" step 1): MuJoCo steps the
 // vehicle (drive, brakes, tyre friction) while people follow the scenario kinematically (mocap
 // bodies posed by scenes::ScriptedMotion: waypoints, speed, gait, pose events). Every step is
 // recorded in a PoseTrack, which the sensors render from, and checked for vehicle-person

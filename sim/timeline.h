@@ -1,4 +1,4 @@
-// The time line of sensor exposures (DESIGN.md "Simulation"): sensor s exposes at
+// The time line of sensor exposures (docs/architecture.md): sensor s exposes at
 // t_k = time_offset_s + k / rate_hz for k = 0, 1, ... while t_k < duration, and each exposure
 // integrates over windows relative to t_k (ToF: four buckets, [k (t_int + t_ro), ... + t_int];
 // thermal and structured light: the instant [0, 0]). The simulation must have reached an

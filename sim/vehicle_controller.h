@@ -1,4 +1,4 @@
-// The closed-loop hook (DESIGN.md "Data flow", step 4): a controller turns alerts (from a
+// The closed-loop hook (docs/architecture.md, step 4): a controller turns alerts (from a
 // detector, or scripted by the scenario's vehicle.brake_alert_s) and the vehicle's state into
 // throttle and brake commands for the simulated drive and brakes.
 //

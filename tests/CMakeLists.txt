@@ -23,7 +23,7 @@ tofir_add_tests(tofir_core_tests
     core/scenario_test.cc
   LIBS tofir_core ${OpenCV_LIBS})
 
-# Repository checks: formatting (clang-format) and the layer rules of DESIGN.md.
+# Repository checks: formatting (clang-format) and the layer rules of docs/architecture.md.
 add_test(NAME format_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh)
 add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 

@@ -1,4 +1,4 @@
-// What a classifier sees of one ROI (DESIGN.md "Detector"): the region's intensities inside its
+// What a classifier sees of one ROI (docs/detector.md): the region's intensities inside its
 // box, normalised by the segmentation window to [0, 1] (0 outside the region's mask), and the
 // mask. The same patch works for radiometric and relative frames.
 #pragma once

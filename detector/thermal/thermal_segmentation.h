@@ -1,4 +1,4 @@
-// Thermal ROI segmentation (Dickens et al., DESIGN.md "Detector"): regions of a thermal frame
+// Thermal ROI segmentation (Dickens et al., docs/detector.md): regions of a thermal frame
 // that could be a person. Three methods:
 //   window  apparent temperature inside [window_min_C, window_max_C] (default 26.8-37 C), a
 //           morphological opening against noise, then 8-connected components (the paper's

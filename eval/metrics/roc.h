@@ -1,4 +1,4 @@
-// ROI-level ROC analysis (DESIGN.md "Evaluation"): the curve as scikit-learn's roc_curve draws
+// ROI-level ROC analysis (docs/detector.md): the curve as scikit-learn's roc_curve draws
 // it (one point per distinct score, highest first, from (0, 0)), its area by the trapezoid
 // rule (equal to roc_auc_score), TPR at a fixed FPR, and the highest TPR a classifier can reach
 // when scores at its floor are never accepted (the Parzen window's ceiling).

@@ -15,7 +15,7 @@
 // outputs of an earlier run behind (they are removed at its start).
 //
 // The simulation runs ahead of the frames only as far as each frame's exposures need (the
-// closed-loop order of DESIGN.md "Data flow"). Everything is a function of the scenario and its
+// closed-loop order of docs/architecture.md). Everything is a function of the scenario and its
 // seed: the same inputs give byte-identical files for any thread count.
 #pragma once
 

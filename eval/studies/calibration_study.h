@@ -1,4 +1,4 @@
-// The rig calibration study (DESIGN.md "Rig and calibration", docs/calibration.md): renders the
+// The rig calibration study (docs/calibration.md): renders the
 // simulated checkerboard (scenes/generators/calibration_target.h) in N poses with a scenario's ToF
 // and thermal cameras, detects its corners with OpenCV (findChessboardCorners + cornerSubPix),
 // calibrates each camera (calibrateCamera) and the ToF-to-thermal extrinsics (stereoCalibrate

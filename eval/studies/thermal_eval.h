@@ -1,4 +1,4 @@
-// Evaluation of the thermal ROI detector (`tofir eval-thermal`, DESIGN.md "Evaluation") on the
+// Evaluation of the thermal ROI detector (`tofir eval-thermal`, docs/detector.md) on the
 // held-out test frames of a dataset (thermal_data.h split): per classifier ROC (CSV, gnuplot
 // SVG), AUC, TPR at FPR 1 % and 5 %, maximum TPR; classifier speed in classifications/s next to
 // the paper's MATLAB figures; the segmentation comparison (window, Otsu, edge + intensity; ROIs

@@ -1,4 +1,4 @@
-// Articulated people (DESIGN.md "Scenes"): 16 rigid segments (pelvis, torso, neck, head, upper
+// Articulated people (docs/architecture.md): 16 rigid segments (pelvis, torso, neck, head, upper
 // and lower arms, hands, upper and lower legs, feet) plus hair and accessories (hard hat with cap
 // lamp, a camera tripod carried in front, a toolbox), scaled by body height with the segment
 // proportions of Drillis & Contini (1966) as tabulated by Winter, "Biomechanics and Motor Control

@@ -1,4 +1,4 @@
-// The vehicles that carry the sensor rig (DESIGN.md "Scenes"): a compact mine LHD (load-haul-
+// The vehicles that carry the sensor rig (docs/architecture.md): a compact mine LHD (load-haul-
 // dump loader), a mine utility vehicle, and an office robot. Each is a set of rigid parts in the
 // vehicle body frame V: origin on the floor under the centre of the rear axle (the drive axle
 // of the robot), x forward, y left, z up.

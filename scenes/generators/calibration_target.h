@@ -1,4 +1,4 @@
-// The simulated calibration target (DESIGN.md "Rig and calibration"): a flat checkerboard whose
+// The simulated calibration target (docs/calibration.md): a flat checkerboard whose
 // ink squares are darker in NIR and warmer in LWIR than its paper squares, as the Stanford group
 // heated a printed board so that one target serves the ToF and the thermal camera. It is one
 // rigid Actor (kind kProp) with two parts, "paper" and "ink", so a study can pose it anywhere

@@ -1,4 +1,4 @@
-// The mine drift generator (DESIGN.md "Scenes"): `world.type: mine_tunnel`.
+// The mine drift generator (docs/architecture.md): `world.type: mine_tunnel`.
 //
 // Layout. The drift runs along +x from x = 0 to length_m, centred on y = 0, floor at z = 0.
 // Its nominal cross-section has vertical walls at y = +-width_m / 2 up to the spring line at

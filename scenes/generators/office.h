@@ -1,4 +1,4 @@
-// The office generator (DESIGN.md "Scenes"): `world.type: office`.
+// The office generator (docs/architecture.md): `world.type: office`.
 //
 // Layout. The office room spans x = 0 .. size_m.x, y = -size_m.y / 2 .. size_m.y / 2, floor at
 // z = 0 and ceiling at z = size_m.z (inner wall surfaces lie exactly on these planes). Along its

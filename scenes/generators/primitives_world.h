@@ -1,4 +1,4 @@
-// `world.type: primitives`: a world of listed analytic shapes (DESIGN.md "Scenario files"), how
+// `world.type: primitives`: a world of listed analytic shapes (docs/scenario.md), how
 // users and tests build scenes with known answers (a wall at a known distance, a plate at a
 // known temperature).
 //

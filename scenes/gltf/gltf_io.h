@@ -1,4 +1,4 @@
-// glTF 2.0 export of a posed World and import of props (DESIGN.md "Scenes"; docs/gltf.md has
+// glTF 2.0 export of a posed World and import of props (docs/architecture.md; docs/gltf.md has
 // the file layout, the extras schema and the import rules).
 //
 // Frames: glTF is Y-up with +Z the front of an asset; tofir is Z-up with +X forward. Export puts

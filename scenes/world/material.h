@@ -1,4 +1,4 @@
-// Materials carry what the sensors need (DESIGN.md "Scenes"): NIR (850 nm) Lambertian
+// Materials carry what the sensors need (docs/architecture.md): NIR (850 nm) Lambertian
 // reflectance, LWIR emissivity, a temperature model and a semantic class. They live in a named
 // library (assets/materials.yaml) that scenarios refer to by name.
 #pragma once

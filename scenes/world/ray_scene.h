@@ -1,4 +1,4 @@
-// The Embree ray scene of a World (DESIGN.md "RayScene"): all static geometry in one BVH, one
+// The Embree ray scene of a World (docs/architecture.md): all static geometry in one BVH, one
 // instance per rigid actor part whose transform is set per exposure, and optional two-step
 // motion blur so that `Ray::time` in [0, 1] moves each part between two poses.
 //

@@ -1,4 +1,4 @@
-// The World: everything the sensors can see (DESIGN.md "Scenes"). Static geometry is fixed in
+// The World: everything the sensors can see (docs/architecture.md). Static geometry is fixed in
 // the world frame; actors (people, the vehicle, carried props) are sets of rigid parts whose
 // poses change with time and come from a PoseSource (scripted here, MuJoCo in sim/).
 #pragma once

@@ -1,4 +1,4 @@
-// Participating media shared by the sensors (DESIGN.md "Mist and dust"): drilling mist and rock
+// Participating media shared by the sensors (docs/tof.md): drilling mist and rock
 // dust, homogeneous or local (Gaussian puffs, density grids). The medium attenuates every path
 // (extinction alpha) and, for the active NIR illumination of a ToF camera, adds a backscatter
 // phasor along each pixel ray (volume backscatter beta_pi).

@@ -1,4 +1,4 @@
-// The sensor rig (DESIGN.md "Rig and calibration"): where each sensor sits on the rig, where the
+// The sensor rig (docs/calibration.md): where each sensor sits on the rig, where the
 // rig sits in the world at a given time, and the true calibration the renderer uses.
 //
 // Frames: the rig frame R is a body frame (x forward, y left, z up) placed by

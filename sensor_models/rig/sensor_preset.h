@@ -1,4 +1,4 @@
-// Sensor presets (DESIGN.md "Sensor models"): one strict YAML file per sensor model in
+// Sensor presets (docs/architecture.md): one strict YAML file per sensor model in
 // assets/sensors/<model>.yaml, holding the camera (intrinsics from a field of view, OpenCV
 // distortion, timing, range) and the physics parameters of its response. A scenario's sensor
 // entry may override any parameter of its preset by key.

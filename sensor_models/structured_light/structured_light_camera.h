@@ -1,4 +1,4 @@
-// Structured-light depth camera (Microsoft Kinect v1 / PrimeSense), DESIGN.md "Structured light
+// Structured-light depth camera (Microsoft Kinect v1 / PrimeSense), docs/structured_light.md
 // (Kinect v1)" and docs/structured_light.md. Camera: the distorted pinhole model of the IR
 // camera, one ray per pixel centre (the sensor's depth is the winner of a correlation over a
 // window, not an average over the pixel footprint), moved by the lateral noise where the window

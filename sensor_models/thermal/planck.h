@@ -1,4 +1,4 @@
-// Band-integrated Planck radiance for the thermal camera (DESIGN.md "Thermal camera (FLIR A300)"):
+// Band-integrated Planck radiance for the thermal camera (docs/thermal.md):
 //
 //   L(T) = int_{lo}^{hi} R(lambda) 2 h c^2 / lambda^5 / (exp(h c / (lambda k T)) - 1) d lambda
 //

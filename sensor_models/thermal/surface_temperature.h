@@ -1,12 +1,12 @@
-// Surface temperatures for the thermal camera (DESIGN.md "Scenes", docs/thermal.md): the base
-// temperature of each material from its temperature model, plus deterministic spatial
+// Surface temperatures for the thermal camera (docs/thermal.md; references: docs/references.md):
+// the base temperature of each material from its temperature model, plus deterministic spatial
 // variation.
 //
 //   source    base temperature                                 source of the model
 //   fixed     Material::temperature_K                          material library
 //   air       World::air_temperature_K + offset_K              surfaces in equilibrium with air
 //   rock      World::rock_temperature_K + offset_K             virgin rock / ventilated walls
-//   skin      T_skin(T_air) + offset_K, see SkinTemperature_K  exposed skin 33-34 C (DESIGN.md)
+//   skin      T_skin(T_air) + offset_K, see SkinTemperature_K  exposed skin 33-34 C (references)
 //   clothing  T_skin + insulation (T_air - T_skin) + offset_K  0 = at skin, 1 = at air temperature
 //
 // Spatial variation: T = base + variation_K * n(p), with n in [-1, 1] a fractal value noise of
@@ -29,8 +29,8 @@
 namespace tofir::sensors {
 
 // Exposed-skin surface temperature, K: 33.0 C at air temperatures of 15 C and below, rising
-// linearly to 34.0 C at 30 C and above (skin stays at 33-34 C, DESIGN.md; the weak rise with air
-// temperature follows the smaller heat loss of warm surroundings).
+// linearly to 34.0 C at 30 C and above (skin stays at 33-34 C, docs/references.md; the weak rise
+// with air temperature follows the smaller heat loss of warm surroundings).
 double SkinTemperature_K(double air_K);
 // Clothing surface between skin and air: T_skin + insulation (T_air - T_skin), K.
 double ClothingTemperature_K(double skin_K, double air_K, double insulation);

@@ -217,7 +217,7 @@ struct Shader {
     return specularity[material] > 0 && emissivity[material] < 1;
   }
 
-  // The radiance arriving along `ray` from its hit `h` (DESIGN.md):
+  // The radiance arriving along `ray` from its hit `h` (docs/references.md):
   //   tau [eps L(T_s) + (1 - eps) (s L_mirror + (1 - s) L_air)] + (1 - tau) L_air.
   // With `mirror_estimate`, a mirror-like hit takes that L_mirror instead of tracing its mirror
   // ray. `detail` (when not null) receives tau and, when traced, the first mirror ray's MirrorId

@@ -1,4 +1,4 @@
-// LWIR microbolometer camera (FLIR A300), DESIGN.md "Thermal camera (FLIR A300)" and
+// LWIR microbolometer camera (FLIR A300), docs/thermal.md and
 // docs/thermal.md. Camera: the distorted pinhole model; each pixel's footprint is sampled
 // adaptively (its four corners where their radiance bounds the footprint mean within NETD/4, a
 // textured patch or four quarters where one surface's texture needs it, 16 stratified rays

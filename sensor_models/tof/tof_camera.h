@@ -1,4 +1,4 @@
-// Continuous-wave ToF camera (SwissRanger SR3100 / SR4000), DESIGN.md "Continuous-wave ToF" and
+// Continuous-wave ToF camera (SwissRanger SR3100 / SR4000), docs/tof.md and
 // docs/tof.md. Camera: the distorted pinhole model, each pixel's footprint sampled by stratified
 // rays. Response: per ray the LED light returned by a Lambertian surface and by the medium's
 // backscatter as a phasor, summed over the footprint (mixed / flying pixels). Film: four

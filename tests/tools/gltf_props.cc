@@ -43,7 +43,7 @@ GltfProp MakeToolboxProp() {
   prop.file_name = "toolbox.glb";
   scenes::World& w = prop.world;
   w.type = "prop";
-  // Oil paint: LWIR emissivity 0.94 (DESIGN.md); red pigments reflect strongly at 850 nm.
+  // Oil paint: LWIR emissivity 0.94 (docs/references.md); red pigments reflect strongly at 850 nm.
   const int paint =
       w.materials.Add(MakeMaterial("toolbox_red_paint", 0.55, 0.94, SemanticClass::kAccessory));
   // Bare, slightly worn steel: low emissivity, partly mirror-like in LWIR.
@@ -73,7 +73,7 @@ GltfProp MakeDrillStandProp() {
   prop.file_name = "drill_stand.glb";
   scenes::World& w = prop.world;
   w.type = "prop";
-  // Rusted steel: emissivity 0.7-0.95 (DESIGN.md), dark in NIR.
+  // Rusted steel: emissivity 0.7-0.95 (docs/references.md), dark in NIR.
   const int rusty = w.materials.Add(
       MakeMaterial("drill_stand_rusted_steel", 0.25, 0.85, SemanticClass::kMachine));
   // The running drill motor sits well above air temperature.

@@ -1,4 +1,4 @@
-// The material library: the shipped assets/materials.yaml has the DESIGN.md values, and
+// The material library: the shipped assets/materials.yaml has the docs/references.md values, and
 // malformed libraries fail with file:line:col and a useful message.
 #include "scenes/world/material.h"
 
@@ -73,7 +73,7 @@ TEST(MaterialLibrary, DefaultHasTheNamedMaterials) {
   }
 }
 
-// The reference emissivities quoted in DESIGN.md "Scenes".
+// The reference emissivities quoted in docs/architecture.md.
 TEST(MaterialLibrary, DefaultFollowsDesignReferenceValues) {
   const MaterialLibrary& lib = MaterialLibrary::Default();
   EXPECT_DOUBLE_EQ(Get(lib, "skin").emissivity, 0.98);

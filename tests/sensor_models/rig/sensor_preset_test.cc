@@ -46,7 +46,7 @@ TEST(SensorPresetTest, ShippedPresetsLoad) {
   EXPECT_NEAR(sr4000.intrinsics.fx, 88 / std::tan(core::DegToRad(21.8)), 1e-9);
   EXPECT_NEAR(sr4000.intrinsics.cx, 87.5, 1e-12);
   EXPECT_DOUBLE_EQ(sr4000.Number("modulation_mhz"), 30);
-  // Unambiguous range c / (2 f) = 4.997 m at 30 MHz (DESIGN.md).
+  // Unambiguous range c / (2 f) = 4.997 m at 30 MHz (docs/references.md).
   EXPECT_NEAR(core::kSpeedOfLight_mps / (2 * sr4000.Number("modulation_mhz") * 1e6), 4.997, 1e-3);
   EXPECT_EQ(sr4000.Numbers("modulation_choices_mhz"), (std::vector<double>{29, 30, 31}));
   EXPECT_DOUBLE_EQ(sr4000.rate_hz, 30);
@@ -55,7 +55,7 @@ TEST(SensorPresetTest, ShippedPresetsLoad) {
   EXPECT_NEAR(core::kSpeedOfLight_mps / (2 * sr3100.Number("modulation_mhz") * 1e6), 7.495, 1e-3);
   EXPECT_NEAR(2 * core::RadToDeg(std::atan(88 / sr3100.intrinsics.fx)), 47.5, 1e-9);
 
-  // FLIR A300: f = 722 px for 25 deg over 320 px (DESIGN.md).
+  // FLIR A300: f = 722 px for 25 deg over 320 px (docs/references.md).
   const SensorPreset flir = LoadSensorPreset("flir_a300");
   EXPECT_EQ(flir.type, "thermal");
   EXPECT_NEAR(flir.intrinsics.fx, 721.7, 0.1);

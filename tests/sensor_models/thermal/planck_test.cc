@@ -1,6 +1,6 @@
-// Tests of the band-integrated Planck radiance (sensor_models/thermal/planck.h): DESIGN.md's
-// reference values, agreement with an independent direct numerical integration, the table and its
-// inverse, the derivative, and the spectral response.
+// Tests of the band-integrated Planck radiance (sensor_models/thermal/planck.h): the reference
+// values' (docs/references.md) reference values, agreement with an independent direct numerical
+// integration, the table and its inverse, the derivative, and the spectral response.
 #include "sensor_models/thermal/planck.h"
 
 #include <gtest/gtest.h>
@@ -26,7 +26,7 @@ double DirectBandRadiance(double T, double lo_um, double hi_um) {
 }
 
 TEST(PlanckTest, ReferenceValuesOfDesign) {
-  // DESIGN.md: L(300 K) = 51.48, L(310.15 K) = 60.36 W m^-2 sr^-1 over 7.5-13 um (given to
+  // docs/references.md: L(300 K) = 51.48, L(310.15 K) = 60.36 W m^-2 sr^-1 over 7.5-13 um (given to
   // 4 significant digits, so +-0.005).
   const PlanckTable table(7.5, 13.0);
   EXPECT_NEAR(table.Radiance(300.0), 51.48, 0.005);
@@ -59,7 +59,7 @@ TEST(PlanckTest, InverseAndDerivative) {
 }
 
 TEST(PlanckTest, GreySurfaceApparentTemperature) {
-  // DESIGN.md: emissivity 0.9 at 37 C reflecting 20 C surroundings reads 35.42 C.
+  // docs/references.md: emissivity 0.9 at 37 C reflecting 20 C surroundings reads 35.42 C.
   const PlanckTable table(7.5, 13.0);
   const double L = 0.9 * table.Radiance(310.15) + 0.1 * table.Radiance(293.15);
   EXPECT_NEAR(table.Temperature_K(L) - 273.15, 35.42, 0.005);

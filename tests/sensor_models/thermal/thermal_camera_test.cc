@@ -151,7 +151,8 @@ TEST(ThermalCameraTest, BlackbodyPlateReadsItsTemperature) {
             static_cast<int64_t>(r.stats.pixels) + (320 + 2 * 3) + (240 + 2 * 3) + 1);
 }
 
-// 2. DESIGN.md: emissivity 0.9 at 37 C reflecting 20 C surroundings reads 35.42 C apparent.
+// 2. docs/references.md: emissivity 0.9 at 37 C reflecting 20 C surroundings reads 35.42 C
+// apparent.
 TEST(ThermalCameraTest, GreyPlateReadsApparentTemperature) {
   scenes::World world = MakeWorld(kC + 20);
   AddWall(&world, 3.0, AddMaterial(&world, 0.9, kC + 37));
