@@ -12,7 +12,7 @@ echo "## The $top longest functions (lines)"
 # shellcheck disable=SC2086
 ctags -R -x --_xformat='%{line} %{end} %{input} %{scope}::%{name}' --kinds-c++=f --languages=C++ \
     $(for f in $folders; do [ -d "$f" ] && echo "$f"; done) 2>/dev/null |
-  awk '$2 > $1 { printf "%5d  %s:%d  %s\n", $2 - $1 + 1, $3, $1, $4 }' | sort -rn | head -n "$top"
+  awk '$2 > $1 { printf "%5d  %s:%d  %s\n", $2 - $1 + 1, $3, $1, $4 }' | sort -rn | head -n "$top"  || true  # head closes the pipe early
 
 echo
 echo "## Source files per folder (.h and .cc, including sub-folders)"
@@ -26,5 +26,5 @@ done
 if command -v duplicates >/dev/null; then
   echo
   echo "## Repeated blocks of 10 or more lines"
-  duplicates --min-lines 10 --most 1 --seconds 120 | head -n 1
+  duplicates --min-lines 10 --most 1 --seconds 120 | head -n 1 || true
 fi
