@@ -105,6 +105,22 @@ const std::map<std::string, SensorFactory>& SensorRegistry();
 // The sensor of a preset (by its `type`); nullptr for types without a measurement model.
 std::unique_ptr<Sensor> MakeSensor(const SensorPreset& preset, const ParticipatingMedium& medium);
 
+// The frame of kind Frame that Render fills: `frame` made that kind when it holds another.
+template <typename Frame>
+Frame& FrameAs(SensorFrame* frame) {
+  if (!std::holds_alternative<Frame>(*frame)) frame->emplace<Frame>();
+  return std::get<Frame>(*frame);
+}
+
+// The state of type T a Render was given; nullptr when it was given none (a fresh state).
+template <typename T>
+T* StateAs(SensorState* state) {
+  if (state == nullptr) return nullptr;
+  T* typed = dynamic_cast<T*>(state);
+  TOFIR_CHECK(typed != nullptr);
+  return typed;
+}
+
 // The workspace of type T a Render was given, or `local` (made by `make`) when it was given none.
 template <typename T, typename Make>
 T& WorkspaceOr(SensorWorkspace* workspace, std::unique_ptr<SensorWorkspace>* local,

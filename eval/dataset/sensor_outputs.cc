@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "sensor_models/structured_light/structured_light_camera.h"
 #include "sensor_models/thermal/thermal_camera.h"

@@ -14,6 +14,7 @@
 #include "eval/dataset/dataset_manifest.h"
 #include "eval/dataset/labels.h"
 #include "eval/run/scenario_session.h"
+#include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "sensor_models/sensor.h"
 #include "sim/previews.h"

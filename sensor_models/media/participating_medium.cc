@@ -177,9 +177,7 @@ MediumCoefficients MediumCoefficients::operator*(double density) const {
 }
 
 MediumType ParseMediumType(const std::string& name) {
-  if (name == "mist") return MediumType::kMist;
-  if (name == "dust") return MediumType::kDust;
-  throw core::Error("unknown medium type '" + name + "': one of mist | dust");
+  return core::MediumTypeNames().Parse(name, {}, "medium type");
 }
 
 MediumCoefficients CoefficientsFromVisibility(MediumType type, double visibility_m) {

@@ -44,7 +44,8 @@
 
 namespace tofir::sensors {
 
-enum class MediumType { kMist, kDust };
+// The scenario's medium types (core/scenario.h: one enum and one name table).
+using core::MediumType;
 
 // Coefficients of a medium at full density.
 struct MediumCoefficients {
@@ -59,7 +60,7 @@ struct MediumCoefficients {
 // The preset coefficients of a medium type at a visibility (MOR) in m; core::Error when the
 // visibility is not positive.
 MediumCoefficients CoefficientsFromVisibility(MediumType type, double visibility_m);
-// "mist" | "dust"; core::Error otherwise.
+// A medium type by its scenario name (core::MediumTypeNames()); core::Error otherwise.
 MediumType ParseMediumType(const std::string& name);
 
 // Which band an attenuation is asked for.

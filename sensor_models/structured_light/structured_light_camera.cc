@@ -207,11 +207,8 @@ std::unique_ptr<SensorWorkspace> StructuredLightCamera::MakeWorkspace() const {
 void StructuredLightCamera::Render(const RenderContext& context, const Exposure& exposure,
                                    SensorState*, SensorWorkspace* workspace,
                                    SensorFrame* frame) const {
-  if (!std::holds_alternative<core::StructuredLightFrame>(*frame)) {
-    frame->emplace<core::StructuredLightFrame>();
-  }
   Render(*context.world, context.scene, *context.poses, context.X_WC, exposure, context.threads,
-         &std::get<core::StructuredLightFrame>(*frame), nullptr, nullptr, workspace);
+         &FrameAs<core::StructuredLightFrame>(frame), nullptr, nullptr, workspace);
 }
 
 void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene* scene,

@@ -430,14 +430,8 @@ std::unique_ptr<SensorWorkspace> ThermalCamera::MakeWorkspace() const {
 void ThermalCamera::Render(const RenderContext& context, const Exposure& exposure,
                            SensorState* state, SensorWorkspace* workspace,
                            SensorFrame* frame) const {
-  ThermalState* thermal_state = nullptr;
-  if (state != nullptr) {
-    thermal_state = dynamic_cast<ThermalState*>(state);
-    TOFIR_CHECK(thermal_state != nullptr);
-  }
-  if (!std::holds_alternative<core::ThermalFrame>(*frame)) frame->emplace<core::ThermalFrame>();
   Render(*context.world, context.scene, *context.poses, context.X_WC, exposure, context.threads,
-         &std::get<core::ThermalFrame>(*frame), thermal_state, nullptr, workspace);
+         &FrameAs<core::ThermalFrame>(frame), StateAs<ThermalState>(state), nullptr, workspace);
 }
 
 void ThermalCamera::FixedPatternFor(uint64_t seed, uint64_t sensor_id,

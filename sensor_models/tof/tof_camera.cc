@@ -165,9 +165,8 @@ std::unique_ptr<SensorWorkspace> ToFCamera::MakeWorkspace() const {
 
 void ToFCamera::Render(const RenderContext& context, const Exposure& exposure, SensorState*,
                        SensorWorkspace* workspace, SensorFrame* frame) const {
-  if (!std::holds_alternative<core::ToFFrame>(*frame)) frame->emplace<core::ToFFrame>();
   Render(*context.world, context.scene, *context.poses, context.X_WC, exposure, context.threads,
-         &std::get<core::ToFFrame>(*frame), nullptr, workspace);
+         &FrameAs<core::ToFFrame>(frame), nullptr, workspace);
 }
 
 double ToFCamera::UnambiguousRange_m() const {
