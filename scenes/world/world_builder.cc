@@ -121,7 +121,8 @@ void SetGeneratorNumber(const std::string& key, double value, core::WorldConfig*
 }
 
 double RockTemperatureC(const core::WorldConfig& world) {
-  if (world.type != "mine_tunnel") return 24.0;
+  // Worlds without rock keep the tunnel's default (rock only shows where materials use it).
+  if (world.type != "mine_tunnel") return MineTunnelConfig{}.rock_temperature_c;
   return GeneratorConfigAs<MineTunnelConfig>(world).rock_temperature_c;
 }
 

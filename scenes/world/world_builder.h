@@ -76,7 +76,8 @@ Config GeneratorConfigAs(const core::WorldConfig& world) {
 // Sets a numeric key of the world's generator config (resolving it first); core::Error when the
 // generator has no such numeric key.
 void SetGeneratorNumber(const std::string& key, double value, core::WorldConfig* world);
-// The rock temperature of the world in Celsius: a mine tunnel's rock_temperature_c, else 24.
+// The rock temperature of the world in Celsius: a mine tunnel's rock_temperature_c, else its
+// default (24).
 double RockTemperatureC(const core::WorldConfig& world);
 
 // The whole world of a scenario: generator + people + vehicle, materials from `materials`.
