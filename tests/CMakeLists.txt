@@ -97,7 +97,7 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/structured_light/structured_light_camera_test.cc
     tools/doc_tables.cc
     sensor_models/sensor_test.cc
-  LIBS tofir_sensor_models tofir_sim)
+  LIBS tofir_sensor_models tofir_sim tofir_test_world)
 
 # The parameter tables of docs/ are generated from the sensor parameter schemas
 # (tests/tools/doc_tables.h); the test fails while a table and its schema differ. Regenerate:

@@ -1,5 +1,7 @@
 #include "tests/inline_world.h"
 
+#include <cstdio>
+
 #include "scenes/world/material.h"
 #include "scenes/world/world_builder.h"
 
@@ -15,6 +17,18 @@ InlineWorld WorldFromYaml(const std::string& yaml, const std::string& file_name)
   w.scenario = core::LoadScenarioString(text, file_name);
   w.world = scenes::BuildWorld(w.scenario, scenes::MaterialLibrary::Default());
   return w;
+}
+
+scenes::World PrimitivesWorld(const std::string& world_yaml, uint64_t seed) {
+  return WorldFromYaml("name: inline\nseed: " + std::to_string(seed) +
+                       "\nworld:\n  type: primitives" + world_yaml)
+      .world;
+}
+
+std::string YamlNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
 }
 
 }  // namespace tofir::testing

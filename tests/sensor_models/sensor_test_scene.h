@@ -1,5 +1,7 @@
 // Scene pieces the sensor tests share: the camera at the origin, a world that does not move, and
-// a rough rock-like wall for the tests of adaptive sampling.
+// a rough rock-like wall for the tests of adaptive sampling. Analytic scenes are written inline
+// as primitives YAML (tests/inline_world.h, tests/README.md); the rough wall is here because a
+// displaced mesh is no primitives shape.
 #pragma once
 
 #include <cstdint>

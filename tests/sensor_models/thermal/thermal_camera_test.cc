@@ -4,6 +4,8 @@
 // bolometer lag, relative mode's order of temperatures, thread-count independence, adaptive
 // sampling against the 16-spp reference, surface temperature models and the PNG images.
 #include "sensor_models/thermal/thermal_camera.h"
+#include "tests/inline_world.h"
+#include "tests/sensor_models/frame_comparison.h"
 #include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -32,10 +35,21 @@ using core::MakeTransform;
 using core::Transform;
 using core::Vec3;
 using testing::CameraAtOrigin;
+using testing::Compare;
 using testing::NoMotion;
+using testing::TemperatureDifference;
 
 constexpr double kC = 273.15;
 
+// Scenes of ideal plates are primitives worlds (tests/inline_world.h), seed 11: the shipped
+// `blackbody` (emissivity 1, no texture) with the objects' emissivity and fixed temperature,
+// `polished_aluminium` for the mirror (emissivity 0.07, specularity 0.9).
+scenes::World Primitives(const std::string& world_yaml) {
+  return testing::PrimitivesWorld(world_yaml, /*seed=*/11);
+}
+
+// Scenes whose materials are textured (variation_K) or mirror-like at another specularity than a
+// shipped material's, which primitives objects cannot override, are built here.
 scenes::World MakeWorld(double air_K = 293.15) {
   scenes::World w;
   w.type = "primitives";
@@ -105,21 +119,6 @@ Rendered RenderWorld(const scenes::World& world, const ThermalParameters& params
   return r;
 }
 
-// Largest and mean |T_a - T_b| over two frames of one size, K.
-struct TemperatureDifference {
-  double max_K = 0, mean_K = 0;
-};
-TemperatureDifference Compare(const core::ThermalFrame& a, const core::ThermalFrame& b) {
-  TemperatureDifference d;
-  const std::size_t n = a.temperature_K.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = std::abs(a.temperature_K.data()[i] - b.temperature_K.data()[i]);
-    d.max_K = std::max(d.max_K, e);
-    d.mean_K += e / static_cast<double>(n);
-  }
-  return d;
-}
-
 double Mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -136,8 +135,12 @@ double StdDev(const std::vector<double>& v) {
 // 1. A blackbody plate at 310.15 K reads 310.15 +- 0.05 K on every pixel (noise off). What is
 // left is the ADC step (97 counts per K at 30 C: +-5 mK) and the table inverse (< 1e-9 K).
 TEST(ThermalCameraTest, BlackbodyPlateReadsItsTemperature) {
-  scenes::World world = MakeWorld();
-  AddWall(&world, 3.0, AddMaterial(&world, 1.0, 310.15));
+  const scenes::World world = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       temperature_c: 37}
+)");
   const Rendered r = RenderWorld(world, Quiet());
   ASSERT_EQ(r.frame.width(), 320);
   ASSERT_EQ(r.frame.height(), 240);
@@ -154,8 +157,12 @@ TEST(ThermalCameraTest, BlackbodyPlateReadsItsTemperature) {
 // 2. docs/references.md: emissivity 0.9 at 37 C reflecting 20 C surroundings reads 35.42 C
 // apparent.
 TEST(ThermalCameraTest, GreyPlateReadsApparentTemperature) {
-  scenes::World world = MakeWorld(kC + 20);
-  AddWall(&world, 3.0, AddMaterial(&world, 0.9, kC + 37));
+  const scenes::World world = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       emissivity: 0.9, temperature_c: 37}
+)");
   const Rendered r = RenderWorld(world, Quiet());
   for (float t : r.frame.temperature_K.values()) ASSERT_NEAR(t - kC, 35.42, 0.05);
 }
@@ -165,8 +172,12 @@ TEST(ThermalCameraTest, GreyPlateReadsApparentTemperature) {
 // of the signal (the flat field then raises the noise by < 2.5 %). The estimate of sigma from
 // 19200 pixel differences has a relative error of 0.5 %.
 TEST(ThermalCameraTest, UniformSceneNoiseMatchesNetd) {
-  scenes::World world = MakeWorld(kC + 30);
-  AddWall(&world, 3.0, AddMaterial(&world, 1.0, kC + 30));
+  const scenes::World world = Primitives(R"(
+  air_temperature_c: 30
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       temperature_c: 30}
+)");
   ThermalParameters p;
   const Rendered a = RenderWorld(world, p, {}, 2, 0);
   const Rendered b = RenderWorld(world, p, {}, 2, 1);
@@ -218,9 +229,14 @@ TEST(ThermalCameraTest, PsfConservesEnergy) {
     }
   }
 
-  scenes::World world = MakeWorld(kC + 20);
-  AddWall(&world, 5.0, AddMaterial(&world, 1.0, kC + 20));
-  AddBox(&world, Vec3(0.02, 0.2, 0.2), Vec3(4.99, 0, 0), AddMaterial(&world, 1.0, kC + 40), 2);
+  const scenes::World world = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [5.05, 0, 0], material: blackbody,
+       temperature_c: 20}
+    - {name: hot_plate, shape: box, size_m: [0.02, 0.2, 0.2], pose_m: [4.99, 0, 0],
+       material: blackbody, temperature_c: 40}
+)");
   ThermalParameters sharp = Quiet(), blurred = Quiet();
   sharp.psf_sigma_px = 0;
   blurred.psf_sigma_px = 2.0;
@@ -250,9 +266,14 @@ TEST(ThermalCameraTest, PsfConservesEnergy) {
 // 5. Mist: the contrast between two blackbody plates at 10 m falls by the LWIR transmittance
 // tau = exp(-alpha_lwir 10 m), and each reads tau L(T) + (1 - tau) L(T_air).
 TEST(ThermalCameraTest, MistLowersContrastAsItsTransmittance) {
-  scenes::World world = MakeWorld(kC + 20);
-  AddBox(&world, Vec3(0.1, 30, 60), Vec3(10.05, 15, 0), AddMaterial(&world, 1.0, kC + 40), 1);
-  AddBox(&world, Vec3(0.1, 30, 60), Vec3(10.05, -15, 0), AddMaterial(&world, 1.0, kC + 30), 2);
+  const scenes::World world = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: left, shape: box, size_m: [0.1, 30, 60], pose_m: [10.05, 15, 0], material: blackbody,
+       temperature_c: 40}
+    - {name: right, shape: box, size_m: [0.1, 30, 60], pose_m: [10.05, -15, 0],
+       material: blackbody, temperature_c: 30}
+)");
   ParticipatingMedium mist;
   mist.AddHomogeneous(MediumType::kMist, 30.0);
   const double alpha = mist.homogeneous_coefficients().alpha_lwir_per_m;
@@ -277,9 +298,15 @@ TEST(ThermalCameraTest, MistLowersContrastAsItsTransmittance) {
 // 6. A polished aluminium plate (emissivity 0.07, 90 % mirror-like) shows the reflection of a hot
 // wall behind the camera: L = eps L(T_plate) + (1 - eps) (s L(T_hot) + (1 - s) L(T_air)).
 TEST(ThermalCameraTest, SpecularSurfaceShowsReflection) {
-  scenes::World world = MakeWorld(kC + 20);
-  AddWall(&world, 3.0, AddMaterial(&world, 0.07, kC + 20, 0.9));
-  AddBox(&world, Vec3(0.1, 60, 60), Vec3(-1.05, 0, 0), AddMaterial(&world, 1.0, kC + 34), 2);
+  // A mirror-like wall, and behind the camera a 34 C "person" wall it reflects.
+  const scenes::World world = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: mirror, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0],
+       material: polished_aluminium, temperature_c: 20}
+    - {name: behind, shape: box, size_m: [0.1, 60, 60], pose_m: [-1.05, 0, 0],
+       material: blackbody, temperature_c: 34}
+)");
   const Rendered r = RenderWorld(world, Quiet());
   const PlanckTable planck(7.5, 13.0);
   const double L = 0.07 * planck.Radiance(kC + 20) +
@@ -288,18 +315,32 @@ TEST(ThermalCameraTest, SpecularSurfaceShowsReflection) {
   EXPECT_GT(r.frame.temperature_K.at(160, 120) - kC, 31.0);  // the "person" appears in the mirror
   EXPECT_GT(r.stats.reflection_rays, 0);
   // A diffuse (s = 0) plate of the same emissivity reads the surroundings instead.
-  scenes::World diffuse = MakeWorld(kC + 20);
-  AddWall(&diffuse, 3.0, AddMaterial(&diffuse, 0.07, kC + 20, 0.0));
-  AddBox(&diffuse, Vec3(0.1, 60, 60), Vec3(-1.05, 0, 0), AddMaterial(&diffuse, 1.0, kC + 34), 2);
+  const scenes::World diffuse = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: plate, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       emissivity: 0.07, temperature_c: 20}
+    - {name: behind, shape: box, size_m: [0.1, 60, 60], pose_m: [-1.05, 0, 0],
+       material: blackbody, temperature_c: 34}
+)");
   EXPECT_NEAR(RenderWorld(diffuse, Quiet()).frame.temperature_K.at(160, 120) - kC, 20.0, 0.01);
 }
 
 // 7. Bolometer lag: a step from 20 C to 40 C between frames 1/30 s apart leaves
 // exp(-dt / tau) of the old radiance (first-order detector, tau = 12 ms).
 TEST(ThermalCameraTest, BolometerTimeConstantLagsTheScene) {
-  scenes::World cold = MakeWorld(kC + 20), hot = MakeWorld(kC + 20);
-  AddWall(&cold, 3.0, AddMaterial(&cold, 1.0, kC + 20));
-  AddWall(&hot, 3.0, AddMaterial(&hot, 1.0, kC + 40));
+  const scenes::World cold = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       temperature_c: 20}
+)");
+  const scenes::World hot = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       temperature_c: 40}
+)");
   ThermalParameters p = Quiet();
   ThermalState state;
   RenderWorld(cold, p, {}, 2, 0, 0.0, &state);
@@ -319,16 +360,25 @@ TEST(ThermalCameraTest, BolometerTimeConstantLagsTheScene) {
 // enters the view (the AGC re-stretches).
 TEST(ThermalCameraTest, RelativeModeKeepsTheOrderOfTemperatures) {
   auto scene = [](bool with_hot) {
-    scenes::World w = MakeWorld(kC + 20);
-    const double temps[4] = {10, 20, 30, 40};
-    for (int i = 0; i < 4; ++i) {
-      // Strips of the image from left (world +y) to right.
-      AddBox(&w, Vec3(0.1, 0.5, 60), Vec3(5.05, 0.75 - 0.5 * i, 0),
-             AddMaterial(&w, 1.0, kC + temps[i]), static_cast<uint16_t>(i + 1));
+    // Strips of the image from left (world +y) to right.
+    std::string world_yaml = R"(
+  air_temperature_c: 20
+  objects:
+    - {name: strip10, shape: box, size_m: [0.1, 0.5, 60], pose_m: [5.05, 0.75, 0],
+       material: blackbody, temperature_c: 10}
+    - {name: strip20, shape: box, size_m: [0.1, 0.5, 60], pose_m: [5.05, 0.25, 0],
+       material: blackbody, temperature_c: 20}
+    - {name: strip30, shape: box, size_m: [0.1, 0.5, 60], pose_m: [5.05, -0.25, 0],
+       material: blackbody, temperature_c: 30}
+    - {name: strip40, shape: box, size_m: [0.1, 0.5, 60], pose_m: [5.05, -0.75, 0],
+       material: blackbody, temperature_c: 40}
+)";
+    if (with_hot) {
+      world_yaml +=
+          "    - {name: hot, shape: box, size_m: [0.1, 0.3, 0.3], pose_m: [4.5, 0, 0.6], "
+          "material: blackbody, temperature_c: 90}\n";
     }
-    if (with_hot)
-      AddBox(&w, Vec3(0.1, 0.3, 0.3), Vec3(4.5, 0, 0.6), AddMaterial(&w, 1.0, kC + 90), 9);
-    return w;
+    return Primitives(world_yaml);
   };
   ThermalParameters p;
   p.output_mode = core::ThermalMode::kRelative;
@@ -737,9 +787,14 @@ TEST(SurfaceTemperatureTest, ModelsAndVariation) {
 
 // 13. The PNG images and the preset.
 TEST(ThermalCameraTest, PngImagesAndPreset) {
-  scenes::World world = MakeWorld(kC + 20);
-  AddWall(&world, 3.0, AddMaterial(&world, 1.0, kC + 20));
-  AddBox(&world, Vec3(0.02, 0.5, 0.5), Vec3(2.9, 0, 0), AddMaterial(&world, 1.0, kC + 36), 2);
+  const scenes::World world = Primitives(R"(
+  air_temperature_c: 20
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       temperature_c: 20}
+    - {name: warm_plate, shape: box, size_m: [0.02, 0.5, 0.5], pose_m: [2.9, 0, 0],
+       material: blackbody, temperature_c: 36}
+)");
   const Rendered r = RenderWorld(world, Quiet());
   const ThermalPngImages png = ThermalFrameToPngImages(r.frame);
   EXPECT_EQ(png.centi_kelvin.at(160, 120),

@@ -4,6 +4,8 @@
 // law, thread-count independence, adaptive sampling against brute force, and multipath.
 #include "sensor_models/tof/tof_camera.h"
 #include "sensor_models/tof/tof_frame_renderer.h"
+#include "tests/inline_world.h"
+#include "tests/sensor_models/frame_comparison.h"
 #include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
@@ -14,10 +16,12 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "core/math.h"
 #include "core/rng.h"
+#include "scenes/world/material.h"
 #include "scenes/world/mesh.h"
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world.h"
@@ -29,35 +33,30 @@ using core::MakeTransform;
 using core::Transform;
 using core::Vec3;
 using testing::CameraAtOrigin;
+using testing::CompareWithinNoise;
+using testing::NoiseComparison;
 
-// Materials are made per test: index i has reflectance rho[i].
-scenes::World MakeWorld(const std::vector<double>& rho) {
-  scenes::World w;
-  w.type = "primitives";
-  for (std::size_t i = 0; i < rho.size(); ++i) {
-    scenes::Material m;
-    m.name = "m" + std::to_string(i);
-    m.reflectance_nir = rho[i];
-    m.semantic_class = scenes::SemanticClass::kWall;
-    w.materials.Add(m);
-  }
-  return w;
+// The world of a primitives scene (tests/inline_world.h): every object's reflectance_nir is
+// what the ToF camera reads of its material.
+using testing::PrimitivesWorld;
+using testing::YamlNumber;
+
+// A wall of reflectance `rho` whose front face is the plane x = x_m, covering the whole field of
+// view (a world.objects item of a 0.1 m thick, 60 m square box), for scenes whose numbers a test
+// computes.
+std::string WallAt(double x_m, double rho) {
+  return "\n  objects:\n    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [" +
+         YamlNumber(x_m + 0.05) + ", 0, 0], reflectance_nir: " + YamlNumber(rho) + "}\n";
 }
 
-// A box of size `size` centred at `centre` as a static object.
-void AddBox(scenes::World* w, const Vec3& size, const Vec3& centre, int material, uint16_t id) {
-  scenes::StaticObject s;
-  s.name = "box" + std::to_string(id);
-  s.mesh = scenes::MakeBox(size);
-  s.mesh.Transform(MakeTransform(centre, Vec3::Zero()));
-  s.material = material;
-  s.instance_id = id;
-  w->statics.push_back(std::move(s));
-}
-
-// A wall whose front face is the plane x = distance, covering the whole field of view.
-void AddWall(scenes::World* w, double distance, int material, uint16_t id = 1) {
-  AddBox(w, Vec3(0.1, 60, 60), Vec3(distance + 0.05, 0, 0), material, id);
+// A material of reflectance `rho` for a moving box (actors are not primitives objects); returns
+// its id.
+int AddActorMaterial(scenes::World* w, double rho) {
+  scenes::Material m;
+  m.name = "actor" + std::to_string(w->materials.size());
+  m.reflectance_nir = rho;
+  m.semantic_class = scenes::SemanticClass::kWall;
+  return w->materials.Add(m);
 }
 
 // Poses of a world whose actors are rigid boxes moving with constant velocity from a start.
@@ -135,8 +134,10 @@ double Median(std::vector<double> v) {
 
 // 1. Wall at 2.000 m: noise off reads 2 m to < 1 mm; noise on follows the textbook law.
 TEST(ToFCameraTest, WallAtTwoMetresAccuracyAndNoiseLaw) {
-  scenes::World world = MakeWorld({0.5});
-  AddWall(&world, 2.0, 0);
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0], reflectance_nir: 0.5}
+)");
   const LinearMotion still;
   const ToFParameters quiet = Quiet();
   const Rendered off = RenderWorld(world, still, quiet);
@@ -179,8 +180,10 @@ TEST(ToFCameraTest, WallAtTwoMetresAccuracyAndNoiseLaw) {
 
 // 2. Phase wrapping: a wall at 6.2 m reads 6.2 - c/(2f) = 1.203 m at 30 MHz and 6.2 m at 15 MHz.
 TEST(ToFCameraTest, WallAtSixPointTwoMetresWrapsAtThirtyMegahertz) {
-  scenes::World world = MakeWorld({0.5});
-  AddWall(&world, 6.2, 0);
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [6.25, 0, 0], reflectance_nir: 0.5}
+)");
   const LinearMotion still;
   for (double mhz : {30.0, 15.0}) {
     ToFParameters p = Quiet();
@@ -202,8 +205,10 @@ TEST(ToFCameraTest, WallAtSixPointTwoMetresWrapsAtThirtyMegahertz) {
 // 3. Homogeneous mist: the reading equals the closed-form phasor sum of wall and backscatter,
 // and shortens monotonically as the visibility falls.
 TEST(ToFCameraTest, HomogeneousMistMatchesClosedFormAndShortens) {
-  scenes::World world = MakeWorld({0.5});
-  AddWall(&world, 2.0, 0);
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0], reflectance_nir: 0.5}
+)");
   const LinearMotion still;
   const ToFParameters p = Quiet(0.2);  // dim LED: dense mist does not saturate the buckets
   const int u = 88, v = 72;
@@ -265,8 +270,7 @@ TEST(ToFCameraTest, RaysEndInMistWhereWhatLiesBeyondIsBelowTheNoise) {
     const double I = cam.LedIntensity_w_sr(dir_C.z());
     for (double beyond : {-0.5, 0.5}) {
       const double X = (end + beyond) * dir_C.z();  // wall plane at this x
-      scenes::World world = MakeWorld({1.0});
-      AddWall(&world, X, 0);
+      const scenes::World world = PrimitivesWorld(WallAt(X, 1.0));
       const Rendered r = RenderWorld(world, LinearMotion(), p, m);
       const double R = PlaneDistance(p, u, v, X);
       const std::complex<double> wall =
@@ -295,8 +299,10 @@ TEST(ToFCameraTest, RaysEndInMistWhereWhatLiesBeyondIsBelowTheNoise) {
 
 // 4. A local mist cloud between camera and wall shortens only the pixels whose rays cross it.
 TEST(ToFCameraTest, LocalCloudShortensOnlyPixelsThroughIt) {
-  scenes::World world = MakeWorld({0.5});
-  AddWall(&world, 2.0, 0);
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0], reflectance_nir: 0.5}
+)");
   const LinearMotion still;
   const ToFParameters p = Quiet(0.5);
   const Vec3 centre(1.0, 0.1, 0);
@@ -345,11 +351,10 @@ int ArtefactPixels(const core::ToFFrame& f, const ToFParameters& p, int v, doubl
 TEST(ToFCameraTest, MotionBetweenBucketsMakesEdgeArtefacts) {
   const double box_x = 1.5, depth = 0.3, wall_x = 3.0;
   auto artefacts = [&](double speed, int spp) {
-    scenes::World world = MakeWorld({0.5, 0.5});
-    AddWall(&world, wall_x, 0);
+    scenes::World world = PrimitivesWorld(WallAt(wall_x, 0.5));
     LinearMotion motion;
     AddMovingBox(&world, &motion, Vec3(depth, 0.4, 2.0), Vec3(box_x, -0.1, 0), Vec3(0, speed, 0),
-                 1);
+                 AddActorMaterial(&world, 0.5));
     ToFParameters p = Quiet(0.5);
     p.samples_per_pixel = spp;
     const Rendered r = RenderWorld(world, motion, p);
@@ -378,12 +383,15 @@ TEST(ToFCameraTest, MotionBetweenBucketsMakesEdgeArtefacts) {
 
 // 6. Step edge between planes at 1 m and 3 m: intermediate readings with spp > 1, none with 1.
 TEST(ToFCameraTest, StepEdgeGivesMixedPixelsOnlyWithFootprintSampling) {
-  scenes::World world = MakeWorld({0.5});
-  AddWall(&world, 3.0, 0, 1);
   // Near plane at x = 1 covering y > 0.003 (image left): the edge at u = 87.5 - 220 * 0.003 =
   // 86.84 leaves 2/3 of column 87 on the far plane, whose phasor then shifts the reading by
   // ~0.15 rad (12 cm) from the near plane.
-  AddBox(&world, Vec3(0.1, 20, 60), Vec3(1.05, 10.003, 0), 0, 2);
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], reflectance_nir: 0.5}
+    - {name: near, shape: box, size_m: [0.1, 20, 60], pose_m: [1.05, 10.003, 0],
+       reflectance_nir: 0.5}
+)");
   const LinearMotion still;
   for (int spp : {1, 16}) {
     ToFParameters p = Quiet(0.3);
@@ -412,8 +420,7 @@ TEST(ToFCameraTest, AmplitudeFollowsReflectanceOverRangeSquared) {
   std::vector<double> ratios;
   for (double r : {1.5, 2.5, 4.0}) {
     for (double rho : {0.2, 0.6}) {
-      scenes::World world = MakeWorld({rho});
-      AddWall(&world, r, 0);
+      const scenes::World world = PrimitivesWorld(WallAt(r, rho));
       const ToFParameters p = Quiet(0.2);
       const Rendered out = RenderWorld(world, still, p);
       ASSERT_EQ(out.frame.saturated.at(88, 72), 0);
@@ -437,9 +444,11 @@ TEST(ToFCameraTest, LampRaisesOffsetByItsIrradianceAndCastsShadows) {
   lamp.cos_exponent = 1;
   ToFParameters p = Quiet(0.2);
   p.ambient_irradiance_w_m2 = 0;
-  scenes::World dark = MakeWorld({0.5});
-  AddWall(&dark, X, 0);
-  scenes::World lit = dark;
+  const scenes::World dark = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], reflectance_nir: 0.5}
+)");
+  scenes::World lit = dark;  // lamps are not primitives objects
   lit.lamps.push_back(lamp);
   const Rendered base = RenderWorld(dark, still, p);
   const Rendered with_lamp = RenderWorld(lit, still, p);
@@ -462,9 +471,15 @@ TEST(ToFCameraTest, LampRaisesOffsetByItsIrradianceAndCastsShadows) {
       EXPECT_NEAR(with_lamp.frame.distance_m.at(u, v), base.frame.distance_m.at(u, v), 1e-6);
     }
   }
-  // A small box halfway between the lamp and the wall point of the centre pixel shades it.
-  scenes::World shaded = lit;
-  AddBox(&shaded, Vec3(0.1, 0.1, 0.1), 0.5 * (lamp.position_m + Vec3(X, 0, 0)), 0, 2);
+  // A small box halfway between the lamp (1, 0.5, 0.8) and the wall point (3, 0, 0) of the
+  // centre pixel shades it.
+  scenes::World shaded = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], reflectance_nir: 0.5}
+    - {name: shade, shape: box, size_m: [0.1, 0.1, 0.1], pose_m: [2, 0.25, 0.4],
+       reflectance_nir: 0.5}
+)");
+  shaded.lamps.push_back(lamp);
   const Rendered shadow = RenderWorld(shaded, still, p);
   EXPECT_FLOAT_EQ(shadow.frame.offset_e.at(88, 72), base.frame.offset_e.at(88, 72));
   EXPECT_GT(shadow.frame.offset_e.at(10, 10), base.frame.offset_e.at(10, 10));
@@ -472,10 +487,13 @@ TEST(ToFCameraTest, LampRaisesOffsetByItsIrradianceAndCastsShadows) {
 
 // 8. One and two threads give byte-identical frames (noise, mist cloud, motion, edges).
 TEST(ToFCameraTest, ThreadCountDoesNotChangeTheFrame) {
-  scenes::World world = MakeWorld({0.5, 0.3});
-  AddWall(&world, 3.0, 0);
+  scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], reflectance_nir: 0.5}
+)");
   LinearMotion motion;
-  AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 1.0), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0), 1);
+  AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 1.0), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0),
+               AddActorMaterial(&world, 0.3));
   ParticipatingMedium m;
   m.AddPuff(MediumType::kMist, 3.0, Vec3(1.0, 0.3, 0), 0.2);
   ToFParameters p;  // noise on
@@ -527,41 +545,6 @@ TEST(ToFCameraTest, AbsAboveDecidesExactlyAsTheHypot) {
   }
 }
 
-// An adaptive frame against its brute-force reference, within the noise: at every pixel both
-// are valid or both invalid, and valid distances agree within max(1 mm, sigma_d / 4), sigma_d =
-// c / (4 sqrt2 pi f) sqrt(B) / A from the adaptive frame's electrons (30 MHz); with `amplitude`,
-// amplitudes within sigma_A / 4, sigma_A = sqrt((B + s_r^2) / 2) (s_r = 50 e-). Pixels whose
-// SNR lies within 5 % of min_snr are skipped: validity may differ only there (min_snr = 0 skips
-// none).
-struct NoiseComparison {
-  int compared = 0;    // valid pixels compared
-  double worst_d = 0;  // max |dd| / sigma_d
-  double worst_a = 0;  // max |dA| / sigma_A (with `amplitude`)
-};
-void CompareWithinNoise(const core::ToFFrame& a, const core::ToFFrame& b, double min_snr,
-                        bool amplitude, NoiseComparison* out) {
-  const double sigma_k = core::kSpeedOfLight_mps / (4 * std::sqrt(2.0) * core::kPi * 30e6);
-  for (int v = 0; v < a.height(); ++v) {
-    for (int u = 0; u < a.width(); ++u) {
-      const double A = a.amplitude_e.at(u, v), B = a.offset_e.at(u, v);
-      const double snr = std::sqrt(2.0) * A / std::sqrt(B + 50.0 * 50.0);
-      if (min_snr > 0 && std::abs(snr / min_snr - 1) < 0.05) continue;
-      const double da = a.distance_m.at(u, v), db = b.distance_m.at(u, v);
-      ASSERT_EQ(std::isfinite(da), std::isfinite(db)) << u << "," << v;
-      if (!std::isfinite(da)) continue;
-      const double sigma = sigma_k * std::sqrt(B) / A;
-      EXPECT_NEAR(da, db, std::max(1e-3, 0.25 * sigma)) << u << "," << v;
-      out->worst_d = std::max(out->worst_d, std::abs(da - db) / sigma);
-      if (amplitude) {
-        const double sigma_a = std::sqrt((B + 50.0 * 50.0) / 2);
-        EXPECT_NEAR(A, b.amplitude_e.at(u, v), 0.25 * sigma_a) << u << "," << v;
-        out->worst_a = std::max(out->worst_a, std::abs(A - b.amplitude_e.at(u, v)) / sigma_a);
-      }
-      ++out->compared;
-    }
-  }
-}
-
 // 9. Adaptive sampling against brute force (16 rays per pixel per bucket). Both use the same
 // sub-pixel strata, so edge pixels get identical rays; smooth pixels take the mean of their four
 // corners instead of 16 jittered interior points. On a slanted face the jittered mean itself
@@ -569,11 +552,16 @@ void CompareWithinNoise(const core::ToFFrame& a, const core::ToFFrame& b, double
 // is a quarter of the pixel's own temporal noise sigma_d = c / (4 sqrt2 pi f) sqrt(B) / A (and at
 // least 1 mm): the two frames are indistinguishable within the noise.
 TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
-  scenes::World world = MakeWorld({0.5, 0.3, 0.7});
-  AddWall(&world, 4.0, 0, 1);
-  AddBox(&world, Vec3(0.1, 20, 60), Vec3(1.55, 10.3, 0), 1, 2);     // near plane, left
-  AddBox(&world, Vec3(0.5, 0.5, 0.5), Vec3(2.5, -0.4, 0.2), 2, 3);  // box in the middle
-  AddBox(&world, Vec3(10, 10, 0.1), Vec3(5, 0, -0.85), 1, 4);       // floor, grazing
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [4.05, 0, 0], reflectance_nir: 0.5}
+    - {name: near_plane_left, shape: box, size_m: [0.1, 20, 60], pose_m: [1.55, 10.3, 0],
+       reflectance_nir: 0.3}
+    - {name: box, shape: box, size_m: [0.5, 0.5, 0.5], pose_m: [2.5, -0.4, 0.2],
+       reflectance_nir: 0.7}
+    - {name: grazing_floor, shape: box, size_m: [10, 10, 0.1], pose_m: [5, 0, -0.85],
+       reflectance_nir: 0.3}
+)");
   const LinearMotion still;
   ToFParameters adaptive = Quiet(0.3);
   ToFParameters brute = adaptive;
@@ -593,9 +581,12 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
   // A moving box: adaptive re-traces only the pixels its swept box covers, and away from the
   // box the frames agree as in the static case.
   LinearMotion motion;
-  scenes::World moving = MakeWorld({0.5, 0.3});
-  AddWall(&moving, 3.0, 0, 1);
-  AddMovingBox(&moving, &motion, Vec3(0.3, 0.4, 0.6), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0), 1);
+  scenes::World moving = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], reflectance_nir: 0.5}
+)");
+  AddMovingBox(&moving, &motion, Vec3(0.3, 0.4, 0.6), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0),
+               AddActorMaterial(&moving, 0.3));
   const Rendered ma = RenderWorld(moving, motion, adaptive);
   const Rendered mb = RenderWorld(moving, motion, brute);
   EXPECT_GT(ma.stats.dynamic_pixels, 0);
@@ -617,12 +608,17 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
 // error bound is a tenth of the pixel's noise (sigma_phi = sigma_d k = sigma_A / A), and brute
 // force itself scatters on slanted faces by slope / (n^2 sqrt 12).
 TEST(ToFCameraTest, MovingCameraMatchesBruteForceWithFewerRays) {
-  scenes::World world = MakeWorld({0.5, 0.3, 0.7});
-  AddWall(&world, 4.0, 0, 1);
-  AddBox(&world, Vec3(0.5, 0.5, 0.5), Vec3(2.5, -0.4, 0.2), 2, 3);  // box in the middle
-  AddBox(&world, Vec3(10, 10, 0.1), Vec3(5, 0, -0.85), 1, 4);       // floor, grazing
+  scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [4.05, 0, 0], reflectance_nir: 0.5}
+    - {name: box, shape: box, size_m: [0.5, 0.5, 0.5], pose_m: [2.5, -0.4, 0.2],
+       reflectance_nir: 0.7}
+    - {name: grazing_floor, shape: box, size_m: [10, 10, 0.1], pose_m: [5, 0, -0.85],
+       reflectance_nir: 0.3}
+)");
   LinearMotion motion;
-  AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 0.6), Vec3(2.0, 0.6, 0), Vec3(0, -1.5, 0), 1);
+  AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 0.6), Vec3(2.0, 0.6, 0), Vec3(0, -1.5, 0),
+               AddActorMaterial(&world, 0.3));
   const auto X_WC = [](const scenes::WorldPose& pose) {
     const double t = pose.time_s;
     return MakeTransform(Vec3(3.0 * t, 0.5 * t, 0), Vec3(0, 0, core::DegToRad(20.0) * t)) *
@@ -670,8 +666,9 @@ TEST(ToFCameraTest, MovingCameraMatchesBruteForceWithFewerRays) {
 // pixels smooth (their corners' phase spread is resolved), where a normal test rejected the
 // pixels on facet edges, and the frame still matches brute force within a quarter of sigma_d.
 TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForceOnRoughWall) {
-  scenes::World world = MakeWorld({0.5});
-  testing::AddRoughWall(&world, 2.5, 0, 1);
+  scenes::World world;
+  world.type = "primitives";
+  testing::AddRoughWall(&world, 2.5, AddActorMaterial(&world, 0.5), 1);
   const LinearMotion still;
   ToFParameters adaptive = Quiet(0.3);
   ToFParameters brute = adaptive;
@@ -696,17 +693,15 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForceOnRoughWall) {
 // The range limit: returns beyond max_range_m are cut off, and the bound on what that loses is
 // stated in electrons of amplitude.
 TEST(ToFCameraTest, MaxRangeBoundIsTheAmplitudeOfAPerfectTargetThere) {
-  scenes::World world = MakeWorld({1.0});
   const ToFParameters p = Quiet(1.0);
-  AddWall(&world, p.max_range_m - 1e-3, 0);
+  const scenes::World world = PrimitivesWorld(WallAt(p.max_range_m - 1e-3, 1.0));
   const LinearMotion still;
   const Rendered r = RenderWorld(world, still, p);
   const ToFCamera cam(p);
   // Centre pixel (0.13 deg off axis): cos^4 and the LED pattern cost < 0.1 %.
   EXPECT_NEAR(r.frame.amplitude_e.at(88, 72), cam.MaxRangeAmplitudeBound_e(),
               2e-3 * cam.MaxRangeAmplitudeBound_e());
-  scenes::World far = MakeWorld({1.0});
-  AddWall(&far, p.max_range_m + 0.5, 0);
+  const scenes::World far = PrimitivesWorld(WallAt(p.max_range_m + 0.5, 1.0));
   const Rendered beyond = RenderWorld(far, still, p);
   EXPECT_FALSE(std::isfinite(beyond.frame.distance_m.at(88, 72)));
 }
@@ -732,9 +727,12 @@ TEST(ToFCameraTest, LedPatternIsThePowerLaw) {
 
 // Surface multipath (one bounce) makes a corner read longer.
 TEST(ToFCameraTest, MultipathMakesCornersReadLonger) {
-  scenes::World world = MakeWorld({0.6});
-  AddWall(&world, 2.0, 0, 1);
-  AddBox(&world, Vec3(4, 0.1, 60), Vec3(0.5, -0.55, 0), 0, 2);  // side wall at y = -0.5
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0], reflectance_nir: 0.6}
+    - {name: side_wall, shape: box, size_m: [4, 0.1, 60], pose_m: [0.5, -0.55, 0],
+       reflectance_nir: 0.6}
+)");
   const LinearMotion still;
   ToFParameters direct = Quiet(0.3);
   direct.samples_per_pixel = 1;
@@ -759,8 +757,10 @@ TEST(ToFCameraTest, MultipathMakesCornersReadLonger) {
 }
 
 TEST(ToFCameraTest, PngImagesAndPointCloud) {
-  scenes::World world = MakeWorld({0.5});
-  AddWall(&world, 2.0, 0);
+  const scenes::World world = PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0], reflectance_nir: 0.5}
+)");
   const LinearMotion still;
   const Rendered r = RenderWorld(world, still, Quiet());
   const ToFPngImages png = ToFFrameToPngImages(r.frame);
