@@ -1,20 +1,25 @@
 // Tests of the sensor interface (sensor_models/sensor.h): the registry makes every shipped
-// preset's sensor, the exposure windows, and for every sensor type the shared properties: the
-// interface renders what the camera class renders, a reused workspace gives the bytes of a fresh
-// one, 1 and N threads give the same bytes. The thermal state carries the bolometer lag.
+// preset's sensor, the exposure windows, and one parameterised suite over every sensor model
+// (ToF SR4000, thermal A300, Kinect structured light) for the properties they share through the
+// interface: 1 and N threads and a reused workspace give the bytes of a fresh render, clear and
+// in mist; the exposure seed keys the noise and nothing else; adaptive sampling agrees with the
+// sensor's brute-force mode within the tolerance of its own tests. The thermal state carries the
+// bolometer lag.
 #include "sensor_models/sensor.h"
+#include "tests/inline_world.h"
+#include "tests/sensor_models/frame_comparison.h"
 #include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "scenes/world/material.h"
 #include "scenes/world/ray_scene.h"
-#include "scenes/world/shapes.h"
 #include "scenes/world/world.h"
 #include "sensor_models/rig/sensor_preset.h"
 #include "sensor_models/thermal/thermal_camera.h"
@@ -23,50 +28,44 @@
 namespace tofir::sensors {
 namespace {
 
-using core::Vec3;
 using testing::CameraAtOrigin;
 using testing::NoMotion;
 
-// A world of two boxes at different depths and temperatures in front of a wall: depth edges
-// and temperature edges for every sensor's adaptive paths.
-scenes::World MakeWorld(double box_K = 305.0) {
-  scenes::World w;
-  w.type = "primitives";
-  w.seed = 3;
-  w.air_temperature_K = 293.15;
-  w.rock_temperature_K = 293.15;
-  auto material = [&](const std::string& name, double temperature_K) {
-    scenes::Material m;
-    m.name = name;
-    m.reflectance_nir = 0.5;
-    m.emissivity = 0.95;
-    m.temperature_source = scenes::TemperatureSource::kFixed;
-    m.temperature_K = temperature_K;
-    m.semantic_class = scenes::SemanticClass::kWall;
-    return w.materials.Add(m);
-  };
-  const int wall = material("wall", 293.15);
-  const int box = material("box", box_K);
-  auto add_box = [&](const Vec3& size, const Vec3& centre, int m, uint16_t id) {
-    scenes::StaticObject s;
-    s.name = "box" + std::to_string(id);
-    s.mesh = scenes::MakeBox(size);
-    s.mesh.Transform(core::MakeTransform(centre, Vec3::Zero()));
-    s.material = m;
-    s.instance_id = id;
-    w.statics.push_back(std::move(s));
-  };
-  add_box(Vec3(0.1, 60, 60), Vec3(3.05, 0, 0), wall, 1);
-  add_box(Vec3(0.4, 0.5, 0.6), Vec3(1.8, 0.2, 0.1), box, 2);
-  add_box(Vec3(0.3, 0.3, 0.3), Vec3(2.4, -0.4, -0.2), box, 3);
-  return w;
+// Two boxes at different depths and temperatures in front of a wall at 3 m, and a small tilted
+// box up and to the right of the image centre: depth edges, slanted faces and temperature edges
+// for every sensor's adaptive paths. The image centre sees the near box; the bottom-right corner
+// sees the wall. `box_c` is the boxes' temperature in Celsius.
+scenes::World MakeWorld(const std::string& box_c = "31.85") {
+  const std::string box =
+      "material: blackbody, reflectance_nir: 0.5, emissivity: 0.95, "
+      "temperature_c: " +
+      box_c;
+  return testing::WorldFromYaml(R"(name: sensor_suite
+seed: 3
+world:
+  type: primitives
+  air_temperature_c: 20
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], material: blackbody,
+       reflectance_nir: 0.5, emissivity: 0.95, temperature_c: 20}
+    - {name: near_box, shape: box, size_m: [0.4, 0.5, 0.6], pose_m: [1.8, 0.2, 0.1], )" +
+                                box +
+                                R"(}
+    - {name: far_box, shape: box, size_m: [0.3, 0.3, 0.3], pose_m: [2.4, -0.4, -0.2], )" +
+                                box +
+                                R"(}
+    - {name: tilted_box, shape: box, size_m: [0.1, 0.15, 0.15], pose_m: [1.2, -0.17, 0.12],
+       rpy_deg: [10, 20, 30], )" +
+                                box + R"(}
+)")
+      .world;
 }
 
-Exposure MakeExposure(int64_t frame_index, double time_s = 0) {
+Exposure MakeExposure(int64_t frame_index, double time_s = 0, uint64_t seed = 17) {
   Exposure e;
   e.time_s = time_s;
   e.frame_index = frame_index;
-  e.seed = 17;
+  e.seed = seed;
   e.sensor_id = 1;
   return e;
 }
@@ -90,6 +89,7 @@ std::vector<uint8_t> FrameBytes(const SensorFrame& frame) {
     const auto& sl = std::get<core::StructuredLightFrame>(frame);
     add(sl.depth_m);
     add(sl.disparity_px);
+    add(sl.valid);
   }
   return bytes;
 }
@@ -126,41 +126,158 @@ TEST(SensorTest, ToFWindowsAreItsFourBuckets) {
   EXPECT_EQ(kinect->ExposureWindows()[0].end_s, 0.0);
 }
 
-class EverySensorTest : public ::testing::TestWithParam<std::string> {
+// One sensor model of the parameterised suite: its preset and, for sensors with a brute-force
+// sampling mode, the sensor with its noise off and the check that an adaptive frame agrees with
+// the brute-force one.
+struct SensorCase {
+  std::string model;
+  std::function<std::unique_ptr<Sensor>(const SensorPreset&)> make_quiet;  // noise off
+  // Expects adaptive frame `a` to agree with brute-force frame `b` of the preset's quiet sensor.
+  std::function<void(const SensorPreset&, const SensorFrame& a, const SensorFrame& b)> expect_agree;
+};
+
+const SensorCase kToF{
+    "sr4000",
+    [](const SensorPreset& preset) {
+      ToFParameters p = ToFParameters::FromPreset(preset);
+      p.noise = false;
+      return std::make_unique<ToFCamera>(p);
+    },
+    // Tolerance of ToFCameraTest.AdaptiveSamplingMatchesBruteForce: both use the same sub-pixel
+    // strata; smooth pixels take the mean of their four corners instead of 16 jittered interior
+    // points, which on a slanted face scatters by slope / (n^2 sqrt 12): within max(1 mm, a
+    // quarter of the pixel's own temporal noise sigma_d), indistinguishable within the noise.
+    [](const SensorPreset& preset, const SensorFrame& a, const SensorFrame& b) {
+      testing::NoiseComparison c;
+      testing::CompareWithinNoise(std::get<core::ToFFrame>(a), std::get<core::ToFFrame>(b),
+                                  ToFParameters::FromPreset(preset).min_snr, /*amplitude=*/false,
+                                  &c);
+      EXPECT_GT(c.compared, 20000);  // of 176 x 144 pixels
+    }};
+
+const SensorCase kThermal{
+    "flir_a300",
+    [](const SensorPreset& preset) {
+      ThermalParameters p = ThermalParameters::FromPreset(preset);
+      p.noise = false;
+      return std::make_unique<ThermalCamera>(p);
+    },
+    // Tolerance of ThermalCameraTest.AdaptiveSamplingMatchesSixteenSamplesPerPixel: supersampled
+    // pixels trace the identical rays; smooth pixels differ by the corner mean against the
+    // 16-point mean of one surface, bounded by the smoothness rule's radiance span of NETD/4
+    // (x 1.1 below 30 C) plus one ADC step of 10 mK: NETD/2 per pixel, 2 mK on average.
+    [](const SensorPreset& preset, const SensorFrame& a, const SensorFrame& b) {
+      const testing::TemperatureDifference diff =
+          testing::Compare(std::get<core::ThermalFrame>(a), std::get<core::ThermalFrame>(b));
+      EXPECT_LT(diff.max_K, 0.5 * ThermalParameters::FromPreset(preset).netd_k);
+      EXPECT_LT(diff.mean_K, 0.002);
+    }};
+
+const SensorCase kStructuredLight{"kinect_v1", nullptr, nullptr};  // one sampling mode only
+
+std::string CaseName(const ::testing::TestParamInfo<SensorCase>& info) { return info.param.model; }
+
+class EverySensorTest : public ::testing::TestWithParam<SensorCase> {
  protected:
   void SetUp() override {
-    sensor_ = MakeSensor(LoadSensorPreset(GetParam()), {});
+    preset_ = LoadSensorPreset(GetParam().model);
+    sensor_ = MakeSensor(preset_, {});
     ASSERT_NE(sensor_, nullptr);
   }
-  SensorFrame Render(const scenes::World& world, int threads, int64_t frame_index,
-                     SensorWorkspace* workspace) const {
+  static SensorFrame Render(const Sensor& sensor, const scenes::World& world, int threads,
+                            const Exposure& exposure, SensorWorkspace* workspace = nullptr) {
     scenes::RayScene scene(world);
     const NoMotion poses;
     const RenderContext context{&world, &scene, &poses,
                                 [](const scenes::WorldPose&) { return CameraAtOrigin(); }, threads};
     SensorFrame frame;
-    sensor_->Render(context, MakeExposure(frame_index), nullptr, workspace, &frame);
+    sensor.Render(context, exposure, nullptr, workspace, &frame);
     return frame;
   }
+  SensorPreset preset_;
   std::unique_ptr<Sensor> sensor_;
 };
 
+// Clear and in homogeneous mist (visibility 20 m: backscatter, extinction and, for the Kinect,
+// pattern contrast), with noise on: 1, 3 and 4 threads and a workspace that rendered another
+// frame before give the bytes of a fresh single-threaded render.
 TEST_P(EverySensorTest, SameBytesForAnyThreadCountAndWorkspace) {
   const scenes::World world = MakeWorld();
-  const std::vector<uint8_t> reference = FrameBytes(Render(world, 1, 2, nullptr));
-  ASSERT_FALSE(reference.empty());
-  // A workspace that rendered another frame (another noise key) before, on 4 threads.
-  const std::unique_ptr<SensorWorkspace> workspace = sensor_->MakeWorkspace();
-  const std::vector<uint8_t> other = FrameBytes(Render(world, 4, 1, workspace.get()));
-  EXPECT_NE(other, reference);  // the frame index keys the noise
-  EXPECT_EQ(FrameBytes(Render(world, 4, 2, workspace.get())), reference);
-  EXPECT_EQ(FrameBytes(Render(world, 3, 2, nullptr)), reference);
+  ParticipatingMedium mist;
+  mist.AddHomogeneous(MediumType::kMist, 20);
+  for (const ParticipatingMedium* medium : {static_cast<const ParticipatingMedium*>(nullptr),
+                                            static_cast<const ParticipatingMedium*>(&mist)}) {
+    const std::unique_ptr<Sensor> sensor =
+        medium != nullptr ? MakeSensor(preset_, *medium) : MakeSensor(preset_, {});
+    const std::vector<uint8_t> reference = FrameBytes(Render(*sensor, world, 1, MakeExposure(2)));
+    ASSERT_FALSE(reference.empty());
+    // A workspace that rendered another frame (another noise key) before, on 4 threads.
+    const std::unique_ptr<SensorWorkspace> workspace = sensor->MakeWorkspace();
+    const std::vector<uint8_t> other =
+        FrameBytes(Render(*sensor, world, 4, MakeExposure(1), workspace.get()));
+    EXPECT_NE(other, reference);  // the frame index keys the noise
+    EXPECT_EQ(FrameBytes(Render(*sensor, world, 4, MakeExposure(2), workspace.get())), reference);
+    EXPECT_EQ(FrameBytes(Render(*sensor, world, 3, MakeExposure(2))), reference);
+  }
+}
+
+// The values of a frame's main image: ToF distance, thermal counts, structured-light depth.
+std::vector<double> MainImage(const SensorFrame& frame) {
+  std::vector<double> values;
+  auto add = [&](const auto& image) {
+    values.assign(image.values().begin(), image.values().end());
+  };
+  if (const auto* tof = std::get_if<core::ToFFrame>(&frame)) {
+    add(tof->distance_m);
+  } else if (const auto* thermal = std::get_if<core::ThermalFrame>(&frame)) {
+    add(thermal->counts);
+  } else {
+    add(std::get<core::StructuredLightFrame>(frame).depth_m);
+  }
+  return values;
+}
+
+// The exposure seed keys the noise: the same seed gives the same frame from a fresh sensor;
+// another seed gives another noise realisation, which moves more than a quarter of the pixels of
+// the main image. ToF distances and thermal counts move nearly everywhere (0.99 and 0.95 of the
+// pixels); the Kinect's depth is quantised to 1/8 px disparity steps, on which a new noise
+// realisation leaves many pixels (it moves 0.45 of them).
+TEST_P(EverySensorTest, ExposureSeedKeysTheNoise) {
+  const scenes::World world = MakeWorld();
+  const SensorFrame seed17 = Render(*sensor_, world, 2, MakeExposure(0));
+  const std::unique_ptr<Sensor> again = MakeSensor(preset_, {});
+  EXPECT_EQ(FrameBytes(Render(*again, world, 2, MakeExposure(0))), FrameBytes(seed17));
+  const std::vector<double> a = MainImage(seed17);
+  const std::vector<double> b = MainImage(Render(*sensor_, world, 2, MakeExposure(0, 0, 18)));
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    moved += a[i] != b[i] && !(std::isnan(a[i]) && std::isnan(b[i]));
+  }
+  std::printf("%s: seeds 17 and 18 differ in %.3f of the pixels\n", GetParam().model.c_str(),
+              static_cast<double>(moved) / a.size());
+  EXPECT_GT(moved, a.size() / 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, EverySensorTest,
-                         ::testing::Values("sr4000", "flir_a300", "kinect_v1"));
+                         ::testing::Values(kToF, kThermal, kStructuredLight), CaseName);
 
-// The state carries the bolometer lag: after a frame of a 305 K box, a frame of a 325 K box one
+// The sensors with a brute-force sampling mode (the preset's `sampling: brute_force`, noise off):
+// the adaptive frame of the suite's scene agrees with it within the sensor's own tolerance.
+class SampledSensorTest : public EverySensorTest {};
+
+TEST_P(SampledSensorTest, AdaptiveSamplingMatchesBruteForce) {
+  const scenes::World world = MakeWorld();
+  SensorPreset brute = preset_;
+  brute.parameters.at("sampling").text = "brute_force";
+  const SensorFrame a = Render(*GetParam().make_quiet(preset_), world, 2, MakeExposure(0));
+  const SensorFrame b = Render(*GetParam().make_quiet(brute), world, 2, MakeExposure(0));
+  GetParam().expect_agree(preset_, a, b);
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, SampledSensorTest, ::testing::Values(kToF, kThermal), CaseName);
+
+// The state carries the bolometer lag: after a frame of 305 K boxes, a frame of 325 K boxes one
 // time constant later reads the box's radiance 1/e of the way back to the 305 K frame's
 // (zero-order hold, docs/thermal.md), where a fresh state reads the 325 K box.
 TEST(SensorTest, ThermalStateCarriesTheBolometerLag) {
@@ -176,7 +293,7 @@ TEST(SensorTest, ThermalStateCarriesTheBolometerLag) {
         MakeExposure(0, time_s), state, nullptr, &frame);
     return std::get<core::ThermalFrame>(frame);
   };
-  const scenes::World cool = MakeWorld(305.0), warm = MakeWorld(325.0);
+  const scenes::World cool = MakeWorld("31.85"), warm = MakeWorld("51.85");  // 305, 325 K
   const core::ThermalFrame fresh_cool = render(cool, 0.0, nullptr);
   const core::ThermalFrame fresh_warm = render(warm, p.time_constant_s, nullptr);
   const std::unique_ptr<SensorState> state = camera.MakeState();

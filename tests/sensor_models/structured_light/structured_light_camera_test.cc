@@ -1,9 +1,10 @@
 // Tests of the structured-light camera (Kinect v1) on analytic scenes built inline (issue 4):
 // depth steps of b f / d with 1/8 px disparity, the projector shadow beside a box against its
 // geometry, Nguyen et al. (2012)'s axial noise against depth, grazing and range limits, mist
-// that leaves depth unbiased while pixels drop out with density, thread-count independence and
-// the 16-bit depth image.
+// that leaves depth unbiased while pixels drop out with density, rays saved where no pixel can be
+// valid and the 16-bit depth image (thread-count independence: tests/sensor_models/sensor_test.cc).
 #include "sensor_models/structured_light/structured_light_camera.h"
+#include "tests/inline_world.h"
 #include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include <cstring>
 #include <ctime>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "core/math.h"
@@ -27,36 +29,22 @@
 namespace tofir::sensors {
 namespace {
 
-using core::MakeTransform;
-using core::Transform;
 using core::Vec3;
 using testing::CameraAtOrigin;
 using testing::NoMotion;
 
-scenes::World MakeWorld() {
-  scenes::World w;
-  w.type = "primitives";
-  w.seed = 3;
-  w.materials = scenes::MaterialLibrary::Default();
-  return w;
+// Scenes are primitives worlds (tests/inline_world.h) of the shipped `concrete` (the
+// objects' default material), seed 3.
+scenes::World Primitives(const std::string& world_yaml) {
+  return testing::PrimitivesWorld(world_yaml, /*seed=*/3);
 }
 
-int Concrete(const scenes::World& w) { return w.materials.Id("concrete"); }
-
-void AddBox(scenes::World* w, const Vec3& size, const Vec3& centre, uint16_t id,
-            const Vec3& rpy_deg = Vec3::Zero()) {
-  scenes::StaticObject s;
-  s.name = "box" + std::to_string(id);
-  s.mesh = scenes::MakeBox(size);
-  s.mesh.Transform(MakeTransform(centre, rpy_deg));
-  s.material = Concrete(*w);
-  s.instance_id = id;
-  w->statics.push_back(std::move(s));
-}
-
-// A wall whose front face is the plane x = distance (z-depth = distance), covering the view.
-void AddWall(scenes::World* w, double distance, uint16_t id = 1) {
-  AddBox(w, Vec3(0.1, 60, 60), Vec3(distance + 0.05, 0, 0), id);
+// A concrete wall whose front face is the plane x = z_m (z-depth z_m), covering the view (a
+// world.objects item of a 0.1 m thick, 60 m square box), for scenes whose numbers a test
+// computes.
+std::string WallAt(double z_m) {
+  return "\n  objects:\n    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [" +
+         testing::YamlNumber(z_m + 0.05) + ", 0, 0]}\n";
 }
 
 StructuredLightParameters Quiet() {
@@ -122,8 +110,7 @@ TEST(StructuredLightCameraTest, DepthStepsAt2mMatchQuantisedDisparity) {
   const StructuredLightParameters P = Quiet();
   const double bf = P.baseline_m * P.intrinsics.fx, step = P.disparity_step_px;
   for (double z : {2.000, 2.004, 2.010, 2.020}) {
-    scenes::World world = MakeWorld();
-    AddWall(&world, z);
+    const scenes::World world = Primitives(WallAt(z));
     const Rendered r = RenderWorld(world, P);
     const double expected = bf / (step * std::round(bf / (z * step)));
     for (int v = 0; v < 480; v += 7) {
@@ -136,8 +123,11 @@ TEST(StructuredLightCameraTest, DepthStepsAt2mMatchQuantisedDisparity) {
   // 2.004 m rounds to the 2.000 m level (174 steps), 2.010 m to 173 steps (2.0116 m).
   EXPECT_NEAR(bf / (step * std::round(bf / (2.004 * step))), 2.0, 1e-4);  // fx = 580 +- 0.01
 
-  scenes::World world = MakeWorld();
-  AddBox(&world, Vec3(0.1, 60, 60), Vec3(2.05, 0, 0), 1, Vec3(0, 0, 25));
+  const scenes::World world = Primitives(R"(
+  objects:
+    - {name: slanted_wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0],
+       rpy_deg: [0, 0, 25]}
+)");
   const Rendered r = RenderWorld(world, P);
   int checked = 0;
   for (int v = 0; v < 480; v += 3) {
@@ -166,9 +156,11 @@ TEST(StructuredLightCameraTest, DepthStepsAt2mMatchQuantisedDisparity) {
 // f b (1 / z1 - 1 / z2) = 21.75 px, on the left of the box only (the projector is on the
 // right). Pixel centres: box from u = 203.5 (exclusive) on, shadow over (181.75, 203.5).
 TEST(StructuredLightCameraTest, ShadowBesideBoxMatchesGeometry) {
-  scenes::World world = MakeWorld();
-  AddWall(&world, 2.0, 1);
-  AddBox(&world, Vec3(0.2, 0.4, 0.4), Vec3(1.1, 0, 0), 2);
+  const scenes::World world = Primitives(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0]}
+    - {name: box, shape: box, size_m: [0.2, 0.4, 0.4], pose_m: [1.1, 0, 0]}
+)");
   StructuredLightParameters P = Quiet();
   const double f = P.intrinsics.fx, b = P.baseline_m;
   const double expected_px = f * b * (1 / 1.0 - 1 / 2.0);
@@ -219,8 +211,7 @@ TEST(StructuredLightCameraTest, AxialNoiseFollowsNguyen) {
   StructuredLightParameters P;
   P.valid_range_m = {0.5, 6.0};  // so that 4 m is not cut by the default 4 m limit
   for (double z : {1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0}) {
-    scenes::World world = MakeWorld();
-    AddWall(&world, z);
+    const scenes::World world = Primitives(WallAt(z));
     const Rendered r = RenderWorld(world, P);
     double sum = 0, sum2 = 0;
     int n = 0;
@@ -248,10 +239,13 @@ TEST(StructuredLightCameraTest, AxialNoiseFollowsNguyen) {
 TEST(StructuredLightCameraTest, GrazingAndOutOfRangeAreInvalid) {
   const StructuredLightParameters P = Quiet();
   for (double yaw : {85.0, 70.0}) {
-    scenes::World world = MakeWorld();
     // The wall's normal (world -x at yaw 0) turned by `yaw` about the vertical axis through
     // (2, 0, 0): the central pixel sees it at incidence `yaw`.
-    AddBox(&world, Vec3(0.1, 200, 60), Vec3(2.0 + 0.05, 0, 0), 1, Vec3(0, 0, yaw));
+    const scenes::World world = Primitives(
+        "\n  objects:\n    - {name: turned_wall, shape: box, size_m: [0.1, 200, 60], pose_m: "
+        "[2.05, "
+        "0, 0], rpy_deg: [0, 0, " +
+        testing::YamlNumber(yaw) + "]}\n");
     const Rendered r = RenderWorld(world, P);
     const int cu = 320, cv = 240;
     if (yaw > P.max_incidence_deg) {
@@ -263,8 +257,7 @@ TEST(StructuredLightCameraTest, GrazingAndOutOfRangeAreInvalid) {
     }
   }
   for (double z : {0.6, 0.85, 3.9, 4.5}) {
-    scenes::World world = MakeWorld();
-    AddWall(&world, z);
+    const scenes::World world = Primitives(WallAt(z));
     const Rendered r = RenderWorld(world, P);
     const bool inside = z > P.valid_range_m[0] && z < P.valid_range_m[1];
     EXPECT_EQ(r.stats.pixels_by_reason[static_cast<int>(DepthInvalid::kOutOfRange)],
@@ -272,14 +265,14 @@ TEST(StructuredLightCameraTest, GrazingAndOutOfRangeAreInvalid) {
         << z;
   }
   // Nothing to hit: no return.
-  const Rendered empty = RenderWorld(MakeWorld(), P);
+  const Rendered empty = RenderWorld(scenes::World(), P);
   EXPECT_EQ(empty.stats.pixels_by_reason[static_cast<int>(DepthInvalid::kNoReturn)], 640 * 480);
 }
 
 // A staircase of six walls at 1.0-3.5 m, each over a sixth of the columns and pitched by 20 deg
 // so that depth varies along the column (the depth quantiser's offsets then average out).
 scenes::World Staircase() {
-  scenes::World world = MakeWorld();
+  std::string objects = "\n  objects:\n";
   const double f = 580, cx = 319.5;
   for (int k = 0; k < 6; ++k) {
     const double z = 1.0 + 0.5 * k;
@@ -289,10 +282,11 @@ scenes::World Staircase() {
     const double w = 640 / 6.0;
     const double x0 = (k * w - 0.25 * w - cx) / f * z, x1 = ((k + 1) * w + 0.25 * w - cx) / f * z;
     // World y = -x_C.
-    AddBox(&world, Vec3(0.05, x1 - x0, 4 * z), Vec3(z + 0.025, -(x0 + x1) / 2, 0),
-           static_cast<uint16_t>(k + 1), Vec3(0, 20, 0));
+    objects += "    - {shape: box, size_m: [0.05, " + testing::YamlNumber(x1 - x0) + ", " +
+               testing::YamlNumber(4 * z) + "], pose_m: [" + testing::YamlNumber(z + 0.025) + ", " +
+               testing::YamlNumber(-(x0 + x1) / 2) + ", 0], rpy_deg: [0, 20, 0]}\n";
   }
-  return world;
+  return Primitives(objects);
 }
 
 // 5. Mist: the depth of the pixels that stay valid is unbiased (median error < 1 cm at
@@ -340,7 +334,7 @@ TEST(StructuredLightCameraTest, MistKeepsDepthUnbiasedWhileValidFractionFalls) {
     }
     // Contrast at each wall's centre pixel against the independent model.
     const double alpha = std::log(20.0) / visibility, beta = 0.046 / visibility, r0 = 0.1;
-    const double rho = world.materials[Concrete(world)].reflectance_nir;
+    const double rho = world.materials[world.materials.Id("concrete")].reflectance_nir;
     for (int k = 0; k < 6; ++k) {
       const int u = static_cast<int>((k + 0.5) * 640 / 6), v = 240;
       const double range = r.truth.distance_m.at(u, v);
@@ -372,31 +366,9 @@ TEST(StructuredLightCameraTest, MistKeepsDepthUnbiasedWhileValidFractionFalls) {
   }
 }
 
-// 6. Deterministic: 1 and 2 threads give byte-identical frames (edges, lateral noise, shadow
-// rays and mist included); another frame index gives other noise.
-TEST(StructuredLightCameraTest, ThreadCountDoesNotChangeFrame) {
-  scenes::World world = MakeWorld();
-  AddWall(&world, 2.5, 1);
-  AddBox(&world, Vec3(0.3, 0.5, 0.5), Vec3(1.2, 0.1, 0.05), 2, Vec3(10, 20, 30));
-  ParticipatingMedium mist;
-  mist.AddHomogeneous(MediumType::kMist, 20);
-  const StructuredLightParameters P;
-  const Rendered a = RenderWorld(world, P, mist, 1);
-  const Rendered b = RenderWorld(world, P, mist, 2);
-  ASSERT_EQ(a.frame.depth_m.size(), b.frame.depth_m.size());
-  EXPECT_EQ(std::memcmp(a.frame.depth_m.data(), b.frame.depth_m.data(),
-                        a.frame.depth_m.size() * sizeof(float)),
-            0);
-  EXPECT_EQ(std::memcmp(a.frame.disparity_px.data(), b.frame.disparity_px.data(),
-                        a.frame.disparity_px.size() * sizeof(float)),
-            0);
-  EXPECT_EQ(a.frame.valid.values(), b.frame.valid.values());
-  EXPECT_EQ(a.stats.rays, b.stats.rays);
-  const Rendered c = RenderWorld(world, P, mist, 2, 1);
-  EXPECT_NE(std::memcmp(a.frame.depth_m.data(), c.frame.depth_m.data(),
-                        a.frame.depth_m.size() * sizeof(float)),
-            0);
-}
+// 6. Determinism (1 and N threads byte-identical, edges, lateral noise, shadow rays and mist
+// included; another frame index gives other noise) is tested with the other sensors in
+// tests/sensor_models/sensor_test.cc (EverySensorTest).
 
 // 7. Rays saved on pixels that cannot be valid change nothing in the frame. Reference: the same
 // scene with the valid range widened to 0.05-100 m and the contrast threshold at 0, so that the
@@ -410,12 +382,14 @@ TEST(StructuredLightCameraTest, ThreadCountDoesNotChangeFrame) {
 // both walls, a pole at 3 m in front of the far wall (edges between valid and out-of-range
 // samples), in mist of visibility 50 m.
 TEST(StructuredLightCameraTest, SavedRaysLeaveFrameAsFullTracing) {
-  scenes::World world = MakeWorld();
-  AddBox(&world, Vec3(20, 20, 0.1), Vec3(10, 0, -1.25), 1);
-  AddBox(&world, Vec3(0.1, 30, 8), Vec3(6.05, 0, 0), 2);
-  AddBox(&world, Vec3(0.1, 30, 4), Vec3(3.55, 0, 2.3), 3);
-  AddBox(&world, Vec3(0.4, 0.4, 0.4), Vec3(2, 0.3, 0.3), 4);
-  AddBox(&world, Vec3(0.05, 0.05, 3), Vec3(3, -0.6, -0.5), 5);
+  const scenes::World world = Primitives(R"(
+  objects:
+    - {name: floor, shape: box, size_m: [20, 20, 0.1], pose_m: [10, 0, -1.25]}
+    - {name: far_wall, shape: box, size_m: [0.1, 30, 8], pose_m: [6.05, 0, 0]}
+    - {name: near_wall, shape: box, size_m: [0.1, 30, 4], pose_m: [3.55, 0, 2.3]}
+    - {name: box, shape: box, size_m: [0.4, 0.4, 0.4], pose_m: [2, 0.3, 0.3]}
+    - {name: pole, shape: box, size_m: [0.05, 0.05, 3], pose_m: [3, -0.6, -0.5]}
+)");
   ParticipatingMedium mist;
   mist.AddHomogeneous(MediumType::kMist, 50);
   const StructuredLightParameters P;
@@ -469,9 +443,11 @@ TEST(StructuredLightCameraTest, SavedRaysLeaveFrameAsFullTracing) {
 // 8. The 16-bit depth image: millimetres, 0 where invalid; and the time of a frame in a simple
 // scene (wall and box, 2 threads) is reported.
 TEST(StructuredLightCameraTest, DepthImageInMillimetres) {
-  scenes::World world = MakeWorld();
-  AddWall(&world, 2.0, 1);
-  AddBox(&world, Vec3(0.2, 0.4, 0.4), Vec3(1.1, 0, 0), 2);
+  const scenes::World world = Primitives(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [2.05, 0, 0]}
+    - {name: box, shape: box, size_m: [0.2, 0.4, 0.4], pose_m: [1.1, 0, 0]}
+)");
   const Rendered r = RenderWorld(world, Quiet());
   const core::ImageU16 mm = StructuredLightDepthMillimetres(r.frame);
   ASSERT_EQ(mm.width(), 640);
