@@ -1,7 +1,9 @@
-// Tests of the ground-truth camera: an analytic wall, the distortion model, range limits,
-// determinism across thread counts, the millimetre conversion, and an independent cross-check
-// of the whole depth image against an OpenGL depth buffer rendered by MuJoCo through OSMesa.
+// Tests of the ground-truth camera: an analytic wall (inline primitives YAML), the distortion
+// model, range limits, determinism across thread counts, the millimetre conversion, and an
+// independent cross-check of the whole depth image against an OpenGL depth buffer rendered by
+// MuJoCo through OSMesa.
 #include "sensor_models/ground_truth/ground_truth_camera.h"
+#include "tests/inline_world.h"
 
 #include <gtest/gtest.h>
 
@@ -72,12 +74,13 @@ Transform CameraPose(const Vec3& position, const Vec3& rpy_deg) {
 // The SR4000's 176 x 144 camera.
 CameraIntrinsics Sr4000() { return CameraIntrinsics::FromFov(176, 144, 43.6, 34.6); }
 
+// A rock wall whose front face is at exactly x = 2.000 (a 0.1 m box centred at 2.05), far wider
+// than the view; its instance id is 1 (the first object).
 World WallWorld() {
-  World w = MakeEmptyWorld();
-  // Front face at exactly x = 2.000 (a 0.1 m box centred at 2.05), far wider than the view.
-  AddStatic(&w, "wall", MakeBox(Vec3(0.1, 8, 8)), MakeTransform(Vec3(2.05, 0, 0), Vec3::Zero()), 0,
-            5);
-  return w;
+  return testing::PrimitivesWorld(R"(
+  objects:
+    - {name: wall, shape: box, size_m: [0.1, 8, 8], pose_m: [2.05, 0, 0], material: rock}
+)");
 }
 
 TEST(GroundTruthCameraTest, WallAtTwoMetres) {
@@ -96,7 +99,7 @@ TEST(GroundTruthCameraTest, WallAtTwoMetres) {
       const double x = (u - k.cx) / k.fx, y = (v - k.cy) / k.fy;
       ASSERT_NEAR(gt.depth_m.at(u, v), 2.0, 2e-6) << u << "," << v;
       ASSERT_NEAR(gt.distance_m.at(u, v), 2.0 * std::sqrt(1 + x * x + y * y), 2e-6);
-      ASSERT_EQ(gt.instance.at(u, v), 5);
+      ASSERT_EQ(gt.instance.at(u, v), 1);
       ASSERT_EQ(gt.semantic_class.at(u, v), static_cast<uint8_t>(SemanticClass::kRock));
       // The wall faces the camera: normal (0, 0, -1) in the camera frame.
       ASSERT_NEAR(gt.normal_C.at(u, v, 2), -1.0, 1e-6);
