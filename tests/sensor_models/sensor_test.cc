@@ -136,13 +136,16 @@ struct SensorCase {
   std::function<void(const SensorPreset&, const SensorFrame& a, const SensorFrame& b)> expect_agree;
 };
 
+// The sensor of a preset with its noise off.
+template <typename Camera, typename Parameters>
+std::unique_ptr<Sensor> MakeQuiet(const SensorPreset& preset) {
+  Parameters p = Parameters::FromPreset(preset);
+  p.noise = false;
+  return std::make_unique<Camera>(p);
+}
+
 const SensorCase kToF{
-    "sr4000",
-    [](const SensorPreset& preset) {
-      ToFParameters p = ToFParameters::FromPreset(preset);
-      p.noise = false;
-      return std::make_unique<ToFCamera>(p);
-    },
+    "sr4000", MakeQuiet<ToFCamera, ToFParameters>,
     // Tolerance of ToFCameraTest.AdaptiveSamplingMatchesBruteForce: both use the same sub-pixel
     // strata; smooth pixels take the mean of their four corners instead of 16 jittered interior
     // points, which on a slanted face scatters by slope / (n^2 sqrt 12): within max(1 mm, a
@@ -156,12 +159,7 @@ const SensorCase kToF{
     }};
 
 const SensorCase kThermal{
-    "flir_a300",
-    [](const SensorPreset& preset) {
-      ThermalParameters p = ThermalParameters::FromPreset(preset);
-      p.noise = false;
-      return std::make_unique<ThermalCamera>(p);
-    },
+    "flir_a300", MakeQuiet<ThermalCamera, ThermalParameters>,
     // Tolerance of ThermalCameraTest.AdaptiveSamplingMatchesSixteenSamplesPerPixel: supersampled
     // pixels trace the identical rays; smooth pixels differ by the corner mean against the
     // 16-point mean of one surface, bounded by the smoothness rule's radiance span of NETD/4
