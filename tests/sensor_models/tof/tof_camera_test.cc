@@ -36,8 +36,8 @@ using testing::CameraAtOrigin;
 using testing::CompareWithinNoise;
 using testing::NoiseComparison;
 
-// The world of a primitives scene (tests/inline_world.h): every object's reflectance_nir is
-// what the ToF camera reads of its material.
+// Scenes are primitives worlds (tests/inline_world.h): of an object's material the ToF camera
+// reads only its reflectance_nir.
 using testing::PrimitivesWorld;
 using testing::YamlNumber;
 
@@ -49,11 +49,11 @@ std::string WallAt(double x_m, double rho) {
          YamlNumber(x_m + 0.05) + ", 0, 0], reflectance_nir: " + YamlNumber(rho) + "}\n";
 }
 
-// A material of reflectance `rho` for a moving box (actors are not primitives objects); returns
-// its id.
-int AddActorMaterial(scenes::World* w, double rho) {
+// A material of reflectance `rho` for what is no primitives object (a moving box, the rough
+// wall); returns its id.
+int AddMaterial(scenes::World* w, double rho) {
   scenes::Material m;
-  m.name = "actor" + std::to_string(w->materials.size());
+  m.name = "m" + std::to_string(w->materials.size());
   m.reflectance_nir = rho;
   m.semantic_class = scenes::SemanticClass::kWall;
   return w->materials.Add(m);
@@ -354,7 +354,7 @@ TEST(ToFCameraTest, MotionBetweenBucketsMakesEdgeArtefacts) {
     scenes::World world = PrimitivesWorld(WallAt(wall_x, 0.5));
     LinearMotion motion;
     AddMovingBox(&world, &motion, Vec3(depth, 0.4, 2.0), Vec3(box_x, -0.1, 0), Vec3(0, speed, 0),
-                 AddActorMaterial(&world, 0.5));
+                 AddMaterial(&world, 0.5));
     ToFParameters p = Quiet(0.5);
     p.samples_per_pixel = spp;
     const Rendered r = RenderWorld(world, motion, p);
@@ -493,7 +493,7 @@ TEST(ToFCameraTest, ThreadCountDoesNotChangeTheFrame) {
 )");
   LinearMotion motion;
   AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 1.0), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0),
-               AddActorMaterial(&world, 0.3));
+               AddMaterial(&world, 0.3));
   ParticipatingMedium m;
   m.AddPuff(MediumType::kMist, 3.0, Vec3(1.0, 0.3, 0), 0.2);
   ToFParameters p;  // noise on
@@ -586,7 +586,7 @@ TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForce) {
     - {name: wall, shape: box, size_m: [0.1, 60, 60], pose_m: [3.05, 0, 0], reflectance_nir: 0.5}
 )");
   AddMovingBox(&moving, &motion, Vec3(0.3, 0.4, 0.6), Vec3(1.5, 0, 0), Vec3(0, 1.5, 0),
-               AddActorMaterial(&moving, 0.3));
+               AddMaterial(&moving, 0.3));
   const Rendered ma = RenderWorld(moving, motion, adaptive);
   const Rendered mb = RenderWorld(moving, motion, brute);
   EXPECT_GT(ma.stats.dynamic_pixels, 0);
@@ -618,7 +618,7 @@ TEST(ToFCameraTest, MovingCameraMatchesBruteForceWithFewerRays) {
 )");
   LinearMotion motion;
   AddMovingBox(&world, &motion, Vec3(0.3, 0.4, 0.6), Vec3(2.0, 0.6, 0), Vec3(0, -1.5, 0),
-               AddActorMaterial(&world, 0.3));
+               AddMaterial(&world, 0.3));
   const auto X_WC = [](const scenes::WorldPose& pose) {
     const double t = pose.time_s;
     return MakeTransform(Vec3(3.0 * t, 0.5 * t, 0), Vec3(0, 0, core::DegToRad(20.0) * t)) *
@@ -668,7 +668,7 @@ TEST(ToFCameraTest, MovingCameraMatchesBruteForceWithFewerRays) {
 TEST(ToFCameraTest, AdaptiveSamplingMatchesBruteForceOnRoughWall) {
   scenes::World world;
   world.type = "primitives";
-  testing::AddRoughWall(&world, 2.5, AddActorMaterial(&world, 0.5), 1);
+  testing::AddRoughWall(&world, 2.5, AddMaterial(&world, 0.5), 1);
   const LinearMotion still;
   ToFParameters adaptive = Quiet(0.3);
   ToFParameters brute = adaptive;
