@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -174,6 +175,9 @@ const SensorCase kThermal{
 const SensorCase kStructuredLight{"kinect_v1", nullptr, nullptr};  // one sampling mode only
 
 std::string CaseName(const ::testing::TestParamInfo<SensorCase>& info) { return info.param.model; }
+
+// GoogleTest prints a case (in failures and the test list) by its model.
+void PrintTo(const SensorCase& c, std::ostream* os) { *os << c.model; }
 
 class EverySensorTest : public ::testing::TestWithParam<SensorCase> {
  protected:
