@@ -6,9 +6,14 @@ add_library(tofir_sensor_models STATIC
   rig/sensor_preset.cc
   sensor.cc
   structured_light/structured_light_camera.cc
+  thermal/footprint_sampler.cc
+  thermal/pixel_classifier.cc
   thermal/planck.cc
   thermal/surface_temperature.cc
   thermal/thermal_camera.cc
+  thermal/thermal_film.cc
+  thermal/thermal_images.cc
+  thermal/thermal_response.cc
   tof/tof_bucket_reuse.cc
   tof/tof_camera.cc
   tof/tof_frame_renderer.cc

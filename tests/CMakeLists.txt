@@ -93,6 +93,7 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/tof/tof_bucket_motion_test.cc
     sensor_models/thermal/planck_test.cc
     sensor_models/thermal/thermal_camera_test.cc
+    sensor_models/thermal/thermal_render_stages_test.cc
     sensor_models/thermal/surface_temperature_test.cc
     sensor_models/structured_light/structured_light_camera_test.cc
     tools/doc_tables.cc

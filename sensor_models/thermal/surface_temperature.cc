@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include "core/rng.h"
 
@@ -29,16 +30,10 @@ double Lattice(uint64_t key, int64_t x, int64_t y, int64_t z) {
 // Quintic fade 6t^5 - 15t^4 + 10t^3 (C2-continuous value noise, Perlin 2002).
 double Fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 
-// The eight lattice values of one cell (x..x+1, y..y+1, z..z+1) of one key, [j][k][i] for
-// (x + i, y + j, z + k). A thread keeps the last cell of each octave: neighbouring samples
-// (a pixel's strata, a tile of corners) mostly fall into one cell, and a hit gives the very
-// values a miss computes, so the noise is the same whatever the order of evaluation.
-struct LatticeCell {
-  bool valid = false;
-  uint64_t key = 0;
-  int64_t x = 0, y = 0, z = 0;
-  double value[2][2][2] = {};
-};
+using LatticeCell = TemperatureNoiseCache::LatticeCell;
+using CellSummary = TemperatureNoiseCache::CellSummary;
+using CellSummaries = TemperatureNoiseCache::CellSummaries;
+constexpr int kCellSummarySlots = TemperatureNoiseCache::kCellSummarySlots;
 
 const LatticeCell& CellAt(LatticeCell* cell, uint64_t key, int64_t x, int64_t y, int64_t z) {
   if (!cell->valid || cell->x != x || cell->y != y || cell->z != z || cell->key != key) {
@@ -115,11 +110,11 @@ std::array<uint64_t, kTemperatureNoiseOctaves> OctaveKeys(uint64_t key) {
 }
 
 double TemperatureNoiseOctaves(const core::Vec3& p_m,
-                               const std::array<uint64_t, kTemperatureNoiseOctaves>& keys) {
-  static thread_local std::array<LatticeCell, kTemperatureNoiseOctaves> cells;
+                               const std::array<uint64_t, kTemperatureNoiseOctaves>& keys,
+                               std::array<LatticeCell, kTemperatureNoiseOctaves>* cells) {
   double sum = 0, norm = 0, amplitude = 1, frequency = 1.0 / kTemperatureNoiseWavelength_m;
   for (int o = 0; o < kTemperatureNoiseOctaves; ++o) {
-    sum += amplitude * ValueNoise(p_m * frequency, keys[o], &cells[o]);
+    sum += amplitude * ValueNoise(p_m * frequency, keys[o], &(*cells)[o]);
     norm += amplitude;
     amplitude *= 0.5;
     frequency *= 2.0;
@@ -147,19 +142,6 @@ double MaxFadeCurvature(double a, double b) {
 struct OctaveBounds {
   double curvature = 36, range = 2, gradient = 1.7320508075688772 * 3.75;
 };
-
-// What the bounds need of one lattice cell's 8 values: the largest difference along each axis
-// (x, y, z), the largest mixed difference of each pair of axes (xy, xz, yz), the smallest and
-// largest value. A thread keeps the summaries of recently used cells per octave (direct mapped):
-// a hit gives the very numbers a miss computes.
-struct CellSummary {
-  bool valid = false;
-  uint64_t key = 0;
-  int64_t x = 0, y = 0, z = 0;
-  double d[3] = {}, mixed[3] = {}, lo = 0, hi = 0;
-};
-constexpr int kCellSummarySlots = 64;
-using CellSummaries = std::array<CellSummary, kCellSummarySlots>;
 
 const CellSummary& SummaryAt(CellSummaries* cache, uint64_t key, int64_t x, int64_t y, int64_t z) {
   const uint64_t slot =
@@ -265,21 +247,23 @@ NoiseBounds WeightedNoiseBounds(const OctaveBoundsOf& bound_of) {
 
 NoiseBounds TemperatureNoiseBoundsOctaves(
     const core::Vec3& lo_m, const core::Vec3& hi_m,
-    const std::array<uint64_t, kTemperatureNoiseOctaves>& keys) {
-  static thread_local std::array<CellSummaries, kTemperatureNoiseOctaves> cells;
+    const std::array<uint64_t, kTemperatureNoiseOctaves>& keys,
+    std::array<CellSummaries, kTemperatureNoiseOctaves>* summaries) {
   return WeightedNoiseBounds([&](int o, double frequency) {
-    return OctaveBoundsIn(lo_m * frequency, hi_m * frequency, keys[o], &cells[o]);
+    return OctaveBoundsIn(lo_m * frequency, hi_m * frequency, keys[o], &(*summaries)[o]);
   });
 }
 
 }  // namespace
 
 double TemperatureNoise(const core::Vec3& p_m, uint64_t key) {
-  return TemperatureNoiseOctaves(p_m, OctaveKeys(key));
+  std::array<LatticeCell, kTemperatureNoiseOctaves> cells;
+  return TemperatureNoiseOctaves(p_m, OctaveKeys(key), &cells);
 }
 
 NoiseBounds TemperatureNoiseBounds(const core::Vec3& lo_m, const core::Vec3& hi_m, uint64_t key) {
-  return TemperatureNoiseBoundsOctaves(lo_m, hi_m, OctaveKeys(key));
+  const auto summaries = std::make_unique<std::array<CellSummaries, kTemperatureNoiseOctaves>>();
+  return TemperatureNoiseBoundsOctaves(lo_m, hi_m, OctaveKeys(key), summaries.get());
 }
 
 NoiseBounds WorstTemperatureNoiseBounds() {
@@ -300,15 +284,17 @@ SurfaceTemperatures::SurfaceTemperatures(const scenes::World& world) {
   }
 }
 
-double SurfaceTemperatures::At_K(int material, const core::Vec3& p_object_m) const {
+double SurfaceTemperatures::At_K(int material, const core::Vec3& p_object_m,
+                                 TemperatureNoiseCache* cache) const {
   const double v = variation_K_[material];
   if (v == 0) return base_K_[material];
-  return base_K_[material] + v * TemperatureNoiseOctaves(p_object_m, key_[material]);
+  return base_K_[material] + v * TemperatureNoiseOctaves(p_object_m, key_[material], &cache->cells);
 }
 
 NoiseBounds SurfaceTemperatures::NoiseBoundsIn(int material, const core::Vec3& lo_m,
-                                               const core::Vec3& hi_m) const {
-  return TemperatureNoiseBoundsOctaves(lo_m, hi_m, key_[material]);
+                                               const core::Vec3& hi_m,
+                                               TemperatureNoiseCache* cache) const {
+  return TemperatureNoiseBoundsOctaves(lo_m, hi_m, key_[material], &cache->summaries);
 }
 
 }  // namespace tofir::sensors

@@ -56,6 +56,37 @@ struct NoiseBounds {
   std::array<double, kTemperatureNoiseOctaves> range{};
   double gradient_per_m = 0;
 };
+
+// Scratch of the noise evaluations, owned by the caller (one per thread of work, reused between
+// calls and frames): per octave the lattice values of the last cell evaluated (neighbouring
+// samples, a pixel's strata or a tile of corners, mostly fall into one cell) and the summaries of
+// recently bounded cells (direct mapped). A hit gives the very values a miss computes, so results
+// never depend on what the cache holds.
+struct TemperatureNoiseCache {
+  // The eight lattice values of one cell (x..x+1, y..y+1, z..z+1) of one key, [j][k][i] for
+  // (x + i, y + j, z + k).
+  struct LatticeCell {
+    bool valid = false;
+    uint64_t key = 0;
+    int64_t x = 0, y = 0, z = 0;
+    double value[2][2][2] = {};
+  };
+  // What the bounds need of one lattice cell's 8 values: the largest difference along each axis
+  // (x, y, z), the largest mixed difference of each pair of axes (xy, xz, yz), the smallest and
+  // largest value.
+  struct CellSummary {
+    bool valid = false;
+    uint64_t key = 0;
+    int64_t x = 0, y = 0, z = 0;
+    double d[3] = {}, mixed[3] = {}, lo = 0, hi = 0;
+  };
+  static constexpr int kCellSummarySlots = 64;
+  using CellSummaries = std::array<CellSummary, kCellSummarySlots>;
+
+  std::array<LatticeCell, kTemperatureNoiseOctaves> cells;        // [octave]
+  std::array<CellSummaries, kTemperatureNoiseOctaves> summaries;  // [octave][slot]
+};
+
 NoiseBounds TemperatureNoiseBounds(const core::Vec3& lo_m, const core::Vec3& hi_m, uint64_t key);
 // The cell-independent worst case of TemperatureNoiseBounds (any box, any key).
 NoiseBounds WorstTemperatureNoiseBounds();
@@ -67,10 +98,12 @@ class SurfaceTemperatures {
 
   // Base temperature of material `id`, K.
   double Base_K(int material) const { return base_K_[material]; }
-  // Temperature at a point of the object's own frame (see the header comment), K.
-  double At_K(int material, const core::Vec3& p_object_m) const;
+  // Temperature at a point of the object's own frame (see the header comment), K; `cache` is
+  // the caller's scratch (not shared between threads).
+  double At_K(int material, const core::Vec3& p_object_m, TemperatureNoiseCache* cache) const;
   // TemperatureNoiseBounds of material `id`'s noise over a box of the object frame.
-  NoiseBounds NoiseBoundsIn(int material, const core::Vec3& lo_m, const core::Vec3& hi_m) const;
+  NoiseBounds NoiseBoundsIn(int material, const core::Vec3& lo_m, const core::Vec3& hi_m,
+                            TemperatureNoiseCache* cache) const;
 
  private:
   std::vector<double> base_K_;       // [material]

@@ -43,6 +43,10 @@
 
 namespace tofir::sensors {
 
+namespace thermal {
+struct Response;
+}  // namespace thermal
+
 enum class ThermalSampling { kAdaptive, kBruteForce };
 
 struct ThermalParameters {
@@ -326,6 +330,31 @@ class ThermalCamera final : public Sensor {
     std::vector<double> gain, offset, row_col;
   };
   struct Workspace;
+
+  // The stages of Render, in order (MuJoCo's mj_fwdPosition style: each writes what the next
+  // reads). Camera (thermal_camera.cc): the footprint mean of the scene radiance per padded
+  // pixel (Wp x Hp), adaptive or brute force, in *radiance.
+  void SampleRadiance(const thermal::Response& response, const Exposure& exposure, int threads,
+                      Workspace* workspace, std::vector<double>* radiance) const;
+  // Film (thermal_film.cc). The interval since the state's frame, when there is one.
+  struct FrameInterval {
+    bool have_history = false;
+    double dt_s = 0;
+  };
+  // Bolometer lag of the optical image (W x H) from the state's signal; updates the state.
+  FrameInterval ApplyBolometerLag(const Exposure& exposure, ThermalState* state,
+                                  std::vector<double>* optical) const;
+  // The frame's time, mode and ADC fields, and its counts image sized W x H.
+  void StartFrame(const Exposure& exposure, core::ThermalFrame* out) const;
+  // Vignetting, residual fixed pattern `fpn` (when noise is on), temporal noise, drift and the
+  // ADC: the raw counts (W x H) of the optical image.
+  void Digitize(const Exposure& exposure, const FixedPattern& fpn,
+                const std::vector<double>& optical, int threads, std::vector<double>* raw) const;
+  // Radiometric output: the counts and the apparent temperature of the raw counts.
+  void Calibrate(const std::vector<double>& raw, int threads, core::ThermalFrame* out) const;
+  // Relative output: automatic gain/offset of the raw counts (smoothed with the state's).
+  void AutoGain(const std::vector<double>& raw, const FrameInterval& interval, ThermalState* state,
+                core::ThermalFrame* out) const;
   // The pattern of (seed, sensor_id) in `pattern`, computed unless it already holds it.
   void FixedPatternFor(uint64_t seed, uint64_t sensor_id, FixedPattern* pattern) const;
 
