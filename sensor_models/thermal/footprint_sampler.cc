@@ -121,9 +121,9 @@ double FootprintSampler::AdaptivePixel(int p, const Corner* const c[4],
 }
 
 void FootprintSampler::TracePacket(const scenes::Ray* rays, int count, const Corner* const* corners,
-                                   TemperatureNoiseCache* cache, double* sum) const {
+                                   TemperatureNoiseCache* cache, scenes::RayHit* hits,
+                                   double* sum) const {
   const Response& S = S_;
-  scenes::RayHit hits[kPacket];
   S.scene.Intersect16(rays, count, hits);
   S.Log(rays, count);
   for (int k = 0; k < count; ++k) {
@@ -140,6 +140,7 @@ double FootprintSampler::Footprint(int p, const Corner* const* corners,
   const Response& S = S_;
   const int m = margin_, i = p % padded_w_, j = p / padded_w_;
   scenes::Ray rays[kPacket];
+  scenes::RayHit hits[kPacket];
   double sum = 0;
   int count = 0, traced = 0, samples = 0;
   scenes::RayHit triangle;
@@ -162,14 +163,14 @@ double FootprintSampler::Footprint(int p, const Corner* const* corners,
       continue;
     }
     if (++count == kPacket) {
-      TracePacket(rays, count, corners, cache, &sum);
+      TracePacket(rays, count, corners, cache, hits, &sum);
       traced += count;
       samples += count;
       count = 0;
     }
   }
   if (count > 0) {
-    TracePacket(rays, count, corners, cache, &sum);
+    TracePacket(rays, count, corners, cache, hits, &sum);
     traced += count;
     samples += count;
   }

@@ -89,9 +89,10 @@ class FootprintSampler {
   double Refine(int p, const Corner* const c[4], TemperatureNoiseCache* cache) const;
 
  private:
-  // Traces `count` footprint rays as one packet and adds their radiance to *sum.
+  // Traces `count` footprint rays as one packet (hits into `hits`) and adds their radiance to
+  // *sum.
   void TracePacket(const scenes::Ray* rays, int count, const Corner* const* corners,
-                   TemperatureNoiseCache* cache, double* sum) const;
+                   TemperatureNoiseCache* cache, scenes::RayHit* hits, double* sum) const;
 
   const Response& S_;
   const PixelClassifier& classifier_;

@@ -56,6 +56,9 @@ struct NoiseBounds {
   std::array<double, kTemperatureNoiseOctaves> range{};
   double gradient_per_m = 0;
 };
+NoiseBounds TemperatureNoiseBounds(const core::Vec3& lo_m, const core::Vec3& hi_m, uint64_t key);
+// The cell-independent worst case of TemperatureNoiseBounds (any box, any key).
+NoiseBounds WorstTemperatureNoiseBounds();
 
 // Scratch of the noise evaluations, owned by the caller (one per thread of work, reused between
 // calls and frames): per octave the lattice values of the last cell evaluated (neighbouring
@@ -86,10 +89,6 @@ struct TemperatureNoiseCache {
   std::array<LatticeCell, kTemperatureNoiseOctaves> cells;        // [octave]
   std::array<CellSummaries, kTemperatureNoiseOctaves> summaries;  // [octave][slot]
 };
-
-NoiseBounds TemperatureNoiseBounds(const core::Vec3& lo_m, const core::Vec3& hi_m, uint64_t key);
-// The cell-independent worst case of TemperatureNoiseBounds (any box, any key).
-NoiseBounds WorstTemperatureNoiseBounds();
 
 // The temperatures of one world's materials.
 class SurfaceTemperatures {

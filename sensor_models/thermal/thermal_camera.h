@@ -19,6 +19,11 @@
 // default (the FLIR A300), allowed values, meaning and source; docs/thermal.md's table is
 // generated from it.
 //
+// Code: Render is a list of stages (MuJoCo's mj_fwdPosition style), each in a file of its own:
+// the response (thermal_response.h: the radiance of a ray), the camera (footprint_sampler.h:
+// corner tiles, strata and jitter; pixel_classifier.h: the adaptive rule, which pixels are
+// supersampled) and the film (thermal_film.h: PSF, bolometer lag, noise, ADC, outputs).
+//
 // Rendering is deterministic: jitter and noise come from core::UniformAt keyed by
 // (seed, stream, frame, sensor, pixel, sample, dimension); the fixed pattern by (seed, sensor,
 // pixel) only. Pixels are independent until the PSF, which runs in a fixed order, so frames are
@@ -283,8 +288,9 @@ class ThermalCamera final : public Sensor {
   // the film. `world` is the world `scene` was built from (materials, temperatures). With a
   // `state`, the bolometer lag and AGC smoothing use the previous frame and the state is
   // updated; frames must then come in increasing time. `out` is resized when its size differs.
-  // `workspace` (from MakeWorkspace; nullptr: a temporary one) holds the footprint corners and
-  // the fixed pattern of the last (seed, sensor) between frames.
+  // `workspace` (from MakeWorkspace; nullptr: a temporary one) holds the footprint corners, the
+  // fixed pattern of the last (seed, sensor) and the worker threads' surface-noise caches between
+  // frames.
   void Render(const scenes::World& world, scenes::RayScene* scene, const scenes::PoseSource& poses,
               const CameraPoseFn& X_WC, const Exposure& exposure, int threads,
               core::ThermalFrame* out, ThermalState* state = nullptr,
