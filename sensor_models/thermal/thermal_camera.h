@@ -19,6 +19,11 @@
 // default (the FLIR A300), allowed values, meaning and source; docs/thermal.md's table is
 // generated from it.
 //
+// Code: Render is a list of stages (MuJoCo's mj_fwdPosition style), each in a file of its own:
+// the response (thermal_response.h: the radiance of a ray), the camera (footprint_sampler.h:
+// corner tiles, strata and jitter; pixel_classifier.h: the adaptive rule, which pixels are
+// supersampled) and the film (thermal_film.h: PSF, bolometer lag, noise, ADC, outputs).
+//
 // Rendering is deterministic: jitter and noise come from core::UniformAt keyed by
 // (seed, stream, frame, sensor, pixel, sample, dimension); the fixed pattern by (seed, sensor,
 // pixel) only. Pixels are independent until the PSF, which runs in a fixed order, so frames are
@@ -42,6 +47,10 @@
 #include "sensor_models/thermal/planck.h"
 
 namespace tofir::sensors {
+
+namespace thermal {
+struct Response;
+}  // namespace thermal
 
 enum class ThermalSampling { kAdaptive, kBruteForce };
 
@@ -279,8 +288,9 @@ class ThermalCamera final : public Sensor {
   // the film. `world` is the world `scene` was built from (materials, temperatures). With a
   // `state`, the bolometer lag and AGC smoothing use the previous frame and the state is
   // updated; frames must then come in increasing time. `out` is resized when its size differs.
-  // `workspace` (from MakeWorkspace; nullptr: a temporary one) holds the footprint corners and
-  // the fixed pattern of the last (seed, sensor) between frames.
+  // `workspace` (from MakeWorkspace; nullptr: a temporary one) holds the footprint corners, the
+  // fixed pattern of the last (seed, sensor) and the worker threads' surface-noise caches between
+  // frames.
   void Render(const scenes::World& world, scenes::RayScene* scene, const scenes::PoseSource& poses,
               const CameraPoseFn& X_WC, const Exposure& exposure, int threads,
               core::ThermalFrame* out, ThermalState* state = nullptr,
@@ -326,6 +336,31 @@ class ThermalCamera final : public Sensor {
     std::vector<double> gain, offset, row_col;
   };
   struct Workspace;
+
+  // The stages of Render, in order (MuJoCo's mj_fwdPosition style: each writes what the next
+  // reads). Camera (thermal_camera.cc): the footprint mean of the scene radiance per padded
+  // pixel (Wp x Hp), adaptive or brute force, in *radiance.
+  void SampleRadiance(const thermal::Response& response, const Exposure& exposure, int threads,
+                      Workspace* workspace, std::vector<double>* radiance) const;
+  // Film (thermal_film.cc). The interval since the state's frame, when there is one.
+  struct FrameInterval {
+    bool have_history = false;
+    double dt_s = 0;
+  };
+  // Bolometer lag of the optical image (W x H) from the state's signal; updates the state.
+  FrameInterval ApplyBolometerLag(const Exposure& exposure, ThermalState* state,
+                                  std::vector<double>* optical) const;
+  // The frame's time, mode and ADC fields, and its counts image sized W x H.
+  void StartFrame(const Exposure& exposure, core::ThermalFrame* out) const;
+  // Vignetting, residual fixed pattern `fpn` (when noise is on), temporal noise, drift and the
+  // ADC: the raw counts (W x H) of the optical image.
+  void Digitize(const Exposure& exposure, const FixedPattern& fpn,
+                const std::vector<double>& optical, int threads, std::vector<double>* raw) const;
+  // Radiometric output: the counts and the apparent temperature of the raw counts.
+  void Calibrate(const std::vector<double>& raw, int threads, core::ThermalFrame* out) const;
+  // Relative output: automatic gain/offset of the raw counts (smoothed with the state's).
+  void AutoGain(const std::vector<double>& raw, const FrameInterval& interval, ThermalState* state,
+                core::ThermalFrame* out) const;
   // The pattern of (seed, sensor_id) in `pattern`, computed unless it already holds it.
   void FixedPatternFor(uint64_t seed, uint64_t sensor_id, FixedPattern* pattern) const;
 
