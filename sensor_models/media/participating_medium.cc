@@ -431,85 +431,46 @@ Backscatter ParticipatingMedium::BackscatterQuadrature(const core::Vec3& o, cons
   return out;
 }
 
-void ParticipatingMedium::BackscatterQuadratureToRanges(const core::Vec3& o, const core::Vec3& d,
-                                                        const double* ranges_m, int count, double k,
-                                                        double overlap_distance_m, double rel_tol,
-                                                        Backscatter* out) const {
-  for (int i = 0; i < count; ++i) out[i] = Backscatter{};
-  double range_m = 0;
-  for (int i = 0; i < count; ++i) range_m = std::max(range_m, ranges_m[i]);
-  if (!(range_m > 0) || empty()) return;
-  std::vector<std::pair<double, double>> intervals;
-  if (homogeneous_.beta_pi_nir_per_msr > 0 || homogeneous_.alpha_nir_per_m > 0) {
-    intervals.push_back({0.0, range_m});
-  } else {
-    LocalIntervals(o, d, range_m, &intervals);
+// The medium along one ray of BackscatterQuadratureToRanges: the optical depth tau(r) from the
+// camera and the backscatter integrand f(r), with every local part placed on the ray once.
+class ParticipatingMedium::AlongRay {
+ public:
+  AlongRay(const ParticipatingMedium& medium, const core::Vec3& o, const core::Vec3& d,
+           double range_m, double k, double overlap_distance_m)
+      : medium_(medium),
+        o_(o),
+        d_(d),
+        k_(k),
+        overlap_distance_m_(overlap_distance_m),
+        alpha_h_(medium.homogeneous_.alpha_nir_per_m),
+        beta_h_(medium.homogeneous_.beta_pi_nir_per_msr) {
+    TabulateGrids(range_m);
+    PlacePuffs();
   }
-  if (intervals.empty()) return;
 
-  // Optical depth from the camera: closed form except for grids, whose contribution is tabulated
-  // once along this ray (trapezoid, a quarter of the spacing per step) and interpolated.
-  struct Table {
-    double a = 0, h = 1;
-    std::vector<double> cum;  // tau of this grid from a to a + i h
-    double alpha0 = 0;
-  };
-  std::vector<Table> tables;
-  for (const Grid& g : grids_) {
-    double a, b;
-    if (!ClipToBox(o, d, g.lo, g.hi, range_m, &a, &b)) continue;
-    Table t;
-    t.a = a;
-    const int n = std::max(2, static_cast<int>(std::ceil((b - a) / (0.25 * g.grid.spacing_m))));
-    t.h = (b - a) / n;
-    t.alpha0 = g.peak.alpha_nir_per_m;
-    t.cum.resize(n + 1, 0.0);
-    double prev = g.grid.At(o + a * d);
-    for (int i = 1; i <= n; ++i) {
-      const double cur = g.grid.At(o + (a + i * t.h) * d);
-      t.cum[i] = t.cum[i - 1] + 0.5 * t.h * (prev + cur);
-      prev = cur;
+  // The ray stretches [a, b] inside [0, range_m] to integrate: all of it when the medium has a
+  // homogeneous part, else where the local parts do not vanish.
+  static std::vector<std::pair<double, double>> Intervals(const ParticipatingMedium& medium,
+                                                          const core::Vec3& o, const core::Vec3& d,
+                                                          double range_m) {
+    std::vector<std::pair<double, double>> intervals;
+    if (medium.homogeneous_.beta_pi_nir_per_msr > 0 || medium.homogeneous_.alpha_nir_per_m > 0) {
+      intervals.push_back({0.0, range_m});
+    } else {
+      medium.LocalIntervals(o, d, range_m, &intervals);
     }
-    tables.push_back(std::move(t));
+    return intervals;
   }
-  // Each puff along this ray (see OpticalDepth): |x(s) - c|^2 = (s - s_c)^2 + d_perp^2, so its
-  // backscatter is beta0 g exp(-(s - s_c)^2 / (2 sigma^2)) with g = exp(-d_perp^2 / (2 sigma^2)),
-  // and its optical depth from 0 to r an erf difference over [lo, min(r, hi)] (6 sigma support).
-  struct PuffOnRay {
-    double s_c, beta_g, inv_two_sig2;     // backscatter
-    bool crosses;                         // the ray meets the 6 sigma support
-    double lo, hi, tau_scale, erf_lo, k;  // optical depth
-  };
-  std::vector<PuffOnRay> puffs;
-  puffs.reserve(puffs_.size());
-  for (const Puff& p : puffs_) {
-    PuffOnRay q;
-    const double sig = p.radius_m;
-    q.s_c = (p.center_m - o).dot(d);
-    const double d2 = (p.center_m - o - q.s_c * d).squaredNorm();
-    q.inv_two_sig2 = 1 / (2 * sig * sig);
-    const double g = std::exp(-d2 * q.inv_two_sig2);
-    q.beta_g = p.peak.beta_pi_nir_per_msr * g;
-    const double w2 = kPuffSigmas * kPuffSigmas * sig * sig - d2;
-    q.crosses = w2 > 0;
-    if (q.crosses) {
-      const double w = std::sqrt(w2);
-      q.lo = std::max(0.0, q.s_c - w);
-      q.hi = q.s_c + w;
-      q.k = 1.0 / (sig * std::sqrt(2.0));
-      q.tau_scale = p.peak.alpha_nir_per_m * g * sig * std::sqrt(core::kPi / 2);
-      q.erf_lo = std::erf((q.lo - q.s_c) * q.k);
-    }
-    puffs.push_back(q);
-  }
-  const double alpha_h = homogeneous_.alpha_nir_per_m, beta_h = homogeneous_.beta_pi_nir_per_msr;
-  auto tau = [&](double r) {
-    double t = alpha_h * r;
-    for (const PuffOnRay& q : puffs) {
+
+  // Optical depth from the camera to range r: closed form for the homogeneous part and the
+  // puffs, the tabulated trapezoid sums for grids.
+  double Tau(double r) const {
+    double t = alpha_h_ * r;
+    for (const PuffOnRay& q : puffs_) {
       if (!q.crosses || !(std::min(r, q.hi) > q.lo)) continue;
       t += q.tau_scale * (std::erf((std::min(r, q.hi) - q.s_c) * q.k) - q.erf_lo);
     }
-    for (const Table& tb : tables) {
+    for (const GridOnRay& tb : tables_) {
       const double x = (r - tb.a) / tb.h;
       if (x <= 0) continue;
       const int n = static_cast<int>(tb.cum.size()) - 1;
@@ -523,48 +484,129 @@ void ParticipatingMedium::BackscatterQuadratureToRanges(const core::Vec3& o, con
       t += tb.alpha0 * v;
     }
     return t;
-  };
+  }
+
   // Integrand: beta(r) xi(r) exp(-2 tau(r)) / r^2 times (1, cos kr, sin kr); at r = 0 the limit
   // xi / r^2 -> 1 / r0^2.
-  auto f = [&](double r) -> Triple {
-    double beta = beta_h;
-    for (const PuffOnRay& q : puffs) {
+  Triple operator()(double r) const {
+    double beta = beta_h_;
+    for (const PuffOnRay& q : puffs_) {
       const double x = r - q.s_c;
       beta += q.beta_g * std::exp(-x * x * q.inv_two_sig2);
     }
-    if (!grids_.empty()) {
-      const core::Vec3 p = o + r * d;
-      for (const Grid& g : grids_) {
+    if (!medium_.grids_.empty()) {
+      const core::Vec3 p = o_ + r * d_;
+      for (const Grid& g : medium_.grids_) {
         const double rho = g.grid.At(p);
         if (rho > 0) beta += g.peak.beta_pi_nir_per_msr * rho;
       }
     }
     if (beta == 0) return {0, 0, 0};
     double geo;
-    if (r < 1e-6 * overlap_distance_m) {
-      geo = 1.0 / (overlap_distance_m * overlap_distance_m);
+    if (r < 1e-6 * overlap_distance_m_) {
+      geo = 1.0 / (overlap_distance_m_ * overlap_distance_m_);
     } else {
-      geo = NearFieldOverlap(r, overlap_distance_m) / (r * r);
+      geo = NearFieldOverlap(r, overlap_distance_m_) / (r * r);
     }
-    const double v = beta * geo * std::exp(-2 * tau(r));
-    return {v, v * std::cos(k * r), v * std::sin(k * r)};
+    const double v = beta * geo * std::exp(-2 * Tau(r));
+    return {v, v * std::cos(k_ * r), v * std::sin(k_ * r)};
+  }
+
+ private:
+  // A grid's optical depth along this ray from a to a + i h (trapezoid).
+  struct GridOnRay {
+    double a = 0, h = 1;
+    std::vector<double> cum;  // tau of this grid from a to a + i h
+    double alpha0 = 0;
+  };
+  // A puff along this ray (see OpticalDepth): |x(s) - c|^2 = (s - s_c)^2 + d_perp^2, so its
+  // backscatter is beta0 g exp(-(s - s_c)^2 / (2 sigma^2)) with g = exp(-d_perp^2 / (2 sigma^2)),
+  // and its optical depth from 0 to r an erf difference over [lo, min(r, hi)] (6 sigma support).
+  struct PuffOnRay {
+    double s_c, beta_g, inv_two_sig2;     // backscatter
+    bool crosses;                         // the ray meets the 6 sigma support
+    double lo, hi, tau_scale, erf_lo, k;  // optical depth
   };
 
-  // Absolute tolerance from a coarse estimate of the dc integral to the largest range: Simpson on
-  // the points of the adaptive integration's first two levels, which an interval integrated
-  // whole then starts from.
-  std::vector<FirstLevels> first;
-  first.reserve(intervals.size());
+  // Each grid's optical depth tabulated once along the ray up to range_m (trapezoid, a quarter of
+  // the spacing per step), to be interpolated.
+  void TabulateGrids(double range_m) {
+    for (const Grid& g : medium_.grids_) {
+      double a, b;
+      if (!ClipToBox(o_, d_, g.lo, g.hi, range_m, &a, &b)) continue;
+      GridOnRay t;
+      t.a = a;
+      const int n = std::max(2, static_cast<int>(std::ceil((b - a) / (0.25 * g.grid.spacing_m))));
+      t.h = (b - a) / n;
+      t.alpha0 = g.peak.alpha_nir_per_m;
+      t.cum.resize(n + 1, 0.0);
+      double prev = g.grid.At(o_ + a * d_);
+      for (int i = 1; i <= n; ++i) {
+        const double cur = g.grid.At(o_ + (a + i * t.h) * d_);
+        t.cum[i] = t.cum[i - 1] + 0.5 * t.h * (prev + cur);
+        prev = cur;
+      }
+      tables_.push_back(std::move(t));
+    }
+  }
+
+  // Each puff's closed-form terms along the ray.
+  void PlacePuffs() {
+    puffs_.reserve(medium_.puffs_.size());
+    for (const Puff& p : medium_.puffs_) {
+      PuffOnRay q;
+      const double sig = p.radius_m;
+      q.s_c = (p.center_m - o_).dot(d_);
+      const double d2 = (p.center_m - o_ - q.s_c * d_).squaredNorm();
+      q.inv_two_sig2 = 1 / (2 * sig * sig);
+      const double g = std::exp(-d2 * q.inv_two_sig2);
+      q.beta_g = p.peak.beta_pi_nir_per_msr * g;
+      const double w2 = kPuffSigmas * kPuffSigmas * sig * sig - d2;
+      q.crosses = w2 > 0;
+      if (q.crosses) {
+        const double w = std::sqrt(w2);
+        q.lo = std::max(0.0, q.s_c - w);
+        q.hi = q.s_c + w;
+        q.k = 1.0 / (sig * std::sqrt(2.0));
+        q.tau_scale = p.peak.alpha_nir_per_m * g * sig * std::sqrt(core::kPi / 2);
+        q.erf_lo = std::erf((q.lo - q.s_c) * q.k);
+      }
+      puffs_.push_back(q);
+    }
+  }
+
+  const ParticipatingMedium& medium_;
+  const core::Vec3 o_, d_;
+  const double k_, overlap_distance_m_;
+  const double alpha_h_, beta_h_;
+  std::vector<GridOnRay> tables_;
+  std::vector<PuffOnRay> puffs_;
+};
+
+namespace {
+
+// The first two levels of the adaptive integration of f over each interval, which an interval
+// integrated whole then starts from; returns the coarse dc integral over all of them (Simpson on
+// those points), the scale of the absolute tolerance.
+template <typename F>
+double FirstLevelsOf(const F& f, const std::vector<std::pair<double, double>>& intervals,
+                     std::vector<FirstLevels>* first) {
+  first->reserve(intervals.size());
   double scale = 0;
   for (const auto& [a, b] : intervals) {
-    first.emplace_back(f, a, b);
-    scale += first.back().DcEstimate();
+    first->emplace_back(f, a, b);
+    scale += first->back().DcEstimate();
   }
-  if (!(scale > 0)) return;
-  const double tol = rel_tol * scale;
-  // The integral accumulated up to each range in increasing order: each stretch of an interval
-  // between consecutive ranges gets its share of the interval's 8 panels and tolerance (one
-  // range: each interval whole, 8 panels, tolerance tol).
+  return scale;
+}
+
+// The integral of f accumulated up to each range in increasing order: each stretch of an
+// interval between consecutive ranges gets its share of the interval's 8 panels and tolerance
+// (one range: each interval whole, 8 panels, tolerance tol).
+template <typename F>
+void IntegrateToRanges(const F& f, const std::vector<std::pair<double, double>>& intervals,
+                       const std::vector<FirstLevels>& first, const double* ranges_m, int count,
+                       double tol, Backscatter* out) {
   std::vector<int> order(count);
   for (int i = 0; i < count; ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](int a, int b) { return ranges_m[a] < ranges_m[b]; });
@@ -590,6 +632,29 @@ void ParticipatingMedium::BackscatterQuadratureToRanges(const core::Vec3& o, con
     out[i].dc = total[0];
     out[i].phasor = cd(total[1], total[2]);
   }
+}
+
+}  // namespace
+
+void ParticipatingMedium::BackscatterQuadratureToRanges(const core::Vec3& o, const core::Vec3& d,
+                                                        const double* ranges_m, int count, double k,
+                                                        double overlap_distance_m, double rel_tol,
+                                                        Backscatter* out) const {
+  for (int i = 0; i < count; ++i) out[i] = Backscatter{};
+  double range_m = 0;
+  for (int i = 0; i < count; ++i) range_m = std::max(range_m, ranges_m[i]);
+  if (!(range_m > 0) || empty()) return;
+  const std::vector<std::pair<double, double>> intervals =
+      AlongRay::Intervals(*this, o, d, range_m);
+  if (intervals.empty()) return;
+  // The medium on this ray, then the integral to each range with an absolute tolerance from a
+  // coarse estimate of the dc integral to the largest range.
+  const AlongRay f(*this, o, d, range_m, k, overlap_distance_m);
+  std::vector<FirstLevels> first;
+  const double scale = FirstLevelsOf(f, intervals, &first);
+  if (!(scale > 0)) return;
+  const double tol = rel_tol * scale;
+  IntegrateToRanges(f, intervals, first, ranges_m, count, tol, out);
 }
 
 HomogeneousBackscatterTable::HomogeneousBackscatterTable(const ParticipatingMedium& medium,

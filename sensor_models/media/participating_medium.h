@@ -152,6 +152,9 @@ class ParticipatingMedium {
     core::Vec3 lo, hi;  // bounds of the lattice
   };
 
+  // The medium placed along one ray of BackscatterQuadratureToRanges (the .cc).
+  class AlongRay;
+
   // Ray intervals [s0, s1] inside [0, range] outside which the local parts vanish.
   void LocalIntervals(const core::Vec3& o, const core::Vec3& d, double range_m,
                       std::vector<std::pair<double, double>>* out) const;
