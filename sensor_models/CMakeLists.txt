@@ -6,6 +6,12 @@ add_library(tofir_sensor_models STATIC
   rig/sensor_preset.cc
   sensor.cc
   structured_light/structured_light_camera.cc
+  structured_light/structured_light_film.cc
+  structured_light/structured_light_lateral_pixels.cc
+  structured_light/structured_light_lateral_rays.cc
+  structured_light/structured_light_rays.cc
+  structured_light/structured_light_response.cc
+  structured_light/structured_light_shadow.cc
   thermal/planck.cc
   thermal/surface_temperature.cc
   thermal/thermal_camera.cc

@@ -95,6 +95,7 @@ tofir_add_tests(tofir_sensor_models_tests
     sensor_models/thermal/thermal_camera_test.cc
     sensor_models/thermal/surface_temperature_test.cc
     sensor_models/structured_light/structured_light_camera_test.cc
+    sensor_models/structured_light/structured_light_stages_test.cc
     tools/doc_tables.cc
     sensor_models/sensor_test.cc
   LIBS tofir_sensor_models tofir_sim)

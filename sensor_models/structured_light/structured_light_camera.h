@@ -245,6 +245,10 @@ class StructuredLightCamera final : public Sensor {
   // 0 without noise), at most max_range_m. 4.27 m for kinect_v1 (4.03 m without noise).
   // Shifted rays stop there and pixels beyond it get no shadow ray (they are invalid anyway).
   double valid_depth_bound_m() const { return valid_depth_bound_m_; }
+  // Disparity limits of the valid range, px: b f / valid_range_m[1] and b f / valid_range_m[0]
+  // (with a hair of slack so that the limits themselves count).
+  double min_disparity_px() const { return d_min_px_; }
+  double max_disparity_px() const { return d_max_px_; }
 
  private:
   StructuredLightParameters params_;
