@@ -2,12 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <string>
 
 #include "core/error.h"
-#include "core/rng.h"
-#include "core/threading.h"
 #include "sensor_models/camera/ray_tables.h"
 #include "sensor_models/ground_truth/ground_truth_camera.h"  // MetresToMillimetres
 #include "sensor_models/structured_light/structured_light_film.h"
@@ -21,7 +17,6 @@
 namespace tofir::sensors {
 namespace {
 
-using core::Transform;
 using core::Vec3;
 
 // Backscatter table spacing for homogeneous media, m (B(r) is smooth beyond the overlap

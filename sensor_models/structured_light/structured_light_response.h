@@ -6,6 +6,7 @@
 // depth away.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
