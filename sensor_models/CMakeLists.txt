@@ -9,8 +9,12 @@ add_library(tofir_sensor_models STATIC
   thermal/planck.cc
   thermal/surface_temperature.cc
   thermal/thermal_camera.cc
+  tof/tof_adaptive_sampler.cc
+  tof/tof_bucket_light.cc
+  tof/tof_bucket_poses.cc
   tof/tof_bucket_reuse.cc
   tof/tof_camera.cc
+  tof/tof_film.cc
   tof/tof_frame_renderer.cc
   tof/tof_lamps.cc
   tof/tof_multipath.cc

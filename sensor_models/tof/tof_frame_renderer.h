@@ -1,6 +1,7 @@
 // The state of one ToF frame's rendering (internal to sensor_models/tof_*.cc): the camera, the
 // posed scene, the light of rays and pixels, and the footprint corners the adaptive sampling rule
-// compares (docs/tof.md "Adaptive sampling rule"). ToFCamera::Render drives it bucket by bucket.
+// compares (docs/tof.md "Adaptive sampling rule"). ToFCamera::Render's stages drive it bucket by
+// bucket.
 #pragma once
 
 #include <atomic>
@@ -279,7 +280,8 @@ struct FrameRenderer {
 };
 
 // The frame buffers of a ToF workspace (~7 MB for the SR4000), kept between frames: allocating
-// them afresh costs page faults on every frame. Render describes each.
+// them afresh costs page faults on every frame. The stages that write them describe each
+// (tof_bucket_poses.h, tof_adaptive_sampler.h, tof_bucket_light.h, tof_bucket_reuse.h).
 struct FrameBuffers {
   std::vector<Light> light[4];   // [bucket]: H x W
   std::vector<Corner> corners0;  // (H + 1) x (W + 1), bucket 0's
@@ -293,6 +295,7 @@ struct FrameBuffers {
   std::vector<Vec3> footprint_dir;                  // FrameRenderer's
   std::vector<double> footprint_led;
   std::vector<uint8_t> footprint_ready;
+  scenes::WorldPose corner_pose;  // TraceCornersStill's
 };
 
 }  // namespace tofir::sensors::internal
