@@ -192,7 +192,7 @@ struct FrameRenderer {
   // The ray of footprint corner c at mid-bucket: for motion linear over the bucket the range at
   // mid-time is the bucket's mean range (a random time per corner scattered the mean of four
   // corners by a quarter of the within-bucket range change); edges that sweep over a pixel within
-  // the bucket are caught by Render's sweep test.
+  // the bucket are caught by the sweep test (DemoteNearSweeps).
   scenes::Ray CornerRay(int c) const {
     return MakeRay(camera.AtCornerTime(), corner_dir_C[c], kCornerTime);
   }
