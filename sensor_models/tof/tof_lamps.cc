@@ -21,6 +21,12 @@ struct LampSurface {
   int material = -1;
 };
 
+// Rays of one batch and their hits, work space of one LampAmbient call (set up once, not per lamp).
+struct LampRays {
+  scenes::Ray rays[kPacket];
+  scenes::RayHit hits[kPacket];
+};
+
 // The surface of patch pixel p: the centroid of its corner hits and their mean normal, turned to
 // the camera.
 void PatchSurface(const FrameRenderer& R, int p, const std::vector<Corner>& corners,
@@ -44,9 +50,9 @@ void PatchSurface(const FrameRenderer& R, int p, const std::vector<Corner>& corn
 // The surfaces pixels p0 .. p0 + count - 1 see: patches from their corners, the others from their
 // centre rays (traced in one batch).
 void FindLampSurfaces(const FrameRenderer& R, int p0, int count, const std::vector<Corner>& corners,
-                      const std::vector<uint8_t>& patch, LampSurface* surf) {
-  scenes::Ray rays[kPacket];
-  scenes::RayHit hits[kPacket];
+                      const std::vector<uint8_t>& patch, LampRays* batch, LampSurface* surf) {
+  scenes::Ray* rays = batch->rays;
+  scenes::RayHit* hits = batch->hits;
   int traced[kPacket], n_traced = 0;
   for (int i = 0; i < count; ++i) {
     const int p = p0 + i;
@@ -94,9 +100,9 @@ void SetLampBudgets(const FrameRenderer& R, int p0, int count, const std::vector
 // Adds one lamp's irradiance to the surfaces: half of it where that fits in the budget, else all
 // of it where a shadow ray (one batch) reaches the lamp.
 void AddLampIrradiance(const FrameRenderer& R, const scenes::NirLamp& lamp, int count,
-                       LampSurface* surf) {
-  scenes::Ray rays[kPacket];
-  scenes::RayHit hits[kPacket];
+                       LampRays* batch, LampSurface* surf) {
+  scenes::Ray* rays = batch->rays;
+  scenes::RayHit* hits = batch->hits;
   double e[kPacket], dist[kPacket];
   Vec3 to[kPacket];
   int lit[kPacket], n_shadow = 0;
@@ -141,11 +147,12 @@ void FrameRenderer::LampAmbient(int p0, int count, const std::vector<Corner>& co
                                 const std::vector<uint8_t>& patch, const std::vector<Light>& light0,
                                 const std::vector<scenes::NirLamp>& lamps, double* amb) const {
   LampSurface surf[kPacket];
+  LampRays batch;
   // What each pixel sees, and how much lamp light its offset's noise hides.
-  FindLampSurfaces(*this, p0, count, corners, patch, surf);
+  FindLampSurfaces(*this, p0, count, corners, patch, &batch, surf);
   SetLampBudgets(*this, p0, count, light0, surf);
   // The irradiance of each lamp.
-  for (const scenes::NirLamp& lamp : lamps) AddLampIrradiance(*this, lamp, count, surf);
+  for (const scenes::NirLamp& lamp : lamps) AddLampIrradiance(*this, lamp, count, &batch, surf);
   // Reflected as in Shade: rho E / pi, attenuated on the way to the camera.
   for (int i = 0; i < count; ++i) {
     const LampSurface& s = surf[i];

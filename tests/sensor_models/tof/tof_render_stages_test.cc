@@ -4,12 +4,15 @@
 // which pixels take their corner mean, and which smooth pixels a sweeping edge demotes.
 #include "sensor_models/tof/tof_adaptive_sampler.h"
 #include "sensor_models/tof/tof_bucket_poses.h"
+#include "sensor_models/tof/tof_film.h"
 #include "sensor_models/tof/tof_frame_renderer.h"
 #include "tests/sensor_models/sensor_test_scene.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <memory>
 #include <set>
 #include <vector>
@@ -395,6 +398,70 @@ TEST(ToFRenderStagesTest, SweepTestDemotesSmoothPixelsWithinReach) {
   corners = setup(0.5 * bound / share, &b);
   DemoteNearSweeps(R, 1, corners, &b);
   EXPECT_EQ(std::count(b.demote.begin(), b.demote.end(), 1), 0);
+}
+
+TEST(ToFRenderStagesTest, PoissonSamplesHaveTheirMeanAndVariance) {
+  EXPECT_EQ(PoissonAt(0, 1, 0.3), 0);
+  EXPECT_EQ(PoissonAt(-2, 1, 0.3), 0);
+  // Above 50 the rounded normal approximation: 100 + sqrt(100) 0.5.
+  EXPECT_EQ(PoissonAt(100, 1, 0.5), 105);
+  EXPECT_EQ(PoissonAt(100, 1, -20), 0);  // never negative
+  // Below, Knuth's method: integers whose mean and variance are both the mean. 20000 samples of
+  // mean 4: the sample mean is within 4 standard errors (4 sqrt(4 / 20000) = 0.057), the variance
+  // within 0.2 (its standard error sqrt((2 m^2 + m) / n) = 0.042, times ~5).
+  const int n = 20000;
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double k = PoissonAt(4.0, core::HashKey({7, static_cast<uint64_t>(i)}), 0);
+    EXPECT_EQ(k, std::round(k));
+    sum += k;
+    sum2 += k * k;
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  EXPECT_NEAR(mean, 4.0, 0.057);
+  EXPECT_NEAR(var, 4.0, 0.2);
+}
+
+TEST(ToFRenderStagesTest, FilmDemodulatesThePhaseOfTheLight) {
+  Renderer r;
+  const FrameRenderer& R = *r.R;
+  const ToFParameters& p = r.params;
+  const int W = R.W, H = R.H, n_pix = W * H;
+  // Light of phase 1 rad in every pixel: 500 e- offset, (c_d / 2) 1000 e- amplitude (no noise).
+  const double phase = 1.0;
+  std::vector<Light> light[4];
+  for (auto& l : light) l.assign(n_pix, Light{1e-6, std::polar(1e-6, phase), 0});
+  // Pixel 3 saturates: far more light than the full well.
+  for (auto& l : light) l[3].n = 1e3;
+  core::ToFFrame frame;
+  SizeFrame(r.cam, Exposure{}, &frame);
+  ASSERT_EQ(frame.distance_m.width(), W);
+  ASSERT_EQ(frame.points_C.channels(), 3);
+  EXPECT_DOUBLE_EQ(frame.conversion_gain_e_per_dn,
+                   p.full_well_e / (std::ldexp(1.0, p.adc_bits) - 1));
+  DevelopFilm(R, light, &frame);
+  const double cd_half = 0.5 * p.demodulation_contrast;
+  const double d = core::kSpeedOfLight_mps / (4 * core::kPi * p.modulation_mhz * 1e6) * phase;
+  const int u = 10, v = 20, q = v * W + u;
+  // C_k = 500 + (c_d / 2) 1000 cos(phase + k pi / 2): A = (c_d / 2) 1000, B = 500 (float output).
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(frame.bucket_e[k].at(u, v),
+                500 + cd_half * 1000 * std::cos(phase + k * core::kPi / 2), 1e-3)
+        << k;
+  }
+  EXPECT_NEAR(frame.amplitude_e.at(u, v), cd_half * 1000, 1e-3);
+  EXPECT_NEAR(frame.offset_e.at(u, v), 500, 1e-3);
+  EXPECT_NEAR(frame.distance_m.at(u, v), d, 1e-6);
+  EXPECT_NEAR(frame.depth_m.at(u, v), d * R.centre_dir_C[q].z(), 1e-6);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(frame.points_C.at(u, v, c), d * R.centre_dir_C[q][c], 1e-6);
+  EXPECT_GT(frame.confidence.at(u, v), 0);
+  EXPECT_EQ(frame.saturated.at(u, v), 0);
+  // The saturated pixel reads the full well in its buckets and is invalid.
+  EXPECT_EQ(frame.saturated.at(3, 0), 1);
+  EXPECT_FLOAT_EQ(frame.bucket_e[0].at(3, 0), static_cast<float>(p.full_well_e));
+  EXPECT_TRUE(std::isnan(frame.distance_m.at(3, 0)));
+  EXPECT_EQ(frame.confidence.at(3, 0), 0);
 }
 
 }  // namespace
