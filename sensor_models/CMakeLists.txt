@@ -20,8 +20,12 @@ add_library(tofir_sensor_models STATIC
   thermal/thermal_film.cc
   thermal/thermal_images.cc
   thermal/thermal_response.cc
+  tof/tof_adaptive_sampler.cc
+  tof/tof_bucket_light.cc
+  tof/tof_bucket_poses.cc
   tof/tof_bucket_reuse.cc
   tof/tof_camera.cc
+  tof/tof_film.cc
   tof/tof_frame_renderer.cc
   tof/tof_lamps.cc
   tof/tof_multipath.cc
