@@ -2,6 +2,7 @@ add_library(tofir_core
   calibration.cc
   camera_model.cc
   config_reader.cc
+  config_schema.cc
   error.cc
   markup.cc
   math.cc

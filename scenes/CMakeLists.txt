@@ -14,7 +14,6 @@ add_library(tofir_scenes
   world/mesh.cc
   world/ray_scene.cc
   world/shapes.cc
-  world/generator_config.cc
   world/world.cc
   world/world_builder.cc
 )

@@ -1,13 +1,13 @@
-#include "scenes/world/generator_config.h"
+#include "core/config_schema.h"
 
 #include "core/scenario.h"
 
-namespace tofir::scenes {
+namespace tofir::core {
 namespace {
 
 // A number as the docs write it: FormatNumber with a typographic minus.
 std::string DocNumber(double v) {
-  const std::string s = core::FormatNumber(v);
+  const std::string s = FormatNumber(v);
   return s[0] == '-' ? "−" + s.substr(1) : s;
 }
 
@@ -27,16 +27,13 @@ ConfigKey MakeConfigKey(const std::string& key, const std::string& unit,
   return k;
 }
 
-namespace {}  // namespace
-
-std::string RangeText(const core::Range& range) {
+std::string RangeText(const Range& range) {
   return std::string(range.lo_open ? "(" : "[") + DocNumber(range.lo) + ", " + DocNumber(range.hi) +
          (range.hi_open ? ")" : "]");
 }
 
-std::string VectorText(const core::Vec3& v) {
-  return "[" + core::FormatNumber(v.x()) + ", " + core::FormatNumber(v.y()) + ", " +
-         core::FormatNumber(v.z()) + "]";
+std::string VectorText(const Vec3& v) {
+  return "[" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + "]";
 }
 
 void ConfigRangeChecker::Word(const char* key, const std::string* value,
@@ -44,23 +41,21 @@ void ConfigRangeChecker::Word(const char* key, const std::string* value,
   for (const std::string& name : names) {
     if (name == *value) return;
   }
-  Report(key, core::NotOneOfMessage(*value, names));
+  Report(key, NotOneOfMessage(*value, names));
 }
 
 void ConfigSchemaWriter::Number(const char* key, const double* value, const char* unit,
-                                const core::Range& range, const char* meaning) {
-  ConfigKey k =
-      MakeConfigKey(key, unit, Quoted(core::FormatNumber(*value)), RangeText(range), meaning);
+                                const Range& range, const char* meaning) {
+  ConfigKey k = MakeConfigKey(key, unit, Quoted(FormatNumber(*value)), RangeText(range), meaning);
   k.numeric = true;
   k.range = range;
   keys_.push_back(k);
 }
 
 void ConfigSchemaWriter::Spacing(const char* key, const double* value, const char* meaning) {
-  ConfigKey k =
-      MakeConfigKey(key, "m", Quoted(core::FormatNumber(*value)), "0 (none) or ≥ 1", meaning);
+  ConfigKey k = MakeConfigKey(key, "m", Quoted(FormatNumber(*value)), "0 (none) or ≥ 1", meaning);
   k.numeric = true;
-  k.range = core::Range::NonNegative();
+  k.range = Range::NonNegative();
   k.spacing = true;
   keys_.push_back(k);
 }
@@ -71,7 +66,7 @@ void ConfigSchemaWriter::Integer(const char* key, const int* value, int lo, int 
       MakeConfigKey(key, "—", Quoted(std::to_string(*value)),
                     "integer [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", meaning);
   k.numeric = true;
-  k.range = core::Range::Closed(lo, hi);
+  k.range = Range::Closed(lo, hi);
   k.integer = true;
   keys_.push_back(k);
 }
@@ -87,4 +82,4 @@ void ConfigSchemaWriter::Word(const char* key, const std::string* value,
   keys_.push_back(MakeConfigKey(key, "—", Quoted(*value), allowed, meaning));
 }
 
-}  // namespace tofir::scenes
+}  // namespace tofir::core
