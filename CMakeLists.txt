@@ -52,6 +52,7 @@ add_subdirectory(scenes)
 add_subdirectory(sensor_models)
 add_subdirectory(sim)
 add_subdirectory(detector)
+add_subdirectory(loop)
 add_subdirectory(eval)
 add_subdirectory(app)
 

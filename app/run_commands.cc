@@ -24,6 +24,8 @@ struct RunArgs {
   bool report = false;
   bool force = false;
   int threads = 0;
+  std::string detector;
+  std::string response;
 };
 
 int Run(const RunArgs& args, bool sensor_frames) {
@@ -37,6 +39,8 @@ int Run(const RunArgs& args, bool sensor_frames) {
   options.preview_fps = args.fps;
   options.threads = ThreadCount(args.threads);
   options.force = args.force;
+  options.detector = args.detector;
+  options.response = args.response;
   const eval::RunSummary summary =
       eval::RunScenario(eval::LoadScenarioOrDefault(args.scenario), options);
   if (args.json) {
@@ -44,10 +48,10 @@ int Run(const RunArgs& args, bool sensor_frames) {
   } else {
     std::printf(
         "wrote %d frames, %d collisions, events.json%s to %s (simulation %.2f s of %.2f s: "
-        "%lld steps)\n",
+        "%lld steps; detector: %s)\n",
         summary.frames, summary.collisions, options.previews ? " and previews" : "",
         args.out.c_str(), summary.sim_wall_s, summary.total_wall_s,
-        static_cast<long long>(summary.sim_steps));
+        static_cast<long long>(summary.sim_steps), summary.pipeline.c_str());
   }
   if (args.report) {
     const std::string report = eval::WriteThermalDemoReport(
@@ -91,6 +95,16 @@ void AddRunCommands(CLI::App& app, CommandTable& table) {
                   "render every sensor at this rate in Hz instead of its own (fewer frames)")
       ->check(CLI::Range(0.01, 1000.0));
   run->add_flag("--no-previews", args->no_previews, "skip the chase/top/rig previews");
+  run->add_option("--detector", args->detector,
+                  "closed loop: the person detector that drives the vehicle, run online on "
+                  "every frame (default: the scenario's detector.pipeline, else none = open "
+                  "loop; docs/closed_loop.md)")
+      ->check(CLI::IsMember({"none", "thermal", "depth", "fusion"}));
+  run->add_option("--response", args->response,
+                  "who answers the detector's intervention alert: the driver after "
+                  "vehicle.reaction_s (warning) or the automatic brakes after 0.3 s "
+                  "(intervention; default: the scenario's detector.response, else intervention)")
+      ->check(CLI::IsMember({"warning", "intervention"}));
   run->add_flag("--report", args->report,
                 "run the thermal ROI detector (assets/models) on the frames and write "
                 "DIR/report.html (docs/detector.md)");

@@ -15,6 +15,9 @@ using Vec3f = Eigen::Vector3f;
 using Mat3 = Eigen::Matrix3d;
 using Transform = Eigen::Isometry3d;
 
+// Standard gravity, m/s².
+constexpr double kGravity_mps2 = 9.81;
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSpeedOfLight_mps = 299792458.0;
 

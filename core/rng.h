@@ -49,6 +49,7 @@ enum class Stream : uint64_t {
   kSensorNoise = 3,
   kPixelSamples = 4,
   kDataset = 5,
+  kOdometry = 6,
 };
 
 // A small generator for sequential draws inside one keyed context (e.g. building one world).

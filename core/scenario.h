@@ -200,6 +200,9 @@ struct Scenario {
   std::optional<VehicleConfig> vehicle;
   RigConfig rig;
   CalibrationErrorConfig calibration_error;
+  // The closed loop's settings as written (docs/closed_loop.md): read and checked by
+  // loop::ReadLoopConfig, which knows the detector's, tracker's and safety's keys.
+  std::optional<ConfigNode> detector_section;
 };
 
 // Reads and validates a scenario. Every error is a core::Error naming file:line:col, the key path

@@ -1,6 +1,15 @@
 # The detector sees sensor frames and the believed calibration only: it links core (and OpenCV,
 # Eigen), never scenes/sim/sensor_models/eval (docs/architecture.md).
 add_library(tofir_detector STATIC
+  detection.cc
+  fusion/depth_cloud.cc
+  fusion/depth_clusters.cc
+  fusion/ground_plane_ranging.cc
+  fusion/thermal_depth_fusion.cc
+  ego/dead_reckoning.cc
+  person_pipeline.cc
+  safety/collision_assessment.cc
+  safety/swept_path.cc
   thermal/mlp_classifier.cc
   thermal/parzen_classifier.cc
   thermal/pca_features.cc
@@ -11,6 +20,9 @@ add_library(tofir_detector STATIC
   thermal/thermal_roi.cc
   thermal/thermal_segmentation.cc
   thermal/validation.cc
+  tracking/assignment.cc
+  tracking/constant_velocity.cc
+  tracking/person_tracker.cc
 )
 target_link_libraries(tofir_detector
   PUBLIC tofir_core ${OpenCV_LIBS}

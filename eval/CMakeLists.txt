@@ -6,11 +6,13 @@ add_library(tofir_eval
   dataset/dataset_writer.cc
   dataset/labels.cc
   dataset/sensor_outputs.cc
+  metrics/loop_metrics.cc
   metrics/roc.cc
   metrics/roi_labels.cc
   report/contact_sheet.cc
   report/previews.cc
   report/report_html.cc
+  run/loop_driver.cc
   run/scenario_run.cc
   run/scenario_session.cc
   studies/calibration_study.cc
@@ -20,6 +22,6 @@ add_library(tofir_eval
   studies/thermal_training.cc
 )
 target_link_libraries(tofir_eval
-  PUBLIC tofir_core tofir_io tofir_scenes tofir_sensor_models tofir_sim tofir_detector
+  PUBLIC tofir_core tofir_io tofir_scenes tofir_sensor_models tofir_sim tofir_detector tofir_loop
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE ${OpenCV_LIBS} tofir_warnings)

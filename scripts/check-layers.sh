@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The layer rules of docs/architecture.md: a layer never includes a header from a layer that
 # depends on it, io/ (generic file formats) includes core only, and detector/ includes core only
-# (it must never see ground truth).
+# (it must never see ground truth); loop/ (the closed-loop step) sits on detector and sim and
+# never sees a sensor model or eval.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -15,11 +16,12 @@ check() {  # folder, forbidden layers...
     fi
   done
 }
-check core io scenes sensor_models sim detector eval app
-check io scenes sensor_models sim detector eval app
-check scenes sensor_models sim detector eval app
-check sensor_models sim detector eval app
-check sim sensor_models detector eval app
-check detector io scenes sensor_models sim eval app
+check core io scenes sensor_models sim detector loop eval app
+check io scenes sensor_models sim detector loop eval app
+check scenes sensor_models sim detector loop eval app
+check sensor_models sim detector loop eval app
+check sim sensor_models detector loop eval app
+check detector io scenes sensor_models sim loop eval app
+check loop io scenes sensor_models eval app
 check eval app
 exit $status

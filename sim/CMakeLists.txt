@@ -1,6 +1,7 @@
 add_library(tofir_sim
   mjcf_writer.cc
   mujoco_errors.cc
+  odometry.cc
   offscreen_renderer.cc
   pose_track.cc
   previews.cc

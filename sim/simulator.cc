@@ -158,31 +158,36 @@ void Simulator::UpdateProximity(const scenes::WorldPose& pose, double t) {
   if (model_.chassis_body < 0) return;
   std::vector<core::Transform> X_WB;
   for (const ProxyBox& b : model_.vehicle_boxes) X_WB.push_back(pose.X_WV * b.X_BB);
+  const bool stops_now = braking_.stopped() && braking_.stop_s == t;
   for (PersonProximity& prox : proximity_) {
-    const int a = prox.actor;
-    double best = prox.min_distance_m;
-    bool improved = false;
-    for (std::size_t p = 0; p < model_.part_capsule[a].size(); ++p) {
-      const ProxyCapsule& c = model_.part_capsule[a][p];
-      const core::Vec3 a_W = pose.X_WP[a][p] * c.p0, b_W = pose.X_WP[a][p] * c.p1;
-      const core::Vec3 centre = 0.5 * (a_W + b_W);
-      const double reach = 0.5 * (b_W - a_W).norm() + c.radius_m;
-      for (std::size_t k = 0; k < X_WB.size(); ++k) {
-        const core::Vec3& size = model_.vehicle_boxes[k].size_m;
-        // A lower bound first: the centre's distance less the capsule's reach.
-        if (PointBoxDistance(centre, X_WB[k], size) - reach >= best) continue;
-        const double dist = CapsuleBoxDistance(a_W, b_W, c.radius_m, X_WB[k], size);
-        if (dist < best) {
-          best = dist;
-          improved = true;
-        }
-      }
-    }
-    if (improved) {
+    const double best = PersonDistance(prox.actor, pose, X_WB, prox.min_distance_m);
+    if (best < prox.min_distance_m) {
       prox.min_distance_m = best;
       prox.time_of_min_s = t;
     }
+    if (stops_now) {
+      prox.distance_at_stop_m =
+          PersonDistance(prox.actor, pose, X_WB, std::numeric_limits<double>::infinity());
+    }
   }
+}
+
+double Simulator::PersonDistance(int a, const scenes::WorldPose& pose,
+                                 const std::vector<core::Transform>& X_WB, double bound) const {
+  double best = bound;
+  for (std::size_t p = 0; p < model_.part_capsule[a].size(); ++p) {
+    const ProxyCapsule& c = model_.part_capsule[a][p];
+    const core::Vec3 a_W = pose.X_WP[a][p] * c.p0, b_W = pose.X_WP[a][p] * c.p1;
+    const core::Vec3 centre = 0.5 * (a_W + b_W);
+    const double reach = 0.5 * (b_W - a_W).norm() + c.radius_m;
+    for (std::size_t k = 0; k < X_WB.size(); ++k) {
+      const core::Vec3& size = model_.vehicle_boxes[k].size_m;
+      // A lower bound first: the centre's distance less the capsule's reach.
+      if (PointBoxDistance(centre, X_WB[k], size) - reach >= best) continue;
+      best = std::min(best, CapsuleBoxDistance(a_W, b_W, c.radius_m, X_WB[k], size));
+    }
+  }
+  return best;
 }
 
 void Simulator::Step() {

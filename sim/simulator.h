@@ -44,6 +44,9 @@ struct PersonProximity {
   int actor = -1;
   double min_distance_m = 0;
   double time_of_min_s = 0;
+  // The distance when the vehicle came to a stop (BrakingRecord::stop_s); infinite while it
+  // has not stopped.
+  double distance_at_stop_m = std::numeric_limits<double>::infinity();
 };
 
 // The vehicle's braking to a stop (an intervention alert, scripted or raised): when the brakes
@@ -109,6 +112,10 @@ class Simulator {
   scenes::WorldPose CurrentPose(double t, const scenes::WorldPose& scripted) const;
   void DetectCollisions(double t);
   void UpdateProximity(const scenes::WorldPose& pose, double t);
+  // The distance of world actor a's capsules to the vehicle's boxes X_WB, or `bound` when it
+  // is not below bound.
+  double PersonDistance(int a, const scenes::WorldPose& pose,
+                        const std::vector<core::Transform>& X_WB, double bound) const;
 
   const scenes::World& world_;
   core::Scenario scenario_;

@@ -36,9 +36,18 @@ tofir_add_tests(tofir_io_tests
 
 tofir_add_tests(tofir_detector_tests
   SOURCES
+    detector/ego/dead_reckoning_test.cc
+    detector/fusion/depth_clusters_test.cc
+    detector/fusion/ground_plane_ranging_test.cc
+    detector/fusion/thermal_depth_fusion_test.cc
+    detector/safety/collision_assessment_test.cc
+    detector/safety/swept_path_test.cc
     detector/thermal/pca_features_test.cc
     detector/thermal/thermal_classifier_test.cc
     detector/thermal/thermal_segmentation_test.cc
+    detector/tracking/assignment_test.cc
+    detector/tracking/constant_velocity_test.cc
+    detector/tracking/person_tracker_test.cc
   LIBS tofir_detector)
 
 tofir_add_tests(tofir_eval_tests
@@ -49,6 +58,7 @@ tofir_add_tests(tofir_eval_tests
     eval/dataset/dataset_spec_test.cc
     eval/run/scenario_session_test.cc
     eval/dataset/labels_test.cc
+    eval/run/closed_loop_test.cc
     eval/run/scenario_run_test.cc
     eval/studies/thermal_eval_test.cc
   LIBS tofir_eval ${OpenCV_LIBS})
@@ -113,6 +123,7 @@ add_test(NAME docs_parameter_tables COMMAND tofir_doc_tables --check ${CMAKE_SOU
 tofir_add_tests(tofir_sim_tests
   SOURCES
     sim/mjcf_writer_test.cc
+    sim/odometry_test.cc
     sim/pose_track_test.cc
     sim/simulator_test.cc
     sim/sim_model_test.cc

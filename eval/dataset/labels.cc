@@ -40,7 +40,6 @@ bool DangerZone::Contains(const Vec3& p_V) const {
 }
 
 // MuJoCo's default gravity, the one the simulated vehicle brakes under.
-constexpr double kGravity_mps2 = 9.81;
 
 DangerZone ComputeDangerZone(const core::Scenario& scenario, const scenes::World& world,
                              const scenes::WorldPose& pose, double speed_mps) {
@@ -51,7 +50,7 @@ DangerZone ComputeDangerZone(const core::Scenario& scenario, const scenes::World
       PosedBounds(vehicle, pose.X_WP[world.vehicle_actor], pose.X_WV.inverse());
   const core::VehicleConfig& v = *scenario.vehicle;
   const double speed = speed_mps >= 0 ? speed_mps : v.speed_mps;
-  const double decel = std::min(v.brake_decel_mps2, v.friction * kGravity_mps2);
+  const double decel = std::min(v.brake_decel_mps2, v.friction * core::kGravity_mps2);
   const double stopping_m = speed * v.reaction_s + speed * speed / (2.0 * decel);
   zone.x_begin_m = b.hi.x();
   zone.x_end_m = b.hi.x() + stopping_m + 1.0;

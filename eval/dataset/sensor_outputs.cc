@@ -63,9 +63,9 @@ SensorOutput::SensorOutput(std::unique_ptr<sensors::Sensor> sensor, SensorFileWr
 
 void SensorOutput::RenderAndWrite(const SensorFrameRequest& request, const std::string& prefix) {
   if (!request.carry_state) state_ = sensor_->MakeState();
-  sensors::SensorFrame frame;
-  sensor_->Render(request.context, request.exposure, state_.get(), workspace_.get(), &frame);
-  write_(frame, prefix);
+  frame_ = sensors::SensorFrame();  // every frame is rendered into a fresh one
+  sensor_->Render(request.context, request.exposure, state_.get(), workspace_.get(), &frame_);
+  write_(frame_, prefix);
 }
 
 std::unique_ptr<SensorOutput> MakeSensorOutput(const sensors::SensorPreset& preset,

@@ -40,12 +40,15 @@ class SensorOutput {
   SensorOutput(std::unique_ptr<sensors::Sensor> sensor, SensorFileWriter write);
   // Renders the frame and writes its files as `prefix` + "_<product>.<ext>".
   void RenderAndWrite(const SensorFrameRequest& request, const std::string& prefix);
+  // The frame the latest RenderAndWrite made (the closed loop's input).
+  const sensors::SensorFrame& frame() const { return frame_; }
 
  private:
   std::unique_ptr<sensors::Sensor> sensor_;
   std::unique_ptr<sensors::SensorState> state_;  // carried between frames (carry_state)
   std::unique_ptr<sensors::SensorWorkspace> workspace_;
   SensorFileWriter write_;
+  sensors::SensorFrame frame_;
 };
 
 // The output of a preset's type; nullptr for types without a measurement model.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include <opencv2/imgproc.hpp>
@@ -13,6 +14,7 @@
 #include "core/progress.h"
 #include "eval/dataset/dataset_manifest.h"
 #include "eval/dataset/labels.h"
+#include "eval/run/loop_driver.h"
 #include "eval/run/scenario_session.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
@@ -101,6 +103,30 @@ std::map<int, double> DangerZoneTimes(const ScenarioSession& session, const sim:
   return seconds;
 }
 
+// The vehicle's outcome: the speed at the first contact (0 without), the closest any person
+// came, and how far from the nearest person it stopped (null when it did not stop).
+void AddVehicleOutcome(const sim::Simulator& sim, double duration_s, nlohmann::json* v) {
+  double impact = 0, min_distance = std::numeric_limits<double>::infinity();
+  double stop_margin = std::numeric_limits<double>::infinity();
+  for (const sim::CollisionEvent& e : sim.collisions()) {
+    if (e.time_s < duration_s) {
+      impact = e.vehicle_speed_mps;
+      break;
+    }
+  }
+  for (const sim::PersonProximity& p : sim.proximity()) {
+    min_distance = std::min(min_distance, p.min_distance_m);
+    stop_margin = std::min(stop_margin, p.distance_at_stop_m);
+  }
+  const sim::BrakingRecord& b = sim.braking();
+  const bool stopped = b.stopped() && b.stop_s < duration_s;
+  (*v)["impact_speed_mps"] = impact;
+  (*v)["min_distance_m"] =
+      std::isfinite(min_distance) ? nlohmann::json(min_distance) : nlohmann::json();
+  (*v)["stop_margin_m"] =
+      stopped && std::isfinite(stop_margin) ? nlohmann::json(stop_margin) : nlohmann::json();
+}
+
 nlohmann::json EventsJson(const ScenarioSession& session, const sim::Simulator& sim,
                           double duration_s) {
   const core::Scenario& s = session.scenario();
@@ -148,6 +174,7 @@ nlohmann::json EventsJson(const ScenarioSession& session, const sim::Simulator& 
     const sim::VehicleState state = sim.vehicle_state();
     v["final_speed_mps"] = state.speed_mps;
     v["distance_m"] = state.distance_m;
+    AddVehicleOutcome(sim, duration_s, &v);
     out["vehicle"] = v;
   }
   return out;
@@ -212,7 +239,7 @@ class Video {
 // What a run writes at the top of its folder (report.html: `tofir run --report`).
 bool IsRunOutput(const std::string& name) {
   return name == "frames" || name == "previews" || name == "timeline.json" ||
-         name == "events.json" || name == "report.html";
+         name == "events.json" || name == "report.html" || name == "loop_timing.json";
 }
 
 // A temporary file or staging folder a killed run left: "<name>.tmp<suffix>[.ext]" or
@@ -281,6 +308,8 @@ nlohmann::json RunSummary::ToJson() const {
           {"sim_share", total_wall_s > 0 ? sim_wall_s / total_wall_s : 0.0},
           {"sim_steps_per_s", sim_wall_s > 0 ? sim_steps / sim_wall_s : 0.0},
           {"collisions", collisions},
+          {"pipeline", pipeline},
+          {"loop_timing", loop_timing},
           {"video_codec", video_codec}};
 }
 
@@ -297,7 +326,7 @@ void AdvanceSimulation(double t, sim::Simulator* simulator, RunSummary* summary)
 void WriteSensorFrames(const std::vector<sim::SensorTiming>& timings,
                        const std::vector<sim::TimelineFrame>& frames, const fs::path& out,
                        const RunOptions& options, ScenarioSession* session,
-                       sim::Simulator* simulator, RunSummary* summary) {
+                       sim::Simulator* simulator, LoopDriver* loop, RunSummary* summary) {
   core::Progress progress("run " + session->scenario().name, static_cast<int64_t>(frames.size()),
                           "frames", options.progress ? stderr : nullptr);
   for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -306,10 +335,13 @@ void WriteSensorFrames(const std::vector<sim::SensorTiming>& timings,
     for (const sim::Exposure& e : frames[f].exposures) names.push_back(timings[e.sensor].name);
     session->SelectSensors(names);
     const Clock::time_point t0 = Clock::now();
-    session->WriteFrame(frames[f].time_s, static_cast<int>(f),
-                        (out / "frames" / FrameName(static_cast<int64_t>(f))).string(),
-                        options.threads);
+    const std::string dir = (out / "frames" / FrameName(static_cast<int64_t>(f))).string();
+    std::vector<sensors::GroundTruthImages> ground_truth;
+    session->WriteFrame(frames[f].time_s, static_cast<int>(f), dir, options.threads,
+                        loop ? &ground_truth : nullptr);
     summary->render_wall_s += core::SecondsSince(t0);
+    // The closed loop sees the frame and may alert the vehicle before the simulation goes on.
+    if (loop) loop->Step(frames[f].time_s, dir, ground_truth);
     progress.Advance();
   }
   summary->frames = static_cast<int>(frames.size());
@@ -387,6 +419,20 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   summary.sim_wall_s += core::SecondsSince(build_start);
   session.SetPoseSource(simulator.MakePoseSource());
   session.CarrySensorState(true);
+  // The closed loop, when a detector drives the vehicle.
+  loop::LoopConfig loop_config = loop::ReadLoopConfig(scenario);
+  if (!options.detector.empty()) loop_config.pipeline = options.detector;
+  if (!options.response.empty()) loop_config.response = options.response;
+  std::unique_ptr<LoopDriver> loop;
+  if (loop_config.pipeline != "none") {
+    if (!options.sensor_frames) {
+      throw core::Error(
+          "the closed loop needs the sensor frames: drop --no-frames or use "
+          "--detector none");
+    }
+    loop = std::make_unique<LoopDriver>(session, loop_config, &simulator);
+  }
+  summary.pipeline = loop_config.pipeline;
 
   // The time line of every sensor's exposures.
   const std::vector<sim::SensorTiming> timings = SensorTimings(session.rig(), options.rate_hz);
@@ -396,7 +442,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
 
   // Sensor frames as the simulation goes, then the simulation to its end.
   if (options.sensor_frames) {
-    WriteSensorFrames(timings, frames, out, options, &session, &simulator, &summary);
+    WriteSensorFrames(timings, frames, out, options, &session, &simulator, loop.get(), &summary);
   }
   AdvanceSimulation(duration, &simulator, &summary);
 
@@ -404,8 +450,13 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   if (options.previews) WritePreviews(session, simulator, duration, out, options, &summary);
 
   // Events and the summary.
-  io::WriteFileAtomic((out / "events.json").string(),
-                      EventsJson(session, simulator, duration).dump(2) + "\n");
+  nlohmann::json events = EventsJson(session, simulator, duration);
+  if (loop) {
+    events["closed_loop"] = loop->EventsJson();
+    summary.loop_timing = loop->TimingJson();
+    io::WriteFileAtomic((out / "loop_timing.json").string(), summary.loop_timing.dump(2) + "\n");
+  }
+  io::WriteFileAtomic((out / "events.json").string(), events.dump(2) + "\n");
   summary.sim_steps = simulator.steps();
   for (const sim::CollisionEvent& e : simulator.collisions()) {
     if (e.time_s < duration) ++summary.collisions;

@@ -6,7 +6,9 @@
 //                          labels.json, calibration.yaml, gt/*, the sensors exposing then)
 //   DIR/timeline.json      every frame: index, time, sensors and their exposure windows
 //   DIR/events.json        collisions, per person the minimum distance to the vehicle and the
-//                          time inside the danger zone, the vehicle's braking and stop
+//                          time inside the danger zone, the vehicle's braking and stop, and
+//                          with a detector the closed loop's outcome (docs/closed_loop.md)
+//   DIR/frames/NNNNNN/detections.json and DIR/loop_timing.json   with a detector
 //   DIR/previews/<view>/NNNNNN.png and DIR/previews/<view>.mp4   chase, top and rig views
 //
 // Every file appears whole: events.json and timeline.json and each PNG by a temporary file and a
@@ -43,6 +45,10 @@ struct RunOptions {
   // (*.tmp*, *.partial*) are removed first; any other non-empty folder is refused unless force,
   // which clears it.
   bool force = false;
+  // The closed loop (docs/closed_loop.md): override the scenario's detector.pipeline
+  // (none | thermal | depth | fusion) and detector.response (warning | intervention).
+  std::string detector;
+  std::string response;
 };
 
 struct RunSummary {
@@ -53,7 +59,9 @@ struct RunSummary {
   double preview_wall_s = 0;  // rendering and encoding previews
   double total_wall_s = 0;
   int collisions = 0;
-  std::string video_codec;  // "mp4v" (MPEG-4 part 2) or "avc1" (H.264), "" without previews
+  std::string pipeline = "none";  // the closed loop's pipeline
+  nlohmann::json loop_timing;     // measured per-step wall times of the loop (empty: open loop)
+  std::string video_codec;        // "mp4v" (MPEG-4 part 2) or "avc1" (H.264), "" without previews
   nlohmann::json ToJson() const;
 };
 

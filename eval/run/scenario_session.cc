@@ -12,12 +12,16 @@
 #include "eval/dataset/labels.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
+#include "loop/loop_config.h"
 #include "scenes/world/world_builder.h"
 
 namespace tofir::eval {
 
 core::Scenario LoadScenarioOrDefault(const std::string& path) {
-  return core::LoadScenarioFile(path.empty() ? core::DefaultScenarioPath() : path);
+  core::Scenario scenario =
+      core::LoadScenarioFile(path.empty() ? core::DefaultScenarioPath() : path);
+  loop::ReadLoopConfig(scenario);  // the detector section's errors at load, as every section's
+  return scenario;
 }
 
 ScenarioSession::ScenarioSession(core::Scenario scenario)
@@ -96,6 +100,10 @@ std::vector<sensors::GroundTruthImages> ScenarioSession::RenderGroundTruth(doubl
     if (selected_[i]) RenderGroundTruthOf(i, time_s, threads, &images[i]);
   }
   return images;
+}
+
+const sensors::SensorFrame* ScenarioSession::LastFrame(int sensor) const {
+  return outputs_[sensor] ? &outputs_[sensor]->frame() : nullptr;
 }
 
 void ScenarioSession::WriteFrame(double time_s, int frame_index, const std::string& dir,

@@ -17,7 +17,8 @@
 
 namespace tofir::eval {
 
-// The scenario at `path`, or the built-in default scenario when `path` is empty.
+// The scenario at `path`, or the built-in default scenario when `path` is empty; its detector
+// section checked too (loop::ReadLoopConfig).
 core::Scenario LoadScenarioOrDefault(const std::string& path);
 
 // What one ScenarioSession::WriteFrame wrote and where its time went (wall seconds).
@@ -55,6 +56,9 @@ class ScenarioSession {
   // labels); empty: all. core::Error naming the unknown sensor and the rig's sensors otherwise.
   void SelectSensors(const std::vector<std::string>& names);
   bool IsSelected(int sensor) const { return selected_[sensor]; }
+  // The measurement the latest WriteFrame rendered for rig sensor i (it must have been selected
+  // then); nullptr for a sensor without a measurement model.
+  const sensors::SensorFrame* LastFrame(int sensor) const;
   // Whether each sensor's state (thermal bolometer lag and AGC smoothing) carries from one
   // WriteFrame to the next, which must then come in increasing time (`tofir run`); off by
   // default: every frame renders from a fresh state (datasets, `tofir render`). ReplaceDynamic

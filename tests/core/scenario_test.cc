@@ -54,7 +54,7 @@ TEST(ScenarioErrors, UnknownTopLevelKeySuggestsNearest) {
       "sede: 3\n" +
           kWorldRig,
       2, 1,
-      "sede is not a known key (did you mean 'seed'?); allowed: calibration_error "
+      "sede is not a known key (did you mean 'seed'?); allowed: calibration_error detector "
       "duration_s media name people rig seed vehicle world");
 }
 
@@ -390,11 +390,11 @@ TEST(ScenarioErrors, HotAirOutOfRange) {
 TEST(ScenarioErrors, EmptyFile) {
   ExpectError("", 1, 1,
               "the scenario is empty; expected a map with keys name, seed, duration_s, world, "
-              "media, people, vehicle, rig, calibration_error (at least rig)");
+              "media, people, vehicle, rig, calibration_error, detector (at least rig)");
   // Only comments is just as empty.
   ExpectError("# nothing here\n", 1, 1,
               "the scenario is empty; expected a map with keys name, seed, duration_s, world, "
-              "media, people, vehicle, rig, calibration_error (at least rig)");
+              "media, people, vehicle, rig, calibration_error, detector (at least rig)");
 }
 
 TEST(ScenarioErrors, RootThatIsNotAMap) {
@@ -403,7 +403,7 @@ TEST(ScenarioErrors, RootThatIsNotAMap) {
       "- name: thermal\n",
       1, 1,
       "document must be a map with keys name, seed, duration_s, world, media, people, "
-      "vehicle, rig, calibration_error, got a list");
+      "vehicle, rig, calibration_error, detector, got a list");
 }
 
 TEST(ScenarioErrors, MissingFile) {

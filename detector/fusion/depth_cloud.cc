@@ -1,0 +1,40 @@
+#include "detector/fusion/depth_cloud.h"
+
+#include <cmath>
+
+namespace tofir::detector {
+
+DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibration& believed) {
+  DepthCloud cloud;
+  cloud.sensor = believed.name;
+  cloud.time_s =
+      0.5 * (frame.bucket_start_s[0] + frame.bucket_start_s[3] + frame.integration_time_s);
+  const core::ImageF& p = frame.points_C;
+  for (int y = 0; y < p.height(); ++y) {
+    for (int x = 0; x < p.width(); ++x) {
+      const core::Vec3 p_C(p.at(x, y, 0), p.at(x, y, 1), p.at(x, y, 2));
+      if (!std::isfinite(p_C.z())) continue;
+      cloud.points_R.push_back(believed.X_RS * p_C);
+    }
+  }
+  return cloud;
+}
+
+DepthCloud CloudFromDepthImage(const core::StructuredLightFrame& frame,
+                               const core::SensorCalibration& believed) {
+  DepthCloud cloud;
+  cloud.sensor = believed.name;
+  cloud.time_s = frame.time_s;
+  const core::ImageF& depth = frame.depth_m;
+  for (int y = 0; y < depth.height(); ++y) {
+    for (int x = 0; x < depth.width(); ++x) {
+      const float z = depth.at(x, y);
+      if (!std::isfinite(z)) continue;
+      const core::Vec3 ray = believed.intrinsics.RayDirection(core::Vec2(x, y));
+      cloud.points_R.push_back(believed.X_RS * (ray * (z / ray.z())));
+    }
+  }
+  return cloud;
+}
+
+}  // namespace tofir::detector

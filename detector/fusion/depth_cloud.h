@@ -1,0 +1,30 @@
+// The points a depth sensor measured, in the rig frame through the believed calibration: what
+// the fusion and the depth-only detector work on (docs/closed_loop.md "Fusion to 3D"). Both
+// depth sensors give one: the ToF camera its per-pixel points (core::ToFFrame::points_C), the
+// Kinect its depth image back-projected through its believed intrinsics.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/calibration.h"
+#include "core/depth_frame.h"
+#include "core/math.h"
+#include "core/tof_frame.h"
+
+namespace tofir::detector {
+
+struct DepthCloud {
+  std::string sensor;
+  double time_s = 0;                 // the exposure's mid time, s
+  std::vector<core::Vec3> points_R;  // valid measurements only, rig frame, m
+};
+
+// A ToF frame's valid points. Its time is the middle of the four buckets' integration.
+DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibration& believed);
+// A structured-light frame's valid depths, back-projected: p_C = z · ray(u, v) / ray_z, with the
+// ray through the pixel centre of the believed intrinsics (distortion undone).
+DepthCloud CloudFromDepthImage(const core::StructuredLightFrame& frame,
+                               const core::SensorCalibration& believed);
+
+}  // namespace tofir::detector

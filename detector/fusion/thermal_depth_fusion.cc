@@ -1,0 +1,109 @@
+#include "detector/fusion/thermal_depth_fusion.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace tofir::detector {
+
+void FusionConfig::Validate() const { core::ValidateConfigOrThrow(*this, "detector.fusion"); }
+
+double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConfig& config) {
+  if (ranges_m.empty()) return -1;
+  const double nearest = *std::min_element(ranges_m.begin(), ranges_m.end());
+  const double farthest = *std::max_element(ranges_m.begin(), ranges_m.end());
+  const int bins = static_cast<int>((farthest - nearest) / config.mode_bin_m) + 1;
+  std::vector<double> count(bins + 2, 0.0);  // one empty bin padding each end
+  for (double r : ranges_m) count[1 + static_cast<int>((r - nearest) / config.mode_bin_m)] += 1;
+  std::vector<double> smooth(bins + 2, 0.0);
+  for (int b = 1; b <= bins; ++b) smooth[b] = count[b - 1] + 2 * count[b] + count[b + 1];
+  const double largest = *std::max_element(smooth.begin(), smooth.end());
+  for (int b = 1; b <= bins; ++b) {
+    const bool peak = smooth[b] >= smooth[b - 1] && smooth[b] >= smooth[b + 1];
+    if (peak && smooth[b] >= config.mode_fraction * largest) {
+      return nearest + (b - 0.5) * config.mode_bin_m;
+    }
+  }
+  return nearest;  // unreachable: the largest bin is a peak
+}
+
+void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m, core::Vec3* mean,
+                     core::Mat3* covariance) {
+  *mean = core::Vec3::Zero();
+  for (const core::Vec3& p : points) *mean += p;
+  *mean /= static_cast<double>(points.size());
+  *covariance = core::Mat3::Zero();
+  for (const core::Vec3& p : points) *covariance += (p - *mean) * (p - *mean).transpose();
+  if (points.size() > 1) *covariance /= static_cast<double>(points.size() - 1);
+  covariance->diagonal().array() += floor_sigma_m * floor_sigma_m;
+}
+
+namespace {
+
+// Each depth point in the thermal camera's frame with its pixel (behind-camera points dropped).
+struct ProjectedPoint {
+  core::Vec2 pixel;
+  double range_m;
+  const core::Vec3* point_R;
+};
+
+std::vector<ProjectedPoint> ProjectIntoThermal(const DepthCloud& cloud,
+                                               const core::SensorCalibration& thermal) {
+  const core::Transform X_TR = thermal.X_RS.inverse();
+  std::vector<ProjectedPoint> out;
+  for (const core::Vec3& p_R : cloud.points_R) {
+    const core::Vec3 p_T = X_TR * p_R;
+    core::Vec2 pixel;
+    if (!thermal.intrinsics.Project(p_T, &pixel)) continue;
+    if (pixel.x() < -0.5 || pixel.y() < -0.5 || pixel.x() >= thermal.intrinsics.width - 0.5 ||
+        pixel.y() >= thermal.intrinsics.height - 0.5) {
+      continue;
+    }
+    out.push_back({pixel, p_T.norm(), &p_R});
+  }
+  return out;
+}
+
+bool InBox(const core::Vec2& pixel, const cv::Rect& box) {
+  const int u = static_cast<int>(std::lround(pixel.x())),
+            v = static_cast<int>(std::lround(pixel.y()));
+  return u >= box.x && u < box.x + box.width && v >= box.y && v < box.y + box.height;
+}
+
+}  // namespace
+
+std::vector<Detection> FuseThermalWithDepth(const std::vector<ThermalDetection>& rois,
+                                            double thermal_time_s,
+                                            const core::SensorCalibration& thermal,
+                                            const DepthCloud& cloud, const FusionConfig& config) {
+  std::vector<Detection> detections;
+  const std::vector<ProjectedPoint> projected = ProjectIntoThermal(cloud, thermal);
+  for (const ThermalDetection& roi : rois) {
+    if (!roi.person) continue;
+    // The ranges of the points in the ROI's box, then the person's mode among them.
+    std::vector<const ProjectedPoint*> inside;
+    std::vector<double> ranges;
+    for (const ProjectedPoint& p : projected) {
+      if (!InBox(p.pixel, roi.box)) continue;
+      inside.push_back(&p);
+      ranges.push_back(p.range_m);
+    }
+    const double mode = NearestDominantMode(ranges, config);
+    std::vector<core::Vec3> person;
+    for (const ProjectedPoint* p : inside) {
+      if (std::abs(p->range_m - mode) <= 0.5 * config.person_depth_m) person.push_back(*p->point_R);
+    }
+    if (static_cast<int>(person.size()) < config.min_points) continue;
+    Detection d;
+    PointStatistics(person, config.floor_sigma_m, &d.position_R, &d.covariance_R);
+    d.score = roi.score;
+    d.sources = {thermal.name, cloud.sensor};
+    d.exposure_times_s = {thermal_time_s, cloud.time_s};
+    d.boxes.push_back({thermal.name, roi.box.x, roi.box.y, roi.box.width, roi.box.height});
+    detections.push_back(d);
+  }
+  return detections;
+}
+
+}  // namespace tofir::detector

@@ -1,0 +1,76 @@
+// Fusion to 3D (docs/closed_loop.md "Fusion to 3D"), the architecture of the mine-vehicle
+// paper: the thermal camera says *what* (ROIs its classifier calls a person), the depth sensor
+// says *where*. Every depth point is projected into the thermal image with the believed
+// calibration; the points inside a person ROI's box are mostly the person and partly what lies
+// behind (the box is larger than the body), so the person is the nearest dominant mode of their
+// ranges from the thermal camera:
+//   1. histogram of the ranges in bins of mode_bin_m, smoothed with [1 2 1];
+//   2. the nearest local maximum holding at least mode_fraction of the largest bin;
+//   3. the points within ±person_depth_m / 2 of it are the person: position = their mean (rig
+//      frame), covariance = their sample covariance (the visible body's extent, which bounds
+//      where the body's centre lies) plus floor_sigma_m² on the diagonal.
+// An ROI with fewer than min_points points in its mode (out of the depth sensor's range or
+// view, or invalid pixels) gives no 3D detection.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "core/calibration.h"
+#include "core/config_schema.h"
+#include "detector/detection.h"
+#include "detector/fusion/depth_cloud.h"
+#include "detector/thermal/thermal_detector.h"
+
+namespace tofir::detector {
+
+// The scenario's detector.fusion section (core/config_schema.h).
+struct FusionConfig {
+  double mode_bin_m = 0.1;
+  double mode_fraction = 0.3;
+  double person_depth_m = 0.6;
+  int min_points = 4;
+  double floor_sigma_m = 0.05;
+  double range_check_fraction = 0.3;
+  double range_check_min_m = 1.0;
+  core::Location where;
+
+  template <class V>
+  void Visit(V* v) {
+    v->Number("mode_bin_m", &mode_bin_m, "m", core::Range{0, 1, true, false},
+              "bin of the histogram of an ROI's depth-point ranges");
+    v->Number("mode_fraction", &mode_fraction, "—", core::Range{0, 1, true, false},
+              "a dominant mode holds at least this share of the largest (smoothed) bin");
+    v->Number("person_depth_m", &person_depth_m, "m", core::Range{0, 3, true, false},
+              "depth extent of a person's points about the mode");
+    v->Integer("min_points", &min_points, 1, 100000,
+               "an ROI with fewer points in its mode gets no depth position");
+    v->Number("floor_sigma_m", &floor_sigma_m, "m", core::Range::Closed(0, 1),
+              "added in quadrature to each axis of the points' spread");
+    v->Number("range_check_fraction", &range_check_fraction, "—", core::Range::Closed(0, 10),
+              "the depth position is refused when its range differs from the foot point's by "
+              "more than this share of it ...");
+    v->Number("range_check_min_m", &range_check_min_m, "m", core::Range::Closed(0, 100),
+              "... or by more than this, whichever is larger");
+  }
+  std::optional<core::ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
+  // core::Error naming detector.fusion.<key> when a value is out of range.
+  void Validate() const;
+};
+
+// The 3D detections of the person ROIs (ThermalDetection::person) of one thermal frame, from
+// the depth cloud, in ROI order. `thermal` is the thermal camera's believed calibration.
+std::vector<Detection> FuseThermalWithDepth(const std::vector<ThermalDetection>& rois,
+                                            double thermal_time_s,
+                                            const core::SensorCalibration& thermal,
+                                            const DepthCloud& cloud, const FusionConfig& config);
+
+// The nearest dominant mode of `ranges_m` (steps 1 and 2 above): the centre of its bin, or a
+// negative value when there are no ranges.
+double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConfig& config);
+
+// The mean and the sample covariance (plus floor_sigma_m² on the diagonal) of points.
+void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m, core::Vec3* mean,
+                     core::Mat3* covariance);
+
+}  // namespace tofir::detector

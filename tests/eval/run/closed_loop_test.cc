@@ -1,0 +1,96 @@
+// The closed loop end to end on an analytic scene (docs/closed_loop.md): a person standing in
+// the vehicle's path 20 m ahead of its front, the vehicle at 3 m/s. Open loop (`none`) it hits
+// them; with the fusion pipeline and the automatic intervention it stops short. Both runs are
+// real: MuJoCo drives, the ToF and thermal cameras render every frame, the detector sees only
+// their frames and the believed calibration.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario.h"
+#include "eval/run/scenario_run.h"
+#include "tests/test_util.h"
+
+namespace tofir::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The LHD's front is 4.1 m ahead of its rear axle (the rig sits there): the person at x = 24.1
+// is 20 m ahead of the front. A floor and an end wall, air and surfaces at 25 °C as in the
+// default mine scenario. (At 20 °C the overalls fall below the segmentation window's 26.8 °C:
+// the person's thermal ROI at 20 m shrinks to the face, 4 x 10 px, which every classifier
+// rejects, and the loop first sees them at 3 m, too late; a limitation of the thermal detector
+// that belongs in the safety suite, not in this test of the loop.)
+const char* kStandingInPath =
+    "name: standing_in_path\n"
+    "seed: 3\n"
+    "duration_s: 10\n"
+    "world:\n"
+    "  type: primitives\n"
+    "  air_temperature_c: 25\n"
+    "  objects:\n"
+    "    - {name: floor, shape: plane, size_m: [80, 20, 0], pose_m: [30, 0, 0], "
+    "temperature_c: 25}\n"
+    "    - {name: end_wall, shape: box, size_m: [0.2, 20, 6], pose_m: [60, 0, 3], "
+    "temperature_c: 25}\n"
+    "people:\n"
+    "  - {name: standing, start_m: [24.1, 0, 0], pose: standing, heading_deg: 180}\n"
+    "vehicle: {type: lhd, start_m: [0, 0, 0], speed_mps: 3.0, brake_decel_mps2: 3.0, "
+    "reaction_s: 1.0}\n"
+    "rig:\n"
+    "  mount: vehicle\n"
+    "  pose_m: [4.1, 0, 2.0]\n"
+    "  sensors:\n"
+    "    - {name: tof, model: sr4000, pose_m: [0, 0.07, 0]}\n"
+    "    - {name: thermal, model: flir_a300}\n"
+    "detector:\n"
+    "  latency_s: 0.1\n";
+
+nlohmann::json RunWith(const std::string& detector, bool frames) {
+  const core::Scenario scenario = core::LoadScenarioString(kStandingInPath, "standing.yaml");
+  RunOptions options;
+  options.out_dir = testing::TempDir("closed_loop_" + detector);
+  options.force = true;
+  options.rate_hz = 10;
+  options.previews = false;
+  options.sensor_frames = frames;
+  options.progress = false;
+  options.detector = detector;
+  RunScenario(scenario, options);
+  std::ifstream in(fs::path(options.out_dir) / "events.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(ClosedLoop, FusionStopsShortWhereTheOpenLoopCollides) {
+  const nlohmann::json open = RunWith("none", false);
+  ASSERT_EQ(open["collisions"].size(), 1u);
+  EXPECT_GT(open["vehicle"]["impact_speed_mps"].get<double>(), 2.5);
+  EXPECT_FALSE(open.contains("closed_loop"));
+
+  const nlohmann::json closed = RunWith("fusion", true);
+  EXPECT_EQ(closed["collisions"].size(), 0u) << closed.dump(2);
+  EXPECT_EQ(closed["vehicle"]["impact_speed_mps"].get<double>(), 0.0);
+  ASSERT_FALSE(closed["vehicle"]["stop_s"].is_null());
+  EXPECT_GT(closed["vehicle"]["stop_margin_m"].get<double>(), 0.0);
+  const nlohmann::json& loop = closed["closed_loop"];
+  EXPECT_EQ(loop["pipeline"], "fusion");
+  const nlohmann::json& person = loop["people"][0];
+  ASSERT_FALSE(person["first_confirmed_track"].is_null());
+  EXPECT_EQ(person["id_switches"].get<int>(), 0);
+  // The person was confirmed from about 19 m, and an intervention came while they were truly in
+  // the path ahead (not a false alert) and before the stopping distance ran out.
+  EXPECT_GT(person["first_confirmed_track"]["range_m"].get<double>(), 15.0);
+  bool justified_intervention = false;
+  for (const nlohmann::json& a : loop["alerts"]) {
+    justified_intervention =
+        justified_intervention || (a["level"] == "intervention" && !a["false_alert"].get<bool>());
+  }
+  EXPECT_TRUE(justified_intervention);
+}
+
+}  // namespace
+}  // namespace tofir::eval
