@@ -22,11 +22,15 @@ build: configure
 tofir: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target tofir
 
-# The default scenario simulated for 6 s (the crossing person is hit at 4.2 s), every sensor
-# rendered at 5 Hz, then the thermal ROI detector on the frames (out/demo/report.html): about
-# 1.5 minutes on 2 cores.
+# The default scenario simulated for 6 s, every sensor rendered at 5 Hz: open loop (the
+# crossing person is hit at 4.2 s; the thermal ROI detector runs on the frames afterwards,
+# out/demo/open_loop/report.html), then closed loop with the fusion pipeline braking the vehicle
+# (out/demo/closed_loop), and the page comparing them, out/demo/index.html: about 3 minutes on
+# 2 cores.
 demo: tofir
-	@$(TOFIR) run --out out/demo --duration 6 --rate 5 --report
+	@$(TOFIR) run --out out/demo/open_loop --duration 6 --rate 5 --report
+	@$(TOFIR) run --out out/demo/closed_loop --duration 6 --rate 5 --detector fusion
+	@python3 scripts/demo_page.py out/demo
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 300

@@ -82,11 +82,11 @@ std::vector<Detection> PersonPipeline::DetectFusion(const core::ThermalFrame& fr
   for (const ThermalDetection& roi : rois) {
     const std::vector<Detection> fused =
         FuseThermalWithDepth({roi}, frame.time_s, thermal_, cloud, config_.fusion);
-    const std::optional<Detection> foot =
-        RangeFromFootPoint(roi, frame.time_s, thermal_, X_VR_, config_.ranging);
-    if (!fused.empty() && (!foot || RangesAgree(fused[0], *foot))) {
+    const std::optional<double> foot_range_m = FootPointRange_m(roi, thermal_, X_VR_);
+    if (!fused.empty() && (!foot_range_m || RangesAgree(fused[0], *foot_range_m))) {
       out.push_back(fused[0]);
-    } else if (foot) {
+    } else if (const std::optional<Detection> foot =
+                   RangeFromFootPoint(roi, frame.time_s, thermal_, X_VR_, config_.ranging)) {
       out.push_back(*foot);
     }
   }
@@ -97,9 +97,8 @@ std::vector<Detection> PersonPipeline::DetectFusion(const core::ThermalFrame& fr
   return out;
 }
 
-bool PersonPipeline::RangesAgree(const Detection& depth, const Detection& foot) const {
+bool PersonPipeline::RangesAgree(const Detection& depth, double r_foot) const {
   const double r_depth = depth.position_R.head<2>().norm();
-  const double r_foot = foot.position_R.head<2>().norm();
   const double tolerance =
       std::max(config_.fusion.range_check_min_m, config_.fusion.range_check_fraction * r_foot);
   return std::abs(r_depth - r_foot) <= tolerance;

@@ -66,7 +66,7 @@ class PersonPipeline {
   bool InThermalView(const core::Vec3& p_R) const;
   // Whether a depth-placed detection's horizontal range from the rig agrees with the foot
   // point's (fusion.range_check_fraction, range_check_min_m).
-  bool RangesAgree(const Detection& depth, const Detection& foot) const;
+  bool RangesAgree(const Detection& depth, double foot_range_m) const;
 
   PipelineConfig config_;
   core::SensorCalibration thermal_;

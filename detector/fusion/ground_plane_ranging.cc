@@ -24,6 +24,17 @@ void GroundRangingConfig::Validate() const {
   core::ValidateConfigOrThrow(*this, "detector.thermal_ranging");
 }
 
+std::optional<double> FootPointRange_m(const ThermalDetection& roi,
+                                       const core::SensorCalibration& thermal,
+                                       const core::Transform& X_VR) {
+  if (roi.box.y + roi.box.height >= thermal.intrinsics.height) return std::nullopt;
+  const double u = roi.box.x + 0.5 * (roi.box.width - 1);
+  const double v = roi.box.y + roi.box.height - 0.5;
+  const std::optional<core::Vec3> foot = FloorPoint({u, v}, thermal, X_VR);
+  if (!foot) return std::nullopt;
+  return (X_VR.inverse() * *foot).head<2>().norm();
+}
+
 std::optional<Detection> RangeFromFootPoint(const ThermalDetection& roi, double time_s,
                                             const core::SensorCalibration& thermal,
                                             const core::Transform& X_VR,

@@ -35,6 +35,13 @@ struct GroundRangingConfig {
   void Validate() const;
 };
 
+// The horizontal range from the rig to where the ROI's foot row meets the floor, without the
+// max_range_m limit (what the fusion checks a depth position against); none when the feet are
+// cut off or the foot ray does not meet the floor.
+std::optional<double> FootPointRange_m(const ThermalDetection& roi,
+                                       const core::SensorCalibration& thermal,
+                                       const core::Transform& X_VR);
+
 std::optional<Detection> RangeFromFootPoint(const ThermalDetection& roi, double time_s,
                                             const core::SensorCalibration& thermal,
                                             const core::Transform& X_VR,

@@ -31,6 +31,11 @@ TEST(RangeFromFootPoint, MatchesThePinholeClosedForm) {
   const double expected_d = f * 2.0 / (bottom - 0.5 - cy);
   EXPECT_NEAR(p_V.x(), 4 + expected_d, 1e-6);
   EXPECT_NEAR(p_V.z(), 0.9, 1e-9);
+  // The unlimited foot range the fusion checks against: the floor point's horizontal distance
+  // from the rig.
+  const std::optional<double> range_m = FootPointRange_m(roi, thermal, X_VR);
+  ASSERT_TRUE(range_m.has_value());
+  EXPECT_NEAR(*range_m, std::hypot(p_V.x() - 4, p_V.y()), 1e-6);
   // Across: the box's centre column u = 150 + 10 = 160 at z = expected_d: y = -(u - cx) z / fx.
   EXPECT_NEAR(p_V.y(), -(160 - thermal.intrinsics.cx) * expected_d / thermal.intrinsics.fx, 1e-6);
   // Along the ray the variance is ((d(v - σ) - d(v + σ)) / 2)²: larger than across.
