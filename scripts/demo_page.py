@@ -55,6 +55,30 @@ def fmt(v, unit, digits=2):
     return "—" if v is None else f"{v:.{digits}f} {unit}"
 
 
+def why_hit(rows, events):
+    """For a closed loop that still collided: until when each sensor saw the person that was
+    hit, against the sensors the loop used, and what the loop made of them."""
+    loop = events.get("closed_loop")
+    if not loop or not events["collisions"]:
+        return ""
+    c = events["collisions"][0]
+    name, t_hit = c["person"], c["time_s"]
+    last = {}
+    for r in rows:
+        if r["t"] <= t_hit and name in r["people"]:
+            for s in r["people"][name]["seen"]:
+                last[s] = r["t"]
+    seen = ", ".join(f"{s} until {t:.2f} s" for s, t in sorted(last.items())) or "no sensor"
+    person = next((p for p in loop["people"] if p["name"] == name), {})
+    confirmed = person.get("first_confirmed_track")
+    track = (f"a confirmed track from {confirmed['time_s']:.2f} s" if confirmed
+             else "no confirmed track")
+    alerts = [a for a in loop["alerts"] if a["level"] in ("warning", "intervention")]
+    return (f"Why: {name} was seen by {seen} (collision at {t_hit:.2f} s); the loop uses "
+            f"{loop['thermal_sensor'] or '-'} and {loop['depth_sensor'] or '-'}, made {track} "
+            f"and raised {len(alerts)} warning or intervention alerts.")
+
+
 def verdict(label, events):
     """One line: what happened to the vehicle and, closed loop, what the detector did."""
     v = events.get("vehicle", {})
@@ -162,8 +186,12 @@ def main():
         links = [f'<a href="{sub}/events.json">events.json</a>', f'<a href="{sub}/frames/">frames</a>']
         if os.path.exists(os.path.join(run_dir, "report.html")):
             links.append(f'<a href="{sub}/report.html">thermal detector report</a>')
+        rows = frames_of(run_dir)
+        why = why_hit(rows, events)
+        if why:
+            verdicts[-1] += "<br>&nbsp;&nbsp;" + html.escape(why)
         body.append(f"<h2>{html.escape(label)}</h2><p>{' · '.join(links)}</p>")
-        body.append(timeline_svg(frames_of(run_dir), events))
+        body.append(timeline_svg(rows, events))
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>tofir demo</title></head>"
             "<body style='font-family:sans-serif;max-width:960px'><h1>tofir demo: the default "
             "scenario open and closed loop</h1><p>" + "<br>".join(verdicts) + "</p>" +
@@ -175,7 +203,8 @@ def main():
     with open(tmp, "w") as f:
         f.write(page)
     os.replace(tmp, out)
-    print("\n".join(v.replace("<b>", "").replace("</b>", "") for v in verdicts))
+    for v in verdicts:
+        print(html.unescape(v.replace("<b>", "").replace("</b>", "").replace("<br>", "\n")))
     print(f"open {out}")
 
 

@@ -9,6 +9,8 @@ DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibrati
   cloud.sensor = believed.name;
   cloud.time_s =
       0.5 * (frame.bucket_start_s[0] + frame.bucket_start_s[3] + frame.integration_time_s);
+  cloud.origin_R = believed.X_RS.translation();
+  cloud.unambiguous_range_m = frame.unambiguous_range_m;
   const core::ImageF& p = frame.points_C;
   for (int y = 0; y < p.height(); ++y) {
     for (int x = 0; x < p.width(); ++x) {
@@ -25,6 +27,7 @@ DepthCloud CloudFromDepthImage(const core::StructuredLightFrame& frame,
   DepthCloud cloud;
   cloud.sensor = believed.name;
   cloud.time_s = frame.time_s;
+  cloud.origin_R = believed.X_RS.translation();
   const core::ImageF& depth = frame.depth_m;
   for (int y = 0; y < depth.height(); ++y) {
     for (int x = 0; x < depth.width(); ++x) {

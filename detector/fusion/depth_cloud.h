@@ -16,8 +16,11 @@ namespace tofir::detector {
 
 struct DepthCloud {
   std::string sensor;
-  double time_s = 0;                 // the exposure's mid time, s
-  std::vector<core::Vec3> points_R;  // valid measurements only, rig frame, m
+  double time_s = 0;                         // the exposure's mid time, s
+  std::vector<core::Vec3> points_R;          // valid measurements only, rig frame, m
+  core::Vec3 origin_R = core::Vec3::Zero();  // the sensor's centre, rig frame
+  // A ToF camera's readings wrap: a surface at r reads r mod c/2f. 0: no ambiguity (Kinect).
+  double unambiguous_range_m = 0;
 };
 
 // A ToF frame's valid points. Its time is the middle of the four buckets' integration.

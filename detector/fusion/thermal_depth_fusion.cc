@@ -28,6 +28,13 @@ double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConf
   return nearest;  // unreachable: the largest bin is a peak
 }
 
+int WrapCount(double mode_m, int box_height_px, double focal_px, double unambiguous_range_m,
+              const FusionConfig& config) {
+  if (unambiguous_range_m <= 0 || box_height_px <= 0) return 0;
+  const double size_range_m = focal_px * config.person_height_m / box_height_px;
+  return std::max(0, static_cast<int>(std::lround((size_range_m - mode_m) / unambiguous_range_m)));
+}
+
 void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m, core::Vec3* mean,
                      core::Mat3* covariance) {
   *mean = core::Vec3::Zero();
@@ -95,6 +102,13 @@ std::vector<Detection> FuseThermalWithDepth(const std::vector<ThermalDetection>&
       if (std::abs(p->range_m - mode) <= 0.5 * config.person_depth_m) person.push_back(*p->point_R);
     }
     if (static_cast<int>(person.size()) < config.min_points) continue;
+    // Out by the wraps the ROI's height asks for, each point along its ray from the ToF.
+    const int k =
+        WrapCount(mode, roi.box.height, thermal.intrinsics.fy, cloud.unambiguous_range_m, config);
+    for (core::Vec3& p : person) {
+      const core::Vec3 ray = p - cloud.origin_R;
+      p = cloud.origin_R + ray * ((ray.norm() + k * cloud.unambiguous_range_m) / ray.norm());
+    }
     Detection d;
     PointStatistics(person, config.floor_sigma_m, &d.position_R, &d.covariance_R);
     d.score = roi.score;

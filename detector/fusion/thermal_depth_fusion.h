@@ -11,6 +11,13 @@
 //      where the body's centre lies) plus floor_sigma_m² on the diagonal.
 // An ROI with fewer than min_points points in its mode (out of the depth sensor's range or
 // view, or invalid pixels) gives no 3D detection.
+//
+// A ToF reading wraps at its unambiguous range R_u = c/2f (5 m for the SR4000 at 30 MHz): a
+// person at 12.9 m reads 2.9 m. The ROI's height says which wrap it is: a person of
+// person_height_m spans f H / r rows at range r, so the mode is moved out by k R_u, the whole k
+// >= 0 that brings it nearest to f H / box height (each point along its ray from the ToF). A box
+// cut by the image's edge is shorter than the person and reads too far; the wraps are R_u
+// apart, so the choice holds while the size estimate is within R_u / 2.
 #pragma once
 
 #include <optional>
@@ -31,6 +38,7 @@ struct FusionConfig {
   double person_depth_m = 0.6;
   int min_points = 4;
   double floor_sigma_m = 0.05;
+  double person_height_m = 1.75;
   double range_check_fraction = 0.3;
   double range_check_min_m = 1.0;
   core::Location where;
@@ -47,6 +55,8 @@ struct FusionConfig {
                "an ROI with fewer points in its mode gets no depth position");
     v->Number("floor_sigma_m", &floor_sigma_m, "m", core::Range::Closed(0, 1),
               "added in quadrature to each axis of the points' spread");
+    v->Number("person_height_m", &person_height_m, "m", core::Range::Closed(0.5, 2.5),
+              "the height that picks a ToF reading's wrap from the ROI's height");
     v->Number("range_check_fraction", &range_check_fraction, "—", core::Range::Closed(0, 10),
               "the depth position is refused when its range differs from the foot point's by "
               "more than this share of it ...");
@@ -68,6 +78,11 @@ std::vector<Detection> FuseThermalWithDepth(const std::vector<ThermalDetection>&
 // The nearest dominant mode of `ranges_m` (steps 1 and 2 above): the centre of its bin, or a
 // negative value when there are no ranges.
 double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConfig& config);
+
+// The whole number of unambiguous ranges k >= 0 to add to a ToF mode at mode_m for an ROI
+// box_height_px rows tall (0 without ambiguity).
+int WrapCount(double mode_m, int box_height_px, double focal_px, double unambiguous_range_m,
+              const FusionConfig& config);
 
 // The mean and the sample covariance (plus floor_sigma_m² on the diagonal) of points.
 void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m, core::Vec3* mean,

@@ -85,6 +85,31 @@ TEST(FuseThermalWithDepth, PlacesThePersonNotTheWallBehind) {
   EXPECT_DOUBLE_EQ(d[0].score, 0.9);
 }
 
+TEST(FuseThermalWithDepth, UnwrapsAToFReadingByTheRoiHeight) {
+  // A person 12 m ahead read by a ToF whose readings wrap at 5 m: their points appear at 2 m.
+  // The ROI is as tall as a 1.75 m person at 12 m (f H / 12 rows): two wraps, back to 12 m.
+  const core::SensorCalibration thermal = ThermalCamera();
+  DepthCloud cloud;
+  cloud.sensor = "tof";
+  cloud.unambiguous_range_m = 5.0;
+  for (double y = -0.25; y <= 0.25; y += 0.02) {
+    for (double z = -1.0; z <= 0.7; z += 0.02) {
+      cloud.points_R.push_back(core::Vec3(12, y, z) * (2.0 / 12.0));  // along the ray, at 1/6
+    }
+  }
+  ThermalDetection roi;
+  const int rows = static_cast<int>(std::lround(thermal.intrinsics.fy * 1.75 / 12.0));
+  const int top = static_cast<int>(thermal.intrinsics.cy) - rows / 2;
+  roi.box = cv::Rect(140, top, 40, rows);
+  roi.person = true;
+  const FusionConfig config;
+  EXPECT_EQ(WrapCount(2.0, rows, thermal.intrinsics.fy, 5.0, config), 2);
+  EXPECT_EQ(WrapCount(2.0, rows, thermal.intrinsics.fy, 0.0, config), 0);  // no ambiguity
+  const std::vector<Detection> d = FuseThermalWithDepth({roi}, 0, thermal, cloud, config);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NEAR(d[0].position_R.x(), 12.0, 0.05);
+}
+
 TEST(FuseThermalWithDepth, NoPointsNoDetection) {
   ThermalDetection roi;
   roi.box = cv::Rect(100, 100, 20, 40);
