@@ -30,6 +30,13 @@ void LoopConfig::ReadLatency(const core::ConfigNode& node, const char* key,
     value->reset();
     return;
   }
+  try {
+    n.As<double>();
+  } catch (const core::Error&) {
+    node.FailKey(key, "must be `measured` or a number of seconds in [0, 10], got '" +
+                          (n.IsScalar() ? n.As<std::string>() : std::string("a map or list")) +
+                          "'");
+  }
   *value = node.GetDouble(key, core::Range::Closed(0, 10));
 }
 

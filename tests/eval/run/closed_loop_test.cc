@@ -10,8 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
 #include "core/scenario.h"
 #include "eval/run/scenario_run.h"
+#include "loop/loop_config.h"
 #include "tests/test_util.h"
 
 namespace tofir::eval {
@@ -63,6 +65,35 @@ nlohmann::json RunWith(const std::string& detector, bool frames) {
   RunScenario(scenario, options);
   std::ifstream in(fs::path(options.out_dir) / "events.json");
   return nlohmann::json::parse(in);
+}
+
+// The detector section is strict like every section: each bad value names file:line:col and
+// its key path.
+TEST(ClosedLoop, DetectorSectionErrorsNameTheKey) {
+  const std::string base = kStandingInPath;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"  pipeline: fusoin\n", "standing.yaml:21:13: detector.pipeline must be one of"},
+      {"  trakcer: {}\n",
+       "standing.yaml:21:3: detector.trakcer is not a known key (did you "
+       "mean 'tracker'?)"},
+      {"  tracker: {confirm_hits: 9}\n",
+       "standing.yaml:21:27: detector.tracker.confirm_hits must be in [1, confirm_window]"},
+      {"  safety: {horizon_s: 0}\n",
+       "standing.yaml:21:23: detector.safety.horizon_s must be in (0, 60], got 0"},
+  };
+  for (const auto& [line, message] : cases) {
+    try {
+      loop::ReadLoopConfig(core::LoadScenarioString(base + line, "standing.yaml"));
+      ADD_FAILURE() << "accepted " << line;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(message, 0), 0u) << e.what();
+    }
+  }
+  const loop::LoopConfig config =
+      loop::ReadLoopConfig(core::LoadScenarioString(base, "standing.yaml"));
+  ASSERT_TRUE(config.latency_s.has_value());
+  EXPECT_EQ(*config.latency_s, 0.1);
+  EXPECT_EQ(config.pipeline, "none");
 }
 
 TEST(ClosedLoop, FusionStopsShortWhereTheOpenLoopCollides) {
