@@ -5,10 +5,11 @@
 namespace tofir::loop {
 
 void InterventionController::OnAlert(sim::AlertLevel level, double time_s) {
-  if (level == sim::AlertLevel::kIntervention) {
-    automatic_brake_s_ = std::min(automatic_brake_s_, time_s + actuation_s_);
-  }
   driver_.OnAlert(level, time_s);
+}
+
+void InterventionController::Intervene(double time_s) {
+  automatic_brake_s_ = std::min(automatic_brake_s_, time_s + actuation_s_);
 }
 
 sim::VehicleCommand InterventionController::Command(const sim::VehicleState& state) {

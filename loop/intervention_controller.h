@@ -16,8 +16,12 @@ class InterventionController : public sim::VehicleController {
   InterventionController(const core::VehicleConfig& vehicle, double actuation_s)
       : driver_(vehicle), actuation_s_(actuation_s) {}
 
-  // Interventions brake automatically; every alert (interventions too) also reaches the driver.
+  // Every alert (the loop's, and a scenario's scripted vehicle.brake_alert_s) reaches the
+  // driver, who acts after vehicle.reaction_s.
   void OnAlert(sim::AlertLevel level, double time_s) override;
+  // The collision-avoidance system's own intervention decided at time_s: full brake from
+  // time_s + actuation_s on.
+  void Intervene(double time_s);
   sim::VehicleCommand Command(const sim::VehicleState& state) override;
   double brake_start_s() const override;
 

@@ -92,8 +92,10 @@ LoopDriver::LoopDriver(const ScenarioSession& session, const loop::LoopConfig& c
   // frame's origin and the vehicle's outline.
   if (loop::ParseResponse(config.response) == loop::Response::kIntervention &&
       session.scenario().vehicle) {
-    simulator->SetController(std::make_unique<loop::InterventionController>(
-        *session.scenario().vehicle, config.safety.actuate_latency_s));
+    auto controller = std::make_unique<loop::InterventionController>(
+        *session.scenario().vehicle, config.safety.actuate_latency_s);
+    intervention_ = controller.get();
+    simulator->SetController(std::move(controller));
   }
   simulator->AdvanceTo(0);
   const scenes::WorldPose start = simulator->track().PoseAt(0);
@@ -199,7 +201,13 @@ void LoopDriver::RaiseAlert(const loop::LoopStep& step) {
   if (!step.ran) return;
   const detector::CollisionAssessment& a = step.assessment;
   if (a.level > kNoAlert) {
-    simulator_->RaiseAlert(ToSimAlert(a.level), std::max(step.alert_time_s, simulator_->time_s()));
+    // The driver hears every alert; an intervention also brakes automatically with that
+    // response.
+    const double t = std::max(step.alert_time_s, simulator_->time_s());
+    simulator_->RaiseAlert(ToSimAlert(a.level), t);
+    if (a.level == detector::AlertLevel::kIntervention && intervention_ != nullptr) {
+      intervention_->Intervene(t);
+    }
   }
   if (a.level > level_) {
     AlertEvent event;

@@ -15,6 +15,7 @@
 #include "eval/metrics/loop_metrics.h"
 #include "eval/run/scenario_session.h"
 #include "loop/closed_loop.h"
+#include "loop/intervention_controller.h"
 #include "loop/loop_config.h"
 #include "sim/odometry.h"
 #include "sim/simulator.h"
@@ -49,6 +50,7 @@ class LoopDriver {
   loop::LoopConfig config_;
   sim::Simulator* simulator_;
   std::unique_ptr<loop::ClosedLoop> loop_;
+  loop::InterventionController* intervention_ = nullptr;  // owned by the simulator; null: warning
   sim::Odometer odometer_;
   loop::VehicleKnowledge vehicle_;
   detector::SafetyConfig safety_;                       // the loop's, for the truth's assessment
