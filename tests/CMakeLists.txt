@@ -1,6 +1,7 @@
 # One test binary per layer (tests/ mirrors the source folders).
 add_library(tofir_test_util STATIC test_util.cc)
-target_compile_definitions(tofir_test_util PUBLIC TOFIR_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_compile_definitions(tofir_test_util PUBLIC TOFIR_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                           PRIVATE TOFIR_SOURCE_DIR_FOR_TESTS="${CMAKE_SOURCE_DIR}")
 
 function(tofir_add_tests name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace tofir::testing {
 
@@ -16,5 +17,21 @@ inline std::filesystem::path TempDir(const std::string& name) {
 
 // Runs a shell command; returns its exit status, with its stdout+stderr in *output.
 int RunCommand(const std::string& command, std::string* output);
+
+// The rows (header lines dropped) of the first Markdown table after the line `heading` in the
+// repository file `doc` (e.g. "docs/scenario.md"); a message when the heading is missing.
+std::string DocsTableAfter(const std::string& doc, const std::string& heading);
+
+// A config schema's rows as docs/ writes them (core::ConfigKey: key, unit, default, allowed,
+// meaning), to compare with DocsTableAfter.
+template <typename Key>
+std::string SchemaTableRows(const std::vector<Key>& schema) {
+  std::string rows;
+  for (const Key& k : schema) {
+    rows += "| `" + k.key + "` | " + k.unit + " | " + k.default_value + " | " + k.allowed + " | " +
+            k.meaning + " |\n";
+  }
+  return rows;
+}
 
 }  // namespace tofir::testing

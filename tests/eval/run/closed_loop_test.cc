@@ -96,6 +96,25 @@ TEST(ClosedLoop, DetectorSectionErrorsNameTheKey) {
   EXPECT_EQ(config.pipeline, "none");
 }
 
+// docs/closed_loop.md: each settings table is its schema's table, row for row.
+TEST(ClosedLoopDocs, SettingsTablesMatchTheSchemas) {
+  const std::string doc = "docs/closed_loop.md";
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector"),
+            testing::SchemaTableRows(core::ConfigSchema<loop::LoopConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.fusion"),
+            testing::SchemaTableRows(core::ConfigSchema<detector::FusionConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.depth_clusters"),
+            testing::SchemaTableRows(core::ConfigSchema<detector::DepthClusterConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.thermal_ranging"),
+            testing::SchemaTableRows(core::ConfigSchema<detector::GroundRangingConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.tracker"),
+            testing::SchemaTableRows(core::ConfigSchema<detector::TrackerConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.safety"),
+            testing::SchemaTableRows(core::ConfigSchema<detector::SafetyConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.odometry"),
+            testing::SchemaTableRows(core::ConfigSchema<sim::OdometryConfig>()));
+}
+
 TEST(ClosedLoop, FusionStopsShortWhereTheOpenLoopCollides) {
   const nlohmann::json open = RunWith("none", false);
   ASSERT_EQ(open["collisions"].size(), 1u);

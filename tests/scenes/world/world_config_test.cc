@@ -4,6 +4,8 @@
 // docs/scenario.md world-key tables are the schemas' tables.
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -257,47 +259,11 @@ TEST(WorldConfig, NumbersSetByNameThroughTheSchema) {
 // ---------------------------------------------------------------------------------------------
 // docs/scenario.md: each generator's key table is its schema's table, row for row.
 
-std::string DocsTableRows(const std::vector<ConfigKey>& schema) {
-  std::string rows;
-  for (const ConfigKey& k : schema) {
-    rows += "| `" + k.key + "` | " + k.unit + " | " + k.default_value + " | " + k.allowed + " | " +
-            k.meaning + " |\n";
-  }
-  return rows;
-}
-
-// The rows of the first table after `heading` in docs/scenario.md, without its header lines.
-std::string DocsTableAfter(const std::string& heading) {
-  std::ifstream in(std::string(TOFIR_SOURCE_DIR) + "/docs/scenario.md");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string doc = text.str();
-  const std::size_t at = doc.find("\n" + heading + "\n");
-  if (at == std::string::npos) return "heading not found: " + heading;
-  std::istringstream lines(doc.substr(at + heading.size() + 2));
-  std::string line, rows;
-  int header_lines = 0;
-  bool in_table = false;
-  while (std::getline(lines, line)) {
-    if (line.rfind("|", 0) != 0) {
-      if (in_table) break;
-      continue;
-    }
-    in_table = true;
-    if (header_lines < 2) {
-      ++header_lines;
-      continue;
-    }
-    rows += line + "\n";
-  }
-  return rows;
-}
-
 TEST(WorldConfigDocs, KeyTablesMatchTheSchemas) {
   for (const char* type : {"mine_tunnel", "office", "primitives"}) {
     SCOPED_TRACE(type);
-    EXPECT_EQ(DocsTableAfter(std::string("### world.type: ") + type),
-              DocsTableRows(WorldGeneratorSchema(type)));
+    EXPECT_EQ(testing::DocsTableAfter("docs/scenario.md", std::string("### world.type: ") + type),
+              testing::SchemaTableRows(WorldGeneratorSchema(type)));
   }
 }
 
