@@ -79,12 +79,13 @@ std::vector<Detection> PersonPipeline::DetectFusion(const core::ThermalFrame& fr
   // Each person ROI placed by the depth points when they agree with its foot point (a ToF
   // reading beyond the unambiguous range wraps, an occluder in front of the person is nearer),
   // else by its foot point.
+  const std::vector<ProjectedPoint> projected = ProjectIntoThermal(cloud, thermal_);
   for (const ThermalDetection& roi : rois) {
-    const std::vector<Detection> fused =
-        FuseThermalWithDepth({roi}, frame.time_s, thermal_, cloud, config_.fusion);
+    const std::optional<Detection> fused =
+        FuseRoi(roi, frame.time_s, thermal_, cloud, projected, config_.fusion);
     const std::optional<double> foot_range_m = FootPointRange_m(roi, thermal_, X_VR_);
-    if (!fused.empty() && (!foot_range_m || RangesAgree(fused[0], *foot_range_m))) {
-      out.push_back(fused[0]);
+    if (fused && (!foot_range_m || RangesAgree(*fused, *foot_range_m))) {
+      out.push_back(*fused);
     } else if (const std::optional<Detection> foot =
                    RangeFromFootPoint(roi, frame.time_s, thermal_, X_VR_, config_.ranging)) {
       out.push_back(*foot);

@@ -7,12 +7,12 @@
 namespace tofir::sim {
 namespace {
 
-double Yaw(const core::Transform& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
-
 // The wrapped difference b - a of two angles, in (-pi, pi].
 double AngleDifference(double a, double b) { return std::remainder(b - a, 2 * M_PI); }
 
 }  // namespace
+
+double Yaw(const core::Transform& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
 
 std::vector<OdometrySample> Odometer::SamplesUntil(const PoseTrack& track, double time_s) {
   std::vector<OdometrySample> samples;

@@ -48,6 +48,9 @@ struct OdometrySample {
   double yaw_rate_rps = 0;
 };
 
+// The heading of a body frame about the world's z (rad): atan2 of its x axis' y and x.
+double Yaw(const core::Transform& X);
+
 class Odometer {
  public:
   Odometer(OdometryConfig config, uint64_t seed) : config_(config), seed_(seed) {}

@@ -32,71 +32,63 @@ void DepthClusterConfig::Validate() const {
 
 namespace {
 
-// The occupancy grid of step 2: x ahead in [0, max_range_m), y across in ±max_range_m.
+// The occupancy grid of step 2: x ahead in [0, max_range_m), y across in ±max_range_m; each
+// kept point's cell (-1: dropped).
 struct FloorGrid {
   int cols = 0, rows = 0;
-  double cell_m = 0, y0_m = 0;
   cv::Mat count;  // CV_32S points per cell
-  std::vector<float> low_m, high_m;
-  std::vector<std::vector<int>> points;  // point indices per cell
-  int Cell(const core::Vec3& p_V) const {
-    const int c = static_cast<int>(p_V.x() / cell_m);
-    const int r = static_cast<int>((p_V.y() - y0_m) / cell_m);
-    return c < 0 || c >= cols || r < 0 || r >= rows ? -1 : r * cols + c;
-  }
+  std::vector<int> cell_of_point;
 };
 
 FloorGrid BinPoints(const std::vector<core::Vec3>& points_V, const DepthClusterConfig& config) {
   FloorGrid g;
-  g.cell_m = config.cell_m;
   g.cols = static_cast<int>(std::ceil(config.max_range_m / config.cell_m));
   g.rows = 2 * g.cols;
-  g.y0_m = -config.max_range_m;
   g.count = cv::Mat::zeros(g.rows, g.cols, CV_32S);
-  const std::size_t cells = static_cast<std::size_t>(g.rows) * g.cols;
-  g.low_m.assign(cells, std::numeric_limits<float>::infinity());
-  g.high_m.assign(cells, -std::numeric_limits<float>::infinity());
-  g.points.assign(cells, {});
+  g.cell_of_point.assign(points_V.size(), -1);
   for (std::size_t i = 0; i < points_V.size(); ++i) {
     const core::Vec3& p = points_V[i];
     if (p.z() < config.floor_clearance_m || p.z() > config.ceiling_cut_m) continue;
-    const int cell = g.Cell(p);
-    if (cell < 0) continue;
-    g.count.at<int>(cell / g.cols, cell % g.cols) += 1;
-    g.low_m[cell] = std::min(g.low_m[cell], static_cast<float>(p.z()));
-    g.high_m[cell] = std::max(g.high_m[cell], static_cast<float>(p.z()));
-    g.points[cell].push_back(static_cast<int>(i));
+    const int c = static_cast<int>(p.x() / config.cell_m);
+    const int r = static_cast<int>((p.y() + config.max_range_m) / config.cell_m);
+    if (c < 0 || c >= g.cols || r < 0 || r >= g.rows) continue;
+    g.count.at<int>(r, c) += 1;
+    g.cell_of_point[i] = r * g.cols + c;
   }
   return g;
 }
 
-// Step 4 for one component: its points when it is person-sized, else none.
-std::vector<int> PersonPoints(const FloorGrid& g, const cv::Mat& labels, int label,
-                              const cv::Mat& stats, const DepthClusterConfig& config) {
-  const double length_m = stats.at<int>(label, cv::CC_STAT_WIDTH) * g.cell_m;
-  const double width_m = stats.at<int>(label, cv::CC_STAT_HEIGHT) * g.cell_m;
-  if (length_m < config.min_extent_m || length_m > config.max_extent_m ||
-      width_m < config.min_extent_m || width_m > config.max_extent_m) {
-    return {};
+// One component's points (ascending) and their lowest and highest z.
+struct Component {
+  std::vector<int> points;
+  float low_m = std::numeric_limits<float>::infinity();
+  float high_m = -std::numeric_limits<float>::infinity();
+};
+
+std::vector<Component> Components(const std::vector<core::Vec3>& points_V, const FloorGrid& g,
+                                  const cv::Mat& labels, int count) {
+  std::vector<Component> components(count);
+  for (std::size_t i = 0; i < points_V.size(); ++i) {
+    if (g.cell_of_point[i] < 0) continue;
+    const int label = labels.at<int>(g.cell_of_point[i] / g.cols, g.cell_of_point[i] % g.cols);
+    if (label == 0) continue;  // a cell with too few points
+    Component& c = components[label];
+    c.points.push_back(static_cast<int>(i));
+    c.low_m = std::min(c.low_m, static_cast<float>(points_V[i].z()));
+    c.high_m = std::max(c.high_m, static_cast<float>(points_V[i].z()));
   }
-  float low = std::numeric_limits<float>::infinity(), high = -low;
-  std::vector<int> indices;
-  const int x0 = stats.at<int>(label, cv::CC_STAT_LEFT), y0 = stats.at<int>(label, cv::CC_STAT_TOP);
-  for (int r = y0; r < y0 + stats.at<int>(label, cv::CC_STAT_HEIGHT); ++r) {
-    for (int c = x0; c < x0 + stats.at<int>(label, cv::CC_STAT_WIDTH); ++c) {
-      if (labels.at<int>(r, c) != label) continue;
-      const int cell = r * g.cols + c;
-      low = std::min(low, g.low_m[cell]);
-      high = std::max(high, g.high_m[cell]);
-      indices.insert(indices.end(), g.points[cell].begin(), g.points[cell].end());
-    }
-  }
-  const bool person = high >= config.min_height_m && high <= config.max_height_m &&
-                      low <= config.max_bottom_m &&
-                      static_cast<int>(indices.size()) >= config.min_points;
-  if (!person) return {};
-  std::sort(indices.begin(), indices.end());
-  return indices;
+  return components;
+}
+
+// Step 4: whether a component is person-sized.
+bool PersonSized(const Component& c, const cv::Mat& stats, int label,
+                 const DepthClusterConfig& config) {
+  const double length_m = stats.at<int>(label, cv::CC_STAT_WIDTH) * config.cell_m;
+  const double width_m = stats.at<int>(label, cv::CC_STAT_HEIGHT) * config.cell_m;
+  return length_m >= config.min_extent_m && length_m <= config.max_extent_m &&
+         width_m >= config.min_extent_m && width_m <= config.max_extent_m &&
+         c.high_m >= config.min_height_m && c.high_m <= config.max_height_m &&
+         c.low_m <= config.max_bottom_m && static_cast<int>(c.points.size()) >= config.min_points;
 }
 
 }  // namespace
@@ -109,12 +101,12 @@ std::vector<Detection> DetectDepthClusters(const DepthCloud& cloud, const core::
   const FloorGrid grid = BinPoints(points_V, config);
   cv::Mat occupied = grid.count >= config.min_cell_points, labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(occupied, labels, stats, centroids, 8, CV_32S);
+  const std::vector<Component> components = Components(points_V, grid, labels, n);
   std::vector<Detection> detections;
   for (int label = 1; label < n; ++label) {
-    const std::vector<int> indices = PersonPoints(grid, labels, label, stats, config);
-    if (indices.empty()) continue;
+    if (!PersonSized(components[label], stats, label, config)) continue;
     std::vector<core::Vec3> person;
-    for (int i : indices) person.push_back(cloud.points_R[i]);
+    for (int i : components[label].points) person.push_back(cloud.points_R[i]);
     Detection d;
     PointStatistics(person, config.floor_sigma_m, &d.position_R, &d.covariance_R);
     d.score = 1.0;

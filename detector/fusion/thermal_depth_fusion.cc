@@ -48,12 +48,13 @@ void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m
 
 namespace {
 
-// Each depth point in the thermal camera's frame with its pixel (behind-camera points dropped).
-struct ProjectedPoint {
-  core::Vec2 pixel;
-  double range_m;
-  const core::Vec3* point_R;
-};
+bool InBox(const core::Vec2& pixel, const cv::Rect& box) {
+  const int u = static_cast<int>(std::lround(pixel.x())),
+            v = static_cast<int>(std::lround(pixel.y()));
+  return u >= box.x && u < box.x + box.width && v >= box.y && v < box.y + box.height;
+}
+
+}  // namespace
 
 std::vector<ProjectedPoint> ProjectIntoThermal(const DepthCloud& cloud,
                                                const core::SensorCalibration& thermal) {
@@ -72,14 +73,6 @@ std::vector<ProjectedPoint> ProjectIntoThermal(const DepthCloud& cloud,
   return out;
 }
 
-bool InBox(const core::Vec2& pixel, const cv::Rect& box) {
-  const int u = static_cast<int>(std::lround(pixel.x())),
-            v = static_cast<int>(std::lround(pixel.y()));
-  return u >= box.x && u < box.x + box.width && v >= box.y && v < box.y + box.height;
-}
-
-}  // namespace
-
 std::vector<Detection> FuseThermalWithDepth(const std::vector<ThermalDetection>& rois,
                                             double thermal_time_s,
                                             const core::SensorCalibration& thermal,
@@ -87,37 +80,47 @@ std::vector<Detection> FuseThermalWithDepth(const std::vector<ThermalDetection>&
   std::vector<Detection> detections;
   const std::vector<ProjectedPoint> projected = ProjectIntoThermal(cloud, thermal);
   for (const ThermalDetection& roi : rois) {
-    if (!roi.person) continue;
-    // The ranges of the points in the ROI's box, then the person's mode among them.
-    std::vector<const ProjectedPoint*> inside;
-    std::vector<double> ranges;
-    for (const ProjectedPoint& p : projected) {
-      if (!InBox(p.pixel, roi.box)) continue;
-      inside.push_back(&p);
-      ranges.push_back(p.range_m);
+    if (std::optional<Detection> d =
+            FuseRoi(roi, thermal_time_s, thermal, cloud, projected, config)) {
+      detections.push_back(*d);
     }
-    const double mode = NearestDominantMode(ranges, config);
-    std::vector<core::Vec3> person;
-    for (const ProjectedPoint* p : inside) {
-      if (std::abs(p->range_m - mode) <= 0.5 * config.person_depth_m) person.push_back(*p->point_R);
-    }
-    if (static_cast<int>(person.size()) < config.min_points) continue;
-    // Out by the wraps the ROI's height asks for, each point along its ray from the ToF.
-    const int k =
-        WrapCount(mode, roi.box.height, thermal.intrinsics.fy, cloud.unambiguous_range_m, config);
-    for (core::Vec3& p : person) {
-      const core::Vec3 ray = p - cloud.origin_R;
-      p = cloud.origin_R + ray * ((ray.norm() + k * cloud.unambiguous_range_m) / ray.norm());
-    }
-    Detection d;
-    PointStatistics(person, config.floor_sigma_m, &d.position_R, &d.covariance_R);
-    d.score = roi.score;
-    d.sources = {thermal.name, cloud.sensor};
-    d.exposure_times_s = {thermal_time_s, cloud.time_s};
-    d.boxes.push_back({thermal.name, roi.box.x, roi.box.y, roi.box.width, roi.box.height});
-    detections.push_back(d);
   }
   return detections;
+}
+
+std::optional<Detection> FuseRoi(const ThermalDetection& roi, double thermal_time_s,
+                                 const core::SensorCalibration& thermal, const DepthCloud& cloud,
+                                 const std::vector<ProjectedPoint>& projected,
+                                 const FusionConfig& config) {
+  if (!roi.person) return std::nullopt;
+  // The ranges of the points in the ROI's box, then the person's mode among them.
+  std::vector<const ProjectedPoint*> inside;
+  std::vector<double> ranges;
+  for (const ProjectedPoint& p : projected) {
+    if (!InBox(p.pixel, roi.box)) continue;
+    inside.push_back(&p);
+    ranges.push_back(p.range_m);
+  }
+  const double mode = NearestDominantMode(ranges, config);
+  std::vector<core::Vec3> person;
+  for (const ProjectedPoint* p : inside) {
+    if (std::abs(p->range_m - mode) <= 0.5 * config.person_depth_m) person.push_back(*p->point_R);
+  }
+  if (static_cast<int>(person.size()) < config.min_points) return std::nullopt;
+  // Out by the wraps the ROI's height asks for, each point along its ray from the ToF.
+  const int k =
+      WrapCount(mode, roi.box.height, thermal.intrinsics.fy, cloud.unambiguous_range_m, config);
+  for (core::Vec3& p : person) {
+    const core::Vec3 ray = p - cloud.origin_R;
+    p = cloud.origin_R + ray * ((ray.norm() + k * cloud.unambiguous_range_m) / ray.norm());
+  }
+  Detection d;
+  PointStatistics(person, config.floor_sigma_m, &d.position_R, &d.covariance_R);
+  d.score = roi.score;
+  d.sources = {thermal.name, cloud.sensor};
+  d.exposure_times_s = {thermal_time_s, cloud.time_s};
+  d.boxes.push_back({thermal.name, roi.box.x, roi.box.y, roi.box.width, roi.box.height});
+  return d;
 }
 
 }  // namespace tofir::detector

@@ -75,6 +75,24 @@ std::vector<Detection> FuseThermalWithDepth(const std::vector<ThermalDetection>&
                                             const core::SensorCalibration& thermal,
                                             const DepthCloud& cloud, const FusionConfig& config);
 
+// A depth point seen from the thermal camera: its pixel and range (behind the camera or
+// outside the image: not listed).
+struct ProjectedPoint {
+  core::Vec2 pixel;
+  double range_m;
+  const core::Vec3* point_R;  // into the cloud
+};
+std::vector<ProjectedPoint> ProjectIntoThermal(const DepthCloud& cloud,
+                                               const core::SensorCalibration& thermal);
+
+// One ROI's 3D detection from the cloud's projected points (FuseThermalWithDepth's step, for
+// callers that project once and decide per ROI); none when it is not a person or has too few
+// points in its mode.
+std::optional<Detection> FuseRoi(const ThermalDetection& roi, double thermal_time_s,
+                                 const core::SensorCalibration& thermal, const DepthCloud& cloud,
+                                 const std::vector<ProjectedPoint>& projected,
+                                 const FusionConfig& config);
+
 // The nearest dominant mode of `ranges_m` (steps 1 and 2 above): the centre of its bin, or a
 // negative value when there are no ranges.
 double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConfig& config);

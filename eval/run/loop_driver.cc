@@ -68,15 +68,14 @@ std::unique_ptr<detector::ThermalClassifier> LoadLoopClassifier(const loop::Loop
           .string());
 }
 
-double Yaw(const core::Transform& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
-
 // The vehicle's true forward speed and yaw rate between two poses dt apart.
 detector::VehicleMotion TrueMotion(const scenes::WorldPose& a, const scenes::WorldPose& b,
                                    double dt) {
   detector::VehicleMotion m;
   const core::Vec3 d = b.X_WV.translation() - a.X_WV.translation();
   m.speed_mps = std::max(0.0, d.dot(a.X_WV.linear().col(0)) / std::max(dt, 1e-9));
-  m.yaw_rate_rps = std::remainder(Yaw(b.X_WV) - Yaw(a.X_WV), 2 * M_PI) / std::max(dt, 1e-9);
+  m.yaw_rate_rps =
+      std::remainder(sim::Yaw(b.X_WV) - sim::Yaw(a.X_WV), 2 * M_PI) / std::max(dt, 1e-9);
   return m;
 }
 
@@ -145,6 +144,14 @@ StepTruth LoopDriver::TruthAt(double time_s,
   const core::Transform X_OW = X_WO_.inverse();
   const core::Transform X_VW = pose.X_WV.inverse();
   std::vector<detector::VehicleTrack> people_V;  // the true people as the assessment's tracks
+  // Each sensor's ground-truth pixels per instance, counted once.
+  std::vector<std::map<uint16_t, int>> pixels_per_instance(gt.size());
+  for (std::size_t k = 0; k < gt.size(); ++k) {
+    const core::ImageU16& instance = gt[k].instance;
+    for (int y = 0; y < instance.height(); ++y) {
+      for (int x = 0; x < instance.width(); ++x) ++pixels_per_instance[k][instance.at(x, y)];
+    }
+  }
   const core::Vec3 rig_W = session_.rig().X_WR(world, pose).translation();
   for (std::size_t a = 0; a < world.actors.size(); ++a) {
     const scenes::Actor& actor = world.actors[a];
@@ -162,13 +169,9 @@ StepTruth LoopDriver::TruthAt(double time_s,
     t.velocity_mps = (X_VW.linear() * (e_W - b_W) / std::max(dt, 1e-9)).head<2>();
     t.confirmed = true;
     people_V.push_back(t);
-    for (const sensors::GroundTruthImages& images : gt) {
-      int pixels = 0;
-      const core::ImageU16& instance = images.instance;
-      for (int y = 0; y < instance.height(); ++y) {
-        for (int x = 0; x < instance.width(); ++x) pixels += instance.at(x, y) == actor.instance_id;
-      }
-      p.visible.push_back(pixels >= kVisiblePixels);
+    for (const std::map<uint16_t, int>& pixels : pixels_per_instance) {
+      const auto it = pixels.find(actor.instance_id);
+      p.visible.push_back(it != pixels.end() && it->second >= kVisiblePixels);
     }
     truth.people.push_back(p);
   }
