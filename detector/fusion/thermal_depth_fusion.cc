@@ -28,11 +28,21 @@ double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConf
   return nearest;  // unreachable: the largest bin is a peak
 }
 
-int WrapCount(double mode_m, int box_height_px, double focal_px, double unambiguous_range_m,
-              const FusionConfig& config) {
-  if (unambiguous_range_m <= 0 || box_height_px <= 0) return 0;
-  const double size_range_m = focal_px * config.person_height_m / box_height_px;
-  return std::max(0, static_cast<int>(std::lround((size_range_m - mode_m) / unambiguous_range_m)));
+std::optional<int> WrapCount(double mode_m, const cv::Rect& box, int image_height_px,
+                             double focal_px, double unambiguous_range_m,
+                             const FusionConfig& config) {
+  if (unambiguous_range_m <= 0) return 0;
+  const bool cut = box.y <= 0 || box.y + box.height >= image_height_px;
+  if (cut || box.height <= 0) return 0;
+  const double size_range_m = focal_px * config.person_height_m / box.height;
+  const int reachable = std::max(
+      0, static_cast<int>(std::floor((config.depth_reach_m - mode_m) / unambiguous_range_m)));
+  const int k = std::clamp(
+      static_cast<int>(std::lround((size_range_m - mode_m) / unambiguous_range_m)), 0, reachable);
+  if (size_range_m - (mode_m + k * unambiguous_range_m) > 0.5 * unambiguous_range_m) {
+    return std::nullopt;  // farther than any wrap the sensor can return
+  }
+  return k;
 }
 
 void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m, core::Vec3* mean,
@@ -108,8 +118,11 @@ std::optional<Detection> FuseRoi(const ThermalDetection& roi, double thermal_tim
   }
   if (static_cast<int>(person.size()) < config.min_points) return std::nullopt;
   // Out by the wraps the ROI's height asks for, each point along its ray from the ToF.
-  const int k =
-      WrapCount(mode, roi.box.height, thermal.intrinsics.fy, cloud.unambiguous_range_m, config);
+  const std::optional<int> wraps =
+      WrapCount(mode, roi.box, thermal.intrinsics.height, thermal.intrinsics.fy,
+                cloud.unambiguous_range_m, config);
+  if (!wraps) return std::nullopt;
+  const int k = *wraps;
   for (core::Vec3& p : person) {
     const core::Vec3 ray = p - cloud.origin_R;
     p = cloud.origin_R + ray * ((ray.norm() + k * cloud.unambiguous_range_m) / ray.norm());

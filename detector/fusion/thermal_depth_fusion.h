@@ -15,9 +15,13 @@
 // A ToF reading wraps at its unambiguous range R_u = c/2f (5 m for the SR4000 at 30 MHz): a
 // person at 12.9 m reads 2.9 m. The ROI's height says which wrap it is: a person of
 // person_height_m spans f H / r rows at range r, so the mode is moved out by k R_u, the whole k
-// >= 0 that brings it nearest to f H / box height (each point along its ray from the ToF). A box
-// cut by the image's edge is shorter than the person and reads too far; the wraps are R_u
-// apart, so the choice holds while the size estimate is within R_u / 2.
+// >= 0 that brings it nearest to f H / box height (each point along its ray from the ToF); the
+// wraps are R_u apart, so the choice holds while the size estimate is within R_u / 2. Only wraps
+// within the depth sensor's reach (depth_reach_m) count: an ROI whose size puts it beyond every
+// such wrap by more than R_u / 2 (a small hot patch classified as a person) gets no position. A
+// box cut by the image's top or bottom edge is shorter than the person, so its size range is
+// only an upper bound: it takes the nearest wrap (k = 0), the one a person whose feet or head
+// leave the view is most likely at, and the safe one.
 #pragma once
 
 #include <optional>
@@ -41,6 +45,7 @@ struct FusionConfig {
   double person_height_m = 1.75;
   double range_check_fraction = 0.3;
   double range_check_min_m = 1.0;
+  double depth_reach_m = 20.0;
   core::Location where;
 
   template <class V>
@@ -62,6 +67,9 @@ struct FusionConfig {
               "more than this share of it ...");
     v->Number("range_check_min_m", &range_check_min_m, "m", core::Range::Closed(0, 100),
               "... or by more than this, whichever is larger");
+    v->Number("depth_reach_m", &depth_reach_m, "m", core::Range{0, 1000, true, false},
+              "the farthest the depth sensor returns light from: a ToF reading is unwrapped to "
+              "at most this range");
   }
   std::optional<core::ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
   // core::Error naming detector.fusion.<key> when a value is out of range.
@@ -97,10 +105,12 @@ std::optional<Detection> FuseRoi(const ThermalDetection& roi, double thermal_tim
 // negative value when there are no ranges.
 double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConfig& config);
 
-// The whole number of unambiguous ranges k >= 0 to add to a ToF mode at mode_m for an ROI
-// box_height_px rows tall (0 without ambiguity).
-int WrapCount(double mode_m, int box_height_px, double focal_px, double unambiguous_range_m,
-              const FusionConfig& config);
+// The whole number of unambiguous ranges k >= 0 to add to a ToF mode at mode_m for an ROI box
+// in a thermal image image_height_px rows tall (0 without ambiguity); nullopt when no wrap
+// within reach fits the box's size.
+std::optional<int> WrapCount(double mode_m, const cv::Rect& box, int image_height_px,
+                             double focal_px, double unambiguous_range_m,
+                             const FusionConfig& config);
 
 // The mean and the sample covariance (plus floor_sigma_m² on the diagonal) of points.
 void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m, core::Vec3* mean,
