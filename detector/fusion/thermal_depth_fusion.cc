@@ -28,12 +28,9 @@ double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConf
   return nearest;  // unreachable: the largest bin is a peak
 }
 
-std::optional<int> WrapCount(double mode_m, const cv::Rect& box, int image_height_px,
-                             double focal_px, double unambiguous_range_m,
-                             const FusionConfig& config) {
-  if (unambiguous_range_m <= 0) return 0;
-  const bool cut = box.y <= 0 || box.y + box.height >= image_height_px;
-  if (cut || box.height <= 0) return 0;
+std::optional<int> WrapCount(double mode_m, const cv::Rect& box, double focal_px,
+                             double unambiguous_range_m, const FusionConfig& config) {
+  if (unambiguous_range_m <= 0 || box.height <= 0) return 0;
   const double size_range_m = focal_px * config.person_height_m / box.height;
   const int reachable = std::max(
       0, static_cast<int>(std::floor((config.depth_reach_m - mode_m) / unambiguous_range_m)));
@@ -119,8 +116,7 @@ std::optional<Detection> FuseRoi(const ThermalDetection& roi, double thermal_tim
   if (static_cast<int>(person.size()) < config.min_points) return std::nullopt;
   // Out by the wraps the ROI's height asks for, each point along its ray from the ToF.
   const std::optional<int> wraps =
-      WrapCount(mode, roi.box, thermal.intrinsics.height, thermal.intrinsics.fy,
-                cloud.unambiguous_range_m, config);
+      WrapCount(mode, roi.box, thermal.intrinsics.fy, cloud.unambiguous_range_m, config);
   if (!wraps) return std::nullopt;
   const int k = *wraps;
   for (core::Vec3& p : person) {

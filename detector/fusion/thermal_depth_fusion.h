@@ -18,10 +18,9 @@
 // >= 0 that brings it nearest to f H / box height (each point along its ray from the ToF); the
 // wraps are R_u apart, so the choice holds while the size estimate is within R_u / 2. Only wraps
 // within the depth sensor's reach (depth_reach_m) count: an ROI whose size puts it beyond every
-// such wrap by more than R_u / 2 (a small hot patch classified as a person) gets no position. A
-// box cut by the image's top or bottom edge is shorter than the person, so its size range is
-// only an upper bound: it takes the nearest wrap (k = 0), the one a person whose feet or head
-// leave the view is most likely at, and the safe one.
+// such wrap by more than R_u / 2 (a small hot patch classified as a person) gets no position.
+// A box cut by the image's edge is shorter than the person and reads too far: it gets the wrong
+// wrap or, beyond reach, none (a limitation: docs/closed_loop.md).
 #pragma once
 
 #include <optional>
@@ -106,11 +105,9 @@ std::optional<Detection> FuseRoi(const ThermalDetection& roi, double thermal_tim
 double NearestDominantMode(const std::vector<double>& ranges_m, const FusionConfig& config);
 
 // The whole number of unambiguous ranges k >= 0 to add to a ToF mode at mode_m for an ROI box
-// in a thermal image image_height_px rows tall (0 without ambiguity); nullopt when no wrap
-// within reach fits the box's size.
-std::optional<int> WrapCount(double mode_m, const cv::Rect& box, int image_height_px,
-                             double focal_px, double unambiguous_range_m,
-                             const FusionConfig& config);
+// (0 without ambiguity); nullopt when no wrap within reach fits the box's size.
+std::optional<int> WrapCount(double mode_m, const cv::Rect& box, double focal_px,
+                             double unambiguous_range_m, const FusionConfig& config);
 
 // The mean and the sample covariance (plus floor_sigma_m² on the diagonal) of points.
 void PointStatistics(const std::vector<core::Vec3>& points, double floor_sigma_m, core::Vec3* mean,

@@ -103,19 +103,15 @@ TEST(FuseThermalWithDepth, UnwrapsAToFReadingByTheRoiHeight) {
   roi.box = cv::Rect(140, top, 40, rows);
   roi.person = true;
   const FusionConfig config;
-  const int h = thermal.intrinsics.height;
   const double fy = thermal.intrinsics.fy;
-  EXPECT_EQ(WrapCount(2.0, roi.box, h, fy, 5.0, config), 2);
-  EXPECT_EQ(WrapCount(2.0, roi.box, h, fy, 0.0, config), 0);  // no ambiguity
-  // Cut by the bottom edge (feet out of view): the size is only an upper bound, the nearest
-  // wrap is taken.
-  EXPECT_EQ(WrapCount(2.0, cv::Rect(140, h - rows / 2, 40, rows / 2), h, fy, 5.0, config), 0);
+  EXPECT_EQ(WrapCount(2.0, roi.box, fy, 5.0, config), 2);
+  EXPECT_EQ(WrapCount(2.0, roi.box, fy, 0.0, config), 0);  // no ambiguity
   // A 14-row hot patch would be a person at f H / 14 (~90 m for this camera): beyond every wrap
   // within the 20 m reach (2, 7, 12, 17 m) by more than R_u / 2, so no position.
-  EXPECT_FALSE(WrapCount(2.0, cv::Rect(140, 20, 19, 14), h, fy, 5.0, config).has_value());
+  EXPECT_FALSE(WrapCount(2.0, cv::Rect(140, 20, 19, 14), fy, 5.0, config).has_value());
   // Just within reach: a person at 17 m (three wraps) still unwraps.
   const int rows17 = static_cast<int>(std::lround(fy * 1.75 / 17.0));
-  EXPECT_EQ(WrapCount(2.0, cv::Rect(140, 60, 20, rows17), h, fy, 5.0, config), 3);
+  EXPECT_EQ(WrapCount(2.0, cv::Rect(140, 60, 20, rows17), fy, 5.0, config), 3);
   const std::vector<Detection> d = FuseThermalWithDepth({roi}, 0, thermal, cloud, config);
   ASSERT_EQ(d.size(), 1u);
   EXPECT_NEAR(d[0].position_R.x(), 12.0, 0.05);
