@@ -25,8 +25,9 @@ tofir: configure
 # The default scenario simulated for 6 s, every sensor rendered at 5 Hz: open loop (the
 # crossing person is hit at 4.2 s; the thermal ROI detector runs on the frames afterwards,
 # out/demo/open_loop/report.html), then closed loop with the fusion pipeline braking the vehicle
-# (out/demo/closed_loop), and the page comparing them, out/demo/index.html: about 3 minutes on
-# 2 cores.
+# (out/demo/closed_loop), and the page comparing them, out/demo/index.html, with a frame player
+# per run (the chase view beside each sensor's image with the ground-truth and detected boxes;
+# the depth images colour-mapped into out/demo/player/): about 3 minutes on 2 cores.
 demo: tofir
 	@$(TOFIR) run --out out/demo/open_loop --duration 6 --rate 5 --report
 	@$(TOFIR) run --out out/demo/closed_loop --duration 6 --rate 5 --detector fusion

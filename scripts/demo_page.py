@@ -2,23 +2,21 @@
 """The page `make demo` opens with (docs/closed_loop.md "The demo"): one verdict line per run,
 then per run a timeline of the vehicle's speed, each person's distance from the rig, when each
 sensor saw them and the detector tracked them, the alerts, the brake onset and any collision,
-with links to the frames, events.json and the thermal report.
+a frame player (the chase view beside each sensor's image with the ground-truth and detected
+boxes, scripts/demo_player.py), with links to the frames, events.json and the thermal report.
 
 Reads DEMO/open_loop and DEMO/closed_loop (two `tofir run` folders of the same scenario) and
-writes DEMO/index.html. Only the standard library: it runs on a fresh Debian machine.
+writes DEMO/index.html and the colour-mapped depth images of DEMO/player/. Only the standard
+library: it runs on a fresh Debian machine.
 
   python3 scripts/demo_page.py out/demo
 """
 import argparse
 import html
-import json
 import os
 import sys
 
-
-def load(path):
-    with open(path) as f:
-        return json.load(f)
+from demo_player import load, player_data, player_html, player_script, write_atomic, PLAYER_CSS
 
 
 def frames_of(run_dir):
@@ -175,7 +173,7 @@ def main():
     parser.add_argument("demo", help="folder holding open_loop/ and closed_loop/")
     args = parser.parse_args()
     runs = [("open loop", "open_loop"), ("closed loop (fusion, intervention)", "closed_loop")]
-    body, verdicts = [], []
+    body, verdicts, players = [], [], {}
     for label, sub in runs:
         run_dir = os.path.join(args.demo, sub)
         events_path = os.path.join(run_dir, "events.json")
@@ -184,6 +182,9 @@ def main():
         events = load(events_path)
         verdicts.append(verdict(label, events))
         links = [f'<a href="{sub}/events.json">events.json</a>', f'<a href="{sub}/frames/">frames</a>']
+        if os.path.exists(os.path.join(run_dir, "previews", "chase.mp4")):
+            links.append(f'<a href="{sub}/previews/chase.mp4">chase.mp4</a> (MPEG-4 part 2: '
+                         'plays in VLC or mpv, not in browsers)')
         if os.path.exists(os.path.join(run_dir, "report.html")):
             links.append(f'<a href="{sub}/report.html">thermal detector report</a>')
         rows = frames_of(run_dir)
@@ -192,17 +193,22 @@ def main():
             verdicts[-1] += "<br>&nbsp;&nbsp;" + html.escape(why)
         body.append(f"<h2>{html.escape(label)}</h2><p>{' · '.join(links)}</p>")
         body.append(timeline_svg(rows, events))
-    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>tofir demo</title></head>"
-            "<body style='font-family:sans-serif;max-width:960px'><h1>tofir demo: the default "
+        players[sub] = player_data(run_dir, sub, args.demo, events["duration_s"])
+        body.append(player_html(sub, players[sub]))
+    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>tofir demo</title>"
+            f"<style>{PLAYER_CSS}</style></head>"
+            "<body style='font-family:sans-serif;max-width:1200px'><h1>tofir demo: the default "
             "scenario open and closed loop</h1><p>" + "<br>".join(verdicts) + "</p>" +
             "".join(body) + "<p>Timeline: ranges from the labels (ground truth), sensor bands "
             "where at least 20 pixels of a person are visible, alert levels from the detector's "
-            "detections.json. What the loop did and why: docs/closed_loop.md.</p></body></html>")
+            "detections.json. Player: per time-line frame the chase preview nearest its time and "
+            "each sensor's latest image; white dashed boxes: the ground truth of labels.json "
+            "(the tight box of a person's pixels); green boxes: the latest detections' boxes in "
+            "that sensor (detections.json; the fusion's boxes are thermal ROIs, its depth "
+            "clusters have none). What the loop did and why: docs/closed_loop.md.</p>" +
+            player_script(players) + "</body></html>")
     out = os.path.join(args.demo, "index.html")
-    tmp = out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(page)
-    os.replace(tmp, out)
+    write_atomic(out, page)
     for v in verdicts:
         print(html.unescape(v.replace("<b>", "").replace("</b>", "").replace("<br>", "\n")))
     print(f"open {out}")

@@ -149,6 +149,15 @@ foreach(case formats determinism resume errors)
                        "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets" TIMEOUT 300)
 endforeach()
 
+# The demo page (scripts/demo_page.py) on two 1 s runs: its PNG reader against OpenCV, the depth
+# strips against COLORMAP_TURBO, the player's boxes against labels.json and detections.json, its
+# script run by Node.js.
+add_test(NAME demo_page
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/demo_page_test.py
+                 --tofir $<TARGET_FILE:tofir> --out ${CMAKE_BINARY_DIR}/test_tmp/demo_page)
+set_tests_properties(demo_page PROPERTIES ENVIRONMENT "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets"
+                     TIMEOUT 300)
+
 # Inline analytic scenes: a world from a scenario YAML string (tests/inline_world.h).
 add_library(tofir_test_world STATIC inline_world.cc)
 target_link_libraries(tofir_test_world PUBLIC tofir_scenes PRIVATE tofir_warnings)
