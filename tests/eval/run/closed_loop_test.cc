@@ -52,10 +52,12 @@ const char* kStandingInPath =
     "detector:\n"
     "  latency_s: 0.1\n";
 
-nlohmann::json RunWith(const std::string& detector, bool frames) {
-  const core::Scenario scenario = core::LoadScenarioString(kStandingInPath, "standing.yaml");
+nlohmann::json RunWith(const std::string& detector, bool frames,
+                       const std::string& yaml = kStandingInPath, double duration_s = 0) {
+  const core::Scenario scenario = core::LoadScenarioString(yaml, "standing.yaml");
   RunOptions options;
   options.out_dir = testing::TempDir("closed_loop_" + detector);
+  options.duration_s = duration_s;
   options.force = true;
   options.rate_hz = 10;
   options.previews = false;
@@ -140,6 +142,41 @@ TEST(ClosedLoop, FusionStopsShortWhereTheOpenLoopCollides) {
         justified_intervention || (a["level"] == "intervention" && !a["false_alert"].get<bool>());
   }
   EXPECT_TRUE(justified_intervention);
+}
+
+// The Kinect as the loop's depth source (detector.depth_sensor: kinect, a structured-light
+// camera, chosen over the ToF that would be the default) with the depth-only pipeline, on the
+// same scene with the Kinect in place of the thermal camera. The Kinect returns depth only
+// within 0.8-4 m (assets/sensors/kinect_v1.yaml valid_range_m), so the person is first
+// detected at about 3.75 m although its ground truth shows them from about 10 m; at 3 m/s
+// that leaves little: confirmation 0.2 s (0.6 m), latency 0.1 s (0.3 m), actuation 0.3 s
+// (0.9 m) and braking v^2/2a = 1.5 m add to 3.3 m, and the vehicle stops about 0.3 m short.
+TEST(ClosedLoop, KinectDepthStopsShortFromItsFourMetreRange) {
+  std::string yaml = kStandingInPath;
+  const std::string thermal = "    - {name: thermal, model: flir_a300}\n";
+  yaml.replace(yaml.find(thermal), thermal.size(),
+               "    - {name: kinect, model: kinect_v1, pose_m: [0, -0.07, 0]}\n");
+  yaml += "  depth_sensor: kinect\n";
+  // 8 s: the open loop's collision came at about 6.7 s.
+  const nlohmann::json closed = RunWith("depth", true, yaml, 8.0);
+  const nlohmann::json& loop = closed["closed_loop"];
+  EXPECT_EQ(loop["depth_sensor"], "kinect");
+  EXPECT_EQ(loop["pipeline"], "depth");
+  EXPECT_EQ(closed["collisions"].size(), 0u) << closed.dump(2);
+  ASSERT_FALSE(closed["vehicle"]["stop_s"].is_null());
+  EXPECT_GT(closed["vehicle"]["stop_margin_m"].get<double>(), 0.0);
+  EXPECT_LT(closed["vehicle"]["stop_margin_m"].get<double>(), 1.0);
+  const nlohmann::json& person = loop["people"][0];
+  EXPECT_LT(person["first_visible_s"]["kinect"].get<double>(), 4.0);
+  ASSERT_FALSE(person["first_detection"].is_null());
+  EXPECT_GT(person["first_detection"]["time_s"].get<double>(), 5.0);
+  EXPECT_LE(person["first_detection"]["range_m"].get<double>(), 4.0);
+  ASSERT_FALSE(person["first_confirmed_track"].is_null());
+  EXPECT_GT(person["first_confirmed_track"]["range_m"].get<double>(), 2.5);
+  EXPECT_EQ(person["id_switches"].get<int>(), 0);
+  ASSERT_FALSE(loop["alerts"].empty());
+  EXPECT_EQ(loop["alerts"][0]["level"], "intervention");
+  EXPECT_FALSE(loop["alerts"][0]["false_alert"].get<bool>());
 }
 
 }  // namespace
