@@ -7,6 +7,8 @@ add_library(tofir_detector STATIC
   fusion/ground_plane_ranging.cc
   fusion/thermal_depth_fusion.cc
   ego/dead_reckoning.cc
+  ego/icp_odometry.cc
+  ego/scan_matching.cc
   person_pipeline.cc
   safety/collision_assessment.cc
   safety/swept_path.cc
@@ -27,3 +29,7 @@ add_library(tofir_detector STATIC
 target_link_libraries(tofir_detector
   PUBLIC tofir_core ${OpenCV_LIBS}
   PRIVATE tofir_warnings)
+# Scan matching (ego/scan_matching.h): OpenCV's ICP (libopencv-contrib-dev) and FLANN's k-d tree.
+# After the line above: find_package sets OpenCV_LIBS to the components it is asked for.
+find_package(OpenCV REQUIRED COMPONENTS surface_matching flann)
+target_link_libraries(tofir_detector PRIVATE opencv_surface_matching opencv_flann)

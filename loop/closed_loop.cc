@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "detector/fusion/depth_clusters.h"
 
 namespace tofir::loop {
 namespace {
@@ -66,6 +67,12 @@ ClosedLoop::ClosedLoop(const LoopConfig& config, const core::RigCalibration& bel
                       detector::PipelineKindName(pipeline.kind) +
                       " needs a ToF camera or a Kinect on the rig");
   }
+  if (config.ego_motion == "icp") {
+    if (depth_sensor_.empty()) {
+      throw core::Error("detector.ego_motion icp needs a ToF camera or a Kinect on the rig");
+    }
+    icp_.emplace(config.icp, vehicle.X_VR);
+  }
   const core::SensorCalibration* thermal = believed.Find(thermal_sensor_);
   pipeline_ = std::make_unique<detector::PersonPipeline>(
       pipeline, thermal ? *thermal : core::SensorCalibration{}, vehicle.X_VR,
@@ -83,6 +90,7 @@ LoopStep ClosedLoop::Step(const LoopInput& input) {
   step.ran = pipeline() != detector::PipelineKind::kNone && NewSourceFrames(input);
   if (!step.ran) return step;
   step.detections = Perceive(input, &step.detection_time_s);
+  MatchDepthCloud(input, &step);
   Track(&step);
   step.processing_s = std::chrono::duration<double>(Clock::now() - start).count();
   step.latency_s = config_.latency_s
@@ -103,6 +111,26 @@ bool ClosedLoop::NewSourceFrames(const LoopInput& input) {
   return input.thermal != nullptr || input.tof != nullptr || input.structured_light != nullptr;
 }
 
+void ClosedLoop::MatchDepthCloud(const LoopInput& input, LoopStep* step) {
+  using Clock = std::chrono::steady_clock;
+  const bool new_cloud = input.tof != nullptr || input.structured_light != nullptr;
+  if (!icp_ || !new_cloud || !depth_) return;
+  const Clock::time_point start = Clock::now();
+  // Whatever may be a person may move: the step's detections and every person-sized cluster of
+  // the cloud (the fusion reports a cluster only outside the thermal camera's view).
+  std::vector<detector::Detection> movers = step->detections;
+  for (const detector::Detection& d :
+       detector::DetectDepthClusters(*depth_, vehicle_.X_VR, config_.depth_clusters)) {
+    movers.push_back(d);
+  }
+  icp_->Add(*depth_, movers, ego_);
+  step->icp_s = std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+detector::Pose2 ClosedLoop::EgoPoseAt(double time_s) const {
+  return icp_ ? icp_->PoseAt(time_s, ego_) : ego_.PoseAt(time_s);
+}
+
 std::vector<detector::Detection> ClosedLoop::Perceive(const LoopInput& input,
                                                       double* detection_time_s) {
   // The newest frame of each source, the older one only while recent enough.
@@ -116,7 +144,7 @@ std::vector<detector::Detection> ClosedLoop::Perceive(const LoopInput& input,
 }
 
 void ClosedLoop::Track(LoopStep* step) {
-  step->ego = ego_.PoseAt(step->detection_time_s);
+  step->ego = EgoPoseAt(step->detection_time_s);
   const core::Transform X_OR = step->ego.X_OV() * vehicle_.X_VR;
   for (const detector::Detection& d : step->detections) {
     step->detections_O.push_back(detector::ToGround(d, X_OR));

@@ -3,7 +3,8 @@
 // detections, tracks, the collision assessment and the alert to raise come out.
 //
 //   frames + believed calibration --PersonPipeline--> detections (rig frame)
-//   --X_VR, dead-reckoned pose--> ground detections (odometry frame O) --PersonTracker--> tracks
+//   --X_VR, ego pose (dead-reckoned, or ICP of the depth clouds)--> ground detections
+//   (odometry frame O) --PersonTracker--> tracks
 //   --pose at the frame time--> tracks in the vehicle frame --AssessCollisions--> alert level
 //   --latency--> alert time for sim::Simulator::RaiseAlert
 //
@@ -22,6 +23,7 @@
 #include "core/thermal_frame.h"
 #include "core/tof_frame.h"
 #include "detector/ego/dead_reckoning.h"
+#include "detector/ego/icp_odometry.h"
 #include "detector/person_pipeline.h"
 #include "detector/safety/collision_assessment.h"
 #include "detector/tracking/person_tracker.h"
@@ -59,11 +61,12 @@ struct LoopStep {
   double latency_s = 0;         // exposure to alert
   double alert_time_s = 0;      // detection_time_s + latency_s
   double processing_s = 0;      // wall time of pipeline, tracker and assessment (not in outputs)
+  std::optional<double> icp_s;  // wall time of the ICP when a depth cloud was matched (same)
   std::vector<detector::Detection> detections;          // rig frame
   std::vector<detector::GroundDetection> detections_O;  // odometry frame
   std::vector<LoopTrack> tracks;
   detector::CollisionAssessment assessment;
-  detector::Pose2 ego;  // dead-reckoned pose at detection_time_s
+  detector::Pose2 ego;  // the vehicle pose at detection_time_s (detector.ego_motion's)
 };
 
 class ClosedLoop {
@@ -83,9 +86,14 @@ class ClosedLoop {
   const std::string& depth_sensor() const { return depth_sensor_; }
   const std::string& thermal_sensor() const { return thermal_sensor_; }
   const detector::DeadReckoning& ego() const { return ego_; }
+  // The scan matching; null unless detector.ego_motion is icp.
+  const detector::IcpOdometry* icp() const { return icp_ ? &*icp_ : nullptr; }
+  // The vehicle pose the tracker uses at time_s.
+  detector::Pose2 EgoPoseAt(double time_s) const;
 
  private:
   bool NewSourceFrames(const LoopInput& input);
+  void MatchDepthCloud(const LoopInput& input, LoopStep* step);
   std::vector<detector::Detection> Perceive(const LoopInput& input, double* detection_time_s);
   void Track(LoopStep* step);
   void Assess(LoopStep* step);
@@ -97,6 +105,7 @@ class ClosedLoop {
   std::unique_ptr<detector::PersonPipeline> pipeline_;
   detector::PersonTracker tracker_;
   detector::DeadReckoning ego_;
+  std::optional<detector::IcpOdometry> icp_;
   detector::SafetyConfig safety_;
   std::optional<core::ThermalFrame> thermal_;  // the newest of each source
   std::optional<detector::DepthCloud> depth_;

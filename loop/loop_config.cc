@@ -17,6 +17,11 @@ const char* ResponseName(Response response) {
   return ResponseNames()[static_cast<int>(response)].c_str();
 }
 
+const std::vector<std::string>& EgoMotionNames() {
+  static const std::vector<std::string> names = {"odometry", "icp"};
+  return names;
+}
+
 void LoopConfig::ReadSensorName(const core::ConfigNode& node, const char* key, std::string* value) {
   if (!node.Has(key)) return;
   *value = core::ReadIdentifier(node, key, "sensor name");

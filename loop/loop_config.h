@@ -10,6 +10,7 @@
 
 #include "core/config_schema.h"
 #include "core/scenario.h"
+#include "detector/ego/scan_matching.h"
 #include "detector/person_pipeline.h"
 #include "detector/safety/collision_assessment.h"
 #include "detector/tracking/person_tracker.h"
@@ -24,6 +25,10 @@ const std::vector<std::string>& ResponseNames();  // "warning" | "intervention"
 Response ParseResponse(const std::string& name);
 const char* ResponseName(Response response);
 
+// Where the loop's vehicle pose comes from: the odometry's dead reckoning, or ICP of the depth
+// sensor's clouds started from it (detector/ego/icp_odometry.h).
+const std::vector<std::string>& EgoMotionNames();  // "odometry" | "icp"
+
 struct LoopConfig {
   std::string pipeline = "none";
   std::string response = "intervention";
@@ -31,12 +36,14 @@ struct LoopConfig {
   std::string thermal_sensor;  // empty: the rig's first thermal camera
   std::string classifier = "mlp";
   std::optional<double> latency_s;  // absent: the pipeline's measured per-frame time
+  std::string ego_motion = "odometry";
   detector::FusionConfig fusion;
   detector::DepthClusterConfig depth_clusters;
   detector::GroundRangingConfig thermal_ranging;
   detector::TrackerConfig tracker;
   detector::SafetyConfig safety;
   sim::OdometryConfig odometry;
+  detector::IcpConfig icp;
   core::Location where;
 
   template <class V>
@@ -55,6 +62,9 @@ struct LoopConfig {
     v->Custom("latency_s", &latency_s, ReadLatency, "s", "`measured`", "`measured` or [0, 10]",
               "from a frame's exposure to its alert reaching the controller; measured: the "
               "pipeline's wall time on this machine, rounded up to 50 ms");
+    v->Word("ego_motion", &ego_motion, EgoMotionNames(),
+            "the vehicle pose the tracker uses: dead-reckoned odometry, or ICP of the depth "
+            "sensor's clouds started from it");
     v->Custom("fusion", &fusion, ReadSection<detector::FusionConfig>, "—", "", "map",
               "fusion to 3D (table below)");
     v->Custom("depth_clusters", &depth_clusters, ReadSection<detector::DepthClusterConfig>, "—", "",
@@ -67,6 +77,8 @@ struct LoopConfig {
               "the collision assessment (table below)");
     v->Custom("odometry", &odometry, ReadSection<sim::OdometryConfig>, "—", "", "map",
               "the simulated wheel-speed and yaw-rate sensor (table below)");
+    v->Custom("icp", &icp, ReadSection<detector::IcpConfig>, "—", "", "map",
+              "the scan matching of ego_motion icp (table below)");
   }
   std::optional<core::ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
 

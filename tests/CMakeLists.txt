@@ -38,6 +38,7 @@ tofir_add_tests(tofir_io_tests
 tofir_add_tests(tofir_detector_tests
   SOURCES
     detector/ego/dead_reckoning_test.cc
+    detector/ego/scan_matching_test.cc
     detector/fusion/depth_clusters_test.cc
     detector/fusion/ground_plane_ranging_test.cc
     detector/fusion/thermal_depth_fusion_test.cc

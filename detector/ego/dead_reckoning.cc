@@ -15,6 +15,19 @@ core::Transform Pose2::X_OV() const {
   return X;
 }
 
+Pose2 Compose(const Pose2& a, const Pose2& b) {
+  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
+  return {b.time_s, a.x_m + c * b.x_m - s * b.y_m, a.y_m + s * b.x_m + c * b.y_m,
+          a.yaw_rad + b.yaw_rad};
+}
+
+Pose2 Between(const Pose2& from, const Pose2& to) {
+  const double c = std::cos(from.yaw_rad), s = std::sin(from.yaw_rad);
+  const double dx = to.x_m - from.x_m, dy = to.y_m - from.y_m;
+  return {to.time_s, c * dx + s * dy, -s * dx + c * dy,
+          std::remainder(to.yaw_rad - from.yaw_rad, 2 * core::kPi)};
+}
+
 namespace {
 
 // The unicycle model over dt from `pose` with speed v and yaw rate w (midpoint heading).

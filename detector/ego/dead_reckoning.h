@@ -28,6 +28,12 @@ struct Pose2 {
   core::Transform X_OV() const;
 };
 
+// Planar poses as rigid motions (the time is b's, `to`'s): a ∘ b, the pose b given in a's
+// frame taken to the frame a is given in (the yaws add, unwrapped as the dead reckoning's); and
+// the pose of `to` in `from`'s frame (its yaw in (−π, π]).
+Pose2 Compose(const Pose2& a, const Pose2& b);
+Pose2 Between(const Pose2& from, const Pose2& to);
+
 class DeadReckoning {
  public:
   // Readings must come in increasing time (core::Error otherwise).

@@ -1,5 +1,6 @@
 #include "eval/run/loop_driver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -77,6 +78,17 @@ detector::VehicleMotion TrueMotion(const scenes::WorldPose& a, const scenes::Wor
   m.yaw_rate_rps =
       std::remainder(sim::Yaw(b.X_WV) - sim::Yaw(a.X_WV), 2 * M_PI) / std::max(dt, 1e-9);
   return m;
+}
+
+// The count, mean, median and maximum of wall times (s).
+nlohmann::json TimeStats(std::vector<double> times_s) {
+  std::sort(times_s.begin(), times_s.end());
+  double sum = 0;
+  for (double s : times_s) sum += s;
+  return {{"steps", times_s.size()},
+          {"mean_s", times_s.empty() ? 0.0 : sum / times_s.size()},
+          {"median_s", times_s.empty() ? 0.0 : times_s[times_s.size() / 2]},
+          {"max_s", times_s.empty() ? 0.0 : times_s.back()}};
 }
 
 }  // namespace
@@ -193,6 +205,7 @@ void LoopDriver::Step(double time_s, const std::string& frame_dir,
   }
   loop::LoopStep step = loop_->Step(input);
   if (step.ran) processing_s_.push_back(step.processing_s);
+  if (step.icp_s) icp_s_.push_back(*step.icp_s);
   RaiseAlert(step);
   io::WriteFileAtomic((fs::path(frame_dir) / "detections.json").string(),
                       loop::StepJson(step, loop_->pipeline()).dump(2) + "\n");
@@ -227,19 +240,31 @@ void LoopDriver::RaiseAlert(const loop::LoopStep& step) {
 }
 
 nlohmann::json LoopDriver::EgoMotionJson() const {
-  // Dead reckoning against the true vehicle pose (in the odometry frame) at the last step.
+  // Each source's pose against the true vehicle pose (in the odometry frame) at the last step.
   if (outcome_.steps.empty()) return nullptr;
   const double t = outcome_.truth.back().time_s;
-  const detector::Pose2 ego = loop_->ego().PoseAt(t);
   const core::Transform X_OV = X_WO_.inverse() * simulator_->track().PoseAt(t).X_WV;
-  const double error_m = (X_OV.translation().head<2>() - Eigen::Vector2d(ego.x_m, ego.y_m)).norm();
-  const double distance_m = X_OV.translation().head<2>().norm();
-  return {{"source", "odometry"},
-          {"time_s", t},
-          {"distance_m", distance_m},
-          {"position_error_m", error_m},
-          {"drift_per_10m_m",
-           distance_m > 0.1 ? nlohmann::json(10 * error_m / distance_m) : nlohmann::json()}};
+  const auto drift = [&](const char* source, const detector::Pose2& ego) {
+    const double error_m =
+        (X_OV.translation().head<2>() - Eigen::Vector2d(ego.x_m, ego.y_m)).norm();
+    const double distance_m = X_OV.translation().head<2>().norm();
+    return nlohmann::json{
+        {"source", source},
+        {"time_s", t},
+        {"distance_m", distance_m},
+        {"position_error_m", error_m},
+        {"drift_per_10m_m",
+         distance_m > 0.1 ? nlohmann::json(10 * error_m / distance_m) : nlohmann::json()}};
+  };
+  nlohmann::json out = drift("odometry", loop_->ego().PoseAt(t));
+  out["loop_uses"] = config_.ego_motion;
+  out["icp"] = nullptr;
+  if (const detector::IcpOdometry* icp = loop_->icp()) {
+    out["icp"] = drift("icp", icp->PoseAt(t, loop_->ego()));
+    out["icp"]["matched_frames"] = icp->matched_frames();
+    out["icp"]["failed_frames"] = icp->failed_frames();
+  }
+  return out;
 }
 
 nlohmann::json LoopDriver::EventsJson() const {
@@ -259,14 +284,9 @@ nlohmann::json LoopDriver::EventsJson() const {
 }
 
 nlohmann::json LoopDriver::TimingJson() const {
-  std::vector<double> sorted = processing_s_;
-  std::sort(sorted.begin(), sorted.end());
-  double sum = 0;
-  for (double s : sorted) sum += s;
-  return {{"steps", sorted.size()},
-          {"mean_s", sorted.empty() ? 0.0 : sum / sorted.size()},
-          {"median_s", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
-          {"max_s", sorted.empty() ? 0.0 : sorted.back()}};
+  nlohmann::json out = TimeStats(processing_s_);
+  out["icp"] = loop_->icp() ? TimeStats(icp_s_) : nlohmann::json();
+  return out;
 }
 
 }  // namespace tofir::eval

@@ -35,9 +35,10 @@ class LoopDriver {
             const std::vector<sensors::GroundTruthImages>& ground_truth);
 
   // The loop's part of events.json: the pipeline and its settings, per person the detection
-  // and track outcome, the alerts, and the ego-motion drift.
+  // and track outcome, the alerts, and the ego-motion drift of the odometry and of ICP.
   nlohmann::json EventsJson() const;
-  // Measured wall times (loop_timing.json: the one output that depends on the machine).
+  // Measured wall times of the steps and of their ICP (loop_timing.json: the one output that
+  // depends on the machine).
   nlohmann::json TimingJson() const;
 
  private:
@@ -59,6 +60,7 @@ class LoopDriver {
   LoopOutcomeInput outcome_;
   detector::AlertLevel level_ = detector::AlertLevel::kNone;  // of the previous step
   std::vector<double> processing_s_;
+  std::vector<double> icp_s_;  // the steps that matched a depth cloud
 };
 
 }  // namespace tofir::eval
