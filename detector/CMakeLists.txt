@@ -29,7 +29,8 @@ add_library(tofir_detector STATIC
 target_link_libraries(tofir_detector
   PUBLIC tofir_core ${OpenCV_LIBS}
   PRIVATE tofir_warnings)
-# Scan matching (ego/scan_matching.h): OpenCV's ICP (libopencv-contrib-dev) and FLANN's k-d tree.
+# Scan matching (ego/scan_matching.h): OpenCV's ICP (libopencv-contrib-dev, which libopencv-dev
+# pulls in) and FLANN's k-d tree.
 # After the line above: find_package sets OpenCV_LIBS to the components it is asked for.
 find_package(OpenCV REQUIRED COMPONENTS surface_matching flann)
 target_link_libraries(tofir_detector PRIVATE opencv_surface_matching opencv_flann)

@@ -60,7 +60,7 @@ struct LoopStep {
   double detection_time_s = 0;  // the newest exposure the step used
   double latency_s = 0;         // exposure to alert
   double alert_time_s = 0;      // detection_time_s + latency_s
-  double processing_s = 0;      // wall time of pipeline, tracker and assessment (not in outputs)
+  double processing_s = 0;      // wall time of pipeline, ICP, tracker, assessment (not in outputs)
   std::optional<double> icp_s;  // wall time of the ICP when a depth cloud was matched (same)
   std::vector<detector::Detection> detections;          // rig frame
   std::vector<detector::GroundDetection> detections_O;  // odometry frame

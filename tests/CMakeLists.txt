@@ -61,6 +61,7 @@ tofir_add_tests(tofir_eval_tests
     eval/run/scenario_session_test.cc
     eval/dataset/labels_test.cc
     eval/run/closed_loop_test.cc
+    eval/run/icp_loop_test.cc
     eval/run/scenario_run_test.cc
     eval/studies/thermal_eval_test.cc
   LIBS tofir_eval ${OpenCV_LIBS})

@@ -94,6 +94,7 @@ cv::Matx44d ToMatx(const core::Transform& X) {
 // distance to the scene's tangent planes, and the planar information H (per model point) with
 // the radius ρ that scales its yaw.
 struct Fit {
+  int points = 0;  // the later scan's
   double inlier_fraction = 0;
   double residual_m = 0;
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
@@ -122,6 +123,7 @@ Fit MeasureFit(const BackgroundScan& earlier, const BackgroundScan& later, const
     inliers.emplace_back(p_V, n);
   }
   Fit fit;
+  fit.points = query.rows;
   fit.inlier_fraction = static_cast<double>(inliers.size()) / std::max(1, query.rows);
   if (inliers.empty()) return fit;
   fit.residual_m = std::sqrt(sum2 / inliers.size());
@@ -136,8 +138,9 @@ Fit MeasureFit(const BackgroundScan& earlier, const BackgroundScan& later, const
 }
 
 // ICP's planar correction (x, y, yaw about the earlier frame's origin) kept along the
-// constrained eigenvectors of the information only; `constrained` counts them.
-Pose2 ConstrainedCorrection(const cv::Matx44d& X_icp, const Fit& fit, double min_constraint,
+// constrained eigenvectors of the information only; `constrained` counts them. An eigenvalue
+// λ per point gives the standard error residual / √(N λ) along its eigenvector.
+Pose2 ConstrainedCorrection(const cv::Matx44d& X_icp, const Fit& fit, const IcpConfig& config,
                             int* constrained) {
   const Eigen::Vector3d delta(X_icp(0, 3), X_icp(1, 3),
                               fit.radius_m * std::atan2(X_icp(1, 0), X_icp(0, 0)));
@@ -145,7 +148,9 @@ Pose2 ConstrainedCorrection(const cv::Matx44d& X_icp, const Fit& fit, double min
   Eigen::Vector3d kept = Eigen::Vector3d::Zero();
   *constrained = 0;
   for (int i = 0; i < 3; ++i) {
-    if (eigen.eigenvalues()(i) < min_constraint) continue;
+    const double lambda = eigen.eigenvalues()(i);
+    if (lambda < config.min_constraint) continue;
+    if (fit.residual_m > config.max_sigma_m * std::sqrt(fit.points * lambda)) continue;
     const Eigen::Vector3d v = eigen.eigenvectors().col(i);
     kept += v * v.dot(delta);
     ++*constrained;
@@ -205,7 +210,7 @@ ScanMatch MatchScans(const BackgroundScan& earlier, const BackgroundScan& later,
   ScanMatch m;
   m.inlier_fraction = fit.inlier_fraction;
   m.residual_m = fit.residual_m;
-  const Pose2 correction = ConstrainedCorrection(X_icp, fit, config.min_constraint, &m.constrained);
+  const Pose2 correction = ConstrainedCorrection(X_icp, fit, config, &m.constrained);
   m.motion = Compose(correction, initial);
   if (fit.inlier_fraction < config.min_inlier_fraction) {
     m.refusal = "too few inliers";

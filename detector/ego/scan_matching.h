@@ -21,10 +21,14 @@
 //      are dropped each iteration (an undetected walking person while a minority).
 // Degeneracy (Zhang, Kaess & Singh, ICRA 2016, "solution remapping"): the planar information
 // H = Σ J Jᵀ of the inlier correspondences, J = (n_x, n_y, (p × n)_z / ρ) with n the scene
-// normal, p the moved point and ρ the points' RMS horizontal radius (the yaw as the
-// displacement it gives there), divided by the number of points. ICP's correction to the
-// odometry is kept along H's eigenvectors with eigenvalue ≥ min_constraint and dropped along
-// the others: a floor constrains none of x, y, yaw, a straight corridor's walls not x.
+// normal (none from normals within 25° of vertical: a floor's tilt is its noise), p the moved
+// point and ρ the points' RMS horizontal radius (the yaw as the displacement it gives there),
+// divided by the number N of points. ICP's correction to the odometry is kept along an
+// eigenvector of H whose eigenvalue λ is at least min_constraint (a direction the scene's shape
+// constrains: a floor constrains none of x, y, yaw, a straight corridor's walls not x) and whose
+// standard error residual / √(N λ) is at most max_sigma_m (the default 3 mm: half of what the
+// default odometry's 1 % scale error gives over a 0.2 s frame at 3 m/s); the odometry's
+// increment stays along the others.
 // The match is refused, and the caller falls back to the odometry, when a cloud has fewer than
 // kMinScanPoints points, when after ICP fewer than min_inlier_fraction of the model's points lie
 // within match_distance_m of the scene, when the inliers' RMS point-to-plane distance exceeds
@@ -60,6 +64,7 @@ struct IcpConfig {
   double min_inlier_fraction = 0.5;
   double max_residual_m = 0.05;
   double min_constraint = 0.005;
+  double max_sigma_m = 0.003;
   double max_correction_m = 0.1;
   double max_correction_deg = 1;
   core::Location where;
@@ -89,7 +94,9 @@ struct IcpConfig {
               "a larger RMS point-to-plane distance of the inliers: the match is refused");
     v->Number("min_constraint", &min_constraint, "—", core::Range{0, 1, true, false},
               "a planar direction whose information per point is below this keeps the "
-              "odometry's increment");
+              "odometry's increment ...");
+    v->Number("max_sigma_m", &max_sigma_m, "m", core::Range{0, 1, true, false},
+              "... and so does one whose standard error exceeds this");
     v->Number("max_correction_m", &max_correction_m, "m", core::Range{0, 100, true, false},
               "ICP moving the odometry's increment farther than this: the match is refused");
     v->Number("max_correction_deg", &max_correction_deg, "°", core::Range{0, 180, true, false},

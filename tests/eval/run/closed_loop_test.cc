@@ -113,6 +113,8 @@ TEST(ClosedLoopDocs, SettingsTablesMatchTheSchemas) {
             testing::SchemaTableRows(core::ConfigSchema<detector::SafetyConfig>()));
   EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.odometry"),
             testing::SchemaTableRows(core::ConfigSchema<sim::OdometryConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.icp"),
+            testing::SchemaTableRows(core::ConfigSchema<detector::IcpConfig>()));
 }
 
 TEST(ClosedLoop, FusionStopsShortWhereTheOpenLoopCollides) {
