@@ -38,6 +38,7 @@ tofir_add_tests(tofir_io_tests
 tofir_add_tests(tofir_detector_tests
   SOURCES
     detector/ego/dead_reckoning_test.cc
+    detector/ego/scan_matching_test.cc
     detector/fusion/depth_clusters_test.cc
     detector/fusion/ground_plane_ranging_test.cc
     detector/fusion/thermal_depth_fusion_test.cc
@@ -60,6 +61,7 @@ tofir_add_tests(tofir_eval_tests
     eval/run/scenario_session_test.cc
     eval/dataset/labels_test.cc
     eval/run/closed_loop_test.cc
+    eval/run/icp_loop_test.cc
     eval/run/scenario_run_test.cc
     eval/studies/thermal_eval_test.cc
     eval/testing/expectation_test.cc
