@@ -2,6 +2,7 @@ add_library(tofir_sensor_models STATIC
   camera/ray_tables.cc
   ground_truth/ground_truth_camera.cc
   media/participating_medium.cc
+  render_quality.cc
   rig/rig.cc
   rig/sensor_preset.cc
   sensor.cc

@@ -7,12 +7,14 @@
 namespace tofir::sensors {
 namespace {
 
-// The factory of a camera class constructed from its parameters' FromPreset and a medium.
+// The factory of a camera class constructed from its parameters' FromPreset at a quality
+// (Parameters::ApplyQuality) and a medium.
 template <typename Camera, typename Parameters>
 SensorFactory CameraFactory() {
-  return [](const SensorPreset& preset, const ParticipatingMedium& medium) {
-    return std::unique_ptr<Sensor>(
-        std::make_unique<Camera>(Parameters::FromPreset(preset), medium));
+  return [](const SensorPreset& preset, const ParticipatingMedium& medium, RenderQuality quality) {
+    Parameters params = Parameters::FromPreset(preset);
+    params.ApplyQuality(quality);
+    return std::unique_ptr<Sensor>(std::make_unique<Camera>(params, medium));
   };
 }
 
@@ -28,10 +30,11 @@ const std::map<std::string, SensorFactory>& SensorRegistry() {
   return registry;
 }
 
-std::unique_ptr<Sensor> MakeSensor(const SensorPreset& preset, const ParticipatingMedium& medium) {
+std::unique_ptr<Sensor> MakeSensor(const SensorPreset& preset, const ParticipatingMedium& medium,
+                                   RenderQuality quality) {
   const std::map<std::string, SensorFactory>& registry = SensorRegistry();
   const auto it = registry.find(preset.type);
-  return it == registry.end() ? nullptr : it->second(preset, medium);
+  return it == registry.end() ? nullptr : it->second(preset, medium, quality);
 }
 
 }  // namespace tofir::sensors

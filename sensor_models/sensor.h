@@ -11,7 +11,8 @@
 //   SensorFrame      the sensor-kind frame of core/ (ToF, thermal or structured-light frame)
 //
 // Adding a sensor type: its .h/.cc with a class deriving from Sensor, one line in
-// SensorRegistry() (sensor.cc), one test and one preset (docs/sensors.md).
+// SensorRegistry() (sensor.cc), one test and one preset (docs/sensors.md). How hard a sensor
+// samples its pixels is the RenderQuality it is made with (render_quality.h).
 #pragma once
 
 #include <functional>
@@ -29,6 +30,7 @@
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
+#include "sensor_models/render_quality.h"
 #include "sensor_models/rig/sensor_preset.h"
 
 namespace tofir::sensors {
@@ -95,15 +97,17 @@ class Sensor {
                       SensorWorkspace* workspace, SensorFrame* frame) const = 0;
 };
 
-// Makes the sensor of a preset in a medium.
-using SensorFactory = std::function<std::unique_ptr<Sensor>(const SensorPreset& preset,
-                                                            const ParticipatingMedium& medium)>;
+// Makes the sensor of a preset in a medium, sampling its pixels at a quality.
+using SensorFactory = std::function<std::unique_ptr<Sensor>(
+    const SensorPreset& preset, const ParticipatingMedium& medium, RenderQuality quality)>;
 
 // The sensor types with a measurement model, by preset `type`.
 const std::map<std::string, SensorFactory>& SensorRegistry();
 
-// The sensor of a preset (by its `type`); nullptr for types without a measurement model.
-std::unique_ptr<Sensor> MakeSensor(const SensorPreset& preset, const ParticipatingMedium& medium);
+// The sensor of a preset (by its `type`) at a quality (kStandard: the preset's own sampling);
+// nullptr for types without a measurement model.
+std::unique_ptr<Sensor> MakeSensor(const SensorPreset& preset, const ParticipatingMedium& medium,
+                                   RenderQuality quality = RenderQuality::kStandard);
 
 // The frame of kind Frame that Render fills: `frame` made that kind when it holds another.
 template <typename Frame>

@@ -45,6 +45,19 @@ StructuredLightParameters StructuredLightParameters::FromPreset(const SensorPres
 
 void StructuredLightParameters::Validate() const { CheckParameters(*this); }
 
+void StructuredLightParameters::ApplyQuality(RenderQuality quality) {
+  switch (quality) {
+    case RenderQuality::kDraft:
+      lateral_rays = LateralRays::kNone;
+      break;
+    case RenderQuality::kStandard:
+      break;
+    case RenderQuality::kReference:
+      lateral_rays = LateralRays::kEvery;
+      break;
+  }
+}
+
 StructuredLightCamera::StructuredLightCamera(const StructuredLightParameters& params,
                                              ParticipatingMedium medium)
     : params_(params), medium_(std::move(medium)) {
@@ -150,9 +163,12 @@ void StructuredLightCamera::Render(const scenes::World& world, scenes::RayScene*
                        stats != nullptr ? stats->ray_log : nullptr);
   TraceCentreSamples(rays, centre_dir_C_, W, H, &samples);
   int64_t n_lateral = 0;
-  if (params_.noise && lateral_radius_px_ > 0) {
-    const LateralPixels pixels = ChooseLateralPixels(
-        samples, W, H, rays.X_CW(), valid_depth_bound_m_, lateral_radius_px_, threads);
+  if (params_.noise && lateral_radius_px_ > 0 && params_.lateral_rays != LateralRays::kNone) {
+    const LateralPixels pixels =
+        params_.lateral_rays == LateralRays::kEvery
+            ? EveryLateralPixel(n_pix)
+            : ChooseLateralPixels(samples, W, H, rays.X_CW(), valid_depth_bound_m_,
+                                  lateral_radius_px_, threads);
     n_lateral = TraceLateralSamples(*this, rays, exposure, pixels, &samples);
   }
 

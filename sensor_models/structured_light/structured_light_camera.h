@@ -47,10 +47,19 @@
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
+#include "sensor_models/render_quality.h"
 #include "sensor_models/rig/sensor_preset.h"
 #include "sensor_models/sensor.h"
 
 namespace tofir::sensors {
+
+// Which pixels get a lateral-noise ray (a shifted sample point; docs/structured_light.md).
+enum class LateralRays {
+  kNone,       // none: every pixel keeps its centre sample (render quality draft)
+  kNearEdges,  // those within R + 1 px of a depth edge between centre samples that can change
+               // the frame (standard)
+  kEvery,      // every pixel, traced to max_range_m (reference)
+};
 
 struct StructuredLightParameters {
   // Defaults, ranges and sources of the preset keys: Describe() below.
@@ -68,6 +77,8 @@ struct StructuredLightParameters {
   double overlap_distance_m;
   // Axial (disparity) and lateral noise; off gives the noise-free quantised disparity.
   bool noise = true;
+  // Not a preset key: set by ApplyQuality.
+  LateralRays lateral_rays = LateralRays::kNearEdges;
 
   // The defaults of Describe (the Kinect v1).
   StructuredLightParameters();
@@ -76,6 +87,9 @@ struct StructuredLightParameters {
   static StructuredLightParameters FromPreset(const SensorPreset& preset);
   // core::Error naming the parameter when a value is out of range.
   void Validate() const;
+  // Lateral-noise rays at a render quality (render_quality.h): draft none, standard near depth
+  // edges, reference every pixel.
+  void ApplyQuality(RenderQuality quality);
 
   // The preset keys of a `structured_light` sensor (parameter_schema.h), in preset order.
   template <typename Schema>

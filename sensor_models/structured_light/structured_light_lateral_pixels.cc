@@ -74,6 +74,13 @@ LateralPixels ChooseLateralPixels(const std::vector<Sample>& centre, int W, int 
   return out;
 }
 
+LateralPixels EveryLateralPixel(std::size_t n_pix) {
+  LateralPixels out;
+  out.possible.assign(n_pix, 1);
+  out.shifted.assign(n_pix, 1);
+  return out;
+}
+
 void Dilate(std::vector<uint8_t>* mask, int W, int H, int r) {
   std::vector<uint8_t> tmp(mask->size(), 0);
   for (int v = 0; v < H; ++v) {

@@ -9,6 +9,7 @@
 // no centre ray hits is missed alike.)
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct LateralPixels {
 LateralPixels ChooseLateralPixels(const std::vector<Sample>& centre, int W, int H,
                                   const core::Transform& X_CW, double z_bound_m, int R,
                                   int threads);
+
+// Every one of n_pix pixels shifted and possible, so that each shifted ray that finds nothing
+// before the depth bound goes on to max_range_m: full tracing (the reference of the choice).
+LateralPixels EveryLateralPixel(std::size_t n_pix);
 
 // Separable binary dilation of a W x H mask by a (2 r + 1)^2 box (running counts).
 void Dilate(std::vector<uint8_t>* mask, int W, int H, int r);

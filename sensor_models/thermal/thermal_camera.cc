@@ -25,6 +25,12 @@ void ThermalParameters::Validate() const {
   spectral_response.Validate();
 }
 
+void ThermalParameters::ApplyQuality(RenderQuality quality) {
+  if (quality == RenderQuality::kStandard) return;
+  sampling = ThermalSampling::kBruteForce;
+  if (quality == RenderQuality::kDraft) samples_per_pixel = 1;
+}
+
 ThermalCamera::ThermalCamera(const ThermalParameters& params, ParticipatingMedium medium)
     : params_(params),
       medium_(std::move(medium)),

@@ -42,6 +42,7 @@
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
+#include "sensor_models/render_quality.h"
 #include "sensor_models/rig/sensor_preset.h"
 #include "sensor_models/sensor.h"
 #include "sensor_models/thermal/planck.h"
@@ -90,6 +91,10 @@ struct ThermalParameters {
   static ThermalParameters FromPreset(const SensorPreset& preset);
   // core::Error naming the parameter when a value is out of range.
   void Validate() const;
+  // Sampling at a render quality (render_quality.h): draft traces each padded pixel's centre
+  // once (brute force, one sample), reference every pixel's full footprint (brute force,
+  // samples_per_pixel), standard keeps the preset's `sampling`.
+  void ApplyQuality(RenderQuality quality);
 
   // The preset keys of a `thermal` sensor (parameter_schema.h), in preset order.
   template <typename Schema>

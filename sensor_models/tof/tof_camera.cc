@@ -64,6 +64,22 @@ ToFParameters ToFParameters::FromPreset(const SensorPreset& preset) {
 
 void ToFParameters::Validate() const { CheckParameters(*this); }
 
+void ToFParameters::ApplyQuality(RenderQuality quality) {
+  switch (quality) {
+    case RenderQuality::kDraft:
+      // One sample: the pixel centre, no corners; adaptive only in that buckets 1-3 redo the
+      // pixels that may see motion (the others' light is bucket 0's exactly).
+      sampling = ToFSampling::kAdaptive;
+      samples_per_pixel = 1;
+      break;
+    case RenderQuality::kStandard:
+      break;
+    case RenderQuality::kReference:
+      sampling = ToFSampling::kBruteForce;
+      break;
+  }
+}
+
 ToFCamera::ToFCamera(const ToFParameters& params, ParticipatingMedium medium)
     : params_(params), medium_(std::move(medium)) {
   params_.Validate();

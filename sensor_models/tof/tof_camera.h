@@ -27,6 +27,7 @@
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world.h"
 #include "sensor_models/media/participating_medium.h"
+#include "sensor_models/render_quality.h"
 #include "sensor_models/rig/sensor_preset.h"
 #include "sensor_models/sensor.h"
 #include "sensor_models/tof/tof_surface_return_table.h"
@@ -70,6 +71,11 @@ struct ToFParameters {
   static ToFParameters FromPreset(const SensorPreset& preset);
   // core::Error naming the parameter when a value is out of range.
   void Validate() const;
+  // Sampling at a render quality (render_quality.h): draft traces each pixel's centre once per
+  // bucket (one sample; buckets 1-3 of a still camera only where an actor may move, as
+  // standard), reference every pixel's full footprint in every bucket (brute force,
+  // samples_per_pixel), standard keeps the preset's `sampling`.
+  void ApplyQuality(RenderQuality quality);
 
   // The preset keys of a `tof` sensor (parameter_schema.h), in preset order.
   template <typename Schema>

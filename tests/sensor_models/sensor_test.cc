@@ -3,8 +3,9 @@
 // (ToF SR4000, thermal A300, Kinect structured light) for the properties they share through the
 // interface: 1 and N threads and a reused workspace give the bytes of a fresh render, clear and
 // in mist; the exposure seed keys the noise and nothing else; adaptive sampling agrees with the
-// sensor's brute-force mode within the tolerance of its own tests. The thermal state carries the
-// bolometer lag.
+// sensor's brute-force mode within the tolerance of its own tests. The render qualities: draft
+// traces one camera ray per pixel, standard is the preset's own sampling, reference brute force.
+// The thermal state carries the bolometer lag.
 #include "sensor_models/sensor.h"
 #include "tests/inline_world.h"
 #include "tests/sensor_models/frame_comparison.h"
@@ -20,9 +21,12 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world.h"
+#include "sensor_models/render_quality.h"
 #include "sensor_models/rig/sensor_preset.h"
+#include "sensor_models/structured_light/structured_light_camera.h"
 #include "sensor_models/thermal/thermal_camera.h"
 #include "sensor_models/tof/tof_camera.h"
 
@@ -179,6 +183,18 @@ std::string CaseName(const ::testing::TestParamInfo<SensorCase>& info) { return 
 // GoogleTest prints a case (in failures and the test list) by its model.
 void PrintTo(const SensorCase& c, std::ostream* os) { *os << c.model; }
 
+// A frame of `sensor` from the camera at the origin in a still world, through the interface.
+SensorFrame RenderStill(const Sensor& sensor, const scenes::World& world, int threads,
+                        const Exposure& exposure, SensorWorkspace* workspace = nullptr) {
+  scenes::RayScene scene(world);
+  const NoMotion poses;
+  const RenderContext context{&world, &scene, &poses,
+                              [](const scenes::WorldPose&) { return CameraAtOrigin(); }, threads};
+  SensorFrame frame;
+  sensor.Render(context, exposure, nullptr, workspace, &frame);
+  return frame;
+}
+
 class EverySensorTest : public ::testing::TestWithParam<SensorCase> {
  protected:
   void SetUp() override {
@@ -188,13 +204,7 @@ class EverySensorTest : public ::testing::TestWithParam<SensorCase> {
   }
   static SensorFrame Render(const Sensor& sensor, const scenes::World& world, int threads,
                             const Exposure& exposure, SensorWorkspace* workspace = nullptr) {
-    scenes::RayScene scene(world);
-    const NoMotion poses;
-    const RenderContext context{&world, &scene, &poses,
-                                [](const scenes::WorldPose&) { return CameraAtOrigin(); }, threads};
-    SensorFrame frame;
-    sensor.Render(context, exposure, nullptr, workspace, &frame);
-    return frame;
+    return RenderStill(sensor, world, threads, exposure, workspace);
   }
   SensorPreset preset_;
   std::unique_ptr<Sensor> sensor_;
@@ -278,6 +288,177 @@ TEST_P(SampledSensorTest, AdaptiveSamplingMatchesBruteForce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, SampledSensorTest, ::testing::Values(kToF, kThermal), CaseName);
+
+TEST(RenderQualityTest, NamesParseBack) {
+  for (RenderQuality q :
+       {RenderQuality::kDraft, RenderQuality::kStandard, RenderQuality::kReference}) {
+    EXPECT_EQ(ParseRenderQuality(RenderQualityName(q)), q);
+  }
+  EXPECT_THROW(ParseRenderQuality("fast"), core::Error);
+}
+
+// A camera of a preset at a quality, as MakeSensor makes it, with its own Render (statistics).
+template <typename Camera, typename Parameters>
+Camera CameraAt(const std::string& model, RenderQuality quality) {
+  Parameters p = Parameters::FromPreset(LoadSensorPreset(model));
+  p.ApplyQuality(quality);
+  return Camera(p);
+}
+
+// The suite's scene (static: nothing moves) from the camera at the origin.
+struct StillScene {
+  scenes::World world = MakeWorld();
+  NoMotion poses;
+  CameraPoseFn X_WC = [](const scenes::WorldPose&) { return CameraAtOrigin(); };
+};
+
+// Standard is the preset's own sampling: ApplyQuality(kStandard) changes no parameter, so
+// MakeSensor's default and kStandard give the bytes of the camera made from the preset alone
+// (tofir's outputs before --quality existed: scripts/output-hashes.sh checks those).
+TEST(RenderQualityTest, StandardIsThePresetsOwnSampling) {
+  const StillScene s;
+  for (const char* model : {"sr4000", "flir_a300", "kinect_v1"}) {
+    const SensorPreset preset = LoadSensorPreset(model);
+    std::unique_ptr<Sensor> plain;
+    if (preset.type == "tof") {
+      ToFParameters p = ToFParameters::FromPreset(preset);
+      p.ApplyQuality(RenderQuality::kStandard);
+      EXPECT_EQ(p.sampling, ToFSampling::kAdaptive);
+      EXPECT_EQ(p.samples_per_pixel, 16);
+      plain = std::make_unique<ToFCamera>(ToFParameters::FromPreset(preset));
+    } else if (preset.type == "thermal") {
+      ThermalParameters p = ThermalParameters::FromPreset(preset);
+      p.ApplyQuality(RenderQuality::kStandard);
+      EXPECT_EQ(p.sampling, ThermalSampling::kAdaptive);
+      EXPECT_EQ(p.samples_per_pixel, 16);
+      plain = std::make_unique<ThermalCamera>(ThermalParameters::FromPreset(preset));
+    } else {
+      StructuredLightParameters p = StructuredLightParameters::FromPreset(preset);
+      p.ApplyQuality(RenderQuality::kStandard);
+      EXPECT_EQ(p.lateral_rays, LateralRays::kNearEdges);
+      plain =
+          std::make_unique<StructuredLightCamera>(StructuredLightParameters::FromPreset(preset));
+    }
+    const std::vector<uint8_t> bytes = FrameBytes(RenderStill(*plain, s.world, 2, MakeExposure(4)));
+    EXPECT_EQ(FrameBytes(RenderStill(*MakeSensor(preset, {}), s.world, 2, MakeExposure(4))), bytes)
+        << model;
+    EXPECT_EQ(FrameBytes(RenderStill(*MakeSensor(preset, {}, RenderQuality::kStandard), s.world, 2,
+                                     MakeExposure(4))),
+              bytes)
+        << model;
+  }
+}
+
+// Draft ToF: exactly one pixel-centre ray per pixel in bucket 0 and none in buckets 1-3 of this
+// still scene (their light is bucket 0's), no corners, no supersampled pixels; its frame is
+// byte-identical to brute force with one sample, which traces every bucket (the still scene gives
+// every bucket the same light). MakeSensor at kDraft makes that camera. Standard traces the
+// (W + 1) x (H + 1) corners and 16 rays per edge pixel; reference 16 rays per pixel and bucket.
+TEST(RenderQualityTest, ToFDraftTracesOneRayPerPixel) {
+  const StillScene s;
+  auto render = [&](const ToFCamera& camera, ToFRenderStats* stats) {
+    core::ToFFrame frame;
+    scenes::RayScene scene(s.world);
+    camera.Render(s.world, &scene, s.poses, s.X_WC, MakeExposure(3), 2, &frame, stats);
+    return frame;
+  };
+  const ToFCamera draft = CameraAt<ToFCamera, ToFParameters>("sr4000", RenderQuality::kDraft);
+  ToFParameters one_sample = ToFParameters::FromPreset(LoadSensorPreset("sr4000"));
+  one_sample.sampling = ToFSampling::kBruteForce;
+  one_sample.samples_per_pixel = 1;
+  ToFRenderStats d, b, st, ref;
+  const core::ToFFrame draft_frame = render(draft, &d);
+  const core::ToFFrame brute_frame = render(ToFCamera(one_sample), &b);
+  render(CameraAt<ToFCamera, ToFParameters>("sr4000", RenderQuality::kStandard), &st);
+  render(CameraAt<ToFCamera, ToFParameters>("sr4000", RenderQuality::kReference), &ref);
+  const int64_t n_pix = 176 * 144;
+  EXPECT_EQ(d.primary_rays, n_pix);
+  EXPECT_EQ(d.rays, n_pix);  // no lamps, no multipath
+  EXPECT_EQ(d.edge_pixels, 0);
+  EXPECT_EQ(d.predicted_corners, 0);
+  EXPECT_EQ(b.primary_rays, 4 * n_pix);
+  EXPECT_EQ(FrameBytes(draft_frame), FrameBytes(brute_frame));
+  EXPECT_EQ(
+      FrameBytes(draft_frame),
+      FrameBytes(RenderStill(*MakeSensor(LoadSensorPreset("sr4000"), {}, RenderQuality::kDraft),
+                             s.world, 2, MakeExposure(3))));
+  EXPECT_GT(st.edge_pixels, 0);
+  EXPECT_EQ(st.primary_rays, 177 * 145 + 16 * st.edge_pixels);
+  EXPECT_EQ(ref.primary_rays, 16 * 4 * n_pix);
+  std::printf("ToF primary rays per pixel and frame: draft %.3f, standard %.3f, reference %.3f\n",
+              static_cast<double>(d.primary_rays) / n_pix,
+              static_cast<double>(st.primary_rays) / n_pix,
+              static_cast<double>(ref.primary_rays) / n_pix);
+}
+
+// Draft thermal: one pixel-centre ray per padded pixel (no corners, no strata, quarters or
+// textured patches); reference all 16 strata of every pixel; standard the corners and more.
+TEST(RenderQualityTest, ThermalDraftTracesOneRayPerPixel) {
+  const StillScene s;
+  auto stats_of = [&](RenderQuality q) {
+    const ThermalCamera camera = CameraAt<ThermalCamera, ThermalParameters>("flir_a300", q);
+    core::ThermalFrame frame;
+    scenes::RayScene scene(s.world);
+    ThermalRenderStats stats;
+    camera.Render(s.world, &scene, s.poses, s.X_WC, MakeExposure(3), 2, &frame, nullptr, &stats);
+    return stats;
+  };
+  const ThermalRenderStats d = stats_of(RenderQuality::kDraft);
+  const ThermalRenderStats st = stats_of(RenderQuality::kStandard);
+  const ThermalRenderStats ref = stats_of(RenderQuality::kReference);
+  EXPECT_EQ(d.primary_rays, d.pixels);
+  EXPECT_EQ(d.edge_pixels + d.texture_pixels + d.refined_pixels, 0);
+  EXPECT_EQ(ref.primary_rays, 16 * ref.pixels);
+  EXPECT_GT(st.edge_pixels, 0);
+  EXPECT_GT(st.primary_rays, d.primary_rays);  // the corners alone are (Wp + 1) x (Hp + 1)
+  std::printf("thermal primary rays per pixel: draft %.3f, standard %.3f, reference %.3f\n",
+              static_cast<double>(d.primary_rays) / d.pixels,
+              static_cast<double>(st.primary_rays) / st.pixels,
+              static_cast<double>(ref.primary_rays) / ref.pixels);
+}
+
+// Draft Kinect: the pixel-centre rays only, no lateral-noise rays (the projector's shadow rays
+// stay: they are the model's per-pixel physics). Reference shifts every pixel's sample, standard
+// only those near depth edges (docs/structured_light.md).
+TEST(RenderQualityTest, KinectDraftTracesOneCameraRayPerPixel) {
+  const StillScene s;
+  auto render = [&](RenderQuality q, StructuredLightRenderStats* stats) {
+    const StructuredLightCamera camera =
+        CameraAt<StructuredLightCamera, StructuredLightParameters>("kinect_v1", q);
+    core::StructuredLightFrame frame;
+    scenes::RayScene scene(s.world);
+    camera.Render(s.world, &scene, s.poses, s.X_WC, MakeExposure(3), 2, &frame, stats);
+    return SensorFrame(frame);
+  };
+  StructuredLightRenderStats d, st, ref;
+  const SensorFrame draft = render(RenderQuality::kDraft, &d);
+  const SensorFrame standard = render(RenderQuality::kStandard, &st);
+  const SensorFrame reference = render(RenderQuality::kReference, &ref);
+  const int64_t n_pix = 640 * 480;
+  EXPECT_EQ(d.primary_rays, n_pix);
+  EXPECT_EQ(d.lateral_rays, 0);
+  EXPECT_GT(d.shadow_rays, 0);
+  EXPECT_GT(st.lateral_rays, 0);
+  EXPECT_GE(ref.lateral_rays, n_pix);
+  // Reference against standard: the same valid pixels; depths differ only where a shifted
+  // sample crosses a crease of one object (same instance, off the centre's tangent plane) that
+  // the centre samples one pixel apart did not flag as an edge. Measured: 10 pixels, on the
+  // tilted box, by 1-2 disparity steps; bound: 1e-4 of the pixels.
+  const auto& a = std::get<core::StructuredLightFrame>(reference);
+  const auto& b = std::get<core::StructuredLightFrame>(standard);
+  int differ = 0;
+  for (std::size_t i = 0; i < a.depth_m.size(); ++i) {
+    ASSERT_EQ(a.valid.data()[i], b.valid.data()[i]) << i;
+    differ += a.valid.data()[i] && a.depth_m.data()[i] != b.depth_m.data()[i];
+  }
+  std::printf("Kinect reference and standard depths differ at %d pixels\n", differ);
+  EXPECT_LE(differ, n_pix / 10000);
+  EXPECT_NE(FrameBytes(draft), FrameBytes(standard));  // the depth edges no longer jitter
+  std::printf("Kinect camera rays per pixel: draft %.3f, standard %.3f, reference %.3f\n",
+              static_cast<double>(d.primary_rays + d.lateral_rays) / n_pix,
+              static_cast<double>(st.primary_rays + st.lateral_rays) / n_pix,
+              static_cast<double>(ref.primary_rays + ref.lateral_rays) / n_pix);
+}
 
 // The state carries the bolometer lag: after a frame of 305 K boxes, a frame of 325 K boxes one
 // time constant later reads the box's radiance 1/e of the way back to the 305 K frame's
