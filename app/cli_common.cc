@@ -20,6 +20,17 @@ void AddThreadsOption(CLI::App* command, int* threads) {
       ->check(CLI::Range(1, 1024));
 }
 
+void AddQualityOption(CLI::App* command, sensors::RenderQuality* quality) {
+  command
+      ->add_option_function<std::string>(
+          "--quality",
+          [quality](const std::string& name) { *quality = sensors::ParseRenderQuality(name); },
+          "how hard the sensors sample their pixels: draft (one ray per pixel, per ToF bucket, "
+          "no adaptive refinement), standard (each preset's sampling; the default) or reference "
+          "(brute force, every pixel's full footprint); docs/sensors.md")
+      ->check(CLI::IsMember({"draft", "standard", "reference"}));
+}
+
 const CLI::Validator kTime(
     [](std::string& text) -> std::string {
       char* end = nullptr;

@@ -1,6 +1,7 @@
-// Pieces every tofir subcommand shares: the scenario argument, --threads, the time validator,
-// and the table that maps a parsed subcommand to the function that runs it. Each command group
-// lives in its own file and registers itself with an Add*Commands(CLI::App&, CommandTable&).
+// Pieces every tofir subcommand shares: the scenario argument, --threads, --quality, the time
+// validator, and the table that maps a parsed subcommand to the function that runs it. Each
+// command group lives in its own file and registers itself with an Add*Commands(CLI::App&,
+// CommandTable&).
 #pragma once
 
 #include <tbb/global_control.h>
@@ -10,6 +11,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "sensor_models/render_quality.h"
 
 namespace tofir::app {
 
@@ -33,6 +36,8 @@ class CommandTable {
 
 void AddScenarioArgument(CLI::App* command, std::string* scenario);
 void AddThreadsOption(CLI::App* command, int* threads);
+// --quality draft|standard|reference of the commands that render sensors (docs/cli.md).
+void AddQualityOption(CLI::App* command, sensors::RenderQuality* quality);
 // Simulation times: finite and not negative.
 extern const CLI::Validator kTime;
 

@@ -41,7 +41,7 @@ int Validate(const CommandOptions& options) {
 
 int Render(const CommandOptions& options) {
   const ThreadLimit limit(options.threads);
-  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario));
+  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario), options.quality);
   session.WriteFrame(options.time_s, 0, options.out, Threads(options));
   std::printf("wrote frame at t = %.3f s to %s\n", options.time_s, options.out.c_str());
   return 0;
@@ -84,7 +84,7 @@ int Demo(const CommandOptions& options) {
   const int threads = Threads(options);
   std::fprintf(stderr, "demo: building the world of %s\n",
                options.scenario.empty() ? "the default scenario" : options.scenario.c_str());
-  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario));
+  eval::ScenarioSession session(eval::LoadScenarioOrDefault(options.scenario), options.quality);
   const fs::path previews = fs::path(out) / "previews";
   std::error_code ec;
   fs::create_directories(previews, ec);
@@ -121,8 +121,11 @@ int Demo(const CommandOptions& options) {
 
 int Calibrate(const CommandOptions& options) {
   const ThreadLimit limit(options.threads);
-  const eval::CalibrationStudyResult r = eval::RunCalibrationStudy(
-      eval::LoadScenarioOrDefault(options.scenario), options.poses, options.out, Threads(options));
+  eval::CalibrationStudyOptions study;
+  study.quality = options.quality;
+  const eval::CalibrationStudyResult r =
+      eval::RunCalibrationStudy(eval::LoadScenarioOrDefault(options.scenario), options.poses,
+                                options.out, Threads(options), study);
   std::printf("calibration with %d poses (%d seen by both cameras):\n", r.poses, r.stereo_views);
   for (const eval::CameraCalibrationResult* c : {&r.tof, &r.thermal}) {
     std::printf(

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "sensor_models/render_quality.h"
+
 namespace tofir::app {
 
 struct CommandOptions {
@@ -13,6 +15,8 @@ struct CommandOptions {
   std::vector<double> times_s;  // demo frame times
   int threads = 0;              // 0: all cores
   int poses = 20;               // calibrate: target poses
+  // render, demo, calibrate: how hard the sensors sample their pixels
+  sensors::RenderQuality quality = sensors::RenderQuality::kStandard;
 };
 
 int Validate(const CommandOptions& options);

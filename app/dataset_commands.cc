@@ -20,6 +20,7 @@ struct DatasetArgs {
   std::string shard = "0/1";
   bool resume = false;
   std::string sensors;
+  sensors::RenderQuality quality = sensors::RenderQuality::kStandard;
   int threads = 0;
   std::vector<std::string> merge_dirs;
   std::string merge_out;
@@ -71,6 +72,7 @@ int RunDataset(const DatasetArgs& a) {
   ParseShard(a.shard, &o.shard_index, &o.shard_count);
   o.resume = a.resume;
   o.sensors = SplitList(a.sensors);
+  o.quality = a.quality;
   o.threads = ThreadCount(a.threads);
   const eval::DatasetSummary summary = eval::WriteDataset(o);
   std::printf("%s\n", summary.ToJson().dump(2).c_str());
@@ -115,6 +117,7 @@ void AddDatasetCommands(CLI::App& app, CommandTable& table) {
                     "keep the frames whose files match their checksums, redo the rest");
   dataset->add_option("--sensors", args->sensors,
                       "comma-separated rig sensors to write (default: all), e.g. tof,thermal");
+  AddQualityOption(dataset, &args->quality);
   AddThreadsOption(dataset, &args->threads);
 
   CLI::App* merge = dataset->add_subcommand(

@@ -39,6 +39,7 @@ void AddScenarioCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
   AddScenarioArgument(render, &options->scenario);
   render->add_option("--time", options->time_s, "simulation time in s (default 0)")->check(kTime);
   render->add_option("--out", options->out, "output folder (created)")->required();
+  AddQualityOption(render, &options->quality);
   AddThreadsOption(render, &options->threads);
 
   CLI::App* gltf =
@@ -68,6 +69,7 @@ void AddShowcaseCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
   AddScenarioArgument(demo, &options->scenario);
   demo->add_option("--out", options->out, "output folder (default out/demo)");
   demo->add_option("--times", options->times_s, "frame times in s (default 0 2 4 6)")->check(kTime);
+  AddQualityOption(demo, &options->quality);
   AddThreadsOption(demo, &options->threads);
 
   CLI::App* calibrate = app.add_subcommand(
@@ -80,6 +82,7 @@ void AddShowcaseCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
   calibrate->add_option("--poses", options->poses, "number of target poses (default 20)")
       ->check(CLI::Range(3, 1000));
   calibrate->add_option("--out", options->out, "output folder (created)")->required();
+  AddQualityOption(calibrate, &options->quality);
   AddThreadsOption(calibrate, &options->threads);
 
   table.Add(info, [options] { return Info(*options); });

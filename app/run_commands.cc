@@ -26,6 +26,7 @@ struct RunArgs {
   int threads = 0;
   std::string detector;
   std::string response;
+  sensors::RenderQuality quality = sensors::RenderQuality::kStandard;
 };
 
 int Run(const RunArgs& args, bool sensor_frames) {
@@ -41,6 +42,7 @@ int Run(const RunArgs& args, bool sensor_frames) {
   options.force = args.force;
   options.detector = args.detector;
   options.response = args.response;
+  options.quality = args.quality;
   const eval::RunSummary summary =
       eval::RunScenario(eval::LoadScenarioOrDefault(args.scenario), options);
   if (args.json) {
@@ -95,6 +97,7 @@ void AddRunCommands(CLI::App& app, CommandTable& table) {
                   "render every sensor at this rate in Hz instead of its own (fewer frames)")
       ->check(CLI::Range(0.01, 1000.0));
   run->add_flag("--no-previews", args->no_previews, "skip the chase/top/rig previews");
+  AddQualityOption(run, &args->quality);
   run->add_option("--detector", args->detector,
                   "closed loop: the person detector that drives the vehicle, run online on "
                   "every frame (default: the scenario's detector.pipeline, else none = open "

@@ -45,6 +45,7 @@ nlohmann::json DatasetHeader::ToJson() const {
   j["frames_total"] = frames_total;
   j["sensors"] = sensors;
   if (shard_count > 1) j["shard"] = {{"index", shard_index}, {"count", shard_count}};
+  if (quality != "standard") j["quality"] = quality;
   return j;
 }
 
@@ -60,6 +61,7 @@ DatasetHeader DatasetHeader::FromJson(const nlohmann::json& j) {
     h.shard_index = j.at("shard").at("index").get<int>();
     h.shard_count = j.at("shard").at("count").get<int>();
   }
+  if (j.contains("quality")) h.quality = j.at("quality").get<std::string>();
   return h;
 }
 

@@ -40,8 +40,10 @@ struct DatasetHeader {
   int64_t frames_total = 0;
   std::vector<std::string> sensors;
   int shard_index = 0, shard_count = 1;
+  std::string quality = "standard";  // the render quality (sensors::RenderQualityName)
 
-  // The JSON form; the shard appears only when shard_count > 1.
+  // The JSON form; the shard appears only when shard_count > 1, the quality only when it is not
+  // standard.
   nlohmann::json ToJson() const;
   static DatasetHeader FromJson(const nlohmann::json& j);
   // The frames this shard writes: i, i + N, i + 2N, ... below frames_total.

@@ -181,8 +181,9 @@ void FinishDataset(const fs::path& out, const DatasetHeader& header,
 // Sessions by world seed, the least recently used dropped beyond kMaxCachedWorlds.
 class SessionCache {
  public:
-  SessionCache(const DatasetSpec& spec, std::vector<std::string> sensors)
-      : spec_(spec), sensors_(std::move(sensors)) {}
+  SessionCache(const DatasetSpec& spec, std::vector<std::string> sensors,
+               sensors::RenderQuality quality)
+      : spec_(spec), sensors_(std::move(sensors)), quality_(quality) {}
 
   ScenarioSession& Get(uint64_t world_seed, double* build_s) {
     ++clock_;
@@ -198,8 +199,8 @@ class SessionCache {
           [](const Entry& a, const Entry& b) { return a.last_used < b.last_used; }));
     }
     const Clock::time_point t = Clock::now();
-    auto session = std::make_unique<ScenarioSession>(spec_.is_spec ? WorldVariant(spec_, world_seed)
-                                                                   : spec_.base);
+    auto session = std::make_unique<ScenarioSession>(
+        spec_.is_spec ? WorldVariant(spec_, world_seed) : spec_.base, quality_);
     session->SelectSensors(sensors_);
     *build_s += core::SecondsSince(t);
     entries_.push_back({world_seed, clock_, std::move(session)});
@@ -214,6 +215,7 @@ class SessionCache {
   };
   const DatasetSpec& spec_;
   std::vector<std::string> sensors_;
+  sensors::RenderQuality quality_;
   std::vector<Entry> entries_;
   int64_t clock_ = 0;
 };
@@ -268,6 +270,7 @@ DatasetHeader MakeHeader(const DatasetSpec& spec, const DatasetOptions& o,
   h.sensors = std::move(sensors);
   h.shard_index = o.shard_index;
   h.shard_count = o.shard_count;
+  h.quality = sensors::RenderQualityName(o.quality);
   return h;
 }
 
@@ -303,7 +306,7 @@ std::map<int64_t, FrameRecord> PrepareOutput(const fs::path& out, const DatasetH
     if (existing_header != header.ToJson()) {
       throw FolderError(out,
                         "holds a dataset of another scenario, spec, seed, frame count, "
-                        "sensor list, shard or tofir version (see " +
+                        "sensor list, shard, render quality or tofir version (see " +
                             header_file.filename().string() +
                             "); resume it with the same "
                             "arguments or choose a new folder");
@@ -557,7 +560,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
 
   // The frames in render order. Frames already complete (resume) are kept, not rendered;
   // progress and its rate count only the frames rendered now.
-  SessionCache cache(spec, o.sensors);
+  SessionCache cache(spec, o.sensors, o.quality);
   std::map<int64_t, FrameRecord> written;  // by frame index
   const io::WriteTimes before = io::CumulativeWriteTimes();
   {
@@ -631,8 +634,8 @@ std::map<int64_t, std::pair<const Shard*, const FrameRecord*>> FramesOfShards(
         part.calibration_sha256 != parts.front().calibration_sha256) {
       throw FolderError(part.dir, "is a shard of another dataset than " +
                                       parts.front().dir.string() +
-                                      " (scenario, spec, seed, frames, sensors, calibration or "
-                                      "version differ)");
+                                      " (scenario, spec, seed, frames, sensors, render quality, "
+                                      "calibration or version differ)");
     }
     for (const FrameRecord& r : part.frames) {
       if (!frames.emplace(r.index, std::make_pair(&part, &r)).second) {

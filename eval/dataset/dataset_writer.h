@@ -23,6 +23,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sensor_models/render_quality.h"
+
 namespace tofir::eval {
 
 constexpr int kMaxCachedWorlds = 4;
@@ -34,8 +36,10 @@ struct DatasetOptions {
   int shard_index = 0, shard_count = 1;  // this run writes frames k with k % count == index
   bool resume = false;
   std::vector<std::string> sensors;  // rig sensors to write; empty: all
-  int threads = 0;                   // <= 0: all cores
-  std::FILE* progress = stderr;      // nullptr: silent
+  // How hard the sensors sample their pixels (sensor_models/render_quality.h).
+  sensors::RenderQuality quality = sensors::RenderQuality::kStandard;
+  int threads = 0;               // <= 0: all cores
+  std::FILE* progress = stderr;  // nullptr: silent
 };
 
 // What a run did and where its time went: wall seconds of each stage of the frames written, and

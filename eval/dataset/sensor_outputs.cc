@@ -69,8 +69,9 @@ void SensorOutput::RenderAndWrite(const SensorFrameRequest& request, const std::
 }
 
 std::unique_ptr<SensorOutput> MakeSensorOutput(const sensors::SensorPreset& preset,
-                                               const sensors::ParticipatingMedium& medium) {
-  std::unique_ptr<sensors::Sensor> sensor = sensors::MakeSensor(preset, medium);
+                                               const sensors::ParticipatingMedium& medium,
+                                               sensors::RenderQuality quality) {
+  std::unique_ptr<sensors::Sensor> sensor = sensors::MakeSensor(preset, medium, quality);
   if (sensor == nullptr) return nullptr;
   const auto writer = SensorFileWriters().find(preset.type);
   TOFIR_CHECK(writer != SensorFileWriters().end());

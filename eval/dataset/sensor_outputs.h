@@ -51,8 +51,10 @@ class SensorOutput {
   sensors::SensorFrame frame_;
 };
 
-// The output of a preset's type; nullptr for types without a measurement model.
+// The output of a preset's type, its sensor at `quality`; nullptr for types without a
+// measurement model.
 std::unique_ptr<SensorOutput> MakeSensorOutput(const sensors::SensorPreset& preset,
-                                               const sensors::ParticipatingMedium& medium);
+                                               const sensors::ParticipatingMedium& medium,
+                                               sensors::RenderQuality quality);
 
 }  // namespace tofir::eval

@@ -413,7 +413,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   // World, rig and sensors; the MuJoCo model (its build counts as simulation time), whose track
   // the sensors render from. Each sensor's state (the thermal bolometer lag and AGC smoothing)
   // carries from frame to frame.
-  ScenarioSession session(scenario);
+  ScenarioSession session(scenario, options.quality);
   const Clock::time_point build_start = Clock::now();
   sim::Simulator simulator(session.world(), session.scenario());
   summary.sim_wall_s += core::SecondsSince(build_start);

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/scenario.h"
+#include "sensor_models/render_quality.h"
 
 namespace tofir::eval {
 
@@ -49,6 +50,8 @@ struct RunOptions {
   // (none | thermal | depth | fusion) and detector.response (warning | intervention).
   std::string detector;
   std::string response;
+  // How hard the sensors sample their pixels (sensor_models/render_quality.h).
+  sensors::RenderQuality quality = sensors::RenderQuality::kStandard;
 };
 
 struct RunSummary {

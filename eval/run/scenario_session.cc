@@ -24,8 +24,9 @@ core::Scenario LoadScenarioOrDefault(const std::string& path) {
   return scenario;
 }
 
-ScenarioSession::ScenarioSession(core::Scenario scenario)
+ScenarioSession::ScenarioSession(core::Scenario scenario, sensors::RenderQuality quality)
     : scenario_(std::move(scenario)),
+      quality_(quality),
       world_(scenes::BuildWorld(scenario_, scenes::MaterialLibrary::Default())),
       motion_(scenes::MakeScriptedMotion(world_, scenario_)),
       rig_(scenario_),
@@ -43,7 +44,7 @@ void ScenarioSession::MakeSensorOutputs() {
       sensors::ParticipatingMedium::FromConfigs(scenario_.media);
   outputs_.clear();
   for (const sensors::SensorPreset& preset : rig_.presets()) {
-    outputs_.push_back(MakeSensorOutput(preset, medium));
+    outputs_.push_back(MakeSensorOutput(preset, medium, quality_));
   }
 }
 

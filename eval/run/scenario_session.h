@@ -13,6 +13,7 @@
 #include "scenes/world/ray_scene.h"
 #include "scenes/world/world.h"
 #include "sensor_models/ground_truth/ground_truth_camera.h"
+#include "sensor_models/render_quality.h"
 #include "sensor_models/rig/rig.h"
 
 namespace tofir::eval {
@@ -32,7 +33,10 @@ struct FrameStats {
 
 class ScenarioSession {
  public:
-  explicit ScenarioSession(core::Scenario scenario);
+  // The sensors sample their pixels at `quality` (sensor_models/render_quality.h; standard: each
+  // preset's own sampling).
+  explicit ScenarioSession(core::Scenario scenario,
+                           sensors::RenderQuality quality = sensors::RenderQuality::kStandard);
 
   const core::Scenario& scenario() const { return scenario_; }
   const scenes::World& world() const { return world_; }
@@ -86,6 +90,7 @@ class ScenarioSession {
                        std::vector<sensors::GroundTruthImages>* images, FrameStats* stats);
 
   core::Scenario scenario_;
+  sensors::RenderQuality quality_;
   scenes::World world_;
   std::unique_ptr<scenes::PoseSource> motion_;
   sensors::Rig rig_;

@@ -50,6 +50,7 @@
 #include "core/math.h"
 #include "core/scenario.h"
 #include "scenes/generators/calibration_target.h"
+#include "sensor_models/render_quality.h"
 
 namespace tofir::eval {
 
@@ -69,6 +70,8 @@ struct CalibrationStudyOptions {
   double heat_blur_sigma_m = 0.002;
   bool estimate_distortion = false;
   bool write_images = true;
+  // How hard the two cameras sample their pixels (sensor_models/render_quality.h).
+  sensors::RenderQuality quality = sensors::RenderQuality::kStandard;
 
   // core::Error naming the option when out of range (distances in (0, 50] with min < max, tilt
   // in [0, 60], roll in [0, 30], min_square_px in [2, 100], blur in [0, 0.05] m) or the target is

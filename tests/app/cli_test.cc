@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -168,6 +169,68 @@ TEST(Cli, UnwritableOutputIsAnErrorWithoutPartialFiles) {
                &out),
       2);
   EXPECT_EQ(CountLines(out), 1) << out;
+}
+
+// --quality on every command that renders sensors; a bad value is a one-line usage error.
+TEST(Cli, QualityFlagOnEveryRenderingCommand) {
+  for (const char* command : {"render", "run", "dataset", "demo", "calibrate"}) {
+    std::string help;
+    EXPECT_EQ(RunTofir(std::string(command) + " --help", &help), 0) << command;
+    EXPECT_NE(help.find("--quality"), std::string::npos) << command;
+  }
+  std::string out;
+  EXPECT_EQ(RunTofir("render --quality fast --out x", &out), 2);
+  EXPECT_EQ(CountLines(out), 1) << out;
+}
+
+// --quality standard is the default, byte for byte; draft changes the sensors' measurements and
+// nothing of the ground truth, labels or calibration.
+TEST(Cli, RenderQualityChangesOnlyTheMeasurements) {
+  const std::string scenario = Asset("scenarios/wall_2m.yaml");
+  std::map<std::string, fs::path> dirs;
+  for (const char* q : {"", "standard", "draft"}) {
+    dirs[q] = testing::TempDir(std::string("cli_quality_") + (*q ? q : "default"));
+    std::string out;
+    const std::string flag = *q ? std::string(" --quality ") + q : "";
+    ASSERT_EQ(RunTofir("render " + scenario + flag + " --out " + dirs[q].string(), &out), 0) << out;
+  }
+  const std::set<std::string> files = ListFiles(dirs[""]);
+  ASSERT_EQ(ListFiles(dirs["draft"]), files);
+  int measurements_differ = 0;
+  for (const std::string& f : files) {
+    EXPECT_EQ(ReadFile(dirs["standard"] / f), ReadFile(dirs[""] / f)) << f;
+    const bool measurement = f.rfind("tof_", 0) == 0;
+    if (!measurement) {
+      EXPECT_EQ(ReadFile(dirs["draft"] / f), ReadFile(dirs[""] / f)) << f;
+    }
+    measurements_differ += measurement && ReadFile(dirs["draft"] / f) != ReadFile(dirs[""] / f);
+  }
+  EXPECT_GT(measurements_differ, 0);
+}
+
+// A dataset's manifest names a quality other than standard (runs of another quality write other
+// frames), and --resume refuses a folder of another quality.
+TEST(Cli, DatasetRecordsItsRenderQuality) {
+  const std::string scenario = Asset("scenarios/wall_2m.yaml");
+  const fs::path standard = testing::TempDir("cli_dataset_standard");
+  const fs::path draft = testing::TempDir("cli_dataset_draft");
+  std::string out;
+  ASSERT_EQ(RunTofir("dataset " + scenario + " --frames 1 --out " + standard.string(), &out), 0)
+      << out;
+  ASSERT_EQ(
+      RunTofir("dataset " + scenario + " --frames 1 --quality draft --out " + draft.string(), &out),
+      0)
+      << out;
+  EXPECT_EQ(ReadFile(standard / "manifest.json").find("\"quality\""), std::string::npos);
+  EXPECT_NE(ReadFile(draft / "manifest.json").find("\"quality\": \"draft\""), std::string::npos);
+  EXPECT_EQ(RunTofir("dataset " + scenario + " --frames 1 --resume --out " + draft.string(), &out),
+            2);
+  EXPECT_EQ(CountLines(out), 1) << out;
+  EXPECT_EQ(RunTofir("dataset " + scenario + " --frames 1 --resume --quality draft --out " +
+                         draft.string(),
+                     &out),
+            0)
+      << out;
 }
 
 TEST(Cli, ExportGltfWritesBinaryGltf) {
