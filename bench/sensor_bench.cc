@@ -28,15 +28,19 @@
 //                   the same iterations.
 // All frames are at kPoseTime_s (the vehicle drives at 3 m/s, so the camera moves: every ToF
 // bucket is traced in full) with the frame index advancing, so noise differs between frames.
+// BM_ToFMistDraft, BM_ThermalClearAirDraft and BM_KinectVsBareEmbreeDraft are the same at
+// --quality draft; BM_*DraftVsStandard (at the end) compare draft with standard in one run.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bench/bare_embree.h"
@@ -77,19 +81,40 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// Everything the benchmarks share, built once.
-struct Fixture {
+// A scenario's world, rig and ray scene posed at one time, and the rig's first ToF, thermal and
+// Kinect, built once.
+struct BenchScene {
   core::Scenario scenario;
   scenes::World world;
   std::unique_ptr<scenes::RayScene> scene;
   std::unique_ptr<scenes::PoseSource> motion;
   std::unique_ptr<sensors::Rig> rig;
+  double time_s = kPoseTime_s;
   int tof_index = -1, thermal_index = -1, kinect_index = -1;
-  std::unique_ptr<sensors::ToFCamera> tof_mist, tof_cloud, tof_multipath;
+};
+
+void BuildScene(const std::string& scenario_file, double time_s, BenchScene* s) {
+  s->scenario = core::LoadScenarioFile(scenario_file);
+  s->world = scenes::BuildWorld(s->scenario, scenes::MaterialLibrary::Default());
+  s->scene = std::make_unique<scenes::RayScene>(s->world);
+  s->motion = scenes::MakeScriptedMotion(s->world, s->scenario);
+  s->rig = std::make_unique<sensors::Rig>(s->scenario);
+  s->time_s = time_s;
+  for (int i = 0; i < s->rig->size(); ++i) {
+    const std::string& type = s->rig->presets()[i].type;
+    if (type == "tof" && s->tof_index < 0) s->tof_index = i;
+    if (type == "thermal" && s->thermal_index < 0) s->thermal_index = i;
+    if (type == "structured_light" && s->kinect_index < 0) s->kinect_index = i;
+  }
+  TOFIR_CHECK(s->tof_index >= 0 && s->thermal_index >= 0 && s->kinect_index >= 0);
+}
+
+// Everything the benchmarks share, built once: the default tunnel at kPoseTime_s and its cameras.
+struct Fixture : BenchScene {
+  std::unique_ptr<sensors::ToFCamera> tof_mist, tof_cloud, tof_multipath, tof_mist_draft;
   std::unique_ptr<sensors::ThermalCamera> thermal, thermal_clear;  // mist; clear air
-  std::unique_ptr<sensors::StructuredLightCamera> kinect;
-  // Each camera's workspace, kept between frames as a pipeline keeps it.
-  std::map<const sensors::Sensor*, std::unique_ptr<sensors::SensorWorkspace>> workspaces;
+  std::unique_ptr<sensors::ThermalCamera> thermal_clear_draft;
+  std::unique_ptr<sensors::StructuredLightCamera> kinect, kinect_draft;
 };
 
 sensors::ParticipatingMedium Mist(const core::Vec3* center) {
@@ -103,27 +128,27 @@ sensors::ParticipatingMedium Mist(const core::Vec3* center) {
   return sensors::ParticipatingMedium::FromConfigs({c});
 }
 
+// A camera of a preset's parameters at a render quality (sensor_models/render_quality.h), in a
+// medium.
+template <typename Camera, typename Parameters>
+std::unique_ptr<Camera> MakeCamera(Parameters params, sensors::RenderQuality quality,
+                                   const sensors::ParticipatingMedium& medium) {
+  params.ApplyQuality(quality);
+  return std::make_unique<Camera>(params, medium);
+}
+
 Fixture& GetFixture() {
   static Fixture* f = [] {
+    using sensors::RenderQuality;
     auto* fx = new Fixture;
-    fx->scenario = core::LoadScenarioFile(core::DefaultScenarioPath());
-    fx->world = scenes::BuildWorld(fx->scenario, scenes::MaterialLibrary::Default());
-    fx->scene = std::make_unique<scenes::RayScene>(fx->world);
-    fx->motion = scenes::MakeScriptedMotion(fx->world, fx->scenario);
-    fx->rig = std::make_unique<sensors::Rig>(fx->scenario);
-    for (int i = 0; i < fx->rig->size(); ++i) {
-      const std::string& type = fx->rig->presets()[i].type;
-      if (type == "tof" && fx->tof_index < 0) fx->tof_index = i;
-      if (type == "thermal" && fx->thermal_index < 0) fx->thermal_index = i;
-      if (type == "structured_light" && fx->kinect_index < 0) fx->kinect_index = i;
-    }
-    TOFIR_CHECK(fx->tof_index >= 0 && fx->thermal_index >= 0 && fx->kinect_index >= 0);
+    BuildScene(core::DefaultScenarioPath(), kPoseTime_s, fx);
     const sensors::ToFParameters tof =
         sensors::ToFParameters::FromPreset(fx->rig->presets()[fx->tof_index]);
     // The cloud kCloudAhead_m along the ToF's optical axis at the frame time.
     const core::Transform X_WS = fx->rig->X_WS(fx->world, *fx->motion, kPoseTime_s, fx->tof_index);
     const core::Vec3 center = X_WS * core::Vec3(0, 0, kCloudAhead_m);
     fx->tof_mist = std::make_unique<sensors::ToFCamera>(tof, Mist(nullptr));
+    fx->tof_mist_draft = MakeCamera<sensors::ToFCamera>(tof, RenderQuality::kDraft, Mist(nullptr));
     fx->tof_cloud = std::make_unique<sensors::ToFCamera>(tof, Mist(&center));
     sensors::ToFParameters multipath = tof;
     multipath.multipath = true;
@@ -133,9 +158,13 @@ Fixture& GetFixture() {
     fx->thermal = std::make_unique<sensors::ThermalCamera>(thermal, Mist(nullptr));
     fx->thermal_clear = std::make_unique<sensors::ThermalCamera>(
         thermal, sensors::ParticipatingMedium::FromConfigs({}));
-    fx->kinect = std::make_unique<sensors::StructuredLightCamera>(
-        sensors::StructuredLightParameters::FromPreset(fx->rig->presets()[fx->kinect_index]),
-        Mist(nullptr));
+    fx->thermal_clear_draft = MakeCamera<sensors::ThermalCamera>(
+        thermal, RenderQuality::kDraft, sensors::ParticipatingMedium::FromConfigs({}));
+    const sensors::StructuredLightParameters kinect =
+        sensors::StructuredLightParameters::FromPreset(fx->rig->presets()[fx->kinect_index]);
+    fx->kinect = std::make_unique<sensors::StructuredLightCamera>(kinect, Mist(nullptr));
+    fx->kinect_draft =
+        MakeCamera<sensors::StructuredLightCamera>(kinect, RenderQuality::kDraft, Mist(nullptr));
     std::fprintf(stderr, "default tunnel: %zu triangles, ToF %s, thermal %s, %d threads\n",
                  fx->scene->triangle_count(), fx->rig->presets()[fx->tof_index].model.c_str(),
                  fx->rig->presets()[fx->thermal_index].model.c_str(), kThreads);
@@ -144,62 +173,68 @@ Fixture& GetFixture() {
   return *f;
 }
 
-// The workspace of a camera of the fixture, made on first use.
+// The workspace of a camera, made on first use and kept between frames as a pipeline keeps it.
 sensors::SensorWorkspace* WorkspaceOf(const sensors::Sensor& camera) {
-  std::unique_ptr<sensors::SensorWorkspace>& w = GetFixture().workspaces[&camera];
+  static std::map<const sensors::Sensor*, std::unique_ptr<sensors::SensorWorkspace>> workspaces;
+  std::unique_ptr<sensors::SensorWorkspace>& w = workspaces[&camera];
   if (w == nullptr) w = camera.MakeWorkspace();
   return w.get();
 }
 
-sensors::ToFRenderStats RenderToF(const sensors::ToFCamera& cam, int64_t frame, core::ToFFrame* out,
-                                  std::vector<scenes::Ray>* ray_log = nullptr) {
-  Fixture& f = GetFixture();
+// Exposure `frame` of rig sensor `index` of a scene at its time.
+sensors::Exposure ExposureOf(const BenchScene& s, int index, int64_t frame) {
   sensors::Exposure exposure;
-  exposure.time_s = kPoseTime_s;
+  exposure.time_s = s.time_s;
   exposure.frame_index = frame;
-  exposure.seed = f.scenario.seed;
-  exposure.sensor_id = static_cast<uint64_t>(f.tof_index);
-  sensors::ToFRenderStats stats;
-  stats.ray_log = ray_log;
-  cam.Render(
-      f.world, f.scene.get(), *f.motion,
-      [&](const scenes::WorldPose& pose) { return f.rig->X_WS(f.world, pose, f.tof_index); },
-      exposure, kThreads, out, &stats, WorkspaceOf(cam));
-  return stats;
+  exposure.seed = s.scenario.seed;
+  exposure.sensor_id = static_cast<uint64_t>(index);
+  return exposure;
 }
 
+// The camera pose function of rig sensor `index` of a scene.
+sensors::CameraPoseFn PoseOf(const BenchScene& s, int index) {
+  return [&s, index](const scenes::WorldPose& pose) { return s.rig->X_WS(s.world, pose, index); };
+}
+
+sensors::ToFRenderStats RenderToF(const BenchScene& s, const sensors::ToFCamera& cam, int64_t frame,
+                                  core::ToFFrame* out,
+                                  std::vector<scenes::Ray>* ray_log = nullptr) {
+  sensors::ToFRenderStats stats;
+  stats.ray_log = ray_log;
+  cam.Render(s.world, s.scene.get(), *s.motion, PoseOf(s, s.tof_index),
+             ExposureOf(s, s.tof_index, frame), kThreads, out, &stats, WorkspaceOf(cam));
+  return stats;
+}
+sensors::ToFRenderStats RenderToF(const sensors::ToFCamera& cam, int64_t frame, core::ToFFrame* out,
+                                  std::vector<scenes::Ray>* ray_log = nullptr) {
+  return RenderToF(GetFixture(), cam, frame, out, ray_log);
+}
+
+sensors::ThermalRenderStats RenderThermal(const BenchScene& s, const sensors::ThermalCamera& cam,
+                                          int64_t frame, core::ThermalFrame* out,
+                                          std::vector<scenes::Ray>* ray_log = nullptr) {
+  sensors::ThermalRenderStats stats;
+  stats.ray_log = ray_log;
+  cam.Render(s.world, s.scene.get(), *s.motion, PoseOf(s, s.thermal_index),
+             ExposureOf(s, s.thermal_index, frame), kThreads, out, nullptr, &stats,
+             WorkspaceOf(cam));
+  return stats;
+}
 sensors::ThermalRenderStats RenderThermal(const sensors::ThermalCamera& cam, int64_t frame,
                                           core::ThermalFrame* out,
                                           std::vector<scenes::Ray>* ray_log = nullptr) {
-  Fixture& f = GetFixture();
-  sensors::Exposure exposure;
-  exposure.time_s = kPoseTime_s;
-  exposure.frame_index = frame;
-  exposure.seed = f.scenario.seed;
-  exposure.sensor_id = static_cast<uint64_t>(f.thermal_index);
-  sensors::ThermalRenderStats stats;
-  stats.ray_log = ray_log;
-  cam.Render(
-      f.world, f.scene.get(), *f.motion,
-      [&](const scenes::WorldPose& pose) { return f.rig->X_WS(f.world, pose, f.thermal_index); },
-      exposure, kThreads, out, nullptr, &stats, WorkspaceOf(cam));
-  return stats;
+  return RenderThermal(GetFixture(), cam, frame, out, ray_log);
 }
 
-sensors::StructuredLightRenderStats RenderKinect(int64_t frame, core::StructuredLightFrame* out,
+sensors::StructuredLightRenderStats RenderKinect(const BenchScene& s,
+                                                 const sensors::StructuredLightCamera& cam,
+                                                 int64_t frame, core::StructuredLightFrame* out,
                                                  std::vector<scenes::Ray>* ray_log = nullptr) {
-  Fixture& f = GetFixture();
-  sensors::Exposure exposure;
-  exposure.time_s = kPoseTime_s;
-  exposure.frame_index = frame;
-  exposure.seed = f.scenario.seed;
-  exposure.sensor_id = static_cast<uint64_t>(f.kinect_index);
   sensors::StructuredLightRenderStats stats;
   stats.ray_log = ray_log;
-  f.kinect->Render(
-      f.world, f.scene.get(), *f.motion,
-      [&](const scenes::WorldPose& pose) { return f.rig->X_WS(f.world, pose, f.kinect_index); },
-      exposure, kThreads, out, &stats, nullptr, WorkspaceOf(*f.kinect));
+  cam.Render(s.world, s.scene.get(), *s.motion, PoseOf(s, s.kinect_index),
+             ExposureOf(s, s.kinect_index, frame), kThreads, out, &stats, nullptr,
+             WorkspaceOf(cam));
   return stats;
 }
 
@@ -247,20 +282,25 @@ void PipelineVsBare(benchmark::State& state, const std::vector<scenes::Ray>& ray
   state.counters["bare_fps"] = n / bare_s;
 }
 
-void BM_ToFMist(benchmark::State& state) {
-  Fixture& f = GetFixture();
+void ToFVsBareEmbree(benchmark::State& state, const sensors::ToFCamera& cam) {
   core::ToFFrame frame;
   std::vector<scenes::Ray> rays;
-  const sensors::ToFRenderStats first = RenderToF(*f.tof_mist, -1, &frame, &rays);
-  PipelineVsBare(state, rays, [&](int64_t i) { return RenderToF(*f.tof_mist, i, &frame).rays; });
+  const sensors::ToFRenderStats first = RenderToF(cam, -1, &frame, &rays);
+  PipelineVsBare(state, rays, [&](int64_t i) { return RenderToF(cam, i, &frame).rays; });
   const double buckets = 4.0 * frame.width() * frame.height();
   state.counters["edge_fraction"] = static_cast<double>(first.edge_pixels) / buckets;
   state.counters["lamp_rays_per_frame"] = static_cast<double>(first.lamp_rays);
-  state.counters["ray_range_m"] = f.tof_mist->RayRange_m();
+  state.counters["ray_range_m"] = cam.RayRange_m();
   state.counters["predicted_corner_fraction"] = static_cast<double>(first.predicted_corners) /
                                                 (3.0 * (frame.width() + 1) * (frame.height() + 1));
 }
+void BM_ToFMist(benchmark::State& state) { ToFVsBareEmbree(state, *GetFixture().tof_mist); }
 BENCHMARK(BM_ToFMist)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// --quality draft (sensor_models/render_quality.h): one pixel-centre ray per pixel and bucket.
+void BM_ToFMistDraft(benchmark::State& state) {
+  ToFVsBareEmbree(state, *GetFixture().tof_mist_draft);
+}
+BENCHMARK(BM_ToFMistDraft)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 // Thermal frames in mist (the ToF benchmark's) and, as the default scenario has it, in clear
 // air, where the rock's texture and every edge keep their full contrast.
@@ -285,14 +325,28 @@ void BM_ThermalClearAir(benchmark::State& state) {
   ThermalVsBareEmbree(state, *GetFixture().thermal_clear);
 }
 BENCHMARK(BM_ThermalClearAir)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// --quality draft: one pixel-centre ray per (padded) pixel, mirror rays as before.
+void BM_ThermalClearAirDraft(benchmark::State& state) {
+  ThermalVsBareEmbree(state, *GetFixture().thermal_clear_draft);
+}
+BENCHMARK(BM_ThermalClearAirDraft)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
-void BM_KinectVsBareEmbree(benchmark::State& state) {
+void KinectVsBareEmbree(benchmark::State& state, const sensors::StructuredLightCamera& cam) {
+  Fixture& f = GetFixture();
   core::StructuredLightFrame frame;
   std::vector<scenes::Ray> rays;
-  RenderKinect(-1, &frame, &rays);
-  PipelineVsBare(state, rays, [&](int64_t i) { return RenderKinect(i, &frame).rays; });
+  RenderKinect(f, cam, -1, &frame, &rays);
+  PipelineVsBare(state, rays, [&](int64_t i) { return RenderKinect(f, cam, i, &frame).rays; });
+}
+void BM_KinectVsBareEmbree(benchmark::State& state) {
+  KinectVsBareEmbree(state, *GetFixture().kinect);
 }
 BENCHMARK(BM_KinectVsBareEmbree)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+// --quality draft: pixel-centre rays and shadow rays, no lateral-noise rays.
+void BM_KinectVsBareEmbreeDraft(benchmark::State& state) {
+  KinectVsBareEmbree(state, *GetFixture().kinect_draft);
+}
+BENCHMARK(BM_KinectVsBareEmbreeDraft)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 // A variant's frame time over the plain mist frame's, alternating the two in each iteration.
 void CostFactor(benchmark::State& state, const sensors::ToFCamera& variant) {
@@ -339,7 +393,7 @@ void RigFrames(benchmark::State& state, bool with_kinect) {
   for (auto _ : state) {
     rays_total += static_cast<double>(RenderToF(*f.tof_mist, i, &tof).rays);
     rays_total += static_cast<double>(RenderThermal(*f.thermal, i, &thermal).rays);
-    if (with_kinect) rays_total += static_cast<double>(RenderKinect(i, &kinect).rays);
+    if (with_kinect) rays_total += static_cast<double>(RenderKinect(f, *f.kinect, i, &kinect).rays);
     ++i;
   }
   state.counters["fps"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
@@ -351,6 +405,238 @@ BENCHMARK(BM_ToFPlusThermal)->Unit(benchmark::kMillisecond)->UseRealTime()->MinT
 
 void BM_ToFThermalKinect(benchmark::State& state) { RigFrames(state, true); }
 BENCHMARK(BM_ToFThermalKinect)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// Render quality (sensor_models/render_quality.h, docs/sensors.md "Render quality"): draft against
+// standard for each sensor, in two scenarios as shipped (their own media): the default tunnel in
+// clear air at kPoseTime_s, and mine_drill_mist.yaml at kDrillTime_s, when its local mist cloud
+// (visibility 10 m, sigma 1 m, at x = 30 m) is 4.4 m ahead of the rig. Counters:
+//   speedup          standard frame time / draft frame time, the two alternating in every
+//                    iteration (which runs first alternates too)
+//   <q>_camera_rays_per_px  camera rays per pixel of quality q (draft, standard, reference): ToF
+//                    corner and footprint rays per pixel and bucket; thermal corner, footprint and
+//                    quarter rays per padded pixel; Kinect centre and lateral-noise rays per pixel
+//   <q>_rays_per_px  every ray per pixel and frame (ToF lamps and multipath, thermal mirror rays,
+//                    Kinect shadow rays included)
+//   err_max, err_p999, err_mean  |draft - standard| over the pixels valid in both, of frame 0 (the
+//                    same exposure, so the same noise keys): ToF distance in m, thermal apparent
+//                    temperature in K, Kinect depth in m
+//   err_wrapped_*    (ToF) the same modulo the unambiguous range: min(|dd|, D_u - |dd|), so that a
+//                    reading of 4.99 m against 0.01 m counts 0.02 m (the phases differ that much)
+//   compared, valid_in_one_only  pixels compared, and pixels valid in one of the two frames only
+//   noise_*          the same for standard's frame 0 against its frame 1 (another noise
+//                    realisation, the same rays): the scale of the sensor's own temporal noise
+constexpr double kDrillTime_s = 10.0;
+
+struct QualityScene : BenchScene {
+  sensors::ParticipatingMedium medium;
+  // By sensors::RenderQuality.
+  std::unique_ptr<sensors::ToFCamera> tof[3];
+  std::unique_ptr<sensors::ThermalCamera> thermal[3];
+  std::unique_ptr<sensors::StructuredLightCamera> kinect[3];
+};
+
+enum QualitySceneId { kDefaultClearAir = 0, kDrillMist = 1 };
+
+QualityScene& GetQualityScene(int id) {
+  static QualityScene* scenes[2] = {nullptr, nullptr};
+  if (scenes[id] != nullptr) return *scenes[id];
+  auto* s = new QualityScene;
+  if (id == kDefaultClearAir) {
+    BuildScene(core::DefaultScenarioPath(), kPoseTime_s, s);
+  } else {
+    BuildScene(core::AssetsDir() + "/scenarios/mine_drill_mist.yaml", kDrillTime_s, s);
+  }
+  s->medium = sensors::ParticipatingMedium::FromConfigs(s->scenario.media);
+  const std::vector<sensors::SensorPreset>& presets = s->rig->presets();
+  for (sensors::RenderQuality q :
+       {sensors::RenderQuality::kDraft, sensors::RenderQuality::kStandard,
+        sensors::RenderQuality::kReference}) {
+    const int i = static_cast<int>(q);
+    s->tof[i] = MakeCamera<sensors::ToFCamera>(
+        sensors::ToFParameters::FromPreset(presets[s->tof_index]), q, s->medium);
+    s->thermal[i] = MakeCamera<sensors::ThermalCamera>(
+        sensors::ThermalParameters::FromPreset(presets[s->thermal_index]), q, s->medium);
+    s->kinect[i] = MakeCamera<sensors::StructuredLightCamera>(
+        sensors::StructuredLightParameters::FromPreset(presets[s->kinect_index]), q, s->medium);
+  }
+  scenes[id] = s;
+  return *s;
+}
+
+// |a - b| over the pixels finite in both images of one size; with a period P > 0, min(|a - b|,
+// P - |a - b|) (values in [0, P)).
+struct AbsDifference {
+  double max = 0, p999 = 0, mean = 0;
+  int64_t compared = 0, valid_in_one_only = 0;
+};
+AbsDifference Difference(const core::ImageF& a, const core::ImageF& b, double period = 0) {
+  AbsDifference d;
+  std::vector<double> e;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double x = a.data()[i], y = b.data()[i];
+    if (std::isfinite(x) != std::isfinite(y)) ++d.valid_in_one_only;
+    if (!std::isfinite(x) || !std::isfinite(y)) continue;
+    const double diff = std::abs(x - y);
+    e.push_back(period > 0 ? std::min(diff, period - diff) : diff);
+  }
+  if (e.empty()) return d;
+  std::sort(e.begin(), e.end());
+  d.compared = static_cast<int64_t>(e.size());
+  d.max = e.back();
+  d.p999 = e[static_cast<std::size_t>(std::ceil(0.999 * static_cast<double>(e.size()))) - 1];
+  for (double x : e) d.mean += x / static_cast<double>(e.size());
+  return d;
+}
+
+// What DraftVsStandard needs of a sensor: its cameras, one render with its stats, the image
+// compared, and the ray counts per pixel.
+struct ToFKind {
+  using Frame = core::ToFFrame;
+  static const sensors::ToFCamera& Camera(const QualityScene& s, sensors::RenderQuality q) {
+    return *s.tof[static_cast<int>(q)];
+  }
+  static sensors::ToFRenderStats Render(const QualityScene& s, const sensors::ToFCamera& c,
+                                        int64_t i, Frame* f) {
+    return RenderToF(s, c, i, f);
+  }
+  static const core::ImageF& Image(const Frame& f) { return f.distance_m; }
+  static double Period(const QualityScene& s) { return s.tof[0]->UnambiguousRange_m(); }
+  static double Pixels(const sensors::ToFRenderStats&, const Frame& f) {
+    return static_cast<double>(f.width()) * f.height();
+  }
+  static double CameraRays(const sensors::ToFRenderStats& st, const Frame& f) {
+    return static_cast<double>(st.primary_rays) / (4 * Pixels(st, f));  // per pixel and bucket
+  }
+};
+struct ThermalKind {
+  using Frame = core::ThermalFrame;
+  static const sensors::ThermalCamera& Camera(const QualityScene& s, sensors::RenderQuality q) {
+    return *s.thermal[static_cast<int>(q)];
+  }
+  static sensors::ThermalRenderStats Render(const QualityScene& s, const sensors::ThermalCamera& c,
+                                            int64_t i, Frame* f) {
+    return RenderThermal(s, c, i, f);
+  }
+  static const core::ImageF& Image(const Frame& f) { return f.temperature_K; }
+  static double Period(const QualityScene&) { return 0; }
+  static double Pixels(const sensors::ThermalRenderStats& st, const Frame&) {
+    return static_cast<double>(st.pixels);  // padded: the PSF margin is rendered too
+  }
+  static double CameraRays(const sensors::ThermalRenderStats& st, const Frame& f) {
+    return static_cast<double>(st.primary_rays) / Pixels(st, f);
+  }
+};
+struct KinectKind {
+  using Frame = core::StructuredLightFrame;
+  static const sensors::StructuredLightCamera& Camera(const QualityScene& s,
+                                                      sensors::RenderQuality q) {
+    return *s.kinect[static_cast<int>(q)];
+  }
+  static sensors::StructuredLightRenderStats Render(const QualityScene& s,
+                                                    const sensors::StructuredLightCamera& c,
+                                                    int64_t i, Frame* f) {
+    return RenderKinect(s, c, i, f);
+  }
+  static const core::ImageF& Image(const Frame& f) { return f.depth_m; }
+  static double Period(const QualityScene&) { return 0; }
+  static double Pixels(const sensors::StructuredLightRenderStats&, const Frame& f) {
+    return static_cast<double>(f.width()) * f.height();
+  }
+  static double CameraRays(const sensors::StructuredLightRenderStats& st, const Frame& f) {
+    return static_cast<double>(st.primary_rays + st.lateral_rays) / Pixels(st, f);
+  }
+};
+
+// Counters <prefix>max, <prefix>p999 and <prefix>mean.
+void SetDifferenceCounters(const std::string& prefix, const AbsDifference& d,
+                           benchmark::State* state) {
+  state->counters[prefix + "max"] = d.max;
+  state->counters[prefix + "p999"] = d.p999;
+  state->counters[prefix + "mean"] = d.mean;
+}
+
+// The counters above for one sensor kind in one scene.
+template <typename Kind>
+void DraftVsStandard(benchmark::State& state, int scene_id) {
+  using sensors::RenderQuality;
+  const QualityScene& s = GetQualityScene(scene_id);
+  const auto& draft = Kind::Camera(s, RenderQuality::kDraft);
+  const auto& standard = Kind::Camera(s, RenderQuality::kStandard);
+  // Frame 0 of each quality: rays per pixel, and draft's difference from standard.
+  typename Kind::Frame frames[3];
+  const char* names[3] = {"draft", "standard", "reference"};
+  for (RenderQuality q :
+       {RenderQuality::kDraft, RenderQuality::kStandard, RenderQuality::kReference}) {
+    const int i = static_cast<int>(q);
+    const auto stats = Kind::Render(s, Kind::Camera(s, q), 0, &frames[i]);
+    state.counters[std::string(names[i]) + "_camera_rays_per_px"] =
+        Kind::CameraRays(stats, frames[i]);
+    state.counters[std::string(names[i]) + "_rays_per_px"] =
+        static_cast<double>(stats.rays) / Kind::Pixels(stats, frames[i]);
+  }
+  const core::ImageF& draft0 = Kind::Image(frames[static_cast<int>(RenderQuality::kDraft)]);
+  const core::ImageF& standard0 = Kind::Image(frames[static_cast<int>(RenderQuality::kStandard)]);
+  const AbsDifference err = Difference(draft0, standard0);
+  SetDifferenceCounters("err_", err, &state);
+  state.counters["compared"] = static_cast<double>(err.compared);
+  state.counters["valid_in_one_only"] = static_cast<double>(err.valid_in_one_only);
+  if (Kind::Period(s) > 0) {
+    SetDifferenceCounters("err_wrapped_", Difference(draft0, standard0, Kind::Period(s)), &state);
+  }
+  typename Kind::Frame standard1;
+  Kind::Render(s, standard, 1, &standard1);
+  const AbsDifference noise = Difference(Kind::Image(standard1), standard0);
+  SetDifferenceCounters("noise_", noise, &state);
+  state.counters["noise_valid_in_one_only"] = static_cast<double>(noise.valid_in_one_only);
+  // The two alternating, frame indices advancing (other noise, same rays).
+  typename Kind::Frame frame;
+  double draft_s = 0, standard_s = 0;
+  int64_t i = 2;
+  for (auto _ : state) {
+    for (int run = 0; run < 2; ++run) {
+      const bool draft_now = (run == 0) == (i % 2 == 0);
+      const Clock::time_point t0 = Clock::now();
+      Kind::Render(s, draft_now ? draft : standard, i, &frame);
+      (draft_now ? draft_s : standard_s) += Seconds(t0, Clock::now());
+    }
+    ++i;
+  }
+  state.counters["speedup"] = standard_s / draft_s;
+}
+
+void BM_ToFDraftVsStandard(benchmark::State& state, int scene_id) {
+  DraftVsStandard<ToFKind>(state, scene_id);
+}
+void BM_ThermalDraftVsStandard(benchmark::State& state, int scene_id) {
+  DraftVsStandard<ThermalKind>(state, scene_id);
+}
+void BM_KinectDraftVsStandard(benchmark::State& state, int scene_id) {
+  DraftVsStandard<KinectKind>(state, scene_id);
+}
+BENCHMARK_CAPTURE(BM_ToFDraftVsStandard, default_clear_air, kDefaultClearAir)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_ToFDraftVsStandard, drill_mist, kDrillMist)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_ThermalDraftVsStandard, default_clear_air, kDefaultClearAir)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_ThermalDraftVsStandard, drill_mist, kDrillMist)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_KinectDraftVsStandard, default_clear_air, kDefaultClearAir)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_KinectDraftVsStandard, drill_mist, kDrillMist)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 
 }  // namespace
 }  // namespace tofir
