@@ -7,7 +7,6 @@
 
 #include <cerrno>
 #include <chrono>
-#include <climits>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -22,14 +21,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string SelfExecutable() {
-  char path[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", path, sizeof path - 1);
-  if (n <= 0) throw core::Error("cannot find the tofir executable (/proc/self/exe)");
-  return std::string(path, static_cast<std::size_t>(n));
-}
+// This very executable: /proc/self/exe runs it even when a rebuild has replaced the file
+// since this process started (readlink would then name a deleted file).
+const char* const kSelf = "/proc/self/exe";
 
-pid_t Spawn(const std::string& exe, const ChildRun& run) {
+pid_t Spawn(const ChildRun& run) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, run.log_file.c_str(),
@@ -37,13 +33,13 @@ pid_t Spawn(const std::string& exe, const ChildRun& run) {
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(exe.c_str()));
+  argv.push_back(const_cast<char*>(kSelf));
   for (const std::string& a : run.args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, kSelf, &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw core::Error("cannot start '" + exe + "': " + std::strerror(rc));
+  if (rc != 0) throw core::Error(std::string("cannot start tofir: ") + std::strerror(rc));
   return pid;
 }
 
@@ -66,13 +62,12 @@ std::string ChildOutcome::Describe() const {
 std::vector<ChildOutcome> RunChildren(
     const std::vector<ChildRun>& runs, int jobs,
     const std::function<void(std::size_t, const ChildOutcome&)>& on_done) {
-  const std::string exe = SelfExecutable();
   std::vector<ChildOutcome> outcomes(runs.size());
   std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
   std::size_t next = 0;
   while (next < runs.size() || !running.empty()) {
     while (next < runs.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
-      running[Spawn(exe, runs[next])] = {next, Clock::now()};
+      running[Spawn(runs[next])] = {next, Clock::now()};
       ++next;
     }
     int status = 0;
