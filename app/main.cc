@@ -11,6 +11,7 @@
 #include "app/dataset_commands.h"
 #include "app/detector_commands.h"
 #include "app/run_commands.h"
+#include "app/test_commands.h"
 #include "core/error.h"
 #include "core/paths.h"
 
@@ -135,6 +136,7 @@ int main(int argc, char** argv) {
   tofir::app::AddDatasetCommands(app, table);
   tofir::app::AddRunCommands(app, table);
   tofir::app::AddDetectorCommands(app, table);
+  tofir::app::AddTestCommands(app, table);
 
   return ParseAndRun(app, table, argc, argv);
 }

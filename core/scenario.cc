@@ -304,7 +304,7 @@ std::string ReadIdentifier(const ConfigNode& node, const std::string& key, const
 Scenario ReadScenario(const ConfigNode& root) {
   static const std::vector<std::string> kTopKeys = {
       "name",    "seed", "duration_s",        "world",   "media", "people",
-      "vehicle", "rig",  "calibration_error", "detector"};
+      "vehicle", "rig",  "calibration_error", "detector", "expect"};
   if (root.IsNull()) {
     throw Error(Location{root.file(), 1, 1}, "the scenario is empty; expected a map with keys " +
                                                  JoinWords(kTopKeys, ", ") + " (at least rig)");
@@ -353,6 +353,7 @@ Scenario ReadScenario(const ConfigNode& root) {
     s.calibration_error = ReadCalibrationError(root.Child("calibration_error"));
   }
   if (root.Has("detector")) s.detector_section = root.Child("detector");
+  if (root.Has("expect")) s.expect_section = root.Child("expect");
 
   // Rules across sections.
   if (s.rig.mount == "vehicle" && !s.vehicle) {

@@ -203,6 +203,9 @@ struct Scenario {
   // The closed loop's settings as written (docs/closed_loop.md): read and checked by
   // loop::ReadLoopConfig, which knows the detector's, tracker's and safety's keys.
   std::optional<ConfigNode> detector_section;
+  // The pass/fail criteria as written (docs/testing.md): read and checked by
+  // eval::ReadExpectations, which knows the run's metrics.
+  std::optional<ConfigNode> expect_section;
 };
 
 // Reads and validates a scenario. Every error is a core::Error naming file:line:col, the key path

@@ -20,6 +20,9 @@ add_library(tofir_eval
   studies/thermal_eval.cc
   studies/thermal_scenes.cc
   studies/thermal_training.cc
+  testing/expectation.cc
+  testing/run_metrics.cc
+  testing/test_report.cc
 )
 target_link_libraries(tofir_eval
   PUBLIC tofir_core tofir_io tofir_scenes tofir_sensor_models tofir_sim tofir_detector tofir_loop

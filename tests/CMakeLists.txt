@@ -62,12 +62,14 @@ tofir_add_tests(tofir_eval_tests
     eval/run/closed_loop_test.cc
     eval/run/scenario_run_test.cc
     eval/studies/thermal_eval_test.cc
+    eval/testing/expectation_test.cc
   LIBS tofir_eval ${OpenCV_LIBS})
 
 tofir_add_tests(tofir_app_tests
   SOURCES
     app/cli_test.cc
-  LIBS)
+    app/test_command_test.cc
+  LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(tofir_app_tests PRIVATE TOFIR_CLI="$<TARGET_FILE:tofir>")
 add_dependencies(tofir_app_tests tofir)
 

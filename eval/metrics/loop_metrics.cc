@@ -1,5 +1,6 @@
 #include "eval/metrics/loop_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -117,10 +118,16 @@ nlohmann::json AlertsJson(const LoopOutcomeInput& input) {
   for (const AlertEvent& a : input.alerts) {
     // False: at the alert's detection time nobody is truly in the path or entering it
     // within the horizon.
+    // The true TTC when the alert reaches the vehicle: the truth's at the detection time less
+    // the latency (nothing brakes before the alert arrives, so the motion holds meanwhile).
     bool someone = false;
+    double true_ttc_s = std::numeric_limits<double>::infinity();
     for (const StepTruth& t : input.truth) {
       if (t.time_s != a.detection_time_s) continue;
-      for (const PersonTruth& p : t.people) someone = someone || p.in_path_within_horizon;
+      for (const PersonTruth& p : t.people) {
+        someone = someone || p.in_path_within_horizon;
+        true_ttc_s = std::min(true_ttc_s, p.ttc_s - (a.time_s - a.detection_time_s));
+      }
     }
     const bool counts = a.level >= detector::AlertLevel::kWarning;
     if (counts && !someone) ++false_alerts;
@@ -130,6 +137,7 @@ nlohmann::json AlertsJson(const LoopOutcomeInput& input) {
                       {"track_id", a.track_id},
                       {"ttc_s", Finite(a.ttc_s)},
                       {"distance_m", Finite(a.distance_m)},
+                      {"true_ttc_s", Finite(std::max(0.0, true_ttc_s))},
                       {"false_alert", counts && !someone}});
   }
   return {{"alerts", alerts}, {"false_alerts", false_alerts}};

@@ -7,6 +7,7 @@
 // instance image show them.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ struct PersonTruth {
   // Truly in the vehicle's swept path, or entering it within the safety horizon (the collision
   // assessment on the true positions, velocities and vehicle motion).
   bool in_path_within_horizon = false;
+  // The true time to collision from that assessment (infinite: no contact within the horizon).
+  double ttc_s = std::numeric_limits<double>::infinity();
 };
 
 struct StepTruth {

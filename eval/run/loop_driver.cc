@@ -181,6 +181,7 @@ StepTruth LoopDriver::TruthAt(double time_s,
       TrueMotion(before, after, dt), vehicle_.geometry, safety_, people_V);
   for (const detector::TrackAssessment& t : a.tracks) {
     truth.people[t.id].in_path_within_horizon = t.in_path || std::isfinite(t.ttc_s);
+    truth.people[t.id].ttc_s = t.ttc_s;
   }
   return truth;
 }

@@ -10,6 +10,7 @@
 #include "core/progress.h"
 #include "eval/dataset/calibration_file.h"
 #include "eval/dataset/labels.h"
+#include "eval/testing/expectation.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "loop/loop_config.h"
@@ -20,7 +21,9 @@ namespace tofir::eval {
 core::Scenario LoadScenarioOrDefault(const std::string& path) {
   core::Scenario scenario =
       core::LoadScenarioFile(path.empty() ? core::DefaultScenarioPath() : path);
-  loop::ReadLoopConfig(scenario);  // the detector section's errors at load, as every section's
+  // The detector and expect sections' errors at load, as every section's.
+  loop::ReadLoopConfig(scenario);
+  ReadExpectations(scenario);
   return scenario;
 }
 

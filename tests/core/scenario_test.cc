@@ -55,7 +55,7 @@ TEST(ScenarioErrors, UnknownTopLevelKeySuggestsNearest) {
           kWorldRig,
       2, 1,
       "sede is not a known key (did you mean 'seed'?); allowed: calibration_error detector "
-      "duration_s media name people rig seed vehicle world");
+      "duration_s expect media name people rig seed vehicle world");
 }
 
 TEST(ScenarioErrors, PoseEventsMustIncreaseAndNamePoses) {
@@ -390,11 +390,11 @@ TEST(ScenarioErrors, HotAirOutOfRange) {
 TEST(ScenarioErrors, EmptyFile) {
   ExpectError("", 1, 1,
               "the scenario is empty; expected a map with keys name, seed, duration_s, world, "
-              "media, people, vehicle, rig, calibration_error, detector (at least rig)");
+              "media, people, vehicle, rig, calibration_error, detector, expect (at least rig)");
   // Only comments is just as empty.
   ExpectError("# nothing here\n", 1, 1,
               "the scenario is empty; expected a map with keys name, seed, duration_s, world, "
-              "media, people, vehicle, rig, calibration_error, detector (at least rig)");
+              "media, people, vehicle, rig, calibration_error, detector, expect (at least rig)");
 }
 
 TEST(ScenarioErrors, RootThatIsNotAMap) {
@@ -403,7 +403,7 @@ TEST(ScenarioErrors, RootThatIsNotAMap) {
       "- name: thermal\n",
       1, 1,
       "document must be a map with keys name, seed, duration_s, world, media, people, "
-      "vehicle, rig, calibration_error, detector, got a list");
+      "vehicle, rig, calibration_error, detector, expect, got a list");
 }
 
 TEST(ScenarioErrors, MissingFile) {
