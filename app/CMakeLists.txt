@@ -6,6 +6,7 @@ add_executable(tofir
   detector_commands.cc
   main.cc
   run_commands.cc
+  sweep_commands.cc
   test_commands.cc
 )
 target_link_libraries(tofir PRIVATE tofir_eval CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb

@@ -54,4 +54,7 @@ class ThreadLimit {
 // Creates the parent folder of an output file; core::Error naming the file when impossible.
 void MakeParentFolder(const std::string& file);
 
+// --shard "i/N" with 0 <= i < N (`tofir dataset`, `tofir sweep`); core::Error otherwise.
+void ParseShard(const std::string& text, int* index, int* count);
+
 }  // namespace tofir::app

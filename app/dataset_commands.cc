@@ -1,7 +1,6 @@
 #include "app/dataset_commands.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,23 +26,6 @@ struct DatasetArgs {
   int64_t view_frame = 0;
   std::string view_out;
 };
-
-// "i/N" with 0 <= i < N.
-void ParseShard(const std::string& text, int* index, int* count) {
-  const std::size_t slash = text.find('/');
-  char* end_i = nullptr;
-  char* end_n = nullptr;
-  const std::string i = text.substr(0, slash);
-  const std::string n = slash == std::string::npos ? "" : text.substr(slash + 1);
-  const long vi = std::strtol(i.c_str(), &end_i, 10);
-  const long vn = std::strtol(n.c_str(), &end_n, 10);
-  if (slash == std::string::npos || i.empty() || n.empty() || *end_i != '\0' || *end_n != '\0' ||
-      vn < 1 || vi < 0 || vi >= vn) {
-    throw core::Error("--shard must be i/N with 0 <= i < N (e.g. 0/4), got '" + text + "'");
-  }
-  *index = static_cast<int>(vi);
-  *count = static_cast<int>(vn);
-}
 
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> items;

@@ -11,6 +11,7 @@
 #include "app/dataset_commands.h"
 #include "app/detector_commands.h"
 #include "app/run_commands.h"
+#include "app/sweep_commands.h"
 #include "app/test_commands.h"
 #include "core/error.h"
 #include "core/paths.h"
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
   tofir::app::AddRunCommands(app, table);
   tofir::app::AddDetectorCommands(app, table);
   tofir::app::AddTestCommands(app, table);
+  tofir::app::AddSweepCommands(app, table);
 
   return ParseAndRun(app, table, argc, argv);
 }

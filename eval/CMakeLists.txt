@@ -20,6 +20,16 @@ add_library(tofir_eval
   studies/thermal_eval.cc
   studies/thermal_scenes.cc
   studies/thermal_training.cc
+  sweep/csv_table.cc
+  sweep/key_path.cc
+  sweep/svg_chart.cc
+  sweep/sweep_folder.cc
+  sweep/sweep_manifest.cc
+  sweep/sweep_merge.cc
+  sweep/sweep_plan.cc
+  sweep/sweep_report.cc
+  sweep/sweep_results.cc
+  sweep/sweep_statistics.cc
   testing/expectation.cc
   testing/run_metrics.cc
   testing/test_report.cc
@@ -27,4 +37,4 @@ add_library(tofir_eval
 target_link_libraries(tofir_eval
   PUBLIC tofir_core tofir_io tofir_scenes tofir_sensor_models tofir_sim tofir_detector tofir_loop
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE ${OpenCV_LIBS} tofir_warnings)
+  PRIVATE ${OpenCV_LIBS} yaml-cpp tofir_warnings)

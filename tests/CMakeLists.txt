@@ -63,11 +63,17 @@ tofir_add_tests(tofir_eval_tests
     eval/run/scenario_run_test.cc
     eval/studies/thermal_eval_test.cc
     eval/testing/expectation_test.cc
+    eval/sweep/csv_table_test.cc
+    eval/sweep/key_path_test.cc
+    eval/sweep/sweep_merge_test.cc
+    eval/sweep/sweep_plan_test.cc
+    eval/sweep/sweep_statistics_test.cc
   LIBS tofir_eval ${OpenCV_LIBS})
 
 tofir_add_tests(tofir_app_tests
   SOURCES
     app/cli_test.cc
+    app/sweep_command_test.cc
     app/test_command_test.cc
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(tofir_app_tests PRIVATE TOFIR_CLI="$<TARGET_FILE:tofir>")
