@@ -53,6 +53,12 @@ eval::SweepPlanOptions PlanOptions(const SweepArgs& a) {
   return o;
 }
 
+// A finished run in a few words, and whether it failed (no events.json).
+struct RunOutcome {
+  bool failed = false;
+  std::string text;
+};
+
 // The runs of this shard, written out as the sweep goes: rows in run-index order, the CSV
 // rewritten atomically after each run so that a killed sweep leaves a valid one.
 class ResultsFile {
@@ -60,8 +66,8 @@ class ResultsFile {
   ResultsFile(const eval::SweepPlan& plan, const eval::SweepFolder& folder)
       : plan_(plan), folder_(folder), header_(eval::ResultColumns(plan)) {}
   // Records run `index` (from its events.json, or the error), rewrites results.csv and returns
-  // the run's outcome in a few words.
-  std::string Record(int64_t index, const std::string& error) {
+  // the run's outcome.
+  RunOutcome Record(int64_t index, const std::string& error) {
     const eval::SweepRun run = plan_.Run(index);
     std::string why;
     std::optional<nlohmann::json> events;
@@ -82,12 +88,12 @@ class ResultsFile {
   }
 
  private:
-  std::string Outcome(const eval::CsvRecord& row) const {
+  RunOutcome Outcome(const eval::CsvRecord& row) const {
     const auto field = [&](const char* column) {
       const auto it = std::find(header_.begin(), header_.end(), column);
       return it == header_.end() ? std::string() : row[it - header_.begin()];
     };
-    if (!field("error").empty()) return "FAILED: " + field("error");
+    if (!field("error").empty()) return {true, "FAILED: " + field("error")};
     char text[96];
     if (field("collision") == "true") {
       std::snprintf(text, sizeof text, "collision at %.1f km/h",
@@ -96,7 +102,7 @@ class ResultsFile {
       std::snprintf(text, sizeof text, "no collision, closest %.2f m",
                     std::strtod(field("min_distance_m").c_str(), nullptr));
     }
-    return text + (field("expect").empty() ? "" : ", expect " + field("expect"));
+    return {false, text + (field("expect").empty() ? "" : ", expect " + field("expect"))};
   }
 
   const eval::SweepPlan& plan_;
@@ -112,6 +118,49 @@ std::string Settings(const eval::SweepPlan& plan, const eval::SweepRun& run) {
   return text + "seed=" + std::to_string(run.seed);
 }
 
+// This shard's runs still to do: with --resume a complete run is kept (and recorded), the
+// others get their scenario copy.
+std::vector<int64_t> ReadyRuns(const eval::SweepPlan& plan, const eval::SweepFolder& folder,
+                               const std::vector<int64_t>& shard_runs, bool resume,
+                               ResultsFile* results) {
+  std::vector<int64_t> pending;
+  for (int64_t k : shard_runs) {
+    const std::string copy = plan.ScenarioText(plan.Run(k));
+    if (resume && folder.RunComplete(k, copy)) {
+      results->Record(k, "");
+      continue;
+    }
+    folder.WriteCopy(k, copy);
+    pending.push_back(k);
+  }
+  results->Write();
+  return pending;
+}
+
+std::vector<ChildRun> ChildRunsOf(const eval::SweepFolder& folder, const std::vector<int64_t>& runs,
+                                  int threads) {
+  std::vector<ChildRun> children;
+  for (int64_t k : runs) {
+    ChildRun child;
+    child.args = {"run",       folder.CopyFile(k),     "--out", folder.RunDir(k), "--no-previews",
+                  "--threads", std::to_string(threads)};
+    child.log_file = folder.LogFile(k);
+    children.push_back(child);
+  }
+  return children;
+}
+
+// "[3/6] run 2 (settings): outcome (215.5 s) · 26 runs/h, ETA 7:01" on stderr.
+void PrintFinished(const eval::SweepPlan& plan, int64_t run, const RunOutcome& outcome,
+                   double wall_s, const core::Progress& progress, std::size_t total) {
+  const double rate = progress.Rate();
+  const double left = static_cast<double>(total) - static_cast<double>(progress.done());
+  std::fprintf(stderr, "tofir sweep: [%lld/%zu] run %lld (%s): %s (%.1f s) · %.0f runs/h, ETA %s\n",
+               static_cast<long long>(progress.done()), total, static_cast<long long>(run),
+               Settings(plan, plan.Run(run)).c_str(), outcome.text.c_str(), wall_s, rate * 3600,
+               core::FormatDuration(rate > 0 ? left / rate : 0).c_str());
+}
+
 int Sweep(const SweepArgs& args) {
   if (args.scenario.empty()) throw core::Error("tofir sweep needs SCENARIO (or: merge)");
   if (args.out.empty()) throw core::Error("tofir sweep needs --out DIR");
@@ -124,40 +173,24 @@ int Sweep(const SweepArgs& args) {
   folder.Prepare(eval::ManifestOf(plan, options, shard_index, shard_count), plan.scenario_text(),
                  args.resume);
 
-  // This shard's runs: the complete ones kept (--resume), the others readied.
+  // This shard's runs, the complete ones kept with --resume.
   ResultsFile results(plan, folder);
-  std::vector<int64_t> pending;
-  for (int64_t k : eval::ShardRuns(plan.RunCount(), shard_index, shard_count)) {
-    const std::string copy = plan.ScenarioText(plan.Run(k));
-    if (args.resume && folder.RunComplete(k, copy)) {
-      results.Record(k, "");
-      continue;
-    }
-    folder.WriteCopy(k, copy);
-    pending.push_back(k);
-  }
-  results.Write();
+  const std::vector<int64_t> shard_runs =
+      eval::ShardRuns(plan.RunCount(), shard_index, shard_count);
+  const std::vector<int64_t> pending = ReadyRuns(plan, folder, shard_runs, args.resume, &results);
   const int cores = core::HardwareThreads();
   const int jobs = std::clamp(args.jobs > 0 ? args.jobs : cores, 1,
                               std::max<int>(1, static_cast<int>(pending.size())));
   const int threads = args.threads > 0 ? args.threads : std::max(1, cores / jobs);
-  std::vector<ChildRun> children;
-  for (int64_t k : pending) {
-    ChildRun child;
-    child.args = {"run",       folder.CopyFile(k),     "--out", folder.RunDir(k), "--no-previews",
-                  "--threads", std::to_string(threads)};
-    child.log_file = folder.LogFile(k);
-    children.push_back(child);
-  }
-  const std::size_t kept =
-      eval::ShardRuns(plan.RunCount(), shard_index, shard_count).size() - pending.size();
+  const std::vector<ChildRun> children = ChildRunsOf(folder, pending, threads);
+  const std::size_t kept = shard_runs.size() - pending.size();
   std::fprintf(stderr,
                "tofir sweep: %lld runs in the grid, shard %s: %zu to run (%zu complete), %d at a "
                "time, %d thread%s each, in %s\n",
                static_cast<long long>(plan.RunCount()), args.shard.c_str(), pending.size(), kept,
                jobs, threads, threads == 1 ? "" : "s", args.out.c_str());
 
-  // The runs, a line each as they finish: the outcome, the rate and the time left.
+  // The runs, a line each as they finish.
   core::Progress progress("tofir sweep", static_cast<int64_t>(pending.size()), "runs", nullptr);
   int failed = 0;
   RunChildren(children, jobs, [&](std::size_t i, const ChildOutcome& child) {
@@ -165,20 +198,14 @@ int Sweep(const SweepArgs& args) {
         child.exit_code == 0
             ? ""
             : "tofir run failed (" + child.Describe() + "): " + LastErrorLine(children[i].log_file);
-    const std::string outcome = results.Record(pending[i], error);
-    failed += outcome.rfind("FAILED", 0) == 0;
+    const RunOutcome outcome = results.Record(pending[i], error);
+    failed += outcome.failed;
     progress.Advance();
-    const double rate = progress.Rate();
-    const double left = static_cast<double>(pending.size() - progress.done());
-    std::fprintf(
-        stderr, "tofir sweep: [%lld/%zu] run %lld (%s): %s (%.1f s) · %.0f runs/h, ETA %s\n",
-        static_cast<long long>(progress.done()), pending.size(), static_cast<long long>(pending[i]),
-        Settings(plan, plan.Run(pending[i])).c_str(), outcome.c_str(), child.wall_s, rate * 3600,
-        core::FormatDuration(rate > 0 ? left / rate : 0).c_str());
+    PrintFinished(plan, pending[i], outcome, child.wall_s, progress, pending.size());
   });
   progress.Finish();
   eval::WriteSweepReport(plan, results.Table(), folder.File("report.html"));
-  std::printf("%zu runs (%zu kept, %d failed): %s, %s\n", pending.size() + kept, kept, failed,
+  std::printf("%zu runs (%zu kept, %d failed): %s, %s\n", shard_runs.size(), kept, failed,
               folder.File("results.csv").c_str(), folder.File("report.html").c_str());
   return failed == 0 ? 0 : 1;
 }

@@ -85,7 +85,10 @@ std::string Axes(const CategoryChart& chart, const Canvas& c) {
 
 // The band and the median line of each run of consecutive categories with values; open
 // crosses on the x axis where there is none.
-std::string Series(const ChartSeries& s, const char* colour, const Canvas& c) {
+std::string Series(const ChartSeries& s, int index, int count, const Canvas& c) {
+  const char* colour = SeriesColour(index);
+  // Crosses of several series at one category side by side, not on top of each other.
+  const double cross_dx = 8.0 * (index - (count - 1) / 2.0);
   std::string svg;
   std::vector<std::size_t> run;
   auto flush = [&] {
@@ -110,7 +113,7 @@ std::string Series(const ChartSeries& s, const char* colour, const Canvas& c) {
       continue;
     }
     flush();
-    const double x = c.X(i), y = kTop + kPlotH;
+    const double x = c.X(i) + cross_dx, y = kTop + kPlotH;
     svg += "<path class=\"no-value\" d=\"M" + Num(x - 5) + " " + Num(y - 5) + "L" + Num(x + 5) +
            " " + Num(y + 5) + "M" + Num(x - 5) + " " + Num(y + 5) + "L" + Num(x + 5) + " " +
            Num(y - 5) + "\" stroke=\"" + colour + "\" stroke-width=\"2\"><title>" +
@@ -159,7 +162,8 @@ std::string CategoryChartSvg(const CategoryChart& chart) {
                     Num(kHeight) + "\" font-family=\"sans-serif\">\n";
   svg += Axes(chart, canvas);
   for (std::size_t i = 0; i < chart.series.size(); ++i) {
-    svg += Series(chart.series[i], SeriesColour(static_cast<int>(i)), canvas);
+    svg +=
+        Series(chart.series[i], static_cast<int>(i), static_cast<int>(chart.series.size()), canvas);
   }
   svg += Rules(chart, canvas);
   svg += Legend(chart);

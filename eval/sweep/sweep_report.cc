@@ -1,5 +1,6 @@
 #include "eval/sweep/sweep_report.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <optional>
@@ -168,10 +169,10 @@ std::string CellSvg(const CellRuns& cell, double x, double y, double w, double h
     const std::string why = cell.runs == 0 ? "not run" : cell.failed ? "run failed" : "no value";
     return svg + CellText(x + w / 2, y + h / 2 + 4, why, 11) + "</g>\n";
   }
-  svg += CellText(x + w / 2, y + 18, Fixed(Percentile(cell.impacts_kmh, 0.5), 1) + " km/h", 12);
-  if (cell.Banded() > 1) {
-    svg += CellText(x + w / 2, y + 34, "median of " + std::to_string(cell.Banded()), 10);
-  }
+  const std::string median = Fixed(Percentile(cell.impacts_kmh, 0.5), 1) + " km/h";
+  if (cell.Banded() == 1) return svg + CellText(x + w / 2, y + h / 2 + 4, median, 12) + "</g>\n";
+  svg += CellText(x + w / 2, y + h / 2 - 2, median, 12);
+  svg += CellText(x + w / 2, y + h / 2 + 12, "median of " + std::to_string(cell.Banded()), 10);
   return svg + "</g>\n";
 }
 
@@ -180,7 +181,9 @@ std::string ImpactGridSvg(const SweepPlan& plan, const FigureAxes& f, const Resu
   const SweepAxis& speeds = plan.axes()[static_cast<std::size_t>(f.speed)];
   const SweepAxis& visibilities = plan.axes()[static_cast<std::size_t>(f.visibility)];
   constexpr double kLabelW = 140, kCellW = 110, kCellH = 44, kHeaderH = 36, kLegendH = 34;
-  const double width = kLabelW + kCellW * visibilities.values.size() + 10;
+  constexpr double kLegendItemW = 100;  // the five bands' legend fits below a narrow grid too
+  const double width = std::max(kLabelW + kCellW * visibilities.values.size() + 10,
+                                10 + kLegendItemW * ImpactBands().size());
   const double height = kHeaderH + kCellH * speeds.values.size() + kLegendH;
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Fixed(width, 0) +
                     "\" height=\"" + Fixed(height, 0) + "\" font-family=\"sans-serif\">\n";
@@ -204,7 +207,7 @@ std::string ImpactGridSvg(const SweepPlan& plan, const FigureAxes& f, const Resu
   }
   const double legend_y = kHeaderH + kCellH * speeds.values.size() + 12;
   for (std::size_t b = 0; b < ImpactBands().size(); ++b) {
-    const double x = 10 + 100 * b;
+    const double x = 10 + kLegendItemW * b;
     svg += "<rect x=\"" + Fixed(x, 0) + "\" y=\"" + Fixed(legend_y, 0) +
            "\" width=\"12\" height=\"12\" fill=\"" + ImpactBands()[b].colour + "\"/>";
     svg += "<text x=\"" + Fixed(x + 16, 0) + "\" y=\"" + Fixed(legend_y + 10, 0) +
@@ -264,8 +267,8 @@ std::optional<RequiredDistance> RequiredDistanceAt(const SweepPlan& plan, int sp
                               : detector::WarningDistance(safety, s.vehicle->speed_mps);
   d.terms = "v " + core::FormatNumber(s.vehicle->speed_mps) + " m/s, t_detect " +
             core::FormatNumber(safety.detect_latency_s) + " s" +
-            (loop.latency_s ? "" : " (latency_s: measured; the default)") + ", t_decide " +
-            core::FormatNumber(safety.decide_latency_s) + " s, " +
+            (loop.latency_s ? "" : " (the default: detector.latency_s is measured)") +
+            ", t_decide " + core::FormatNumber(safety.decide_latency_s) + " s, " +
             (intervention ? "t_actuate " + core::FormatNumber(safety.actuate_latency_s)
                           : "driver reaction " + core::FormatNumber(safety.driver_reaction_s)) +
             " s, a " + core::FormatNumber(safety.brake_decel_mps2) + " m/s², D0 " +
@@ -309,6 +312,41 @@ bool SafeAt(const RangeCell& cell, double d_req_m) {
          Percentile(cell.ranges_m, 0.05) >= d_req_m;
 }
 
+// One speed's line of the range chart: its values per visibility, its row of the table, and
+// whether it was confirmed in time at each visibility.
+struct SpeedRanges {
+  ChartSeries series;
+  std::vector<std::string> row;
+  std::vector<bool> in_time;
+  std::optional<RequiredDistance> d_req;
+};
+
+SpeedRanges RangesAtSpeed(const SweepPlan& plan, const FigureAxes& f, const Results& results,
+                          const Filter& detector, const std::string& speed) {
+  const SweepAxis& visibilities = plan.axes()[static_cast<std::size_t>(f.visibility)];
+  SpeedRanges s;
+  s.d_req = RequiredDistanceAt(plan, f.speed, speed);
+  s.series.label = speed.empty() ? "scenario speed" : speed + " m/s";
+  s.row = {s.series.label};
+  for (const std::string& visibility : visibilities.values) {
+    Filter filter = detector;
+    if (f.speed >= 0) filter.emplace_back(kSpeedKey, speed);
+    filter.emplace_back(visibilities.key, visibility);
+    const RangeCell cell = CollectRanges(plan, results, filter);
+    if (cell.ranges_m.empty()) {
+      s.series.values.emplace_back();
+    } else {
+      s.series.values.push_back(ChartValue{Percentile(cell.ranges_m, 0.5),
+                                           Percentile(cell.ranges_m, 0.05),
+                                           Percentile(cell.ranges_m, 0.95)});
+    }
+    s.row.push_back(RangeCellText(cell));
+    s.in_time.push_back(s.d_req && SafeAt(cell, s.d_req->distance_m));
+  }
+  s.row.push_back(s.d_req ? Fixed(s.d_req->distance_m, 2) + " m" : "no vehicle");
+  return s;
+}
+
 void AddRangeChart(const SweepPlan& plan, const FigureAxes& f, const Results& results,
                    const Filter& detector, HtmlReport* page) {
   const SweepAxis& visibilities = plan.axes()[static_cast<std::size_t>(f.visibility)];
@@ -323,45 +361,30 @@ void AddRangeChart(const SweepPlan& plan, const FigureAxes& f, const Results& re
   for (const std::string& v : visibilities.values) header.push_back(v + " m");
   header.push_back("d_req");
   std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> safe_row = {"highest safe speed"};
-  std::vector<std::vector<bool>> safe(visibilities.values.size());
-  for (std::size_t s = 0; s < speeds.size(); ++s) {
-    const std::optional<RequiredDistance> d = RequiredDistanceAt(plan, f.speed, speeds[s]);
-    ChartSeries series;
-    series.label = speeds[s].empty() ? "scenario speed" : speeds[s] + " m/s";
-    std::vector<std::string> row = {series.label};
-    for (std::size_t c = 0; c < visibilities.values.size(); ++c) {
-      Filter filter = detector;
-      if (f.speed >= 0) filter.emplace_back(kSpeedKey, speeds[s]);
-      filter.emplace_back(visibilities.key, visibilities.values[c]);
-      const RangeCell cell = CollectRanges(plan, results, filter);
-      if (cell.ranges_m.empty()) {
-        series.values.emplace_back();
-      } else {
-        series.values.push_back(ChartValue{Percentile(cell.ranges_m, 0.5),
-                                           Percentile(cell.ranges_m, 0.05),
-                                           Percentile(cell.ranges_m, 0.95)});
-      }
-      row.push_back(RangeCellText(cell));
-      safe[c].push_back(d && SafeAt(cell, d->distance_m));
+  std::vector<SpeedRanges> lines;
+  for (std::size_t i = 0; i < speeds.size(); ++i) {
+    lines.push_back(RangesAtSpeed(plan, f, results, detector, speeds[i]));
+    const SpeedRanges& s = lines.back();
+    if (s.d_req) {
+      chart.rules.push_back(
+          {"d_req(" + s.series.label + ") " + Fixed(s.d_req->distance_m, 1) + " m",
+           s.d_req->distance_m, static_cast<int>(i)});
+      terms.push_back(s.series.label + ": " + s.d_req->terms);
     }
-    row.push_back(d ? Fixed(d->distance_m, 2) + " m" : "no vehicle");
-    if (d) {
-      chart.rules.push_back({"d_req(" + series.label + ") " + Fixed(d->distance_m, 1) + " m",
-                             d->distance_m, static_cast<int>(s)});
-      terms.push_back(series.label + ": " + d->terms);
-    }
-    chart.series.push_back(series);
-    rows.push_back(row);
+    chart.series.push_back(s.series);
+    rows.push_back(s.row);
   }
-  // The highest speed up to which every swept speed is safe (speeds in --set order).
+  // The highest speed up to which every swept speed was confirmed in time (in --set order).
+  std::vector<std::string> in_time = {"highest speed confirmed in time"};
   for (std::size_t c = 0; c < visibilities.values.size(); ++c) {
     std::string highest = "none";
-    for (std::size_t s = 0; s < speeds.size() && safe[c][s]; ++s) highest = chart.series[s].label;
-    safe_row.push_back(highest);
+    for (std::size_t i = 0; i < lines.size() && lines[i].in_time[c]; ++i) {
+      highest = lines[i].series.label;
+    }
+    in_time.push_back(highest);
   }
-  safe_row.push_back("");
-  rows.push_back(safe_row);
+  in_time.push_back("");
+  rows.push_back(in_time);
   const std::string what = detector.empty() ? "" : Describe(detector) + ": ";
   page->Svg(CategoryChartSvg(chart),
             what +
@@ -385,8 +408,9 @@ void AddRangeCharts(const SweepPlan& plan, const FigureAxes& f, const Results& r
       "(docs/closed_loop.md \"Collision assessment\"), t_respond the automatic brakes' "
       "t_actuate or, with response: warning, the driver's reaction. The range is the rig's "
       "horizontal distance to the person, d_req the vehicle's travel to a stop plus D0. "
-      "Highest safe speed: the highest swept speed up to which every speed, listed in --set "
-      "order, had every person of every run tracked with the 5 % range at or above d_req.");
+      "Highest speed confirmed in time: the highest swept speed up to which every speed, in "
+      "--set order, had every person of every run confirmed with the 5 % range at or above "
+      "d_req — a detection criterion alone; the impact grid shows what the loop made of it.");
   std::vector<Filter> detectors = {{}};
   if (f.detector >= 0) {
     detectors.clear();
@@ -398,6 +422,13 @@ void AddRangeCharts(const SweepPlan& plan, const FigureAxes& f, const Results& r
 }
 
 // ---- (c) collision rate per detector ----
+
+// The detector of every run when detector.pipeline is not a --set key.
+std::string FixedPipeline(const SweepPlan& plan) {
+  if (!plan.detector().empty()) return plan.detector();
+  return loop::ReadLoopConfig(ReadScenarioCopy(plan.scenario_text(), plan.scenario_file()))
+      .pipeline;
+}
 
 void AddCollisionChart(const SweepPlan& plan, const FigureAxes& f, const Results& results,
                        HtmlReport* page) {
@@ -420,7 +451,7 @@ void AddCollisionChart(const SweepPlan& plan, const FigureAxes& f, const Results
   std::vector<std::vector<std::string>> rows;
   for (const std::string& detector : detectors) {
     ChartSeries series;
-    series.label = detector.empty() ? "the scenario's detector" : detector;
+    series.label = detector.empty() ? FixedPipeline(plan) : detector;
     std::vector<std::string> row = {series.label};
     for (const std::string& v : visibilities.values) {
       Filter filter = {{visibilities.key, v}};
