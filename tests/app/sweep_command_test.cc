@@ -2,7 +2,8 @@
 // ToF frame at 2 Hz, as tests/app/test_command_test.cc): results.csv read by Python's csv module
 // with one row per run in run order and the settings of each scenario copy read back by PyYAML;
 // the same CSV byte for byte with --jobs 1 and 2 and from two shards merged; --resume running
-// nothing; report.html holding the grid's cells; bad --set values stopping it before any run.
+// nothing, and completing a sweep killed with SIGKILL; report.html holding the grid's cells; bad
+// --set values stopping it before any run.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -191,6 +192,38 @@ TEST_F(SweepCommand, ShardsMergeIntoTheWholeSweep) {
   ASSERT_EQ(Tofir("sweep " + grid + " --out " + whole.string(), &out), 0) << out;
   EXPECT_EQ(ReadFile(*dir_ / "merged" / "results.csv"), ReadFile(whole / "results.csv"));
   EXPECT_TRUE(fs::exists(*dir_ / "merged" / "report.html"));
+}
+
+// SIGKILL to the sweep and its runs once a row is in results.csv: the CSV is still a valid one
+// of the runs finished, and --resume completes the sweep to the same CSV as one go.
+TEST_F(SweepCommand, AKilledSweepLeavesAValidCsvAndResumes) {
+  std::string out;
+  const fs::path killed = *dir_ / "killed", whole = *dir_ / "unkilled";
+  const std::string grid = *scenario_ + " --set vehicle.speed_mps=1,2,3,4 --jobs 1";
+  const std::string csv = (killed / "results.csv").string();
+  const std::string script = "setsid " + std::string(TOFIR_CLI) + " sweep " + grid + " --out " +
+                             killed.string() +
+                             " 2>/dev/null & pid=$!; "
+                             "for i in $(seq 600); do [ \"$(wc -l < " +
+                             csv +
+                             " 2>/dev/null)\" -ge 2 ] 2>/dev/null && break; sleep 0.05; "
+                             "done; kill -9 -- -$pid; wait $pid; echo killed $?";
+  ASSERT_EQ(testing::RunCommand("bash -c '" + script + "'", &out), 0) << out;
+  EXPECT_NE(out.find("killed 137"), std::string::npos) << out;
+  const std::string check =
+      "import csv, sys; rows = list(csv.DictReader(open(sys.argv[1], newline=''))); "
+      "print(len(rows), all(r['error'] == '' for r in rows))";
+  ASSERT_EQ(testing::RunCommand(std::string(TOFIR_PYTHON) + " -c \"" + check + "\" " + csv, &out),
+            0)
+      << out;
+  const int rows = std::stoi(out);
+  EXPECT_GE(rows, 1) << out;
+  EXPECT_LT(rows, 4) << out;
+  EXPECT_NE(out.find("True"), std::string::npos) << out;
+  ASSERT_EQ(Tofir("sweep " + grid + " --resume --out " + killed.string(), &out), 0) << out;
+  EXPECT_NE(out.find("(" + std::to_string(rows) + " complete)"), std::string::npos) << out;
+  ASSERT_EQ(Tofir("sweep " + grid + " --out " + whole.string(), &out), 0) << out;
+  EXPECT_EQ(ReadFile(killed / "results.csv"), ReadFile(whole / "results.csv"));
 }
 
 TEST_F(SweepCommand, BadValuesStopItBeforeAnyRun) {
