@@ -31,7 +31,7 @@ tofir: configure
 demo: tofir
 	@$(TOFIR) run --out out/demo/open_loop --duration 6 --rate 5 --report
 	@$(TOFIR) run --out out/demo/closed_loop --duration 6 --rate 5 --detector fusion
-	@python3 scripts/demo_page.py out/demo
+	@/usr/bin/python3 scripts/demo_page.py out/demo
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 300

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The page `make demo` opens with (docs/closed_loop.md "The demo"): one verdict line per run,
 then per run a timeline of the vehicle's speed, each person's distance from the rig, when each
 sensor saw them and the detector tracked them, the alerts, the brake onset and any collision,
@@ -6,10 +6,10 @@ a frame player (the chase view beside each sensor's image with the ground-truth 
 boxes, scripts/demo_player.py), with links to the frames, events.json and the thermal report.
 
 Reads DEMO/open_loop and DEMO/closed_loop (two `tofir run` folders of the same scenario) and
-writes DEMO/index.html and the colour-mapped depth images of DEMO/player/. Only the standard
-library: it runs on a fresh Debian machine.
+writes DEMO/index.html and the colour-mapped depth images of DEMO/player/. Needs NumPy and
+OpenCV (python3-numpy, python3-opencv: scripts/install-deps.sh installs them for /usr/bin/python3).
 
-  python3 scripts/demo_page.py out/demo
+  /usr/bin/python3 scripts/demo_page.py out/demo
 """
 import argparse
 import html

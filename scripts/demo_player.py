@@ -1,19 +1,21 @@
 """The demo page's frame player (docs/closed_loop.md "The demo"): per run, the chase view beside
 one strip per rig sensor, each with the ground-truth boxes of labels.json and the detector's boxes
 of detections.json drawn over it, a slider and a play button stepping through the time-line
-frames. Only the standard library; the page works from file:// without a network.
+frames. The images are read, colour-mapped and written with OpenCV (python3-opencv, which
+scripts/install-deps.sh installs); the page works from file:// without a network.
 
 Strips: a sensor's `<name>_preview.png` when the run writes one (the thermal camera), else its
-measured `<name>_depth_mm.png` colour-mapped (turbo, near blue, no return black) over a range
-fixed for the whole run, written to DEMO/player/<run>/<sensor>/NNNNNN.png; the page references
-every image by its relative path.
+measured `<name>_depth_mm.png` colour-mapped (OpenCV's TURBO, near blue, no return black) over a
+range fixed for the whole run, written to DEMO/player/<run>/<sensor>/NNNNNN.png; the page
+references every image by its relative path.
 """
 import html
 import json
 import os
 import shutil
 
-import stdlib_png
+import cv2
+import numpy as np
 
 STRIP_HEIGHT_PX = 176
 SCALE_SAMPLE_FRAMES = 10  # frames sampled per sensor for its colour scale
@@ -25,81 +27,60 @@ def load(path):
         return json.load(f)
 
 
-def write_atomic(path, data):
-    """Writes bytes (or text) under a temporary name and renames it into place."""
+def write_atomic(path, text):
+    """Writes text under a temporary name and renames it into place."""
     tmp = path + ".tmp"
-    with open(tmp, "wb" if isinstance(data, bytes) else "w") as f:
-        f.write(data)
+    with open(tmp, "w") as f:
+        f.write(text)
     os.replace(tmp, path)
 
 
-# Google's Turbo colour map (A. Mikhailov, "Turbo, An Improved Rainbow Colormap for
-# Visualization", Google AI blog 2019; Apache 2.0) as 256 8-bit RGB entries, low to high: OpenCV's
-# COLORMAP_TURBO table, which eval/report/previews.h's depth previews use.
-TURBO_RGB = bytes.fromhex(
-    "30123b32154333184a341b51351e5836215f37246638276d392a733a2d793b2f803c32863d358b3e3891"
-    "3f3b973f3e9c4040a24143a74146ac4249b1424bb5434eba4451bf4454c34456c74559cb455ccf455ed3"
-    "4661d64664da4666dd4669e0466be3476ee64771e94773eb4776ee4778f0477bf2467df44680f64682f8"
-    "4685fa4687fb458afc458cfd448ffe4391fe4294ff4196ff4099ff3e9bfe3d9efe3ba0fd3aa3fc38a5fb"
-    "37a8fa35abf833adf731aff52fb2f42eb4f22cb7f02ab9ee28bceb27bee925c0e723c3e422c5e220c7df"
-    "1fc9dd1ecbda1ccdd81bd0d51ad2d21ad4d019d5cd18d7ca18d9c818dbc518ddc218dec018e0bd19e2bb"
-    "19e3b91ae4b61ce6b41de7b21fe9af20eaac22ebaa25eca727eea42aefa12cf09e2ff19b32f29835f394"
-    "38f4913cf58e3ff68a43f78746f8844af8804ef97d52fa7a55fa7659fb735dfc6f61fc6c65fd6969fd66"
-    "6dfe6271fe5f75fe5c79fe597dff5680ff5384ff5188ff4e8bff4b8fff4992ff4796fe4499fe429cfe40"
-    "9ffd3fa1fd3da4fc3ca7fc3aa9fb39acfb38affa37b1f936b4f836b7f735b9f635bcf534bef434c1f334"
-    "c3f134c6f034c8ef34cbed34cdec34d0ea34d2e935d4e735d7e535d9e436dbe236dde037dfdf37e1dd37"
-    "e3db38e5d938e7d739e9d539ebd339ecd13aeecf3aefcd3af1cb3af2c93af4c73af5c53af6c33af7c13a"
-    "f8be39f9bc39faba39fbb838fbb637fcb336fcb136fdae35fdac34fea933fea732fea431fea130fe9e2f"
-    "fe9b2dfe992cfe962bfe932afe9029fd8d27fd8a26fc8725fc8423fb8122fb7e21fa7b1ff9781ef9751d"
-    "f8721cf76f1af66c19f56918f46617f36315f26014f15d13f05b12ef5811ed5510ec530feb500eea4e0d"
-    "e84b0ce7490ce5470be4450ae2430ae14109df3f08dd3d08dc3b07da3907d83706d63506d43305d23105"
-    "d02f05ce2d04cc2b04ca2a04c82803c52603c32503c12302be2102bc2002b91e02b71d02b41b01b21a01"
-    "af1801ac1701a91601a71401a41301a112019e10019b0f01980e01950d01920b018e0a018b0902880802"
-    "8507028106027e05027a0403")
-
-
-def depth_index(depth_mm, scale_mm):
-    """The colour-map level 0..255 of a depth in mm over [0, scale_mm] (0 mm, no return, is drawn
-    black instead)."""
-    return min(255, (depth_mm * 255 + scale_mm // 2) // scale_mm)
-
-
-def depth_lut(scale_mm):
-    """Per depth in mm (0..65535) its 3 RGB bytes: turbo over [0, scale_mm], 0 mm black."""
-    palette = [TURBO_RGB[3 * level:3 * level + 3] for level in range(256)]
-    lut = [palette[depth_index(v, scale_mm)] for v in range(65536)]
-    lut[0] = b"\x00\x00\x00"
-    return lut
+def read_depth_mm(path):
+    """A depth image in mm (uint16, 0 = no return) as OpenCV reads it, unchanged."""
+    depth = cv2.imread(path, cv2.IMREAD_UNCHANGED)
+    if depth is None or depth.ndim != 2 or depth.dtype != np.uint16:
+        raise ValueError(f"{path}: not a one-channel 16-bit depth PNG")
+    return depth
 
 
 def depth_scale_mm(paths):
     """The run's fixed colour range for one depth sensor: the 95th percentile of the valid depths
     of a few evenly spaced frames, rounded up to 0.5 m (1 m when nothing returned)."""
     step = max(1, len(paths) // SCALE_SAMPLE_FRAMES)
-    samples = []
-    for path in paths[::step]:
-        _, _, _, depth = stdlib_png.read_png(path)
-        samples.extend(v for v in depth[::7] if v > 0)
-    if not samples:
+    depths = np.concatenate([read_depth_mm(p).ravel() for p in paths[::step]])
+    valid = depths[depths > 0]
+    if valid.size == 0:
         return 1000
-    samples.sort()
-    p = samples[min(len(samples) - 1, int(SCALE_PERCENTILE * len(samples)))]
+    p = int(np.quantile(valid, SCALE_PERCENTILE, method="higher"))  # a measured depth
     return max(500, -(-p // 500) * 500)
 
 
-def colour_map_depth(src, dst, lut):
-    width, height, channels, depth = stdlib_png.read_png(src)
-    if channels != 1:
-        raise ValueError(f"{src}: a depth image has one channel, not {channels}")
-    rgb = b"".join(map(lut.__getitem__, depth))
-    write_atomic(dst, stdlib_png.encode_rgb_png(width, height, rgb))
-    return width, height
+def colour_map_depth(src, dst, scale_mm):
+    """Writes src's depth as OpenCV's TURBO over [0, scale_mm] (near blue), black where nothing
+    returned; returns the image's (width, height)."""
+    depth = read_depth_mm(src).astype(np.int64)
+    level = np.minimum(255, (depth * 255 + scale_mm // 2) // scale_mm).astype(np.uint8)
+    bgr = cv2.applyColorMap(level, cv2.COLORMAP_TURBO)
+    bgr[depth == 0] = 0
+    write_image_atomic(dst, bgr)
+    return depth.shape[1], depth.shape[0]
 
 
-def png_size(path):
-    with open(path, "rb") as f:
-        head = f.read(24)
-    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+def write_image_atomic(path, image):
+    """cv2.imwrite under a temporary name (same extension, so the same format) and a rename."""
+    root, ext = os.path.splitext(path)
+    tmp = root + ".tmp" + ext
+    if not cv2.imwrite(tmp, image):
+        raise OSError(f"{tmp}: OpenCV could not write the image")
+    os.replace(tmp, path)
+
+
+def image_size(path):
+    """(width, height) of an image as OpenCV reads it."""
+    image = cv2.imread(path, cv2.IMREAD_UNCHANGED)
+    if image is None:
+        raise ValueError(f"{path}: OpenCV cannot read the image")
+    return image.shape[1], image.shape[0]
 
 
 def latest(items, k):
@@ -141,7 +122,7 @@ def detected_boxes(detections, sensor):
 def preview_strip(name, exposures):
     """The sensor's own 8-bit preview of each exposure (frame folder -> image)."""
     images = {d: os.path.join(d, f"{name}_preview.png") for d in exposures}
-    width, height = png_size(images[exposures[0]])
+    width, height = image_size(images[exposures[0]])
     return images, {"width": width, "height": height, "caption": f"{name}: {name}_preview.png"}
 
 
@@ -150,12 +131,11 @@ def depth_strip(name, exposures, out_dir):
     image)."""
     sources = {d: os.path.join(d, f"{name}_depth_mm.png") for d in exposures}
     scale = depth_scale_mm(list(sources.values()))
-    lut = depth_lut(scale)
     os.makedirs(out_dir, exist_ok=True)
     images = {}
     for d, source in sources.items():
         images[d] = os.path.join(out_dir, os.path.basename(d) + ".png")
-        width, height = colour_map_depth(source, images[d], lut)
+        width, height = colour_map_depth(source, images[d], scale)
     return images, {"width": width, "height": height, "scale_mm": scale,
                     "caption": f"{name}: {name}_depth_mm.png, blue near to red at "
                                f"{scale / 1000:g} m, black no return"}

@@ -151,9 +151,10 @@ foreach(case formats determinism resume errors)
                        "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets" TIMEOUT 300)
 endforeach()
 
-# The demo page (scripts/demo_page.py) on two 1 s runs: its PNG reader against OpenCV, the depth
-# strips against COLORMAP_TURBO, the player's boxes against labels.json and detections.json, its
-# script run by Node.js.
+# The demo page (scripts/demo_page.py) on two 1 s runs: the depth strips against COLORMAP_TURBO
+# (black exactly where nothing returned, the scale by the 95th-percentile rule), the player's boxes
+# against labels.json and detections.json, relative image paths, no network, its script run by
+# Node.js.
 add_test(NAME demo_page
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/demo_page_test.py
                  --tofir $<TARGET_FILE:tofir> --out ${CMAKE_BINARY_DIR}/test_tmp/demo_page)

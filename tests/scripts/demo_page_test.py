@@ -2,10 +2,12 @@
 """The demo page (scripts/demo_page.py, docs/closed_loop.md "The demo") on two real 1 s runs of a
 small analytic scene, open loop and closed loop (fusion), with ToF, thermal camera and Kinect:
 
-- stdlib_png reads the runs' PNGs as OpenCV does, and every PNG filter type as a NumPy filter
-  encoder (PNG specification, section 9.2) writes it;
-- the colour-mapped depth strips are OpenCV's COLORMAP_TURBO of the depth images OpenCV reads,
-  black where nothing returned;
+- the colour-mapped depth strips: OpenCV's COLORMAP_TURBO of the depth images over the strip's
+  scale, black exactly where nothing returned (no valid depth drawn black), the image's size; the
+  scale the 95th percentile of the valid depths of the sampled frames rounded up to 0.5 m, as
+  its caption says (docs/closed_loop.md "The demo"), and on frames of known depths the closed
+  form of that rule;
+- the page names no network address and inlines no image;
 - the player's data: a strip per sensor, the time line's times, every image a relative path that
   exists, the ground-truth boxes those of labels.json and the detected boxes those of
   detections.json, per sensor;
@@ -21,14 +23,13 @@ import re
 import shutil
 import subprocess
 import sys
-import zlib
 
 import cv2
 import numpy as np
 
 SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
 sys.path.insert(0, SCRIPTS)
-import stdlib_png  # noqa: E402
+import demo_player  # noqa: E402
 
 # A person standing 8 m ahead of the rig (the ToF reads them wrapped, beyond the Kinect's 4 m)
 # and a crate 3 m ahead to the left (within both depth sensors' range); the vehicle creeps.
@@ -95,50 +96,6 @@ def make_demo():
     return demo
 
 
-def numpy_filter_png(image, filters):
-    """An 8-bit greyscale PNG of `image` whose row y uses filter filters[y % 5] (encoder side of
-    the PNG specification, section 9.2, vectorised: every predictor reads unfiltered bytes)."""
-    a = image.astype(np.int32)
-    left = np.pad(a, ((0, 0), (1, 0)))[:, :-1]
-    up = np.pad(a, ((1, 0), (0, 0)))[:-1, :]
-    up_left = np.pad(a, ((1, 0), (1, 0)))[:-1, :-1]
-    p = left + up - up_left
-    pa, pb, pc = np.abs(p - left), np.abs(p - up), np.abs(p - up_left)
-    paeth = np.where((pa <= pb) & (pa <= pc), left, np.where(pb <= pc, up, up_left))
-    predictors = [0 * a, left, up, (left + up) // 2, paeth]
-    rows = b"".join(bytes([filters[y % 5]]) + ((a[y] - predictors[filters[y % 5]][y]) % 256)
-                    .astype(np.uint8).tobytes() for y in range(a.shape[0]))
-    h, w = image.shape
-
-    def chunk(kind, body):
-        return (len(body).to_bytes(4, "big") + kind + body +
-                (zlib.crc32(kind + body) & 0xFFFFFFFF).to_bytes(4, "big"))
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", w.to_bytes(4, "big") + h.to_bytes(4, "big") +
-                                         bytes([8, 0, 0, 0, 0])) +
-            chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
-
-
-def check_png_reader(demo):
-    frame = os.path.join(demo, "closed_loop", "frames", "000002")
-    for name in ("tof_depth_mm.png", "kinect_depth_mm.png", "thermal_preview.png"):
-        path = os.path.join(frame, name)
-        w, h, c, samples = stdlib_png.read_png(path)
-        ours = np.array(samples, dtype=np.uint16 if samples.typecode == "H" else np.uint8)
-        ours = ours.reshape((h, w, c)).squeeze()
-        theirs = cv2.imread(path, cv2.IMREAD_UNCHANGED)
-        if c == 3:
-            theirs = cv2.cvtColor(theirs, cv2.COLOR_BGR2RGB)
-        check(ours.dtype == theirs.dtype and np.array_equal(ours, theirs),
-              f"stdlib_png reads {name} unlike OpenCV")
-    image = np.random.default_rng(5).integers(0, 256, (23, 17), dtype=np.uint8)
-    path = os.path.join(ARGS.out, "filters.png")
-    with open(path, "wb") as f:
-        f.write(numpy_filter_png(image, [0, 1, 2, 3, 4]))
-    w, h, c, samples = stdlib_png.read_png(path)
-    check(np.array_equal(np.array(samples, dtype=np.uint8).reshape(h, w), image),
-          "stdlib_png undoes a filter type unlike the NumPy encoder")
-
-
 def page_players(demo):
     with open(os.path.join(demo, "index.html")) as f:
         page = f.read()
@@ -160,16 +117,52 @@ def expected_boxes(run_dir, frame, sensor, latest_detections):
 
 
 def check_depth_strip(demo, view, k, source):
-    strip = cv2.imread(os.path.join(demo, view["src"][k]), cv2.IMREAD_COLOR)
+    """The strip image of frame k against its depth image; returns its number of valid pixels."""
+    strip = cv2.imread(os.path.join(demo, view["src"][k]), cv2.IMREAD_UNCHANGED)
     depth = cv2.imread(source, cv2.IMREAD_UNCHANGED).astype(np.int64)
+    check(strip.shape == depth.shape + (3,) and strip.dtype == np.uint8 and
+          (view["width"], view["height"]) == (depth.shape[1], depth.shape[0]),
+          f"{view['src'][k]}: {strip.shape} {strip.dtype} for a {depth.shape} depth image")
+    valid = depth > 0
+    black = np.all(strip == 0, axis=2)
+    check(np.array_equal(black, ~valid),
+          f"{view['src'][k]}: {int((black & valid).sum())} valid pixels black, "
+          f"{int((~black & ~valid).sum())} pixels without return not black")
     scale = view["scale_mm"]
     level = np.minimum(255, (depth * 255 + scale // 2) // scale).astype(np.uint8)
-    turbo = cv2.applyColorMap(level, cv2.COLORMAP_TURBO).astype(int)
-    valid = depth > 0
-    check(np.all(strip[~valid] == 0), f"{view['src'][k]}: a pixel without return is not black")
-    error = np.abs(strip.astype(int) - turbo)[valid].max() if valid.any() else 0
-    check(error == 0, f"{view['src'][k]}: {error} levels from OpenCV's TURBO")
+    turbo = cv2.applyColorMap(level, cv2.COLORMAP_TURBO)
+    check(np.array_equal(strip[valid], turbo[valid]), f"{view['src'][k]}: not OpenCV's TURBO")
     return int(valid.sum())
+
+
+def check_depth_scale(view, sources):
+    """The documented rule: the 95th percentile (NumPy's, of the measured depths) of the valid
+    depths of about ten evenly spaced exposures, rounded up to 0.5 m, at least 0.5 m."""
+    sampled = sources[::max(1, len(sources) // 10)]
+    depths = np.concatenate([cv2.imread(p, cv2.IMREAD_UNCHANGED).ravel() for p in sampled])
+    p95 = np.quantile(depths[depths > 0], 0.95, method="higher")
+    want = max(500, int(np.ceil(p95 / 500)) * 500)
+    check(view["scale_mm"] == want, f"{view['name']}: scale {view['scale_mm']} mm, the 95th "
+          f"percentile {p95} mm of {len(sampled)} exposures gives {want} mm")
+    check(f"red at {want / 1000:g} m," in view["caption"], f"caption {view['caption']!r}")
+
+
+def check_scale_rule():
+    """depth_scale_mm on frames of known depths: 1..2108 mm once each beside as many pixels
+    without return. Sorted, the 95th percentile of the valid depths is the value at index
+    ceil(0.95 * 2107) = 2002, 2003 mm, so 2.5 m (counting the zeros it would be 1898 mm, 2 m;
+    rounding up to 1 m, 3 m); frames with no return give 1 m."""
+    folder = os.path.join(ARGS.out, "scale_rule")
+    os.makedirs(folder, exist_ok=True)
+    depth = np.concatenate([np.arange(1, 2109), np.zeros(2108)]).astype(np.uint16)
+    paths = [os.path.join(folder, f"{j:02d}.png") for j in range(12)]
+    for j, path in enumerate(paths):
+        rng = np.random.default_rng(j)
+        cv2.imwrite(path, rng.permutation(depth).reshape(62, 68))
+    check(demo_player.depth_scale_mm(paths) == 2500,
+          f"scale {demo_player.depth_scale_mm(paths)} mm for a 95th percentile of 2003 mm")
+    cv2.imwrite(paths[0], np.zeros((62, 68), np.uint16))
+    check(demo_player.depth_scale_mm(paths[:1]) == 1000, "no return: not a 1 m scale")
 
 
 def check_player_data(demo, players):
@@ -201,10 +194,14 @@ def check_player_data(demo, players):
             if v["name"] == "thermal":
                 check(v["src"][0] == f"{sub}/frames/000000/thermal_preview.png", v["src"][0])
                 continue
-            valid = sum(check_depth_strip(demo, v, k, os.path.join(
-                run_dir, "frames", f"{k:06d}", f"{v['name']}_depth_mm.png"))
-                for k in range(len(p["times"])))
+            # Every sensor exposes in every frame of this scenario: strip k is frame k's.
+            check(v["src"] == [f"player/{sub}/{v['name']}/{k:06d}.png" for k in
+                               range(len(p["times"]))], f"{sub} {v['name']}: strips {v['src']}")
+            sources = [os.path.join(run_dir, "frames", f"{k:06d}", f"{v['name']}_depth_mm.png")
+                       for k in range(len(p["times"]))]
+            valid = sum(check_depth_strip(demo, v, k, source) for k, source in enumerate(sources))
             check(valid > 0, f"{sub} {v['name']}: no depth returned in any frame")
+            check_depth_scale(v, sources)
         check(any(v["gt"][k] for v in p["views"] for k in range(len(p["times"]))),
               f"{sub}: no ground-truth box in any strip")
     check(det_boxes > 0, "the closed loop's detections drew no box")
@@ -268,8 +265,8 @@ def main():
     ARGS = parser.parse_args()
     ARGS.out = os.path.abspath(ARGS.out)
     os.makedirs(ARGS.out, exist_ok=True)
+    check_scale_rule()
     demo = make_demo()
-    check_png_reader(demo)
     script, players = page_players(demo)[1:]
     check_player_data(demo, players)
     check_script(script, players)
