@@ -5,7 +5,7 @@ JOBS ?= 2
 CMAKE_FLAGS ?=
 TOFIR := $(BUILD)/app/tofir
 
-.PHONY: all deps configure build tofir demo test format clean models
+.PHONY: all deps configure build tofir demo test safety-quick safety-suite format clean models
 
 all: build
 
@@ -35,6 +35,20 @@ demo: tofir
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 300
+
+# The mine-safety suite (docs/safety_suite.md): `tofir test` exits 1 when a criterion fails,
+# which the suite's findings do; what must hold is that the verdicts match the recorded
+# findings (assets/tests/findings.json), checked by scripts/check_suite_findings.py.
+SAFETY_QUICK := $(addprefix assets/tests/clear/,cpna50_v3.yaml cpfa50_v3.yaml cpnco_v3.yaml refuge_v3.yaml)
+safety-quick: tofir
+	@$(TOFIR) test $(SAFETY_QUICK) --out out/safety-quick --json out/safety-quick/results.json \
+	  --junit out/safety-quick/junit.xml || [ $$? -eq 1 ]
+	@/usr/bin/python3 scripts/check_suite_findings.py out/safety-quick/results.json
+
+safety-suite: tofir
+	@$(TOFIR) test assets/tests --out out/safety-suite --json out/safety-suite/results.json \
+	  --junit out/safety-suite/junit.xml || [ $$? -eq 1 ]
+	@/usr/bin/python3 scripts/check_suite_findings.py out/safety-suite/results.json
 
 # Default thermal ROI models (assets/models, docs/detector.md): `tofir dataset` renders 120
 # frames of each of the thermal detector's specs (assets/datasets/thermal_tunnel.yaml and

@@ -31,6 +31,7 @@ struct TestArgs {
   std::string detector;
   std::string response;
   bool previews = false;
+  sensors::RenderQuality quality = sensors::RenderQuality::kStandard;
 };
 
 // One scenario to test: its file, criteria and run folder.
@@ -101,6 +102,9 @@ ChildRun RunOf(const TestCase& c, const TestArgs& args, int threads) {
   if (!args.previews) run.args.push_back("--no-previews");
   if (!args.detector.empty()) run.args.insert(run.args.end(), {"--detector", args.detector});
   if (!args.response.empty()) run.args.insert(run.args.end(), {"--response", args.response});
+  if (args.quality != sensors::RenderQuality::kStandard) {
+    run.args.insert(run.args.end(), {"--quality", sensors::RenderQualityName(args.quality)});
+  }
   run.log_file = c.run_dir + ".log";
   return run;
 }
@@ -200,6 +204,7 @@ void AddTestCommands(CLI::App& app, CommandTable& table) {
                    "run every scenario with this response instead of its detector.response")
       ->check(CLI::IsMember({"warning", "intervention"}));
   test->add_flag("--previews", args->previews, "also write the chase/top/rig previews");
+  AddQualityOption(test, &args->quality);
   table.Add(test, [args] { return Test(*args); });
 }
 

@@ -4,6 +4,8 @@
 // the same CSV byte for byte with --jobs 1 and 2 and from two shards merged; --resume running
 // nothing, and completing a sweep killed with SIGKILL; report.html holding the grid's cells; bad
 // --set values stopping it before any run.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -50,8 +52,9 @@ int Tofir(const std::string& args, std::string* output) {
 
 class SweepCommand : public ::testing::Test {
  protected:
+  // A folder per process: ctest runs this suite's tests in parallel, each in its own process.
   static void SetUpTestSuite() {
-    dir_ = new fs::path(testing::TempDir("sweep_command"));
+    dir_ = new fs::path(testing::TempDir("sweep_command_" + std::to_string(getpid())));
     scenario_ = new std::string((*dir_ / "tiny.yaml").string());
     std::string text = kScenario;
     // Between the two speeds' closest approaches (about 28.7 and 26.7 m: the front of the LHD

@@ -2,6 +2,8 @@
 // Python's xml.etree reads with one test case per criterion, and reports that do not depend on
 // --jobs. The scenarios are short open-loop runs (1 s, one ToF frame at 2 Hz) so the test is
 // about the command, not the loop.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -51,7 +53,8 @@ int TofirTest(const std::string& args, std::string* output) {
 class TestCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = testing::TempDir("test_command");
+    // A folder per process: ctest runs this suite's tests in parallel.
+    dir_ = testing::TempDir("test_command_" + std::to_string(getpid()));
     fs::create_directories(dir_ / "suite");
     WriteScenario(dir_ / "suite" / "clear.yaml", "clear",
                   "  collision: {equals: false}\n"
