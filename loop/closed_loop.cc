@@ -11,18 +11,20 @@ namespace tofir::loop {
 namespace {
 
 // The named sensor, or the first of the types listed; "" when there is none.
-std::string PickSensor(const std::string& named, const core::RigCalibration& rig,
+std::string PickSensor(const std::string& named, const std::vector<std::string>& names,
                        const std::vector<std::string>& types,
-                       const std::vector<std::string>& wanted, const char* role) {
+                       const std::vector<std::string>& wanted, const char* role,
+                       const core::Location& where) {
   for (const std::string& type : wanted) {
-    for (std::size_t i = 0; i < rig.sensors.size(); ++i) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
       if (types[i] != type) continue;
-      if (named.empty() || rig.sensors[i].name == named) return rig.sensors[i].name;
+      if (named.empty() || names[i] == named) return names[i];
     }
   }
   if (!named.empty()) {
-    throw core::Error("detector." + std::string(role) + ": '" + named +
-                      "' is not a rig sensor of type " + core::JoinWords(wanted, " or "));
+    throw core::Error(where, "detector." + std::string(role) + ": '" + named +
+                                 "' is not a rig sensor of type " +
+                                 core::JoinWords(wanted, " or "));
   }
   return "";
 }
@@ -35,6 +37,34 @@ detector::SafetyConfig SafetyFor(const LoopConfig& config, const VehicleKnowledg
 }
 
 }  // namespace
+
+LoopSensors PickLoopSensors(const LoopConfig& config, const std::vector<std::string>& names,
+                            const std::vector<std::string>& types) {
+  const detector::PipelineKind kind = detector::ParsePipelineKind(config.pipeline);
+  const bool needs_thermal =
+      kind == detector::PipelineKind::kThermal || kind == detector::PipelineKind::kFusion;
+  const bool needs_depth =
+      kind == detector::PipelineKind::kDepth || kind == detector::PipelineKind::kFusion;
+  const std::string depth = PickSensor(config.depth_sensor, names, types,
+                                       {"tof", "structured_light"}, "depth_sensor", config.where);
+  const std::string thermal =
+      PickSensor(config.thermal_sensor, names, types, {"thermal"}, "thermal_sensor", config.where);
+  if (needs_thermal && thermal.empty()) {
+    throw core::Error(config.where, std::string("detector.pipeline ") +
+                                        detector::PipelineKindName(kind) +
+                                        " needs a thermal camera on the rig");
+  }
+  if (needs_depth && depth.empty()) {
+    throw core::Error(config.where, std::string("detector.pipeline ") +
+                                        detector::PipelineKindName(kind) +
+                                        " needs a ToF camera or a Kinect on the rig");
+  }
+  if (config.ego_motion == "icp" && depth.empty()) {
+    throw core::Error(config.where,
+                      "detector.ego_motion icp needs a ToF camera or a Kinect on the rig");
+  }
+  return {depth, thermal};
+}
 
 ClosedLoop::ClosedLoop(const LoopConfig& config, const core::RigCalibration& believed,
                        const std::vector<std::string>& sensor_types,
@@ -49,30 +79,14 @@ ClosedLoop::ClosedLoop(const LoopConfig& config, const core::RigCalibration& bel
   pipeline.fusion = config.fusion;
   pipeline.clusters = config.depth_clusters;
   pipeline.ranging = config.thermal_ranging;
-  depth_sensor_ = PickSensor(config.depth_sensor, believed, sensor_types,
-                             {"tof", "structured_light"}, "depth_sensor");
-  thermal_sensor_ =
-      PickSensor(config.thermal_sensor, believed, sensor_types, {"thermal"}, "thermal_sensor");
+  std::vector<std::string> names;
+  for (const core::SensorCalibration& c : believed.sensors) names.push_back(c.name);
+  const LoopSensors sensors = PickLoopSensors(config, names, sensor_types);
+  depth_sensor_ = sensors.depth;
+  thermal_sensor_ = sensors.thermal;
   const bool needs_thermal = pipeline.kind == detector::PipelineKind::kThermal ||
                              pipeline.kind == detector::PipelineKind::kFusion;
-  const bool needs_depth = pipeline.kind == detector::PipelineKind::kDepth ||
-                           pipeline.kind == detector::PipelineKind::kFusion;
-  if (needs_thermal && thermal_sensor_.empty()) {
-    throw core::Error(std::string("detector.pipeline ") +
-                      detector::PipelineKindName(pipeline.kind) +
-                      " needs a thermal camera on the rig");
-  }
-  if (needs_depth && depth_sensor_.empty()) {
-    throw core::Error(std::string("detector.pipeline ") +
-                      detector::PipelineKindName(pipeline.kind) +
-                      " needs a ToF camera or a Kinect on the rig");
-  }
-  if (config.ego_motion == "icp") {
-    if (depth_sensor_.empty()) {
-      throw core::Error("detector.ego_motion icp needs a ToF camera or a Kinect on the rig");
-    }
-    icp_.emplace(config.icp, vehicle.X_VR);
-  }
+  if (config.ego_motion == "icp") icp_.emplace(config.icp, vehicle.X_VR);
   const core::SensorCalibration* thermal = believed.Find(thermal_sensor_);
   pipeline_ = std::make_unique<detector::PersonPipeline>(
       pipeline, thermal ? *thermal : core::SensorCalibration{}, vehicle.X_VR,

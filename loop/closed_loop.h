@@ -48,6 +48,16 @@ struct LoopInput {
   std::vector<detector::OdometryReading> odometry;  // readings since the previous step
 };
 
+// The rig sensors the loop reads: the configured (or first) depth and thermal sensors, "" where
+// the rig has none. core::Error at the detector section when the pipeline needs a
+// sensor the rig lacks or a configured name is not a sensor of the right type. `names` and
+// `types` are the rig's sensors in order (types as the presets name them).
+struct LoopSensors {
+  std::string depth, thermal;
+};
+LoopSensors PickLoopSensors(const LoopConfig& config, const std::vector<std::string>& names,
+                            const std::vector<std::string>& types);
+
 // A track in both frames: the tracker's (odometry frame) and the vehicle frame at the step.
 struct LoopTrack {
   detector::Track track;

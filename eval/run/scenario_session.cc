@@ -13,6 +13,7 @@
 #include "eval/testing/expectation.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
+#include "loop/closed_loop.h"
 #include "loop/loop_config.h"
 #include "scenes/world/world_builder.h"
 
@@ -21,10 +22,20 @@ namespace tofir::eval {
 core::Scenario LoadScenarioOrDefault(const std::string& path) {
   core::Scenario scenario =
       core::LoadScenarioFile(path.empty() ? core::DefaultScenarioPath() : path);
-  // The detector and expect sections' errors at load, as every section's.
-  loop::ReadLoopConfig(scenario);
-  ReadExpectations(scenario);
+  CheckScenarioSections(scenario);
   return scenario;
+}
+
+void CheckScenarioSections(const core::Scenario& scenario) {
+  const loop::LoopConfig loop = loop::ReadLoopConfig(scenario);
+  const sensors::Rig rig(scenario);
+  std::vector<std::string> names, types;
+  for (std::size_t i = 0; i < rig.presets().size(); ++i) {
+    names.push_back(rig.calibration().sensors[i].name);
+    types.push_back(rig.presets()[i].type);
+  }
+  loop::PickLoopSensors(loop, names, types);
+  ReadExpectations(scenario);
 }
 
 ScenarioSession::ScenarioSession(core::Scenario scenario, sensors::RenderQuality quality)

@@ -18,9 +18,14 @@
 
 namespace tofir::eval {
 
-// The scenario at `path`, or the built-in default scenario when `path` is empty; its detector
-// section checked too (loop::ReadLoopConfig).
+// The scenario at `path`, or the built-in default scenario when `path` is empty, checked by
+// CheckScenarioSections.
 core::Scenario LoadScenarioOrDefault(const std::string& path);
+
+// The sections core does not read itself: the detector section (loop::ReadLoopConfig, and the
+// sensors its pipeline and ego-motion need on the rig) and the expect section
+// (ReadExpectations). core::Error at the offending key.
+void CheckScenarioSections(const core::Scenario& scenario);
 
 // What one ScenarioSession::WriteFrame wrote and where its time went (wall seconds).
 struct FrameStats {

@@ -7,10 +7,9 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "eval/run/scenario_session.h"
 #include "eval/sweep/csv_table.h"
-#include "eval/testing/expectation.h"
 #include "io/atomic_file.h"
-#include "loop/loop_config.h"
 
 namespace tofir::eval {
 namespace {
@@ -147,8 +146,7 @@ SweepDraw ParseSweepDraw(const std::string& text) {
 
 core::Scenario ReadScenarioCopy(const std::string& text, const std::string& file_name) {
   core::Scenario scenario = core::LoadScenarioString(text, file_name);
-  loop::ReadLoopConfig(scenario);
-  ReadExpectations(scenario);
+  CheckScenarioSections(scenario);
   return scenario;
 }
 

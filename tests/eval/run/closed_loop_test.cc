@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/scenario.h"
 #include "eval/run/scenario_run.h"
+#include "eval/run/scenario_session.h"
 #include "loop/loop_config.h"
 #include "tests/test_util.h"
 
@@ -96,6 +97,29 @@ TEST(ClosedLoop, DetectorSectionErrorsNameTheKey) {
   ASSERT_TRUE(config.latency_s.has_value());
   EXPECT_EQ(*config.latency_s, 0.1);
   EXPECT_EQ(config.pipeline, "none");
+}
+
+// A pipeline or ego-motion that needs a sensor the rig lacks is bad input at load (validate,
+// test and sweep catch it before any run), at the detector section.
+TEST(ClosedLoop, SensorsThePipelineNeedsAreCheckedAtLoad) {
+  std::string no_thermal = kStandingInPath;
+  no_thermal.replace(no_thermal.find("    - {name: thermal, model: flir_a300}\n"),
+                     std::string("    - {name: thermal, model: flir_a300}\n").size(), "");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"  pipeline: fusion\n", "needs a thermal camera on the rig"},
+      {"  depth_sensor: thermal\n",
+       "detector.depth_sensor: 'thermal' is not a rig sensor of type tof or structured_light"},
+  };
+  for (const auto& [line, message] : cases) {
+    try {
+      CheckScenarioSections(core::LoadScenarioString(no_thermal + line, "standing.yaml"));
+      ADD_FAILURE() << "accepted " << line;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.where().ToString(), "standing.yaml:19:3") << e.what();
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  CheckScenarioSections(core::LoadScenarioString(kStandingInPath, "standing.yaml"));
 }
 
 // docs/closed_loop.md: each settings table is its schema's table, row for row.

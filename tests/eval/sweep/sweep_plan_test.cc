@@ -166,7 +166,14 @@ TEST_F(SweepPlanTest, RejectedValuesNameTheirSet) {
   EXPECT_NE(
       PlanError(Options({"people[0].clothing=coat,silk"})).find("--set people[0].clothing=silk"),
       std::string::npos);
-  EXPECT_EQ(PlanError(Options({"detector.pipeline=fusion"})), "no error");  // created
+  EXPECT_EQ(PlanError(Options({"detector.pipeline=depth"})), "no error");  // created
+  // The rig has no thermal camera: fusion would fail in every run, so it is refused up front.
+  EXPECT_EQ(
+      PlanError(Options({"detector.pipeline=depth,fusion"}))
+          .rfind("--set detector.pipeline=fusion: detector.pipeline fusion needs a thermal camera "
+                 "on the rig",
+                 0),
+      0u);
   EXPECT_NE(PlanError(Options({"seed=1,2"})).find("use --repeats N or --seeds"), std::string::npos);
   EXPECT_NE(PlanError(Options({"media[0]={type: dust},{type: mist}", "media[0].visibility_m=5"}))
                 .find("overlap"),
