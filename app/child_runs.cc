@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -13,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/threading.h"
 
 extern char** environ;
 
@@ -85,6 +87,19 @@ std::vector<ChildOutcome> RunChildren(
     if (on_done) on_done(index, outcomes[index]);
   }
   return outcomes;
+}
+
+ChildSlots ShareCores(int jobs, int threads, std::size_t runs) {
+  const int cores = core::HardwareThreads();
+  ChildSlots slots;
+  slots.jobs = std::clamp(jobs > 0 ? jobs : cores, 1, std::max(1, static_cast<int>(runs)));
+  slots.threads = threads > 0 ? threads : std::max(1, cores / slots.jobs);
+  return slots;
+}
+
+std::string FailureOf(const ChildOutcome& outcome, const std::string& log_file) {
+  if (outcome.exit_code == 0) return "";
+  return "tofir run failed (" + outcome.Describe() + "): " + LastErrorLine(log_file);
 }
 
 std::string LastErrorLine(const std::string& log_file) {

@@ -28,6 +28,18 @@ std::vector<ChildOutcome> RunChildren(
     const std::vector<ChildRun>& runs, int jobs,
     const std::function<void(std::size_t, const ChildOutcome&)>& on_done);
 
+// How many children run at once, and with how many threads each.
+struct ChildSlots {
+  int jobs = 1;
+  int threads = 1;
+};
+// `jobs` children at once (0: one per core), at most one per run and at least one; `threads`
+// each (0: the cores shared among the jobs, at least one).
+ChildSlots ShareCores(int jobs, int threads, std::size_t runs);
+
+// Why a child run failed: "tofir run failed (exit 2): <its error line>"; "" when it exited 0.
+std::string FailureOf(const ChildOutcome& outcome, const std::string& log_file);
+
 // The last line of a child's log that says "error" (the one-line error of a failed run), or
 // its last line.
 std::string LastErrorLine(const std::string& log_file);

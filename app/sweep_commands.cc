@@ -11,7 +11,6 @@
 #include "app/child_runs.h"
 #include "core/error.h"
 #include "core/progress.h"
-#include "core/threading.h"
 #include "detector/person_pipeline.h"
 #include "eval/sweep/csv_table.h"
 #include "eval/sweep/sweep_folder.h"
@@ -68,6 +67,12 @@ class ResultsFile {
   // Records run `index` (from its events.json, or the error), rewrites results.csv and returns
   // the run's outcome.
   RunOutcome Record(int64_t index, const std::string& error) {
+    const RunOutcome outcome = Add(index, error);
+    Write();
+    return outcome;
+  }
+  // Records run `index` without writing (the runs a --resume keeps, written once together).
+  RunOutcome Add(int64_t index, const std::string& error) {
     const eval::SweepRun run = plan_.Run(index);
     std::string why;
     std::optional<nlohmann::json> events;
@@ -76,7 +81,6 @@ class ResultsFile {
         eval::ReadScenarioCopy(plan_.ScenarioText(run), folder_.CopyFile(index));
     const eval::CsvRecord& row = rows_[index] = eval::ResultRow(
         plan_, run, events ? &*events : nullptr, copy, events || !error.empty() ? error : why);
-    Write();
     return Outcome(row);
   }
   void Write() const { io::WriteFileAtomic(folder_.File("results.csv"), eval::CsvText(Table())); }
@@ -127,7 +131,7 @@ std::vector<int64_t> ReadyRuns(const eval::SweepPlan& plan, const eval::SweepFol
   for (int64_t k : shard_runs) {
     const std::string copy = plan.ScenarioText(plan.Run(k));
     if (resume && folder.RunComplete(k, copy)) {
-      results->Record(k, "");
+      results->Add(k, "");
       continue;
     }
     folder.WriteCopy(k, copy);
@@ -178,27 +182,20 @@ int Sweep(const SweepArgs& args) {
   const std::vector<int64_t> shard_runs =
       eval::ShardRuns(plan.RunCount(), shard_index, shard_count);
   const std::vector<int64_t> pending = ReadyRuns(plan, folder, shard_runs, args.resume, &results);
-  const int cores = core::HardwareThreads();
-  const int jobs = std::clamp(args.jobs > 0 ? args.jobs : cores, 1,
-                              std::max<int>(1, static_cast<int>(pending.size())));
-  const int threads = args.threads > 0 ? args.threads : std::max(1, cores / jobs);
-  const std::vector<ChildRun> children = ChildRunsOf(folder, pending, threads);
+  const ChildSlots slots = ShareCores(args.jobs, args.threads, pending.size());
+  const std::vector<ChildRun> children = ChildRunsOf(folder, pending, slots.threads);
   const std::size_t kept = shard_runs.size() - pending.size();
   std::fprintf(stderr,
                "tofir sweep: %lld runs in the grid, shard %s: %zu to run (%zu complete), %d at a "
                "time, %d thread%s each, in %s\n",
                static_cast<long long>(plan.RunCount()), args.shard.c_str(), pending.size(), kept,
-               jobs, threads, threads == 1 ? "" : "s", args.out.c_str());
+               slots.jobs, slots.threads, slots.threads == 1 ? "" : "s", args.out.c_str());
 
   // The runs, a line each as they finish.
   core::Progress progress("tofir sweep", static_cast<int64_t>(pending.size()), "runs", nullptr);
   int failed = 0;
-  RunChildren(children, jobs, [&](std::size_t i, const ChildOutcome& child) {
-    const std::string error =
-        child.exit_code == 0
-            ? ""
-            : "tofir run failed (" + child.Describe() + "): " + LastErrorLine(children[i].log_file);
-    const RunOutcome outcome = results.Record(pending[i], error);
+  RunChildren(children, slots.jobs, [&](std::size_t i, const ChildOutcome& child) {
+    const RunOutcome outcome = results.Record(pending[i], FailureOf(child, children[i].log_file));
     failed += outcome.failed;
     progress.Advance();
     PrintFinished(plan, pending[i], outcome, child.wall_s, progress, pending.size());

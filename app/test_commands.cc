@@ -11,7 +11,6 @@
 
 #include "app/child_runs.h"
 #include "core/error.h"
-#include "core/threading.h"
 #include "detector/person_pipeline.h"
 #include "eval/run/scenario_session.h"
 #include "eval/testing/test_report.h"
@@ -115,10 +114,8 @@ eval::ScenarioOutcome Judge(const TestCase& c, const ChildOutcome& child, const 
   o.name = c.name;
   o.run_dir = c.run_dir;
   o.wall_s = child.wall_s;
-  if (child.exit_code != 0) {
-    o.error = "tofir run failed (" + child.Describe() + "): " + LastErrorLine(log);
-    return o;
-  }
+  o.error = FailureOf(child, log);
+  if (!o.error.empty()) return o;
   std::ifstream in(fs::path(c.run_dir) / "events.json");
   nlohmann::json events = nlohmann::json::parse(in, nullptr, false);
   if (events.is_discarded()) {
@@ -143,22 +140,21 @@ void PrintDone(const eval::ScenarioOutcome& o, std::size_t done, std::size_t tot
 
 int Test(const TestArgs& args) {
   const std::vector<TestCase> cases = LoadTestCases(args);
-  const int cores = core::HardwareThreads();
-  const int jobs = std::clamp(args.jobs > 0 ? args.jobs : cores, 1, static_cast<int>(cases.size()));
-  const int threads = std::max(1, cores / jobs);
+  const ChildSlots slots = ShareCores(args.jobs, 0, cases.size());
   std::error_code ec;
   fs::create_directories(args.out, ec);
   if (ec) throw core::Error(core::Location{args.out, 0, 0}, "cannot create: " + ec.message());
   std::vector<ChildRun> runs;
   for (const TestCase& c : cases) {
     fs::create_directories(fs::path(c.run_dir).parent_path(), ec);
-    runs.push_back(RunOf(c, args, threads));
+    runs.push_back(RunOf(c, args, slots.threads));
   }
   std::fprintf(stderr, "tofir test: %zu scenarios, %d at a time, %d thread%s each, runs in %s\n",
-               cases.size(), jobs, threads, threads == 1 ? "" : "s", args.out.c_str());
+               cases.size(), slots.jobs, slots.threads, slots.threads == 1 ? "" : "s",
+               args.out.c_str());
   std::vector<eval::ScenarioOutcome> outcomes(cases.size());
   std::size_t done = 0;
-  RunChildren(runs, jobs, [&](std::size_t i, const ChildOutcome& child) {
+  RunChildren(runs, slots.jobs, [&](std::size_t i, const ChildOutcome& child) {
     outcomes[i] = Judge(cases[i], child, runs[i].log_file);
     PrintDone(outcomes[i], ++done, cases.size());
   });

@@ -31,13 +31,19 @@ void PipelineConfig::Validate() const {
   segmentation.Validate();
 }
 
+bool UsesThermal(PipelineKind kind) {
+  return kind == PipelineKind::kThermal || kind == PipelineKind::kFusion;
+}
+
+bool UsesDepth(PipelineKind kind) {
+  return kind == PipelineKind::kDepth || kind == PipelineKind::kFusion;
+}
+
 PersonPipeline::PersonPipeline(PipelineConfig config, core::SensorCalibration thermal,
                                core::Transform X_VR, std::unique_ptr<ThermalClassifier> classifier)
     : config_(std::move(config)), thermal_(std::move(thermal)), X_VR_(X_VR) {
   config_.Validate();
-  const bool needs_thermal =
-      config_.kind == PipelineKind::kThermal || config_.kind == PipelineKind::kFusion;
-  if (needs_thermal) {
+  if (UsesThermal(config_.kind)) {
     TOFIR_CHECK(classifier != nullptr);
     thermal_detector_ =
         std::make_unique<ThermalDetector>(config_.segmentation, std::move(classifier));

@@ -32,6 +32,10 @@ enum class PipelineKind { kNone, kThermal, kDepth, kFusion };
 const std::vector<std::string>& PipelineKindNames();
 PipelineKind ParsePipelineKind(const std::string& name);
 const char* PipelineKindName(PipelineKind kind);
+// Whether the pipeline reads the thermal camera (thermal, fusion) or a depth sensor (depth,
+// fusion).
+bool UsesThermal(PipelineKind kind);
+bool UsesDepth(PipelineKind kind);
 
 struct PipelineConfig {
   PipelineKind kind = PipelineKind::kNone;

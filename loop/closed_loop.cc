@@ -41,20 +41,16 @@ detector::SafetyConfig SafetyFor(const LoopConfig& config, const VehicleKnowledg
 LoopSensors PickLoopSensors(const LoopConfig& config, const std::vector<std::string>& names,
                             const std::vector<std::string>& types) {
   const detector::PipelineKind kind = detector::ParsePipelineKind(config.pipeline);
-  const bool needs_thermal =
-      kind == detector::PipelineKind::kThermal || kind == detector::PipelineKind::kFusion;
-  const bool needs_depth =
-      kind == detector::PipelineKind::kDepth || kind == detector::PipelineKind::kFusion;
   const std::string depth = PickSensor(config.depth_sensor, names, types,
                                        {"tof", "structured_light"}, "depth_sensor", config.where);
   const std::string thermal =
       PickSensor(config.thermal_sensor, names, types, {"thermal"}, "thermal_sensor", config.where);
-  if (needs_thermal && thermal.empty()) {
+  if (detector::UsesThermal(kind) && thermal.empty()) {
     throw core::Error(config.where, std::string("detector.pipeline ") +
                                         detector::PipelineKindName(kind) +
                                         " needs a thermal camera on the rig");
   }
-  if (needs_depth && depth.empty()) {
+  if (detector::UsesDepth(kind) && depth.empty()) {
     throw core::Error(config.where, std::string("detector.pipeline ") +
                                         detector::PipelineKindName(kind) +
                                         " needs a ToF camera or a Kinect on the rig");
@@ -84,13 +80,11 @@ ClosedLoop::ClosedLoop(const LoopConfig& config, const core::RigCalibration& bel
   const LoopSensors sensors = PickLoopSensors(config, names, sensor_types);
   depth_sensor_ = sensors.depth;
   thermal_sensor_ = sensors.thermal;
-  const bool needs_thermal = pipeline.kind == detector::PipelineKind::kThermal ||
-                             pipeline.kind == detector::PipelineKind::kFusion;
   if (config.ego_motion == "icp") icp_.emplace(config.icp, vehicle.X_VR);
   const core::SensorCalibration* thermal = believed.Find(thermal_sensor_);
   pipeline_ = std::make_unique<detector::PersonPipeline>(
       pipeline, thermal ? *thermal : core::SensorCalibration{}, vehicle.X_VR,
-      needs_thermal ? std::move(classifier) : nullptr);
+      detector::UsesThermal(pipeline.kind) ? std::move(classifier) : nullptr);
   believed_ = believed;
   safety_.Validate();
 }
@@ -104,7 +98,7 @@ LoopStep ClosedLoop::Step(const LoopInput& input) {
   step.ran = pipeline() != detector::PipelineKind::kNone && NewSourceFrames(input);
   if (!step.ran) return step;
   step.detections = Perceive(input, &step.detection_time_s);
-  MatchDepthCloud(input, &step);
+  MatchDepthCloud(&step);
   Track(&step);
   step.processing_s = std::chrono::duration<double>(Clock::now() - start).count();
   step.latency_s = config_.latency_s
@@ -118,17 +112,21 @@ LoopStep ClosedLoop::Step(const LoopInput& input) {
 bool ClosedLoop::NewSourceFrames(const LoopInput& input) {
   if (input.thermal != nullptr) thermal_ = *input.thermal;
   const core::SensorCalibration* depth = believed_.Find(depth_sensor_);
-  if (input.tof != nullptr && depth != nullptr) depth_ = detector::CloudFromToF(*input.tof, *depth);
+  depth_refreshed_ = false;
+  if (input.tof != nullptr && depth != nullptr) {
+    depth_ = detector::CloudFromToF(*input.tof, *depth);
+    depth_refreshed_ = true;
+  }
   if (input.structured_light != nullptr && depth != nullptr) {
     depth_ = detector::CloudFromDepthImage(*input.structured_light, *depth);
+    depth_refreshed_ = true;
   }
   return input.thermal != nullptr || input.tof != nullptr || input.structured_light != nullptr;
 }
 
-void ClosedLoop::MatchDepthCloud(const LoopInput& input, LoopStep* step) {
+void ClosedLoop::MatchDepthCloud(LoopStep* step) {
   using Clock = std::chrono::steady_clock;
-  const bool new_cloud = input.tof != nullptr || input.structured_light != nullptr;
-  if (!icp_ || !new_cloud || !depth_) return;
+  if (!icp_ || !depth_refreshed_) return;
   const Clock::time_point start = Clock::now();
   // Whatever may be a person may move: the step's detections and every person-sized cluster of
   // the cloud (the fusion reports a cluster only outside the thermal camera's view).

@@ -103,7 +103,7 @@ class ClosedLoop {
 
  private:
   bool NewSourceFrames(const LoopInput& input);
-  void MatchDepthCloud(const LoopInput& input, LoopStep* step);
+  void MatchDepthCloud(LoopStep* step);
   std::vector<detector::Detection> Perceive(const LoopInput& input, double* detection_time_s);
   void Track(LoopStep* step);
   void Assess(LoopStep* step);
@@ -119,6 +119,7 @@ class ClosedLoop {
   detector::SafetyConfig safety_;
   std::optional<core::ThermalFrame> thermal_;  // the newest of each source
   std::optional<detector::DepthCloud> depth_;
+  bool depth_refreshed_ = false;  // depth_ came from this step's input
 };
 
 }  // namespace tofir::loop

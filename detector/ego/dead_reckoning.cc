@@ -60,6 +60,12 @@ void DeadReckoning::Add(const OdometryReading& reading) {
   readings_.push_back(reading);
 }
 
+std::size_t IntervalIndex(const std::vector<Pose2>& poses, double time_s) {
+  const auto after = std::upper_bound(poses.begin(), poses.end(), time_s,
+                                      [](double t, const Pose2& p) { return t < p.time_s; });
+  return static_cast<std::size_t>(after - poses.begin()) - 1;
+}
+
 Pose2 DeadReckoning::PoseAt(double time_s) const {
   if (poses_.empty()) return {time_s, 0, 0, 0};
   if (time_s <= poses_.front().time_s) return poses_.front();
@@ -69,9 +75,7 @@ Pose2 DeadReckoning::PoseAt(double time_s) const {
                      time_s - poses_.back().time_s);
   }
   // The interval holding time_s, integrated from its start with its reading.
-  const auto after = std::upper_bound(poses_.begin(), poses_.end(), time_s,
-                                      [](double t, const Pose2& p) { return t < p.time_s; });
-  const std::size_t i = static_cast<std::size_t>(after - poses_.begin()) - 1;
+  const std::size_t i = IntervalIndex(poses_, time_s);
   return Integrate(poses_[i], readings_[i].speed_mps, readings_[i].yaw_rate_rps,
                    time_s - poses_[i].time_s);
 }

@@ -2,9 +2,10 @@
 // odometry frame O (the vehicle frame at the first sample: x forward, y left) integrated from
 // wheel speed and yaw rate samples by the midpoint rule on the unicycle model
 //   ψ_{k+1} = ψ_k + ω_k Δt,   p_{k+1} = p_k + v_k Δt (cos, sin)(ψ_k + ω_k Δt / 2).
-// Poses between samples are interpolated linearly (the loop asks for a detection's exposure
-// time). Drift grows with distance: a speed scale error s gives s of the distance along the
-// path; a gyro bias b gives a lateral error of about b d² / (2 v) after distance d.
+// A pose between samples is integrated from the sample before it (the loop asks for a
+// detection's exposure time). Drift grows with distance: a speed scale error s gives s of the
+// distance along the path; a gyro bias b gives a lateral error of about b d² / (2 v) after distance
+// d.
 #pragma once
 
 #include <vector>
@@ -33,6 +34,10 @@ struct Pose2 {
 // the pose of `to` in `from`'s frame (its yaw in (−π, π]).
 Pose2 Compose(const Pose2& a, const Pose2& b);
 Pose2 Between(const Pose2& from, const Pose2& to);
+
+// The index i of the poses (in time order) with poses[i].time_s <= time_s < poses[i + 1].time_s,
+// for a time inside their span.
+std::size_t IntervalIndex(const std::vector<Pose2>& poses, double time_s);
 
 class DeadReckoning {
  public:

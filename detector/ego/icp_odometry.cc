@@ -24,7 +24,6 @@ void IcpOdometry::Add(const DepthCloud& cloud, const std::vector<Detection>& peo
     const Pose2 odometry_motion =
         Between(odometry.PoseAt(poses_.back().time_s), odometry.PoseAt(cloud.time_s));
     last_match_ = MatchScans(previous_, scan, odometry_motion, config_);
-    ++matched_;
     if (!last_match_.accepted) ++failed_;
     poses_.push_back(
         Compose(poses_.back(), last_match_.accepted ? last_match_.motion : odometry_motion));
@@ -39,10 +38,9 @@ Pose2 IcpOdometry::PoseAt(double time_s, const DeadReckoning& odometry) const {
     return Compose(last, Between(odometry.PoseAt(last.time_s), odometry.PoseAt(time_s)));
   }
   // Linear between the two clouds around time_s.
-  const auto after = std::upper_bound(poses_.begin(), poses_.end(), time_s,
-                                      [](double t, const Pose2& p) { return t < p.time_s; });
-  const Pose2& a = *(after - 1);
-  const Pose2& b = *after;
+  const std::size_t i = IntervalIndex(poses_, time_s);
+  const Pose2& a = poses_[i];
+  const Pose2& b = poses_[i + 1];
   const double w = (time_s - a.time_s) / (b.time_s - a.time_s);
   return {time_s, a.x_m + w * (b.x_m - a.x_m), a.y_m + w * (b.y_m - a.y_m),
           a.yaw_rad + w * (b.yaw_rad - a.yaw_rad)};

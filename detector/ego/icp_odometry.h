@@ -30,8 +30,9 @@ class IcpOdometry {
   // The pose at time_s; the odometry's pose before the first cloud.
   Pose2 PoseAt(double time_s, const DeadReckoning& odometry) const;
 
-  int matched_frames() const { return matched_; }  // clouds after the first
-  int failed_frames() const { return failed_; }    // of those, the refused matches
+  // Clouds after the first.
+  int matched_frames() const { return poses_.empty() ? 0 : static_cast<int>(poses_.size()) - 1; }
+  int failed_frames() const { return failed_; }  // of those, the refused matches
   const ScanMatch& last_match() const { return last_match_; }
 
  private:
@@ -39,7 +40,7 @@ class IcpOdometry {
   core::Transform X_VR_;
   BackgroundScan previous_;
   std::vector<Pose2> poses_;  // the pose at each cloud's time
-  int matched_ = 0, failed_ = 0;
+  int failed_ = 0;
   ScanMatch last_match_;
 };
 

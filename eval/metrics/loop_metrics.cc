@@ -116,10 +116,9 @@ nlohmann::json AlertsJson(const LoopOutcomeInput& input) {
   nlohmann::json alerts = nlohmann::json::array();
   int false_alerts = 0;
   for (const AlertEvent& a : input.alerts) {
-    // False: at the alert's detection time nobody is truly in the path or entering it
-    // within the horizon.
-    // The true TTC when the alert reaches the vehicle: the truth's at the detection time less
-    // the latency (nothing brakes before the alert arrives, so the motion holds meanwhile).
+    // From the truth at the alert's detection time: false when nobody is in the path or
+    // entering it within the horizon; the true TTC when the alert reaches the vehicle is the
+    // truth's less the latency (nothing brakes before the alert arrives).
     bool someone = false;
     double true_ttc_s = std::numeric_limits<double>::infinity();
     for (const StepTruth& t : input.truth) {

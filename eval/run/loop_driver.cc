@@ -63,7 +63,7 @@ std::vector<std::string> SensorTypes(const sensors::Rig& rig) {
 }
 
 std::unique_ptr<detector::ThermalClassifier> LoadLoopClassifier(const loop::LoopConfig& config) {
-  if (config.pipeline != "thermal" && config.pipeline != "fusion") return nullptr;
+  if (!detector::UsesThermal(detector::ParsePipelineKind(config.pipeline))) return nullptr;
   return detector::LoadClassifier(
       (fs::path(core::AssetsDir()) / "models" / (config.classifier + detector::kModelFileSuffix))
           .string());
