@@ -3,6 +3,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 add_library(tofir_io STATIC
   atomic_file.cc
+  folders.cc
   png_io.cc
   sha256.cc
   write_times.cc

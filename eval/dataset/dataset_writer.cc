@@ -25,6 +25,7 @@
 #include "eval/dataset/dataset_spec.h"
 #include "eval/run/scenario_session.h"
 #include "io/atomic_file.h"
+#include "io/folders.h"
 #include "io/png_io.h"
 #include "io/sha256.h"
 #include "io/write_times.h"
@@ -77,15 +78,10 @@ void RemoveLeftovers(const fs::path& dir) {
   for (const fs::path& p : doomed) fs::remove_all(p, ec);
 }
 
-bool IsEmptyFolder(const fs::path& dir) {
-  std::error_code ec;
-  return fs::is_directory(dir, ec) && fs::is_empty(dir, ec);
-}
-
 // Empty but for the lock of the run that is starting (DIR/.tofir-run/lock and nothing else).
 bool IsFreshFolder(const fs::path& dir) {
   std::error_code ec;
-  if (IsEmptyFolder(dir)) return true;
+  if (io::IsEmptyFolder(dir.string())) return true;
   if (!fs::is_directory(dir, ec)) return false;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     if (it->path().filename() != ".tofir-run") return false;
@@ -678,7 +674,7 @@ void MergeDatasets(const std::vector<std::string>& shards, const std::string& ou
   if (shards.empty()) throw core::Error("dataset merge needs at least one shard folder");
   const fs::path out(out_dir);
   std::error_code ec;
-  if (fs::exists(out, ec) && !IsEmptyFolder(out)) {
+  if (fs::exists(out, ec) && !io::IsEmptyFolder(out.string())) {
     throw FolderError(out, "is not empty; merge into a new folder");
   }
 

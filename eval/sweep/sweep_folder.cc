@@ -5,16 +5,12 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/folders.h"
 
 namespace tofir::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool IsEmptyFolder(const fs::path& dir) {
-  std::error_code ec;
-  return fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) == fs::directory_iterator();
-}
 
 }  // namespace
 
@@ -39,7 +35,7 @@ void SweepFolder::Prepare(const SweepManifest& manifest, const std::string& scen
                           bool resume) const {
   const core::Location where{dir_, 0, 0};
   std::error_code ec;
-  const bool fresh = !fs::exists(dir_, ec) || IsEmptyFolder(dir_);
+  const bool fresh = !fs::exists(dir_, ec) || io::IsEmptyFolder(dir_);
   if (!fresh) {
     if (!fs::is_directory(dir_, ec)) throw core::Error(where, "--out exists and is not a folder");
     if (!resume) {

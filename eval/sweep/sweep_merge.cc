@@ -10,6 +10,7 @@
 #include "eval/sweep/sweep_report.h"
 #include "eval/sweep/sweep_results.h"
 #include "io/atomic_file.h"
+#include "io/folders.h"
 #include "io/sha256.h"
 
 namespace tofir::eval {
@@ -90,8 +91,7 @@ void MergeSweeps(const std::vector<std::string>& dirs, const std::string& out) {
   }
   const SweepPlan plan(PlanOptionsOf(first, scenario));
   std::error_code ec;
-  if (fs::exists(out, ec) &&
-      (!fs::is_directory(out, ec) || fs::directory_iterator(out, ec) != fs::directory_iterator())) {
+  if (fs::exists(out, ec) && !io::IsEmptyFolder(out)) {
     throw core::Error(core::Location{out, 0, 0}, "--out must be a new or empty folder");
   }
   SweepManifest whole = first;
