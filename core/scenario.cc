@@ -139,13 +139,14 @@ PersonConfig ReadPerson(const ConfigNode& n, std::size_t index) {
 }
 
 VehicleConfig ReadVehicle(const ConfigNode& n) {
-  AcceptKeys(n, {"type", "start_m", "heading_deg", "speed_mps", "brake_decel_mps2", "reaction_s",
-                 "friction", "drive_accel_mps2", "brake_alert_s", "speed_profile"});
+  AcceptKeys(n, {"type", "start_m", "heading_deg", "direction", "speed_mps", "brake_decel_mps2",
+                 "reaction_s", "friction", "drive_accel_mps2", "brake_alert_s", "speed_profile"});
   VehicleConfig v;
   v.where = n.location();
   v.type = n.GetEnum("type", v.type, {"lhd", "utility", "office_robot"});
   v.start_m = n.GetVector3("start_m", v.start_m);
   v.heading_deg = n.GetDouble("heading_deg", v.heading_deg, kAngleDeg);
+  v.direction = n.GetEnum("direction", v.direction, {"forward", "reverse"});
   v.speed_mps = n.GetDouble("speed_mps", v.speed_mps, Range::Closed(0, 30));
   v.brake_decel_mps2 = n.GetDouble("brake_decel_mps2", v.brake_decel_mps2, {0, 15, true, false});
   v.reaction_s = n.GetDouble("reaction_s", v.reaction_s, Range::Closed(0, 10));

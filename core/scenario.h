@@ -147,7 +147,8 @@ struct VehicleConfig {
   std::string type = "lhd";     // lhd | utility | office_robot
   Vec3 start_m = Vec3::Zero();  // rear axle centre (z ignored: the wheels stand on z = 0)
   double heading_deg = 0.0;
-  double speed_mps = 3.0;
+  std::string direction = "forward";  // forward | reverse: along +x or -x of the vehicle
+  double speed_mps = 3.0;             // along the direction of travel (>= 0)
   double brake_decel_mps2 = 3.0;
   double reaction_s = 1.0;
   double friction = 0.6;                        // tyre-floor Coulomb friction coefficient (sim/)
@@ -155,6 +156,9 @@ struct VehicleConfig {
   std::optional<double> brake_alert_s;          // a scripted brake alert at this time (sim/)
   std::vector<SpeedPointConfig> speed_profile;  // in increasing time; empty: speed_mps
   Location where;
+
+  // +1 driving forward, -1 reversing: the vehicle's velocity along its x is this times its speed.
+  double travel_sign() const { return direction == "reverse" ? -1.0 : 1.0; }
 };
 
 // A model override: the raw value kept with its location, checked against the preset's keys.

@@ -179,7 +179,7 @@ void ClosedLoop::Track(LoopStep* step) {
 void ClosedLoop::Assess(LoopStep* step) {
   const detector::OdometryReading odometry = ego_.latest();
   detector::VehicleMotion motion;
-  motion.speed_mps = std::max(0.0, odometry.speed_mps);
+  motion.speed_mps = odometry.speed_mps;  // signed: reversing is assessed behind the vehicle
   motion.yaw_rate_rps = odometry.yaw_rate_rps;
   detector::SafetyConfig safety = safety_;
   safety.detect_latency_s = step->latency_s;

@@ -19,6 +19,7 @@ OUT = os.path.join(ROOT, "assets", "tests")
 
 SPEEDS_MPS = [1, 3, 5]
 FRONT_M = 4.1          # the LHD's front ahead of its origin (scenes/actors/vehicle.h)
+REAR_M = 1.8           # the LHD's rear behind its origin
 WIDTH_M = 1.9          # the LHD's width
 CROSS_X_M = 35.0       # where the crossing cases cross the drift
 CUBBY_X_M = 45.0       # the one cubby (left wall): cubby_spacing_m 90 puts it at 0.5 * 90
@@ -111,6 +112,16 @@ def in_refuge(v):
     return x0, min((d + 2) / v, 12.0), person
 
 
+def reversing(v):
+    """Reversing towards an adult standing still behind the vehicle at 50 % of its width, facing
+    away (after Euro NCAP's reverse AEB case with a stationary adult, CPRA/s); the rig at the rear
+    looks back."""
+    d = 10 + 3 * v
+    person = ("  - {name: behind, start_m: [%.1f, %.2f, 0], heading_deg: 180, "
+              "clothing: overalls, hard_hat: true}\n" % (CROSS_X_M, lateral(0.5)))
+    return CROSS_X_M + REAR_M + d, d / v, person
+
+
 CASES = {
     "cpna25": ("near-side crossing, impact at 25 % of the width",
                lambda v: crossing(0.25, False, NEAR_WALK_MPS, v), True),
@@ -124,7 +135,17 @@ CASES = {
     "cpnco": ("stepping out of a cubby behind its edge", out_of_cubby, True),
     "kneeling": ("a crouching miner in the middle of the path", kneeling, True),
     "refuge": ("standing in a refuge cubby beside the path: no threat", in_refuge, False),
+    "cpra": ("reversing towards an adult standing behind, impact at 50 %", reversing, True),
 }
+
+FORWARD_RIG = """rig:
+  pose_m: [4.1, 0, 2.0]
+"""
+# At the rear, facing back (the rig's x axis along the vehicle's -x).
+REAR_RIG = """rig:
+  pose_m: [-1.8, 0, 2.0]
+  rpy_deg: [0, 0, 180]
+"""
 
 
 def scenario(case, medium, v):
@@ -132,6 +153,9 @@ def scenario(case, medium, v):
     x0, t_end, person = geometry(v)
     duration = min(t_end + 2.0, 16.0) if threat else t_end
     media = MEDIA[medium] % {"x": CUBBY_X_M if case in ("cpnco", "refuge") else CROSS_X_M}
+    reverse = case == "cpra"
+    direction = "direction: reverse, " if reverse else ""
+    rig = REAR_RIG if reverse else FORWARD_RIG
     return f"""# Safety suite (docs/safety_suite.md), written by scripts/make_safety_suite.py: edit that.
 # {title}; {medium}; vehicle at {v} m/s.
 name: {case}_{medium}_v{v}
@@ -150,10 +174,8 @@ world:
   muck_piles: 0
   parked_machines: 0
 {media}people:
-{person}vehicle: {{type: lhd, start_m: [{x0:.2f}, 0, 0], speed_mps: {v}, brake_decel_mps2: 3.0, reaction_s: 1.0}}
-rig:
-  pose_m: [4.1, 0, 2.0]
-  sensors:
+{person}vehicle: {{type: lhd, start_m: [{x0:.2f}, 0, 0], {direction}speed_mps: {v}, brake_decel_mps2: 3.0, reaction_s: 1.0}}
+{rig}  sensors:
     - {{name: tof, model: sr4000, rate_hz: 10, pose_m: [0, 0.07, 0]}}
     - {{name: thermal, model: flir_a300, rate_hz: 10}}
 detector:

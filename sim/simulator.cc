@@ -57,12 +57,13 @@ Simulator::Simulator(const scenes::World& world, const core::Scenario& scenario,
     const double per_accel = (model_.mass_kg * r + n * model_.wheel_inertia_kgm2 / r) / n;
     brake_torque_nm_ = vc.brake_decel_mps2 * per_accel;
     drive_torque_nm_ = vc.drive_accel_mps2 * per_accel;
-    // Start at the target speed, wheels rolling.
+    // Start at the target speed in the direction of travel, wheels rolling.
     const double v0 = TargetSpeed(vc, 0);
     const double heading = core::DegToRad(vc.heading_deg);
-    d->qvel[model_.chassis_dof + 0] = v0 * std::cos(heading);
-    d->qvel[model_.chassis_dof + 1] = v0 * std::sin(heading);
-    for (int dof : model_.wheel_dof) d->qvel[dof] = v0 / r;
+    const double sign = vc.travel_sign();
+    d->qvel[model_.chassis_dof + 0] = sign * v0 * std::cos(heading);
+    d->qvel[model_.chassis_dof + 1] = sign * v0 * std::sin(heading);
+    for (int dof : model_.wheel_dof) d->qvel[dof] = sign * v0 / r;
     state_.speed_mps = v0;
   }
   for (std::size_t a = 0; a < world.actors.size(); ++a) {
@@ -202,17 +203,18 @@ void Simulator::Step() {
 
   // The vehicle's state at t from qpos / qvel (mj_step1 only computes positions from them), and
   // the commands for it, before mj_step1: it builds the constraint rows, brake friction included.
+  // Speeds and the drive's torque are along the direction of travel (reversing: -x).
   if (model_.chassis_body >= 0) {
+    const core::VehicleConfig& vc = *scenario_.vehicle;
     const mjtNum* q = d->qpos + model_.chassis_qpos + 3;
     const core::Vec3 x_axis =
         Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix().col(0);
     const core::Vec3 v(d->qvel[model_.chassis_dof], d->qvel[model_.chassis_dof + 1],
                        d->qvel[model_.chassis_dof + 2]);
     if (steps_ > 0) state_.distance_m += state_.speed_mps * dt_;
-    state_.speed_mps = v.dot(x_axis);
+    state_.speed_mps = vc.travel_sign() * v.dot(x_axis);
     state_.time_s = t;
 
-    const core::VehicleConfig& vc = *scenario_.vehicle;
     if (vc.brake_alert_s && !scripted_alert_sent_ && t >= *vc.brake_alert_s) {
       controller_->OnAlert(AlertLevel::kIntervention, *vc.brake_alert_s);
       scripted_alert_sent_ = true;
@@ -231,7 +233,7 @@ void Simulator::Step() {
     const double throttle = std::clamp(command.throttle, 0.0, 1.0);
     const double brake = std::clamp(command.brake, 0.0, 1.0);
     for (int dof : model_.wheel_dof) {
-      d->qfrc_applied[dof] = throttle * drive_torque_nm_;
+      d->qfrc_applied[dof] = vc.travel_sign() * throttle * drive_torque_nm_;
       model_.model->dof_frictionloss[dof] = brake * brake_torque_nm_;
     }
   }

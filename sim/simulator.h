@@ -34,7 +34,7 @@ struct CollisionEvent {
   double time_s = 0;
   std::string person;
   int actor = -1;                              // world actor index
-  double vehicle_speed_mps = 0;                // forward speed at the first contact
+  double vehicle_speed_mps = 0;                // speed (along the travel) at the first contact
   core::Vec3 position_m = core::Vec3::Zero();  // a contact point, world frame
 };
 
@@ -51,7 +51,7 @@ struct PersonProximity {
 
 // The vehicle's braking to a stop (an intervention alert, scripted or raised): when the brakes
 // first acted (the first step at or after the controller's brake_start_s), the speed and
-// distance driven then, and when and how far on the vehicle stopped (forward speed at most
+// distance driven then, and when and how far on the vehicle stopped (speed along the travel at most
 // kStoppedSpeed_mps). Times are infinite while it has not happened.
 struct BrakingRecord {
   static constexpr double kStoppedSpeed_mps = 0.01;

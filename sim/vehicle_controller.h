@@ -23,7 +23,7 @@ const char* AlertLevelName(AlertLevel level);
 
 struct VehicleState {
   double time_s = 0;
-  double speed_mps = 0;   // forward speed (along the vehicle's x)
+  double speed_mps = 0;   // speed along the direction of travel (vehicle.direction)
   double distance_m = 0;  // driven from the start (along the path)
 };
 

@@ -32,8 +32,8 @@ void DepthClusterConfig::Validate() const {
 
 namespace {
 
-// The occupancy grid of step 2: x ahead in [0, max_range_m), y across in ±max_range_m; each
-// kept point's cell (-1: dropped).
+// The occupancy grid of step 2: x and y in ±max_range_m of the rear axle (a rig may look ahead
+// or behind); each kept point's cell (-1: dropped).
 struct FloorGrid {
   int cols = 0, rows = 0;
   cv::Mat count;  // CV_32S points per cell
@@ -42,15 +42,15 @@ struct FloorGrid {
 
 FloorGrid BinPoints(const std::vector<core::Vec3>& points_V, const DepthClusterConfig& config) {
   FloorGrid g;
-  g.cols = static_cast<int>(std::ceil(config.max_range_m / config.cell_m));
-  g.rows = 2 * g.cols;
+  g.cols = 2 * static_cast<int>(std::ceil(config.max_range_m / config.cell_m));
+  g.rows = g.cols;
   g.count = cv::Mat::zeros(g.rows, g.cols, CV_32S);
   g.cell_of_point.assign(points_V.size(), -1);
   for (std::size_t i = 0; i < points_V.size(); ++i) {
     const core::Vec3& p = points_V[i];
     if (p.z() < config.floor_clearance_m || p.z() > config.ceiling_cut_m) continue;
-    const int c = static_cast<int>(p.x() / config.cell_m);
-    const int r = static_cast<int>((p.y() + config.max_range_m) / config.cell_m);
+    const int c = static_cast<int>(std::floor((p.x() + config.max_range_m) / config.cell_m));
+    const int r = static_cast<int>(std::floor((p.y() + config.max_range_m) / config.cell_m));
     if (c < 0 || c >= g.cols || r < 0 || r >= g.rows) continue;
     g.count.at<int>(r, c) += 1;
     g.cell_of_point[i] = r * g.cols + c;

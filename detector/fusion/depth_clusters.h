@@ -2,8 +2,8 @@
 // docs/closed_loop.md): person-sized clusters above the floor in a depth cloud. A rule, not a
 // classifier, so it also finds pillars of a person's size and cannot tell a person from them.
 //   1. points to the vehicle frame through the rig's mounting X_VR; keep those above
-//      floor_clearance_m (the floor) and below ceiling_cut_m (the roof), ahead within
-//      max_range_m;
+//      floor_clearance_m (the floor) and below ceiling_cut_m (the roof), within max_range_m
+//      ahead or behind (a rig may face backwards) and to each side;
 //   2. an occupancy grid on the floor plane in cells of cell_m; a cell with >= min_cell_points
 //      points is occupied; per cell the lowest and highest point;
 //   3. 8-connected components of occupied cells (OpenCV connectedComponentsWithStats);
@@ -49,7 +49,7 @@ struct DepthClusterConfig {
     v->Number("ceiling_cut_m", &ceiling_cut_m, "m", core::Range{0, 20, true, false},
               "points higher than this are roof");
     v->Number("max_range_m", &max_range_m, "m", core::Range{0, 100, true, false},
-              "the grid reaches this far ahead and to each side");
+              "the grid reaches this far ahead, behind and to each side");
     v->Integer("min_cell_points", &min_cell_points, 1, 10000, "points that make a cell occupied");
     v->Number("min_extent_m", &min_extent_m, "m", core::Range::Closed(0, 10),
               "a person's footprint is at least this long and wide");

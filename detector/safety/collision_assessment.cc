@@ -143,20 +143,24 @@ double WarningDistance(const SafetyConfig& config, double speed_mps) {
 CollisionAssessment AssessCollisions(const VehicleMotion& motion, const VehicleGeometry& geometry,
                                      const SafetyConfig& config,
                                      const std::vector<VehicleTrack>& tracks) {
-  // Reversing is outside the forward path's scope: the path is then the standing vehicle's.
-  const double speed_mps = std::max(motion.speed_mps, 0.0);
+  // Everything in the travel frame, where a reversing vehicle drives forward.
+  const TravelFrame travel = TravelFrameOf(motion, geometry);
+  const double speed_mps = travel.motion.speed_mps;
   CollisionAssessment out;
   out.intervention_distance_m = InterventionDistance(config, speed_mps);
   out.warning_distance_m = WarningDistance(config, speed_mps);
   // The path covers the horizon's travel and D0 beyond it.
-  const SweptPath path(motion, geometry, config.lateral_margin_m,
+  const SweptPath path(travel.motion, travel.geometry, config.lateral_margin_m,
                        speed_mps * config.horizon_s + config.safety_distance_m);
 
   double set_ttc_s = kInfinity;
   for (const VehicleTrack& track : tracks) {
     if (!track.confirmed) continue;
-    out.tracks.push_back(AssessTrack(path, speed_mps, config, track, out.intervention_distance_m,
-                                     out.warning_distance_m));
+    VehicleTrack in_travel = track;  // a half turn keeps the covariance
+    in_travel.position_m = travel.FromVehicle(track.position_m);
+    in_travel.velocity_mps = travel.FromVehicle(track.velocity_mps);
+    out.tracks.push_back(AssessTrack(path, speed_mps, config, in_travel,
+                                     out.intervention_distance_m, out.warning_distance_m));
     // The highest level sets the frame's; among equals the earliest contact, then input order.
     const TrackAssessment& a = out.tracks.back();
     if (a.level > out.level ||

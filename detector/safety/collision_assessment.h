@@ -6,9 +6,10 @@
 // 75.1732 (proximity detection: warn, then stop the machine before it contacts a miner).
 //
 // Frame: the vehicle frame (x forward, y left, origin at the rear-axle centre on the floor), m,
-// m/s, s. Tracks are predicted at constant velocity over the horizon; the vehicle keeps its speed
-// and yaw rate. The required stopping distance (the vehicle's travel from now to standstill plus
-// the safety distance D0) is
+// m/s, s; a reversing vehicle (negative speed) is assessed in its travel frame
+// (detector/safety/swept_path.h), behind its rear bumper. Tracks are predicted at constant velocity
+// over the horizon; the vehicle keeps its speed and yaw rate. The required stopping distance (the
+// vehicle's travel from now to standstill plus the safety distance D0) is
 //   d_req = v (t_detect + t_decide + t_respond) + v^2 / (2 a) + D0,
 // with t_respond = t_actuate for the automatic intervention and the driver's reaction time for
 // the warning, so the warning comes first.

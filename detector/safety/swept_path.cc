@@ -9,15 +9,26 @@
 
 namespace tofir::detector {
 
+TravelFrame TravelFrameOf(const VehicleMotion& motion, const VehicleGeometry& geometry) {
+  TravelFrame f{motion, geometry, 1.0};
+  if (motion.speed_mps >= 0) return f;
+  f.sign = -1;
+  f.motion.speed_mps = -motion.speed_mps;
+  f.geometry.front_m = geometry.rear_m;
+  f.geometry.rear_m = geometry.front_m;
+  return f;
+}
+
 SweptPath::SweptPath(const VehicleMotion& motion, const VehicleGeometry& geometry,
                      double lateral_margin_m, double length_m)
     : half_width_m_(0.5 * geometry.width_m + lateral_margin_m),
       front_m_(geometry.front_m),
       length_m_(length_m) {
   TOFIR_CHECK(std::isfinite(motion.speed_mps) && std::isfinite(motion.yaw_rate_rps));
-  TOFIR_CHECK(geometry.width_m > 0 && geometry.front_m >= 0 && lateral_margin_m >= 0);
+  TOFIR_CHECK(geometry.width_m > 0 && geometry.front_m >= 0 && geometry.rear_m >= 0 &&
+              lateral_margin_m >= 0);
   TOFIR_CHECK(length_m >= 0 && std::isfinite(length_m));
-  // A standing (or reversing) vehicle does not advance along an arc: its path is the band ahead.
+  // A standing vehicle does not advance along an arc: its path is the band ahead.
   const double speed_mps = std::max(motion.speed_mps, 0.0);
   const double curvature_per_m = speed_mps > 0 ? motion.yaw_rate_rps / speed_mps : 0.0;
   straight_ = std::abs(curvature_per_m) * length_m * length_m / 2 < kStraightOffset_m;

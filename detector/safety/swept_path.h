@@ -15,6 +15,10 @@
 // wider than the side (outer edge at radius sqrt((|R| + w)^2 + front^2), w the widened half
 // width) and the inner side is the leading edge at radii the bumper does not reach. Points
 // reached only after more than half a turn about c are outside the path.
+//
+// A reversing vehicle is the same problem in its travel frame (TravelFrame): the vehicle frame
+// turned half a turn about the rear axle (x and y negate, the yaw rate keeps its sign), where it
+// drives forward at -v and its rear bumper leads, at rear_m from the axle.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,14 +27,25 @@ namespace tofir::detector {
 
 // The vehicle's motion from odometry.
 struct VehicleMotion {
-  double speed_mps = 0;     // forward speed of the rear-axle centre (reversing counts as 0)
+  double speed_mps = 0;     // along the vehicle's x of the rear-axle centre: negative reversing
   double yaw_rate_rps = 0;  // + turning left
 };
 
 struct VehicleGeometry {
   double width_m = 0;  // > 0
   double front_m = 0;  // >= 0: from the rear axle to the front bumper
+  double rear_m = 0;   // >= 0: from the rear axle back to the rear bumper
 };
+
+// The motion and geometry in the travel frame, and the rotation from the vehicle frame into it
+// (+1: the vehicle frame itself, driving forward or standing; -1: reversing, half a turn).
+struct TravelFrame {
+  VehicleMotion motion;      // speed_mps >= 0
+  VehicleGeometry geometry;  // front_m: the leading bumper's distance from the rear axle
+  double sign = 1;
+  Eigen::Vector2d FromVehicle(const Eigen::Vector2d& p_V) const { return sign * p_V; }
+};
+TravelFrame TravelFrameOf(const VehicleMotion& motion, const VehicleGeometry& geometry);
 
 // Where a ground point lies relative to the path (see the header comment).
 struct PathCoordinates {
@@ -45,7 +60,8 @@ class SweptPath {
   // over length_m (curvature * length^2 / 2 below it).
   static constexpr double kStraightOffset_m = 0.01;
 
-  // length_m >= 0: the rear axle's travel the path covers.
+  // length_m >= 0: the rear axle's travel the path covers. A negative speed (reversing: use
+  // TravelFrameOf first) counts as standing.
   SweptPath(const VehicleMotion& motion, const VehicleGeometry& geometry, double lateral_margin_m,
             double length_m);
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.h"
+
 namespace tofir::eval {
 
 using core::Transform;
@@ -39,21 +41,29 @@ bool DangerZone::Contains(const Vec3& p_V) const {
   return p_V.x() >= x_begin_m && p_V.x() <= x_end_m && std::abs(p_V.y()) <= half_width_m;
 }
 
-// MuJoCo's default gravity, the one the simulated vehicle brakes under.
+scenes::Bounds VehicleOutline(const scenes::World& world, const scenes::WorldPose& pose) {
+  TOFIR_CHECK(world.vehicle_actor >= 0);
+  return PosedBounds(world.actors[world.vehicle_actor], pose.X_WP[world.vehicle_actor],
+                     pose.X_WV.inverse());
+}
 
 DangerZone ComputeDangerZone(const core::Scenario& scenario, const scenes::World& world,
                              const scenes::WorldPose& pose, double speed_mps) {
   DangerZone zone;
   if (world.vehicle_actor < 0 || !scenario.vehicle) return zone;
-  const scenes::Actor& vehicle = world.actors[world.vehicle_actor];
-  const scenes::Bounds b =
-      PosedBounds(vehicle, pose.X_WP[world.vehicle_actor], pose.X_WV.inverse());
+  const scenes::Bounds b = VehicleOutline(world, pose);
   const core::VehicleConfig& v = *scenario.vehicle;
   const double speed = speed_mps >= 0 ? speed_mps : v.speed_mps;
   const double decel = std::min(v.brake_decel_mps2, v.friction * core::kGravity_mps2);
-  const double stopping_m = speed * v.reaction_s + speed * speed / (2.0 * decel);
-  zone.x_begin_m = b.hi.x();
-  zone.x_end_m = b.hi.x() + stopping_m + 1.0;
+  const double reach_m = speed * v.reaction_s + speed * speed / (2.0 * decel) + 1.0;
+  // In the direction of travel: ahead of the front, or behind the rear when reversing.
+  if (v.travel_sign() > 0) {
+    zone.x_begin_m = b.hi.x();
+    zone.x_end_m = b.hi.x() + reach_m;
+  } else {
+    zone.x_begin_m = b.lo.x() - reach_m;
+    zone.x_end_m = b.lo.x();
+  }
   zone.half_width_m = 0.5 * (b.hi.y() - b.lo.y()) + 0.5;
   return zone;
 }

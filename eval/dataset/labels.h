@@ -27,8 +27,13 @@ struct FrameContext {
   int frame_index = 0;
 };
 
-// The danger zone (vehicle frame): ahead of the vehicle's front over its stopping distance
-// v * reaction + v^2 / (2 a) plus a 1 m margin, and 0.5 m wider than the vehicle on each side;
+// The vehicle's outline at a pose, in the vehicle frame: its posed parts' box (world has a
+// vehicle).
+scenes::Bounds VehicleOutline(const scenes::World& world, const scenes::WorldPose& pose);
+
+// The danger zone (vehicle frame): ahead of the vehicle's front (behind its rear when
+// vehicle.direction is reverse) over its stopping distance v * reaction + v^2 / (2 a) plus a
+// 1 m margin, and 0.5 m wider than the vehicle on each side;
 // a = min(brake_decel_mps2, friction g). v is the configured speed_mps, or `speed_mps` when it
 // is given (>= 0: the simulated speed of `tofir run`).
 struct DangerZone {

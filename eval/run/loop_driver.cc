@@ -46,9 +46,10 @@ loop::VehicleKnowledge KnowledgeOf(const ScenarioSession& session, const scenes:
   loop::VehicleKnowledge k;
   k.X_VR = core::MakeTransform(s.rig.pose_m, s.rig.rpy_deg);
   const scenes::World& world = session.world();
-  const DangerZone zone = ComputeDangerZone(s, world, pose, 0.0);
-  k.geometry.front_m = zone.x_begin_m;
-  k.geometry.width_m = 2 * (zone.half_width_m - 0.5);
+  const scenes::Bounds outline = VehicleOutline(world, pose);
+  k.geometry.front_m = outline.hi.x();
+  k.geometry.rear_m = -outline.lo.x();
+  k.geometry.width_m = outline.hi.y() - outline.lo.y();
   k.reaction_s = s.vehicle->reaction_s;
   // What the brakes reach: the tyres slide beyond friction g (sim/simulator.h).
   k.brake_decel_mps2 =
@@ -69,12 +70,13 @@ std::unique_ptr<detector::ThermalClassifier> LoadLoopClassifier(const loop::Loop
           .string());
 }
 
-// The vehicle's true forward speed and yaw rate between two poses dt apart.
+// The vehicle's true speed along its x (negative reversing) and yaw rate between two poses dt
+// apart.
 detector::VehicleMotion TrueMotion(const scenes::WorldPose& a, const scenes::WorldPose& b,
                                    double dt) {
   detector::VehicleMotion m;
   const core::Vec3 d = b.X_WV.translation() - a.X_WV.translation();
-  m.speed_mps = std::max(0.0, d.dot(a.X_WV.linear().col(0)) / std::max(dt, 1e-9));
+  m.speed_mps = d.dot(a.X_WV.linear().col(0)) / std::max(dt, 1e-9);
   m.yaw_rate_rps =
       std::remainder(sim::Yaw(b.X_WV) - sim::Yaw(a.X_WV), 2 * M_PI) / std::max(dt, 1e-9);
   return m;

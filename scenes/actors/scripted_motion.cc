@@ -43,7 +43,7 @@ ScriptedMotion::ScriptedMotion(const World& world, const core::Scenario& scenari
     has_vehicle_ = true;
     vehicle_start_ = scenario.vehicle->start_m.head<2>();
     vehicle_heading_rad_ = core::DegToRad(scenario.vehicle->heading_deg);
-    vehicle_speed_mps_ = scenario.vehicle->speed_mps;
+    vehicle_velocity_mps_ = scenario.vehicle->travel_sign() * scenario.vehicle->speed_mps;
     vehicle_model_ = MakeVehicle(ParseVehicleType(scenario.vehicle->type, scenario.vehicle->where),
                                  world.materials);
   }
@@ -124,7 +124,7 @@ ScriptedMotion::PersonState ScriptedMotion::PersonAt(int person, double time_s) 
 
 core::Transform ScriptedMotion::VehicleAt(double time_s) const {
   if (!has_vehicle_) return core::Transform::Identity();
-  const double d = vehicle_speed_mps_ * time_s;
+  const double d = vehicle_velocity_mps_ * time_s;
   const core::Vec2 dir(std::cos(vehicle_heading_rad_), std::sin(vehicle_heading_rad_));
   return BodyFrame(vehicle_start_ + d * dir, vehicle_heading_rad_);
 }
@@ -145,7 +145,7 @@ WorldPose ScriptedMotion::PoseAt(double time_s) const {
       X_BP = PersonPartTransforms(walkers_[slot.person].spec, s.pose, s.gait_phase);
     } else if (slot.vehicle) {
       X_WB = pose.X_WV;
-      X_BP = VehiclePartTransforms(vehicle_model_, vehicle_speed_mps_ * time_s);
+      X_BP = VehiclePartTransforms(vehicle_model_, vehicle_velocity_mps_ * time_s);
     } else {
       X_BP.assign(slot.parts, core::Transform::Identity());  // props stay where they are
     }

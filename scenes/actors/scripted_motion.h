@@ -68,7 +68,8 @@ class ScriptedMotion : public PoseSource {
   std::vector<Walker> walkers_;  // one per scenario person
   bool has_vehicle_ = false;
   core::Vec2 vehicle_start_ = core::Vec2::Zero();
-  double vehicle_heading_rad_ = 0, vehicle_speed_mps_ = 0;
+  double vehicle_heading_rad_ = 0;
+  double vehicle_velocity_mps_ = 0;  // along the vehicle's x: negative when reversing
   VehicleModel vehicle_model_;
 };
 

@@ -1,5 +1,6 @@
 // Closed-form checks of the simulation: braking distance, speed and path following, gait, and
-// the default scenario's crossing person hit without braking and spared by an early brake.
+// the default scenario's crossing person hit without braking and spared by an early brake;
+// reversing: the same speed and stopping distance backwards, and a person behind hit by the rear.
 #include "sim/simulator.h"
 
 #include <gtest/gtest.h>
@@ -264,6 +265,37 @@ TEST(Simulator, DefaultScenarioEarlyBrakeAvoidsTheCrossingPerson) {
   EXPECT_NEAR(run.sim->vehicle_state().speed_mps, 0, 1e-3);
   EXPECT_GT(run.sim->proximity()[0].min_distance_m, 1.0);
   EXPECT_LT(run.sim->proximity()[0].min_distance_m, 3.0);
+}
+
+// vehicle.direction: reverse drives along -heading at speed_mps, reported as a positive speed
+// along the travel; braking stops it within the same v t_r + v^2 / (2 a) (5 %).
+TEST(Simulator, ReversingDrivesBackwardsAndBrakesLikeForward) {
+  const double v = 3.0, reaction = 1.0, alert = 0.5, a = 2.0;
+  SimRun run(FlatScenario(
+      "  {type: lhd, start_m: [20, 0, 0], direction: reverse, speed_mps: 3, reaction_s: 1,\n"
+      "   friction: 0.8, brake_decel_mps2: 2, brake_alert_s: 0.5}\n"));
+  run.sim->AdvanceTo(alert);
+  EXPECT_NEAR(run.X(alert) - run.X(0), -v * alert, 0.02 * v * alert);
+  EXPECT_NEAR(run.sim->vehicle_state().speed_mps, v, 0.02 * v);
+  run.sim->AdvanceTo(6.0);
+  const double expected = v * reaction + v * v / (2 * a);
+  EXPECT_NEAR(run.X(alert) - run.X(6.0), expected, 0.05 * expected);
+  ASSERT_TRUE(run.sim->braking().stopped());
+  EXPECT_NEAR(run.sim->braking().stopping_distance_m, v * v / (2 * a), 0.05 * v * v / (2 * a));
+  // Still facing +x: the heading is where the front points.
+  EXPECT_GT(run.sim->track().PoseAt(6.0).X_WV.linear()(0, 0), 0.999);
+}
+
+// A person 6 m behind the lhd's rear (1.8 m behind its origin) is hit by the rear after about
+// (6 - 0.2) / 2 = 2.9 s at 2 m/s, at that speed.
+TEST(Simulator, ReversingHitsAPersonBehind) {
+  SimRun run(FlatScenario("  {type: lhd, start_m: [20, 0, 0], direction: reverse, speed_mps: 2}\n",
+                          "people:\n  - {name: behind, start_m: [12.2, 0, 0]}\n"));
+  run.sim->AdvanceTo(5.0);
+  ASSERT_EQ(run.sim->collisions().size(), 1u);
+  EXPECT_NEAR(run.sim->collisions()[0].time_s, 2.9, 0.15);
+  EXPECT_NEAR(run.sim->collisions()[0].vehicle_speed_mps, 2.0, 0.02);
+  EXPECT_LT(run.sim->collisions()[0].position_m.x(), 20.0 - 1.7);
 }
 
 }  // namespace

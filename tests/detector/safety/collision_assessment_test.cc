@@ -1,6 +1,7 @@
 // Collision assessment against hand calculations: the required stopping distances, time to
 // enter and time to collision of standing, crossing, parallel and receding people, a curved
-// path, the zones as the distance shrinks, tentative tracks and a standing vehicle.
+// path, the zones as the distance shrinks, tentative tracks and a standing vehicle; a reversing
+// vehicle against a brute-force motion of its outline.
 #include "detector/safety/collision_assessment.h"
 
 #include <gtest/gtest.h>
@@ -265,6 +266,57 @@ TEST(CollisionAssessment, OverallLevelAndTheTrackThatSetIt) {
   EXPECT_EQ(a.track_id, 3);
   ASSERT_EQ(a.tracks.size(), 3u);
   EXPECT_EQ(a.tracks[1].id, 3);
+}
+
+// Where a ground point is, in the frame of a vehicle that started at the origin and drove t s at
+// speed v (negative: reversing) and yaw rate w: the exact arc (or line) of the rear axle.
+Eigen::Vector2d InVehicleAt(const Eigen::Vector2d& p, double v_mps, double w_rps, double t_s) {
+  const double yaw = w_rps * t_s;
+  const Eigen::Vector2d axle =
+      std::abs(w_rps) < 1e-12
+          ? Eigen::Vector2d(v_mps * t_s, 0.0)
+          : Eigen::Vector2d(v_mps / w_rps * std::sin(yaw), v_mps / w_rps * (1 - std::cos(yaw)));
+  return Eigen::Rotation2Dd(-yaw) * (p - axle);
+}
+
+// A reversing vehicle, straight and turning both ways: the TTC of a standing person is when the
+// leading part of the moving outline, widened by the margin (x from -rear_m to the rear axle),
+// first covers them, found by stepping the exact motion every 0.1 ms; people ahead of the front
+// or beside the swept ground never meet it. (The trailing front's swing on a turn is outside the
+// path, as the rear overhang's is driving forward: docs/closed_loop.md.) The rear bumper is 1.5 m
+// behind the axle, so at -v = 2 m/s a person 4 m behind it on the centreline meets it after 2 s.
+TEST(CollisionAssessment, ReversingMatchesTheMovingOutline) {
+  const VehicleGeometry geometry{2.0, 3.0, 1.5};
+  const double half_width_m = 1.0 + SafetyConfig{}.lateral_margin_m;
+  EXPECT_NEAR(AssessCollisions({-2.0, 0.0}, geometry, {}, {Person(-5.5, 0.0)}).tracks.at(0).ttc_s,
+              2.0, kTime_s);
+  int met = 0, missed = 0;
+  for (const double w_rps : {0.0, 0.15, -0.15, 0.4}) {
+    for (const Eigen::Vector2d& p :
+         {Eigen::Vector2d(-4.0, 0.3), Eigen::Vector2d(-6.0, -1.2), Eigen::Vector2d(-7.0, 1.4),
+          Eigen::Vector2d(-3.0, 2.5), Eigen::Vector2d(6.0, 0.0), Eigen::Vector2d(-9.0, -3.0)}) {
+      const TrackAssessment a =
+          AssessCollisions({-2.0, w_rps}, geometry, {}, {Person(p.x(), p.y())}).tracks.at(0);
+      double truth_s = kInf;
+      for (double t = 0; t <= SafetyConfig{}.horizon_s; t += 1e-4) {
+        const Eigen::Vector2d q = InVehicleAt(p, -2.0, w_rps, t);
+        if (q.x() >= -geometry.rear_m && q.x() <= 0 && std::abs(q.y()) <= half_width_m) {
+          truth_s = t;
+          break;
+        }
+      }
+      if (std::isfinite(truth_s)) {
+        ++met;
+        EXPECT_NEAR(a.ttc_s, truth_s, 2e-4) << "w " << w_rps << " p " << p.transpose();
+        EXPECT_NE(a.level, AlertLevel::kNone);
+      } else {
+        ++missed;
+        EXPECT_EQ(a.ttc_s, kInf) << "w " << w_rps << " p " << p.transpose();
+      }
+    }
+  }
+  EXPECT_EQ(met, 9);
+  EXPECT_EQ(missed, 15);  // among them the person ahead of the front, for each turn
 }
 
 }  // namespace

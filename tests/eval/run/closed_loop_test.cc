@@ -53,11 +53,13 @@ const char* kStandingInPath =
     "detector:\n"
     "  latency_s: 0.1\n";
 
+// Runs into its own folder per test (`tag`) and detector: ctest runs tests in parallel.
 nlohmann::json RunWith(const std::string& detector, bool frames,
-                       const std::string& yaml = kStandingInPath, double duration_s = 0) {
+                       const std::string& yaml = kStandingInPath, double duration_s = 0,
+                       const std::string& tag = "") {
   const core::Scenario scenario = core::LoadScenarioString(yaml, "standing.yaml");
   RunOptions options;
-  options.out_dir = testing::TempDir("closed_loop_" + detector);
+  options.out_dir = testing::TempDir("closed_loop_" + tag + detector);
   options.duration_s = duration_s;
   options.force = true;
   options.rate_hz = 10;
@@ -203,6 +205,39 @@ TEST(ClosedLoop, KinectDepthStopsShortFromItsFourMetreRange) {
   ASSERT_FALSE(loop["alerts"].empty());
   EXPECT_EQ(loop["alerts"][0]["level"], "intervention");
   EXPECT_FALSE(loop["alerts"][0]["false_alert"].get<bool>());
+}
+
+// The same scene behind a reversing LHD (vehicle.direction: reverse): the rig at its rear,
+// 1.8 m behind the rear axle, facing back; the person 20 m behind the rear. The loop assesses
+// the path behind (the travel frame) and stops short as it does driving forward; the truth's
+// path is the same, so the intervention is not a false alert.
+TEST(ClosedLoop, ReversingFusionStopsShortOfAPersonBehind) {
+  std::string yaml = kStandingInPath;
+  const auto replace = [&yaml](const std::string& from, const std::string& to) {
+    ASSERT_NE(yaml.find(from), std::string::npos) << from;
+    yaml.replace(yaml.find(from), from.size(), to);
+  };
+  replace("pose_m: [30, 0, 0], temperature_c", "pose_m: [-30, 0, 0], temperature_c");
+  replace("pose_m: [60, 0, 3]", "pose_m: [-60, 0, 3]");
+  replace("start_m: [24.1, 0, 0], pose: standing, heading_deg: 180",
+          "start_m: [-21.8, 0, 0], pose: standing, heading_deg: 0");
+  replace("speed_mps: 3.0,", "direction: reverse, speed_mps: 3.0,");
+  replace("  pose_m: [4.1, 0, 2.0]\n", "  pose_m: [-1.8, 0, 2.0]\n  rpy_deg: [0, 0, 180]\n");
+  const nlohmann::json open = RunWith("none", false, yaml, 0, "reversing_");
+  ASSERT_EQ(open["collisions"].size(), 1u) << open.dump(2);
+  const nlohmann::json closed = RunWith("fusion", true, yaml, 0, "reversing_");
+  EXPECT_EQ(closed["collisions"].size(), 0u) << closed.dump(2);
+  ASSERT_FALSE(closed["vehicle"]["stop_s"].is_null());
+  EXPECT_GT(closed["vehicle"]["stop_margin_m"].get<double>(), 0.0);
+  const nlohmann::json& person = closed["closed_loop"]["people"][0];
+  ASSERT_FALSE(person["first_confirmed_track"].is_null());
+  EXPECT_GT(person["first_confirmed_track"]["range_m"].get<double>(), 15.0);
+  bool justified_intervention = false;
+  for (const nlohmann::json& a : closed["closed_loop"]["alerts"]) {
+    justified_intervention =
+        justified_intervention || (a["level"] == "intervention" && !a["false_alert"].get<bool>());
+  }
+  EXPECT_TRUE(justified_intervention);
 }
 
 }  // namespace

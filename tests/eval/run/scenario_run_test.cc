@@ -184,6 +184,29 @@ TEST(ScenarioRun, DangerZoneShrinksAsTheVehicleStops) {
   EXPECT_LT(inside, 1.5);
 }
 
+// Reversing, the danger zone lies behind the rear: a person standing 3 m behind it is in the
+// zone as the vehicle backs towards them (2 m/s, zone 2 + 4 / 6 + 1 = 3.7 m deep, 1.45 m to
+// each side), one as far ahead of its front never is.
+TEST(ScenarioRun, ReversingDangerZoneIsBehindTheRear) {
+  const std::string text =
+      "name: reversing\n"
+      "duration_s: 1\n"
+      "world: {type: primitives, objects: [{shape: box, size_m: [1, 1, 1], pose_m: [0, 9, 0.5]}]}\n"
+      "people:\n"
+      "  - {name: behind, start_m: [-4.8, 0, 0]}\n"
+      "  - {name: ahead, start_m: [7.1, 0, 0]}\n"
+      "vehicle: {type: lhd, start_m: [0, 0, 0], direction: reverse, speed_mps: 2.0}\n"
+      "rig: {mount: world, sensors: [{name: tof, model: sr4000}]}\n";
+  const fs::path dir = testing::TempDir("run_reverse_zone");
+  RunOptions options = EventsOnly(dir);
+  options.duration_s = 1.0;
+  RunScenario(core::LoadScenarioString(text, "reversing.yaml"), options);
+  const nlohmann::json events = ReadJson(dir / "events.json");
+  EXPECT_TRUE(events.at("collisions").empty());
+  EXPECT_GT(events.at("people").at(0).at("danger_zone_s").get<double>(), 0.9);
+  EXPECT_EQ(events.at("people").at(1).at("danger_zone_s").get<double>(), 0.0);
+}
+
 // A previous run's folder is replaced (outputs and leftovers gone); any other non-empty folder
 // is refused unless force, which clears it.
 TEST(ScenarioRun, OutputFolderIsReplacedRefusedOrForced) {
