@@ -10,6 +10,10 @@ add_library(tofir_detector STATIC
   ego/icp_odometry.cc
   ego/scan_matching.cc
   person_pipeline.cc
+  range/flying_pixels.cc
+  range/logistic_regression.cc
+  range/scan_segments.cc
+  range/segment_features.cc
   safety/collision_assessment.cc
   safety/swept_path.cc
   thermal/mlp_classifier.cc
@@ -34,3 +38,6 @@ target_link_libraries(tofir_detector
 # After the line above: find_package sets OpenCV_LIBS to the components it is asked for.
 find_package(OpenCV REQUIRED COMPONENTS surface_matching flann)
 target_link_libraries(tofir_detector PRIVATE opencv_surface_matching opencv_flann)
+# The range detector's logistic regression (range/logistic_regression.h): liblbfgs.
+find_library(LBFGS_LIBRARY lbfgs REQUIRED)
+target_link_libraries(tofir_detector PRIVATE ${LBFGS_LIBRARY})

@@ -42,6 +42,10 @@ tofir_add_tests(tofir_detector_tests
     detector/fusion/depth_clusters_test.cc
     detector/fusion/ground_plane_ranging_test.cc
     detector/fusion/thermal_depth_fusion_test.cc
+    detector/range/flying_pixels_test.cc
+    detector/range/logistic_regression_test.cc
+    detector/range/scan_segments_test.cc
+    detector/range/segment_features_test.cc
     detector/safety/collision_assessment_test.cc
     detector/safety/swept_path_test.cc
     detector/thermal/pca_features_test.cc

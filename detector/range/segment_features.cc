@@ -1,0 +1,190 @@
+#include "detector/range/segment_features.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <Eigen/QR>
+
+#include "core/error.h"
+
+namespace tofir::detector {
+
+namespace {
+
+core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
+  return {points_C.at(s.X(k), s.Y(k), 0), points_C.at(s.X(k), s.Y(k), 1),
+          points_C.at(s.X(k), s.Y(k), 2)};
+}
+
+// The least-squares polynomial of `degree` through (u, s), coefficients from the highest power.
+Eigen::VectorXd PolyFit(const Eigen::VectorXd& u, const Eigen::VectorXd& s, int degree) {
+  Eigen::MatrixXd A(u.size(), degree + 1);
+  for (int i = 0; i < u.size(); ++i) {
+    for (int p = 0; p <= degree; ++p) A(i, p) = std::pow(u(i), degree - p);
+  }
+  return A.colPivHouseholderQr().solve(s);
+}
+
+struct DepthProfile {
+  Eigen::VectorXd u;        // the bins' mean t less the span's centre, m
+  Eigen::VectorXd samples;  // the bins' mean z, m
+};
+
+// Linear interpolation of empty bins (points sparser than the bins, or t folding back) from the
+// nearest filled ones, or the nearest filled one at either end.
+void FillEmpty(const std::array<int, kDepthSamples>& count, Eigen::VectorXd* v) {
+  for (int k = 0; k < kDepthSamples; ++k) {
+    if (count[k] > 0) continue;
+    int a = k - 1, b = k + 1;
+    while (a >= 0 && count[a] == 0) --a;
+    while (b < kDepthSamples && count[b] == 0) ++b;
+    if (a < 0) {
+      (*v)(k) = (*v)(b);
+    } else if (b >= kDepthSamples) {
+      (*v)(k) = (*v)(a);
+    } else {
+      const double f = static_cast<double>(k - a) / (b - a);
+      (*v)(k) = (1 - f) * (*v)(a) + f * (*v)(b);
+    }
+  }
+}
+
+// The rect-kernel resampling of the segment over kDepthSamples equal bins of t: each sample is
+// the mean z, and sits at the mean t, of the points in its bin.
+DepthProfile Resample(const std::vector<core::Vec3>& points, bool row) {
+  const auto t_of = [row](const core::Vec3& p) { return row ? p.x() : p.y(); };
+  const double t0 = t_of(points.front()), t1 = t_of(points.back());
+  const double lo = std::min(t0, t1), span = std::max(std::abs(t1 - t0), 1e-9);
+  const double centre = lo + 0.5 * span;
+  DepthProfile profile{Eigen::VectorXd::Zero(kDepthSamples), Eigen::VectorXd::Zero(kDepthSamples)};
+  std::array<int, kDepthSamples> count{};
+  for (const core::Vec3& p : points) {
+    const int bin =
+        std::clamp(static_cast<int>((t_of(p) - lo) / span * kDepthSamples), 0, kDepthSamples - 1);
+    profile.u(bin) += t_of(p) - centre;
+    profile.samples(bin) += p.z();
+    count[bin] += 1;
+  }
+  for (int k = 0; k < kDepthSamples; ++k) {
+    if (count[k] == 0) {
+      profile.u(k) = ((k + 0.5) / kDepthSamples - 0.5) * span;  // kept: the bin centre
+      continue;
+    }
+    profile.u(k) /= count[k];
+    profile.samples(k) /= count[k];
+  }
+  FillEmpty(count, &profile.samples);
+  return profile;
+}
+
+void AppendShape(const std::vector<core::Vec3>& points, bool row, std::vector<double>* f) {
+  const DepthProfile p = Resample(points, row);
+  const double mean = p.samples.mean();
+  for (int k = 0; k < kDepthSamples; ++k) f->push_back(p.samples(k) - mean);
+  f->push_back((points.back() - points.front()).norm());
+  const Eigen::VectorXd line = PolyFit(p.u, p.samples, 1);
+  const Eigen::VectorXd quad = PolyFit(p.u, p.samples, 2);
+  f->insert(f->end(), line.data(), line.data() + line.size());
+  f->insert(f->end(), quad.data(), quad.data() + quad.size());
+  constexpr int kHalf = kDepthSamples / 2;
+  const double first = PolyFit(p.u.head(kHalf), p.samples.head(kHalf), 1)(0);
+  const double second = PolyFit(p.u.tail(kHalf), p.samples.tail(kHalf), 1)(0);
+  f->push_back(core::kPi - std::atan(second) + std::atan(first));
+}
+
+// Appends the infrared features; returns ir_norm.
+double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage& ir,
+                      std::vector<double>* f) {
+  const double sigma = std::sqrt(ir.variance);
+  std::array<double, 5> histogram{};
+  double sum = 0;
+  int inside = 0;
+  for (const core::Vec3& p_C : points) {
+    core::Vec2 pixel;
+    if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) continue;
+    const int x = static_cast<int>(std::lround(pixel.x()));
+    const int y = static_cast<int>(std::lround(pixel.y()));
+    if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) continue;
+    const double b = ir.brightness.at(x, y);
+    if (!std::isfinite(b)) continue;
+    sum += b;
+    ++inside;
+    const double z = sigma > 0 ? (b - ir.mean) / sigma : 0.0;
+    histogram[z < -1 ? 0 : z < 0 ? 1 : z < 1 ? 2 : z < 2 ? 3 : 4] += 1;
+  }
+  if (inside == 0) {
+    f->insert(f->end(), 8, 0.0);
+    return 0.0;
+  }
+  const double mean = sum / inside;
+  const double norm = ir.variance > 0 ? (mean - ir.mean) / ir.variance : 0.0;
+  f->push_back(mean);
+  f->push_back(norm);
+  for (double h : histogram) f->push_back(h / inside);
+  f->push_back(static_cast<double>(inside) / points.size());
+  return norm;
+}
+
+}  // namespace
+
+std::vector<std::string> SegmentFeatureNames(RangeFeatureSet set) {
+  std::vector<std::string> names;
+  for (int k = 0; k < kDepthSamples; ++k) names.push_back("depth_" + std::to_string(k));
+  names.insert(names.end(), {"width", "line_slope", "line_intercept", "quad_a2", "quad_a1",
+                             "quad_a0", "halves_angle"});
+  if (set == RangeFeatureSet::kShapeAndInfrared) {
+    names.insert(names.end(), {"ir_mean", "ir_norm", "ir_hist_0", "ir_hist_1", "ir_hist_2",
+                               "ir_hist_3", "ir_hist_4", "ir_coverage"});
+  }
+  names.push_back("width_sq");
+  if (set == RangeFeatureSet::kShapeAndInfrared) names.push_back("ir_norm_sq");
+  return names;
+}
+
+InfraredImage InfraredImage::FromFrame(const core::ThermalFrame& frame,
+                                       const core::SensorCalibration& tof,
+                                       const core::SensorCalibration& thermal) {
+  InfraredImage ir;
+  ir.thermal = thermal;
+  ir.X_TC = thermal.X_RS.inverse() * tof.X_RS;
+  if (!frame.temperature_K.empty()) {
+    ir.brightness = frame.temperature_K;
+  } else {
+    ir.brightness = core::ImageF(frame.width(), frame.height());
+    for (std::size_t i = 0; i < ir.brightness.size(); ++i) {
+      ir.brightness.values()[i] = frame.counts.values()[i];
+    }
+  }
+  double sum = 0, squares = 0;
+  int n = 0;
+  for (float b : ir.brightness.values()) {
+    if (!std::isfinite(b)) continue;
+    sum += b;
+    ++n;
+  }
+  ir.mean = n > 0 ? sum / n : 0.0;
+  for (float b : ir.brightness.values()) {
+    if (std::isfinite(b)) squares += (b - ir.mean) * (b - ir.mean);
+  }
+  ir.variance = n > 0 ? squares / n : 0.0;
+  return ir;
+}
+
+Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
+                                RangeFeatureSet set, const InfraredImage* infrared) {
+  TOFIR_CHECK(segment.size() >= 2);
+  std::vector<core::Vec3> points;
+  for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
+  std::vector<double> f;
+  AppendShape(points, segment.axis == ScanAxis::kRow, &f);
+  const double width = f[kDepthSamples];
+  const bool with_infrared = set == RangeFeatureSet::kShapeAndInfrared;
+  TOFIR_CHECK(!with_infrared || infrared != nullptr);
+  const double ir_norm = with_infrared ? AppendInfrared(points, *infrared, &f) : 0.0;
+  f.push_back(width * width);
+  if (with_infrared) f.push_back(ir_norm * ir_norm);
+  return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+}
+
+}  // namespace tofir::detector
