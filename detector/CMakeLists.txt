@@ -13,6 +13,7 @@ add_library(tofir_detector STATIC
   range/flying_pixels.cc
   range/logistic_regression.cc
   range/scan_segments.cc
+  range/segment_classifier.cc
   range/segment_features.cc
   safety/collision_assessment.cc
   safety/swept_path.cc
