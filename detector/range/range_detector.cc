@@ -1,0 +1,89 @@
+#include "detector/range/range_detector.h"
+
+#include "core/error.h"
+
+namespace tofir::detector {
+
+namespace {
+
+// The probability-weighted mean of a prism's points (rig frame; unweighted when every point is
+// at probability 0) and their weighted spread, with floor_sigma_m added in quadrature per axis.
+void WeightedStatistics(const Prism& prism, const ScoredPoints& points, double floor_sigma_m,
+                        core::Vec3* mean, core::Mat3* covariance) {
+  double total = 0;
+  for (int i : prism.points) total += points.probability[i];
+  const auto weight = [&](int i) {
+    return total > 0 ? points.probability[i] / total : 1.0 / prism.points.size();
+  };
+  *mean = core::Vec3::Zero();
+  for (int i : prism.points) *mean += weight(i) * points.points_R[i];
+  *covariance = floor_sigma_m * floor_sigma_m * core::Mat3::Identity();
+  for (int i : prism.points) {
+    const core::Vec3 d = points.points_R[i] - *mean;
+    *covariance += weight(i) * d * d.transpose();
+  }
+}
+
+}  // namespace
+
+RangeDetector::RangeDetector(RangeDetectorConfig config, SegmentClassifier segments,
+                             std::optional<PrismClassifier> second_layer,
+                             core::SensorCalibration tof,
+                             std::optional<core::SensorCalibration> thermal, core::Transform X_VR)
+    : config_(config),
+      classifier_(std::move(segments)),
+      second_layer_(std::move(second_layer)),
+      tof_(std::move(tof)),
+      thermal_(std::move(thermal)),
+      X_VR_(X_VR) {
+  if (classifier_.feature_set() == RangeFeatureSet::kShapeAndInfrared && !thermal_) {
+    throw core::Error("the range detector's shape+ir model needs a thermal camera on the rig");
+  }
+}
+
+RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
+                                    const core::ThermalFrame* thermal) const {
+  RangeFrameResult r;
+  const core::ImageU8 kept = KeptPixels(points_C, config_.flying_pixels);
+  r.segments = ScanSegments(points_C, kept, config_.segments);
+  // Without a thermal frame yet every point lies outside the (empty) image: no coverage.
+  InfraredImage infrared;
+  const bool with_ir = classifier_.feature_set() == RangeFeatureSet::kShapeAndInfrared;
+  if (with_ir && thermal != nullptr) infrared = InfraredImage::FromFrame(*thermal, tof_, *thermal_);
+  const core::Transform X_VC = X_VR_ * tof_.X_RS;
+  for (const ScanSegment& s : r.segments) {
+    core::Vec3 centroid = core::Vec3::Zero();
+    for (int k = 0; k < s.size(); ++k) {
+      centroid += core::Vec3(points_C.at(s.X(k), s.Y(k), 0), points_C.at(s.X(k), s.Y(k), 1),
+                             points_C.at(s.X(k), s.Y(k), 2));
+    }
+    r.heights_m.push_back((X_VC * (centroid / s.size())).z());
+    r.features.push_back(SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared));
+    r.probabilities.push_back(classifier_.Probability(r.features.back(), r.heights_m.back()));
+  }
+  const core::ImageF map =
+      PointProbabilities(points_C.width(), points_C.height(), r.segments, r.probabilities);
+  r.points = ScorePoints(points_C, map, tof_.X_RS, X_VR_);
+  std::vector<Prism> prisms = CandidatePrisms(
+      r.points, config_.prisms, second_layer_ ? second_layer_->set : PrismFeatureSet::kPaper);
+  for (Prism& p : prisms) {
+    p.score = second_layer_ ? second_layer_->Score(p.features) : MeanProbability(p, r.points);
+  }
+  r.prisms = SuppressNonMaxima(std::move(prisms), config_.prisms);
+  for (const Prism& p : r.prisms) {
+    if (p.score < config_.prisms.min_score) continue;
+    Detection d;
+    WeightedStatistics(p, r.points, config_.floor_sigma_m, &d.position_R, &d.covariance_R);
+    d.score = p.score;
+    d.sources = {tof_.name};
+    d.exposure_times_s = {time_s};
+    if (with_ir && thermal != nullptr) {
+      d.sources.push_back(thermal_->name);
+      d.exposure_times_s.push_back(thermal->time_s);
+    }
+    r.detections.push_back(d);
+  }
+  return r;
+}
+
+}  // namespace tofir::detector
