@@ -12,6 +12,8 @@ add_library(tofir_detector STATIC
   person_pipeline.cc
   range/flying_pixels.cc
   range/logistic_regression.cc
+  range/model_file.cc
+  range/prism_classifier.cc
   range/prism_layer.cc
   range/range_detector.cc
   range/scan_segments.cc

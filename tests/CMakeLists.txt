@@ -44,6 +44,7 @@ tofir_add_tests(tofir_detector_tests
     detector/fusion/thermal_depth_fusion_test.cc
     detector/range/flying_pixels_test.cc
     detector/range/logistic_regression_test.cc
+    detector/range/prism_classifier_test.cc
     detector/range/prism_layer_test.cc
     detector/range/range_detector_test.cc
     detector/range/segment_classifier_test.cc

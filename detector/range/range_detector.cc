@@ -64,12 +64,12 @@ RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
   const core::ImageF map =
       PointProbabilities(points_C.width(), points_C.height(), r.segments, r.probabilities);
   r.points = ScorePoints(points_C, map, tof_.X_RS, X_VR_);
-  std::vector<Prism> prisms = CandidatePrisms(
-      r.points, config_.prisms, second_layer_ ? second_layer_->set : PrismFeatureSet::kPaper);
-  for (Prism& p : prisms) {
+  r.candidates = CandidatePrisms(r.points, config_.prisms,
+                                 second_layer_ ? second_layer_->set : PrismFeatureSet::kLayered);
+  for (Prism& p : r.candidates) {
     p.score = second_layer_ ? second_layer_->Score(p.features) : MeanProbability(p, r.points);
   }
-  r.prisms = SuppressNonMaxima(std::move(prisms), config_.prisms);
+  r.prisms = SuppressNonMaxima(r.candidates, config_.prisms);
   for (const Prism& p : r.prisms) {
     if (p.score < config_.prisms.min_score) continue;
     Detection d;

@@ -19,21 +19,12 @@
 #include "core/thermal_frame.h"
 #include "detector/detection.h"
 #include "detector/range/flying_pixels.h"
+#include "detector/range/prism_classifier.h"
 #include "detector/range/prism_layer.h"
 #include "detector/range/scan_segments.h"
 #include "detector/range/segment_classifier.h"
 
 namespace tofir::detector {
-
-// The second layer: a logistic regression over standardised prism features.
-struct PrismClassifier {
-  PrismFeatureSet set = PrismFeatureSet::kLayered;
-  FeatureScaler scaler;
-  LogisticModel model;
-  double Score(const Eigen::VectorXd& features) const {
-    return model.Probability(scaler.Apply(features));
-  }
-};
 
 struct RangeDetectorConfig {
   FlyingPixelConfig flying_pixels;
@@ -49,6 +40,9 @@ struct RangeFrameResult {
   std::vector<double> heights_m;          // per segment: centroid above the floor
   std::vector<double> probabilities;      // per segment
   ScoredPoints points;
+  // Every candidate prism, scored, in CandidatePrisms' order; without a second layer they carry
+  // the layered features (the paper's are their first ten), for training one.
+  std::vector<Prism> candidates;
   std::vector<Prism> prisms;  // after suppression, by descending score
   std::vector<Detection> detections;
 };

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/core.hpp>
-
 #include "core/error.h"
+#include "detector/range/model_file.h"
 #include "detector/thermal/thermal_classifier.h"
 
 namespace tofir::detector {
@@ -14,18 +13,6 @@ namespace {
 
 constexpr const char* kFormat = "tofir-range-classifier";
 constexpr int kVersion = 1;
-
-cv::Mat ToMat(const Eigen::VectorXd& v) {
-  cv::Mat m(1, static_cast<int>(v.size()), CV_64F);
-  for (int i = 0; i < m.cols; ++i) m.at<double>(0, i) = v(i);
-  return m;
-}
-
-Eigen::VectorXd ToVector(const cv::Mat& m) {
-  Eigen::VectorXd v(m.cols);
-  for (int i = 0; i < m.cols; ++i) v(i) = m.at<double>(0, i);
-  return v;
-}
 
 SegmentClassifier::Band PriorBand(int positives, int negatives, int dims) {
   SegmentClassifier::Band band;
@@ -66,41 +53,22 @@ double SegmentClassifier::Probability(const Eigen::VectorXd& features, double he
 }
 
 void SegmentClassifier::Save(const std::string& path) const {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::WRITE | cv::FileStorage::BASE64);
-  } catch (const cv::Exception&) {
-  }
-  if (!fs.isOpened()) throw core::Error(path + ": cannot write model file");
-  fs << "format" << kFormat << "version" << kVersion;
+  cv::FileStorage fs = OpenModelForWriting(path, kFormat, kVersion);
   fs << "feature_set" << RangeFeatureSetName(set_);
   fs << "band_edges_m" << edges_;
   fs << "bands"
      << "[";
   for (const Band& b : bands_) {
     fs << "{"
-       << "mean" << ToMat(b.scaler.mean) << "scale" << ToMat(b.scaler.scale) << "weights"
-       << ToMat(b.model.weights) << "bias" << b.model.bias << "}";
+       << "mean" << ToRow(b.scaler.mean) << "scale" << ToRow(b.scaler.scale) << "weights"
+       << ToRow(b.model.weights) << "bias" << b.model.bias << "}";
   }
   fs << "]";
   fs.release();
 }
 
 SegmentClassifier SegmentClassifier::Load(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw core::Error(
-        path + ": not a readable model file (OpenCV FileStorage: " + std::string(e.err) + ")");
-  }
-  if (!fs.isOpened()) throw core::Error(path + ": cannot open model file");
-  if (!fs["format"].isString() || fs["format"].string() != kFormat) {
-    throw core::Error(path + ": key 'format' must be '" + kFormat + "' (not a range model)");
-  }
-  if (static_cast<int>(ReadRealKey(fs.root(), "version", path)) != kVersion) {
-    throw core::Error(path + ": key 'version' must be " + std::to_string(kVersion));
-  }
+  cv::FileStorage fs = OpenModelForReading(path, kFormat, kVersion, "range model");
   if (!fs["feature_set"].isString()) throw core::Error(path + ": key 'feature_set' missing");
   const RangeFeatureSet set = ParseRangeFeatureSet(fs["feature_set"].string());
   std::vector<double> edges;
@@ -109,9 +77,9 @@ SegmentClassifier SegmentClassifier::Load(const std::string& path) {
   std::vector<Band> bands;
   for (const cv::FileNode& node : fs["bands"]) {
     Band b;
-    b.scaler.mean = ToVector(ReadMatKey(node, "mean", path, 1, dims));
-    b.scaler.scale = ToVector(ReadMatKey(node, "scale", path, 1, dims));
-    b.model.weights = ToVector(ReadMatKey(node, "weights", path, 1, dims));
+    b.scaler.mean = ReadRow(node, "mean", path, dims);
+    b.scaler.scale = ReadRow(node, "scale", path, dims);
+    b.model.weights = ReadRow(node, "weights", path, dims);
     b.model.bias = ReadRealKey(node, "bias", path);
     bands.push_back(b);
   }
