@@ -16,6 +16,8 @@ add_library(tofir_eval
   run/scenario_run.cc
   run/scenario_session.cc
   studies/calibration_study.cc
+  studies/dataset_frames.cc
+  studies/range_data.cc
   studies/thermal_data.cc
   studies/thermal_eval.cc
   studies/thermal_scenes.cc

@@ -1,6 +1,6 @@
 // calibration.yaml of a frame or dataset: OpenCV FileStorage (YAML) with, per sensor, K,
 // distortion, R and t of the camera in the rig frame (true and believed), image size, rate and
-// time offset. Readable with cv::FileStorage (docs/dataset.md).
+// time offset. Readable with cv::FileStorage (docs/dataset.md); ReadCalibrationFile reads it back.
 #pragma once
 
 #include <string>
@@ -13,5 +13,12 @@ std::string CalibrationYaml(const core::RigCalibration& truth,
                             const core::RigCalibration& believed);
 void WriteCalibrationFile(const std::string& path, const core::RigCalibration& truth,
                           const core::RigCalibration& believed);
+
+// One of the two calibrations of a calibration.yaml (`which`: "true" or "believed"), sensors in
+// the order of its `sensors` list. Strict: core::Error naming the file and the key path for a
+// missing or malformed key ("believed.tof.K: missing"), a K that is not a pinhole matrix
+// [fx 0 cx; 0 fy cy; 0 0 1] or an R that is not a rotation (to 1e-9).
+core::RigCalibration ReadCalibrationFile(const std::string& path,
+                                         const std::string& which = "believed");
 
 }  // namespace tofir::eval

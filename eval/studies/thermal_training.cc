@@ -21,23 +21,7 @@ int RoiSet::Count(RoiCategory c) const {
 
 void ReadSplit(const std::vector<std::string>& data_dirs, std::vector<std::string>* dirs,
                std::vector<Split>* split, std::vector<std::string>* worlds) {
-  if (data_dirs.empty()) throw core::Error("no dataset folder given");
-  dirs->clear();
-  std::vector<ThermalFrameData> keys;
-  for (const std::string& data_dir : data_dirs) {
-    std::vector<ThermalFrameData> k;
-    for (const std::string& d : ListThermalFrames(data_dir)) {
-      dirs->push_back(d);
-      k.push_back(LoadThermalFrame(d, false));
-    }
-    AssignWorldSeeds(data_dir, &k);
-    keys.insert(keys.end(), k.begin(), k.end());
-  }
-  *split = SplitFrames(keys);
-  if (worlds != nullptr) {
-    worlds->clear();
-    for (const ThermalFrameData& k : keys) worlds->push_back(k.World());
-  }
+  ReadDatasetSplit(data_dirs, ListThermalFrames, dirs, split, worlds);
 }
 
 std::string JoinDataDirs(const std::vector<std::string>& data_dirs) {

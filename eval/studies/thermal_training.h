@@ -29,10 +29,8 @@ struct RoiSet {
 RoiSet CollectRois(const std::vector<std::string>& dirs, const std::vector<Split>& split,
                    Split which, const detector::SegmentationConfig& config);
 
-// Frame folders and their split, for one or several dataset folders (their frames together,
-// split as one set: worlds are (scenario name, world seed) pairs, so folders rendered from
-// different specs or scenarios keep their worlds apart); labels.json and, for `tofir dataset`
-// folders, manifest.json world seeds. `worlds`, when given, gets each frame's World().
+// The thermal frame folders (ListThermalFrames) of one or several dataset folders and their
+// split, as one set (ReadDatasetSplit). `worlds`, when given, gets each frame's World().
 void ReadSplit(const std::vector<std::string>& data_dirs, std::vector<std::string>* dirs,
                std::vector<Split>* split, std::vector<std::string>* worlds = nullptr);
 inline void ReadSplit(const std::string& data_dir, std::vector<std::string>* dirs,

@@ -1,0 +1,187 @@
+#include "eval/studies/range_data.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "eval/dataset/calibration_file.h"
+
+namespace tofir::eval {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::string DepthFile(const fs::path& dir, const std::string& tof_sensor) {
+  return (dir / (tof_sensor + "_depth_mm.png")).string();
+}
+
+// The believed calibration of a sensor, or core::Error naming the file.
+core::SensorCalibration RequireSensor(const core::RigCalibration& rig, const std::string& path,
+                                      const std::string& name) {
+  const core::SensorCalibration* s = rig.Find(name);
+  if (s == nullptr) throw core::Error(path + ": believed." + name + ": missing");
+  return *s;
+}
+
+// core::Error naming the image file when its size (w x h) is not that of `reference`.
+void RequireSize(int w, int h, const std::string& path, int width, int height,
+                 const std::string& reference) {
+  if (w != width || h != height) {
+    throw core::Error(path + ": " + std::to_string(w) + "x" + std::to_string(h) + " pixels, but " +
+                      reference + " has " + std::to_string(width) + "x" + std::to_string(height));
+  }
+}
+
+// Depth in mm (0 = invalid) back-projected through the intrinsics: the point on the ray through
+// the pixel centre at that z.
+core::ImageF BackProject(const cv::Mat& depth_mm, const core::CameraIntrinsics& k) {
+  core::ImageF points(depth_mm.cols, depth_mm.rows, 3, kNaN);
+  for (int y = 0; y < depth_mm.rows; ++y) {
+    const uint16_t* z_mm = depth_mm.ptr<uint16_t>(y);
+    for (int x = 0; x < depth_mm.cols; ++x) {
+      if (z_mm[x] == 0) continue;
+      const core::Vec3 d = k.RayDirection(core::Vec2(x, y));
+      const core::Vec3 p = (z_mm[x] * 1e-3) * d / d.z();
+      for (int c = 0; c < 3; ++c) points.at(x, y, c) = static_cast<float>(p[c]);
+    }
+  }
+  return points;
+}
+
+core::ImageU16 ToImageU16(const cv::Mat& m) {
+  core::ImageU16 image(m.cols, m.rows);
+  for (int y = 0; y < m.rows; ++y) {
+    const uint16_t* row = m.ptr<uint16_t>(y);
+    std::copy(row, row + m.cols, &image.at(0, y));
+  }
+  return image;
+}
+
+// The thermal image of the frame (radiometric or relative); returns the file read, "" when the
+// frame has none.
+std::string ReadThermal(const fs::path& dir, const std::string& sensor, core::ThermalFrame* frame) {
+  const std::string cK_path = (dir / (sensor + "_cK.png")).string();
+  const std::string counts_path = (dir / (sensor + "_counts.png")).string();
+  if (fs::exists(cK_path)) {
+    // Centi-Kelvin, 0 where the camera gave no temperature.
+    const cv::Mat cK = ReadFramePng16(cK_path);
+    frame->mode = core::ThermalMode::kRadiometric;
+    frame->temperature_K = core::ImageF(cK.cols, cK.rows);
+    for (int y = 0; y < cK.rows; ++y) {
+      const uint16_t* in = cK.ptr<uint16_t>(y);
+      for (int x = 0; x < cK.cols; ++x) {
+        frame->temperature_K.at(x, y) = in[x] == 0 ? kNaN : static_cast<float>(in[x] * 0.01);
+      }
+    }
+    return cK_path;
+  }
+  if (fs::exists(counts_path)) {
+    frame->mode = core::ThermalMode::kRelative;
+    frame->counts = ToImageU16(ReadFramePng16(counts_path));
+    return counts_path;
+  }
+  return "";
+}
+
+std::vector<RangePersonTruth> ReadPeople(const nlohmann::json& labels,
+                                         const std::string& labels_path) {
+  std::vector<RangePersonTruth> people;
+  try {
+    for (const auto& p : labels.at("people")) {
+      RangePersonTruth person;
+      person.instance_id = p.at("instance_id").get<int>();
+      person.name = p.value("name", "");
+      person.pose = p.value("pose", "");
+      const auto& centre = p.at("box3d_rig").at("center_m");
+      person.position_R = core::Vec3(centre.at(0).get<double>(), centre.at(1).get<double>(),
+                                     centre.at(2).get<double>());
+      people.push_back(person);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw core::Error(labels_path + ": " + e.what());
+  }
+  return people;
+}
+
+}  // namespace
+
+std::vector<std::string> ListRangeFrames(const std::string& dataset_dir,
+                                         const std::string& tof_sensor) {
+  std::vector<std::string> range;
+  for (const std::string& d : ListFrameDirs(dataset_dir)) {
+    if (fs::exists(DepthFile(d, tof_sensor))) range.push_back(d);
+  }
+  if (range.empty()) {
+    throw core::Error(dataset_dir + ": no range frames (no frames/*/" + tof_sensor +
+                      "_depth_mm.png; does the rig have a ToF camera named " + tof_sensor + "?)");
+  }
+  return range;
+}
+
+RangeFrameData LoadRangeFrame(const std::string& frame_dir, const std::string& tof_sensor,
+                              const std::string& thermal_sensor) {
+  const fs::path dir(frame_dir);
+  RangeFrameData f;
+  // labels.json: the frame keys, its time and the people.
+  nlohmann::json labels;
+  static_cast<DatasetFrame&>(f) = ReadDatasetFrame(frame_dir, &labels);
+  const std::string labels_path = (dir / "labels.json").string();
+  try {
+    f.time_s = labels.at("time_s").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw core::Error(labels_path + ": " + e.what());
+  }
+  f.people = ReadPeople(labels, labels_path);
+
+  // The believed calibration of the ToF camera.
+  const std::string calibration_path = (dir / "calibration.yaml").string();
+  const core::RigCalibration believed = ReadCalibrationFile(calibration_path, "believed");
+  f.tof = RequireSensor(believed, calibration_path, tof_sensor);
+
+  // ToF depth to points, and the instance image of the same pixels.
+  const std::string depth_path = DepthFile(dir, tof_sensor);
+  const cv::Mat depth_mm = ReadFramePng16(depth_path);
+  RequireSize(depth_mm.cols, depth_mm.rows, depth_path, f.tof.intrinsics.width,
+              f.tof.intrinsics.height, calibration_path + " believed." + tof_sensor);
+  f.points_C = BackProject(depth_mm, f.tof.intrinsics);
+  const std::string instance_path = (dir / "gt" / (tof_sensor + "_instance.png")).string();
+  const cv::Mat instance = ReadFramePng16(instance_path);
+  RequireSize(instance.cols, instance.rows, instance_path, depth_mm.cols, depth_mm.rows,
+              depth_path);
+  f.instance = ToImageU16(instance);
+
+  // The thermal image and its believed calibration, when the frame has one.
+  const std::string thermal_path = ReadThermal(dir, thermal_sensor, &f.thermal_frame);
+  if (!thermal_path.empty()) {
+    f.thermal = RequireSensor(believed, calibration_path, thermal_sensor);
+    const bool radiometric = f.thermal_frame.mode == core::ThermalMode::kRadiometric;
+    const core::ImageF& t = f.thermal_frame.temperature_K;
+    const core::ImageU16& c = f.thermal_frame.counts;
+    RequireSize(radiometric ? t.width() : c.width(), radiometric ? t.height() : c.height(),
+                thermal_path, f.thermal->intrinsics.width, f.thermal->intrinsics.height,
+                calibration_path + " believed." + thermal_sensor);
+    f.thermal_frame.frame_index = f.frame_index;
+    f.thermal_frame.time_s = f.time_s;
+  }
+  return f;
+}
+
+core::Image<int> PersonOfPixel(const RangeFrameData& frame) {
+  std::map<int, int> person_of_instance;
+  for (std::size_t i = 0; i < frame.people.size(); ++i) {
+    person_of_instance[frame.people[i].instance_id] = static_cast<int>(i);
+  }
+  core::Image<int> person(frame.instance.width(), frame.instance.height(), 1, -1);
+  for (std::size_t i = 0; i < frame.instance.size(); ++i) {
+    const auto it = person_of_instance.find(frame.instance.values()[i]);
+    if (it != person_of_instance.end()) person.values()[i] = it->second;
+  }
+  return person;
+}
+
+}  // namespace tofir::eval
