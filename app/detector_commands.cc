@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/studies/range_training.h"
 #include "eval/studies/thermal_eval.h"
 #include "eval/studies/thermal_scenes.h"
 #include "eval/studies/thermal_training.h"
@@ -59,6 +60,26 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
   table.Add(train, [options] {
     std::printf("%s\n",
                 eval::TrainThermalModels(options->data, options->models, options->seed).c_str());
+    return 0;
+  });
+
+  CLI::App* train_range = app.add_subcommand(
+      "train-range",
+      "Train the range + IR detector (docs/range_detector.md) on dataset folders with the ToF "
+      "camera (and the thermal camera for shape+ir): the flying-pixel threshold on the "
+      "validation worlds, the banded segment classifiers (shape, shape+ir) on the training "
+      "worlds, the second layer on the validation worlds, every score on the test worlds; "
+      "MODELS/range_*.yml.gz, range_training.json.");
+  train_range
+      ->add_option("--data", options->data,
+                   "dataset folder (frames/NNNNNN); repeat to train on several together")
+      ->required();
+  train_range->add_option("--out", options->models, "models folder (created)")->required();
+  table.Add(train_range, [options] {
+    eval::RangeTrainingOptions o;
+    o.data_dirs = options->data;
+    o.models_dir = options->models;
+    std::printf("%s\n", eval::TrainRangeDetector(o).dump(2).c_str());
     return 0;
   });
 

@@ -18,6 +18,7 @@ add_library(tofir_eval
   studies/calibration_study.cc
   studies/dataset_frames.cc
   studies/range_data.cc
+  studies/range_training.cc
   studies/thermal_data.cc
   studies/thermal_eval.cc
   studies/thermal_scenes.cc

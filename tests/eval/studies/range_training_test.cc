@@ -1,0 +1,64 @@
+// tofir train-range end to end on a small rendered dataset: 20 frames of the mine_people spec's
+// four tunnel worlds (ToF and thermal), split by world; the models it writes load and rank the
+// held-out world's segments well above chance.
+#include "eval/studies/range_training.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/paths.h"
+#include "detector/range/prism_classifier.h"
+#include "eval/dataset/dataset_writer.h"
+#include "tests/test_util.h"
+
+namespace tofir::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RangeTraining, TrainsOnHeldOutWorldsAndWritesLoadableModels) {
+  const fs::path dir = testing::TempDir("range_training");
+  DatasetOptions data;
+  data.source = core::AssetPath("datasets/mine_people.yaml");
+  data.frames = 20;
+  data.out = (dir / "data").string();
+  data.sensors = {"tof", "thermal"};
+  data.progress = nullptr;
+  WriteDataset(data);
+
+  RangeTrainingOptions o;
+  o.data_dirs = {data.out};
+  o.models_dir = (dir / "models").string();
+  o.progress = false;
+  o.svm_subsample = 500;
+  const nlohmann::json r = TrainRangeDetector(o);
+  EXPECT_GT(r["frames"]["train"].get<int>(), 0);
+  EXPECT_GT(r["frames"]["validation"].get<int>(), 0);
+  EXPECT_GT(r["frames"]["test"].get<int>(), 0);
+  for (const char* set : {"shape", "shape+ir"}) {
+    const nlohmann::json& s = r["segments"][set];
+    EXPECT_GT(s["train_positives"].get<int>(), 0) << set;
+    // On 240 frames the shape model reaches 0.92 (docs/range_detector.md); 0.7 is far above
+    // chance and leaves room for the few frames here.
+    EXPECT_GT(s["test_auc"].get<double>(), 0.7) << set;
+  }
+  for (const char* name : {"range_shape.yml.gz", "range_shape_ir.yml.gz", "range_training.json"}) {
+    EXPECT_TRUE(fs::exists(dir / "models" / name)) << name;
+  }
+  const detector::SegmentClassifier shape =
+      detector::SegmentClassifier::Load((dir / "models" / "range_shape.yml.gz").string());
+  EXPECT_EQ(shape.feature_set(), detector::RangeFeatureSet::kShape);
+  EXPECT_EQ(shape.band_count(), 4);
+  // The second layer is written exactly when the validation worlds' prisms hold both classes.
+  const fs::path prisms = dir / "models" / "range_prisms_layered_shape.yml.gz";
+  ASSERT_EQ(fs::exists(prisms),
+            r["segments"]["shape"]["second_layer"].contains("layered_test_auc"));
+  if (fs::exists(prisms)) {
+    EXPECT_EQ(detector::PrismClassifier::Load(prisms.string()).set,
+              detector::PrismFeatureSet::kLayered);
+  }
+}
+
+}  // namespace
+}  // namespace tofir::eval
