@@ -33,7 +33,7 @@ struct RangeTrainingOptions {
   std::string models_dir;
   std::string tof_sensor = "tof", thermal_sensor = "thermal";
   std::vector<double> band_edges_m = {0.5, 1.0, 1.5};
-  // (1.6 cm)² to (20 cm)²: the SR4000's noise at 5-10 m is about 1-2 cm per pixel.
+  // (1.6 cm)², (3.2 cm)², (5 cm)², (10 cm)², (20 cm)².
   std::vector<double> flying_pixel_candidates_m2 = {0.00025, 0.001, 0.0025, 0.01, 0.04};
   detector::LogisticTraining logistic;
   detector::RangeDetectorConfig detector;
