@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/paths.h"
+#include "detector/person_pipeline.h"
 #include "eval/run/scenario_run.h"
 #include "eval/run/scenario_session.h"
 #include "eval/studies/thermal_eval.h"
@@ -102,7 +103,7 @@ void AddRunCommands(CLI::App& app, CommandTable& table) {
                   "closed loop: the person detector that drives the vehicle, run online on "
                   "every frame (default: the scenario's detector.pipeline, else none = open "
                   "loop; docs/closed_loop.md)")
-      ->check(CLI::IsMember({"none", "thermal", "depth", "fusion"}));
+      ->check(CLI::IsMember(detector::PipelineKindNames()));
   run->add_option("--response", args->response,
                   "who answers the detector's intervention alert: the driver after "
                   "vehicle.reaction_s (warning) or the automatic brakes after 0.3 s "

@@ -8,7 +8,8 @@
 namespace tofir::detector {
 
 const std::vector<std::string>& PipelineKindNames() {
-  static const std::vector<std::string> names = {"none", "thermal", "depth", "fusion"};
+  static const std::vector<std::string> names = {"none",   "thermal", "depth",
+                                                 "fusion", "range",   "range+thermal"};
   return names;
 }
 
@@ -17,7 +18,8 @@ PipelineKind ParsePipelineKind(const std::string& name) {
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i] == name) return static_cast<PipelineKind>(i);
   }
-  throw core::Error("unknown detector pipeline '" + name + "' (none, thermal, depth, fusion)");
+  throw core::Error("unknown detector pipeline '" + name +
+                    "' (none, thermal, depth, fusion, range, range+thermal)");
 }
 
 const char* PipelineKindName(PipelineKind kind) {
@@ -32,18 +34,31 @@ void PipelineConfig::Validate() const {
 }
 
 bool UsesThermal(PipelineKind kind) {
+  return UsesThermalRois(kind) || kind == PipelineKind::kRangeThermal;
+}
+
+bool UsesThermalRois(PipelineKind kind) {
   return kind == PipelineKind::kThermal || kind == PipelineKind::kFusion;
 }
 
 bool UsesDepth(PipelineKind kind) {
-  return kind == PipelineKind::kDepth || kind == PipelineKind::kFusion;
+  return kind == PipelineKind::kDepth || kind == PipelineKind::kFusion || UsesRange(kind);
+}
+
+bool UsesRange(PipelineKind kind) {
+  return kind == PipelineKind::kRange || kind == PipelineKind::kRangeThermal;
 }
 
 PersonPipeline::PersonPipeline(PipelineConfig config, core::SensorCalibration thermal,
-                               core::Transform X_VR, std::unique_ptr<ThermalClassifier> classifier)
-    : config_(std::move(config)), thermal_(std::move(thermal)), X_VR_(X_VR) {
+                               core::Transform X_VR, std::unique_ptr<ThermalClassifier> classifier,
+                               std::unique_ptr<RangeDetector> range)
+    : config_(std::move(config)),
+      thermal_(std::move(thermal)),
+      X_VR_(X_VR),
+      range_(std::move(range)) {
   config_.Validate();
-  if (UsesThermal(config_.kind)) {
+  TOFIR_CHECK(!UsesRange(config_.kind) || range_ != nullptr);
+  if (UsesThermalRois(config_.kind)) {
     TOFIR_CHECK(classifier != nullptr);
     thermal_detector_ =
         std::make_unique<ThermalDetector>(config_.segmentation, std::move(classifier));
@@ -64,6 +79,12 @@ std::vector<Detection> PersonPipeline::Detect(const PerceptionFrames& frames) co
       if (frames.thermal) return DetectThermal(*frames.thermal);
       return frames.depth ? DetectDepthClusters(*frames.depth, X_VR_, config_.clusters)
                           : std::vector<Detection>{};
+    case PipelineKind::kRange:
+    case PipelineKind::kRangeThermal:
+      // The organised points only a ToF cloud carries (PickLoopSensors insists on a ToF).
+      if (!frames.depth || frames.depth->points_C.empty()) return {};
+      return range_->Detect(frames.depth->points_C, frames.depth->time_s,
+                            config_.kind == PipelineKind::kRangeThermal ? frames.thermal : nullptr);
   }
   return {};
 }

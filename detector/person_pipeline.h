@@ -9,7 +9,10 @@
 //            range disagrees (a ToF reading beyond its unambiguous range wraps; an occluder) is
 //            ranged from its foot point; and depth clusters outside the thermal camera's view
 //            (the thermal camera's 25° lose a crossing person first), so that the depth
-//            sensor's wider view still counts where the thermal camera is blind.
+//            sensor's wider view still counts where the thermal camera is blind;
+//   range           the range detector of the Stanford paper on the ToF camera's points,
+//                   shape features only (detector/range/range_detector.h);
+//   range+thermal   the same with infrared features through the registered thermal camera.
 #pragma once
 
 #include <memory>
@@ -23,19 +26,23 @@
 #include "detector/fusion/depth_clusters.h"
 #include "detector/fusion/ground_plane_ranging.h"
 #include "detector/fusion/thermal_depth_fusion.h"
+#include "detector/range/range_detector.h"
 #include "detector/thermal/thermal_detector.h"
 
 namespace tofir::detector {
 
-enum class PipelineKind { kNone, kThermal, kDepth, kFusion };
-// "none" | "thermal" | "depth" | "fusion".
+enum class PipelineKind { kNone, kThermal, kDepth, kFusion, kRange, kRangeThermal };
+// "none" | "thermal" | "depth" | "fusion" | "range" | "range+thermal".
 const std::vector<std::string>& PipelineKindNames();
 PipelineKind ParsePipelineKind(const std::string& name);
 const char* PipelineKindName(PipelineKind kind);
-// Whether the pipeline reads the thermal camera (thermal, fusion) or a depth sensor (depth,
-// fusion).
+// Whether the pipeline reads the thermal camera (thermal, fusion, range+thermal), classifies
+// thermal ROIs (thermal, fusion), reads a depth sensor (depth, fusion, range, range+thermal) or
+// runs the range detector, which needs a ToF camera (range, range+thermal).
 bool UsesThermal(PipelineKind kind);
+bool UsesThermalRois(PipelineKind kind);
 bool UsesDepth(PipelineKind kind);
+bool UsesRange(PipelineKind kind);
 
 struct PipelineConfig {
   PipelineKind kind = PipelineKind::kNone;
@@ -55,10 +62,12 @@ struct PerceptionFrames {
 class PersonPipeline {
  public:
   // `thermal` is the thermal camera's believed calibration (unused by `depth`); X_VR the rig's
-  // mounting on the vehicle; the classifier decides person / not per thermal ROI (unused by
-  // `depth`, may then be null).
+  // mounting on the vehicle; the classifier decides person / not per thermal ROI (required when
+  // UsesThermalRois, else may be null); `range` runs the range pipelines (required when
+  // UsesRange).
   PersonPipeline(PipelineConfig config, core::SensorCalibration thermal, core::Transform X_VR,
-                 std::unique_ptr<ThermalClassifier> classifier);
+                 std::unique_ptr<ThermalClassifier> classifier,
+                 std::unique_ptr<RangeDetector> range = nullptr);
 
   std::vector<Detection> Detect(const PerceptionFrames& frames) const;
   const PipelineConfig& config() const { return config_; }
@@ -76,6 +85,7 @@ class PersonPipeline {
   core::SensorCalibration thermal_;
   core::Transform X_VR_;
   std::unique_ptr<ThermalDetector> thermal_detector_;
+  std::unique_ptr<RangeDetector> range_;
 };
 
 }  // namespace tofir::detector

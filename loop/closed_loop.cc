@@ -38,6 +38,21 @@ detector::SafetyConfig SafetyFor(const LoopConfig& config, const VehicleKnowledg
 
 }  // namespace
 
+std::unique_ptr<detector::RangeDetector> ClosedLoop::MakeRangeDetector(
+    const LoopConfig& config, detector::PipelineKind kind, const core::RigCalibration& believed,
+    std::optional<detector::RangeModels> models, const VehicleKnowledge& vehicle) const {
+  if (!detector::UsesRange(kind)) return nullptr;
+  TOFIR_CHECK(models.has_value());
+  detector::RangeDetectorConfig range;
+  range.prisms.min_score = config.range.min_score;
+  range.prisms.nms_radius_m = config.range.nms_radius_m;
+  const core::SensorCalibration* thermal = believed.Find(thermal_sensor_);
+  std::optional<core::SensorCalibration> registered;
+  if (kind == detector::PipelineKind::kRangeThermal && thermal != nullptr) registered = *thermal;
+  return std::make_unique<detector::RangeDetector>(
+      range, std::move(*models), *believed.Find(depth_sensor_), registered, vehicle.X_VR);
+}
+
 LoopSensors PickLoopSensors(const LoopConfig& config, const std::vector<std::string>& names,
                             const std::vector<std::string>& types) {
   const detector::PipelineKind kind = detector::ParsePipelineKind(config.pipeline);
@@ -55,6 +70,14 @@ LoopSensors PickLoopSensors(const LoopConfig& config, const std::vector<std::str
                                         detector::PipelineKindName(kind) +
                                         " needs a ToF camera or a Kinect on the rig");
   }
+  if (detector::UsesRange(kind)) {
+    const auto it = std::find(names.begin(), names.end(), depth);
+    if (it == names.end() || types[it - names.begin()] != "tof") {
+      throw core::Error(config.where, std::string("detector.pipeline ") +
+                                          detector::PipelineKindName(kind) +
+                                          " needs a ToF camera as its depth_sensor");
+    }
+  }
   if (config.ego_motion == "icp" && depth.empty()) {
     throw core::Error(config.where,
                       "detector.ego_motion icp needs a ToF camera or a Kinect on the rig");
@@ -65,7 +88,8 @@ LoopSensors PickLoopSensors(const LoopConfig& config, const std::vector<std::str
 ClosedLoop::ClosedLoop(const LoopConfig& config, const core::RigCalibration& believed,
                        const std::vector<std::string>& sensor_types,
                        const VehicleKnowledge& vehicle,
-                       std::unique_ptr<detector::ThermalClassifier> classifier)
+                       std::unique_ptr<detector::ThermalClassifier> classifier,
+                       std::optional<detector::RangeModels> range_models)
     : config_(config),
       vehicle_(vehicle),
       tracker_(config.tracker),
@@ -84,7 +108,8 @@ ClosedLoop::ClosedLoop(const LoopConfig& config, const core::RigCalibration& bel
   const core::SensorCalibration* thermal = believed.Find(thermal_sensor_);
   pipeline_ = std::make_unique<detector::PersonPipeline>(
       pipeline, thermal ? *thermal : core::SensorCalibration{}, vehicle.X_VR,
-      detector::UsesThermal(pipeline.kind) ? std::move(classifier) : nullptr);
+      detector::UsesThermalRois(pipeline.kind) ? std::move(classifier) : nullptr,
+      MakeRangeDetector(config, pipeline.kind, believed, std::move(range_models), vehicle));
   believed_ = believed;
   safety_.Validate();
 }

@@ -85,10 +85,13 @@ class ClosedLoop {
   static constexpr double kLatencyQuantum_s = 0.05;
 
   // `believed`: the calibration the detector is given; `classifier`: the thermal ROI classifier
-  // (may be null for the depth pipeline). core::Error when the configured sensors are missing.
+  // (may be null unless the pipeline classifies thermal ROIs); `range_models`: the range
+  // pipelines' trained models (required for range and range+thermal). core::Error when the
+  // configured sensors are missing.
   ClosedLoop(const LoopConfig& config, const core::RigCalibration& believed,
              const std::vector<std::string>& sensor_types, const VehicleKnowledge& vehicle,
-             std::unique_ptr<detector::ThermalClassifier> classifier);
+             std::unique_ptr<detector::ThermalClassifier> classifier,
+             std::optional<detector::RangeModels> range_models = std::nullopt);
 
   LoopStep Step(const LoopInput& input);
 
@@ -102,6 +105,10 @@ class ClosedLoop {
   detector::Pose2 EgoPoseAt(double time_s) const;
 
  private:
+  // The range pipelines' detector (null for the others), on the loop's depth sensor.
+  std::unique_ptr<detector::RangeDetector> MakeRangeDetector(
+      const LoopConfig& config, detector::PipelineKind kind, const core::RigCalibration& believed,
+      std::optional<detector::RangeModels> models, const VehicleKnowledge& vehicle) const;
   bool NewSourceFrames(const LoopInput& input);
   void MatchDepthCloud(LoopStep* step);
   std::vector<detector::Detection> Perceive(const LoopInput& input, double* detection_time_s);

@@ -44,6 +44,7 @@ struct LoopConfig {
   detector::SafetyConfig safety;
   sim::OdometryConfig odometry;
   detector::IcpConfig icp;
+  detector::RangeSettings range;
   core::Location where;
 
   template <class V>
@@ -79,6 +80,8 @@ struct LoopConfig {
               "the simulated wheel-speed and yaw-rate sensor (table below)");
     v->Custom("icp", &icp, ReadSection<detector::IcpConfig>, "—", "", "map",
               "the scan matching of ego_motion icp (table below)");
+    v->Custom("range", &range, ReadSection<detector::RangeSettings>, "—", "", "map",
+              "the range pipelines' models and detections (table below)");
   }
   std::optional<core::ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
 

@@ -11,6 +11,7 @@ DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibrati
       0.5 * (frame.bucket_start_s[0] + frame.bucket_start_s[3] + frame.integration_time_s);
   cloud.origin_R = believed.X_RS.translation();
   cloud.unambiguous_range_m = frame.unambiguous_range_m;
+  cloud.points_C = frame.points_C;
   const core::ImageF& p = frame.points_C;
   for (int y = 0; y < p.height(); ++y) {
     for (int x = 0; x < p.width(); ++x) {

@@ -21,6 +21,9 @@ struct DepthCloud {
   core::Vec3 origin_R = core::Vec3::Zero();  // the sensor's centre, rig frame
   // A ToF camera's readings wrap: a surface at r reads r mod c/2f. 0: no ambiguity (Kinect).
   double unambiguous_range_m = 0;
+  // A ToF camera's organised points (camera frame, H x W x 3, NaN invalid), for the range
+  // detector's scan lines; empty for a Kinect.
+  core::ImageF points_C;
 };
 
 // A ToF frame's valid points. Its time is the middle of the four buckets' integration.

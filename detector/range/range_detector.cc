@@ -1,5 +1,7 @@
 #include "detector/range/range_detector.h"
 
+#include <filesystem>
+
 #include "core/error.h"
 
 namespace tofir::detector {
@@ -26,6 +28,44 @@ void WeightedStatistics(const Prism& prism, const ScoredPoints& points, double f
 
 }  // namespace
 
+const std::vector<std::string>& RangeSettings::SecondLayerNames() {
+  static const std::vector<std::string> names = {"none", "paper", "layered"};
+  return names;
+}
+
+namespace {
+
+const char* ModelSuffix(RangeFeatureSet set) {
+  return set == RangeFeatureSet::kShape ? "shape" : "shape_ir";
+}
+
+}  // namespace
+
+std::string RangeSettings::SegmentModelPath(const std::string& models_dir,
+                                            RangeFeatureSet set) const {
+  return (std::filesystem::path(models_dir) /
+          (std::string("range_") + ModelSuffix(set) + ".yml.gz"))
+      .string();
+}
+
+std::string RangeSettings::PrismModelPath(const std::string& models_dir,
+                                          RangeFeatureSet set) const {
+  return (std::filesystem::path(models_dir) /
+          ("range_prisms_" + second_layer + "_" + ModelSuffix(set) + ".yml.gz"))
+      .string();
+}
+
+RangeModels RangeSettings::Load(const std::string& models_dir, RangeFeatureSet set) const {
+  RangeModels m{SegmentClassifier::Load(SegmentModelPath(models_dir, set)), std::nullopt};
+  if (m.segments.feature_set() != set) {
+    throw core::Error(SegmentModelPath(models_dir, set) + ": holds a " +
+                      RangeFeatureSetName(m.segments.feature_set()) + " model, not " +
+                      RangeFeatureSetName(set));
+  }
+  if (second_layer != "none") m.prisms = PrismClassifier::Load(PrismModelPath(models_dir, set));
+  return m;
+}
+
 RangeDetector::RangeDetector(RangeDetectorConfig config, SegmentClassifier segments,
                              std::optional<PrismClassifier> second_layer,
                              core::SensorCalibration tof,
@@ -44,7 +84,9 @@ RangeDetector::RangeDetector(RangeDetectorConfig config, SegmentClassifier segme
 RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
                                     const core::ThermalFrame* thermal) const {
   RangeFrameResult r;
-  const core::ImageU8 kept = KeptPixels(points_C, config_.flying_pixels);
+  FlyingPixelConfig flying;
+  flying.max_z_variance_m2 = classifier_.flying_pixel_max_z_variance_m2();
+  const core::ImageU8 kept = KeptPixels(points_C, flying);
   r.segments = ScanSegments(points_C, kept, config_.segments);
   // Without a thermal frame yet every point lies outside the (empty) image: no coverage.
   InfraredImage infrared;

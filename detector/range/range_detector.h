@@ -12,7 +12,10 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
+
+#include "core/config_schema.h"
 
 #include "core/calibration.h"
 #include "core/image.h"
@@ -26,8 +29,8 @@
 
 namespace tofir::detector {
 
+// The flying-pixel threshold is the segment classifier's (the one its training used).
 struct RangeDetectorConfig {
-  FlyingPixelConfig flying_pixels;
   ScanSegmentConfig segments;
   PrismConfig prisms;
   double floor_sigma_m = 0.05;  // added in quadrature to a detection's spread on each axis
@@ -47,6 +50,40 @@ struct RangeFrameResult {
   std::vector<Detection> detections;
 };
 
+// The trained models a detector runs: the segment classifier and, optionally, a second layer.
+struct RangeModels {
+  SegmentClassifier segments;
+  std::optional<PrismClassifier> prisms;
+};
+
+// The scenario's detector.range section (core/config_schema.h): which trained models the loop
+// pipelines `range` (shape) and `range+thermal` (shape+ir) run, and the detection settings.
+struct RangeSettings {
+  std::string second_layer = "layered";  // none | paper | layered
+  double min_score = PrismConfig{}.min_score;
+  double nms_radius_m = PrismConfig{}.nms_radius_m;
+  core::Location where;
+
+  static const std::vector<std::string>& SecondLayerNames();  // none, paper, layered
+  template <class V>
+  void Visit(V* v) {
+    v->Word("second_layer", &second_layer, SecondLayerNames(),
+            "which prism scores the detections: the first layer's mean point probability "
+            "(none), or the second layer with the paper's or the layered features");
+    v->Number("min_score", &min_score, "—", core::Range::Closed(0, 1),
+              "prisms scoring at least this are detections");
+    v->Number("nms_radius_m", &nms_radius_m, "m", core::Range::Closed(0, 10),
+              "a weaker prism this close to a kept one is dropped");
+  }
+  std::optional<core::ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
+  // The model files in `models_dir` for a feature set:
+  //   range_<shape|shape_ir>.yml.gz, range_prisms_<paper|layered>_<shape|shape_ir>.yml.gz.
+  std::string SegmentModelPath(const std::string& models_dir, RangeFeatureSet set) const;
+  std::string PrismModelPath(const std::string& models_dir, RangeFeatureSet set) const;
+  // The models (the second layer unless `none`); core::Error naming a missing or bad file.
+  RangeModels Load(const std::string& models_dir, RangeFeatureSet set) const;
+};
+
 class RangeDetector {
  public:
   // `tof`, `thermal`: believed calibrations (thermal only for shape+ir models); X_VR the rig's
@@ -54,6 +91,10 @@ class RangeDetector {
   RangeDetector(RangeDetectorConfig config, SegmentClassifier segments,
                 std::optional<PrismClassifier> second_layer, core::SensorCalibration tof,
                 std::optional<core::SensorCalibration> thermal, core::Transform X_VR);
+  RangeDetector(RangeDetectorConfig config, RangeModels models, core::SensorCalibration tof,
+                std::optional<core::SensorCalibration> thermal, core::Transform X_VR)
+      : RangeDetector(config, std::move(models.segments), std::move(models.prisms), std::move(tof),
+                      std::move(thermal), X_VR) {}
 
   // points_C: the ToF frame's points (H x W x 3, NaN invalid); `thermal` required for shape+ir.
   RangeFrameResult Run(const core::ImageF& points_C, double time_s,

@@ -55,6 +55,7 @@ double SegmentClassifier::Probability(const Eigen::VectorXd& features, double he
 void SegmentClassifier::Save(const std::string& path) const {
   cv::FileStorage fs = OpenModelForWriting(path, kFormat, kVersion);
   fs << "feature_set" << RangeFeatureSetName(set_);
+  fs << "flying_pixel_max_z_variance_m2" << flying_m2_;
   fs << "band_edges_m" << edges_;
   fs << "bands"
      << "[";
@@ -87,7 +88,10 @@ SegmentClassifier SegmentClassifier::Load(const std::string& path) {
     throw core::Error(path + ": key 'bands' must hold one band more than 'band_edges_m' (" +
                       std::to_string(edges.size()) + " ascending edges)");
   }
-  return SegmentClassifier(set, edges, bands);
+  SegmentClassifier c(set, edges, bands);
+  c.set_flying_pixel_max_z_variance_m2(
+      ReadRealKey(fs.root(), "flying_pixel_max_z_variance_m2", path));
+  return c;
 }
 
 SegmentClassifier TrainSegmentClassifier(const std::vector<LabelledSegment>& segments,

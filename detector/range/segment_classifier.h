@@ -6,8 +6,9 @@
 // make n + 1 bands. Each band standardises its features (FeatureScaler) before the regression.
 //
 // Model files are cv::FileStorage YAML (".yml.gz" compressed), format "tofir-range-classifier",
-// version 1: feature_set ("shape" | "shape+ir"), band_edges_m, and per band its scaler's mean and
-// scale, the weights and the bias.
+// version 1: feature_set ("shape" | "shape+ir"), flying_pixel_max_z_variance_m2 (the threshold
+// its segments were cut with, which the detector must use too), band_edges_m, and per band its
+// scaler's mean and scale, the weights and the bias.
 #pragma once
 
 #include <string>
@@ -15,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "detector/range/flying_pixels.h"
 #include "detector/range/logistic_regression.h"
 #include "detector/range/segment_features.h"
 
@@ -43,6 +45,9 @@ class SegmentClassifier {
   RangeFeatureSet feature_set() const { return set_; }
   const std::vector<double>& band_edges_m() const { return edges_; }
   int band_count() const { return static_cast<int>(bands_.size()); }
+  // The flying-pixel threshold of the training segments (flying_pixels.h).
+  double flying_pixel_max_z_variance_m2() const { return flying_m2_; }
+  void set_flying_pixel_max_z_variance_m2(double m2) { flying_m2_ = m2; }
   // The band of a height: the number of edges at or below it.
   int BandOf(double height_m) const;
   // P(person | segment).
@@ -56,6 +61,7 @@ class SegmentClassifier {
   RangeFeatureSet set_ = RangeFeatureSet::kShape;
   std::vector<double> edges_;
   std::vector<Band> bands_;
+  double flying_m2_ = FlyingPixelConfig{}.max_z_variance_m2;
 };
 
 // Trains one regression per band on its segments. A band whose segments are all of one class

@@ -64,10 +64,21 @@ std::vector<std::string> SensorTypes(const sensors::Rig& rig) {
 }
 
 std::unique_ptr<detector::ThermalClassifier> LoadLoopClassifier(const loop::LoopConfig& config) {
-  if (!detector::UsesThermal(detector::ParsePipelineKind(config.pipeline))) return nullptr;
+  if (!detector::UsesThermalRois(detector::ParsePipelineKind(config.pipeline))) return nullptr;
   return detector::LoadClassifier(
       (fs::path(core::AssetsDir()) / "models" / (config.classifier + detector::kModelFileSuffix))
           .string());
+}
+
+// The range pipelines' models of assets/models (docs/range_detector.md): shape for range,
+// shape+ir for range+thermal.
+std::optional<detector::RangeModels> LoadRangeModels(const loop::LoopConfig& config) {
+  const detector::PipelineKind kind = detector::ParsePipelineKind(config.pipeline);
+  if (!detector::UsesRange(kind)) return std::nullopt;
+  return config.range.Load((fs::path(core::AssetsDir()) / "models").string(),
+                           kind == detector::PipelineKind::kRange
+                               ? detector::RangeFeatureSet::kShape
+                               : detector::RangeFeatureSet::kShapeAndInfrared);
 }
 
 // The vehicle's true speed along its x (negative reversing) and yaw rate between two poses dt
@@ -118,7 +129,7 @@ LoopDriver::LoopDriver(const ScenarioSession& session, const loop::LoopConfig& c
   safety_.brake_decel_mps2 = vehicle_.brake_decel_mps2;
   loop_ = std::make_unique<loop::ClosedLoop>(config, session.believed_calibration(),
                                              SensorTypes(session.rig()), vehicle_,
-                                             LoadLoopClassifier(config));
+                                             LoadLoopClassifier(config), LoadRangeModels(config));
   thermal_index_ = session.rig().Find(loop_->thermal_sensor());
   depth_index_ = session.rig().Find(loop_->depth_sensor());
   X_WO_ = start.X_WV;

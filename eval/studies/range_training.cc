@@ -242,10 +242,10 @@ nlohmann::json SvmVersusLogistic(const std::vector<LabelledSegment>& train,
 // Step 1: the flying-pixel threshold whose shape classifier ranks validation segments best.
 double ChooseFlyingPixelThreshold(const std::vector<TrainingFrame>& frames,
                                   const RangeTrainingOptions& o, nlohmann::json* report) {
-  double best = o.detector.flying_pixels.max_z_variance_m2, best_auc = -1;
+  double best = detector::FlyingPixelConfig{}.max_z_variance_m2, best_auc = -1;
   nlohmann::json tried = nlohmann::json::array();
   for (const double threshold : o.flying_pixel_candidates_m2) {
-    detector::FlyingPixelConfig flying = o.detector.flying_pixels;
+    detector::FlyingPixelConfig flying;
     flying.max_z_variance_m2 = threshold;
     const std::vector<LabelledSegment> train =
         SplitSegments(frames, Split::kTrain, RangeFeatureSet::kShape, flying, o.detector.segments);
@@ -301,7 +301,7 @@ PrismData SplitPrisms(const std::vector<TrainingFrame>& frames, Split which,
 // Step 3: the second layer on the validation frames' prisms, against the first on the test's.
 nlohmann::json TrainSecondLayer(const std::vector<TrainingFrame>& frames,
                                 const detector::SegmentClassifier& segments,
-                                const RangeTrainingOptions& o, const std::string& suffix) {
+                                const RangeTrainingOptions& o) {
   const PrismData validation = SplitPrisms(frames, Split::kValidation, segments, o.detector);
   const PrismData test = SplitPrisms(frames, Split::kTest, segments, o.detector);
   nlohmann::json out = {
@@ -324,7 +324,9 @@ nlohmann::json TrainSecondLayer(const std::vector<TrainingFrame>& frames,
       scores.push_back(c.Score(test.X.row(i).transpose()));
     const std::string name = detector::PrismFeatureSetName(set);
     out[name + "_test_auc"] = AucOrNull(scores, test.labels);
-    c.Save((fs::path(o.models_dir) / ("range_prisms_" + name + suffix + ".yml.gz")).string());
+    detector::RangeSettings files;
+    files.second_layer = name;
+    c.Save(files.PrismModelPath(o.models_dir, segments.feature_set()));
   }
   return out;
 }
@@ -346,10 +348,9 @@ nlohmann::json TrainRangeDetector(const RangeTrainingOptions& o) {
   report["band_edges_m"] = o.band_edges_m;
   report["match_radius_m"] = kMatchRadius_m;
 
-  detector::FlyingPixelConfig flying = o.detector.flying_pixels;
+  detector::FlyingPixelConfig flying;
   flying.max_z_variance_m2 = ChooseFlyingPixelThreshold(frames, o, &report);
-  detector::RangeDetectorConfig config = o.detector;
-  config.flying_pixels = flying;
+  const detector::RangeDetectorConfig& config = o.detector;
 
   std::vector<RangeFeatureSet> sets = {RangeFeatureSet::kShape};
   if (all_thermal) sets.push_back(RangeFeatureSet::kShapeAndInfrared);
@@ -360,10 +361,10 @@ nlohmann::json TrainRangeDetector(const RangeTrainingOptions& o) {
         SplitSegments(frames, Split::kValidation, set, flying, config.segments);
     const std::vector<LabelledSegment> test =
         SplitSegments(frames, Split::kTest, set, flying, config.segments);
-    const detector::SegmentClassifier c =
+    detector::SegmentClassifier c =
         detector::TrainSegmentClassifier(train, set, o.band_edges_m, o.logistic);
-    const std::string suffix = set == RangeFeatureSet::kShape ? "_shape" : "_shape_ir";
-    c.Save((fs::path(o.models_dir) / ("range" + suffix + ".yml.gz")).string());
+    c.set_flying_pixel_max_z_variance_m2(flying.max_z_variance_m2);
+    c.Save(detector::RangeSettings{}.SegmentModelPath(o.models_dir, set));
     report["segments"][detector::RangeFeatureSetName(set)] = {
         {"train", train.size()},
         {"train_positives", Positives(train)},
@@ -371,7 +372,7 @@ nlohmann::json TrainRangeDetector(const RangeTrainingOptions& o) {
         {"test_positives", Positives(test)},
         {"test_auc", SegmentAuc(c, test)},
         {"svm_vs_logistic", SvmVersusLogistic(train, validation, test, o)},
-        {"second_layer", TrainSecondLayer(frames, c, o, suffix)}};
+        {"second_layer", TrainSecondLayer(frames, c, o)}};
   }
   report["seconds"] = core::SecondsSince(start);
   io::WriteFileAtomic((fs::path(o.models_dir) / "range_training.json").string(),

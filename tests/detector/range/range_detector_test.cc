@@ -85,7 +85,7 @@ TEST(RangeDetector, FindsTheCylinderItWasNotTrainedOn) {
                                                {7, 0.5}, {8, -0.5}, {10, 0}};
   for (const Eigen::Vector2d& place : places) {
     const Frame f = Render(place);
-    const core::ImageU8 kept = KeptPixels(f.points_C, config.flying_pixels);
+    const core::ImageU8 kept = KeptPixels(f.points_C, FlyingPixelConfig{});
     for (const ScanSegment& s : ScanSegments(f.points_C, kept, config.segments)) {
       LabelledSegment l;
       l.features = SegmentFeatures(f.points_C, s, RangeFeatureSet::kShape, nullptr);

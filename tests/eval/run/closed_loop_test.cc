@@ -111,6 +111,7 @@ TEST(ClosedLoop, SensorsThePipelineNeedsAreCheckedAtLoad) {
       {"  pipeline: fusion\n", "needs a thermal camera on the rig"},
       {"  depth_sensor: thermal\n",
        "detector.depth_sensor: 'thermal' is not a rig sensor of type tof or structured_light"},
+      {"  pipeline: range+thermal\n", "needs a thermal camera on the rig"},
   };
   for (const auto& [line, message] : cases) {
     try {
@@ -122,6 +123,19 @@ TEST(ClosedLoop, SensorsThePipelineNeedsAreCheckedAtLoad) {
     }
   }
   CheckScenarioSections(core::LoadScenarioString(kStandingInPath, "standing.yaml"));
+  // The range pipelines need the ToF camera's organised points: a Kinect will not do.
+  std::string kinect_only = no_thermal;
+  kinect_only.replace(kinect_only.find("{name: tof, model: sr4000, pose_m: [0, 0.07, 0]}"),
+                      std::string("{name: tof, model: sr4000, pose_m: [0, 0.07, 0]}").size(),
+                      "{name: kinect, model: kinect_v1}");
+  try {
+    CheckScenarioSections(core::LoadScenarioString(kinect_only + "  pipeline: range\n", "k.yaml"));
+    ADD_FAILURE() << "accepted range on a Kinect";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("range needs a ToF camera as its depth_sensor"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // docs/closed_loop.md: each settings table is its schema's table, row for row.
@@ -143,6 +157,8 @@ TEST(ClosedLoopDocs, SettingsTablesMatchTheSchemas) {
             testing::SchemaTableRows(core::ConfigSchema<sim::OdometryConfig>()));
   EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.icp"),
             testing::SchemaTableRows(core::ConfigSchema<detector::IcpConfig>()));
+  EXPECT_EQ(testing::DocsTableAfter(doc, "### detector.range"),
+            testing::SchemaTableRows(core::ConfigSchema<detector::RangeSettings>()));
 }
 
 TEST(ClosedLoop, FusionStopsShortWhereTheOpenLoopCollides) {
@@ -238,6 +254,45 @@ TEST(ClosedLoop, ReversingFusionStopsShortOfAPersonBehind) {
         justified_intervention || (a["level"] == "intervention" && !a["false_alert"].get<bool>());
   }
   EXPECT_TRUE(justified_intervention);
+}
+
+// The range pipelines in the loop with the shipped models (assets/models, `make models`): a
+// miner standing 4.4 m ahead of the rig in a mine drift, inside the SR4000's 5 m unambiguous
+// range at its preset's 30 MHz (beyond it the readings wrap and the detector, trained on the same
+// sensor, places people at the wrapped range: docs/range_detector.md). Both pipelines detect them
+// in the first frame and track them to a few centimetres; the alerts are not false.
+TEST(ClosedLoop, RangePipelinesFindAMinerInsideTheUnambiguousRange) {
+  const std::string yaml =
+      "name: mine_standing\n"
+      "seed: 5\n"
+      "duration_s: 2\n"
+      "world: {type: mine_tunnel, length_m: 40, width_m: 5.0, height_m: 4.0, "
+      "air_temperature_c: 25, rock_temperature_c: 26, support_spacing_m: 12, "
+      "lamp_spacing_m: 25, cubby_spacing_m: 0, muck_piles: 0, parked_machines: 0}\n"
+      "people:\n"
+      "  - {name: standing, start_m: [12.5, 0.3, 0], heading_deg: 180, clothing: overalls, "
+      "hard_hat: true}\n"
+      "vehicle: {type: lhd, start_m: [4.0, 0, 0], speed_mps: 1, brake_decel_mps2: 3.0, "
+      "reaction_s: 1.0}\n"
+      "rig:\n"
+      "  pose_m: [4.1, 0, 2.0]\n"
+      "  sensors:\n"
+      "    - {name: tof, model: sr4000, rate_hz: 10, pose_m: [0, 0.07, 0]}\n"
+      "    - {name: thermal, model: flir_a300, rate_hz: 10}\n"
+      "detector:\n"
+      "  latency_s: 0.1\n";
+  for (const char* pipeline : {"range", "range+thermal"}) {
+    const nlohmann::json events = RunWith(pipeline, true, yaml, 0, "mine_");
+    const nlohmann::json& loop = events["closed_loop"];
+    EXPECT_EQ(loop["pipeline"], pipeline);
+    const nlohmann::json& person = loop["people"][0];
+    ASSERT_FALSE(person["first_detection"].is_null()) << pipeline;
+    EXPECT_LT(person["first_detection"]["time_s"].get<double>(), 0.1) << pipeline;
+    EXPECT_NEAR(person["first_detection"]["range_m"].get<double>(), 4.4, 0.5) << pipeline;
+    ASSERT_FALSE(person["first_confirmed_track"].is_null()) << pipeline;
+    EXPECT_LT(person["track_rmse"]["position_m"].get<double>(), 0.15) << pipeline;
+    EXPECT_EQ(loop["false_alerts"].get<int>(), 0) << pipeline;
+  }
 }
 
 }  // namespace
