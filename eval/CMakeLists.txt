@@ -7,6 +7,7 @@ add_library(tofir_eval
   dataset/labels.cc
   dataset/sensor_outputs.cc
   metrics/loop_metrics.cc
+  metrics/detection_pr.cc
   metrics/roc.cc
   metrics/roi_labels.cc
   report/contact_sheet.cc

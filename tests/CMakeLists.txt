@@ -68,6 +68,7 @@ tofir_add_tests(tofir_eval_tests
     eval/dataset/dataset_spec_test.cc
     eval/run/scenario_session_test.cc
     eval/dataset/labels_test.cc
+    eval/metrics/detection_pr_test.cc
     eval/run/closed_loop_test.cc
     eval/run/icp_loop_test.cc
     eval/run/scenario_run_test.cc
