@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/studies/range_eval.h"
 #include "eval/studies/range_training.h"
 #include "eval/studies/thermal_eval.h"
 #include "eval/studies/thermal_scenes.h"
@@ -18,6 +19,7 @@ struct DetectorOptions {
   std::string out, models;
   uint64_t seed = 1;
   int worlds = 16, frames_per_world = 8, stress_frames = 3, threads = 0;
+  bool all_frames = false;
 };
 
 }  // namespace
@@ -80,6 +82,36 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
     o.data_dirs = options->data;
     o.models_dir = options->models;
     std::printf("%s\n", eval::TrainRangeDetector(o).dump(2).c_str());
+    return 0;
+  });
+
+  CLI::App* eval_detector = app.add_subcommand(
+      "eval-detector",
+      "Evaluate the person detectors in 3D on dataset frames (docs/range_detector.md): the range "
+      "detector with shape and shape+IR features, each by its first and both second layers, and "
+      "the thermal ROI + depth fusion; detections matched to people within 0.5 m on the floor; "
+      "AP, log-average miss rate, precision at 85 % recall, localisation error by range; "
+      "REPORT/summary.json, pr_<detector>.csv, report.html.");
+  eval_detector
+      ->add_option("--data", options->data,
+                   "dataset folder (frames/NNNNNN); repeat for several, split together")
+      ->required();
+  eval_detector
+      ->add_option("--models", options->models,
+                   "models folder: range_*.yml.gz of tofir train-range and mlp.yml.gz of tofir "
+                   "train (e.g. assets/models)")
+      ->required();
+  eval_detector->add_option("--out", options->out, "report folder (created)")->required();
+  eval_detector->add_flag("--all-frames", options->all_frames,
+                          "evaluate every frame, not only the test worlds (for datasets never "
+                          "trained on)");
+  table.Add(eval_detector, [options] {
+    eval::RangeEvalOptions o;
+    o.data_dirs = options->data;
+    o.models_dir = options->models;
+    o.out_dir = options->out;
+    o.all_frames = options->all_frames;
+    std::printf("%s\n", eval::EvalDetectors(o).dump(2).c_str());
     return 0;
   });
 

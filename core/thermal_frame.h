@@ -34,8 +34,10 @@ struct ThermalFrame {
   // vignetting and fixed-pattern noise included). Relative: the AGC output.
   ImageU16 counts;
 
-  int width() const { return counts.width(); }
-  int height() const { return counts.height(); }
+  // The image size: the counts', or the temperatures' when a frame read back from a file has no
+  // counts (eval/studies/range_data.h).
+  int width() const { return counts.empty() ? temperature_K.width() : counts.width(); }
+  int height() const { return counts.empty() ? temperature_K.height() : counts.height(); }
   uint16_t counts_max() const { return static_cast<uint16_t>((1u << adc_bits) - 1); }
 };
 

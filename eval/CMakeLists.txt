@@ -19,6 +19,7 @@ add_library(tofir_eval
   studies/calibration_study.cc
   studies/dataset_frames.cc
   studies/range_data.cc
+  studies/range_eval.cc
   studies/range_training.cc
   studies/thermal_data.cc
   studies/thermal_eval.cc

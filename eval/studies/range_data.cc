@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/progress.h"
 #include "eval/dataset/calibration_file.h"
 
 namespace tofir::eval {
@@ -182,6 +183,43 @@ core::Image<int> PersonOfPixel(const RangeFrameData& frame) {
     if (it != person_of_instance.end()) person.values()[i] = it->second;
   }
   return person;
+}
+
+namespace {
+
+core::Transform RigOverFloor(const std::string& frame_dir) {
+  nlohmann::json labels;
+  ReadDatasetFrame(frame_dir, &labels);
+  const nlohmann::json& rig = labels.at("rig_in_world");
+  const std::vector<double> t = rig.at("t_m").get<std::vector<double>>();
+  const std::vector<double> rpy = rig.at("rpy_deg").get<std::vector<double>>();
+  return core::MakeTransform(core::Vec3(0, 0, t.at(2)), core::Vec3(rpy.at(0), rpy.at(1), 0));
+}
+
+}  // namespace
+
+std::vector<SplitRangeFrame> LoadSplitRangeFrames(const std::vector<std::string>& data_dirs,
+                                                  const std::string& tof_sensor,
+                                                  const std::string& thermal_sensor,
+                                                  bool progress) {
+  std::vector<std::string> dirs;
+  std::vector<Split> split;
+  ReadDatasetSplit(
+      data_dirs, [&tof_sensor](const std::string& d) { return ListRangeFrames(d, tof_sensor); },
+      &dirs, &split);
+  std::vector<SplitRangeFrame> frames;
+  core::Progress bar("reading range frames", static_cast<int64_t>(dirs.size()), "frames",
+                     progress ? stderr : nullptr);
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    SplitRangeFrame f;
+    f.data = LoadRangeFrame(dirs[i], tof_sensor, thermal_sensor);
+    f.split = split[i];
+    f.X_FR = RigOverFloor(dirs[i]);
+    f.person = PersonOfPixel(f.data);
+    frames.push_back(std::move(f));
+    bar.Advance();
+  }
+  return frames;
 }
 
 }  // namespace tofir::eval

@@ -45,8 +45,8 @@ struct RangeFrameData : DatasetFrame {
   // d = RayDirection(pixel centre) (distortion undone).
   core::ImageF points_C;
   // Only with `thermal`. Radiometric: temperature_K from <thermal>_cK.png (NaN where 0) and
-  // `counts` left empty, since the file does not hold them: read the size from temperature_K
-  // (ThermalFrame::width() is 0). Relative: counts from <thermal>_counts.png, temperature_K
+  // `counts` left empty, since the file does not hold them (ThermalFrame::width() then reads the
+  // size from temperature_K). Relative: counts from <thermal>_counts.png, temperature_K
   // empty. frame_index and time_s of the frame; adc_bits and range_*_K stay at their defaults.
   core::ThermalFrame thermal_frame;
   core::ImageU16 instance;  // gt/<tof>_instance.png (H x W)
@@ -61,6 +61,21 @@ std::vector<std::string> ListRangeFrames(const std::string& dataset_dir,
 // an image whose size differs from the calibration's or the depth image's.
 RangeFrameData LoadRangeFrame(const std::string& frame_dir, const std::string& tof_sensor = "tof",
                               const std::string& thermal_sensor = "thermal");
+
+// A frame with its split and what training and scoring add: the rig's pose over the floor F
+// (labels.json rig_in_world: its height, roll and pitch; F has the rig's position and heading on
+// the floor as its origin and x axis: the mounting the vehicle's computer knows) and the person
+// each pixel shows.
+struct SplitRangeFrame {
+  RangeFrameData data;
+  Split split = Split::kTrain;
+  core::Transform X_FR = core::Transform::Identity();
+  core::Image<int> person;
+};
+// The frames of the datasets, split by world as ReadDatasetSplit splits them.
+std::vector<SplitRangeFrame> LoadSplitRangeFrames(const std::vector<std::string>& data_dirs,
+                                                  const std::string& tof_sensor,
+                                                  const std::string& thermal_sensor, bool progress);
 
 // The person each ToF pixel shows (H x W): the index into frame.people of the person whose
 // instance id the pixel has in frame.instance, or -1 (no person: background, static objects,

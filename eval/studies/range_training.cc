@@ -22,50 +22,9 @@ namespace fs = std::filesystem;
 using detector::LabelledSegment;
 using detector::RangeFeatureSet;
 
-// One loaded frame with what training adds: its split, the rig over the floor, who each pixel
-// shows.
-struct TrainingFrame {
-  RangeFrameData data;
-  Split split = Split::kTrain;
-  core::Transform X_FR = core::Transform::Identity();
-  core::Image<int> person;
-};
-
-// The rig's pose over the floor from labels.json rig_in_world: its height, roll and pitch (the
-// floor frame F has the rig's position and heading on the floor as its origin and x axis).
-core::Transform RigOverFloor(const std::string& frame_dir) {
-  nlohmann::json labels;
-  ReadDatasetFrame(frame_dir, &labels);
-  const nlohmann::json& rig = labels.at("rig_in_world");
-  const std::vector<double> t = rig.at("t_m").get<std::vector<double>>();
-  const std::vector<double> rpy = rig.at("rpy_deg").get<std::vector<double>>();
-  return core::MakeTransform(core::Vec3(0, 0, t.at(2)), core::Vec3(rpy.at(0), rpy.at(1), 0));
-}
-
-std::vector<TrainingFrame> LoadFrames(const RangeTrainingOptions& o) {
-  std::vector<std::string> dirs;
-  std::vector<Split> split;
-  ReadDatasetSplit(
-      o.data_dirs, [&o](const std::string& d) { return ListRangeFrames(d, o.tof_sensor); }, &dirs,
-      &split);
-  std::vector<TrainingFrame> frames;
-  core::Progress progress("train-range: reading", static_cast<int64_t>(dirs.size()), "frames",
-                          o.progress ? stderr : nullptr);
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    TrainingFrame f;
-    f.data = LoadRangeFrame(dirs[i], o.tof_sensor, o.thermal_sensor);
-    f.split = split[i];
-    f.X_FR = RigOverFloor(dirs[i]);
-    f.person = PersonOfPixel(f.data);
-    frames.push_back(std::move(f));
-    progress.Advance();
-  }
-  return frames;
-}
-
 // The labelled segments of one frame: a segment is a person's when at least half its pixels show
 // one.
-std::vector<LabelledSegment> LabelSegments(const TrainingFrame& f, RangeFeatureSet set,
+std::vector<LabelledSegment> LabelSegments(const SplitRangeFrame& f, RangeFeatureSet set,
                                            const detector::FlyingPixelConfig& flying,
                                            const detector::ScanSegmentConfig& cuts) {
   const core::ImageF& points_C = f.data.points_C;
@@ -94,12 +53,12 @@ std::vector<LabelledSegment> LabelSegments(const TrainingFrame& f, RangeFeatureS
 }
 
 // Every segment of the frames of one split.
-std::vector<LabelledSegment> SplitSegments(const std::vector<TrainingFrame>& frames, Split which,
+std::vector<LabelledSegment> SplitSegments(const std::vector<SplitRangeFrame>& frames, Split which,
                                            RangeFeatureSet set,
                                            const detector::FlyingPixelConfig& flying,
                                            const detector::ScanSegmentConfig& cuts) {
   std::vector<LabelledSegment> out;
-  for (const TrainingFrame& f : frames) {
+  for (const SplitRangeFrame& f : frames) {
     if (f.split != which) continue;
     std::vector<LabelledSegment> s = LabelSegments(f, set, flying, cuts);
     out.insert(out.end(), std::make_move_iterator(s.begin()), std::make_move_iterator(s.end()));
@@ -240,7 +199,7 @@ nlohmann::json SvmVersusLogistic(const std::vector<LabelledSegment>& train,
 }
 
 // Step 1: the flying-pixel threshold whose shape classifier ranks validation segments best.
-double ChooseFlyingPixelThreshold(const std::vector<TrainingFrame>& frames,
+double ChooseFlyingPixelThreshold(const std::vector<SplitRangeFrame>& frames,
                                   const RangeTrainingOptions& o, nlohmann::json* report) {
   double best = detector::FlyingPixelConfig{}.max_z_variance_m2, best_auc = -1;
   nlohmann::json tried = nlohmann::json::array();
@@ -271,12 +230,12 @@ struct PrismData {
 };
 
 // The candidate prisms of one split's frames through the first layer of `segments`.
-PrismData SplitPrisms(const std::vector<TrainingFrame>& frames, Split which,
+PrismData SplitPrisms(const std::vector<SplitRangeFrame>& frames, Split which,
                       const detector::SegmentClassifier& segments,
                       const detector::RangeDetectorConfig& config) {
   std::vector<Eigen::VectorXd> rows;
   PrismData out;
-  for (const TrainingFrame& f : frames) {
+  for (const SplitRangeFrame& f : frames) {
     if (f.split != which) continue;
     const detector::RangeDetector detector(config, segments, std::nullopt, f.data.tof,
                                            f.data.thermal, f.X_FR);
@@ -299,7 +258,7 @@ PrismData SplitPrisms(const std::vector<TrainingFrame>& frames, Split which,
 }
 
 // Step 3: the second layer on the validation frames' prisms, against the first on the test's.
-nlohmann::json TrainSecondLayer(const std::vector<TrainingFrame>& frames,
+nlohmann::json TrainSecondLayer(const std::vector<SplitRangeFrame>& frames,
                                 const detector::SegmentClassifier& segments,
                                 const RangeTrainingOptions& o) {
   const PrismData validation = SplitPrisms(frames, Split::kValidation, segments, o.detector);
@@ -335,12 +294,13 @@ nlohmann::json TrainSecondLayer(const std::vector<TrainingFrame>& frames,
 
 nlohmann::json TrainRangeDetector(const RangeTrainingOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  std::vector<TrainingFrame> frames = LoadFrames(o);
+  std::vector<SplitRangeFrame> frames =
+      LoadSplitRangeFrames(o.data_dirs, o.tof_sensor, o.thermal_sensor, o.progress);
   fs::create_directories(o.models_dir);
   nlohmann::json report;
   int counts[3] = {0, 0, 0};
   bool all_thermal = true;
-  for (const TrainingFrame& f : frames) {
+  for (const SplitRangeFrame& f : frames) {
     ++counts[static_cast<int>(f.split)];
     all_thermal = all_thermal && f.data.thermal.has_value();
   }

@@ -11,8 +11,7 @@
 //      frames' prisms against the first layer's mean probability.
 // A segment is a person's when at least half its pixels show a person (gt/<tof>_instance.png); a
 // prism is positive when a person's box centre lies within kMatchRadius_m of its centre on the
-// floor. Heights and floor positions use the rig's pose over the floor from labels.json
-// (rig_in_world: its height, roll and pitch), the mounting the vehicle's computer knows.
+// floor. Heights and floor positions use the rig's pose over the floor (SplitRangeFrame::X_FR).
 #pragma once
 
 #include <cstdint>

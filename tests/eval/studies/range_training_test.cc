@@ -1,6 +1,7 @@
-// tofir train-range end to end on a small rendered dataset: 20 frames of the mine_people spec's
-// four tunnel worlds (ToF and thermal), split by world; the models it writes load and rank the
-// held-out world's segments well above chance.
+// tofir train-range and eval-detector end to end on a small rendered dataset: 20 frames of the
+// mine_people spec's four tunnel worlds (ToF and thermal), split by world; the models it writes
+// load and rank the held-out world's segments well above chance, and the evaluation scores every
+// detector on the test worlds (one render for both: it is the slow part).
 #include "eval/studies/range_training.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include "core/paths.h"
 #include "detector/range/prism_classifier.h"
 #include "eval/dataset/dataset_writer.h"
+#include "eval/studies/range_eval.h"
 #include "tests/test_util.h"
 
 namespace tofir::eval {
@@ -57,6 +59,25 @@ TEST(RangeTraining, TrainsOnHeldOutWorldsAndWritesLoadableModels) {
   if (fs::exists(prisms)) {
     EXPECT_EQ(detector::PrismClassifier::Load(prisms.string()).set,
               detector::PrismFeatureSet::kLayered);
+  }
+  // eval-detector with these models and the shipped thermal classifier.
+  fs::copy_file(core::AssetPath("models/mlp.yml.gz"), dir / "models" / "mlp.yml.gz");
+  RangeEvalOptions e;
+  e.data_dirs = {data.out};
+  e.models_dir = (dir / "models").string();
+  e.out_dir = (dir / "report").string();
+  e.progress = false;
+  const nlohmann::json summary = EvalDetectors(e);
+  EXPECT_EQ(summary["frames"].get<int>(), r["frames"]["test"].get<int>());
+  // Both first layers and the fusion, and the second layers train-range could train.
+  EXPECT_EQ(summary["variants"].size(), fs::exists(prisms) ? 7u : 3u);
+  for (const auto& [name, v] : summary["variants"].items()) {
+    EXPECT_GE(v["max_recall"].get<double>(), 0.0) << name;
+    EXPECT_LE(v["max_recall"].get<double>(), 1.0) << name;
+    EXPECT_EQ(v["error_by_range"].size(), 4u) << name;
+  }
+  for (const char* file : {"summary.json", "report.html", "pr_3d_layer_1.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / "report" / file)) << file;
   }
 }
 
