@@ -1,8 +1,11 @@
 // Thermal detector benchmarks (docs/architecture.md), one core: the folded PCA + MLP
 // forward pass against cv::PCA::project + cv::ml::ANN_MLP::predict on the same network and
 // inputs, classifications/s of each of the four classifiers, and a 320 x 240 frame through window
-// segmentation + MLP classification of every ROI.
-// Inputs are the analytic people and objects of tests/detector/thermal/synthetic_thermal.h.
+// segmentation + MLP classification of every ROI; and the range detector (docs/range_detector.md)
+// on an SR4000-sized frame, first layer and second layer, with shape and with shape+IR
+// features, frames/s on one core next to the thermal frame's.
+// Inputs are the analytic people and objects of tests/detector/thermal/synthetic_thermal.h and
+// the analytic range scene of tests/detector/range/analytic_range_scene.h.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -12,9 +15,11 @@
 #include <opencv2/objdetect.hpp>
 #include <string>
 
+#include "detector/range/range_detector.h"
 #include "detector/thermal/mlp_classifier.h"
 #include "detector/thermal/thermal_classifier.h"
 #include "detector/thermal/thermal_detector.h"
+#include "tests/detector/range/analytic_range_scene.h"
 #include "tests/detector/thermal/synthetic_thermal.h"
 
 namespace tofir::detector {
@@ -153,6 +158,48 @@ void BM_HogPeopleDetector(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_HogPeopleDetector);
+
+// The range detector on the analytic scene with the cylinder at 5 m: the classifier trained on
+// the scene, the second layer a fixed logistic over the layered prism features (its cost does
+// not depend on its weights), the IR features on a 320 x 240 thermal image through an identity
+// registration.
+void RangeFrame(benchmark::State& state, RangeFeatureSet set, bool second_layer) {
+  SegmentClassifier segments = testing::TrainOnCylinders();
+  if (set == RangeFeatureSet::kShapeAndInfrared) {
+    // Same bands, IR weights zero: the cost of computing the features is what is measured.
+    std::vector<SegmentClassifier::Band> bands;
+    const int dims = static_cast<int>(SegmentFeatureNames(set).size());
+    for (int b = 0; b <= static_cast<int>(segments.band_edges_m().size()); ++b) {
+      SegmentClassifier::Band band;
+      band.scaler.mean = Eigen::VectorXd::Zero(dims);
+      band.scaler.scale = Eigen::VectorXd::Ones(dims);
+      band.model.weights = Eigen::VectorXd::Zero(dims);
+      bands.push_back(band);
+    }
+    segments = SegmentClassifier(set, segments.band_edges_m(), bands);
+  }
+  std::optional<PrismClassifier> prisms;
+  if (second_layer) {
+    PrismClassifier p;
+    const int n = static_cast<int>(PrismFeatureNames(PrismFeatureSet::kLayered).size());
+    p.scaler.mean = Eigen::VectorXd::Zero(n);
+    p.scaler.scale = Eigen::VectorXd::Ones(n);
+    p.model.weights = Eigen::VectorXd::Ones(n);
+    prisms = p;
+  }
+  core::SensorCalibration thermal = testing::Camera();
+  thermal.name = "thermal";
+  core::ThermalFrame ir;
+  ir.temperature_K = core::ImageF(320, 240, 1, 300.f);
+  const RangeDetector detector(RangeDetectorConfig{}, segments, prisms, testing::Camera(), thermal,
+                               testing::Mounting());
+  const core::ImageF points = testing::Render(Eigen::Vector2d(5, 0)).points_C;
+  for (auto _ : state) benchmark::DoNotOptimize(detector.Detect(points, 0.0, &ir));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(RangeFrame, shape_first_layer, RangeFeatureSet::kShape, false);
+BENCHMARK_CAPTURE(RangeFrame, shape_second_layer, RangeFeatureSet::kShape, true);
+BENCHMARK_CAPTURE(RangeFrame, shape_ir_second_layer, RangeFeatureSet::kShapeAndInfrared, true);
 
 }  // namespace
 }  // namespace tofir::detector

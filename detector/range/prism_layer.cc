@@ -93,6 +93,10 @@ core::ImageF PointProbabilities(int width, int height, const std::vector<ScanSeg
 ScoredPoints ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
                          const core::Transform& X_RC, const core::Transform& X_VR) {
   ScoredPoints out;
+  const std::size_t pixels = static_cast<std::size_t>(points_C.width()) * points_C.height();
+  out.points_R.reserve(pixels);
+  out.points_V.reserve(pixels);
+  out.probability.reserve(pixels);
   for (int y = 0; y < points_C.height(); ++y) {
     for (int x = 0; x < points_C.width(); ++x) {
       const float p = probabilities.at(x, y);

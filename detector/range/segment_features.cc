@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 
 #include "core/error.h"
@@ -17,11 +18,30 @@ core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
           points_C.at(s.X(k), s.Y(k), 2)};
 }
 
-// The least-squares polynomial of `degree` through (u, s), coefficients from the highest power.
+// The least-squares polynomial of `degree` (1 or 2) through (u, s), coefficients from the highest
+// power: the normal equations (u is centred and at most a few metres, so they are well
+// conditioned), QR where they are singular (all u alike).
 Eigen::VectorXd PolyFit(const Eigen::VectorXd& u, const Eigen::VectorXd& s, int degree) {
-  Eigen::MatrixXd A(u.size(), degree + 1);
+  TOFIR_CHECK(degree == 1 || degree == 2);
+  const int n = degree + 1;
+  Eigen::MatrixXd A(u.size(), n);
   for (int i = 0; i < u.size(); ++i) {
-    for (int p = 0; p <= degree; ++p) A(i, p) = std::pow(u(i), degree - p);
+    A(i, n - 1) = 1.0;
+    A(i, n - 2) = u(i);
+    if (degree == 2) A(i, 0) = u(i) * u(i);
+  }
+  const Eigen::Matrix3d normal = [&] {
+    Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+    m.topLeftCorner(n, n) = A.transpose() * A;
+    return m;
+  }();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  rhs.head(n) = A.transpose() * s;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
+  const Eigen::Vector3d x = ldlt.solve(rhs);
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() &&
+      ldlt.rcond() > 1e-12) {
+    return x.head(n);
   }
   return A.colPivHouseholderQr().solve(s);
 }
@@ -175,6 +195,7 @@ Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment&
                                 RangeFeatureSet set, const InfraredImage* infrared) {
   TOFIR_CHECK(segment.size() >= 2);
   std::vector<core::Vec3> points;
+  points.reserve(segment.size());
   for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
   std::vector<double> f;
   AppendShape(points, segment.axis == ScanAxis::kRow, &f);

@@ -6,102 +6,21 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <limits>
 #include <optional>
+
+#include "tests/detector/range/analytic_range_scene.h"
 
 namespace tofir::detector {
 namespace {
 
-constexpr double kRadius_m = 0.2, kTop_m = 1.75, kWall_m = 12.0, kRigHeight_m = 1.0;
-
-core::SensorCalibration Camera() {
-  core::SensorCalibration c;
-  c.name = "tof";
-  c.intrinsics = core::CameraIntrinsics::FromFov(176, 144, 43.6, 34.6);
-  // Camera axes (x right, y down, z forward) in the rig frame (x forward, y left, z up).
-  Eigen::Matrix3d R;
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  c.X_RS.linear() = R;
-  return c;
-}
-
-core::Transform Mounting() {
-  core::Transform X_VR = core::Transform::Identity();
-  X_VR.translation() = core::Vec3(0, 0, kRigHeight_m);
-  return X_VR;
-}
-
-// The nearest hit along a ray from o in direction d (vehicle frame): floor, wall, cylinder.
-// Sets *on_person when the cylinder is hit.
-double CastRay(const core::Vec3& o, const core::Vec3& d, const std::optional<Eigen::Vector2d>& c,
-               bool* on_person) {
-  double t = std::numeric_limits<double>::infinity();
-  if (d.z() < 0) t = std::min(t, -o.z() / d.z());
-  if (d.x() > 0) t = std::min(t, (kWall_m - o.x()) / d.x());
-  *on_person = false;
-  if (!c) return t;
-  const Eigen::Vector2d oc = o.head<2>() - *c, dd = d.head<2>();
-  const double a = dd.squaredNorm(), b = 2 * oc.dot(dd),
-               q = oc.squaredNorm() - kRadius_m * kRadius_m;
-  const double disc = b * b - 4 * a * q;
-  if (disc < 0 || a == 0) return t;
-  const double tc = (-b - std::sqrt(disc)) / (2 * a);
-  const double z = o.z() + tc * d.z();
-  if (tc > 0 && tc < t && z >= 0 && z <= kTop_m) {
-    *on_person = true;
-    return tc;
-  }
-  return t;
-}
-
-struct Frame {
-  core::ImageF points_C;
-  core::ImageU8 person;  // 1 on the cylinder
-};
-
-Frame Render(const std::optional<Eigen::Vector2d>& cylinder) {
-  const core::SensorCalibration cam = Camera();
-  const core::Transform X_VC = Mounting() * cam.X_RS, X_CV = X_VC.inverse();
-  Frame f{core::ImageF(176, 144, 3), core::ImageU8(176, 144)};
-  for (int v = 0; v < 144; ++v) {
-    for (int u = 0; u < 176; ++u) {
-      const core::Vec3 d = X_VC.linear() * cam.intrinsics.RayDirection(core::Vec2(u, v));
-      bool on_person = false;
-      const double t = CastRay(X_VC.translation(), d, cylinder, &on_person);
-      const core::Vec3 p_C = X_CV * (X_VC.translation() + t * d);
-      for (int k = 0; k < 3; ++k) f.points_C.at(u, v, k) = static_cast<float>(p_C(k));
-      f.person.at(u, v) = on_person;
-    }
-  }
-  return f;
-}
+using testing::Camera;
+using testing::kRadius_m;
+using testing::Mounting;
+using testing::Render;
 
 TEST(RangeDetector, FindsTheCylinderItWasNotTrainedOn) {
   const RangeDetectorConfig config;
-  const core::Transform X_VC = Mounting() * Camera().X_RS;
-  std::vector<LabelledSegment> training;
-  const std::vector<Eigen::Vector2d> places = {{4, 0},   {5, -1},   {6, 1},
-                                               {7, 0.5}, {8, -0.5}, {10, 0}};
-  for (const Eigen::Vector2d& place : places) {
-    const Frame f = Render(place);
-    const core::ImageU8 kept = KeptPixels(f.points_C, FlyingPixelConfig{});
-    for (const ScanSegment& s : ScanSegments(f.points_C, kept, config.segments)) {
-      LabelledSegment l;
-      l.features = SegmentFeatures(f.points_C, s, RangeFeatureSet::kShape, nullptr);
-      int on = 0;
-      core::Vec3 centroid = core::Vec3::Zero();
-      for (int k = 0; k < s.size(); ++k) {
-        on += f.person.at(s.X(k), s.Y(k));
-        for (int c = 0; c < 3; ++c) centroid(c) += f.points_C.at(s.X(k), s.Y(k), c) / s.size();
-      }
-      l.height_m = (X_VC * centroid).z();
-      l.label = 2 * on >= s.size();
-      training.push_back(l);
-    }
-  }
-  const SegmentClassifier classifier =
-      TrainSegmentClassifier(training, RangeFeatureSet::kShape, {0.5, 1.0, 1.5}, {});
+  const SegmentClassifier classifier = testing::TrainOnCylinders(config.segments);
   const RangeDetector detector(config, classifier, std::nullopt, Camera(), std::nullopt,
                                Mounting());
 
