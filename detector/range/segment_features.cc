@@ -39,8 +39,7 @@ Eigen::VectorXd PolyFit(const Eigen::VectorXd& u, const Eigen::VectorXd& s, int 
   rhs.head(n) = A.transpose() * s;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
   const Eigen::Vector3d x = ldlt.solve(rhs);
-  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() &&
-      ldlt.rcond() > 1e-12) {
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() && ldlt.rcond() > 1e-12) {
     return x.head(n);
   }
   return A.colPivHouseholderQr().solve(s);
