@@ -47,6 +47,14 @@ Eigen::VectorXd ReadRow(const cv::FileNode& node, const std::string& key, const 
   const cv::Mat m = ReadMatKey(node, key, path, 1, n);
   Eigen::VectorXd v(n);
   for (int i = 0; i < n; ++i) v(i) = m.at<double>(0, i);
+  if (!v.allFinite()) throw core::Error(path + ": key '" + key + "' holds a non-finite value");
+  return v;
+}
+
+Eigen::VectorXd ReadScaleRow(const cv::FileNode& node, const std::string& key,
+                             const std::string& path, int n) {
+  const Eigen::VectorXd v = ReadRow(node, key, path, n);
+  if ((v.array() <= 0).any()) throw core::Error(path + ": key '" + key + "' must be > 0");
   return v;
 }
 

@@ -19,8 +19,11 @@ cv::FileStorage OpenModelForReading(const std::string& path, const std::string& 
                                     const std::string& what);
 
 cv::Mat ToRow(const Eigen::VectorXd& v);
-// A 1 x n CV_64F row of key `key` (ReadMatKey: core::Error naming the file and key otherwise).
+// A 1 x n CV_64F row of finite values of key `key` (core::Error naming the file and key
+// otherwise); ReadScaleRow also requires every value > 0 (a scaler's scale).
 Eigen::VectorXd ReadRow(const cv::FileNode& node, const std::string& key, const std::string& path,
                         int n);
+Eigen::VectorXd ReadScaleRow(const cv::FileNode& node, const std::string& key,
+                             const std::string& path, int n);
 
 }  // namespace tofir::detector

@@ -43,7 +43,7 @@ PrismClassifier PrismClassifier::Load(const std::string& path) {
   c.set = set == "paper" ? PrismFeatureSet::kPaper : PrismFeatureSet::kLayered;
   const int n = Columns(c.set);
   c.scaler.mean = ReadRow(fs.root(), "mean", path, n);
-  c.scaler.scale = ReadRow(fs.root(), "scale", path, n);
+  c.scaler.scale = ReadScaleRow(fs.root(), "scale", path, n);
   c.model.weights = ReadRow(fs.root(), "weights", path, n);
   c.model.bias = ReadRealKey(fs.root(), "bias", path);
   return c;

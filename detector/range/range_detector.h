@@ -96,7 +96,8 @@ class RangeDetector {
       : RangeDetector(config, std::move(models.segments), std::move(models.prisms), std::move(tof),
                       std::move(thermal), X_VR) {}
 
-  // points_C: the ToF frame's points (H x W x 3, NaN invalid); `thermal` required for shape+ir.
+  // points_C: the ToF frame's points (H x W x 3, NaN invalid); `thermal`: the thermal frame for
+  // shape+ir models (null, e.g. before the first one: the infrared features are all 0).
   RangeFrameResult Run(const core::ImageF& points_C, double time_s,
                        const core::ThermalFrame* thermal) const;
   std::vector<Detection> Detect(const core::ImageF& points_C, double time_s,

@@ -79,7 +79,7 @@ SegmentClassifier SegmentClassifier::Load(const std::string& path) {
   for (const cv::FileNode& node : fs["bands"]) {
     Band b;
     b.scaler.mean = ReadRow(node, "mean", path, dims);
-    b.scaler.scale = ReadRow(node, "scale", path, dims);
+    b.scaler.scale = ReadScaleRow(node, "scale", path, dims);
     b.model.weights = ReadRow(node, "weights", path, dims);
     b.model.bias = ReadRealKey(node, "bias", path);
     bands.push_back(b);
@@ -89,8 +89,11 @@ SegmentClassifier SegmentClassifier::Load(const std::string& path) {
                       std::to_string(edges.size()) + " ascending edges)");
   }
   SegmentClassifier c(set, edges, bands);
-  c.set_flying_pixel_max_z_variance_m2(
-      ReadRealKey(fs.root(), "flying_pixel_max_z_variance_m2", path));
+  const double flying_m2 = ReadRealKey(fs.root(), "flying_pixel_max_z_variance_m2", path);
+  if (!(flying_m2 > 0) || !std::isfinite(flying_m2)) {
+    throw core::Error(path + ": key 'flying_pixel_max_z_variance_m2' must be a number > 0");
+  }
+  c.set_flying_pixel_max_z_variance_m2(flying_m2);
   return c;
 }
 

@@ -115,6 +115,10 @@ void AppendShape(const std::vector<core::Vec3>& points, bool row, std::vector<do
 // Appends the infrared features; returns ir_norm.
 double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage& ir,
                       std::vector<double>* f) {
+  if (ir.brightness.empty()) {  // no thermal frame yet: no coverage
+    f->insert(f->end(), 8, 0.0);
+    return 0.0;
+  }
   const double sigma = std::sqrt(ir.variance);
   std::array<double, 5> histogram{};
   double sum = 0;

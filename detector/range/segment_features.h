@@ -48,9 +48,10 @@ std::vector<std::string> SegmentFeatureNames(RangeFeatureSet set);
 // The thermal image the infrared features read, with what the projection needs.
 struct InfraredImage {
   core::SensorCalibration thermal;  // believed
-  core::Transform X_TC;             // ToF camera frame into the thermal camera frame (believed)
-  core::ImageF brightness;          // K (radiometric) or counts (relative)
-  double mean = 0, variance = 0;    // over the image's finite pixels
+  // ToF camera frame into the thermal camera frame (believed).
+  core::Transform X_TC = core::Transform::Identity();
+  core::ImageF brightness;        // K (radiometric) or counts (relative)
+  double mean = 0, variance = 0;  // over the image's finite pixels
 
   // From a thermal frame and the believed calibrations of the ToF and the thermal camera.
   static InfraredImage FromFrame(const core::ThermalFrame& frame,

@@ -11,7 +11,10 @@ namespace tofir::detector {
 
 TravelFrame TravelFrameOf(const VehicleMotion& motion, const VehicleGeometry& geometry) {
   TravelFrame f{motion, geometry, 1.0};
-  if (motion.speed_mps >= 0) return f;
+  if (motion.speed_mps >= -kReversingSpeed_mps) {
+    f.motion.speed_mps = std::max(motion.speed_mps, 0.0);
+    return f;
+  }
   f.sign = -1;
   f.motion.speed_mps = -motion.speed_mps;
   f.geometry.front_m = geometry.rear_m;

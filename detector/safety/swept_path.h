@@ -45,6 +45,9 @@ struct TravelFrame {
   double sign = 1;
   Eigen::Vector2d FromVehicle(const Eigen::Vector2d& p_V) const { return sign * p_V; }
 };
+// Reversing below this speed counts as standing (assessed at the front): odometry noise around
+// standstill must not flip the assessed end from one sample to the next.
+constexpr double kReversingSpeed_mps = 0.05;
 TravelFrame TravelFrameOf(const VehicleMotion& motion, const VehicleGeometry& geometry);
 
 // Where a ground point lies relative to the path (see the header comment).

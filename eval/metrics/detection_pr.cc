@@ -33,6 +33,7 @@ void MatchFrame(const FrameDetections& f, double radius_m, std::vector<Detection
         best_m = e;
       }
     }
+    if (!std::isfinite(d.score)) throw core::Error("detection matching: a score is not finite");
     DetectionMatch m;
     m.score = d.score;
     if (best >= 0) {
@@ -89,6 +90,7 @@ double AveragePrecision(const DetectionCurve& c) {
 }
 
 double LogAverageMissRate(const DetectionCurve& c) {
+  if (c.people == 0) return std::numeric_limits<double>::quiet_NaN();
   constexpr int kPoints = 9;
   constexpr double kFloor = 1e-10;  // a miss rate of 0 counts as this (its log is finite)
   double log_sum = 0;

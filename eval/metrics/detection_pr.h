@@ -12,7 +12,7 @@
 // Log-average miss rate (Dollar et al. 2012, "Pedestrian detection: an evaluation of the state
 // of the art"): the miss rate at nine false-positives-per-frame values evenly spaced in log
 // space over [1e-2, 1e0], each the miss rate at the largest FPPF not above it (1 where the curve
-// does not reach it), averaged geometrically.
+// does not reach it), averaged geometrically; NaN, like the average precision, without people.
 #pragma once
 
 #include <vector>
@@ -29,7 +29,7 @@ struct ScoredDetection {
 struct FrameDetections {
   std::vector<ScoredDetection> detections;
   std::vector<Eigen::Vector2d> people_m;  // ground positions of the people
-  std::vector<double> people_range_m;     // each person's range from the sensor (for bins)
+  std::vector<double> people_range_m;     // each person's range (for bins), e.g. from the rig
 };
 
 struct DetectionMatch {

@@ -47,8 +47,9 @@ loop::VehicleKnowledge KnowledgeOf(const ScenarioSession& session, const scenes:
   k.X_VR = core::MakeTransform(s.rig.pose_m, s.rig.rpy_deg);
   const scenes::World& world = session.world();
   const scenes::Bounds outline = VehicleOutline(world, pose);
-  k.geometry.front_m = outline.hi.x();
-  k.geometry.rear_m = -outline.lo.x();
+  // The bumpers ahead of and behind the rear axle (a body entirely ahead of it has none behind).
+  k.geometry.front_m = std::max(0.0, outline.hi.x());
+  k.geometry.rear_m = std::max(0.0, -outline.lo.x());
   k.geometry.width_m = outline.hi.y() - outline.lo.y();
   k.reaction_s = s.vehicle->reaction_s;
   // What the brakes reach: the tyres slide beyond friction g (sim/simulator.h).

@@ -187,13 +187,19 @@ core::Image<int> PersonOfPixel(const RangeFrameData& frame) {
 
 namespace {
 
+// The floor is the world's z = 0 (every tofir world stands on it).
 core::Transform RigOverFloor(const std::string& frame_dir) {
   nlohmann::json labels;
   ReadDatasetFrame(frame_dir, &labels);
-  const nlohmann::json& rig = labels.at("rig_in_world");
-  const std::vector<double> t = rig.at("t_m").get<std::vector<double>>();
-  const std::vector<double> rpy = rig.at("rpy_deg").get<std::vector<double>>();
-  return core::MakeTransform(core::Vec3(0, 0, t.at(2)), core::Vec3(rpy.at(0), rpy.at(1), 0));
+  try {
+    const nlohmann::json& rig = labels.at("rig_in_world");
+    const std::vector<double> t = rig.at("t_m").get<std::vector<double>>();
+    const std::vector<double> rpy = rig.at("rpy_deg").get<std::vector<double>>();
+    return core::MakeTransform(core::Vec3(0, 0, t.at(2)), core::Vec3(rpy.at(0), rpy.at(1), 0));
+  } catch (const std::exception&) {
+    throw core::Error((std::filesystem::path(frame_dir) / "labels.json").string() +
+                      ": rig_in_world must hold t_m and rpy_deg, three numbers each");
+  }
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "eval/metrics/detection_pr.h"
 #include "eval/report/report_html.h"
 #include "eval/studies/range_data.h"
+#include "eval/studies/range_training.h"
 #include "io/atomic_file.h"
 #include "sensor_models/rig/sensor_preset.h"
 
@@ -63,13 +64,17 @@ double UnambiguousRange_m(const core::SensorCalibration& tof) {
          (2e6 * sensors::LoadSensorPreset(tof.model).Number("modulation_mhz"));
 }
 
-std::vector<Variant> Variants(const RangeEvalOptions& o, const SplitRangeFrame& first) {
+// The detectors to evaluate; those that read the thermal camera only when every frame has it.
+std::vector<Variant> Variants(const RangeEvalOptions& o,
+                              const std::vector<SplitRangeFrame>& frames) {
+  bool thermal = true;
+  for (const SplitRangeFrame& f : frames) thermal = thermal && f.data.thermal.has_value();
   std::vector<Variant> out;
   detector::RangeDetectorConfig config;
   config.prisms.min_score = 0;  // every prism kept by the suppression: the whole curve
   for (const detector::RangeFeatureSet set :
        {detector::RangeFeatureSet::kShape, detector::RangeFeatureSet::kShapeAndInfrared}) {
-    if (set == detector::RangeFeatureSet::kShapeAndInfrared && !first.data.thermal) continue;
+    if (set == detector::RangeFeatureSet::kShapeAndInfrared && !thermal) continue;
     for (const std::string& layer : detector::RangeSettings::SecondLayerNames()) {
       detector::RangeSettings settings;
       settings.second_layer = layer;
@@ -87,10 +92,10 @@ std::vector<Variant> Variants(const RangeEvalOptions& o, const SplitRangeFrame& 
                      }});
     }
   }
-  if (first.data.thermal) {
+  if (thermal) {
     // The loop's default ROI classifier; the pipeline owns its classifier, and the rig's pose
     // over the floor may differ per frame, so each frame builds its own.
-    const double unambiguous_m = UnambiguousRange_m(first.data.tof);
+    const double unambiguous_m = UnambiguousRange_m(frames.front().data.tof);
     out.push_back(
         {"thermal roi + depth (fusion)", [o, unambiguous_m](const SplitRangeFrame& f) {
            detector::PipelineConfig config;
@@ -215,10 +220,10 @@ nlohmann::json EvalDetectors(const RangeEvalOptions& o) {
   }
   if (frames.empty()) throw core::Error(o.data_dirs.front() + ": no frames to evaluate");
   fs::create_directories(o.out_dir);
-  const std::vector<Variant> variants = Variants(o, frames.front());
+  const std::vector<Variant> variants = Variants(o, frames);
   nlohmann::json summary;
   summary["frames"] = frames.size();
-  summary["match_radius_m"] = 0.5;
+  summary["match_radius_m"] = kMatchRadius_m;
   std::vector<std::string> names;
   core::Progress progress("eval-detector", static_cast<int64_t>(variants.size() * frames.size()),
                           "frames", o.progress ? stderr : nullptr);
@@ -228,7 +233,7 @@ nlohmann::json EvalDetectors(const RangeEvalOptions& o) {
       scored.push_back(Score(f, v.detect(f)));
       progress.Advance();
     }
-    const DetectionCurve curve = MatchDetections(scored, 0.5);
+    const DetectionCurve curve = MatchDetections(scored, kMatchRadius_m);
     summary["people"] = curve.people;
     summary["variants"][v.name] = {
         {"average_precision", AveragePrecision(curve)},

@@ -90,9 +90,10 @@ nlohmann::json SegmentAuc(const detector::SegmentClassifier& c,
   return AucOrNull(scores, labels);
 }
 
-// Every k-th segment, k chosen so that about `n` remain.
+// Every k-th segment, k chosen so that at most `n` remain.
 std::vector<LabelledSegment> Subsample(const std::vector<LabelledSegment>& s, int n) {
-  const std::size_t step = std::max<std::size_t>(1, s.size() / std::max(1, n));
+  const std::size_t per = static_cast<std::size_t>(std::max(1, n));
+  const std::size_t step = std::max<std::size_t>(1, (s.size() + per - 1) / per);
   std::vector<LabelledSegment> out;
   for (std::size_t i = 0; i < s.size(); i += step) out.push_back(s[i]);
   return out;
@@ -159,6 +160,7 @@ nlohmann::json SvmVersusLogistic(const std::vector<LabelledSegment>& train,
                                  const std::vector<LabelledSegment>& validation,
                                  const std::vector<LabelledSegment>& test,
                                  const RangeTrainingOptions& o) {
+  if (validation.empty() || test.empty()) return nullptr;
   const std::vector<LabelledSegment> sample = Subsample(train, o.svm_subsample);
   const std::vector<int> y = Labels(sample);
   const int positives = static_cast<int>(std::count(y.begin(), y.end(), 1));
@@ -321,6 +323,11 @@ nlohmann::json TrainRangeDetector(const RangeTrainingOptions& o) {
         SplitSegments(frames, Split::kValidation, set, flying, config.segments);
     const std::vector<LabelledSegment> test =
         SplitSegments(frames, Split::kTest, set, flying, config.segments);
+    if (Positives(train) == 0 || Positives(train) == static_cast<int>(train.size())) {
+      throw core::Error(o.data_dirs.front() +
+                        ": the training worlds hold no segments of both classes (people and "
+                        "background) to train the range detector on");
+    }
     detector::SegmentClassifier c =
         detector::TrainSegmentClassifier(train, set, o.band_edges_m, o.logistic);
     c.set_flying_pixel_max_z_variance_m2(flying.max_z_variance_m2);

@@ -63,6 +63,7 @@ TEST(DetectionPr, AveragePrecisionMissRateAndPrecisionAtRecall) {
   EXPECT_NEAR(PrecisionAtRecall(c, 0.6), 2 / 3.0, 1e-12);
   EXPECT_EQ(PrecisionAtRecall(c, 1.01), 0.0);
   EXPECT_TRUE(std::isnan(AveragePrecision(MatchDetections({}, 0.5))));
+  EXPECT_TRUE(std::isnan(LogAverageMissRate(MatchDetections({}, 0.5))));
 }
 
 }  // namespace
