@@ -34,8 +34,10 @@ const char* kScenario =
 
 class SweepMergeTest : public ::testing::Test {
  protected:
+  // A folder per test: ctest runs this suite's tests in parallel processes.
   void SetUp() override {
-    dir_ = testing::TempDir("sweep_merge");
+    dir_ = testing::TempDir(std::string("sweep_merge_") +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     scenario_ = (dir_ / "s.yaml").string();
     std::ofstream(scenario_) << kScenario;
   }

@@ -31,8 +31,12 @@ const char* kScenario =
 
 class SweepPlanTest : public ::testing::Test {
  protected:
+  // A folder per test: ctest runs this suite's tests in parallel processes.
   void SetUp() override {
-    file_ = (testing::TempDir("sweep_plan") / "tiny.yaml").string();
+    file_ = (testing::TempDir(std::string("sweep_plan_") +
+                              ::testing::UnitTest::GetInstance()->current_test_info()->name()) /
+             "tiny.yaml")
+                .string();
     std::ofstream(file_) << kScenario;
   }
   SweepPlanOptions Options(std::vector<std::string> sets) const {
