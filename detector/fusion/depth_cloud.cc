@@ -4,23 +4,29 @@
 
 namespace tofir::detector {
 
-DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibration& believed) {
+DepthCloud CloudFromPoints(const core::ImageF& points_C, double time_s, double unambiguous_range_m,
+                           const core::SensorCalibration& believed) {
   DepthCloud cloud;
   cloud.sensor = believed.name;
-  cloud.time_s =
-      0.5 * (frame.bucket_start_s[0] + frame.bucket_start_s[3] + frame.integration_time_s);
+  cloud.time_s = time_s;
   cloud.origin_R = believed.X_RS.translation();
-  cloud.unambiguous_range_m = frame.unambiguous_range_m;
-  cloud.points_C = frame.points_C;
-  const core::ImageF& p = frame.points_C;
-  for (int y = 0; y < p.height(); ++y) {
-    for (int x = 0; x < p.width(); ++x) {
-      const core::Vec3 p_C(p.at(x, y, 0), p.at(x, y, 1), p.at(x, y, 2));
+  cloud.unambiguous_range_m = unambiguous_range_m;
+  cloud.points_C = points_C;
+  for (int y = 0; y < points_C.height(); ++y) {
+    for (int x = 0; x < points_C.width(); ++x) {
+      const core::Vec3 p_C(points_C.at(x, y, 0), points_C.at(x, y, 1), points_C.at(x, y, 2));
       if (!std::isfinite(p_C.z())) continue;
       cloud.points_R.push_back(believed.X_RS * p_C);
     }
   }
   return cloud;
+}
+
+DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibration& believed) {
+  return CloudFromPoints(
+      frame.points_C,
+      0.5 * (frame.bucket_start_s[0] + frame.bucket_start_s[3] + frame.integration_time_s),
+      frame.unambiguous_range_m, believed);
 }
 
 DepthCloud CloudFromDepthImage(const core::StructuredLightFrame& frame,

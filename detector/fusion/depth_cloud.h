@@ -26,6 +26,10 @@ struct DepthCloud {
   core::ImageF points_C;
 };
 
+// A ToF camera's organised points (camera frame, NaN invalid) as a cloud: the valid ones to the
+// rig frame through the believed calibration, the image kept for the range detector.
+DepthCloud CloudFromPoints(const core::ImageF& points_C, double time_s, double unambiguous_range_m,
+                           const core::SensorCalibration& believed);
 // A ToF frame's valid points. Its time is the middle of the four buckets' integration.
 DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibration& believed);
 // A structured-light frame's valid depths, back-projected: p_C = z · ray(u, v) / ray_z, with the

@@ -94,12 +94,7 @@ RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
   if (with_ir && thermal != nullptr) infrared = InfraredImage::FromFrame(*thermal, tof_, *thermal_);
   const core::Transform X_VC = X_VR_ * tof_.X_RS;
   for (const ScanSegment& s : r.segments) {
-    core::Vec3 centroid = core::Vec3::Zero();
-    for (int k = 0; k < s.size(); ++k) {
-      centroid += core::Vec3(points_C.at(s.X(k), s.Y(k), 0), points_C.at(s.X(k), s.Y(k), 1),
-                             points_C.at(s.X(k), s.Y(k), 2));
-    }
-    r.heights_m.push_back((X_VC * (centroid / s.size())).z());
+    r.heights_m.push_back((X_VC * SegmentCentroid(points_C, s)).z());
     r.features.push_back(SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared));
     r.probabilities.push_back(classifier_.Probability(r.features.back(), r.heights_m.back()));
   }

@@ -31,6 +31,14 @@ void CutLine(const core::ImageF& points_C, const core::ImageU8& kept,
 
 }  // namespace
 
+core::Vec3 SegmentCentroid(const core::ImageF& points_C, const ScanSegment& segment) {
+  core::Vec3 sum = core::Vec3::Zero();
+  for (int k = 0; k < segment.size(); ++k) {
+    for (int c = 0; c < 3; ++c) sum(c) += points_C.at(segment.X(k), segment.Y(k), c);
+  }
+  return sum / segment.size();
+}
+
 std::vector<ScanSegment> ScanSegments(const core::ImageF& points_C, const core::ImageU8& kept,
                                       const ScanSegmentConfig& config) {
   TOFIR_CHECK(points_C.channels() == 3 && kept.width() == points_C.width() &&

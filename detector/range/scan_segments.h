@@ -10,6 +10,7 @@
 
 #include "core/config_schema.h"
 #include "core/image.h"
+#include "core/math.h"
 
 namespace tofir::detector {
 
@@ -39,6 +40,9 @@ struct ScanSegment {
   int X(int k) const { return axis == ScanAxis::kRow ? begin + k : line; }
   int Y(int k) const { return axis == ScanAxis::kRow ? line : begin + k; }
 };
+
+// The mean of a segment's points (camera frame) in points_C (H x W x 3).
+core::Vec3 SegmentCentroid(const core::ImageF& points_C, const ScanSegment& segment);
 
 // All rows' segments (top to bottom, left to right), then all columns' (left to right, top to
 // bottom). points_C: H x W x 3 (NaN invalid); kept: H x W (1 kept).

@@ -39,24 +39,6 @@ struct Variant {
   std::function<std::vector<Detection>(const SplitRangeFrame&)> detect;
 };
 
-// The frame's ToF points as the loop's depth cloud (rig frame, believed calibration).
-detector::DepthCloud CloudOf(const SplitRangeFrame& f, double unambiguous_range_m) {
-  detector::DepthCloud cloud;
-  cloud.sensor = f.data.tof.name;
-  cloud.time_s = f.data.time_s;
-  cloud.origin_R = f.data.tof.X_RS.translation();
-  cloud.unambiguous_range_m = unambiguous_range_m;
-  cloud.points_C = f.data.points_C;
-  const core::ImageF& p = f.data.points_C;
-  for (int y = 0; y < p.height(); ++y) {
-    for (int x = 0; x < p.width(); ++x) {
-      const core::Vec3 p_C(p.at(x, y, 0), p.at(x, y, 1), p.at(x, y, 2));
-      if (p_C.allFinite()) cloud.points_R.push_back(f.data.tof.X_RS * p_C);
-    }
-  }
-  return cloud;
-}
-
 // c / (2 f) of the ToF preset the calibration names (a scenario's modulation override is not in
 // the dataset's files).
 double UnambiguousRange_m(const core::SensorCalibration& tof) {
@@ -93,21 +75,36 @@ std::vector<Variant> Variants(const RangeEvalOptions& o,
     }
   }
   if (thermal) {
-    // The loop's default ROI classifier; the pipeline owns its classifier, and the rig's pose
-    // over the floor may differ per frame, so each frame builds its own.
+    // The loop's default ROI classifier. A pipeline owns its classifier and is fixed to one
+    // thermal calibration and rig pose over the floor: one per distinct pair, read once.
     const double unambiguous_m = UnambiguousRange_m(frames.front().data.tof);
+    auto pipelines = std::make_shared<std::map<std::vector<double>, detector::PersonPipeline>>();
     out.push_back(
-        {"thermal roi + depth (fusion)", [o, unambiguous_m](const SplitRangeFrame& f) {
-           detector::PipelineConfig config;
-           config.kind = detector::PipelineKind::kFusion;
-           const detector::PersonPipeline pipeline(
-               config, *f.data.thermal, f.X_FR,
-               detector::LoadClassifier((fs::path(o.models_dir) / "mlp.yml.gz").string()));
-           const detector::DepthCloud cloud = CloudOf(f, unambiguous_m);
+        {"thermal roi + depth (fusion)", [o, unambiguous_m, pipelines](const SplitRangeFrame& f) {
+           const core::SensorCalibration& thermal = *f.data.thermal;
+           const core::CameraIntrinsics& k = thermal.intrinsics;
+           std::vector<double> key(f.X_FR.data(), f.X_FR.data() + 16);
+           key.insert(key.end(), thermal.X_RS.data(), thermal.X_RS.data() + 16);
+           key.insert(key.end(), {k.fx, k.fy, k.cx, k.cy, static_cast<double>(k.width),
+                                  static_cast<double>(k.height)});
+           key.insert(key.end(), k.distortion.begin(), k.distortion.end());
+           auto it = pipelines->find(key);
+           if (it == pipelines->end()) {
+             detector::PipelineConfig config;
+             config.kind = detector::PipelineKind::kFusion;
+             it = pipelines
+                      ->emplace(key, detector::PersonPipeline(
+                                         config, thermal, f.X_FR,
+                                         detector::LoadClassifier(
+                                             (fs::path(o.models_dir) / "mlp.yml.gz").string())))
+                      .first;
+           }
+           const detector::DepthCloud cloud =
+               detector::CloudFromPoints(f.data.points_C, f.data.time_s, unambiguous_m, f.data.tof);
            detector::PerceptionFrames frames;
            frames.thermal = &f.data.thermal_frame;
            frames.depth = &cloud;
-           return pipeline.Detect(frames);
+           return it->second.Detect(frames);
          }});
   }
   return out;

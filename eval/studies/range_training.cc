@@ -39,13 +39,9 @@ std::vector<LabelledSegment> LabelSegments(const SplitRangeFrame& f, RangeFeatur
        detector::ScanSegments(points_C, detector::KeptPixels(points_C, flying), cuts)) {
     LabelledSegment l;
     l.features = detector::SegmentFeatures(points_C, s, set, &infrared);
-    core::Vec3 centroid = core::Vec3::Zero();
     int on_person = 0;
-    for (int k = 0; k < s.size(); ++k) {
-      for (int c = 0; c < 3; ++c) centroid(c) += points_C.at(s.X(k), s.Y(k), c);
-      on_person += f.person.at(s.X(k), s.Y(k)) >= 0;
-    }
-    l.height_m = (X_FC * (centroid / s.size())).z();
+    for (int k = 0; k < s.size(); ++k) on_person += f.person.at(s.X(k), s.Y(k)) >= 0;
+    l.height_m = (X_FC * detector::SegmentCentroid(points_C, s)).z();
     l.label = 2 * on_person >= s.size() ? 1 : 0;
     out.push_back(std::move(l));
   }

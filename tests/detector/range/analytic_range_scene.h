@@ -98,12 +98,8 @@ inline SegmentClassifier TrainOnCylinders(const ScanSegmentConfig& segments = {}
       LabelledSegment l;
       l.features = SegmentFeatures(f.points_C, s, RangeFeatureSet::kShape, nullptr);
       int on = 0;
-      core::Vec3 centroid = core::Vec3::Zero();
-      for (int k = 0; k < s.size(); ++k) {
-        on += f.person.at(s.X(k), s.Y(k));
-        for (int c = 0; c < 3; ++c) centroid(c) += f.points_C.at(s.X(k), s.Y(k), c) / s.size();
-      }
-      l.height_m = (X_VC * centroid).z();
+      for (int k = 0; k < s.size(); ++k) on += f.person.at(s.X(k), s.Y(k));
+      l.height_m = (X_VC * SegmentCentroid(f.points_C, s)).z();
       l.label = 2 * on >= s.size();
       training.push_back(l);
     }
