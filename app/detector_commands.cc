@@ -16,7 +16,8 @@ namespace {
 
 struct DetectorOptions {
   std::vector<std::string> data;
-  std::string out, models;
+  std::string out, models, calibration;
+  std::vector<std::string> depth_sensors;
   uint64_t seed = 1;
   int worlds = 16, frames_per_world = 8, stress_frames = 3, threads = 0;
   bool all_frames = false;
@@ -77,21 +78,29 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
                    "dataset folder (frames/NNNNNN); repeat to train on several together")
       ->required();
   train_range->add_option("--out", options->models, "models folder (created)")->required();
+  train_range
+      ->add_option("--depth-sensor", options->depth_sensors,
+                   "the rig's depth camera to train on (default tof; a Kinect's models go in "
+                   "MODELS/structured_light/, e.g. --depth-sensor kinect --out "
+                   "assets/models/structured_light)")
+      ->expected(1);
   table.Add(train_range, [options] {
     eval::RangeTrainingOptions o;
     o.data_dirs = options->data;
     o.models_dir = options->models;
+    if (!options->depth_sensors.empty()) o.tof_sensor = options->depth_sensors.front();
     std::printf("%s\n", eval::TrainRangeDetector(o).dump(2).c_str());
     return 0;
   });
 
   CLI::App* eval_detector = app.add_subcommand(
       "eval-detector",
-      "Evaluate the person detectors in 3D on dataset frames (docs/range_detector.md): the range "
-      "detector with shape and shape+IR features, each by its first and both second layers, and "
-      "the thermal ROI + depth fusion; detections matched to people within 0.5 m on the floor; "
-      "AP, log-average miss rate, precision at 85 % recall, localisation error by range; "
-      "REPORT/summary.json, pr_<detector>.csv, report.html.");
+      "Evaluate the person detectors in 3D on dataset frames (docs/range_detector.md), with each "
+      "depth camera (ToF, Kinect): the range detector with shape and shape+IR features, each by "
+      "its first and both second layers, and the thermal ROI + depth fusion; detections matched "
+      "to people within 0.5 m on the floor, over all people and per category (easy, tripod, "
+      "sitting, occluded); AP, log-average miss rate, precision at 85 % recall, localisation "
+      "error by range, the paper's claims; REPORT/summary.json, pr_<detector>.csv, report.html.");
   eval_detector
       ->add_option("--data", options->data,
                    "dataset folder (frames/NNNNNN); repeat for several, split together")
@@ -105,12 +114,20 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
   eval_detector->add_flag("--all-frames", options->all_frames,
                           "evaluate every frame, not only the test worlds (for datasets never "
                           "trained on)");
+  eval_detector->add_option("--depth-sensor", options->depth_sensors,
+                            "a depth camera of the rig to evaluate with (repeat for several; "
+                            "default: every ToF camera and Kinect the frames have)");
+  eval_detector->add_option("--calibration", options->calibration,
+                            "a calibration.yaml (e.g. from tofir refine-calibration) whose "
+                            "believed section replaces every frame's");
   table.Add(eval_detector, [options] {
     eval::RangeEvalOptions o;
     o.data_dirs = options->data;
     o.models_dir = options->models;
     o.out_dir = options->out;
     o.all_frames = options->all_frames;
+    o.depth_sensors = options->depth_sensors;
+    o.calibration = options->calibration;
     std::printf("%s\n", eval::EvalDetectors(o).dump(2).c_str());
     return 0;
   });

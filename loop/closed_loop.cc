@@ -70,14 +70,6 @@ LoopSensors PickLoopSensors(const LoopConfig& config, const std::vector<std::str
                                         detector::PipelineKindName(kind) +
                                         " needs a ToF camera or a Kinect on the rig");
   }
-  if (detector::UsesRange(kind)) {
-    const auto it = std::find(names.begin(), names.end(), depth);
-    if (it == names.end() || types[it - names.begin()] != "tof") {
-      throw core::Error(config.where, std::string("detector.pipeline ") +
-                                          detector::PipelineKindName(kind) +
-                                          " needs a ToF camera as its depth_sensor");
-    }
-  }
   if (config.ego_motion == "icp" && depth.empty()) {
     throw core::Error(config.where,
                       "detector.ego_motion icp needs a ToF camera or a Kinect on the rig");

@@ -73,6 +73,7 @@ tofir_add_tests(tofir_eval_tests
     eval/run/icp_loop_test.cc
     eval/run/scenario_run_test.cc
     eval/studies/range_data_test.cc
+    eval/studies/range_eval_test.cc
     eval/studies/range_training_test.cc
     eval/studies/thermal_eval_test.cc
     eval/testing/expectation_test.cc

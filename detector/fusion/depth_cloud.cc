@@ -1,6 +1,7 @@
 #include "detector/fusion/depth_cloud.h"
 
 #include <cmath>
+#include <limits>
 
 namespace tofir::detector {
 
@@ -31,20 +32,18 @@ DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibrati
 
 DepthCloud CloudFromDepthImage(const core::StructuredLightFrame& frame,
                                const core::SensorCalibration& believed) {
-  DepthCloud cloud;
-  cloud.sensor = believed.name;
-  cloud.time_s = frame.time_s;
-  cloud.origin_R = believed.X_RS.translation();
   const core::ImageF& depth = frame.depth_m;
+  core::ImageF points_C(depth.width(), depth.height(), 3, std::numeric_limits<float>::quiet_NaN());
   for (int y = 0; y < depth.height(); ++y) {
     for (int x = 0; x < depth.width(); ++x) {
       const float z = depth.at(x, y);
       if (!std::isfinite(z)) continue;
       const core::Vec3 ray = believed.intrinsics.RayDirection(core::Vec2(x, y));
-      cloud.points_R.push_back(believed.X_RS * (ray * (z / ray.z())));
+      const core::Vec3 p_C = ray * (z / ray.z());
+      for (int c = 0; c < 3; ++c) points_C.at(x, y, c) = static_cast<float>(p_C[c]);
     }
   }
-  return cloud;
+  return CloudFromPoints(points_C, frame.time_s, 0, believed);
 }
 
 }  // namespace tofir::detector

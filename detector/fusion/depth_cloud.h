@@ -21,19 +21,19 @@ struct DepthCloud {
   core::Vec3 origin_R = core::Vec3::Zero();  // the sensor's centre, rig frame
   // A ToF camera's readings wrap: a surface at r reads r mod c/2f. 0: no ambiguity (Kinect).
   double unambiguous_range_m = 0;
-  // A ToF camera's organised points (camera frame, H x W x 3, NaN invalid), for the range
-  // detector's scan lines; empty for a Kinect.
+  // The organised points (camera frame, H x W x 3, NaN invalid), for the range detector's scan
+  // lines.
   core::ImageF points_C;
 };
 
-// A ToF camera's organised points (camera frame, NaN invalid) as a cloud: the valid ones to the
-// rig frame through the believed calibration, the image kept for the range detector.
+// Organised points (camera frame, NaN invalid) as a cloud: the valid ones to the rig frame
+// through the believed calibration, the image kept for the range detector.
 DepthCloud CloudFromPoints(const core::ImageF& points_C, double time_s, double unambiguous_range_m,
                            const core::SensorCalibration& believed);
 // A ToF frame's valid points. Its time is the middle of the four buckets' integration.
 DepthCloud CloudFromToF(const core::ToFFrame& frame, const core::SensorCalibration& believed);
-// A structured-light frame's valid depths, back-projected: p_C = z · ray(u, v) / ray_z, with the
-// ray through the pixel centre of the believed intrinsics (distortion undone).
+// A structured-light frame's depths, back-projected: p_C = z · ray(u, v) / ray_z, with the ray
+// through the pixel centre of the believed intrinsics (distortion undone); no wrapping.
 DepthCloud CloudFromDepthImage(const core::StructuredLightFrame& frame,
                                const core::SensorCalibration& believed);
 

@@ -41,6 +41,12 @@ const char* ModelSuffix(RangeFeatureSet set) {
 
 }  // namespace
 
+std::string RangeSettings::ModelsFolder(const std::string& models_dir,
+                                        const std::string& depth_sensor_type) {
+  if (depth_sensor_type == "tof") return models_dir;
+  return (std::filesystem::path(models_dir) / depth_sensor_type).string();
+}
+
 std::string RangeSettings::SegmentModelPath(const std::string& models_dir,
                                             RangeFeatureSet set) const {
   return (std::filesystem::path(models_dir) /

@@ -76,6 +76,10 @@ struct RangeSettings {
               "a weaker prism this close to a kept one is dropped");
   }
   std::optional<core::ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
+  // Where the models of a depth camera type lie: a ToF camera's (`tof`) in models_dir itself,
+  // another type's (`structured_light`: the Kinect) in models_dir/<type>.
+  static std::string ModelsFolder(const std::string& models_dir,
+                                  const std::string& depth_sensor_type);
   // The model files in `models_dir` for a feature set:
   //   range_<shape|shape_ir>.yml.gz, range_prisms_<paper|layered>_<shape|shape_ir>.yml.gz.
   std::string SegmentModelPath(const std::string& models_dir, RangeFeatureSet set) const;

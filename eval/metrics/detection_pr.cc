@@ -20,26 +20,47 @@ std::vector<std::size_t> ByScore(const std::vector<ScoredDetection>& d) {
   return order;
 }
 
+bool Ignored(const FrameDetections& f, std::size_t person) {
+  return !f.people_ignored.empty() && f.people_ignored[person];
+}
+
+// The nearest person within radius_m of `at` that `eligible` accepts (-1 when none), and its
+// distance in *distance_m.
+template <class Eligible>
+int NearestPerson(const FrameDetections& f, const Eigen::Vector2d& at, double radius_m,
+                  const Eligible& eligible, double* distance_m) {
+  int best = -1;
+  *distance_m = radius_m;
+  for (std::size_t p = 0; p < f.people_m.size(); ++p) {
+    const double e = (f.people_m[p] - at).norm();
+    if (eligible(p) && e <= *distance_m) {
+      best = static_cast<int>(p);
+      *distance_m = e;
+    }
+  }
+  return best;
+}
+
 void MatchFrame(const FrameDetections& f, double radius_m, std::vector<DetectionMatch>* out) {
   std::vector<bool> taken(f.people_m.size(), false);
   for (std::size_t i : ByScore(f.detections)) {
     const ScoredDetection& d = f.detections[i];
-    int best = -1;
-    double best_m = radius_m;
-    for (std::size_t p = 0; p < f.people_m.size(); ++p) {
-      const double e = (f.people_m[p] - d.position_m).norm();
-      if (!taken[p] && e <= best_m) {
-        best = static_cast<int>(p);
-        best_m = e;
-      }
-    }
     if (!std::isfinite(d.score)) throw core::Error("detection matching: a score is not finite");
+    double error_m = 0;
+    const int best = NearestPerson(
+        f, d.position_m, radius_m, [&](std::size_t p) { return !taken[p] && !Ignored(f, p); },
+        &error_m);
+    if (best < 0 && NearestPerson(
+                        f, d.position_m, radius_m, [&](std::size_t p) { return Ignored(f, p); },
+                        &error_m) >= 0) {
+      continue;  // on an ignored person: neither a find nor a false positive
+    }
     DetectionMatch m;
     m.score = d.score;
     if (best >= 0) {
       taken[best] = true;
       m.true_positive = true;
-      m.error_m = best_m;
+      m.error_m = error_m;
       m.range_m = f.people_range_m[best];
     }
     out->push_back(m);
@@ -53,10 +74,12 @@ DetectionCurve MatchDetections(const std::vector<FrameDetections>& frames, doubl
   DetectionCurve c;
   c.frames = static_cast<int>(frames.size());
   for (const FrameDetections& f : frames) {
-    if (f.people_m.size() != f.people_range_m.size()) {
-      throw core::Error("detection matching: a frame's people and ranges differ in number");
+    if (f.people_m.size() != f.people_range_m.size() ||
+        (!f.people_ignored.empty() && f.people_ignored.size() != f.people_m.size())) {
+      throw core::Error(
+          "detection matching: a frame's people, ranges and ignore flags differ in number");
     }
-    c.people += static_cast<int>(f.people_m.size());
+    for (std::size_t p = 0; p < f.people_m.size(); ++p) c.people += Ignored(f, p) ? 0 : 1;
     MatchFrame(f, match_radius_m, &c.matches);
   }
   std::stable_sort(

@@ -5,7 +5,10 @@
 // Matching rule: per frame, detections by descending score (ties: input order) each take the
 // nearest still unmatched person whose ground position lies within match_radius_m (0.5 m: the
 // issue's rule) of the detection's; a detection with none is a false positive, a person never
-// taken a miss. Positions are on the floor plane (x, y), metres.
+// taken a miss. Positions are on the floor plane (x, y), metres. People marked ignored (the
+// "ignore regions" of Dollar et al. 2012: people outside the category under evaluation) are
+// neither found nor missed: a detection that finds no counted person but lies within the radius
+// of an ignored one is dropped from the curve (any number of detections may fall on one).
 //
 // Average precision: the area under the all-point interpolated precision-recall curve (PASCAL
 // VOC since 2010): precision made monotone from the right, summed over the recall steps.
@@ -30,6 +33,7 @@ struct FrameDetections {
   std::vector<ScoredDetection> detections;
   std::vector<Eigen::Vector2d> people_m;  // ground positions of the people
   std::vector<double> people_range_m;     // each person's range (for bins), e.g. from the rig
+  std::vector<bool> people_ignored;       // empty: none ignored; else one per person
 };
 
 struct DetectionMatch {
@@ -42,11 +46,12 @@ struct DetectionMatch {
 struct DetectionCurve {
   std::vector<double> recall, precision, threshold;  // one point per detection, by score
   std::vector<double> fppf;                          // false positives per frame at each point
-  int people = 0, frames = 0;
-  std::vector<DetectionMatch> matches;  // every detection, by descending score
+  int people = 0, frames = 0;                        // people counted (not ignored)
+  std::vector<DetectionMatch> matches;               // every detection, by descending score
 };
 
-// core::Error when a frame's people and ranges differ in size or match_radius_m <= 0.
+// core::Error when a frame's people, ranges and (non-empty) ignore flags differ in size or
+// match_radius_m <= 0.
 DetectionCurve MatchDetections(const std::vector<FrameDetections>& frames, double match_radius_m);
 double AveragePrecision(const DetectionCurve& curve);
 double LogAverageMissRate(const DetectionCurve& curve);

@@ -72,11 +72,18 @@ std::unique_ptr<detector::ThermalClassifier> LoadLoopClassifier(const loop::Loop
 }
 
 // The range pipelines' models of assets/models (docs/range_detector.md): shape for range,
-// shape+ir for range+thermal.
-std::optional<detector::RangeModels> LoadRangeModels(const loop::LoopConfig& config) {
+// shape+ir for range+thermal, from the folder of the depth sensor's type.
+std::optional<detector::RangeModels> LoadRangeModels(const loop::LoopConfig& config,
+                                                     const sensors::Rig& rig) {
   const detector::PipelineKind kind = detector::ParsePipelineKind(config.pipeline);
   if (!detector::UsesRange(kind)) return std::nullopt;
-  return config.range.Load((fs::path(core::AssetsDir()) / "models").string(),
+  const std::vector<std::string> types = SensorTypes(rig);
+  std::vector<std::string> names;
+  for (const core::SensorCalibration& c : rig.calibration().sensors) names.push_back(c.name);
+  const std::string depth = loop::PickLoopSensors(config, names, types).depth;
+  const std::string type = types[std::find(names.begin(), names.end(), depth) - names.begin()];
+  return config.range.Load(detector::RangeSettings::ModelsFolder(
+                               (fs::path(core::AssetsDir()) / "models").string(), type),
                            kind == detector::PipelineKind::kRange
                                ? detector::RangeFeatureSet::kShape
                                : detector::RangeFeatureSet::kShapeAndInfrared);
@@ -128,9 +135,9 @@ LoopDriver::LoopDriver(const ScenarioSession& session, const loop::LoopConfig& c
   safety_ = config.safety;
   safety_.driver_reaction_s = vehicle_.reaction_s;
   safety_.brake_decel_mps2 = vehicle_.brake_decel_mps2;
-  loop_ = std::make_unique<loop::ClosedLoop>(config, session.believed_calibration(),
-                                             SensorTypes(session.rig()), vehicle_,
-                                             LoadLoopClassifier(config), LoadRangeModels(config));
+  loop_ = std::make_unique<loop::ClosedLoop>(
+      config, session.believed_calibration(), SensorTypes(session.rig()), vehicle_,
+      LoadLoopClassifier(config), LoadRangeModels(config, session.rig()));
   thermal_index_ = session.rig().Find(loop_->thermal_sensor());
   depth_index_ = session.rig().Find(loop_->depth_sensor());
   X_WO_ = start.X_WV;

@@ -89,8 +89,25 @@ std::string ReadThermal(const fs::path& dir, const std::string& sensor, core::Th
   return "";
 }
 
+// The person's view in the depth sensor: its visible share and whether its box touches the
+// border of a width x height image (labels.json box_xywh_px is null when nothing is visible).
+void ReadDepthView(const nlohmann::json& person, const std::string& depth_sensor, int width,
+                   int height, RangePersonTruth* out) {
+  const auto sensors = person.find("sensors");
+  if (sensors == person.end() || !sensors->contains(depth_sensor)) return;
+  const nlohmann::json& view = sensors->at(depth_sensor);
+  out->visible_fraction = view.at("visible_fraction").get<double>();
+  const nlohmann::json& box = view.at("box_xywh_px");
+  if (box.is_null()) return;
+  const int x = box.at(0).get<int>(), y = box.at(1).get<int>();
+  out->truncated =
+      x <= 0 || y <= 0 || x + box.at(2).get<int>() >= width || y + box.at(3).get<int>() >= height;
+}
+
 std::vector<RangePersonTruth> ReadPeople(const nlohmann::json& labels,
-                                         const std::string& labels_path) {
+                                         const std::string& labels_path,
+                                         const std::string& depth_sensor,
+                                         const core::CameraIntrinsics& depth) {
   std::vector<RangePersonTruth> people;
   try {
     for (const auto& p : labels.at("people")) {
@@ -98,6 +115,8 @@ std::vector<RangePersonTruth> ReadPeople(const nlohmann::json& labels,
       person.instance_id = p.at("instance_id").get<int>();
       person.name = p.value("name", "");
       person.pose = p.value("pose", "");
+      person.carrying = p.value("carrying", "none");
+      ReadDepthView(p, depth_sensor, depth.width, depth.height, &person);
       const auto& centre = p.at("box3d_rig").at("center_m");
       person.position_R = core::Vec3(centre.at(0).get<double>(), centre.at(1).get<double>(),
                                      centre.at(2).get<double>());
@@ -125,7 +144,7 @@ std::vector<std::string> ListRangeFrames(const std::string& dataset_dir,
 }
 
 RangeFrameData LoadRangeFrame(const std::string& frame_dir, const std::string& tof_sensor,
-                              const std::string& thermal_sensor) {
+                              const std::string& thermal_sensor, const std::string& calibration) {
   const fs::path dir(frame_dir);
   RangeFrameData f;
   // labels.json: the frame keys, its time and the people.
@@ -137,12 +156,13 @@ RangeFrameData LoadRangeFrame(const std::string& frame_dir, const std::string& t
   } catch (const nlohmann::json::exception& e) {
     throw core::Error(labels_path + ": " + e.what());
   }
-  f.people = ReadPeople(labels, labels_path);
 
   // The believed calibration of the ToF camera.
-  const std::string calibration_path = (dir / "calibration.yaml").string();
+  const std::string calibration_path =
+      calibration.empty() ? (dir / "calibration.yaml").string() : calibration;
   const core::RigCalibration believed = ReadCalibrationFile(calibration_path, "believed");
   f.tof = RequireSensor(believed, calibration_path, tof_sensor);
+  f.people = ReadPeople(labels, labels_path, tof_sensor, f.tof.intrinsics);
 
   // ToF depth to points, and the instance image of the same pixels.
   const std::string depth_path = DepthFile(dir, tof_sensor);
@@ -206,8 +226,8 @@ core::Transform RigOverFloor(const std::string& frame_dir) {
 
 std::vector<SplitRangeFrame> LoadSplitRangeFrames(const std::vector<std::string>& data_dirs,
                                                   const std::string& tof_sensor,
-                                                  const std::string& thermal_sensor,
-                                                  bool progress) {
+                                                  const std::string& thermal_sensor, bool progress,
+                                                  const std::string& calibration) {
   std::vector<std::string> dirs;
   std::vector<Split> split;
   ReadDatasetSplit(
@@ -218,7 +238,7 @@ std::vector<SplitRangeFrame> LoadSplitRangeFrames(const std::vector<std::string>
                      progress ? stderr : nullptr);
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     SplitRangeFrame f;
-    f.data = LoadRangeFrame(dirs[i], tof_sensor, thermal_sensor);
+    f.data = LoadRangeFrame(dirs[i], tof_sensor, thermal_sensor, calibration);
     f.split = split[i];
     f.X_FR = RigOverFloor(dirs[i]);
     f.person = PersonOfPixel(f.data);

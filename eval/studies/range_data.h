@@ -1,7 +1,9 @@
 // ToF frames of a dataset folder for the range detector's training and evaluation: what the
 // detector sees (the ToF point cloud through the believed intrinsics, the registered thermal
 // image, the believed calibration) and, for labelling only, the ground truth (ToF instance image,
-// people in labels.json). Reads the frames/NNNNNN layout of docs/dataset.md.
+// people in labels.json). Reads the frames/NNNNNN layout of docs/dataset.md. The depth camera
+// is a ToF camera or a Kinect (structured light): both write <sensor>_depth_mm.png and
+// gt/<sensor>_instance.png, so either loads as the "tof" sensor below.
 //
 // Files of a frame folder DIR, for ToF sensor <tof> and thermal sensor <thermal>:
 //   DIR/labels.json              frame index, scenario, time, people (box3d_rig)
@@ -27,7 +29,13 @@ namespace tofir::eval {
 struct RangePersonTruth {
   int instance_id = 0;  // as in gt/<tof>_instance.png (1000 + index in the scenario's people)
   std::string name;
-  std::string pose;
+  std::string pose;      // labels.json "pose"
+  std::string carrying;  // labels.json "carrying": none, tripod, toolbox
+  // labels.json sensors.<depth sensor>: the visible share of the person's pixels (occlusion by
+  // the scene and other people) and whether the box touches the image border (the view cuts
+  // the person off, which the visible share does not count).
+  double visible_fraction = 0;
+  bool truncated = false;
   // labels.json box3d_rig.center_m: the centre of the box around the posed person (accessories
   // included), in the rig frame, m. The labeller writes it from the true rig pose; it is not
   // derived from the believed calibration.
@@ -59,8 +67,11 @@ std::vector<std::string> ListRangeFrames(const std::string& dataset_dir,
                                          const std::string& tof_sensor = "tof");
 // core::Error naming the file for a missing or unreadable one, a sensor the calibration lacks,
 // an image whose size differs from the calibration's or the depth image's.
+// `calibration`: the calibration.yaml whose believed section replaces the frame's own (e.g. one
+// `tofir refine-calibration` wrote); empty: the frame's.
 RangeFrameData LoadRangeFrame(const std::string& frame_dir, const std::string& tof_sensor = "tof",
-                              const std::string& thermal_sensor = "thermal");
+                              const std::string& thermal_sensor = "thermal",
+                              const std::string& calibration = "");
 
 // A frame with its split and what training and scoring add: the rig's pose over the floor F
 // (labels.json rig_in_world: its height, roll and pitch; F has the rig's position and heading on
@@ -75,7 +86,8 @@ struct SplitRangeFrame {
 // The frames of the datasets, split by world as ReadDatasetSplit splits them.
 std::vector<SplitRangeFrame> LoadSplitRangeFrames(const std::vector<std::string>& data_dirs,
                                                   const std::string& tof_sensor,
-                                                  const std::string& thermal_sensor, bool progress);
+                                                  const std::string& thermal_sensor, bool progress,
+                                                  const std::string& calibration = "");
 
 // The person each ToF pixel shows (H x W): the index into frame.people of the person whose
 // instance id the pixel has in frame.instance, or -1 (no person: background, static objects,

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "detector/person_pipeline.h"
 #include "detector/range/range_detector.h"
 #include "detector/thermal/thermal_classifier.h"
+#include "eval/dataset/calibration_file.h"
 #include "eval/metrics/detection_pr.h"
 #include "eval/report/report_html.h"
 #include "eval/studies/range_data.h"
@@ -33,27 +35,115 @@ using detector::Detection;
 constexpr double kRecallOfThePaper = 0.85;  // "about 85 % precision at 85 % recall"
 const std::vector<double> kRangeBins_m = {0, 5, 10, 20, 1e9};
 
+// A depth camera under evaluation and what its type decides.
+struct DepthCamera {
+  std::string sensor, type;  // the rig's name; tof | structured_light
+  double unambiguous_m = 0;  // a ToF camera's c / 2f; 0: no wrapping (Kinect)
+  double reach_m = 0;        // how far it measures a person (PersonCategory)
+  std::string models_dir;    // its range models (RangeSettings::ModelsFolder)
+};
+
+// From the calibration's preset (a scenario's modulation override is not in the dataset's
+// files).
+DepthCamera DescribeDepthCamera(const core::SensorCalibration& c, const std::string& models_dir) {
+  const sensors::SensorPreset preset = sensors::LoadSensorPreset(c.model);
+  DepthCamera d;
+  d.sensor = c.name;
+  d.type = preset.type;
+  if (preset.type == "tof") {
+    d.unambiguous_m = core::kSpeedOfLight_mps / (2e6 * preset.Number("modulation_mhz"));
+    d.reach_m = d.unambiguous_m;
+  } else {
+    d.reach_m = preset.Numbers("valid_range_m").at(1);
+  }
+  d.models_dir = detector::RangeSettings::ModelsFolder(models_dir, preset.type);
+  return d;
+}
+
+bool IsDepthCamera(const core::SensorCalibration& c) {
+  const std::string type = sensors::LoadSensorPreset(c.model).type;
+  return type == "tof" || type == "structured_light";
+}
+
+// The depth cameras to evaluate with: the options' or every one the first frame has.
+std::vector<std::string> DepthSensors(const RangeEvalOptions& o) {
+  if (!o.depth_sensors.empty()) return o.depth_sensors;
+  const fs::path first = ListFrameDirs(o.data_dirs.front()).front();
+  const std::string calibration =
+      o.calibration.empty() ? (first / "calibration.yaml").string() : o.calibration;
+  std::vector<std::string> names;
+  for (const core::SensorCalibration& c : ReadCalibrationFile(calibration, "believed").sensors) {
+    if (IsDepthCamera(c) && fs::exists(first / (c.name + "_depth_mm.png"))) {
+      names.push_back(c.name);
+    }
+  }
+  if (names.empty()) throw core::Error(first.string() + ": no ToF camera or Kinect depth image");
+  return names;
+}
+
 // One detector under evaluation: a name and what it detects in a frame (rig frame).
 struct Variant {
-  std::string name;
+  std::string detector;  // e.g. "3d+ir layer 2 layered"
   std::function<std::vector<Detection>(const SplitRangeFrame&)> detect;
 };
 
-// c / (2 f) of the ToF preset the calibration names (a scenario's modulation override is not in
-// the dataset's files).
-double UnambiguousRange_m(const core::SensorCalibration& tof) {
-  return core::kSpeedOfLight_mps /
-         (2e6 * sensors::LoadSensorPreset(tof.model).Number("modulation_mhz"));
+Variant RangeVariant(const DepthCamera& camera, detector::RangeFeatureSet set,
+                     const std::string& layer) {
+  detector::RangeSettings settings;
+  settings.second_layer = layer;
+  auto models = std::make_shared<detector::RangeModels>(settings.Load(camera.models_dir, set));
+  detector::RangeDetectorConfig config;
+  config.prisms.min_score = 0;  // every prism kept by the suppression: the whole curve
+  return {std::string(set == detector::RangeFeatureSet::kShape ? "3d" : "3d+ir") +
+              (layer == "none" ? " layer 1" : " layer 2 " + layer),
+          [models, config](const SplitRangeFrame& f) {
+            const detector::RangeDetector d(config, *models, f.data.tof, f.data.thermal, f.X_FR);
+            return d.Detect(f.data.points_C, f.data.time_s,
+                            f.data.thermal ? &f.data.thermal_frame : nullptr);
+          }};
 }
 
-// The detectors to evaluate; those that read the thermal camera only when every frame has it.
-std::vector<Variant> Variants(const RangeEvalOptions& o,
+// The loop's default ROI classifier on the depth camera's cloud. A pipeline owns its classifier
+// and is fixed to one thermal calibration and rig pose over the floor: one per distinct pair,
+// read once.
+Variant FusionVariant(const DepthCamera& camera, const std::string& classifier_path) {
+  auto pipelines = std::make_shared<std::map<std::vector<double>, detector::PersonPipeline>>();
+  const double unambiguous_m = camera.unambiguous_m;
+  return {"thermal roi + depth (fusion)",
+          [classifier_path, unambiguous_m, pipelines](const SplitRangeFrame& f) {
+            const core::SensorCalibration& thermal = *f.data.thermal;
+            const core::CameraIntrinsics& k = thermal.intrinsics;
+            std::vector<double> key(f.X_FR.data(), f.X_FR.data() + 16);
+            key.insert(key.end(), thermal.X_RS.data(), thermal.X_RS.data() + 16);
+            key.insert(key.end(), {k.fx, k.fy, k.cx, k.cy, static_cast<double>(k.width),
+                                   static_cast<double>(k.height)});
+            key.insert(key.end(), k.distortion.begin(), k.distortion.end());
+            auto it = pipelines->find(key);
+            if (it == pipelines->end()) {
+              detector::PipelineConfig config;
+              config.kind = detector::PipelineKind::kFusion;
+              it = pipelines
+                       ->emplace(
+                           key, detector::PersonPipeline(config, thermal, f.X_FR,
+                                                         detector::LoadClassifier(classifier_path)))
+                       .first;
+            }
+            const detector::DepthCloud cloud = detector::CloudFromPoints(
+                f.data.points_C, f.data.time_s, unambiguous_m, f.data.tof);
+            detector::PerceptionFrames frames;
+            frames.thermal = &f.data.thermal_frame;
+            frames.depth = &cloud;
+            return it->second.Detect(frames);
+          }};
+}
+
+// The detectors to evaluate with one depth camera; those that read the thermal camera only when
+// every frame has it.
+std::vector<Variant> Variants(const RangeEvalOptions& o, const DepthCamera& camera,
                               const std::vector<SplitRangeFrame>& frames) {
   bool thermal = true;
   for (const SplitRangeFrame& f : frames) thermal = thermal && f.data.thermal.has_value();
   std::vector<Variant> out;
-  detector::RangeDetectorConfig config;
-  config.prisms.min_score = 0;  // every prism kept by the suppression: the whole curve
   for (const detector::RangeFeatureSet set :
        {detector::RangeFeatureSet::kShape, detector::RangeFeatureSet::kShapeAndInfrared}) {
     if (set == detector::RangeFeatureSet::kShapeAndInfrared && !thermal) continue;
@@ -61,63 +151,29 @@ std::vector<Variant> Variants(const RangeEvalOptions& o,
       detector::RangeSettings settings;
       settings.second_layer = layer;
       // train-range writes no second layer when the validation prisms lack a class.
-      if (layer != "none" && !fs::exists(settings.PrismModelPath(o.models_dir, set))) continue;
-      auto models = std::make_shared<detector::RangeModels>(settings.Load(o.models_dir, set));
-      const std::string name =
-          std::string(set == detector::RangeFeatureSet::kShape ? "3d" : "3d+ir") +
-          (layer == "none" ? " layer 1" : " layer 2 " + layer);
-      out.push_back({name, [models, config](const SplitRangeFrame& f) {
-                       const detector::RangeDetector d(config, *models, f.data.tof, f.data.thermal,
-                                                       f.X_FR);
-                       return d.Detect(f.data.points_C, f.data.time_s,
-                                       f.data.thermal ? &f.data.thermal_frame : nullptr);
-                     }});
+      if (layer != "none" && !fs::exists(settings.PrismModelPath(camera.models_dir, set))) {
+        continue;
+      }
+      out.push_back(RangeVariant(camera, set, layer));
     }
   }
-  if (thermal) {
-    // The loop's default ROI classifier. A pipeline owns its classifier and is fixed to one
-    // thermal calibration and rig pose over the floor: one per distinct pair, read once.
-    const double unambiguous_m = UnambiguousRange_m(frames.front().data.tof);
-    auto pipelines = std::make_shared<std::map<std::vector<double>, detector::PersonPipeline>>();
-    out.push_back(
-        {"thermal roi + depth (fusion)", [o, unambiguous_m, pipelines](const SplitRangeFrame& f) {
-           const core::SensorCalibration& thermal = *f.data.thermal;
-           const core::CameraIntrinsics& k = thermal.intrinsics;
-           std::vector<double> key(f.X_FR.data(), f.X_FR.data() + 16);
-           key.insert(key.end(), thermal.X_RS.data(), thermal.X_RS.data() + 16);
-           key.insert(key.end(), {k.fx, k.fy, k.cx, k.cy, static_cast<double>(k.width),
-                                  static_cast<double>(k.height)});
-           key.insert(key.end(), k.distortion.begin(), k.distortion.end());
-           auto it = pipelines->find(key);
-           if (it == pipelines->end()) {
-             detector::PipelineConfig config;
-             config.kind = detector::PipelineKind::kFusion;
-             it = pipelines
-                      ->emplace(key, detector::PersonPipeline(
-                                         config, thermal, f.X_FR,
-                                         detector::LoadClassifier(
-                                             (fs::path(o.models_dir) / "mlp.yml.gz").string())))
-                      .first;
-           }
-           const detector::DepthCloud cloud =
-               detector::CloudFromPoints(f.data.points_C, f.data.time_s, unambiguous_m, f.data.tof);
-           detector::PerceptionFrames frames;
-           frames.thermal = &f.data.thermal_frame;
-           frames.depth = &cloud;
-           return it->second.Detect(frames);
-         }});
-  }
+  if (thermal)
+    out.push_back(FusionVariant(camera, (fs::path(o.models_dir) / "mlp.yml.gz").string()));
   return out;
 }
 
-FrameDetections Score(const SplitRangeFrame& f, const std::vector<Detection>& found) {
+// A frame's detections and people on the floor, those outside `category` ignored.
+FrameDetections Score(const SplitRangeFrame& f, const std::vector<Detection>& found,
+                      const std::string& category, double reach_m) {
   FrameDetections out;
   for (const Detection& d : found) {
     out.detections.push_back({(f.X_FR * d.position_R).head<2>(), d.score});
   }
   for (const RangePersonTruth& p : f.data.people) {
+    const double range_m = p.position_R.head<2>().norm();
     out.people_m.push_back((f.X_FR * p.position_R).head<2>());
-    out.people_range_m.push_back(p.position_R.head<2>().norm());
+    out.people_range_m.push_back(range_m);
+    out.people_ignored.push_back(!InPersonCategory(category, p, range_m, reach_m));
   }
   return out;
 }
@@ -144,11 +200,32 @@ nlohmann::json ErrorByRange(const DetectionCurve& c) {
   return bins;
 }
 
-std::string Slug(std::string name) {
-  for (char& ch : name) {
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+nlohmann::json CurveSummary(const DetectionCurve& curve) {
+  return {{"people", curve.people},
+          {"average_precision", AveragePrecision(curve)},
+          {"log_average_miss_rate", LogAverageMissRate(curve)},
+          {"precision_at_85_recall", PrecisionAtRecall(curve, kRecallOfThePaper)},
+          {"max_recall", curve.recall.empty() ? 0.0 : curve.recall.back()},
+          {"detections", curve.matches.size()},
+          {"error_by_range", ErrorByRange(curve)}};
+}
+
+// Runs of characters other than letters and digits become one '_'.
+std::string Slug(const std::string& name) {
+  std::string out;
+  for (const char ch : name) {
+    if (std::isalnum(static_cast<unsigned char>(ch))) {
+      out += ch;
+    } else if (!out.empty() && out.back() != '_') {
+      out += '_';
+    }
   }
-  return name;
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out;
+}
+
+std::string CsvName(const std::string& variant, const std::string& category) {
+  return "pr_" + Slug(variant) + (category == "all" ? "" : "_" + category) + ".csv";
 }
 
 std::string PrCsv(const DetectionCurve& c) {
@@ -161,21 +238,22 @@ std::string PrCsv(const DetectionCurve& c) {
   return csv.str();
 }
 
-// The PR curves with gnuplot (pr.svg, returned; empty when gnuplot fails).
-std::string PlotPr(const fs::path& out, const std::vector<std::string>& names) {
-  const fs::path script = out / "pr.gp";
+// The PR curves of one category with gnuplot (<stem>.svg, returned; empty when gnuplot fails).
+std::string PlotPr(const fs::path& out, const std::string& stem,
+                   const std::vector<std::string>& names, const std::string& category) {
+  const fs::path script = out / (stem + ".gp");
   std::ofstream gp(script);
-  gp << "set terminal svg size 720,480 dynamic\nset output '" << (out / "pr.svg").string()
-     << "'\nset datafile separator ','\nset key bottom left\nset xlabel 'recall'\n"
+  gp << "set terminal svg size 760,520 dynamic\nset output '" << (out / (stem + ".svg")).string()
+     << "'\nset datafile separator ','\nset key outside right\nset xlabel 'recall'\n"
         "set ylabel 'precision'\nset xrange [0:1]\nset yrange [0:1.02]\nset grid\nplot ";
   for (std::size_t i = 0; i < names.size(); ++i) {
-    gp << (i ? ", " : "") << "'" << (out / ("pr_" + Slug(names[i]) + ".csv")).string()
+    gp << (i ? ", " : "") << "'" << (out / CsvName(names[i], category)).string()
        << "' every ::1 using 1:2 with lines lw 2 title '" << names[i] << "'";
   }
   gp << "\n";
   gp.close();
   if (std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str()) != 0) return "";
-  std::ifstream in(out / "pr.svg");
+  std::ifstream in(out / (stem + ".svg"));
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
@@ -186,63 +264,210 @@ std::string Fixed(const nlohmann::json& v, int digits = 3) {
   return buf;
 }
 
+const nlohmann::json& Metric(const nlohmann::json& summary, const std::string& variant,
+                             const std::string& category, const std::string& metric) {
+  static const nlohmann::json kNone;
+  if (!summary["variants"].contains(variant)) return kNone;
+  return summary["variants"][variant]["categories"][category][metric];
+}
+
+double Number(const nlohmann::json& v) {
+  return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The paper's claims (its figures quoted) next to what these frames give, with a verdict each.
+nlohmann::json Claims(const nlohmann::json& summary, const std::vector<DepthCamera>& cameras) {
+  nlohmann::json claims = nlohmann::json::array();
+  for (const DepthCamera& cam : cameras) {
+    const std::string s = cam.sensor + " ";
+    // (a) IR features improve the PR curve: AP with and without them, layer by layer.
+    for (const std::string layer : {"layer 1", "layer 2 paper", "layer 2 layered"}) {
+      const double shape = Number(Metric(summary, s + "3d " + layer, "all", "average_precision"));
+      const double ir = Number(Metric(summary, s + "3d+ir " + layer, "all", "average_precision"));
+      if (std::isnan(shape) || std::isnan(ir)) continue;
+      claims.push_back({{"claim", "(a) IR features improve the PR curve"},
+                        {"paper", "3D + IR PR curve above 3D alone"},
+                        {"here", cam.sensor + " " + layer + ": AP " + Fixed(shape) + " 3d, " +
+                                     Fixed(ir) + " 3d+ir"},
+                        {"reproduced", ir > shape}});
+    }
+    // (b) logistic regression nearly as good as an RBF SVM (train-range's segment scores).
+    std::ifstream in(fs::path(cam.models_dir) / "range_training.json");
+    if (in) {
+      const nlohmann::json t = nlohmann::json::parse(in, nullptr, false);
+      for (const std::string set : {"shape", "shape+ir"}) {
+        if (t.is_discarded() || !t.contains("segments") || !t["segments"].contains(set)) continue;
+        const nlohmann::json& c = t["segments"][set]["svm_vs_logistic"];
+        const double lr = Number(c["logistic_test_auc"]), svm = Number(c["svm_test_auc"]);
+        claims.push_back(
+            {{"claim", "(b) logistic regression nearly as good as an RBF SVM"},
+             {"paper", "logistic models work nearly as well as the RBF SVM"},
+             {"here", cam.sensor + " " + set + " segments (same subsample): AUC logistic " +
+                          Fixed(lr) + ", SVM " + Fixed(svm)},
+             {"reproduced", std::abs(svm - lr) <= 0.02}});
+      }
+    }
+    // (c) the second layer does worse than the first; the fix keeps more of the probability map.
+    for (const std::string set : {"3d", "3d+ir"}) {
+      const double first =
+          Number(Metric(summary, s + set + " layer 1", "all", "average_precision"));
+      const double paper =
+          Number(Metric(summary, s + set + " layer 2 paper", "all", "average_precision"));
+      const double layered =
+          Number(Metric(summary, s + set + " layer 2 layered", "all", "average_precision"));
+      if (std::isnan(first) || std::isnan(paper)) continue;
+      claims.push_back(
+          {{"claim", "(c) the second layer does worse than the first"},
+           {"paper", "second layer worse: its prism features discard too much"},
+           {"here", cam.sensor + " " + set + ": AP layer 1 " + Fixed(first) + ", layer 2 paper " +
+                        Fixed(paper) + ", layered (the fix) " + Fixed(layered)},
+           {"reproduced", paper < first}});
+    }
+    // (d) about 85 % precision at 85 % recall from range data alone on an easy set, less with
+    // tripods, sitting and occluded people: the range-only first layer.
+    const std::string v = s + "3d layer 1";
+    const double easy = Number(Metric(summary, v, "easy", "precision_at_85_recall"));
+    std::string hard;
+    bool falls = true;
+    for (const std::string cat : {"tripod", "sitting", "occluded"}) {
+      const nlohmann::json& p = Metric(summary, v, cat, "precision_at_85_recall");
+      const int people = Metric(summary, v, cat, "people").is_number()
+                             ? Metric(summary, v, cat, "people").get<int>()
+                             : 0;
+      hard += ", " + cat + " " + Fixed(p, 2) + " (" + std::to_string(people) + " people)";
+      if (people > 0) falls = falls && Number(p) < easy;
+    }
+    const int easy_people = Metric(summary, v, "easy", "people").is_number()
+                                ? Metric(summary, v, "easy", "people").get<int>()
+                                : 0;
+    claims.push_back({{"claim", "(d) precision at 85 % recall, range data alone"},
+                      {"paper", "about 0.85 on an easy set; worse with tripods, sitting, occluded"},
+                      {"here", cam.sensor + " 3d layer 1: easy " + Fixed(easy, 2) + " (" +
+                                   std::to_string(easy_people) + " people)" + hard},
+                      {"reproduced", easy >= 0.8 && falls}});
+  }
+  return claims;
+}
+
 void WriteReport(const fs::path& out, const nlohmann::json& summary,
                  const std::vector<std::string>& names) {
   HtmlReport report("tofir eval-detector");
-  report.Paragraph("Frames: " + std::to_string(summary["frames"].get<int>()) +
-                   ", people: " + std::to_string(summary["people"].get<int>()) + ", match radius " +
-                   Fixed(summary["match_radius_m"], 1) + " m on the floor.");
+  report.Paragraph("Frames: " + std::to_string(summary["frames"].get<int>()) + ", match radius " +
+                   Fixed(summary["match_radius_m"], 1) +
+                   " m on the floor. Categories (docs/range_detector.md): all = every person; "
+                   "the others only people the depth image shows whole, within the camera's "
+                   "reach (easy: standing or walking, carrying nothing, >= 90 % visible; tripod; "
+                   "sitting; occluded: 20-90 % visible); everyone else is ignored.");
+  report.Heading("The paper's claims");
+  std::vector<std::vector<std::string>> claim_rows;
+  for (const nlohmann::json& c : summary["claims"]) {
+    claim_rows.push_back({c["claim"].get<std::string>(), c["paper"].get<std::string>(),
+                          c["here"].get<std::string>(),
+                          c["reproduced"].get<bool>() ? "yes" : "no"});
+  }
+  report.Table({"claim", "the paper", "here", "reproduced"}, claim_rows);
+  report.Heading("Detectors");
   std::vector<std::vector<std::string>> rows;
   for (const std::string& n : names) {
-    const nlohmann::json& v = summary["variants"][n];
-    rows.push_back({n, Fixed(v["average_precision"]), Fixed(v["log_average_miss_rate"]),
-                    Fixed(v["precision_at_85_recall"]), Fixed(v["max_recall"])});
+    std::vector<std::string> row = {n};
+    for (const char* metric : {"average_precision", "log_average_miss_rate"}) {
+      row.push_back(Fixed(Metric(summary, n, "all", metric)));
+    }
+    for (const std::string& cat : PersonCategoryNames()) {
+      row.push_back(Fixed(Metric(summary, n, cat, "precision_at_85_recall"), 2) + " (" +
+                    std::to_string(Metric(summary, n, cat, "people").get<int>()) + ")");
+    }
+    rows.push_back(row);
   }
-  report.Table(
-      {"detector", "AP", "log-average miss rate", "precision at 85 % recall", "highest recall"},
-      rows);
-  const std::string svg = PlotPr(out, names);
-  if (!svg.empty()) report.Svg(svg, "precision-recall (pr_<detector>.csv)");
+  std::vector<std::string> header = {"detector", "AP (all)", "log-average miss rate (all)"};
+  for (const std::string& cat : PersonCategoryNames()) {
+    header.push_back("precision at 85 % recall, " + cat + " (people)");
+  }
+  report.Table(header, rows);
+  for (const std::string cat : {"all", "easy"}) {
+    const std::string svg =
+        PlotPr(out, cat == std::string("all") ? "pr" : "pr_" + std::string(cat), names, cat);
+    if (!svg.empty()) report.Svg(svg, std::string("precision-recall, ") + cat + " people");
+  }
   report.Write((out / "report.html").string());
 }
 
-}  // namespace
-
-nlohmann::json EvalDetectors(const RangeEvalOptions& o) {
+// The frames of one depth camera that the evaluation uses.
+std::vector<SplitRangeFrame> LoadFrames(const RangeEvalOptions& o, const std::string& sensor) {
   std::vector<SplitRangeFrame> loaded =
-      LoadSplitRangeFrames(o.data_dirs, o.tof_sensor, o.thermal_sensor, o.progress);
+      LoadSplitRangeFrames(o.data_dirs, sensor, o.thermal_sensor, o.progress, o.calibration);
   std::vector<SplitRangeFrame> frames;
   for (SplitRangeFrame& f : loaded) {
     if (o.all_frames || f.split == Split::kTest) frames.push_back(std::move(f));
   }
   if (frames.empty()) throw core::Error(o.data_dirs.front() + ": no frames to evaluate");
+  return frames;
+}
+
+}  // namespace
+
+const std::vector<std::string>& PersonCategoryNames() {
+  static const std::vector<std::string> names = {"all", "easy", "tripod", "sitting", "occluded"};
+  return names;
+}
+
+bool InPersonCategory(const std::string& category, const RangePersonTruth& p, double range_m,
+                      double reach_m) {
+  if (category == "all") return true;
+  if (p.truncated || range_m > reach_m) return false;
+  const bool upright = p.pose == "standing" || p.pose == "walking";
+  const bool whole = p.visible_fraction >= 0.9;
+  if (category == "easy") return upright && p.carrying == "none" && whole;
+  if (category == "tripod") return upright && p.carrying == "tripod" && whole;
+  if (category == "sitting") return p.pose == "sitting" && whole;
+  if (category == "occluded") {
+    return upright && p.carrying == "none" && p.visible_fraction >= 0.2 && !whole;
+  }
+  throw core::Error("unknown person category " + category);
+}
+
+nlohmann::json EvalDetectors(const RangeEvalOptions& o) {
   fs::create_directories(o.out_dir);
-  const std::vector<Variant> variants = Variants(o, frames);
   nlohmann::json summary;
-  summary["frames"] = frames.size();
   summary["match_radius_m"] = kMatchRadius_m;
   std::vector<std::string> names;
-  core::Progress progress("eval-detector", static_cast<int64_t>(variants.size() * frames.size()),
-                          "frames", o.progress ? stderr : nullptr);
-  for (const Variant& v : variants) {
-    std::vector<FrameDetections> scored;
-    for (const SplitRangeFrame& f : frames) {
-      scored.push_back(Score(f, v.detect(f)));
-      progress.Advance();
+  std::vector<DepthCamera> cameras;
+  for (const std::string& sensor : DepthSensors(o)) {
+    const std::vector<SplitRangeFrame> frames = LoadFrames(o, sensor);
+    const DepthCamera camera = DescribeDepthCamera(frames.front().data.tof, o.models_dir);
+    cameras.push_back(camera);
+    summary["frames"] = frames.size();
+    summary["depth_sensors"][sensor] = {{"type", camera.type},
+                                        {"frames", frames.size()},
+                                        {"reach_m", camera.reach_m},
+                                        {"models", camera.models_dir}};
+    const std::vector<Variant> variants = Variants(o, camera, frames);
+    core::Progress progress("eval-detector " + sensor,
+                            static_cast<int64_t>(variants.size() * frames.size()), "frames",
+                            o.progress ? stderr : nullptr);
+    for (const Variant& v : variants) {
+      std::vector<std::vector<Detection>> found;
+      for (const SplitRangeFrame& f : frames) {
+        found.push_back(v.detect(f));
+        progress.Advance();
+      }
+      const std::string name = sensor + " " + v.detector;
+      nlohmann::json& entry = summary["variants"][name];
+      entry["depth_sensor"] = sensor;
+      entry["detector"] = v.detector;
+      for (const std::string& category : PersonCategoryNames()) {
+        std::vector<FrameDetections> scored;
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+          scored.push_back(Score(frames[i], found[i], category, camera.reach_m));
+        }
+        const DetectionCurve curve = MatchDetections(scored, kMatchRadius_m);
+        entry["categories"][category] = CurveSummary(curve);
+        io::WriteFileAtomic((fs::path(o.out_dir) / CsvName(name, category)).string(), PrCsv(curve));
+      }
+      names.push_back(name);
     }
-    const DetectionCurve curve = MatchDetections(scored, kMatchRadius_m);
-    summary["people"] = curve.people;
-    summary["variants"][v.name] = {
-        {"average_precision", AveragePrecision(curve)},
-        {"log_average_miss_rate", LogAverageMissRate(curve)},
-        {"precision_at_85_recall", PrecisionAtRecall(curve, kRecallOfThePaper)},
-        {"max_recall", curve.recall.empty() ? 0.0 : curve.recall.back()},
-        {"detections", curve.matches.size()},
-        {"error_by_range", ErrorByRange(curve)}};
-    io::WriteFileAtomic((fs::path(o.out_dir) / ("pr_" + Slug(v.name) + ".csv")).string(),
-                        PrCsv(curve));
-    names.push_back(v.name);
   }
+  summary["claims"] = Claims(summary, cameras);
   io::WriteFileAtomic((fs::path(o.out_dir) / "summary.json").string(), summary.dump(2) + "\n");
   WriteReport(o.out_dir, summary, names);
   return summary;

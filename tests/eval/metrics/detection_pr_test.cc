@@ -66,5 +66,29 @@ TEST(DetectionPr, AveragePrecisionMissRateAndPrecisionAtRecall) {
   EXPECT_TRUE(std::isnan(LogAverageMissRate(MatchDetections({}, 0.5))));
 }
 
+// Ignoring the second person of frame 1 (at (8, 1)): the 0.3 detection on them leaves the curve,
+// the 0.8 one (2.2 m from them) stays false, and only two people count.
+TEST(DetectionPr, IgnoredPeopleAreNeitherFoundNorMissed) {
+  std::vector<FrameDetections> frames = Frames();
+  frames[0].people_ignored = {false, true};
+  const DetectionCurve c = MatchDetections(frames, 0.5);
+  EXPECT_EQ(c.people, 2);
+  ASSERT_EQ(c.matches.size(), 4u);
+  const bool tp[4] = {true, false, true, false};  // 0.9, 0.8, 0.7, 0.6
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(c.matches[i].true_positive, tp[i]) << i;
+  EXPECT_NEAR(c.recall.back(), 1.0, 1e-12);
+  EXPECT_NEAR(c.precision.back(), 0.5, 1e-12);
+  // A counted person is preferred to an ignored one at the same place.
+  frames[1].people_m.push_back({4.2, -1});
+  frames[1].people_range_m.push_back(4.3);
+  frames[1].people_ignored = {false, true};
+  const DetectionCurve both = MatchDetections(frames, 0.5);
+  EXPECT_EQ(both.people, 2);
+  ASSERT_EQ(both.matches.size(), 3u);  // the 0.6 duplicate falls on the ignored one: dropped
+  EXPECT_TRUE(both.matches[2].true_positive);
+  frames[1].people_ignored = {false};
+  EXPECT_THROW(MatchDetections(frames, 0.5), core::Error);
+}
+
 }  // namespace
 }  // namespace tofir::eval

@@ -123,19 +123,12 @@ TEST(ClosedLoop, SensorsThePipelineNeedsAreCheckedAtLoad) {
     }
   }
   CheckScenarioSections(core::LoadScenarioString(kStandingInPath, "standing.yaml"));
-  // The range pipelines need the ToF camera's organised points: a Kinect will not do.
+  // The range pipelines run on a Kinect's organised points too (its own models).
   std::string kinect_only = no_thermal;
   kinect_only.replace(kinect_only.find("{name: tof, model: sr4000, pose_m: [0, 0.07, 0]}"),
                       std::string("{name: tof, model: sr4000, pose_m: [0, 0.07, 0]}").size(),
                       "{name: kinect, model: kinect_v1}");
-  try {
-    CheckScenarioSections(core::LoadScenarioString(kinect_only + "  pipeline: range\n", "k.yaml"));
-    ADD_FAILURE() << "accepted range on a Kinect";
-  } catch (const core::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("range needs a ToF camera as its depth_sensor"),
-              std::string::npos)
-        << e.what();
-  }
+  CheckScenarioSections(core::LoadScenarioString(kinect_only + "  pipeline: range\n", "k.yaml"));
 }
 
 // docs/closed_loop.md: each settings table is its schema's table, row for row.

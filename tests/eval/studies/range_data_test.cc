@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/scenario.h"
+#include "eval/dataset/calibration_file.h"
 #include "eval/run/scenario_session.h"
 #include "tests/test_util.h"
 
@@ -220,6 +221,34 @@ TEST_F(RangeDataTest, PersonPositionIsWhereTheScenarioPutThem) {
   EXPECT_NEAR(p_W.x(), 2.5, 0.15);
   EXPECT_NEAR(p_W.y(), 0.3, 0.15);
   EXPECT_NEAR(p_W.z(), 1.75 / 2, 0.1);
+}
+
+// The person's view in the ToF image, as labels.json gives it. The SR4000's view (43.6 deg
+// vertically) from 1.2 m ends 1.2 - 2.4 tan(21.8 deg) = 0.24 m above the floor at the person's
+// front: the feet are cut off, so the box touches the bottom border.
+TEST_F(RangeDataTest, PersonViewFactsAreThoseOfTheLabels) {
+  nlohmann::json labels;
+  std::ifstream(dir_ / "labels.json") >> labels;
+  const nlohmann::json& view = labels["people"][0]["sensors"]["tof"];
+  const RangePersonTruth& p = frame_->people.at(0);
+  EXPECT_EQ(p.pose, "standing");
+  EXPECT_EQ(p.carrying, "none");
+  EXPECT_EQ(p.visible_fraction, view["visible_fraction"].get<double>());
+  EXPECT_EQ(view["box_xywh_px"][1].get<int>() + view["box_xywh_px"][3].get<int>(), 144);
+  EXPECT_TRUE(p.truncated);
+}
+
+// --calibration: another file's believed section replaces the frame's own.
+TEST_F(RangeDataTest, ACalibrationFileReplacesTheFramesBelievedOne) {
+  core::RigCalibration truth = ReadCalibrationFile((dir_ / "calibration.yaml").string(), "true");
+  core::RigCalibration refined = truth;
+  refined.sensors[1].X_RS.translation() += core::Vec3(0.01, -0.02, 0.03);
+  const fs::path file = dir_.parent_path() / "refined.yaml";
+  WriteCalibrationFile(file.string(), truth, refined);
+  const RangeFrameData f = LoadRangeFrame(dir_.string(), "tof", "thermal", file.string());
+  ASSERT_TRUE(f.thermal.has_value());
+  EXPECT_TRUE(f.thermal->X_RS.isApprox(refined.sensors[1].X_RS, 1e-12));
+  EXPECT_FALSE(f.thermal->X_RS.isApprox(frame_->thermal->X_RS, 1e-6));
 }
 
 // The thermal image at the person, through the believed ToF -> thermal registration: skin

@@ -72,11 +72,23 @@ TEST(RangeTraining, TrainsOnHeldOutWorldsAndWritesLoadableModels) {
   // Both first layers and the fusion, and the second layers train-range could train.
   EXPECT_EQ(summary["variants"].size(), fs::exists(prisms) ? 7u : 3u);
   for (const auto& [name, v] : summary["variants"].items()) {
-    EXPECT_GE(v["max_recall"].get<double>(), 0.0) << name;
-    EXPECT_LE(v["max_recall"].get<double>(), 1.0) << name;
-    EXPECT_EQ(v["error_by_range"].size(), 4u) << name;
+    EXPECT_EQ(v["depth_sensor"], "tof") << name;
+    ASSERT_EQ(v["categories"].size(), PersonCategoryNames().size()) << name;
+    const nlohmann::json& all = v["categories"]["all"];
+    EXPECT_GE(all["max_recall"].get<double>(), 0.0) << name;
+    EXPECT_LE(all["max_recall"].get<double>(), 1.0) << name;
+    EXPECT_EQ(all["error_by_range"].size(), 4u) << name;
+    // A category counts a subset of the people.
+    int in_categories = 0;
+    for (const std::string& c : PersonCategoryNames()) {
+      if (c != "all") in_categories += v["categories"][c]["people"].get<int>();
+    }
+    EXPECT_LE(in_categories, all["people"].get<int>()) << name;
   }
-  for (const char* file : {"summary.json", "report.html", "pr_3d_layer_1.csv"}) {
+  EXPECT_FALSE(summary["claims"].empty());
+  for (const nlohmann::json& c : summary["claims"]) EXPECT_TRUE(c["reproduced"].is_boolean());
+  for (const char* file :
+       {"summary.json", "report.html", "pr_tof_3d_layer_1.csv", "pr_tof_3d_layer_1_easy.csv"}) {
     EXPECT_TRUE(fs::exists(dir / "report" / file)) << file;
   }
 }
