@@ -324,27 +324,31 @@ nlohmann::json Claims(const nlohmann::json& summary, const std::vector<DepthCame
            {"reproduced", paper < first}});
     }
     // (d) about 85 % precision at 85 % recall from range data alone on an easy set, less with
-    // tripods, sitting and occluded people: the range-only first layer.
-    const std::string v = s + "3d layer 1";
-    const double easy = Number(Metric(summary, v, "easy", "precision_at_85_recall"));
-    std::string hard;
-    bool falls = true;
-    for (const std::string cat : {"tripod", "sitting", "occluded"}) {
-      const nlohmann::json& p = Metric(summary, v, cat, "precision_at_85_recall");
-      const int people = Metric(summary, v, cat, "people").is_number()
-                             ? Metric(summary, v, cat, "people").get<int>()
-                             : 0;
-      hard += ", " + cat + " " + Fixed(p, 2) + " (" + std::to_string(people) + " people)";
-      if (people > 0) falls = falls && Number(p) < easy;
+    // tripods, sitting and occluded people. The paper's detector has both layers; the first
+    // layer and the layered fix are shown too.
+    for (const std::string layer : {"layer 2 paper", "layer 1", "layer 2 layered"}) {
+      const std::string v = s + "3d " + layer;
+      if (!summary["variants"].contains(v)) continue;
+      const auto people = [&](const std::string& cat) {
+        const nlohmann::json& n = Metric(summary, v, cat, "people");
+        return n.is_number() ? n.get<int>() : 0;
+      };
+      const double easy = Number(Metric(summary, v, "easy", "precision_at_85_recall"));
+      std::string text = cam.sensor + " 3d " + layer + ": easy " + Fixed(easy, 2) + " (" +
+                         std::to_string(people("easy")) + " people)";
+      bool falls = true;
+      for (const std::string cat : {"tripod", "sitting", "occluded"}) {
+        const double p = Number(Metric(summary, v, cat, "precision_at_85_recall"));
+        text += ", " + cat + " " + Fixed(p, 2) + " (" + std::to_string(people(cat)) + ")";
+        if (people(cat) > 0) falls = falls && p < easy;
+      }
+      claims.push_back({{"claim", "(d) precision at 85 % recall, range data alone"},
+                        {"paper",
+                         "about 0.85 on an easy set; worse with tripods, sitting, "
+                         "occluded"},
+                        {"here", text},
+                        {"reproduced", people("easy") > 0 && easy >= 0.8 && falls}});
     }
-    const int easy_people = Metric(summary, v, "easy", "people").is_number()
-                                ? Metric(summary, v, "easy", "people").get<int>()
-                                : 0;
-    claims.push_back({{"claim", "(d) precision at 85 % recall, range data alone"},
-                      {"paper", "about 0.85 on an easy set; worse with tripods, sitting, occluded"},
-                      {"here", cam.sensor + " 3d layer 1: easy " + Fixed(easy, 2) + " (" +
-                                   std::to_string(easy_people) + " people)" + hard},
-                      {"reproduced", easy >= 0.8 && falls}});
   }
   return claims;
 }
@@ -356,8 +360,8 @@ void WriteReport(const fs::path& out, const nlohmann::json& summary,
                    Fixed(summary["match_radius_m"], 1) +
                    " m on the floor. Categories (docs/range_detector.md): all = every person; "
                    "the others only people the depth image shows whole, within the camera's "
-                   "reach (easy: standing or walking, carrying nothing, >= 90 % visible; tripod; "
-                   "sitting; occluded: 20-90 % visible); everyone else is ignored.");
+                   "reach (easy: standing or walking, carrying nothing, visible fraction >= 0.8; "
+                   "tripod; sitting; occluded: 0.2-0.7 visible); everyone else is ignored.");
   report.Heading("The paper's claims");
   std::vector<std::vector<std::string>> claim_rows;
   for (const nlohmann::json& c : summary["claims"]) {
@@ -416,12 +420,12 @@ bool InPersonCategory(const std::string& category, const RangePersonTruth& p, do
   if (category == "all") return true;
   if (p.truncated || range_m > reach_m) return false;
   const bool upright = p.pose == "standing" || p.pose == "walking";
-  const bool whole = p.visible_fraction >= 0.9;
+  const bool whole = p.visible_fraction >= 0.8;
   if (category == "easy") return upright && p.carrying == "none" && whole;
   if (category == "tripod") return upright && p.carrying == "tripod" && whole;
   if (category == "sitting") return p.pose == "sitting" && whole;
   if (category == "occluded") {
-    return upright && p.carrying == "none" && p.visible_fraction >= 0.2 && !whole;
+    return upright && p.carrying == "none" && p.visible_fraction >= 0.2 && p.visible_fraction < 0.7;
   }
   throw core::Error("unknown person category " + category);
 }

@@ -35,12 +35,14 @@ struct RangeEvalOptions {
 // them are neither found nor false). `reach_m`: how far the depth camera measures a person where
 // they are (a ToF camera's unambiguous range, a Kinect's far limit). Every category but `all`
 // takes only people whose box in the depth image the border does not cut and who stand within
-// reach:
+// reach. "Whole" is a visible fraction (labels.json) of at least 0.8: the measure counts pixels
+// that the person's projected triangles cover in part, so a person nothing hides scores
+// 0.82-0.98 at 2-7 m from a 176 x 144 ToF camera.
 //   all       every person of the labels;
-//   easy      standing or walking, carrying nothing, at least 90 % visible;
-//   tripod    standing or walking with a tripod, at least 90 % visible;
-//   sitting   sitting, at least 90 % visible;
-//   occluded  standing or walking, carrying nothing, 20-90 % visible.
+//   easy      standing or walking, carrying nothing, whole;
+//   tripod    standing or walking with a tripod, whole;
+//   sitting   sitting, whole;
+//   occluded  standing or walking, carrying nothing, 0.2-0.7 visible (clear of the bias above).
 const std::vector<std::string>& PersonCategoryNames();
 bool InPersonCategory(const std::string& category, const RangePersonTruth& person, double range_m,
                       double reach_m);

@@ -1,5 +1,5 @@
 // The person categories of eval-detector (eval/studies/range_eval.h) by hand: each rule and its
-// boundaries (90 % and 20 % visible, the camera's reach, a box the image border cuts).
+// boundaries (0.8, 0.7 and 0.2 visible, the camera's reach, a box the image border cuts).
 #include "eval/studies/range_eval.h"
 
 #include <gtest/gtest.h>
@@ -30,13 +30,14 @@ using Names = std::vector<std::string>;
 
 TEST(PersonCategory, EachRuleAndItsBoundaries) {
   EXPECT_EQ(CategoriesOf(Person("standing", "none", 1.0)), (Names{"all", "easy"}));
-  EXPECT_EQ(CategoriesOf(Person("walking", "none", 0.9)), (Names{"all", "easy"}));
-  EXPECT_EQ(CategoriesOf(Person("walking", "none", 0.89)), (Names{"all", "occluded"}));
+  EXPECT_EQ(CategoriesOf(Person("walking", "none", 0.8)), (Names{"all", "easy"}));
+  EXPECT_EQ(CategoriesOf(Person("walking", "none", 0.75)), (Names{"all"}));
+  EXPECT_EQ(CategoriesOf(Person("walking", "none", 0.69)), (Names{"all", "occluded"}));
   EXPECT_EQ(CategoriesOf(Person("walking", "none", 0.2)), (Names{"all", "occluded"}));
   EXPECT_EQ(CategoriesOf(Person("walking", "none", 0.19)), (Names{"all"}));
-  EXPECT_EQ(CategoriesOf(Person("standing", "tripod", 0.95)), (Names{"all", "tripod"}));
+  EXPECT_EQ(CategoriesOf(Person("standing", "tripod", 0.85)), (Names{"all", "tripod"}));
   EXPECT_EQ(CategoriesOf(Person("standing", "toolbox", 0.95)), (Names{"all"}));
-  EXPECT_EQ(CategoriesOf(Person("sitting", "none", 0.95)), (Names{"all", "sitting"}));
+  EXPECT_EQ(CategoriesOf(Person("sitting", "none", 0.82)), (Names{"all", "sitting"}));
   EXPECT_EQ(CategoriesOf(Person("crouching", "none", 1.0)), (Names{"all"}));
   // Beyond the reach, or cut by the border: only `all`.
   EXPECT_EQ(CategoriesOf(Person("standing", "none", 1.0), 5.01), (Names{"all"}));
