@@ -160,8 +160,9 @@ set_tests_properties(mist_support_study PROPERTIES ENVIRONMENT
                      "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets")
 
 # Datasets (issue 6) read back by real readers: OpenCV, cv::FileStorage, Open3D, COCO boxes vs
-# instance masks; determinism, shards + merge, SIGKILL + --resume, clear errors.
-foreach(case formats determinism resume errors)
+# instance masks; determinism, shards + merge, SIGKILL + --resume, clear errors; the rig drawn by
+# a spec in labels.json and in the rendered ground truth.
+foreach(case formats determinism resume errors rig)
   add_test(NAME dataset_${case}
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/eval/dataset_test.py
                    --tofir $<TARGET_FILE:tofir> --data ${CMAKE_SOURCE_DIR}/tests/data/dataset

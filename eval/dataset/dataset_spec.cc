@@ -277,16 +277,39 @@ MediaSpec ReadMediaSection(const ConfigNode& n) {
   return m;
 }
 
+RigSpec ReadRigSection(const ConfigNode& n, const core::Scenario& base) {
+  AcceptKeys(n, {"mount", "height_m", "roll_deg", "pitch_deg", "yaw_deg"});
+  RigSpec r;
+  if (n.Has("mount")) {
+    r.mount = ReadWord(n, "mount", {"vehicle", "world"});
+    const std::vector<std::string>& v = r.mount->values;
+    const bool on_vehicle = base.rig.mount == "vehicle" && base.vehicle;
+    if (!on_vehicle && std::find(v.begin(), v.end(), "vehicle") != v.end()) {
+      n.FailKey("mount",
+                "can draw 'vehicle' only when the base's rig is on a vehicle (base rig.mount: "
+                "vehicle, whose pose_m says where on the vehicle the rig sits)");
+    }
+  }
+  if (n.Has("height_m")) r.height_m = ReadNumber(n, "height_m", Range{0, 20, true, false});
+  const Range angle = Range::Closed(-360, 360);
+  if (n.Has("roll_deg")) r.roll_deg = ReadNumber(n, "roll_deg", angle);
+  if (n.Has("pitch_deg")) r.pitch_deg = ReadNumber(n, "pitch_deg", angle);
+  if (n.Has("yaw_deg")) r.yaw_deg = ReadNumber(n, "yaw_deg", angle);
+  return r;
+}
+
 // The rig's floor position and viewing yaw at time t from the scenario alone: the scripted
-// vehicle drives straight along its heading (scenes/actors/scripted_motion.h).
+// vehicle drives straight along its heading, backwards when its direction is reverse
+// (scenes/actors/scripted_motion.h).
 void RigAt(const core::Scenario& s, double t, core::Vec2* p_W, double* yaw_rad) {
   const core::Vec2 rig_xy(s.rig.pose_m.x(), s.rig.pose_m.y());
   const double rig_yaw = core::DegToRad(s.rig.rpy_deg.z());
   if (s.rig.mount == "vehicle" && s.vehicle) {
     const double h = core::DegToRad(s.vehicle->heading_deg);
     const core::Vec2 dir(std::cos(h), std::sin(h)), left(-std::sin(h), std::cos(h));
+    const double travelled = s.vehicle->travel_sign() * s.vehicle->speed_mps * t;
     const core::Vec2 vehicle =
-        core::Vec2(s.vehicle->start_m.x(), s.vehicle->start_m.y()) + s.vehicle->speed_mps * t * dir;
+        core::Vec2(s.vehicle->start_m.x(), s.vehicle->start_m.y()) + travelled * dir;
     *p_W = vehicle + rig_xy.x() * dir + rig_xy.y() * left;
     *yaw_rad = h + rig_yaw;
   } else {
@@ -302,6 +325,7 @@ constexpr uint64_t kTagAir = 0x616972ull;              // "air"
 constexpr uint64_t kTagRock = 0x726f636bull;           // "rock"
 constexpr uint64_t kTagTime = 0x74696d65ull;           // "time"
 constexpr uint64_t kTagVehicle = 0x76656869636c65ull;  // "vehicle"
+constexpr uint64_t kTagRig = 0x726967ull;              // "rig"
 constexpr uint64_t kTagPeople = 0x70656f706c65ull;     // "people" (the count)
 constexpr uint64_t kTagPerson = 0x706572736f6eull;     // "person" (one per person)
 constexpr uint64_t kTagMedia = 0x6d65646961ull;        // "media"
@@ -371,8 +395,8 @@ DatasetSpec ReadDatasetSpec(const ConfigNode& root, const std::string& text) {
     return spec;
   }
   spec.is_spec = true;
-  AcceptKeys(root,
-             {"base", "seed", "world_seeds", "time_s", "world", "vehicle", "people", "media"});
+  AcceptKeys(root, {"base", "seed", "world_seeds", "time_s", "world", "vehicle", "rig", "people",
+                    "media"});
 
   // The base scenario: a file next to the spec, or inline.
   const ConfigNode base = root.Child("base");
@@ -422,6 +446,7 @@ DatasetSpec ReadDatasetSpec(const ConfigNode& root, const std::string& text) {
       spec.vehicle_speed_mps = ReadNumber(v, "speed_mps", Range::Closed(0, 30));
     }
   }
+  if (root.Has("rig")) spec.rig = ReadRigSection(root.Child("rig"), spec.base);
   if (root.Has("people")) spec.people = ReadPeopleSection(root.Child("people"));
   if (root.Has("media")) spec.media = ReadMediaSection(root.Child("media"));
   return spec;
@@ -520,6 +545,24 @@ core::PersonConfig DrawPerson(const FrameContext& c, const PeopleSpec& ps, int i
   return p;
 }
 
+// The rig's mount and pose at time t. A rig drawn `world` off the base's vehicle is fixed where
+// the vehicle carries it at t, facing the same way.
+void DrawRig(core::Rng& rng, const RigSpec& r, double t, core::Scenario* scenario) {
+  core::RigConfig& rig = scenario->rig;
+  const std::string mount = r.mount ? r.mount->Draw(rng) : rig.mount;
+  if (r.height_m) rig.pose_m.z() = r.height_m->Draw(rng);
+  if (r.roll_deg) rig.rpy_deg.x() = r.roll_deg->Draw(rng);
+  if (r.pitch_deg) rig.rpy_deg.y() = r.pitch_deg->Draw(rng);
+  if (r.yaw_deg) rig.rpy_deg.z() = r.yaw_deg->Draw(rng);
+  if (mount == rig.mount) return;
+  core::Vec2 p_W;
+  double yaw = 0;
+  RigAt(*scenario, t, &p_W, &yaw);
+  rig.mount = mount;
+  rig.pose_m = core::Vec3(p_W.x(), p_W.y(), rig.pose_m.z());
+  rig.rpy_deg.z() = WrapDeg(core::RadToDeg(yaw));
+}
+
 // The people of the frame: a drawn count, each drawn from its own stream.
 void DrawPeople(const FrameContext& c, const PeopleSpec& ps, core::Scenario* scenario) {
   core::Scenario& s = *scenario;
@@ -591,6 +634,10 @@ FrameDraw DrawFrame(const DatasetSpec& spec, int64_t index, double frame_rate_hz
   if (spec.vehicle_speed_mps) {
     core::Rng rng = section(kTagVehicle);
     s.vehicle->speed_mps = spec.vehicle_speed_mps->Draw(rng);
+  }
+  if (spec.rig) {
+    core::Rng rng = section(kTagRig);
+    DrawRig(rng, *spec.rig, f.time_s, &s);
   }
 
   core::Vec2 rig_W;

@@ -2,10 +2,11 @@
 // frame k is the scenario at time k / rate of its first sensor, or a dataset spec — a base
 // scenario plus distributions that randomise every frame: the world (drawn once per world seed,
 // so that a few tunnels are built and their BVHs reused), air and rock temperature, vehicle
-// speed, the number, placement, pose, clothing, height and accessories of people, and media with
-// their visibility. Frame k draws from streams keyed by (seed, Stream::kDataset, k, section) —
-// one per section, one per person — alone, so frames are independent, any subset (a shard) can
-// be rendered anywhere, and changing one section leaves the others' draws unchanged.
+// speed, the rig's mount, height and tilt, the number, placement, pose, clothing, height and
+// accessories of people, and media with their visibility. Frame k draws from streams keyed by
+// (seed, Stream::kDataset, k, section) — one per section, one per person — alone, so frames are
+// independent, any subset (a shard) can be rendered anywhere, and changing one section leaves the
+// others' draws unchanged.
 #pragma once
 
 #include <cstdint>
@@ -74,6 +75,16 @@ struct MediaSpec {
   NumberDistribution radius_m = NumberDistribution::Fixed(2);
 };
 
+// The rig's mount and pose, drawn per frame; an absent key keeps the base's value. `height_m`
+// replaces the z of the base's rig.pose_m (the rig above the floor), the angles the components
+// of its rpy_deg (in the mount's frame). A frame drawing `world` from a base whose rig is on the
+// vehicle gets the rig fixed in the world where the vehicle carries it at the frame time.
+struct RigSpec {
+  std::optional<WordDistribution> mount;  // vehicle | world
+  std::optional<NumberDistribution> height_m;
+  std::optional<NumberDistribution> roll_deg, pitch_deg, yaw_deg;
+};
+
 struct DatasetSpec {
   std::string source;       // the file given (scenario or spec)
   std::string source_text;  // its bytes (hashed into the manifest)
@@ -88,6 +99,7 @@ struct DatasetSpec {
   std::optional<NumberDistribution> air_temperature_c, rock_temperature_c;  // per frame
   NumberDistribution time_s = NumberDistribution::Fixed(0);  // frame time in the base scenario
   std::optional<NumberDistribution> vehicle_speed_mps;
+  std::optional<RigSpec> rig;        // absent: the base scenario's rig pose
   std::optional<PeopleSpec> people;  // absent: the base scenario's people
   std::optional<MediaSpec> media;    // absent: the base scenario's media
 };

@@ -69,6 +69,8 @@ void ScenarioSession::ReplaceDynamic(core::Scenario scenario) {
     TOFIR_CHECK(scenario.rig.sensors[i].name == scenario_.rig.sensors[i].name);
   }
   scenario_ = std::move(scenario);
+  // The rig's mount and pose may differ (dataset specs draw them); its sensors do not.
+  rig_ = sensors::Rig(scenario_.rig, rig_.presets());
   world_.air_temperature_K = core::CelsiusToKelvin(scenario_.world.air_temperature_c);
   world_.rock_temperature_K = core::CelsiusToKelvin(scenes::RockTemperatureC(scenario_.world));
   scenes::AddScenarioActors(scenario_, &world_);

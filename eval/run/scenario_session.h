@@ -54,8 +54,9 @@ class ScenarioSession {
   // every later frame renders from it.
   void SetPoseSource(std::unique_ptr<scenes::PoseSource> poses);
   // Moves the session to another scenario of the same world: the caller promises the same world
-  // type, generator keys, seed and rig (checked: type, seed, sensor names); people, vehicle,
-  // media, air and rock temperature and calibration error may differ. Keeps the static geometry
+  // type, generator keys, seed and rig sensors (checked: type, seed, sensor names); people,
+  // vehicle, the rig's mount and pose, media, air and rock temperature and calibration error may
+  // differ. Keeps the static geometry
   // and its BVH and rebuilds only the actors, the scripted motion and the sensors' media, so a
   // dataset can vary its people per frame without rebuilding a tunnel
   // (eval/dataset/dataset_writer.h). A replaced pose source (SetPoseSource) is replaced by the new

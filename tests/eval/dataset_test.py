@@ -7,7 +7,7 @@ run; a malformed spec, an unwritable folder and a full disk give one clear error
 no partial frame.
 
   dataset_test.py --tofir build/app/tofir --data tests/data/dataset --out DIR CASE
-  CASE: formats | determinism | resume | errors
+  CASE: formats | determinism | resume | errors | rig
 """
 import argparse
 import filecmp
@@ -237,6 +237,54 @@ def case_formats():
     one_line_error(r, "view, malformed labels", "labels.json")
 
 
+# --- rig draws ------------------------------------------------------------------------------
+
+def rotation_from_rpy_deg(rpy):
+    """R = Rz(yaw) Ry(pitch) Rx(roll) (docs/scenario.md), from SciPy."""
+    from scipy.spatial.transform import Rotation
+    return Rotation.from_euler("ZYX", [rpy[2], rpy[1], rpy[0]], degrees=True).as_matrix()
+
+
+def case_rig():
+    """A spec's rig section moves the rig per frame: labels.json's rig_in_world is the drawn
+    pose, and the ground truth was rendered from it — every floor pixel of the thermal camera's
+    depth image, back-projected through calibration.yaml (OpenCV undistortion) and rig_in_world,
+    lies on the floor plane z = 0, every back-wall pixel on the wall's face x = 6."""
+    out = fresh("rig")
+    tofir("dataset", data("rig_spec.yaml"), "--frames", 4, "--sensors", "thermal", "--out", out)
+    fs = cv2.FileStorage(os.path.join(out, "calibration.yaml"), cv2.FILE_STORAGE_READ)
+    node = fs.getNode("true").getNode("thermal")
+    K, dist = node.getNode("K").mat(), node.getNode("distortion").mat()
+    R_RS, t_RS = node.getNode("R").mat(), node.getNode("t").mat().reshape(3)
+    heights = set()
+    for k in range(4):
+        d = os.path.join(out, "frames/%06d" % k)
+        rig = json.load(open(os.path.join(d, "labels.json")))["rig_in_world"]
+        t_WR, rpy = np.array(rig["t_m"]), rig["rpy_deg"]
+        check(abs(t_WR[0]) < 1e-9 and abs(t_WR[1]) < 1e-9 and 0.8 <= t_WR[2] < 2.4,
+              "frame %d: rig at %s" % (k, t_WR))
+        check(-4 <= rpy[0] < 4 and 15 <= rpy[1] < 25 and -8 <= rpy[2] < 8,
+              "frame %d: rig rpy %s" % (k, rpy))
+        heights.add(round(t_WR[2], 6))
+        depth = read_png(os.path.join(d, "gt/thermal_depth_mm.png")).astype(np.float64) / 1000
+        instance = read_png(os.path.join(d, "gt/thermal_instance.png"))
+        v, u = np.nonzero(depth > 0)
+        rays = cv2.undistortPoints(np.stack([u, v], 1).astype(np.float64).reshape(-1, 1, 2),
+                                   K, dist).reshape(-1, 2)
+        p_S = np.column_stack([rays, np.ones(len(rays))]) * depth[v, u][:, None]
+        p_W = (rotation_from_rpy_deg(rpy) @ (R_RS @ p_S.T + t_RS[:, None])).T + t_WR
+        ids = instance[v, u]
+        floor, wall = p_W[ids == 1], p_W[ids == 2]  # small.yaml's objects in order
+        check(len(floor) > 1000 and len(wall) > 1000,
+              "frame %d: %d floor, %d wall pixels" % (k, len(floor), len(wall)))
+        # Depth is stored in whole millimetres: 0.5 mm along the ray, below 3 mm off the plane.
+        check(np.abs(floor[:, 2]).max() < 3e-3,
+              "frame %d: floor pixels %.4f m off the floor" % (k, np.abs(floor[:, 2]).max()))
+        check(np.abs(wall[:, 0] - 6.0).max() < 3e-3,
+              "frame %d: wall pixels %.4f m off the wall" % (k, np.abs(wall[:, 0] - 6.0).max()))
+    check(len(heights) == 4, "rig heights %s" % heights)
+
+
 # --- determinism -----------------------------------------------------------------------------
 
 def case_determinism():
@@ -413,13 +461,13 @@ def main():
     parser.add_argument("--tofir", required=True)
     parser.add_argument("--data", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("case", choices=["formats", "determinism", "resume", "errors"])
+    parser.add_argument("case", choices=["formats", "determinism", "resume", "errors", "rig"])
     ARGS = parser.parse_args()
     ARGS.out = os.path.abspath(ARGS.out)
     os.makedirs(ARGS.out, exist_ok=True)
     start = time.time()
     {"formats": case_formats, "determinism": case_determinism, "resume": case_resume,
-     "errors": case_errors}[ARGS.case]()
+     "errors": case_errors, "rig": case_rig}[ARGS.case]()
     print("dataset %s: ok (%.1f s)" % (ARGS.case, time.time() - start))
 
 

@@ -7,8 +7,10 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/math.h"
 #include "scenes/generators/mine_tunnel.h"
 #include "scenes/world/world_builder.h"
+#include "sensor_models/rig/rig.h"
 
 namespace tofir::eval {
 namespace {
@@ -265,6 +267,131 @@ TEST(DatasetSpec, WorldDrawsKeepTheTriangleBudget) {
 
   const DatasetSpec ok = Spec(kBase + "world:\n  length_m: {uniform: [100, 1000]}\n");
   for (const uint64_t seed : ok.world_seeds) EXPECT_NO_THROW(CheckWorldVariant(ok, seed));
+}
+
+// The rig section draws the mount, height and tilt per frame. A frame drawn `world` off the
+// base's vehicle has its rig fixed where the vehicle carries it at the frame time: the same rig
+// in the world (sensors::Rig, the renderer's and labels' X_WR) as the vehicle-mounted one of
+// the same draw, and the people placed around it as without the rig section.
+TEST(DatasetSpec, RigDrawsMountHeightAndTilt) {
+  const std::string rest = R"(seed: 4
+time_s: {uniform: [0, 5]}
+vehicle: {speed_mps: {uniform: [0, 4]}}
+people: {count: 2, ahead_m: {uniform: [3, 20]}, lateral_m: {uniform: [-2, 2]}}
+)";
+  const DatasetSpec spec = Spec(kBase + rest + R"(rig:
+  mount: {choice: [vehicle, world]}
+  height_m: {uniform: [1.4, 2.6]}
+  roll_deg: {uniform: [-3, 3]}
+  pitch_deg: {uniform: [-2, 10]}
+)");
+  const DatasetSpec without = Spec(kBase + rest);
+  std::set<std::string> mounts;
+  std::set<double> heights;
+  for (int64_t k = 0; k < 60; ++k) {
+    const FrameDraw f = DrawFrame(spec, k, 30.0);
+    const core::RigConfig& rig = f.scenario.rig;
+    mounts.insert(rig.mount);
+    heights.insert(rig.pose_m.z());
+    EXPECT_GE(rig.pose_m.z(), 1.4);
+    EXPECT_LT(rig.pose_m.z(), 2.6);
+    EXPECT_GE(rig.rpy_deg.x(), -3.0);
+    EXPECT_LT(rig.rpy_deg.x(), 3.0);
+    EXPECT_GE(rig.rpy_deg.y(), -2.0);
+    EXPECT_LT(rig.rpy_deg.y(), 10.0);
+    // The vehicle at the frame time: start (5, 0), heading 0, the drawn speed; the rig 4 m ahead
+    // of its origin on it.
+    const double vehicle_x = 5 + f.scenario.vehicle->speed_mps * f.time_s;
+    scenes::WorldPose pose;
+    pose.X_WV.translation() = core::Vec3(vehicle_x, 0, 0);
+    const scenes::World no_world;
+    core::Scenario on_vehicle = f.scenario;
+    on_vehicle.rig.mount = "vehicle";
+    on_vehicle.rig.pose_m = core::Vec3(4, 0, rig.pose_m.z());
+    const core::Transform expected = sensors::Rig(on_vehicle).X_WR(no_world, pose);
+    const core::Transform X_WR = sensors::Rig(f.scenario).X_WR(no_world, pose);
+    EXPECT_TRUE(X_WR.isApprox(expected, 1e-12)) << k << " " << rig.mount;
+    if (rig.mount == "vehicle") {
+      EXPECT_EQ(rig.pose_m, core::Vec3(4, 0, rig.pose_m.z()));
+    }
+    // The rig's own stream: every other draw as without the rig section.
+    const FrameDraw g = DrawFrame(without, k, 30.0);
+    EXPECT_EQ(f.time_s, g.time_s);
+    ASSERT_EQ(f.scenario.people.size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(f.scenario.people[i].start_m, g.scenario.people[i].start_m) << k;
+    }
+  }
+  EXPECT_EQ(mounts, (std::set<std::string>{"vehicle", "world"}));
+  EXPECT_GT(heights.size(), 50u);
+}
+
+// A base rig yawed by 90 degrees, drawn world-mounted, keeps looking 90 degrees off the vehicle's
+// heading; a fixed rig key replaces the base's value.
+TEST(DatasetSpec, RigDetachedFromTheVehicleKeepsItsHeading) {
+  const DatasetSpec spec = Spec(R"(base:
+  duration_s: 10
+  world: {type: mine_tunnel, length_m: 60}
+  vehicle: {start_m: [5, 1, 0], heading_deg: 30, speed_mps: 2}
+  rig:
+    pose_m: [2, 0.5, 2]
+    rpy_deg: [0, 3, 90]
+    sensors: [{name: tof, model: sr4000}]
+time_s: 1.5
+rig: {mount: world, height_m: 1.2}
+)");
+  const core::Scenario s = DrawFrame(spec, 0, 30.0).scenario;
+  EXPECT_EQ(s.rig.mount, "world");
+  const double h = core::DegToRad(30);
+  const core::Vec3 vehicle(5 + 3 * std::cos(h), 1 + 3 * std::sin(h), 0);  // 2 m/s for 1.5 s
+  const core::Vec3 expected = vehicle + core::Vec3(2 * std::cos(h) - 0.5 * std::sin(h),
+                                                   2 * std::sin(h) + 0.5 * std::cos(h), 1.2);
+  EXPECT_NEAR((s.rig.pose_m - expected).norm(), 0, 1e-12);
+  EXPECT_NEAR(s.rig.rpy_deg.z(), 120, 1e-12);
+  EXPECT_EQ(s.rig.rpy_deg.y(), 3);
+}
+
+// People are placed around the rig of a vehicle driving in reverse (backwards along its
+// heading, scripted_motion): the vehicle starts at x = 50 and is at x = 44 after 3 s at 2 m/s;
+// its rig 1 m behind its origin faces back (-x), so a person 5 m ahead stands at x = 38.
+TEST(DatasetSpec, PeopleFollowAReversingVehicle) {
+  const DatasetSpec spec = Spec(R"(base:
+  duration_s: 10
+  world: {type: mine_tunnel, length_m: 60}
+  vehicle: {start_m: [50, 0, 0], heading_deg: 0, speed_mps: 2, direction: reverse}
+  rig:
+    pose_m: [-1, 0, 2]
+    rpy_deg: [0, 0, 180]
+    sensors: [{name: tof, model: sr4000}]
+time_s: 3
+people: {count: 1, ahead_m: 5, lateral_m: 0}
+)");
+  const core::Scenario s = DrawFrame(spec, 0, 30.0).scenario;
+  ASSERT_EQ(s.people.size(), 1u);
+  EXPECT_NEAR(s.people[0].start_m.x(), 38, 1e-9);
+  EXPECT_NEAR(s.people[0].start_m.y(), 0, 1e-9);
+}
+
+TEST(DatasetSpec, RigErrorsNameTheKeyAndPlace) {
+  core::Error e = SpecError(kBase + "rig:\n  hieght_m: 2\n");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:10:3");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'height_m'"), std::string::npos) << e.what();
+  e = SpecError(kBase + "rig:\n  height_m: {uniform: [0, 3]}\n");
+  EXPECT_EQ(e.message(), "rig.height_m draws must lie in (0, 20], but they range over [0, 3]");
+  e = SpecError(kBase + "rig:\n  mount: {choice: [vehicle, wrold]}\n");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'world'"), std::string::npos) << e.what();
+  e = SpecError(R"(base:
+  world: {type: office}
+  rig:
+    mount: world
+    sensors: [{name: tof, model: sr4000}]
+rig: {mount: {choice: [world, vehicle]}}
+)");
+  EXPECT_EQ(e.where().ToString(), "s.yaml:6:14");
+  EXPECT_NE(std::string(e.what()).find("rig.mount can draw 'vehicle' only when the base's rig is "
+                                       "on a vehicle"),
+            std::string::npos)
+      << e.what();
 }
 
 }  // namespace

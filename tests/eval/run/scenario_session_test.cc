@@ -36,6 +36,9 @@ TEST(ScenarioSession, ReplaceDynamicMatchesAFreshSession) {
   changed.people.back().name = "extra2";
   changed.people.back().start_m = core::Vec3(3.2, 1.0, 0);
   changed.world.air_temperature_c = 18;
+  // A dataset spec's rig section moves the rig per frame.
+  changed.rig.pose_m = core::Vec3(0.3, 0.1, 1.6);
+  changed.rig.rpy_deg = core::Vec3(1, 6, -3);
 
   ScenarioSession replaced(Small());
   replaced.RenderGroundTruth(0.2, 2);  // render once before, as a dataset run does
@@ -59,6 +62,8 @@ TEST(ScenarioSession, ReplaceDynamicMatchesAFreshSession) {
   EXPECT_GT(person_pixels, 1000);
   EXPECT_EQ(replaced.world().actors.size(), 3u);
   EXPECT_DOUBLE_EQ(replaced.world().air_temperature_K, fresh.world().air_temperature_K);
+  const core::Transform X_WR = replaced.rig().X_WR(replaced.world(), scenes::WorldPose{});
+  EXPECT_TRUE(X_WR.isApprox(core::MakeTransform(changed.rig.pose_m, changed.rig.rpy_deg), 1e-12));
 }
 
 // WriteFrame encodes and writes the frame's files together (FileBatch): the checksums it reports
