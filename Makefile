@@ -54,18 +54,19 @@ safety-suite: tofir
 # dataset` renders 120 frames of each of the thermal detector's specs
 # (assets/datasets/thermal_tunnel.yaml and thermal_office.yaml, 20 world seeds each, thermal
 # camera only; about 1.5 min on 2 cores), then the four classifiers are trained on both, whole
-# world seeds held out. The range detector (docs/range_detector.md): 240 frames of
-# assets/datasets/mine_people.yaml with the ToF and thermal cameras (about 9 min on 2 cores),
-# then `tofir train-range`.
+# world seeds held out. The range detector (docs/range_detector.md): 320 frames of
+# assets/datasets/mine_people.yaml with the ToF camera, the thermal camera and the Kinect (about
+# 15 min on 2 cores), then `tofir train-range` for the ToF camera and for the Kinect.
 models: tofir
 	@rm -rf out/thermal_tunnel out/thermal_office out/range_train
 	@$(TOFIR) dataset assets/datasets/thermal_tunnel.yaml --frames 120 --out out/thermal_tunnel
 	@$(TOFIR) dataset assets/datasets/thermal_office.yaml --frames 120 --out out/thermal_office
-	@$(TOFIR) dataset assets/datasets/mine_people.yaml --frames 240 --sensors tof,thermal \
-	  --out out/range_train
-	@rm -f assets/models/*.yml assets/models/*.yml.gz
+	@$(TOFIR) dataset assets/datasets/mine_people.yaml --frames 320 --out out/range_train
+	@rm -f assets/models/*.yml assets/models/*.yml.gz assets/models/structured_light/*.yml.gz
 	@$(TOFIR) train --data out/thermal_tunnel --data out/thermal_office --out assets/models --seed 1
 	@$(TOFIR) train-range --data out/range_train --out assets/models > /dev/null
+	@$(TOFIR) train-range --data out/range_train --depth-sensor kinect \
+	  --out assets/models/structured_light > /dev/null
 
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i

@@ -1,8 +1,10 @@
-# Training data for the person detectors (docs/dataset.md "Dataset specs"): the default mine
-# drift and rig, four tunnel variants (world seeds 1-4), 0-4 people ahead of the vehicle with
-# random pose, clothing, height and accessories, rock temperature at the stress settings of the
-# thermal window (26 / 27.5 / 29 C), air 22-28 C, drilling mist in a third of the frames.
-#   tofir dataset assets/datasets/mine_people.yaml --frames 2000 --out out/train
+# Training data for the range detector (docs/range_detector.md; `make models`; docs/dataset.md
+# "Dataset specs"): the default mine drift and its three cameras, four tunnel variants (world
+# seeds 1-4), randomised in what real sites differ in: the rig on the vehicle or on a fixed post
+# (1 in 4), 0.9-2.6 m above the floor, pitched -2 to 12 degrees down; rock 18-29 C and air
+# 16-30 C (the upper end is the thermal window's stress setting); 0-4 people 1.5-25 m ahead with
+# random pose, clothing, height and accessories; drilling mist or dust in a third of the frames.
+#   tofir dataset assets/datasets/mine_people.yaml --frames 320 --out out/range_train
 # Held-out worlds for evaluation: assets/datasets/mine_people_eval.yaml (world seeds 101-102).
 base: ../scenarios/mine_default.yaml
 seed: 1
@@ -13,13 +15,18 @@ world:
   width_m: {uniform: [4.5, 5.5]}
   roughness_m: {uniform: [0.05, 0.12]}
   muck_piles: {int_uniform: [0, 3]}
-  rock_temperature_c: {choice: [26, 27.5, 29]}
-  air_temperature_c: {uniform: [22, 28]}
+  rock_temperature_c: {uniform: [18, 29]}
+  air_temperature_c: {uniform: [16, 30]}
 vehicle:
   speed_mps: {uniform: [0, 4]}
+rig:
+  mount: {choice: [vehicle, world], weights: [3, 1]}
+  height_m: {uniform: [0.9, 2.6]}
+  roll_deg: {uniform: [-2, 2]}
+  pitch_deg: {uniform: [-2, 12]}
 people:
   count: {int_uniform: [0, 4]}
-  ahead_m: {uniform: [2, 25]}
+  ahead_m: {uniform: [1.5, 25]}
   lateral_m: {uniform: [-2.0, 2.0]}
   heading_deg: {uniform: [-180, 180]}
   height_m: {normal: [1.75, 0.08], min: 1.5, max: 2.0}

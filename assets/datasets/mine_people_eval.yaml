@@ -1,7 +1,8 @@
-# Evaluation data for the person detectors (docs/dataset.md "Dataset specs"): the distributions
-# of mine_people.yaml in two held-out tunnel variants (world seeds 101-102) that the training
-# set never sees, with another frame seed.
-#   tofir dataset assets/datasets/mine_people_eval.yaml --frames 500 --out out/eval
+# Evaluation data for the person detectors (docs/range_detector.md): the distributions of
+# mine_people.yaml in two held-out tunnel variants (world seeds 101-102) that the training set
+# never sees, with another frame seed.
+#   tofir dataset assets/datasets/mine_people_eval.yaml --frames 120 --out out/range_eval
+# The shifted set, never trained on: assets/datasets/mine_people_shifted.yaml.
 base: ../scenarios/mine_default.yaml
 seed: 1001
 world_seeds: {first: 101, count: 2}
@@ -11,13 +12,18 @@ world:
   width_m: {uniform: [4.5, 5.5]}
   roughness_m: {uniform: [0.05, 0.12]}
   muck_piles: {int_uniform: [0, 3]}
-  rock_temperature_c: {choice: [26, 27.5, 29]}
-  air_temperature_c: {uniform: [22, 28]}
+  rock_temperature_c: {uniform: [18, 29]}
+  air_temperature_c: {uniform: [16, 30]}
 vehicle:
   speed_mps: {uniform: [0, 4]}
+rig:
+  mount: {choice: [vehicle, world], weights: [3, 1]}
+  height_m: {uniform: [0.9, 2.6]}
+  roll_deg: {uniform: [-2, 2]}
+  pitch_deg: {uniform: [-2, 12]}
 people:
   count: {int_uniform: [0, 4]}
-  ahead_m: {uniform: [2, 25]}
+  ahead_m: {uniform: [1.5, 25]}
   lateral_m: {uniform: [-2.0, 2.0]}
   heading_deg: {uniform: [-180, 180]}
   height_m: {normal: [1.75, 0.08], min: 1.5, max: 2.0}

@@ -1,5 +1,5 @@
 // tofir train-range and eval-detector end to end on a small rendered dataset: 20 frames of the
-// mine_people spec's four tunnel worlds (ToF and thermal), split by world; the models it writes
+// test spec's four tunnel worlds (ToF and thermal), split by world; the models it writes
 // load and rank the held-out world's segments well above chance, and the evaluation scores every
 // detector on the test worlds (one render for both: it is the slow part).
 #include "eval/studies/range_training.h"
@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 TEST(RangeTraining, TrainsOnHeldOutWorldsAndWritesLoadableModels) {
   const fs::path dir = testing::TempDir("range_training");
   DatasetOptions data;
-  data.source = core::AssetPath("datasets/mine_people.yaml");
+  data.source = std::string(TOFIR_SOURCE_DIR) + "/tests/data/dataset/range_training_spec.yaml";
   data.frames = 20;
   data.out = (dir / "data").string();
   data.sensors = {"tof", "thermal"};
