@@ -1,8 +1,10 @@
 #include "detector/range/flying_pixels.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace tofir::detector {
 
@@ -12,29 +14,84 @@ bool Valid(const core::ImageF& points_C, int x, int y) {
   return std::isfinite(points_C.at(x, y, 2));
 }
 
+// The variance at (x, y) over whichever of its neighbours are valid: the valid neighbours' z,
+// then two passes, the mean, then the squared deviations (no cancellation at 10 m depths).
+float PartialNeighbourhoodVariance(const core::ImageF& points_C, int x, int y) {
+  const int w = points_C.width(), h = points_C.height();
+  double z[9];
+  int n = 0;
+  for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v) {
+    for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u) {
+      if (Valid(points_C, u, v)) z[n++] = points_C.at(u, v, 2);
+    }
+  }
+  double mean = 0;
+  for (int i = 0; i < n; ++i) mean += z[i] / n;
+  double squares = 0;
+  for (int i = 0; i < n; ++i) squares += (z[i] - mean) * (z[i] - mean);
+  return static_cast<float>(squares / n);
+}
+
+// z and z / 9 of one pixel row, for the full neighbourhoods of the rows around it.
+struct RowTerms {
+  std::vector<double> z, ninth;
+  std::vector<uint8_t> valid;
+};
+
+void FillRowTerms(const core::ImageF& points_C, int y, RowTerms* row) {
+  const int w = points_C.width();
+  row->z.resize(w);
+  row->ninth.resize(w);
+  row->valid.resize(w);
+  for (int x = 0; x < w; ++x) {
+    row->z[x] = points_C.at(x, y, 2);
+    row->ninth[x] = row->z[x] / 9;
+    row->valid[x] = std::isfinite(row->z[x]);
+  }
+}
+
+// The variance of the nine z around pixel x of the middle row, with the operations of
+// PartialNeighbourhoodVariance at n = 9 in the same order (so bit for bit its value) but with
+// each z / 9 computed once per pixel instead of once per neighbourhood.
+float FullNeighbourhoodVariance(const std::array<const RowTerms*, 3>& rows, int x) {
+  double mean = 0;
+  for (const RowTerms* r : rows) {
+    for (int u = x - 1; u <= x + 1; ++u) mean += r->ninth[u];
+  }
+  double squares = 0;
+  for (const RowTerms* r : rows) {
+    for (int u = x - 1; u <= x + 1; ++u) squares += (r->z[u] - mean) * (r->z[u] - mean);
+  }
+  return static_cast<float>(squares / 9);
+}
+
+bool AllValid(const std::array<const RowTerms*, 3>& rows, int x) {
+  for (const RowTerms* r : rows) {
+    if (!r->valid[x - 1] || !r->valid[x] || !r->valid[x + 1]) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 core::ImageF NeighbourhoodZVariance(const core::ImageF& points_C) {
   TOFIR_CHECK(points_C.channels() == 3);
   const int w = points_C.width(), h = points_C.height();
   core::ImageF variance(w, h, 1, std::numeric_limits<float>::quiet_NaN());
+  // A ring of the three rows around y; the image's border pixels and the neighbourhoods with an
+  // invalid pixel take the partial path.
+  std::array<RowTerms, 3> ring;
+  for (int y = 0; y < std::min(h, 2); ++y) FillRowTerms(points_C, y, &ring[y % 3]);
   for (int y = 0; y < h; ++y) {
+    if (y + 1 < h && y >= 1) FillRowTerms(points_C, y + 1, &ring[(y + 1) % 3]);
+    const bool interior_row = y >= 1 && y + 1 < h;
+    const std::array<const RowTerms*, 3> rows = {&ring[(y + 2) % 3], &ring[y % 3],
+                                                 &ring[(y + 1) % 3]};
     for (int x = 0; x < w; ++x) {
       if (!Valid(points_C, x, y)) continue;
-      // The valid neighbours' z, then two passes: the mean, then the squared deviations (no
-      // cancellation at 10 m depths).
-      double z[9];
-      int n = 0;
-      for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v) {
-        for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u) {
-          if (Valid(points_C, u, v)) z[n++] = points_C.at(u, v, 2);
-        }
-      }
-      double mean = 0;
-      for (int i = 0; i < n; ++i) mean += z[i] / n;
-      double squares = 0;
-      for (int i = 0; i < n; ++i) squares += (z[i] - mean) * (z[i] - mean);
-      variance.at(x, y) = static_cast<float>(squares / n);
+      const bool full = interior_row && x >= 1 && x + 1 < w && AllValid(rows, x);
+      variance.at(x, y) =
+          full ? FullNeighbourhoodVariance(rows, x) : PartialNeighbourhoodVariance(points_C, x, y);
     }
   }
   return variance;

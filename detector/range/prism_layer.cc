@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <map>
-#include <set>
+#include <numeric>
 #include <utility>
 
 #include "core/error.h"
@@ -110,43 +110,109 @@ ScoredPoints ScorePoints(const core::ImageF& points_C, const core::ImageF& proba
   return out;
 }
 
+namespace {
+
+// The seed cells (floor cells holding a candidate point) with their prisms' indices in (x, y)
+// order, the order of std::set<Cell>: a dense grid over the seeds' bounding box, or a sorted
+// list where the seeds spread too far for one.
+class SeedCells {
+ public:
+  SeedCells(const ScoredPoints& points, const PrismConfig& config) {
+    std::vector<Cell> cells;
+    for (std::size_t i = 0; i < points.points_V.size(); ++i) {
+      if (points.probability[i] >= config.candidate_probability) {
+        cells.push_back(CellOf(points.points_V[i], config.prism_step_m));
+      }
+    }
+    if (cells.empty()) return;
+    lo_ = hi_ = cells.front();
+    for (const Cell& c : cells) {
+      lo_ = {std::min(lo_.first, c.first), std::min(lo_.second, c.second)};
+      hi_ = {std::max(hi_.first, c.first), std::max(hi_.second, c.second)};
+    }
+    const int64_t nx = int64_t{hi_.first} - lo_.first + 1,
+                  ny = int64_t{hi_.second} - lo_.second + 1;
+    if (nx * ny <= kMaxGridCells) {
+      ny_ = static_cast<int>(ny);
+      grid_.assign(static_cast<std::size_t>(nx * ny), -1);
+      for (const Cell& c : cells) grid_[GridIndex(c)] = 0;
+      for (std::size_t g = 0; g < grid_.size(); ++g) {
+        if (grid_[g] < 0) continue;
+        grid_[g] = static_cast<int>(cells_.size());
+        cells_.push_back(
+            {lo_.first + static_cast<int>(g / ny_), lo_.second + static_cast<int>(g % ny_)});
+      }
+    } else {
+      std::sort(cells.begin(), cells.end());
+      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+      cells_ = std::move(cells);
+    }
+  }
+
+  const std::vector<Cell>& cells() const { return cells_; }
+  // Whether a cell lies within `reach` cells of the seeds' bounding box.
+  bool Near(const Cell& c, int reach) const {
+    return !cells_.empty() && c.first >= lo_.first - reach && c.first <= hi_.first + reach &&
+           c.second >= lo_.second - reach && c.second <= hi_.second + reach;
+  }
+  // The index of the seed at a cell, -1 for none.
+  int Find(const Cell& c) const {
+    if (c.first < lo_.first || c.first > hi_.first || c.second < lo_.second ||
+        c.second > hi_.second) {
+      return -1;
+    }
+    if (!grid_.empty()) return grid_[GridIndex(c)];
+    const auto it = std::lower_bound(cells_.begin(), cells_.end(), c);
+    return it != cells_.end() && *it == c ? static_cast<int>(it - cells_.begin()) : -1;
+  }
+
+ private:
+  static constexpr int64_t kMaxGridCells = int64_t{1} << 18;  // 100 m x 100 m of 0.2 m cells
+  std::size_t GridIndex(const Cell& c) const {
+    return static_cast<std::size_t>(c.first - lo_.first) * ny_ + (c.second - lo_.second);
+  }
+  Cell lo_{0, 0}, hi_{-1, -1};
+  int ny_ = 0;
+  std::vector<int> grid_;  // seed index per cell of the bounding box (x-major), -1 for none
+  std::vector<Cell> cells_;
+};
+
+}  // namespace
+
 std::vector<Prism> CandidatePrisms(const ScoredPoints& points, const PrismConfig& config,
                                    PrismFeatureSet set) {
-  // Every point by floor cell; the cells of candidate points seed the prisms (ordered
-  // containers: a deterministic order).
-  std::map<Cell, std::vector<int>> by_cell;
-  std::set<Cell> seeds;
-  for (std::size_t i = 0; i < points.points_V.size(); ++i) {
-    const Cell c = CellOf(points.points_V[i], config.prism_step_m);
-    by_cell[c].push_back(static_cast<int>(i));
-    if (points.probability[i] >= config.candidate_probability) seeds.insert(c);
+  const SeedCells seeds(points, config);
+  std::vector<Prism> prisms(seeds.cells().size());
+  for (std::size_t s = 0; s < prisms.size(); ++s) {
+    prisms[s].centre_V = {(seeds.cells()[s].first + 0.5) * config.prism_step_m,
+                          (seeds.cells()[s].second + 0.5) * config.prism_step_m};
   }
+  // Each point into every prism that holds it, in point order (so each prism's points ascend):
+  // the prisms centred within `reach` cells of the point's cell.
   const double half = 0.5 * config.prism_width_m;
   const int reach = static_cast<int>(std::ceil(half / config.prism_step_m));
-  std::vector<Prism> prisms;
-  for (const Cell& seed : seeds) {
-    Prism prism;
-    prism.centre_V = {(seed.first + 0.5) * config.prism_step_m,
-                      (seed.second + 0.5) * config.prism_step_m};
+  for (std::size_t i = 0; i < points.points_V.size(); ++i) {
+    const core::Vec3& p = points.points_V[i];
+    if (!(p.z() >= 0 && p.z() <= config.prism_height_m)) continue;
+    const Cell c = CellOf(p, config.prism_step_m);
+    if (!seeds.Near(c, reach)) continue;
     for (int dx = -reach; dx <= reach; ++dx) {
       for (int dy = -reach; dy <= reach; ++dy) {
-        const auto it = by_cell.find({seed.first + dx, seed.second + dy});
-        if (it == by_cell.end()) continue;
-        for (int i : it->second) {
-          const core::Vec3& p = points.points_V[i];
-          if (std::abs(p.x() - prism.centre_V.x()) <= half &&
-              std::abs(p.y() - prism.centre_V.y()) <= half && p.z() >= 0 &&
-              p.z() <= config.prism_height_m) {
-            prism.points.push_back(i);
-          }
+        const int s = seeds.Find({c.first + dx, c.second + dy});
+        if (s < 0) continue;
+        Prism& prism = prisms[s];
+        if (std::abs(p.x() - prism.centre_V.x()) <= half &&
+            std::abs(p.y() - prism.centre_V.y()) <= half) {
+          prism.points.push_back(static_cast<int>(i));
         }
       }
     }
-    if (prism.points.empty()) continue;  // the seed lies above the prism's top
-    std::sort(prism.points.begin(), prism.points.end());
-    prism.features = Features(prism.points, points, set);
-    prisms.push_back(std::move(prism));
   }
+  // A seed above its prism's top holds none of its points: no prism.
+  prisms.erase(
+      std::remove_if(prisms.begin(), prisms.end(), [](const Prism& p) { return p.points.empty(); }),
+      prisms.end());
+  for (Prism& prism : prisms) prism.features = Features(prism.points, points, set);
   return prisms;
 }
 
@@ -156,15 +222,18 @@ double MeanProbability(const Prism& prism, const ScoredPoints& points) {
   return prism.points.empty() ? 0.0 : sum / prism.points.size();
 }
 
-std::vector<Prism> SuppressNonMaxima(std::vector<Prism> prisms, const PrismConfig& config) {
-  std::stable_sort(prisms.begin(), prisms.end(),
-                   [](const Prism& a, const Prism& b) { return a.score > b.score; });
+std::vector<Prism> SuppressNonMaxima(const std::vector<Prism>& prisms, const PrismConfig& config) {
+  std::vector<int> order(prisms.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return prisms[a].score > prisms[b].score; });
   std::vector<Prism> kept;
-  for (Prism& p : prisms) {
+  for (int i : order) {
+    const Prism& p = prisms[i];
     const bool near_kept = std::any_of(kept.begin(), kept.end(), [&](const Prism& k) {
       return (k.centre_V - p.centre_V).norm() < config.nms_radius_m;
     });
-    if (!near_kept) kept.push_back(std::move(p));
+    if (!near_kept) kept.push_back(p);
   }
   return kept;
 }

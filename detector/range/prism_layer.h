@@ -89,6 +89,6 @@ double MeanProbability(const Prism& prism, const ScoredPoints& points);
 
 // Step 6: the kept prisms (scores set), by descending score (ties: input order); no threshold,
 // so that an evaluation sees every score.
-std::vector<Prism> SuppressNonMaxima(std::vector<Prism> prisms, const PrismConfig& config);
+std::vector<Prism> SuppressNonMaxima(const std::vector<Prism>& prisms, const PrismConfig& config);
 
 }  // namespace tofir::detector

@@ -90,12 +90,17 @@ RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
   r.segments = ScanSegments(points_C, kept, config_.segments);
   // Without a thermal frame yet every point lies outside the (empty) image: no coverage.
   InfraredImage infrared;
+  core::ImageF infrared_samples;
   const bool with_ir = classifier_.feature_set() == RangeFeatureSet::kShapeAndInfrared;
-  if (with_ir && thermal != nullptr) infrared = InfraredImage::FromFrame(*thermal, tof_, *thermal_);
+  if (with_ir) {
+    if (thermal != nullptr) infrared = InfraredImage::FromFrame(*thermal, tof_, *thermal_);
+    infrared_samples = InfraredSamples(points_C, infrared);
+  }
   const core::Transform X_VC = X_VR_ * tof_.X_RS;
   for (const ScanSegment& s : r.segments) {
     r.heights_m.push_back((X_VC * SegmentCentroid(points_C, s)).z());
-    r.features.push_back(SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared));
+    r.features.push_back(
+        SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared, infrared_samples));
     r.probabilities.push_back(classifier_.Probability(r.features.back(), r.heights_m.back()));
   }
   const core::ImageF map =

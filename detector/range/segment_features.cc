@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
@@ -12,6 +13,8 @@
 namespace tofir::detector {
 
 namespace {
+
+constexpr int kMaxFeatures = 27;  // shape+ir
 
 core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
   return {points_C.at(s.X(k), s.Y(k), 0), points_C.at(s.X(k), s.Y(k), 1),
@@ -112,8 +115,10 @@ void AppendShape(const std::vector<core::Vec3>& points, bool row, std::vector<do
   f->push_back(core::kPi - std::atan(second) + std::atan(first));
 }
 
-// Appends the infrared features; returns ir_norm.
-double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage& ir,
+// Appends the infrared features of a segment's `count` brightness samples (sample(k): NaN where
+// its point has none, see InfraredSamples); returns ir_norm.
+template <class Sample>
+double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
                       std::vector<double>* f) {
   if (ir.brightness.empty()) {  // no thermal frame yet: no coverage
     f->insert(f->end(), 8, 0.0);
@@ -123,13 +128,8 @@ double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage
   std::array<double, 5> histogram{};
   double sum = 0;
   int inside = 0;
-  for (const core::Vec3& p_C : points) {
-    core::Vec2 pixel;
-    if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) continue;
-    const int x = static_cast<int>(std::lround(pixel.x()));
-    const int y = static_cast<int>(std::lround(pixel.y()));
-    if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) continue;
-    const double b = ir.brightness.at(x, y);
+  for (int k = 0; k < count; ++k) {
+    const double b = sample(k);
     if (!std::isfinite(b)) continue;
     sum += b;
     ++inside;
@@ -145,8 +145,44 @@ double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage
   f->push_back(mean);
   f->push_back(norm);
   for (double h : histogram) f->push_back(h / inside);
-  f->push_back(static_cast<double>(inside) / points.size());
+  f->push_back(static_cast<double>(inside) / count);
   return norm;
+}
+
+// The thermal brightness at a ToF point's projection (nearest pixel), NaN where there is none.
+float BrightnessAt(const InfraredImage& ir, const core::Vec3& p_C) {
+  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
+  core::Vec2 pixel;
+  if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) return kNone;
+  const int x = static_cast<int>(std::lround(pixel.x()));
+  const int y = static_cast<int>(std::lround(pixel.y()));
+  if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) return kNone;
+  return ir.brightness.at(x, y);
+}
+
+// The features of a segment's points, the infrared ones from sample(k) (kShapeAndInfrared).
+template <class Sample>
+Eigen::VectorXd Features(const std::vector<core::Vec3>& points, bool row, RangeFeatureSet set,
+                         const InfraredImage* infrared, const Sample& sample) {
+  std::vector<double> f;
+  f.reserve(kMaxFeatures);
+  AppendShape(points, row, &f);
+  const double width = f[kDepthSamples];
+  const bool with_infrared = set == RangeFeatureSet::kShapeAndInfrared;
+  TOFIR_CHECK(!with_infrared || infrared != nullptr);
+  const int count = static_cast<int>(points.size());
+  const double ir_norm = with_infrared ? AppendInfrared(count, sample, *infrared, &f) : 0.0;
+  f.push_back(width * width);
+  if (with_infrared) f.push_back(ir_norm * ir_norm);
+  return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+}
+
+std::vector<core::Vec3> SegmentPoints(const core::ImageF& points_C, const ScanSegment& segment) {
+  TOFIR_CHECK(segment.size() >= 2);
+  std::vector<core::Vec3> points;
+  points.reserve(segment.size());
+  for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
+  return points;
 }
 
 }  // namespace
@@ -194,21 +230,34 @@ InfraredImage InfraredImage::FromFrame(const core::ThermalFrame& frame,
   return ir;
 }
 
+core::ImageF InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared) {
+  TOFIR_CHECK(points_C.channels() == 3);
+  core::ImageF samples(points_C.width(), points_C.height(), 1,
+                       std::numeric_limits<float>::quiet_NaN());
+  if (infrared.brightness.empty()) return samples;
+  for (int y = 0; y < points_C.height(); ++y) {
+    for (int x = 0; x < points_C.width(); ++x) {
+      const core::Vec3 p_C(points_C.at(x, y, 0), points_C.at(x, y, 1), points_C.at(x, y, 2));
+      if (p_C.allFinite()) samples.at(x, y) = BrightnessAt(infrared, p_C);
+    }
+  }
+  return samples;
+}
+
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared) {
-  TOFIR_CHECK(segment.size() >= 2);
-  std::vector<core::Vec3> points;
-  points.reserve(segment.size());
-  for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
-  std::vector<double> f;
-  AppendShape(points, segment.axis == ScanAxis::kRow, &f);
-  const double width = f[kDepthSamples];
-  const bool with_infrared = set == RangeFeatureSet::kShapeAndInfrared;
-  TOFIR_CHECK(!with_infrared || infrared != nullptr);
-  const double ir_norm = with_infrared ? AppendInfrared(points, *infrared, &f) : 0.0;
-  f.push_back(width * width);
-  if (with_infrared) f.push_back(ir_norm * ir_norm);
-  return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+  const std::vector<core::Vec3> points = SegmentPoints(points_C, segment);
+  return Features(points, segment.axis == ScanAxis::kRow, set, infrared,
+                  [&](int k) { return BrightnessAt(*infrared, points[k]); });
+}
+
+Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
+                                RangeFeatureSet set, const InfraredImage* infrared,
+                                const core::ImageF& infrared_samples) {
+  TOFIR_CHECK(set == RangeFeatureSet::kShape || (infrared_samples.width() == points_C.width() &&
+                                                 infrared_samples.height() == points_C.height()));
+  return Features(SegmentPoints(points_C, segment), segment.axis == ScanAxis::kRow, set, infrared,
+                  [&](int k) { return infrared_samples.at(segment.X(k), segment.Y(k)); });
 }
 
 }  // namespace tofir::detector

@@ -64,4 +64,17 @@ struct InfraredImage {
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared);
 
+// The brightness each pixel of points_C sees through the registration (H x W): the value at the
+// nearest thermal pixel of its point's projection, NaN where the point is invalid, projects
+// outside the image or onto a non-finite value, and everywhere without a thermal frame. The
+// infrared features read these samples; a frame's detector computes them once for its row and
+// its column segments alike.
+core::ImageF InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared);
+
+// The same feature vector with the infrared samples of points_C computed beforehand
+// (InfraredSamples of the same points_C and `infrared`; unread for kShape).
+Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
+                                RangeFeatureSet set, const InfraredImage* infrared,
+                                const core::ImageF& infrared_samples);
+
 }  // namespace tofir::detector
