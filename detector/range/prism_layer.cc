@@ -93,87 +93,104 @@ core::ImageF PointProbabilities(int width, int height, const std::vector<ScanSeg
 ScoredPoints ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
                          const core::Transform& X_RC, const core::Transform& X_VR) {
   ScoredPoints out;
+  ScorePoints(points_C, probabilities, X_RC, X_VR, &out);
+  return out;
+}
+
+void ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
+                 const core::Transform& X_RC, const core::Transform& X_VR, ScoredPoints* out) {
   const std::size_t pixels = static_cast<std::size_t>(points_C.width()) * points_C.height();
-  out.points_R.reserve(pixels);
-  out.points_V.reserve(pixels);
-  out.probability.reserve(pixels);
+  out->points_R.clear();
+  out->points_V.clear();
+  out->probability.clear();
+  out->points_R.reserve(pixels);
+  out->points_V.reserve(pixels);
+  out->probability.reserve(pixels);
   for (int y = 0; y < points_C.height(); ++y) {
     for (int x = 0; x < points_C.width(); ++x) {
       const float p = probabilities.at(x, y);
       const core::Vec3 p_C(points_C.at(x, y, 0), points_C.at(x, y, 1), points_C.at(x, y, 2));
       if (!std::isfinite(p) || !p_C.allFinite()) continue;
-      out.points_R.push_back(X_RC * p_C);
-      out.points_V.push_back(X_VR * out.points_R.back());
-      out.probability.push_back(p);
+      out->points_R.push_back(X_RC * p_C);
+      out->points_V.push_back(X_VR * out->points_R.back());
+      out->probability.push_back(p);
     }
   }
-  return out;
 }
 
 namespace {
 
 // The seed cells (floor cells holding a candidate point) with their prisms' indices in (x, y)
-// order, the order of std::set<Cell>: a dense grid over the seeds' bounding box, or a sorted
-// list where the seeds spread too far for one.
+// order, the order of std::set<Cell>, and which cells lie within `reach` cells of one: a dense
+// grid over the seeds' bounding box widened by `reach`, or a sorted list where the seeds spread
+// too far for one.
 class SeedCells {
  public:
-  SeedCells(const ScoredPoints& points, const PrismConfig& config) {
-    std::vector<Cell> cells;
-    for (std::size_t i = 0; i < points.points_V.size(); ++i) {
-      if (points.probability[i] >= config.candidate_probability) {
-        cells.push_back(CellOf(points.points_V[i], config.prism_step_m));
+  SeedCells(const ScoredPoints& points, const PrismConfig& config, int reach) {
+    const auto for_each_seed = [&](const auto& f) {
+      for (std::size_t i = 0; i < points.points_V.size(); ++i) {
+        if (points.probability[i] >= config.candidate_probability) {
+          f(CellOf(points.points_V[i], config.prism_step_m));
+        }
       }
-    }
-    if (cells.empty()) return;
-    lo_ = hi_ = cells.front();
-    for (const Cell& c : cells) {
-      lo_ = {std::min(lo_.first, c.first), std::min(lo_.second, c.second)};
-      hi_ = {std::max(hi_.first, c.first), std::max(hi_.second, c.second)};
-    }
+    };
+    bool any = false;
+    for_each_seed([&](const Cell& c) {
+      lo_ = any ? Cell{std::min(lo_.first, c.first), std::min(lo_.second, c.second)} : c;
+      hi_ = any ? Cell{std::max(hi_.first, c.first), std::max(hi_.second, c.second)} : c;
+      any = true;
+    });
+    if (!any) return;
+    lo_ = {lo_.first - reach, lo_.second - reach};
+    hi_ = {hi_.first + reach, hi_.second + reach};
     const int64_t nx = int64_t{hi_.first} - lo_.first + 1,
                   ny = int64_t{hi_.second} - lo_.second + 1;
-    if (nx * ny <= kMaxGridCells) {
-      ny_ = static_cast<int>(ny);
-      grid_.assign(static_cast<std::size_t>(nx * ny), -1);
-      for (const Cell& c : cells) grid_[GridIndex(c)] = 0;
-      for (std::size_t g = 0; g < grid_.size(); ++g) {
-        if (grid_[g] < 0) continue;
-        grid_[g] = static_cast<int>(cells_.size());
-        cells_.push_back(
-            {lo_.first + static_cast<int>(g / ny_), lo_.second + static_cast<int>(g % ny_)});
+    if (nx * ny > kMaxGridCells) {
+      for_each_seed([&](const Cell& c) { cells_.push_back(c); });
+      std::sort(cells_.begin(), cells_.end());
+      cells_.erase(std::unique(cells_.begin(), cells_.end()), cells_.end());
+      return;
+    }
+    ny_ = static_cast<int>(ny);
+    seed_.assign(static_cast<std::size_t>(nx * ny), -1);
+    near_.assign(seed_.size(), 0);
+    for_each_seed([&](const Cell& c) { seed_[GridIndex(c)] = 0; });
+    for (std::size_t g = 0; g < seed_.size(); ++g) {
+      if (seed_[g] < 0) continue;
+      seed_[g] = static_cast<int>(cells_.size());
+      const Cell c{lo_.first + static_cast<int>(g / ny_), lo_.second + static_cast<int>(g % ny_)};
+      cells_.push_back(c);
+      for (int dx = -reach; dx <= reach; ++dx) {
+        for (int dy = -reach; dy <= reach; ++dy)
+          near_[GridIndex({c.first + dx, c.second + dy})] = 1;
       }
-    } else {
-      std::sort(cells.begin(), cells.end());
-      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-      cells_ = std::move(cells);
     }
   }
 
   const std::vector<Cell>& cells() const { return cells_; }
-  // Whether a cell lies within `reach` cells of the seeds' bounding box.
-  bool Near(const Cell& c, int reach) const {
-    return !cells_.empty() && c.first >= lo_.first - reach && c.first <= hi_.first + reach &&
-           c.second >= lo_.second - reach && c.second <= hi_.second + reach;
-  }
+  // Whether a seed lies within `reach` cells of a cell (the sorted list: near its bounding box).
+  bool Near(const Cell& c) const { return Inside(c) && (near_.empty() || near_[GridIndex(c)]); }
   // The index of the seed at a cell, -1 for none.
   int Find(const Cell& c) const {
-    if (c.first < lo_.first || c.first > hi_.first || c.second < lo_.second ||
-        c.second > hi_.second) {
-      return -1;
-    }
-    if (!grid_.empty()) return grid_[GridIndex(c)];
+    if (!Inside(c)) return -1;
+    if (!seed_.empty()) return seed_[GridIndex(c)];
     const auto it = std::lower_bound(cells_.begin(), cells_.end(), c);
     return it != cells_.end() && *it == c ? static_cast<int>(it - cells_.begin()) : -1;
   }
 
  private:
   static constexpr int64_t kMaxGridCells = int64_t{1} << 18;  // 100 m x 100 m of 0.2 m cells
+  bool Inside(const Cell& c) const {
+    return c.first >= lo_.first && c.first <= hi_.first && c.second >= lo_.second &&
+           c.second <= hi_.second;
+  }
   std::size_t GridIndex(const Cell& c) const {
     return static_cast<std::size_t>(c.first - lo_.first) * ny_ + (c.second - lo_.second);
   }
-  Cell lo_{0, 0}, hi_{-1, -1};
+  Cell lo_{0, 0}, hi_{-1, -1};  // the widened bounding box
   int ny_ = 0;
-  std::vector<int> grid_;  // seed index per cell of the bounding box (x-major), -1 for none
+  std::vector<int> seed_;      // per grid cell (x-major): the seed's index, -1 for none
+  std::vector<uint8_t> near_;  // per grid cell: 1 within `reach` cells of a seed
   std::vector<Cell> cells_;
 };
 
@@ -181,7 +198,9 @@ class SeedCells {
 
 std::vector<Prism> CandidatePrisms(const ScoredPoints& points, const PrismConfig& config,
                                    PrismFeatureSet set) {
-  const SeedCells seeds(points, config);
+  const double half = 0.5 * config.prism_width_m;
+  const int reach = static_cast<int>(std::ceil(half / config.prism_step_m));
+  const SeedCells seeds(points, config, reach);
   std::vector<Prism> prisms(seeds.cells().size());
   for (std::size_t s = 0; s < prisms.size(); ++s) {
     prisms[s].centre_V = {(seeds.cells()[s].first + 0.5) * config.prism_step_m,
@@ -189,13 +208,11 @@ std::vector<Prism> CandidatePrisms(const ScoredPoints& points, const PrismConfig
   }
   // Each point into every prism that holds it, in point order (so each prism's points ascend):
   // the prisms centred within `reach` cells of the point's cell.
-  const double half = 0.5 * config.prism_width_m;
-  const int reach = static_cast<int>(std::ceil(half / config.prism_step_m));
   for (std::size_t i = 0; i < points.points_V.size(); ++i) {
     const core::Vec3& p = points.points_V[i];
     if (!(p.z() >= 0 && p.z() <= config.prism_height_m)) continue;
     const Cell c = CellOf(p, config.prism_step_m);
-    if (!seeds.Near(c, reach)) continue;
+    if (!seeds.Near(c)) continue;
     for (int dx = -reach; dx <= reach; ++dx) {
       for (int dy = -reach; dy <= reach; ++dy) {
         const int s = seeds.Find({c.first + dx, c.second + dy});

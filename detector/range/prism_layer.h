@@ -73,6 +73,9 @@ struct ScoredPoints {
 };
 ScoredPoints ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
                          const core::Transform& X_RC, const core::Transform& X_VR);
+// The same into `out`, whose buffers are reused.
+void ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
+                 const core::Transform& X_RC, const core::Transform& X_VR, ScoredPoints* out);
 
 struct Prism {
   Eigen::Vector2d centre_V = Eigen::Vector2d::Zero();  // floor position, vehicle frame

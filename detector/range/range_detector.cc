@@ -84,6 +84,26 @@ RangeDetector::RangeDetector(RangeDetectorConfig config, SegmentClassifier segme
 RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
                                     const core::ThermalFrame* thermal) const {
   RangeFrameResult r;
+  Run(points_C, time_s, thermal, &r);
+  return r;
+}
+
+std::vector<Detection> RangeDetector::Detect(const core::ImageF& points_C, double time_s,
+                                             const core::ThermalFrame* thermal) const {
+  // Fresh buffers for every frame cost the kernel's page faults of a megabyte of points (a
+  // fifth of a frame's time); a thread's frames share one result instead.
+  thread_local RangeFrameResult frame;
+  Run(points_C, time_s, thermal, &frame);
+  return frame.detections;
+}
+
+void RangeDetector::Run(const core::ImageF& points_C, double time_s,
+                        const core::ThermalFrame* thermal, RangeFrameResult* result) const {
+  RangeFrameResult& r = *result;
+  r.features.clear();
+  r.heights_m.clear();
+  r.probabilities.clear();
+  r.detections.clear();
   FlyingPixelConfig flying;
   flying.max_z_variance_m2 = classifier_.flying_pixel_max_z_variance_m2();
   const core::ImageU8 kept = KeptPixels(points_C, flying);
@@ -105,7 +125,7 @@ RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
   }
   const core::ImageF map =
       PointProbabilities(points_C.width(), points_C.height(), r.segments, r.probabilities);
-  r.points = ScorePoints(points_C, map, tof_.X_RS, X_VR_);
+  ScorePoints(points_C, map, tof_.X_RS, X_VR_, &r.points);
   r.candidates = CandidatePrisms(r.points, config_.prisms,
                                  second_layer_ ? second_layer_->set : PrismFeatureSet::kLayered);
   for (Prism& p : r.candidates) {
@@ -125,7 +145,6 @@ RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
     }
     r.detections.push_back(d);
   }
-  return r;
 }
 
 }  // namespace tofir::detector

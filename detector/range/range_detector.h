@@ -100,10 +100,12 @@ class RangeDetector {
   // shape+ir models (null, e.g. before the first one: the infrared features are all 0).
   RangeFrameResult Run(const core::ImageF& points_C, double time_s,
                        const core::ThermalFrame* thermal) const;
+  // The same into `result`, whose buffers a sequence of frames reuses.
+  void Run(const core::ImageF& points_C, double time_s, const core::ThermalFrame* thermal,
+           RangeFrameResult* result) const;
+  // Run's detections, with the frame's buffers reused from one call to the next on each thread.
   std::vector<Detection> Detect(const core::ImageF& points_C, double time_s,
-                                const core::ThermalFrame* thermal) const {
-    return Run(points_C, time_s, thermal).detections;
-  }
+                                const core::ThermalFrame* thermal) const;
 
  private:
   RangeDetectorConfig config_;

@@ -21,17 +21,28 @@ core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
           points_C.at(s.X(k), s.Y(k), 2)};
 }
 
-// The least-squares polynomial of `degree` (1 or 2) through (u, s), coefficients from the highest
-// power: the normal equations (u is centred and at most a few metres, so they are well
-// conditioned), QR where they are singular (all u alike).
-Eigen::VectorXd PolyFit(const Eigen::VectorXd& u, const Eigen::VectorXd& s, int degree) {
-  TOFIR_CHECK(degree == 1 || degree == 2);
+// Eigen's dynamic-size expressions over stack buffers: the products and sums run the same kernels
+// in the same order as on heap-allocated Eigen::VectorXd / MatrixXd (so the features stay bit for
+// bit those the shipped models were trained on) without a heap allocation per segment.
+using DynamicMatrix = Eigen::Map<Eigen::MatrixXd, Eigen::Aligned16>;
+using DynamicVector = Eigen::Map<const Eigen::VectorXd, Eigen::Aligned16>;
+
+// The least-squares polynomial of `degree` (1 or 2) through (u_i, s_i), i < count <=
+// kDepthSamples, coefficients from the highest power (the first degree + 1 entries): the normal
+// equations (u is centred and at most a few metres, so they are well conditioned), QR where they
+// are singular (all u alike).
+Eigen::Vector3d PolyFit(const double* u, const double* s_values, int count, int degree) {
+  TOFIR_CHECK((degree == 1 || degree == 2) && count <= kDepthSamples);
   const int n = degree + 1;
-  Eigen::MatrixXd A(u.size(), n);
-  for (int i = 0; i < u.size(); ++i) {
+  alignas(16) std::array<double, kDepthSamples * 3> a_values;
+  alignas(16) std::array<double, kDepthSamples> s_copy;
+  std::copy(s_values, s_values + count, s_copy.begin());
+  DynamicMatrix A(a_values.data(), count, n);
+  const DynamicVector s(s_copy.data(), count);
+  for (int i = 0; i < count; ++i) {
     A(i, n - 1) = 1.0;
-    A(i, n - 2) = u(i);
-    if (degree == 2) A(i, 0) = u(i) * u(i);
+    A(i, n - 2) = u[i];
+    if (degree == 2) A(i, 0) = u[i] * u[i];
   }
   const Eigen::Matrix3d normal = [&] {
     Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
@@ -39,35 +50,37 @@ Eigen::VectorXd PolyFit(const Eigen::VectorXd& u, const Eigen::VectorXd& s, int 
     return m;
   }();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  rhs.head(n) = A.transpose() * s;
+  rhs.head(n).noalias() = A.transpose() * s;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
   const Eigen::Vector3d x = ldlt.solve(rhs);
   if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() && ldlt.rcond() > 1e-12) {
-    return x.head(n);
+    return x;
   }
-  return A.colPivHouseholderQr().solve(s);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  c.head(n) = A.colPivHouseholderQr().solve(s);
+  return c;
 }
 
 struct DepthProfile {
-  Eigen::VectorXd u;        // the bins' mean t less the span's centre, m
-  Eigen::VectorXd samples;  // the bins' mean z, m
+  alignas(16) std::array<double, kDepthSamples> u{};  // the bins' mean t less the span's centre, m
+  alignas(16) std::array<double, kDepthSamples> samples{};  // the bins' mean z, m
 };
 
 // Linear interpolation of empty bins (points sparser than the bins, or t folding back) from the
 // nearest filled ones, or the nearest filled one at either end.
-void FillEmpty(const std::array<int, kDepthSamples>& count, Eigen::VectorXd* v) {
+void FillEmpty(const std::array<int, kDepthSamples>& count, std::array<double, kDepthSamples>* v) {
   for (int k = 0; k < kDepthSamples; ++k) {
     if (count[k] > 0) continue;
     int a = k - 1, b = k + 1;
     while (a >= 0 && count[a] == 0) --a;
     while (b < kDepthSamples && count[b] == 0) ++b;
     if (a < 0) {
-      (*v)(k) = (*v)(b);
+      (*v)[k] = (*v)[b];
     } else if (b >= kDepthSamples) {
-      (*v)(k) = (*v)(a);
+      (*v)[k] = (*v)[a];
     } else {
       const double f = static_cast<double>(k - a) / (b - a);
-      (*v)(k) = (1 - f) * (*v)(a) + f * (*v)(b);
+      (*v)[k] = (1 - f) * (*v)[a] + f * (*v)[b];
     }
   }
 }
@@ -79,22 +92,22 @@ DepthProfile Resample(const std::vector<core::Vec3>& points, bool row) {
   const double t0 = t_of(points.front()), t1 = t_of(points.back());
   const double lo = std::min(t0, t1), span = std::max(std::abs(t1 - t0), 1e-9);
   const double centre = lo + 0.5 * span;
-  DepthProfile profile{Eigen::VectorXd::Zero(kDepthSamples), Eigen::VectorXd::Zero(kDepthSamples)};
+  DepthProfile profile;
   std::array<int, kDepthSamples> count{};
   for (const core::Vec3& p : points) {
     const int bin =
         std::clamp(static_cast<int>((t_of(p) - lo) / span * kDepthSamples), 0, kDepthSamples - 1);
-    profile.u(bin) += t_of(p) - centre;
-    profile.samples(bin) += p.z();
+    profile.u[bin] += t_of(p) - centre;
+    profile.samples[bin] += p.z();
     count[bin] += 1;
   }
   for (int k = 0; k < kDepthSamples; ++k) {
     if (count[k] == 0) {
-      profile.u(k) = ((k + 0.5) / kDepthSamples - 0.5) * span;  // kept: the bin centre
+      profile.u[k] = ((k + 0.5) / kDepthSamples - 0.5) * span;  // kept: the bin centre
       continue;
     }
-    profile.u(k) /= count[k];
-    profile.samples(k) /= count[k];
+    profile.u[k] /= count[k];
+    profile.samples[k] /= count[k];
   }
   FillEmpty(count, &profile.samples);
   return profile;
@@ -102,16 +115,16 @@ DepthProfile Resample(const std::vector<core::Vec3>& points, bool row) {
 
 void AppendShape(const std::vector<core::Vec3>& points, bool row, std::vector<double>* f) {
   const DepthProfile p = Resample(points, row);
-  const double mean = p.samples.mean();
-  for (int k = 0; k < kDepthSamples; ++k) f->push_back(p.samples(k) - mean);
+  const double mean = DynamicVector(p.samples.data(), kDepthSamples).mean();
+  for (int k = 0; k < kDepthSamples; ++k) f->push_back(p.samples[k] - mean);
   f->push_back((points.back() - points.front()).norm());
-  const Eigen::VectorXd line = PolyFit(p.u, p.samples, 1);
-  const Eigen::VectorXd quad = PolyFit(p.u, p.samples, 2);
-  f->insert(f->end(), line.data(), line.data() + line.size());
-  f->insert(f->end(), quad.data(), quad.data() + quad.size());
+  const Eigen::Vector3d line = PolyFit(p.u.data(), p.samples.data(), kDepthSamples, 1);
+  const Eigen::Vector3d quad = PolyFit(p.u.data(), p.samples.data(), kDepthSamples, 2);
+  f->insert(f->end(), line.data(), line.data() + 2);
+  f->insert(f->end(), quad.data(), quad.data() + 3);
   constexpr int kHalf = kDepthSamples / 2;
-  const double first = PolyFit(p.u.head(kHalf), p.samples.head(kHalf), 1)(0);
-  const double second = PolyFit(p.u.tail(kHalf), p.samples.tail(kHalf), 1)(0);
+  const double first = PolyFit(p.u.data(), p.samples.data(), kHalf, 1)(0);
+  const double second = PolyFit(p.u.data() + kHalf, p.samples.data() + kHalf, kHalf, 1)(0);
   f->push_back(core::kPi - std::atan(second) + std::atan(first));
 }
 
