@@ -8,6 +8,7 @@
 // the analytic range scene of tests/detector/range/analytic_range_scene.h.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <opencv2/core/utility.hpp>
@@ -163,21 +164,54 @@ BENCHMARK(BM_HogPeopleDetector);
 // the scene, the second layer a fixed logistic over the layered prism features (its cost does
 // not depend on its weights), the IR features on a 320 x 240 thermal image through an identity
 // registration.
-void RangeFrame(benchmark::State& state, RangeFeatureSet set, bool second_layer) {
-  SegmentClassifier segments = testing::TrainOnCylinders();
-  if (set == RangeFeatureSet::kShapeAndInfrared) {
-    // Same bands, IR weights zero: the cost of computing the features is what is measured.
-    std::vector<SegmentClassifier::Band> bands;
-    const int dims = static_cast<int>(SegmentFeatureNames(set).size());
-    for (int b = 0; b <= static_cast<int>(segments.band_edges_m().size()); ++b) {
-      SegmentClassifier::Band band;
-      band.scaler.mean = Eigen::VectorXd::Zero(dims);
-      band.scaler.scale = Eigen::VectorXd::Ones(dims);
-      band.model.weights = Eigen::VectorXd::Zero(dims);
-      bands.push_back(band);
+enum class RangeBench { kShape, kShapeAndInfrared, kEveryPointCandidate };
+
+// The shape model's bands in the shape+ir feature order with zero IR weights: the same segment
+// probabilities (to rounding), so that the IR features' cost is what the shape+ir frame adds.
+SegmentClassifier WithZeroInfraredWeights(const SegmentClassifier& shape) {
+  const std::vector<std::string> from = SegmentFeatureNames(RangeFeatureSet::kShape);
+  const std::vector<std::string> to = SegmentFeatureNames(RangeFeatureSet::kShapeAndInfrared);
+  std::vector<SegmentClassifier::Band> bands;
+  for (int b = 0; b < shape.band_count(); ++b) {
+    const SegmentClassifier::Band& in = shape.band(b);
+    SegmentClassifier::Band band;
+    band.scaler.mean = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(to.size()));
+    band.scaler.scale = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(to.size()));
+    band.model.weights = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(to.size()));
+    band.model.bias = in.model.bias;
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      const auto j = std::find(to.begin(), to.end(), from[i]) - to.begin();
+      band.scaler.mean(j) = in.scaler.mean(static_cast<Eigen::Index>(i));
+      band.scaler.scale(j) = in.scaler.scale(static_cast<Eigen::Index>(i));
+      band.model.weights(j) = in.model.weights(static_cast<Eigen::Index>(i));
     }
-    segments = SegmentClassifier(set, segments.band_edges_m(), bands);
+    bands.push_back(band);
   }
+  return SegmentClassifier(RangeFeatureSet::kShapeAndInfrared, shape.band_edges_m(), bands);
+}
+
+// kEveryPointCandidate: shape+ir with every weight and bias zero, so that every segment has
+// probability 0.5 and every floor cell seeds a prism (244 prisms and 38 detections on this frame
+// against 18 and 1): the prism stage's worst case.
+SegmentClassifier EveryPointCandidate(const SegmentClassifier& shape) {
+  std::vector<SegmentClassifier::Band> bands;
+  const int dims = static_cast<int>(SegmentFeatureNames(RangeFeatureSet::kShapeAndInfrared).size());
+  for (int b = 0; b < shape.band_count(); ++b) {
+    SegmentClassifier::Band band;
+    band.scaler.mean = Eigen::VectorXd::Zero(dims);
+    band.scaler.scale = Eigen::VectorXd::Ones(dims);
+    band.model.weights = Eigen::VectorXd::Zero(dims);
+    bands.push_back(band);
+  }
+  return SegmentClassifier(RangeFeatureSet::kShapeAndInfrared, shape.band_edges_m(), bands);
+}
+
+void RangeFrame(benchmark::State& state, RangeBench which, bool second_layer) {
+  const SegmentClassifier shape = testing::TrainOnCylinders();
+  const SegmentClassifier segments = which == RangeBench::kShape ? shape
+                                     : which == RangeBench::kShapeAndInfrared
+                                         ? WithZeroInfraredWeights(shape)
+                                         : EveryPointCandidate(shape);
   std::optional<PrismClassifier> prisms;
   if (second_layer) {
     PrismClassifier p;
@@ -197,9 +231,11 @@ void RangeFrame(benchmark::State& state, RangeFeatureSet set, bool second_layer)
   for (auto _ : state) benchmark::DoNotOptimize(detector.Detect(points, 0.0, &ir));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(RangeFrame, shape_first_layer, RangeFeatureSet::kShape, false);
-BENCHMARK_CAPTURE(RangeFrame, shape_second_layer, RangeFeatureSet::kShape, true);
-BENCHMARK_CAPTURE(RangeFrame, shape_ir_second_layer, RangeFeatureSet::kShapeAndInfrared, true);
+BENCHMARK_CAPTURE(RangeFrame, shape_first_layer, RangeBench::kShape, false);
+BENCHMARK_CAPTURE(RangeFrame, shape_second_layer, RangeBench::kShape, true);
+BENCHMARK_CAPTURE(RangeFrame, shape_ir_second_layer, RangeBench::kShapeAndInfrared, true);
+BENCHMARK_CAPTURE(RangeFrame, shape_ir_every_point_candidate, RangeBench::kEveryPointCandidate,
+                  true);
 
 }  // namespace
 }  // namespace tofir::detector

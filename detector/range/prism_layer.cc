@@ -120,13 +120,13 @@ void ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities
 
 namespace {
 
-// The seed cells (floor cells holding a candidate point) with their prisms' indices in (x, y)
-// order, the order of std::set<Cell>, and which cells lie within `reach` cells of one: a dense
-// grid over the seeds' bounding box widened by `reach`, or a sorted list where the seeds spread
-// too far for one.
+// The seed cells (floor cells holding a candidate point) in (x, y) order, the order of
+// std::set<Cell>, and for each cell the seeds within `reach` cells of it: a dense grid over the
+// seeds' bounding box widened by `reach` (a compressed list of neighbouring seeds per cell), or a
+// sorted list where the seeds spread too far for one.
 class SeedCells {
  public:
-  SeedCells(const ScoredPoints& points, const PrismConfig& config, int reach) {
+  SeedCells(const ScoredPoints& points, const PrismConfig& config, int reach) : reach_(reach) {
     const auto for_each_seed = [&](const auto& f) {
       for (std::size_t i = 0; i < points.points_V.size(); ++i) {
         if (points.probability[i] >= config.candidate_probability) {
@@ -143,6 +143,9 @@ class SeedCells {
     if (!any) return;
     lo_ = {lo_.first - reach, lo_.second - reach};
     hi_ = {hi_.first + reach, hi_.second + reach};
+    const double step = config.prism_step_m;
+    metric_lo_ = {(lo_.first - 1.0) * step, (lo_.second - 1.0) * step};
+    metric_hi_ = {(hi_.first + 2.0) * step, (hi_.second + 2.0) * step};
     const int64_t nx = int64_t{hi_.first} - lo_.first + 1,
                   ny = int64_t{hi_.second} - lo_.second + 1;
     if (nx * ny > kMaxGridCells) {
@@ -152,30 +155,55 @@ class SeedCells {
       return;
     }
     ny_ = static_cast<int>(ny);
-    seed_.assign(static_cast<std::size_t>(nx * ny), -1);
-    near_.assign(seed_.size(), 0);
-    for_each_seed([&](const Cell& c) { seed_[GridIndex(c)] = 0; });
-    for (std::size_t g = 0; g < seed_.size(); ++g) {
-      if (seed_[g] < 0) continue;
-      seed_[g] = static_cast<int>(cells_.size());
-      const Cell c{lo_.first + static_cast<int>(g / ny_), lo_.second + static_cast<int>(g % ny_)};
-      cells_.push_back(c);
-      for (int dx = -reach; dx <= reach; ++dx) {
-        for (int dy = -reach; dy <= reach; ++dy)
-          near_[GridIndex({c.first + dx, c.second + dy})] = 1;
+    std::vector<uint8_t> is_seed(static_cast<std::size_t>(nx * ny), 0);
+    for_each_seed([&](const Cell& c) { is_seed[GridIndex(c)] = 1; });
+    for (std::size_t g = 0; g < is_seed.size(); ++g) {
+      if (is_seed[g]) {
+        cells_.push_back(
+            {lo_.first + static_cast<int>(g / ny_), lo_.second + static_cast<int>(g % ny_)});
       }
     }
+    // Each seed listed at every cell within reach: counts, offsets, then the lists.
+    near_begin_.assign(is_seed.size() + 1, 0);
+    const auto for_each_near_cell = [&](const auto& f) {
+      for (std::size_t s = 0; s < cells_.size(); ++s) {
+        for (int dx = -reach; dx <= reach; ++dx) {
+          for (int dy = -reach; dy <= reach; ++dy) {
+            f(GridIndex({cells_[s].first + dx, cells_[s].second + dy}), static_cast<int>(s));
+          }
+        }
+      }
+    };
+    for_each_near_cell([&](std::size_t g, int) { ++near_begin_[g + 1]; });
+    std::partial_sum(near_begin_.begin(), near_begin_.end(), near_begin_.begin());
+    near_seeds_.resize(static_cast<std::size_t>(near_begin_.back()));
+    std::vector<int> filled(near_begin_.begin(), near_begin_.end() - 1);
+    for_each_near_cell([&](std::size_t g, int s) { near_seeds_[filled[g]++] = s; });
   }
 
   const std::vector<Cell>& cells() const { return cells_; }
-  // Whether a seed lies within `reach` cells of a cell (the sorted list: near its bounding box).
-  bool Near(const Cell& c) const { return Inside(c) && (near_.empty() || near_[GridIndex(c)]); }
-  // The index of the seed at a cell, -1 for none.
-  int Find(const Cell& c) const {
-    if (!Inside(c)) return -1;
-    if (!seed_.empty()) return seed_[GridIndex(c)];
-    const auto it = std::lower_bound(cells_.begin(), cells_.end(), c);
-    return it != cells_.end() && *it == c ? static_cast<int>(it - cells_.begin()) : -1;
+  // Whether a point lies a cell or more outside the widened box: a test without CellOf's
+  // divisions for the many points far from every seed.
+  bool FarOutside(const core::Vec3& p_V) const {
+    return !(p_V.x() >= metric_lo_.x() && p_V.x() <= metric_hi_.x() && p_V.y() >= metric_lo_.y() &&
+             p_V.y() <= metric_hi_.y());
+  }
+  // f(seed index) for every seed within `reach` cells of c.
+  template <class F>
+  void ForEachNear(const Cell& c, const F& f) const {
+    if (!Inside(c)) return;
+    if (!near_begin_.empty()) {
+      const std::size_t g = GridIndex(c);
+      for (int k = near_begin_[g]; k < near_begin_[g + 1]; ++k) f(near_seeds_[k]);
+      return;
+    }
+    for (int dx = -reach_; dx <= reach_; ++dx) {
+      for (int dy = -reach_; dy <= reach_; ++dy) {
+        const Cell n{c.first + dx, c.second + dy};
+        const auto it = std::lower_bound(cells_.begin(), cells_.end(), n);
+        if (it != cells_.end() && *it == n) f(static_cast<int>(it - cells_.begin()));
+      }
+    }
   }
 
  private:
@@ -187,10 +215,13 @@ class SeedCells {
   std::size_t GridIndex(const Cell& c) const {
     return static_cast<std::size_t>(c.first - lo_.first) * ny_ + (c.second - lo_.second);
   }
-  Cell lo_{0, 0}, hi_{-1, -1};  // the widened bounding box
+  int reach_;
+  Cell lo_{0, 0}, hi_{-1, -1};                           // the widened bounding box
+  Eigen::Vector2d metric_lo_{0, 0}, metric_hi_{-1, -1};  // it with a cell more on each side, m
   int ny_ = 0;
-  std::vector<int> seed_;      // per grid cell (x-major): the seed's index, -1 for none
-  std::vector<uint8_t> near_;  // per grid cell: 1 within `reach` cells of a seed
+  // Dense grid (x-major): the seeds near cell g are near_seeds_[near_begin_[g], near_begin_[g +
+  // 1]).
+  std::vector<int> near_begin_, near_seeds_;
   std::vector<Cell> cells_;
 };
 
@@ -210,20 +241,14 @@ std::vector<Prism> CandidatePrisms(const ScoredPoints& points, const PrismConfig
   // the prisms centred within `reach` cells of the point's cell.
   for (std::size_t i = 0; i < points.points_V.size(); ++i) {
     const core::Vec3& p = points.points_V[i];
-    if (!(p.z() >= 0 && p.z() <= config.prism_height_m)) continue;
-    const Cell c = CellOf(p, config.prism_step_m);
-    if (!seeds.Near(c)) continue;
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        const int s = seeds.Find({c.first + dx, c.second + dy});
-        if (s < 0) continue;
-        Prism& prism = prisms[s];
-        if (std::abs(p.x() - prism.centre_V.x()) <= half &&
-            std::abs(p.y() - prism.centre_V.y()) <= half) {
-          prism.points.push_back(static_cast<int>(i));
-        }
+    if (!(p.z() >= 0 && p.z() <= config.prism_height_m) || seeds.FarOutside(p)) continue;
+    seeds.ForEachNear(CellOf(p, config.prism_step_m), [&](int s) {
+      Prism& prism = prisms[s];
+      if (std::abs(p.x() - prism.centre_V.x()) <= half &&
+          std::abs(p.y() - prism.centre_V.y()) <= half) {
+        prism.points.push_back(static_cast<int>(i));
       }
-    }
+    });
   }
   // A seed above its prism's top holds none of its points: no prism.
   prisms.erase(

@@ -45,6 +45,7 @@ class SegmentClassifier {
   RangeFeatureSet feature_set() const { return set_; }
   const std::vector<double>& band_edges_m() const { return edges_; }
   int band_count() const { return static_cast<int>(bands_.size()); }
+  const Band& band(int b) const { return bands_.at(static_cast<std::size_t>(b)); }
   // The flying-pixel threshold of the training segments (flying_pixels.h).
   double flying_pixel_max_z_variance_m2() const { return flying_m2_; }
   void set_flying_pixel_max_z_variance_m2(double m2) { flying_m2_ = m2; }

@@ -27,6 +27,18 @@ core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
 using DynamicMatrix = Eigen::Map<Eigen::MatrixXd, Eigen::Aligned16>;
 using DynamicVector = Eigen::Map<const Eigen::VectorXd, Eigen::Aligned16>;
 
+// Whether ldlt.rcond() of the positive semi-definite `normal` certainly exceeds 1e-12, from a
+// cheap lower bound on its reciprocal condition number: ||N^-1||_1 <= sqrt(3) / lambda_min, and
+// lambda_min >= 4 det / trace^2 (the other two eigenvalues' product is at most (trace / 2)^2).
+// Higham's estimate behind rcond() never exceeds ||N^-1||_1 but for rounding, and the bound must
+// clear 1e-12 a million-fold; where it holds the estimate (as costly as the fit) is not run.
+bool SurelyConditioned(const Eigen::LDLT<Eigen::Matrix3d>& ldlt, const Eigen::Matrix3d& normal) {
+  const double det = ldlt.vectorD().prod();
+  const double trace = normal.trace();
+  const double l1_norm = normal.cwiseAbs().colwise().sum().maxCoeff();
+  return 4 * det / (trace * trace) / (std::sqrt(3.0) * l1_norm) > 1e-6;
+}
+
 // The least-squares polynomial of `degree` (1 or 2) through (u_i, s_i), i < count <=
 // kDepthSamples, coefficients from the highest power (the first degree + 1 entries): the normal
 // equations (u is centred and at most a few metres, so they are well conditioned), QR where they
@@ -53,7 +65,8 @@ Eigen::Vector3d PolyFit(const double* u, const double* s_values, int count, int 
   rhs.head(n).noalias() = A.transpose() * s;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
   const Eigen::Vector3d x = ldlt.solve(rhs);
-  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() && ldlt.rcond() > 1e-12) {
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() &&
+      (SurelyConditioned(ldlt, normal) || ldlt.rcond() > 1e-12)) {
     return x;
   }
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -162,13 +175,24 @@ double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
   return norm;
 }
 
+// std::lround (half away from zero) as int, inline where the value fits: its library call was a
+// tenth of the IR samples' time.
+int RoundToInt(double v) {
+  if (!(std::abs(v) < 1e9)) return static_cast<int>(std::lround(v));
+  int i = static_cast<int>(v);  // towards zero
+  const double rest = v - i;    // exact
+  if (rest >= 0.5) ++i;
+  if (rest <= -0.5) --i;
+  return i;
+}
+
 // The thermal brightness at a ToF point's projection (nearest pixel), NaN where there is none.
 float BrightnessAt(const InfraredImage& ir, const core::Vec3& p_C) {
   constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
   core::Vec2 pixel;
   if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) return kNone;
-  const int x = static_cast<int>(std::lround(pixel.x()));
-  const int y = static_cast<int>(std::lround(pixel.y()));
+  const int x = RoundToInt(pixel.x());
+  const int y = RoundToInt(pixel.y());
   if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) return kNone;
   return ir.brightness.at(x, y);
 }
