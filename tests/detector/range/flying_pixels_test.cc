@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
+#include <vector>
 
 namespace tofir::detector {
 namespace {
@@ -65,6 +68,51 @@ TEST(FlyingPixels, InvalidPixelsAreDroppedAndIgnored) {
   const core::ImageU8 kept = KeptPixels(p, FlyingPixelConfig{});
   EXPECT_EQ(kept.at(2, 2), 0);
   EXPECT_EQ(kept.at(3, 3), 1);
+}
+
+// The variance as the filter's definition reads, per pixel: the valid neighbours' z, their mean
+// (each z / n summed in row-major order), then the mean squared deviation.
+float ReferenceVariance(const core::ImageF& p, int x, int y) {
+  std::vector<double> z;
+  for (int v = y - 1; v <= y + 1; ++v) {
+    for (int u = x - 1; u <= x + 1; ++u) {
+      if (u >= 0 && v >= 0 && u < p.width() && v < p.height() && std::isfinite(p.at(u, v, 2))) {
+        z.push_back(p.at(u, v, 2));
+      }
+    }
+  }
+  double mean = 0;
+  for (double d : z) mean += d / static_cast<double>(z.size());
+  double squares = 0;
+  for (double d : z) squares += (d - mean) * (d - mean);
+  return static_cast<float>(squares / static_cast<double>(z.size()));
+}
+
+// The filter computes full neighbourhoods (one z / 9 per pixel) apart from partial ones (edges,
+// invalid neighbours); on noisy depths with 10 % holes every pixel matches the definition bit
+// for bit, so the thresholds chosen on validation data keep their meaning.
+TEST(FlyingPixels, MatchesTheDefinitionBitForBit) {
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.f, 0.05f);
+  std::uniform_real_distribution<float> uniform(0.f, 1.f);
+  core::ImageF p =
+      Points(37, 23, [&](int x, int y) { return 2.f + 0.1f * x + 0.05f * y + noise(rng); });
+  for (int y = 0; y < p.height(); ++y) {
+    for (int x = 0; x < p.width(); ++x) {
+      if (uniform(rng) < 0.1f) p.at(x, y, 2) = kNaN;
+    }
+  }
+  const core::ImageF var = NeighbourhoodZVariance(p);
+  for (int y = 0; y < p.height(); ++y) {
+    for (int x = 0; x < p.width(); ++x) {
+      if (!std::isfinite(p.at(x, y, 2))) {
+        EXPECT_TRUE(std::isnan(var.at(x, y)));
+        continue;
+      }
+      const float want = ReferenceVariance(p, x, y), got = var.at(x, y);
+      EXPECT_EQ(std::memcmp(&want, &got, sizeof(float)), 0) << x << ", " << y;
+    }
+  }
 }
 
 }  // namespace

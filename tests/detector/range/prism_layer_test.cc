@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <set>
+#include <utility>
 
 namespace tofir::detector {
 namespace {
@@ -22,6 +25,61 @@ TEST(PrismLayer, PointProbabilitiesAverageTheCrossingSegments) {
 // 100 points of probability 0.9 on a vertical line at (5.05, 0.05) from 0.1 to 1.9 m, and 50 of
 // probability 0.1 on a wall 2 m to the left: one seed cell, one prism centred on its cell
 // (5.1, 0.1) holding the line's points only.
+// The prisms as step 5 defines them, by brute force: a prism per floor cell holding a candidate
+// point (cells in (x, y) order), holding every point inside its box, in index order.
+std::vector<std::pair<Eigen::Vector2d, std::vector<int>>> ReferencePrisms(
+    const ScoredPoints& points, const PrismConfig& c) {
+  std::set<std::pair<int, int>> seeds;
+  for (std::size_t i = 0; i < points.points_V.size(); ++i) {
+    if (points.probability[i] >= c.candidate_probability) {
+      seeds.insert({static_cast<int>(std::floor(points.points_V[i].x() / c.prism_step_m)),
+                    static_cast<int>(std::floor(points.points_V[i].y() / c.prism_step_m))});
+    }
+  }
+  std::vector<std::pair<Eigen::Vector2d, std::vector<int>>> out;
+  for (const auto& seed : seeds) {
+    const Eigen::Vector2d centre((seed.first + 0.5) * c.prism_step_m,
+                                 (seed.second + 0.5) * c.prism_step_m);
+    std::vector<int> inside;
+    for (std::size_t i = 0; i < points.points_V.size(); ++i) {
+      const core::Vec3& p = points.points_V[i];
+      if (std::abs(p.x() - centre.x()) <= 0.5 * c.prism_width_m &&
+          std::abs(p.y() - centre.y()) <= 0.5 * c.prism_width_m && p.z() >= 0 &&
+          p.z() <= c.prism_height_m) {
+        inside.push_back(static_cast<int>(i));
+      }
+    }
+    if (!inside.empty()) out.push_back({centre, inside});
+  }
+  return out;
+}
+
+// Random points in two clusters, `apart_m` from each other: 30 m apart the seeds share one dense
+// grid, 300 m apart they spread too far for one and are looked up in a sorted list. Both give
+// the reference's prisms.
+void ExpectReferencePrisms(double apart_m) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> xy(-1.5, 1.5), z(-0.3, 2.6), prob(0, 1);
+  ScoredPoints points;
+  for (int i = 0; i < 3000; ++i) {
+    const double offset = i % 2 == 0 ? 0.0 : apart_m;
+    points.points_V.push_back({5 + offset + xy(rng), xy(rng) + offset, z(rng)});
+    points.probability.push_back(std::pow(prob(rng), 4));
+  }
+  points.points_R = points.points_V;
+  const PrismConfig config;
+  const std::vector<Prism> prisms = CandidatePrisms(points, config, PrismFeatureSet::kLayered);
+  const auto want = ReferencePrisms(points, config);
+  ASSERT_EQ(prisms.size(), want.size());
+  for (std::size_t k = 0; k < prisms.size(); ++k) {
+    EXPECT_EQ(prisms[k].centre_V, want[k].first) << k;
+    EXPECT_EQ(prisms[k].points, want[k].second) << k;
+  }
+}
+
+TEST(PrismLayer, CandidatesAreTheDefinitionsOnADenseGrid) { ExpectReferencePrisms(30.0); }
+TEST(PrismLayer, CandidatesAreTheDefinitionsWhenSeedsSpreadFar) { ExpectReferencePrisms(300.0); }
+
 TEST(PrismLayer, OnePrismOnALikelyColumnWithItsFeatures) {
   ScoredPoints points;
   for (int i = 0; i < 100; ++i) {

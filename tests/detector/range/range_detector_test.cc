@@ -34,5 +34,25 @@ TEST(RangeDetector, FindsTheCylinderItWasNotTrainedOn) {
   EXPECT_TRUE(detector.Detect(Render(std::nullopt).points_C, 1.0, nullptr).empty());
 }
 
+// Detect reuses one result's buffers from frame to frame: frames with and without the cylinder
+// in turn give what a fresh Run gives each, bit for bit.
+TEST(RangeDetector, ReusedBuffersChangeNothing) {
+  const RangeDetectorConfig config;
+  const RangeDetector detector(config, testing::TrainOnCylinders(config.segments), std::nullopt,
+                               Camera(), std::nullopt, Mounting());
+  const core::ImageF with = Render(Eigen::Vector2d(5, 0.3)).points_C;
+  const core::ImageF without = Render(std::nullopt).points_C;
+  for (const core::ImageF* frame : {&with, &without, &with, &with}) {
+    const std::vector<Detection> fresh = detector.Run(*frame, 1.0, nullptr).detections;
+    const std::vector<Detection> reused = detector.Detect(*frame, 1.0, nullptr);
+    ASSERT_EQ(reused.size(), fresh.size());
+    for (std::size_t k = 0; k < fresh.size(); ++k) {
+      EXPECT_EQ(reused[k].position_R, fresh[k].position_R);
+      EXPECT_EQ(reused[k].covariance_R, fresh[k].covariance_R);
+      EXPECT_EQ(reused[k].score, fresh[k].score);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tofir::detector

@@ -141,6 +141,15 @@ TEST(SegmentFeatures, InfraredThroughTheRegistration) {
   const Eigen::VectorXd g = SegmentFeatures(p, WholeRow(20), set, &away);
   EXPECT_EQ(g(Index("ir_coverage", set)), 0.0);
   EXPECT_EQ(g(Index("ir_mean", set)), 0.0);
+  // The samples computed once for the frame give the same features bit for bit, and each is the
+  // brightness at the pixel it projects to.
+  const core::ImageF samples = InfraredSamples(p, ir);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(samples.at(i, 0), i < 10 ? 300.f : 310.f) << i;
+  const Eigen::VectorXd from_samples = SegmentFeatures(p, WholeRow(20), set, &ir, samples);
+  ASSERT_EQ(from_samples.size(), f.size());
+  for (Eigen::Index k = 0; k < f.size(); ++k) EXPECT_EQ(from_samples(k), f(k)) << k;
+  const core::ImageF outside = InfraredSamples(p, away);
+  for (float b : outside.values()) EXPECT_TRUE(std::isnan(b));
 }
 
 }  // namespace
