@@ -90,13 +90,6 @@ core::ImageF PointProbabilities(int width, int height, const std::vector<ScanSeg
   return mean;
 }
 
-ScoredPoints ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
-                         const core::Transform& X_RC, const core::Transform& X_VR) {
-  ScoredPoints out;
-  ScorePoints(points_C, probabilities, X_RC, X_VR, &out);
-  return out;
-}
-
 void ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
                  const core::Transform& X_RC, const core::Transform& X_VR, ScoredPoints* out) {
   const std::size_t pixels = static_cast<std::size_t>(points_C.width()) * points_C.height();

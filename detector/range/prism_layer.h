@@ -71,9 +71,7 @@ struct ScoredPoints {
   std::vector<core::Vec3> points_R, points_V;
   std::vector<double> probability;
 };
-ScoredPoints ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
-                         const core::Transform& X_RC, const core::Transform& X_VR);
-// The same into `out`, whose buffers are reused.
+// Into `out`, whose buffers a sequence of frames reuses.
 void ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
                  const core::Transform& X_RC, const core::Transform& X_VR, ScoredPoints* out);
 
