@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
@@ -13,22 +14,47 @@ namespace tofir::detector {
 
 namespace {
 
+constexpr int kMaxFeatures = 27;  // shape+ir
+
 core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
   return {points_C.at(s.X(k), s.Y(k), 0), points_C.at(s.X(k), s.Y(k), 1),
           points_C.at(s.X(k), s.Y(k), 2)};
 }
 
-// The least-squares polynomial of `degree` (1 or 2) through (u, s), coefficients from the highest
-// power: the normal equations (u is centred and at most a few metres, so they are well
-// conditioned), QR where they are singular (all u alike).
-Eigen::VectorXd PolyFit(const Eigen::VectorXd& u, const Eigen::VectorXd& s, int degree) {
-  TOFIR_CHECK(degree == 1 || degree == 2);
+// Eigen's dynamic-size expressions over stack buffers: the products and sums run the same kernels
+// in the same order as on heap-allocated Eigen::VectorXd / MatrixXd (so the features stay bit for
+// bit those the shipped models were trained on) without a heap allocation per segment.
+using DynamicMatrix = Eigen::Map<Eigen::MatrixXd, Eigen::Aligned16>;
+using DynamicVector = Eigen::Map<const Eigen::VectorXd, Eigen::Aligned16>;
+
+// Whether ldlt.rcond() of the positive semi-definite `normal` certainly exceeds 1e-12, from a
+// cheap lower bound on its reciprocal condition number: ||N^-1||_1 <= sqrt(3) / lambda_min, and
+// lambda_min >= 4 det / trace^2 (the other two eigenvalues' product is at most (trace / 2)^2).
+// Higham's estimate behind rcond() never exceeds ||N^-1||_1 but for rounding, and the bound must
+// clear 1e-12 a million-fold; where it holds the estimate (as costly as the fit) is not run.
+bool SurelyConditioned(const Eigen::LDLT<Eigen::Matrix3d>& ldlt, const Eigen::Matrix3d& normal) {
+  const double det = ldlt.vectorD().prod();
+  const double trace = normal.trace();
+  const double l1_norm = normal.cwiseAbs().colwise().sum().maxCoeff();
+  return 4 * det / (trace * trace) / (std::sqrt(3.0) * l1_norm) > 1e-6;
+}
+
+// The least-squares polynomial of `degree` (1 or 2) through (u_i, s_i), i < count <=
+// kDepthSamples, coefficients from the highest power (the first degree + 1 entries): the normal
+// equations (u is centred and at most a few metres, so they are well conditioned), QR where they
+// are singular (all u alike).
+Eigen::Vector3d PolyFit(const double* u, const double* s_values, int count, int degree) {
+  TOFIR_CHECK((degree == 1 || degree == 2) && count <= kDepthSamples);
   const int n = degree + 1;
-  Eigen::MatrixXd A(u.size(), n);
-  for (int i = 0; i < u.size(); ++i) {
+  alignas(16) std::array<double, kDepthSamples * 3> a_values;
+  alignas(16) std::array<double, kDepthSamples> s_copy;
+  std::copy(s_values, s_values + count, s_copy.begin());
+  DynamicMatrix A(a_values.data(), count, n);
+  const DynamicVector s(s_copy.data(), count);
+  for (int i = 0; i < count; ++i) {
     A(i, n - 1) = 1.0;
-    A(i, n - 2) = u(i);
-    if (degree == 2) A(i, 0) = u(i) * u(i);
+    A(i, n - 2) = u[i];
+    if (degree == 2) A(i, 0) = u[i] * u[i];
   }
   const Eigen::Matrix3d normal = [&] {
     Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
@@ -36,35 +62,38 @@ Eigen::VectorXd PolyFit(const Eigen::VectorXd& u, const Eigen::VectorXd& s, int 
     return m;
   }();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  rhs.head(n) = A.transpose() * s;
+  rhs.head(n).noalias() = A.transpose() * s;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
   const Eigen::Vector3d x = ldlt.solve(rhs);
-  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() && ldlt.rcond() > 1e-12) {
-    return x.head(n);
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && x.allFinite() &&
+      (SurelyConditioned(ldlt, normal) || ldlt.rcond() > 1e-12)) {
+    return x;
   }
-  return A.colPivHouseholderQr().solve(s);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  c.head(n) = A.colPivHouseholderQr().solve(s);
+  return c;
 }
 
 struct DepthProfile {
-  Eigen::VectorXd u;        // the bins' mean t less the span's centre, m
-  Eigen::VectorXd samples;  // the bins' mean z, m
+  alignas(16) std::array<double, kDepthSamples> u{};  // the bins' mean t less the span's centre, m
+  alignas(16) std::array<double, kDepthSamples> samples{};  // the bins' mean z, m
 };
 
 // Linear interpolation of empty bins (points sparser than the bins, or t folding back) from the
 // nearest filled ones, or the nearest filled one at either end.
-void FillEmpty(const std::array<int, kDepthSamples>& count, Eigen::VectorXd* v) {
+void FillEmpty(const std::array<int, kDepthSamples>& count, std::array<double, kDepthSamples>* v) {
   for (int k = 0; k < kDepthSamples; ++k) {
     if (count[k] > 0) continue;
     int a = k - 1, b = k + 1;
     while (a >= 0 && count[a] == 0) --a;
     while (b < kDepthSamples && count[b] == 0) ++b;
     if (a < 0) {
-      (*v)(k) = (*v)(b);
+      (*v)[k] = (*v)[b];
     } else if (b >= kDepthSamples) {
-      (*v)(k) = (*v)(a);
+      (*v)[k] = (*v)[a];
     } else {
       const double f = static_cast<double>(k - a) / (b - a);
-      (*v)(k) = (1 - f) * (*v)(a) + f * (*v)(b);
+      (*v)[k] = (1 - f) * (*v)[a] + f * (*v)[b];
     }
   }
 }
@@ -76,22 +105,22 @@ DepthProfile Resample(const std::vector<core::Vec3>& points, bool row) {
   const double t0 = t_of(points.front()), t1 = t_of(points.back());
   const double lo = std::min(t0, t1), span = std::max(std::abs(t1 - t0), 1e-9);
   const double centre = lo + 0.5 * span;
-  DepthProfile profile{Eigen::VectorXd::Zero(kDepthSamples), Eigen::VectorXd::Zero(kDepthSamples)};
+  DepthProfile profile;
   std::array<int, kDepthSamples> count{};
   for (const core::Vec3& p : points) {
     const int bin =
         std::clamp(static_cast<int>((t_of(p) - lo) / span * kDepthSamples), 0, kDepthSamples - 1);
-    profile.u(bin) += t_of(p) - centre;
-    profile.samples(bin) += p.z();
+    profile.u[bin] += t_of(p) - centre;
+    profile.samples[bin] += p.z();
     count[bin] += 1;
   }
   for (int k = 0; k < kDepthSamples; ++k) {
     if (count[k] == 0) {
-      profile.u(k) = ((k + 0.5) / kDepthSamples - 0.5) * span;  // kept: the bin centre
+      profile.u[k] = ((k + 0.5) / kDepthSamples - 0.5) * span;  // kept: the bin centre
       continue;
     }
-    profile.u(k) /= count[k];
-    profile.samples(k) /= count[k];
+    profile.u[k] /= count[k];
+    profile.samples[k] /= count[k];
   }
   FillEmpty(count, &profile.samples);
   return profile;
@@ -99,21 +128,23 @@ DepthProfile Resample(const std::vector<core::Vec3>& points, bool row) {
 
 void AppendShape(const std::vector<core::Vec3>& points, bool row, std::vector<double>* f) {
   const DepthProfile p = Resample(points, row);
-  const double mean = p.samples.mean();
-  for (int k = 0; k < kDepthSamples; ++k) f->push_back(p.samples(k) - mean);
+  const double mean = DynamicVector(p.samples.data(), kDepthSamples).mean();
+  for (int k = 0; k < kDepthSamples; ++k) f->push_back(p.samples[k] - mean);
   f->push_back((points.back() - points.front()).norm());
-  const Eigen::VectorXd line = PolyFit(p.u, p.samples, 1);
-  const Eigen::VectorXd quad = PolyFit(p.u, p.samples, 2);
-  f->insert(f->end(), line.data(), line.data() + line.size());
-  f->insert(f->end(), quad.data(), quad.data() + quad.size());
+  const Eigen::Vector3d line = PolyFit(p.u.data(), p.samples.data(), kDepthSamples, 1);
+  const Eigen::Vector3d quad = PolyFit(p.u.data(), p.samples.data(), kDepthSamples, 2);
+  f->insert(f->end(), line.data(), line.data() + 2);
+  f->insert(f->end(), quad.data(), quad.data() + 3);
   constexpr int kHalf = kDepthSamples / 2;
-  const double first = PolyFit(p.u.head(kHalf), p.samples.head(kHalf), 1)(0);
-  const double second = PolyFit(p.u.tail(kHalf), p.samples.tail(kHalf), 1)(0);
+  const double first = PolyFit(p.u.data(), p.samples.data(), kHalf, 1)(0);
+  const double second = PolyFit(p.u.data() + kHalf, p.samples.data() + kHalf, kHalf, 1)(0);
   f->push_back(core::kPi - std::atan(second) + std::atan(first));
 }
 
-// Appends the infrared features; returns ir_norm.
-double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage& ir,
+// Appends the infrared features of a segment's `count` brightness samples (sample(k): NaN where
+// its point has none, see InfraredSamples); returns ir_norm.
+template <class Sample>
+double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
                       std::vector<double>* f) {
   if (ir.brightness.empty()) {  // no thermal frame yet: no coverage
     f->insert(f->end(), 8, 0.0);
@@ -123,13 +154,8 @@ double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage
   std::array<double, 5> histogram{};
   double sum = 0;
   int inside = 0;
-  for (const core::Vec3& p_C : points) {
-    core::Vec2 pixel;
-    if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) continue;
-    const int x = static_cast<int>(std::lround(pixel.x()));
-    const int y = static_cast<int>(std::lround(pixel.y()));
-    if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) continue;
-    const double b = ir.brightness.at(x, y);
+  for (int k = 0; k < count; ++k) {
+    const double b = sample(k);
     if (!std::isfinite(b)) continue;
     sum += b;
     ++inside;
@@ -145,8 +171,55 @@ double AppendInfrared(const std::vector<core::Vec3>& points, const InfraredImage
   f->push_back(mean);
   f->push_back(norm);
   for (double h : histogram) f->push_back(h / inside);
-  f->push_back(static_cast<double>(inside) / points.size());
+  f->push_back(static_cast<double>(inside) / count);
   return norm;
+}
+
+// std::lround (half away from zero) as int, inline where the value fits: its library call was a
+// tenth of the IR samples' time.
+int RoundToInt(double v) {
+  if (!(std::abs(v) < 1e9)) return static_cast<int>(std::lround(v));
+  int i = static_cast<int>(v);  // towards zero
+  const double rest = v - i;    // exact
+  if (rest >= 0.5) ++i;
+  if (rest <= -0.5) --i;
+  return i;
+}
+
+// The thermal brightness at a ToF point's projection (nearest pixel), NaN where there is none.
+float BrightnessAt(const InfraredImage& ir, const core::Vec3& p_C) {
+  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
+  core::Vec2 pixel;
+  if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) return kNone;
+  const int x = RoundToInt(pixel.x());
+  const int y = RoundToInt(pixel.y());
+  if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) return kNone;
+  return ir.brightness.at(x, y);
+}
+
+// The features of a segment's points, the infrared ones from sample(k) (kShapeAndInfrared).
+template <class Sample>
+Eigen::VectorXd Features(const std::vector<core::Vec3>& points, bool row, RangeFeatureSet set,
+                         const InfraredImage* infrared, const Sample& sample) {
+  std::vector<double> f;
+  f.reserve(kMaxFeatures);
+  AppendShape(points, row, &f);
+  const double width = f[kDepthSamples];
+  const bool with_infrared = set == RangeFeatureSet::kShapeAndInfrared;
+  TOFIR_CHECK(!with_infrared || infrared != nullptr);
+  const int count = static_cast<int>(points.size());
+  const double ir_norm = with_infrared ? AppendInfrared(count, sample, *infrared, &f) : 0.0;
+  f.push_back(width * width);
+  if (with_infrared) f.push_back(ir_norm * ir_norm);
+  return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+}
+
+std::vector<core::Vec3> SegmentPoints(const core::ImageF& points_C, const ScanSegment& segment) {
+  TOFIR_CHECK(segment.size() >= 2);
+  std::vector<core::Vec3> points;
+  points.reserve(segment.size());
+  for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
+  return points;
 }
 
 }  // namespace
@@ -194,21 +267,34 @@ InfraredImage InfraredImage::FromFrame(const core::ThermalFrame& frame,
   return ir;
 }
 
+core::ImageF InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared) {
+  TOFIR_CHECK(points_C.channels() == 3);
+  core::ImageF samples(points_C.width(), points_C.height(), 1,
+                       std::numeric_limits<float>::quiet_NaN());
+  if (infrared.brightness.empty()) return samples;
+  for (int y = 0; y < points_C.height(); ++y) {
+    for (int x = 0; x < points_C.width(); ++x) {
+      const core::Vec3 p_C(points_C.at(x, y, 0), points_C.at(x, y, 1), points_C.at(x, y, 2));
+      if (p_C.allFinite()) samples.at(x, y) = BrightnessAt(infrared, p_C);
+    }
+  }
+  return samples;
+}
+
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared) {
-  TOFIR_CHECK(segment.size() >= 2);
-  std::vector<core::Vec3> points;
-  points.reserve(segment.size());
-  for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
-  std::vector<double> f;
-  AppendShape(points, segment.axis == ScanAxis::kRow, &f);
-  const double width = f[kDepthSamples];
-  const bool with_infrared = set == RangeFeatureSet::kShapeAndInfrared;
-  TOFIR_CHECK(!with_infrared || infrared != nullptr);
-  const double ir_norm = with_infrared ? AppendInfrared(points, *infrared, &f) : 0.0;
-  f.push_back(width * width);
-  if (with_infrared) f.push_back(ir_norm * ir_norm);
-  return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+  const std::vector<core::Vec3> points = SegmentPoints(points_C, segment);
+  return Features(points, segment.axis == ScanAxis::kRow, set, infrared,
+                  [&](int k) { return BrightnessAt(*infrared, points[k]); });
+}
+
+Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
+                                RangeFeatureSet set, const InfraredImage* infrared,
+                                const core::ImageF& infrared_samples) {
+  TOFIR_CHECK(set == RangeFeatureSet::kShape || (infrared_samples.width() == points_C.width() &&
+                                                 infrared_samples.height() == points_C.height()));
+  return Features(SegmentPoints(points_C, segment), segment.axis == ScanAxis::kRow, set, infrared,
+                  [&](int k) { return infrared_samples.at(segment.X(k), segment.Y(k)); });
 }
 
 }  // namespace tofir::detector
