@@ -254,34 +254,56 @@ TEST(ClosedLoop, ReversingFusionStopsShortOfAPersonBehind) {
 // range at its preset's 30 MHz (beyond it the readings wrap and the detector, trained on the same
 // sensor, places people at the wrapped range: docs/range_detector.md). Both pipelines detect them
 // in the first frame and track them to a few centimetres; the alerts are not false.
+const std::string kMineStanding =
+    "name: mine_standing\n"
+    "seed: 5\n"
+    "duration_s: 2\n"
+    "world: {type: mine_tunnel, length_m: 40, width_m: 5.0, height_m: 4.0, "
+    "air_temperature_c: 25, rock_temperature_c: 26, support_spacing_m: 12, "
+    "lamp_spacing_m: 25, cubby_spacing_m: 0, muck_piles: 0, parked_machines: 0}\n"
+    "people:\n"
+    "  - {name: standing, start_m: [12.5, 0.3, 0], heading_deg: 180, clothing: overalls, "
+    "hard_hat: true}\n"
+    "vehicle: {type: lhd, start_m: [4.0, 0, 0], speed_mps: 1, brake_decel_mps2: 3.0, "
+    "reaction_s: 1.0}\n"
+    "rig:\n"
+    "  pose_m: [4.1, 0, 2.0]\n"
+    "  sensors:\n"
+    "    - {name: tof, model: sr4000, rate_hz: 10, pose_m: [0, 0.07, 0]}\n"
+    "    - {name: thermal, model: flir_a300, rate_hz: 10}\n"
+    "detector:\n"
+    "  latency_s: 0.1\n";
+
 TEST(ClosedLoop, RangePipelinesFindAMinerInsideTheUnambiguousRange) {
-  const std::string yaml =
-      "name: mine_standing\n"
-      "seed: 5\n"
-      "duration_s: 2\n"
-      "world: {type: mine_tunnel, length_m: 40, width_m: 5.0, height_m: 4.0, "
-      "air_temperature_c: 25, rock_temperature_c: 26, support_spacing_m: 12, "
-      "lamp_spacing_m: 25, cubby_spacing_m: 0, muck_piles: 0, parked_machines: 0}\n"
-      "people:\n"
-      "  - {name: standing, start_m: [12.5, 0.3, 0], heading_deg: 180, clothing: overalls, "
-      "hard_hat: true}\n"
-      "vehicle: {type: lhd, start_m: [4.0, 0, 0], speed_mps: 1, brake_decel_mps2: 3.0, "
-      "reaction_s: 1.0}\n"
-      "rig:\n"
-      "  pose_m: [4.1, 0, 2.0]\n"
-      "  sensors:\n"
-      "    - {name: tof, model: sr4000, rate_hz: 10, pose_m: [0, 0.07, 0]}\n"
-      "    - {name: thermal, model: flir_a300, rate_hz: 10}\n"
-      "detector:\n"
-      "  latency_s: 0.1\n";
   for (const char* pipeline : {"range", "range+thermal"}) {
-    const nlohmann::json events = RunWith(pipeline, true, yaml, 0, "mine_");
+    const nlohmann::json events = RunWith(pipeline, true, kMineStanding, 0, "mine_");
     const nlohmann::json& loop = events["closed_loop"];
     EXPECT_EQ(loop["pipeline"], pipeline);
     const nlohmann::json& person = loop["people"][0];
     ASSERT_FALSE(person["first_detection"].is_null()) << pipeline;
     EXPECT_LT(person["first_detection"]["time_s"].get<double>(), 0.1) << pipeline;
     EXPECT_NEAR(person["first_detection"]["range_m"].get<double>(), 4.4, 0.5) << pipeline;
+    ASSERT_FALSE(person["first_confirmed_track"].is_null()) << pipeline;
+    EXPECT_LT(person["track_rmse"]["position_m"].get<double>(), 0.15) << pipeline;
+    EXPECT_EQ(loop["false_alerts"].get<int>(), 0) << pipeline;
+  }
+}
+
+// The same miner with a Kinect in place of the ToF camera and the Kinect's models
+// (assets/models/structured_light): no wrapping, but no depth beyond 4 m (its valid range), so
+// the first detection waits until the vehicle, at 1 m/s, has brought the rig within 4 m.
+TEST(ClosedLoop, RangePipelinesOnAKinectFindTheMinerWithinFourMetres) {
+  std::string yaml = kMineStanding;
+  const std::string tof = "{name: tof, model: sr4000, rate_hz: 10, pose_m: [0, 0.07, 0]}";
+  yaml.replace(yaml.find(tof), tof.size(),
+               "{name: kinect, model: kinect_v1, rate_hz: 10, pose_m: [0, -0.07, 0]}");
+  for (const char* pipeline : {"range", "range+thermal"}) {
+    const nlohmann::json events = RunWith(pipeline, true, yaml, 0, "kinect_");
+    const nlohmann::json& loop = events["closed_loop"];
+    const nlohmann::json& person = loop["people"][0];
+    std::printf("%s: %s\n", pipeline, person.dump().c_str());
+    ASSERT_FALSE(person["first_detection"].is_null()) << pipeline;
+    EXPECT_LE(person["first_detection"]["range_m"].get<double>(), 4.0) << pipeline;
     ASSERT_FALSE(person["first_confirmed_track"].is_null()) << pipeline;
     EXPECT_LT(person["track_rmse"]["position_m"].get<double>(), 0.15) << pipeline;
     EXPECT_EQ(loop["false_alerts"].get<int>(), 0) << pipeline;
