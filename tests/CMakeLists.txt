@@ -160,6 +160,17 @@ add_test(NAME mist_support_study
 set_tests_properties(mist_support_study PROPERTIES ENVIRONMENT
                      "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets")
 
+# The misregistration and media study of the person detectors (issue 17, scripts/detector_study.py)
+# on three frames per level, the thermal time error it models, its errors.
+foreach(case study time_offset errors)
+  add_test(NAME detector_study_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/detector_study_test.py
+                   --tofir $<TARGET_FILE:tofir>
+                   --out ${CMAKE_BINARY_DIR}/test_tmp/detector_study_${case} ${case})
+  set_tests_properties(detector_study_${case} PROPERTIES ENVIRONMENT
+                       "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets" TIMEOUT 600)
+endforeach()
+
 # Datasets (issue 6) read back by real readers: OpenCV, cv::FileStorage, Open3D, COCO boxes vs
 # instance masks; determinism, shards + merge, SIGKILL + --resume, clear errors.
 foreach(case formats determinism resume errors)
