@@ -43,7 +43,10 @@ ROOT = os.path.normpath(os.path.join(HERE, ".."))
 THERMAL = "thermal"  # the thermal camera's rig name that eval-detector reads
 PERSON_ID = 1000  # docs/dataset.md "Instance ids": people are 1000 + their index
 AXES = {"x": 0, "y": 1, "z": 2, "roll": 0, "pitch": 1, "yaw": 2}
-PLOTTED = ["3d layer 2 paper", "3d+ir layer 2 paper", "thermal roi + depth (fusion)"]
+# The first layer (no second-layer training behind it) and the paper's two-layer detector, with
+# and without infrared, and the fusion; results.csv holds every variant.
+PLOTTED = ["3d layer 1", "3d+ir layer 1", "3d layer 2 paper", "3d+ir layer 2 paper",
+           "thermal roi + depth (fusion)"]
 CATEGORIES = ["all", "easy"]
 RESULT_COLUMNS = [
     "study", "level", "x", "camera", "detector", "category", "people", "average_precision",
@@ -252,7 +255,8 @@ def evaluate(tofir, out, name, data, models, cameras, calibration=None):
 def kinect_models(tofir, args, out, models, cameras):
     """The models folder to evaluate with: MODELS, or a copy with Kinect models trained here."""
     kinects = [c for c, kind in cameras.items() if kind == "structured_light"]
-    if not kinects or os.path.exists(os.path.join(models, "structured_light", "range_shape.yml.gz")):
+    shipped = os.path.join(models, "structured_light", "range_shape.yml.gz")
+    if not kinects or os.path.exists(shipped):
         return models
     if not args.train_kinect:
         raise StudyError(f"{models} has no Kinect range models (structured_light/): give "
@@ -454,11 +458,12 @@ def quoted(text):
 
 
 def gnuplot(out, stem, panels, xlabel, logx=False, xtics=None):
-    """panels: [(ylabel, [(title, [(x, y)], dashed)][, "logy"])] side by side; writes
-    OUT/<stem>.svg."""
+    """panels: [(ylabel, [(title, [(x, y)], dashed, colour)][, "logy"])] side by side; writes
+    OUT/<stem>.svg (colour: gnuplot's line colour index)."""
     data_dir = os.path.join(out, "plots")
     os.makedirs(data_dir, exist_ok=True)
-    gp = [f"set terminal svg size {520 * len(panels) + 260},440 dynamic font 'sans,11'",
+    height = 340 + 18 * max(len(series) for _, series, *_ in panels)  # the key below
+    gp = [f"set terminal svg size {520 * len(panels) + 260},{height} dynamic font 'sans,11'",
           f"set output {quoted(os.path.join(out, stem + '.svg'))}",
           f"set multiplot layout 1,{len(panels)}", "set grid", f"set xlabel {quoted(xlabel)}",
           "set key below"]
@@ -472,13 +477,13 @@ def gnuplot(out, stem, panels, xlabel, logx=False, xtics=None):
         gp += ["set logscale y", "set yrange [*:*]"] if logy else ["unset logscale y",
                                                                    "set yrange [0:*]"]
         plots = []
-        for s, (title, points, dashed) in enumerate(series):
+        for s, (title, points, dashed, colour) in enumerate(series):
             path = os.path.join(data_dir, f"{stem}_{p}_{s}.dat")
             with open(path, "w") as f:
                 for x, y in points:
                     f.write(f"{x} {'NaN' if y is None else y}\n")
-            plots.append(f"{quoted(path)} using 1:2 with linespoints lw 2 pt 7 ps 0.6 lc {s % 3 + 1} "
-                         f"dt {2 if dashed else 1} title {quoted(title)}")
+            plots.append(f"{quoted(path)} using 1:2 with linespoints lw 2 pt 7 ps 0.6 "
+                         f"lc {colour} dt {2 if dashed else 1} title {quoted(title)}")
         gp.append("plot " + ", ".join(plots))
     gp.append("unset multiplot")
     script = os.path.join(data_dir, stem + ".gp")
@@ -507,10 +512,12 @@ def plot_errors(out, rows, study, xlabel, camera):
     for category in CATEGORIES:
         panels.append((f"AP ({category} people)",
                        [(d, series_of(mine, camera, d, category, "average_precision",
-                                      lambda r: float(r["x"])), False) for d in PLOTTED]))
+                                      lambda r: float(r["x"])), False, i + 1)
+                        for i, d in enumerate(PLOTTED)]))
     panels.append(("median localisation error 0-5 m (m), all people",
                    [(d, series_of(mine, camera, d, "all", "median_error_0_5_m",
-                                  lambda r: float(r["x"])), False) for d in PLOTTED]))
+                                  lambda r: float(r["x"])), False, i + 1)
+                    for i, d in enumerate(PLOTTED)]))
     return [gnuplot(out, f"{study}_{camera}", panels, xlabel)]
 
 
@@ -526,9 +533,9 @@ def plot_media(out, rows, accuracy, medium, cameras, visibilities):
                                       "median localisation error 0-5 m (m)")]:
         series = []
         for ci, camera in enumerate(cameras):
-            for d in PLOTTED:
+            for i, d in enumerate(PLOTTED):
                 series.append((f"{camera} {d}", series_of(mine, camera, d, category, metric, x_of),
-                               ci == 1))
+                               ci == 1, i + 1))
         panels.append((ylabel, series))
     svgs = [gnuplot(out, f"{medium}_detectors", panels, f"{medium} visibility (m)", True, xtics)]
     sensor_panels = []
@@ -537,10 +544,10 @@ def plot_media(out, rows, accuracy, medium, cameras, visibilities):
             ("person_median_abs_error_mm", "median |depth error| on people (mm)", ["logy"]),
             ("valid_fraction", "valid fraction of all pixels in reach", [])]:
         series = []
-        for camera in cameras:
+        for ci, camera in enumerate(cameras):
             pts = sorted((x_of({"x": a["visibility_m"]}), number(a[metric])) for a in accuracy
                          if a["medium"] == medium and a["camera"] == camera)
-            series.append((camera, pts, False))
+            series.append((camera, pts, False, ci + 1))
         sensor_panels.append((ylabel, series, *logy))
     svgs.append(gnuplot(out, f"{medium}_sensors", sensor_panels, f"{medium} visibility (m)", True,
                         xtics))

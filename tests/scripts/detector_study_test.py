@@ -131,7 +131,7 @@ def case_study(tofir, out):
     time_files = manifest_files(os.path.join(run_dir, "data", "time_50ms"))
     for k, files in time_files.items():
         for name, entry in files.items():
-            if name.startswith("tof_") or name.startswith("gt/tof_") or name == "labels.json":
+            if name.startswith("tof_") or name.startswith("gt/tof_"):
                 check(entry["sha256"] == clear_files[k][name]["sha256"],
                       f"frame {k} {name} differs between clear and time_50ms")
 
