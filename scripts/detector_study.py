@@ -43,8 +43,11 @@ ROOT = os.path.normpath(os.path.join(HERE, ".."))
 THERMAL = "thermal"  # the thermal camera's rig name that eval-detector reads
 PERSON_ID = 1000  # docs/dataset.md "Instance ids": people are 1000 + their index
 AXES = {"x": 0, "y": 1, "z": 2, "roll": 0, "pitch": 1, "yaw": 2}
-# The first layer (no second-layer training behind it) and the paper's two-layer detector, with
-# and without infrared, and the fusion; results.csv holds every variant.
+# Every variant in the error plots (one camera); in the media plots (two cameras) the first
+# layer (no second-layer training behind it) and the paper's two-layer detector, with and without
+# infrared, and the fusion. results.csv holds every variant.
+VARIANTS = ["3d layer 1", "3d layer 2 paper", "3d layer 2 layered", "3d+ir layer 1",
+            "3d+ir layer 2 paper", "3d+ir layer 2 layered", "thermal roi + depth (fusion)"]
 PLOTTED = ["3d layer 1", "3d+ir layer 1", "3d layer 2 paper", "3d+ir layer 2 paper",
            "thermal roi + depth (fusion)"]
 CATEGORIES = ["all", "easy"]
@@ -463,7 +466,7 @@ def gnuplot(out, stem, panels, xlabel, logx=False, xtics=None):
     data_dir = os.path.join(out, "plots")
     os.makedirs(data_dir, exist_ok=True)
     height = 340 + 18 * max(len(series) for _, series, *_ in panels)  # the key below
-    gp = [f"set terminal svg size {520 * len(panels) + 260},{height} dynamic font 'sans,11'",
+    gp = [f"set terminal svg size {520 * len(panels) + 260},{height} dynamic noenhanced font 'sans,11'",
           f"set output {quoted(os.path.join(out, stem + '.svg'))}",
           f"set multiplot layout 1,{len(panels)}", "set grid", f"set xlabel {quoted(xlabel)}",
           "set key below"]
@@ -513,11 +516,11 @@ def plot_errors(out, rows, study, xlabel, camera):
         panels.append((f"AP ({category} people)",
                        [(d, series_of(mine, camera, d, category, "average_precision",
                                       lambda r: float(r["x"])), False, i + 1)
-                        for i, d in enumerate(PLOTTED)]))
+                        for i, d in enumerate(VARIANTS)]))
     panels.append(("median localisation error 0-5 m (m), all people",
                    [(d, series_of(mine, camera, d, "all", "median_error_0_5_m",
                                   lambda r: float(r["x"])), False, i + 1)
-                    for i, d in enumerate(PLOTTED)]))
+                    for i, d in enumerate(VARIANTS)]))
     return [gnuplot(out, f"{study}_{camera}", panels, xlabel)]
 
 
@@ -586,11 +589,11 @@ def study_table(rows, study):
     return markdown_table(header, body)
 
 
-def write_summary(out, args, rows, accuracy, svgs, notes):
+def write_summary(out, args, models, rows, accuracy, svgs, notes):
     md = ["# Misregistration and media: detector study", "",
           "Written by `scripts/detector_study.py " + " ".join(sys.argv[1:]) + "`.", "",
           f"Spec `{args.spec}`, {args.frames} frames per level (the same scenes at every level), "
-          f"models `{args.models}`. Cells: AP of all people / AP of easy people / median "
+          f"models `{models}`. Cells: AP of all people / AP of easy people / median "
           "localisation error (m) of the true positives 0-5 m from the rig.", ""]
     md += notes + [""]
     for study in ["translation", "rotation", "time"] + list(args.media):
@@ -712,14 +715,14 @@ def run(args):
     svgs = []
     for study, xlabel in [("translation", f"translation error along rig {args.translation_axis} "
                                           "(cm)"),
-                          ("rotation", f"rotation error, calibration_error {args.rotation_axis} "
-                                       "(deg)"),
+                          ("rotation", f"rotation error: calibration_error.rotation_deg "
+                                       f"{args.rotation_axis} (deg)"),
                           ("time", "thermal exposure after the ToF's, believed simultaneous "
                                    "(ms)")]:
         svgs += plot_errors(out, rows, study, xlabel, args.calibration_camera)
     for medium in (args.media if "media" in args.studies else []):
         svgs += plot_media(out, rows, accuracy, medium, list(cameras), args.visibility_m)
-    write_summary(out, args, rows, accuracy, svgs, notes)
+    write_summary(out, args, models, rows, accuracy, svgs, notes)
     progress(f"done: {os.path.join(out, 'summary.md')}")
 
 
