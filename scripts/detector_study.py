@@ -268,7 +268,16 @@ def kinect_models(tofir, args, out, models, cameras):
                          "--cameras")
     trained = os.path.join(out, "models")
     target = os.path.join(trained, "structured_light")
-    if os.path.exists(os.path.join(target, "range_training.json")):
+    stamp = os.path.join(out, "models.inputs.json")
+    inputs = {"spec": sha256_file(args.train_kinect), "frames": args.train_frames,
+              "models": sha256_tree(models)}
+    if os.path.exists(stamp):
+        with open(stamp) as f:
+            if json.load(f) != inputs:
+                raise StudyError(f"{trained} was trained from another --train-kinect spec, "
+                                 "--train-frames or MODELS; remove it and "
+                                 f"{os.path.join(out, 'data', 'kinect_training')}, or choose "
+                                 "another --out")
         return trained
     data = dataset(tofir, os.path.abspath(args.train_kinect), os.path.join(out, "data",
                    "kinect_training"), args.train_frames, [kinects[0], THERMAL])
@@ -277,6 +286,7 @@ def kinect_models(tofir, args, out, models, cameras):
     progress(f"training the Kinect range models into {target}")
     tofir.run(["train-range", "--data", data, "--depth-sensor", kinects[0], "--out",
                target], "kinect_training.train.json")
+    write_atomic(stamp, json.dumps(inputs, indent=1) + "\n")
     return trained
 
 
