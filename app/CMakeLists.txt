@@ -1,5 +1,6 @@
 add_executable(tofir
   child_runs.cc
+  calibration_commands.cc
   cli_common.cc
   commands.cc
   dataset_commands.cc

@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "app/calibration_commands.h"
 #include "app/cli_common.h"
 #include "app/commands.h"
 #include "app/dataset_commands.h"
@@ -140,6 +141,7 @@ int main(int argc, char** argv) {
   tofir::app::AddDatasetCommands(app, table);
   tofir::app::AddRunCommands(app, table);
   tofir::app::AddDetectorCommands(app, table);
+  tofir::app::AddCalibrationCommands(app, table);
   tofir::app::AddTestCommands(app, table);
   tofir::app::AddSweepCommands(app, table);
 

@@ -19,6 +19,10 @@ add_library(tofir_detector STATIC
   range/scan_segments.cc
   range/segment_classifier.cc
   range/segment_features.cc
+  registration/edge_alignment.cc
+  registration/extrinsic_refinement.cc
+  registration/thermal_edges.cc
+  registration/tof_edges.cc
   safety/collision_assessment.cc
   safety/swept_path.cc
   thermal/mlp_classifier.cc

@@ -16,6 +16,7 @@ add_library(tofir_eval
   run/loop_driver.cc
   run/scenario_run.cc
   run/scenario_session.cc
+  studies/calibration_refinement.cc
   studies/calibration_study.cc
   studies/dataset_frames.cc
   studies/range_data.cc

@@ -50,6 +50,8 @@ tofir_add_tests(tofir_detector_tests
     detector/range/segment_classifier_test.cc
     detector/range/scan_segments_test.cc
     detector/range/segment_features_test.cc
+    detector/registration/extrinsic_refinement_test.cc
+    detector/registration/synthetic_boards.cc
     detector/safety/collision_assessment_test.cc
     detector/safety/swept_path_test.cc
     detector/thermal/pca_features_test.cc

@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/math.h"
 #include "core/progress.h"
 #include "eval/dataset/calibration_file.h"
+#include "sensor_models/rig/sensor_preset.h"
 
 namespace tofir::eval {
 namespace fs = std::filesystem;
@@ -38,9 +40,9 @@ void RequireSize(int w, int h, const std::string& path, int width, int height,
   }
 }
 
-// Depth in mm (0 = invalid) back-projected through the intrinsics: the point on the ray through
-// the pixel centre at that z.
-core::ImageF BackProject(const cv::Mat& depth_mm, const core::CameraIntrinsics& k) {
+}  // namespace
+
+core::ImageF PointsFromDepth(const cv::Mat& depth_mm, const core::CameraIntrinsics& k) {
   core::ImageF points(depth_mm.cols, depth_mm.rows, 3, kNaN);
   for (int y = 0; y < depth_mm.rows; ++y) {
     const uint16_t* z_mm = depth_mm.ptr<uint16_t>(y);
@@ -54,6 +56,8 @@ core::ImageF BackProject(const cv::Mat& depth_mm, const core::CameraIntrinsics& 
   return points;
 }
 
+namespace {
+
 core::ImageU16 ToImageU16(const cv::Mat& m) {
   core::ImageU16 image(m.cols, m.rows);
   for (int y = 0; y < m.rows; ++y) {
@@ -63,9 +67,16 @@ core::ImageU16 ToImageU16(const cv::Mat& m) {
   return image;
 }
 
-// The thermal image of the frame (radiometric or relative); returns the file read, "" when the
-// frame has none.
-std::string ReadThermal(const fs::path& dir, const std::string& sensor, core::ThermalFrame* frame) {
+}  // namespace
+
+double ToFUnambiguousRange_m(const core::SensorCalibration& tof) {
+  return core::kSpeedOfLight_mps /
+         (2e6 * sensors::LoadSensorPreset(tof.model).Number("modulation_mhz"));
+}
+
+std::string ReadThermalImage(const std::string& frame_dir, const std::string& sensor,
+                             core::ThermalFrame* frame) {
+  const fs::path dir(frame_dir);
   const std::string cK_path = (dir / (sensor + "_cK.png")).string();
   const std::string counts_path = (dir / (sensor + "_counts.png")).string();
   if (fs::exists(cK_path)) {
@@ -88,6 +99,8 @@ std::string ReadThermal(const fs::path& dir, const std::string& sensor, core::Th
   }
   return "";
 }
+
+namespace {
 
 std::vector<RangePersonTruth> ReadPeople(const nlohmann::json& labels,
                                          const std::string& labels_path) {
@@ -149,7 +162,7 @@ RangeFrameData LoadRangeFrame(const std::string& frame_dir, const std::string& t
   const cv::Mat depth_mm = ReadFramePng16(depth_path);
   RequireSize(depth_mm.cols, depth_mm.rows, depth_path, f.tof.intrinsics.width,
               f.tof.intrinsics.height, calibration_path + " believed." + tof_sensor);
-  f.points_C = BackProject(depth_mm, f.tof.intrinsics);
+  f.points_C = PointsFromDepth(depth_mm, f.tof.intrinsics);
   const std::string instance_path = (dir / "gt" / (tof_sensor + "_instance.png")).string();
   const cv::Mat instance = ReadFramePng16(instance_path);
   RequireSize(instance.cols, instance.rows, instance_path, depth_mm.cols, depth_mm.rows,
@@ -157,7 +170,7 @@ RangeFrameData LoadRangeFrame(const std::string& frame_dir, const std::string& t
   f.instance = ToImageU16(instance);
 
   // The thermal image and its believed calibration, when the frame has one.
-  const std::string thermal_path = ReadThermal(dir, thermal_sensor, &f.thermal_frame);
+  const std::string thermal_path = ReadThermalImage(frame_dir, thermal_sensor, &f.thermal_frame);
   if (!thermal_path.empty()) {
     f.thermal = RequireSensor(believed, calibration_path, thermal_sensor);
     const bool radiometric = f.thermal_frame.mode == core::ThermalMode::kRadiometric;

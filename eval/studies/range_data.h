@@ -53,6 +53,18 @@ struct RangeFrameData : DatasetFrame {
   std::vector<RangePersonTruth> people;
 };
 
+// A depth image in mm (CV_16U, 0 = invalid) as points in the camera frame (H x W x 3, m, NaN
+// where invalid): p = z d / d.z, d = RayDirection(pixel centre) of the intrinsics.
+core::ImageF PointsFromDepth(const cv::Mat& depth_mm, const core::CameraIntrinsics& intrinsics);
+// c / (2 f) of the ToF preset the calibration names (a scenario's modulation override is not in
+// the dataset's files).
+double ToFUnambiguousRange_m(const core::SensorCalibration& tof);
+// The thermal image of a frame folder into *frame, as RangeFrameData::thermal_frame describes
+// (radiometric <sensor>_cK.png, else relative <sensor>_counts.png); returns the file read, ""
+// when the frame has neither. core::Error naming an unreadable file.
+std::string ReadThermalImage(const std::string& frame_dir, const std::string& sensor,
+                             core::ThermalFrame* frame);
+
 // The frame folders of a dataset (ListFrameDirs) that hold <tof_sensor>_depth_mm.png.
 // core::Error naming DIR when there are none.
 std::vector<std::string> ListRangeFrames(const std::string& dataset_dir,
