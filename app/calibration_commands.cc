@@ -1,6 +1,7 @@
 #include "app/calibration_commands.h"
 
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -15,14 +16,12 @@ namespace {
 struct RefineArguments {
   eval::CalibrationRefinementOptions options;
   std::string out;
-  bool rotation_only = false;
   int threads = 0;
 };
 
 int RefineCalibration(RefineArguments& a) {
   const ThreadLimit limit(a.threads);
   a.options.refinement.threads = ThreadCount(a.threads);
-  a.options.refinement.translation = !a.rotation_only;
   const eval::CalibrationRefinement r = eval::RefineCalibration(a.options);
   MakeParentFolder(a.out);
   eval::WriteCalibrationFile(a.out, r.truth, r.refined);
@@ -59,8 +58,17 @@ void AddCalibrationCommands(CLI::App& app, CommandTable& table) {
       ->add_option("--max-frames", a->options.max_frames,
                    "use at most N frames, evenly spaced over the dataset (default 0: all)")
       ->check(CLI::NonNegativeNumber);
-  refine->add_flag("--rotation-only", a->rotation_only,
-                   "refine the rotation only and keep the believed translation");
+  const std::map<std::string, detector::RefinedParameters> parameters = {
+      {"rotation", detector::RefinedParameters::kRotation},
+      {"rotation+xy", detector::RefinedParameters::kRotationAndLateral},
+      {"all", detector::RefinedParameters::kAll}};
+  refine
+      ->add_option("--parameters", a->options.refinement.parameters,
+                   "what moves: rotation (the believed translation kept), rotation+xy (and the "
+                   "translation across the thermal camera's optical axis) or all (six); "
+                   "default " +
+                       std::string(detector::ParameterName(a->options.refinement.parameters)))
+      ->transform(CLI::CheckedTransformer(parameters));
   refine
       ->add_option("--amplitude-weight", a->options.edges.amplitude_weight,
                    "weight of ToF amplitude edges beside depth edges (weight 1); default " +

@@ -66,7 +66,9 @@ tofir_add_tests(tofir_eval_tests
   SOURCES
     eval/dataset/calibration_file_test.cc
     eval/dataset/coco_export_test.cc
+    eval/studies/calibration_refinement_test.cc
     eval/studies/calibration_study_test.cc
+    detector/registration/synthetic_boards.cc
     eval/dataset/dataset_spec_test.cc
     eval/run/scenario_session_test.cc
     eval/dataset/labels_test.cc

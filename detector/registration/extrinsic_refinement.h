@@ -14,13 +14,23 @@
 
 namespace tofir::detector {
 
+// The parameters that move, in the order rotation x y z, translation x y z (the thermal camera's
+// axes), so that the first ParameterCount() of them do: the rotation; the rotation and the
+// translation across the optical axis; or all six. The translation along the optical axis only
+// scales the image about its centre, and the rotation about it moves edges by r * angle, so with
+// a narrow thermal field of view these two are the least constrained (docs/calibration.md).
+enum class RefinedParameters { kRotation, kRotationAndLateral, kAll };
+int ParameterCount(RefinedParameters parameters);
+// "rotation", "rotation+xy", "all".
+const char* ParameterName(RefinedParameters parameters);
+
 struct ExtrinsicRefinementOptions {
   // Smoothing radius of each level, thermal pixels, coarse to fine.
   std::vector<double> radii_px = {16, 8, 4, 2};
   // The first level's simplex steps; each later level halves them.
   double rotation_step_deg = 1.0;
   double translation_step_m = 0.02;
-  bool translation = true;  // false: rotation only (3 parameters)
+  RefinedParameters parameters = RefinedParameters::kAll;
   // The search stays within these of the believed extrinsics (a correction beyond them scores
   // 0): the believed calibration came from a calibration, and far from it the score has
   // spurious maxima (all edges pulled into the densest part of the thermal image).
