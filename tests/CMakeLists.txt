@@ -77,6 +77,7 @@ tofir_add_tests(tofir_eval_tests
     eval/run/icp_loop_test.cc
     eval/run/scenario_run_test.cc
     eval/studies/range_data_test.cc
+    eval/studies/range_eval_test.cc
     eval/studies/range_training_test.cc
     eval/studies/thermal_eval_test.cc
     eval/testing/expectation_test.cc
@@ -164,8 +165,9 @@ set_tests_properties(mist_support_study PROPERTIES ENVIRONMENT
                      "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets")
 
 # Datasets (issue 6) read back by real readers: OpenCV, cv::FileStorage, Open3D, COCO boxes vs
-# instance masks; determinism, shards + merge, SIGKILL + --resume, clear errors.
-foreach(case formats determinism resume errors)
+# instance masks; determinism, shards + merge, SIGKILL + --resume, clear errors; the rig drawn by
+# a spec in labels.json and in the rendered ground truth.
+foreach(case formats determinism resume errors rig)
   add_test(NAME dataset_${case}
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/eval/dataset_test.py
                    --tofir $<TARGET_FILE:tofir> --data ${CMAKE_SOURCE_DIR}/tests/data/dataset

@@ -76,6 +76,10 @@ struct RangeSettings {
               "a weaker prism this close to a kept one is dropped");
   }
   std::optional<core::ConfigProblem> CrossKeyProblem() const { return std::nullopt; }
+  // Where the models of a depth camera type lie: a ToF camera's (`tof`) in models_dir itself,
+  // another type's (`structured_light`: the Kinect) in models_dir/<type>.
+  static std::string ModelsFolder(const std::string& models_dir,
+                                  const std::string& depth_sensor_type);
   // The model files in `models_dir` for a feature set:
   //   range_<shape|shape_ir>.yml.gz, range_prisms_<paper|layered>_<shape|shape_ir>.yml.gz.
   std::string SegmentModelPath(const std::string& models_dir, RangeFeatureSet set) const;
@@ -100,10 +104,12 @@ class RangeDetector {
   // shape+ir models (null, e.g. before the first one: the infrared features are all 0).
   RangeFrameResult Run(const core::ImageF& points_C, double time_s,
                        const core::ThermalFrame* thermal) const;
+  // The same into `result`, whose buffers a sequence of frames reuses.
+  void Run(const core::ImageF& points_C, double time_s, const core::ThermalFrame* thermal,
+           RangeFrameResult* result) const;
+  // Run's detections, with the frame's buffers reused from one call to the next on each thread.
   std::vector<Detection> Detect(const core::ImageF& points_C, double time_s,
-                                const core::ThermalFrame* thermal) const {
-    return Run(points_C, time_s, thermal).detections;
-  }
+                                const core::ThermalFrame* thermal) const;
 
  private:
   RangeDetectorConfig config_;
