@@ -52,6 +52,8 @@ tofir_add_tests(tofir_detector_tests
     detector/range/segment_features_test.cc
     detector/registration/extrinsic_refinement_test.cc
     detector/registration/synthetic_boards.cc
+    detector/registration/thermal_edges_test.cc
+    detector/registration/tof_edges_test.cc
     detector/safety/collision_assessment_test.cc
     detector/safety/swept_path_test.cc
     detector/thermal/pca_features_test.cc
@@ -90,6 +92,7 @@ tofir_add_tests(tofir_eval_tests
 
 tofir_add_tests(tofir_app_tests
   SOURCES
+    app/calibration_command_test.cc
     app/cli_test.cc
     app/sweep_command_test.cc
     app/test_command_test.cc

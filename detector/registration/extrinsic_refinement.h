@@ -30,7 +30,7 @@ struct ExtrinsicRefinementOptions {
   // The first level's simplex steps; each later level halves them.
   double rotation_step_deg = 1.0;
   double translation_step_m = 0.02;
-  RefinedParameters parameters = RefinedParameters::kAll;
+  RefinedParameters parameters = RefinedParameters::kRotation;
   // The search stays within these of the believed extrinsics (a correction beyond them scores
   // 0): the believed calibration came from a calibration, and far from it the score has
   // spurious maxima (all edges pulled into the densest part of the thermal image).

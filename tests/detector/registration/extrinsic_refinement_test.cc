@@ -40,6 +40,7 @@ TEST_P(RecoversInjectedError, WithinMillimetresAndATenthOfADegree) {
   const core::Transform X_CT_believed = X_CT * error;
 
   ExtrinsicRefinementOptions options;
+  options.parameters = RefinedParameters::kAll;  // the boards constrain all six
   options.threads = 2;
   const ExtrinsicRefinement r =
       RefineExtrinsics(frames, ThermalIntrinsics(), X_CT_believed.inverse(), options);

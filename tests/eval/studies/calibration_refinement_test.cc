@@ -103,7 +103,8 @@ CalibrationRefinementOptions Options(const fs::path& data) {
 
 TEST(RefineCalibration, RecoversTheInjectedErrorAndWritesTheCalibrationLayout) {
   const fs::path data = WriteDataset("refine_calibration", 8);
-  const CalibrationRefinementOptions options = Options(data);
+  CalibrationRefinementOptions options = Options(data);
+  options.refinement.parameters = detector::RefinedParameters::kAll;
   const CalibrationRefinement r = RefineCalibration(options);
   EXPECT_EQ(r.frames_used, 8);
   EXPECT_TRUE(r.result.improved);
@@ -137,9 +138,7 @@ TEST(RefineCalibration, RecoversTheInjectedErrorAndWritesTheCalibrationLayout) {
 
 TEST(RefineCalibration, RotationOnlyKeepsTheBelievedTranslation) {
   const fs::path data = WriteDataset("refine_calibration_rotation", 4);
-  CalibrationRefinementOptions options = Options(data);
-  options.refinement.parameters = detector::RefinedParameters::kRotation;
-  const CalibrationRefinement r = RefineCalibration(options);
+  const CalibrationRefinement r = RefineCalibration(Options(data));  // the default: rotation
   EXPECT_EQ(r.result.correction.translation_m, core::Vec3::Zero());
   EXPECT_TRUE(r.refined.Find("thermal")->X_RS.translation().isApprox(
       r.believed.Find("thermal")->X_RS.translation(), 1e-12));
