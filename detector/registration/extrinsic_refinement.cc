@@ -33,9 +33,11 @@ class NegativeScore : public cv::MinProblemSolver::Function {
   double calc(const double* x) const override {
     ++evaluations_;
     const ExtrinsicCorrection c = CorrectionFrom(x, getDims());
+    // Outside the bounds: worse than any pose inside (a score is a mean of field values less
+    // their mean, each in [-1, 1]).
     if (c.rotation_deg.norm() > options_.max_rotation_deg ||
         c.translation_m.norm() > options_.max_translation_m) {
-      return 0;
+      return 2;
     }
     return -alignment_.Score(c.Delta().inverse() * X_TC_);
   }

@@ -32,8 +32,8 @@ struct ExtrinsicRefinementOptions {
   double translation_step_m = 0.02;
   RefinedParameters parameters = RefinedParameters::kRotation;
   // The search stays within these of the believed extrinsics (a correction beyond them scores
-  // 0): the believed calibration came from a calibration, and far from it the score has
-  // spurious maxima (all edges pulled into the densest part of the thermal image).
+  // below any inside): the believed calibration came from a calibration, and far from it the score
+  // has spurious maxima (all edges pulled into the densest part of the thermal image).
   double max_rotation_deg = 5.0;
   double max_translation_m = 0.1;
   int restarts = 2;  // simplex runs per level, each from the best so far
