@@ -43,15 +43,14 @@ struct DepthCamera {
   std::string models_dir;    // its range models (RangeSettings::ModelsFolder)
 };
 
-// From the calibration's preset (a scenario's modulation override is not in the dataset's
-// files).
+// From the calibration's preset.
 DepthCamera DescribeDepthCamera(const core::SensorCalibration& c, const std::string& models_dir) {
   const sensors::SensorPreset preset = sensors::LoadSensorPreset(c.model);
   DepthCamera d;
   d.sensor = c.name;
   d.type = preset.type;
   if (preset.type == "tof") {
-    d.unambiguous_m = core::kSpeedOfLight_mps / (2e6 * preset.Number("modulation_mhz"));
+    d.unambiguous_m = ToFUnambiguousRange_m(c);
     d.reach_m = d.unambiguous_m;
   } else {
     d.reach_m = preset.Numbers("valid_range_m").at(1);
