@@ -45,6 +45,17 @@ double Auc(const RocCurve& curve) {
   return area;
 }
 
+double AveragePrecision(const RocCurve& curve) {
+  double ap = 0;
+  for (std::size_t i = 1; i < curve.points.size(); ++i) {
+    const RocPoint& a = curve.points[i - 1];
+    const RocPoint& b = curve.points[i];
+    const double tp = b.tpr * curve.positives, fp = b.fpr * curve.negatives;
+    if (tp + fp > 0) ap += (b.tpr - a.tpr) * tp / (tp + fp);
+  }
+  return ap;
+}
+
 double TprAtFpr(const RocCurve& curve, double max_fpr) {
   double best = 0;
   for (const RocPoint& p : curve.points) {

@@ -25,6 +25,9 @@ RocCurve ComputeRoc(const std::vector<double>& scores, const std::vector<int>& l
 double Auc(const RocCurve& curve);
 // The largest TPR among the curve's points with FPR <= max_fpr.
 double TprAtFpr(const RocCurve& curve, double max_fpr);
+// The average precision of the ranking (scikit-learn's average_precision_score): the sum over
+// the curve's points of (recall step) x precision, precision = TP / (TP + FP) at the point.
+double AveragePrecision(const RocCurve& curve);
 // Fraction of positives with a score above `floor`.
 double MaxTpr(const std::vector<double>& scores, const std::vector<int>& labels,
               double floor = -std::numeric_limits<double>::infinity());

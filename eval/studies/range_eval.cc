@@ -19,6 +19,7 @@
 #include "detector/thermal/thermal_classifier.h"
 #include "eval/dataset/calibration_file.h"
 #include "eval/metrics/detection_pr.h"
+#include "eval/metrics/roc.h"
 #include "eval/report/report_html.h"
 #include "eval/studies/range_data.h"
 #include "eval/studies/range_training.h"
@@ -78,6 +79,27 @@ std::vector<std::string> DepthSensors(const RangeEvalOptions& o) {
   }
   if (names.empty()) throw core::Error(first.string() + ": no ToF camera or Kinect depth image");
   return names;
+}
+
+// Runs of characters other than letters and digits become one '_'.
+std::string Slug(const std::string& name) {
+  std::string out;
+  for (const char ch : name) {
+    if (std::isalnum(static_cast<unsigned char>(ch))) {
+      out += ch;
+    } else if (!out.empty() && out.back() != '_') {
+      out += '_';
+    }
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out;
+}
+
+bool AllHaveThermal(const std::vector<SplitRangeFrame>& frames) {
+  for (const SplitRangeFrame& f : frames) {
+    if (!f.data.thermal) return false;
+  }
+  return true;
 }
 
 // One detector under evaluation: a name and what it detects in a frame (rig frame).
@@ -140,8 +162,7 @@ Variant FusionVariant(const DepthCamera& camera, const std::string& classifier_p
 // every frame has it.
 std::vector<Variant> Variants(const RangeEvalOptions& o, const DepthCamera& camera,
                               const std::vector<SplitRangeFrame>& frames) {
-  bool thermal = true;
-  for (const SplitRangeFrame& f : frames) thermal = thermal && f.data.thermal.has_value();
+  const bool thermal = AllHaveThermal(frames);
   std::vector<Variant> out;
   for (const detector::RangeFeatureSet set :
        {detector::RangeFeatureSet::kShape, detector::RangeFeatureSet::kShapeAndInfrared}) {
@@ -159,6 +180,47 @@ std::vector<Variant> Variants(const RangeEvalOptions& o, const DepthCamera& came
   if (thermal)
     out.push_back(FusionVariant(camera, (fs::path(o.models_dir) / "mlp.yml.gz").string()));
   return out;
+}
+
+// The first layers' segment ROC and PR on the frames (a segment is a person's when at least half
+// its pixels show one; train-range's rule), per feature set: MODELS' flying-pixel threshold, the
+// detector's default cuts; REPORT/roc_segments_<camera>_<set>.csv.
+nlohmann::json SegmentScores(const DepthCamera& camera, const std::vector<SplitRangeFrame>& frames,
+                             const fs::path& out) {
+  nlohmann::json result;
+  for (const detector::RangeFeatureSet set :
+       {detector::RangeFeatureSet::kShape, detector::RangeFeatureSet::kShapeAndInfrared}) {
+    if (set == detector::RangeFeatureSet::kShapeAndInfrared && !AllHaveThermal(frames)) continue;
+    detector::RangeSettings first_layer;
+    first_layer.second_layer = "none";
+    const detector::SegmentClassifier c = first_layer.Load(camera.models_dir, set).segments;
+    detector::FlyingPixelConfig flying;
+    flying.max_z_variance_m2 = c.flying_pixel_max_z_variance_m2();
+    std::vector<double> scores;
+    std::vector<int> labels;
+    for (const SplitRangeFrame& f : frames) {
+      for (const detector::LabelledSegment& l :
+           LabelSegments(f, set, flying, detector::RangeDetectorConfig{}.segments)) {
+        scores.push_back(c.Probability(l.features, l.height_m));
+        labels.push_back(l.label);
+      }
+    }
+    const int positives = static_cast<int>(std::count(labels.begin(), labels.end(), 1));
+    nlohmann::json& r = result[detector::RangeFeatureSetName(set)];
+    r = {{"segments", labels.size()}, {"positives", positives}};
+    if (positives == 0 || positives == static_cast<int>(labels.size())) {
+      r["roc_auc"] = r["average_precision"] = nullptr;
+      continue;
+    }
+    const RocCurve roc = ComputeRoc(scores, labels);
+    r["roc_auc"] = Auc(roc);
+    r["average_precision"] = AveragePrecision(roc);
+    io::WriteFileAtomic((out / ("roc_segments_" + camera.sensor + "_" +
+                                Slug(detector::RangeFeatureSetName(set)) + ".csv"))
+                            .string(),
+                        RocCsv(roc));
+  }
+  return result;
 }
 
 // A frame's detections and people on the floor, those outside `category` ignored.
@@ -207,20 +269,6 @@ nlohmann::json CurveSummary(const DetectionCurve& curve) {
           {"max_recall", curve.recall.empty() ? 0.0 : curve.recall.back()},
           {"detections", curve.matches.size()},
           {"error_by_range", ErrorByRange(curve)}};
-}
-
-// Runs of characters other than letters and digits become one '_'.
-std::string Slug(const std::string& name) {
-  std::string out;
-  for (const char ch : name) {
-    if (std::isalnum(static_cast<unsigned char>(ch))) {
-      out += ch;
-    } else if (!out.empty() && out.back() != '_') {
-      out += '_';
-    }
-  }
-  while (!out.empty() && out.back() == '_') out.pop_back();
-  return out;
 }
 
 std::string CsvName(const std::string& variant, const std::string& category) {
@@ -369,6 +417,17 @@ void WriteReport(const fs::path& out, const nlohmann::json& summary,
                           c["reproduced"].get<bool>() ? "yes" : "no"});
   }
   report.Table({"claim", "the paper", "here", "reproduced"}, claim_rows);
+  report.Heading("Segments (first layer)");
+  std::vector<std::vector<std::string>> segment_rows;
+  for (const auto& [camera, d] : summary["depth_sensors"].items()) {
+    for (const auto& [set, r] : d["segments"].items()) {
+      segment_rows.push_back({camera, set, std::to_string(r["segments"].get<int>()),
+                              std::to_string(r["positives"].get<int>()), Fixed(r["roc_auc"]),
+                              Fixed(r["average_precision"])});
+    }
+  }
+  report.Table({"depth camera", "features", "segments", "a person's", "ROC AUC", "AP"},
+               segment_rows);
   report.Heading("Detectors");
   std::vector<std::vector<std::string>> rows;
   for (const std::string& n : names) {
@@ -443,7 +502,8 @@ nlohmann::json EvalDetectors(const RangeEvalOptions& o) {
     summary["depth_sensors"][sensor] = {{"type", camera.type},
                                         {"frames", frames.size()},
                                         {"reach_m", camera.reach_m},
-                                        {"models", camera.models_dir}};
+                                        {"models", camera.models_dir},
+                                        {"segments", SegmentScores(camera, frames, o.out_dir)}};
     const std::vector<Variant> variants = Variants(o, camera, frames);
     core::Progress progress("eval-detector " + sensor,
                             static_cast<int64_t>(variants.size() * frames.size()), "frames",

@@ -16,28 +16,21 @@
 
 namespace tofir::eval {
 
-namespace {
-
-namespace fs = std::filesystem;
-using detector::LabelledSegment;
-using detector::RangeFeatureSet;
-
-// The labelled segments of one frame: a segment is a person's when at least half its pixels show
-// one.
-std::vector<LabelledSegment> LabelSegments(const SplitRangeFrame& f, RangeFeatureSet set,
-                                           const detector::FlyingPixelConfig& flying,
-                                           const detector::ScanSegmentConfig& cuts) {
+std::vector<detector::LabelledSegment> LabelSegments(const SplitRangeFrame& f,
+                                                     detector::RangeFeatureSet set,
+                                                     const detector::FlyingPixelConfig& flying,
+                                                     const detector::ScanSegmentConfig& cuts) {
   const core::ImageF& points_C = f.data.points_C;
   detector::InfraredImage infrared;
-  if (set == RangeFeatureSet::kShapeAndInfrared) {
+  if (set == detector::RangeFeatureSet::kShapeAndInfrared) {
     infrared =
         detector::InfraredImage::FromFrame(f.data.thermal_frame, f.data.tof, *f.data.thermal);
   }
   const core::Transform X_FC = f.X_FR * f.data.tof.X_RS;
-  std::vector<LabelledSegment> out;
+  std::vector<detector::LabelledSegment> out;
   for (const detector::ScanSegment& s :
        detector::ScanSegments(points_C, detector::KeptPixels(points_C, flying), cuts)) {
-    LabelledSegment l;
+    detector::LabelledSegment l;
     l.features = detector::SegmentFeatures(points_C, s, set, &infrared);
     int on_person = 0;
     for (int k = 0; k < s.size(); ++k) on_person += f.person.at(s.X(k), s.Y(k)) >= 0;
@@ -47,6 +40,12 @@ std::vector<LabelledSegment> LabelSegments(const SplitRangeFrame& f, RangeFeatur
   }
   return out;
 }
+
+namespace {
+
+namespace fs = std::filesystem;
+using detector::LabelledSegment;
+using detector::RangeFeatureSet;
 
 // Every segment of the frames of one split.
 std::vector<LabelledSegment> SplitSegments(const std::vector<SplitRangeFrame>& frames, Split which,

@@ -22,6 +22,7 @@
 
 #include "detector/range/logistic_regression.h"
 #include "detector/range/range_detector.h"
+#include "eval/studies/range_data.h"
 
 namespace tofir::eval {
 
@@ -40,6 +41,13 @@ struct RangeTrainingOptions {
   uint64_t seed = 1;
   bool progress = true;
 };
+
+// The labelled segments of one frame (features of `set`, height of the centroid over the floor):
+// a segment is a person's when at least half its pixels show one.
+std::vector<detector::LabelledSegment> LabelSegments(const SplitRangeFrame& frame,
+                                                     detector::RangeFeatureSet set,
+                                                     const detector::FlyingPixelConfig& flying,
+                                                     const detector::ScanSegmentConfig& cuts);
 
 // Trains, writes MODELS/range_shape.yml.gz, MODELS/range_shape_ir.yml.gz (when every frame has
 // the thermal camera), their second layers MODELS/range_prisms_<paper|layered>_<shape|shape_ir>

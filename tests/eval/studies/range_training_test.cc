@@ -85,6 +85,13 @@ TEST(RangeTraining, TrainsOnHeldOutWorldsAndWritesLoadableModels) {
     }
     EXPECT_LE(in_categories, all["people"].get<int>()) << name;
   }
+  // The segment scores on the same test frames agree with train-range's.
+  for (const char* set : {"shape", "shape+ir"}) {
+    EXPECT_NEAR(summary["depth_sensors"]["tof"]["segments"][set]["roc_auc"].get<double>(),
+                r["segments"][set]["test_auc"].get<double>(), 1e-12)
+        << set;
+  }
+  EXPECT_TRUE(fs::exists(dir / "report" / "roc_segments_tof_shape_ir.csv"));
   EXPECT_FALSE(summary["claims"].empty());
   for (const nlohmann::json& c : summary["claims"]) EXPECT_TRUE(c["reproduced"].is_boolean());
   for (const char* file :

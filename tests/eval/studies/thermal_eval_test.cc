@@ -27,11 +27,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// scikit-learn's roc_auc_score of a "score,label" CSV (Debian's python3 with python3-sklearn).
-double SklearnAuc(const fs::path& csv) {
+// scikit-learn's roc_auc_score (or another metric of sklearn.metrics) of a "score,label" CSV
+// (Debian's python3 with python3-sklearn).
+double SklearnAuc(const fs::path& csv, const std::string& metric = "roc_auc_score") {
   const std::string command =
-      std::string(TOFIR_PYTHON) +
-      " -c \"import numpy as n,sys;from sklearn.metrics import roc_auc_score as a;"
+      std::string(TOFIR_PYTHON) + " -c \"import numpy as n,sys;from sklearn.metrics import " +
+      metric +
+      " as a;"
       "d=n.loadtxt(sys.argv[1],delimiter=',',skiprows=1);print(repr(a(d[:,1],d[:,0])))\" '" +
       csv.string() + "'";
   std::string output;
@@ -58,6 +60,8 @@ TEST(Roc, AucEqualsScikitLearnWithTies) {
   std::ofstream(dir / "scores.csv") << csv;
   const RocCurve curve = ComputeRoc(scores, labels);
   EXPECT_NEAR(Auc(curve), SklearnAuc(dir / "scores.csv"), 1e-9);
+  EXPECT_NEAR(AveragePrecision(curve), SklearnAuc(dir / "scores.csv", "average_precision_score"),
+              1e-9);
   EXPECT_EQ(curve.points.front().tpr, 0.0);
   EXPECT_EQ(curve.points.back().tpr, 1.0);
   EXPECT_EQ(curve.points.back().fpr, 1.0);
