@@ -129,6 +129,9 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       ->add_option("--stress-frames", options->stress_frames,
                    "rendered frames per stress level (default 3, 0: none)")
       ->check(CLI::Range(0, 1000));
+  eval_thermal->add_flag("--all-frames", options->all_frames,
+                         "evaluate every frame, not only the test worlds (for datasets never "
+                         "trained on)");
   AddThreadsOption(eval_thermal, &options->threads);
   table.Add(eval_thermal, [options] {
     const ThreadLimit limit(options->threads);
@@ -137,6 +140,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
     o.models_dir = options->models;
     o.out_dir = options->out;
     o.stress_frames = options->stress_frames;
+    o.all_frames = options->all_frames;
     o.threads = ThreadCount(options->threads);
     std::printf("%s\n", eval::EvalThermal(o).c_str());
     return 0;

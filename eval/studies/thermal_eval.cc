@@ -193,12 +193,14 @@ using Models = std::vector<std::unique_ptr<detector::ThermalClassifier>>;
 
 // One paragraph on the data: frames, held-out frames and test ROIs by category.
 std::string DataParagraph(const std::string& data_dir, const std::vector<std::string>& dirs,
-                          const std::vector<Split>& split, const RoiSet& test) {
+                          const std::vector<Split>& split, bool all_frames, const RoiSet& test) {
   int test_frames = 0;
   for (Split s : split) test_frames += s == Split::kTest;
+  const std::string held_out =
+      all_frames ? " evaluated (--all-frames: every frame, for a dataset never trained on); "
+                 : " held out (worlds never seen in training); ";
   return data_dir + ": " + std::to_string(dirs.size()) + " thermal frames, " +
-         std::to_string(test_frames) + " held out (worlds never seen in training); " +
-         std::to_string(test.rois.rois.size()) +
+         std::to_string(test_frames) + held_out + std::to_string(test.rois.rois.size()) +
          " test ROIs: " + std::to_string(test.Count(RoiCategory::kSinglePerson)) +
          " single people, " + std::to_string(test.Count(RoiCategory::kGroup)) + " groups, " +
          std::to_string(test.Count(RoiCategory::kPartialPerson)) + " partial people, " +
@@ -455,6 +457,7 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
   std::vector<Split> split;
   std::vector<std::string> worlds;
   ReadSplit(options.data_dirs, &dirs, &split, &worlds);
+  if (options.all_frames) split.assign(split.size(), Split::kTest);
   const std::string data_dir = JoinDataDirs(options.data_dirs);
   const auto models = LoadThermalModels(options.models_dir);
   const fs::path out(options.out_dir);
@@ -473,7 +476,7 @@ std::string EvalThermal(const ThermalEvalOptions& options) {
   // The report: data, classifiers, segmentation, stress, differences from the paper.
   HtmlReport report("tofir: thermal ROI detector (Dickens et al.) on synthetic frames");
   nlohmann::json summary;
-  report.Paragraph(DataParagraph(data_dir, dirs, split, test));
+  report.Paragraph(DataParagraph(data_dir, dirs, split, options.all_frames, test));
   const std::string console = EvaluateClassifiers(models, test, out, &report, &summary);
   CompareSegmentation(dirs, split, worlds, models, &report, &summary);
   if (options.stress_frames > 0) RunStressSweeps(options, models, out, &report, &summary);

@@ -1,10 +1,10 @@
 // Evaluation of the thermal ROI detector (`tofir eval-thermal`, docs/detector.md) on the
-// held-out test frames of a dataset (thermal_data.h split): per classifier ROC (CSV, gnuplot
-// SVG), AUC, TPR at FPR 1 % and 5 %, maximum TPR; classifier speed in classifications/s next to
-// the paper's MATLAB figures; the segmentation comparison (window, Otsu, edge + intensity; ROIs
-// per person and spurious ROIs, tunnel and office); a stress table of the full pipeline's
-// recall (rock temperature towards the window, falling air temperature, thickening mist) on
-// freshly rendered scenes; report.html with everything embedded. Also the detector page of
+// held-out test frames of a dataset (thermal_data.h split), or on all of its frames: per classifier
+// ROC (CSV, gnuplot SVG), AUC, TPR at FPR 1 % and 5 %, maximum TPR; classifier speed in
+// classifications/s next to the paper's MATLAB figures; the segmentation comparison (window, Otsu,
+// edge + intensity; ROIs per person and spurious ROIs, tunnel and office); a stress table of the
+// full pipeline's recall (rock temperature towards the window, falling air temperature, thickening
+// mist) on freshly rendered scenes; report.html with everything embedded. Also the detector page of
 // `make demo`.
 #pragma once
 
@@ -18,8 +18,9 @@ struct ThermalEvalOptions {
   std::vector<std::string> data_dirs;  // one or several dataset folders, split together
   std::string models_dir;
   std::string out_dir;
-  int stress_frames = 3;  // rendered frames per stress level (0: no stress table)
-  int threads = 0;        // rendering threads for the stress scenes
+  int stress_frames = 3;    // rendered frames per stress level (0: no stress table)
+  bool all_frames = false;  // every frame is a test frame (a dataset never trained on)
+  int threads = 0;          // rendering threads for the stress scenes
 };
 
 // Returns a short summary for the console. core::Error for bad inputs.

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "detector/thermal/thermal_roi.h"
+#include "detector/thermal/validation.h"
 #include "io/atomic_file.h"
 
 namespace tofir::eval {
@@ -103,6 +104,9 @@ std::string TrainThermalModels(const std::vector<std::string>& data_dirs,
     for (const std::string& name : detector::ClassifierNames()) {
       std::unique_ptr<detector::ThermalClassifier> c = detector::MakeClassifier(name);
       c->Train(train.rois, validation.rois, seed);
+      std::vector<double> scores;
+      for (const detector::RoiSample& roi : validation.rois.rois) scores.push_back(c->Score(roi));
+      summary["validation_auc"][name] = detector::RankAuc(scores, validation.rois.labels);
       const std::string path =
           (fs::path(models_dir) / (name + detector::kModelFileSuffix)).string();
       detector::SaveClassifier(*c, path);

@@ -2,7 +2,7 @@
 // segmentation of every thermal frame, ROIs labelled against ground truth (roi_labels.h), the
 // split of thermal_data.h, then each classifier trained on the training frames with its
 // hyper-parameters chosen on the validation frames. MODELS/<name>.yml.gz per classifier and
-// MODELS/training.json (counts, split, chosen parameters).
+// MODELS/training.json (counts, split, each classifier's validation AUC).
 #pragma once
 
 #include <cstdint>
