@@ -53,6 +53,7 @@ tofir_add_tests(tofir_detector_tests
     detector/safety/collision_assessment_test.cc
     detector/safety/swept_path_test.cc
     detector/thermal/pca_features_test.cc
+    detector/thermal/thermal_roi_test.cc
     detector/thermal/thermal_classifier_test.cc
     detector/thermal/thermal_segmentation_test.cc
     detector/tracking/assignment_test.cc

@@ -4,7 +4,9 @@
 
 namespace tofir::detector {
 
-void PcaFeatures::Input(const RoiSample& roi, float* x) { ResamplePatch(roi, kWidth, kHeight, x); }
+void PcaFeatures::Input(const RoiSample& roi, float* x) {
+  ResamplePeakNormalised(roi, kWidth, kHeight, x);
+}
 
 cv::Mat PcaFeatures::Inputs(const std::vector<RoiSample>& rois) {
   cv::Mat inputs(static_cast<int>(rois.size()), kInputs, CV_32F);

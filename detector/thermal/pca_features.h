@@ -20,7 +20,7 @@ class PcaFeatures {
 
   // Fits the components on the patches of `rois` (needs at least kComponents of them).
   void Train(const LabelledRois& rois);
-  // The resampled patch (kInputs floats) of a ROI.
+  // The resampled, peak-divided patch (kInputs floats) of a ROI (ResamplePeakNormalised).
   static void Input(const RoiSample& roi, float* x);
   // Inputs of many ROIs as rows (N x kInputs, CV_32F).
   static cv::Mat Inputs(const std::vector<RoiSample>& rois);

@@ -17,6 +17,7 @@ class SvmClassifier : public ThermalClassifier {
   void Train(const LabelledRois& train, const LabelledRois& validation, uint64_t seed) override;
   double Score(const RoiSample& roi) const override;
   double threshold() const override { return threshold_; }
+  int OldestFormatVersion() const override { return kPeakNormalisedFeaturesVersion; }
   void Write(cv::FileStorage& fs) const override;
   void Read(const cv::FileNode& model, const std::string& file) override;
 

@@ -27,11 +27,7 @@ void TemplateClassifier::Train(const LabelledRois& train, const LabelledRois& va
 
 TemplateClassifier::Patch TemplateClassifier::PeakNormalisedPatch(const RoiSample& roi) {
   Patch patch;
-  ResamplePatch(roi, kCols, kRows, patch.data());
-  const float peak = *std::max_element(patch.begin(), patch.end());
-  if (peak > 0) {
-    for (float& v : patch) v /= peak;
-  }
+  ResamplePeakNormalised(roi, kCols, kRows, patch.data());
   return patch;
 }
 

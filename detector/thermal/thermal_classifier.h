@@ -24,10 +24,14 @@ namespace tofir::detector {
 // Version 2 writes every matrix in FileStorage's base64 mode (binary, exact: float32 stays
 // float32); version 1 (text matrices, same keys) is still read. Version 3 changed what the
 // template's keys mean (peak-normalised patches), so template files before it are refused
-// (OldestFormatVersion). A path ending in ".gz" is gzip-compressed (OpenCV FileStorage), as
-// the default model files are (kModelFileSuffix).
-constexpr int kClassifierFormatVersion = 3;
+// (OldestFormatVersion); version 4 did the same for the Parzen window's features and the PCA
+// inputs of the MLP and the SVM (ResamplePeakNormalised, ComputeRoiFeatures). A path ending in
+// ".gz" is gzip-compressed (OpenCV FileStorage), as the default model files are
+// (kModelFileSuffix).
+constexpr int kClassifierFormatVersion = 4;
 constexpr int kOldestClassifierFormatVersion = 1;
+// The first version whose parzen, mlp and svm files hold models of peak-divided features.
+constexpr int kPeakNormalisedFeaturesVersion = 4;
 constexpr const char* kModelFileSuffix = ".yml.gz";
 
 // ROIs with binary labels: 1 a single person, 0 anything else (group, partial, no person).

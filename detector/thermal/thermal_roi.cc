@@ -32,19 +32,48 @@ void ResamplePatch(const RoiSample& roi, int width, int height, float* out) {
   cv::resize(roi.patch, dst, dst.size(), 0, 0, cv::INTER_LINEAR);
 }
 
+void ResamplePeakNormalised(const RoiSample& roi, int width, int height, float* out) {
+  ResamplePatch(roi, width, height, out);
+  const int n = width * height;
+  const float peak = *std::max_element(out, out + n);
+  if (peak > 0) {
+    for (int i = 0; i < n; ++i) out[i] /= peak;
+  }
+}
+
+namespace {
+
+// The largest patch value on the region (0 for an empty or all-0 region).
+float PeakOnRegion(const RoiSample& roi) {
+  float peak = 0;
+  for (int y = 0; y < roi.patch.rows; ++y) {
+    const float* p = roi.patch.ptr<float>(y);
+    const uint8_t* m = roi.mask.ptr<uint8_t>(y);
+    for (int x = 0; x < roi.patch.cols; ++x) {
+      if (m[x] != 0) peak = std::max(peak, p[x]);
+    }
+  }
+  return peak;
+}
+
+}  // namespace
+
 RoiFeatures ComputeRoiFeatures(const RoiSample& roi) {
   constexpr int kBins = 16;
   int histogram[kBins] = {};
   double sum = 0, sum2 = 0;
   int n = 0;
+  const float peak = PeakOnRegion(roi);
+  const float scale = peak > 0 ? 1.0f / peak : 0.0f;
   for (int y = 0; y < roi.patch.rows; ++y) {
     const float* p = roi.patch.ptr<float>(y);
     const uint8_t* m = roi.mask.ptr<uint8_t>(y);
     for (int x = 0; x < roi.patch.cols; ++x) {
       if (m[x] == 0) continue;
-      sum += p[x];
-      sum2 += static_cast<double>(p[x]) * p[x];
-      ++histogram[std::min(kBins - 1, static_cast<int>(p[x] * kBins))];
+      const float v = std::min(1.0f, p[x] * scale);
+      sum += v;
+      sum2 += static_cast<double>(v) * v;
+      ++histogram[std::min(kBins - 1, static_cast<int>(v * kBins))];
       ++n;
     }
   }

@@ -24,10 +24,15 @@ RoiSample MakeRoiSample(const ThermalIntensity& intensity, const Roi& roi);
 // The patch resampled to width x height (bilinear, OpenCV INTER_LINEAR), row-major into `out`
 // (width * height floats).
 void ResamplePatch(const RoiSample& roi, int width, int height, float* out);
+// The same divided by its peak (brightest value 1; all 0 stays 0): what every classifier sees,
+// so that they compare the region's thermal pattern (silhouette, warm skin against cooler
+// clothing) and not its temperature level, which moves with the air and rock temperature.
+void ResamplePeakNormalised(const RoiSample& roi, int width, int height, float* out);
 
 // The five features of the Parzen classifier (Dickens et al.): mean and standard deviation of
-// the patch on the region, aspect ratio (height / width of the box), entropy (bits) of a
-// 16-bin histogram of the patch on the region, and fill ratio (region pixels / box pixels).
+// the patch on the region divided by its peak there, aspect ratio (height / width of the box),
+// entropy (bits) of a 16-bin histogram of the peak-divided patch on the region, and fill ratio
+// (region pixels / box pixels).
 constexpr int kRoiFeatureCount = 5;
 using RoiFeatures = std::array<double, kRoiFeatureCount>;
 RoiFeatures ComputeRoiFeatures(const RoiSample& roi);

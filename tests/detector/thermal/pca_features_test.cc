@@ -111,19 +111,23 @@ TEST(PcaFeatures, ProjectionOfMeanAndOfAComponent) {
   for (int r = 0; r < kK; ++r) EXPECT_NEAR(y[r], r == k ? s : 0.0f, 5e-4) << r;
 }
 
-TEST(PcaFeatures, InputIsTheBilinearResampleOfThePatch) {
-  // A constant patch resamples to the constant; a patch of the input size is copied.
+TEST(PcaFeatures, InputIsTheBilinearResampleOfThePatchOverItsPeak) {
+  // A constant patch resamples to the constant, 1 over its peak; a patch of the input size is
+  // copied, divided by its peak.
   RoiSample roi;
   roi.patch = cv::Mat(33, 17, CV_32F, cv::Scalar(0.625));
   std::vector<float> x(kN);
   PcaFeatures::Input(roi, x.data());
-  for (float v : x) EXPECT_FLOAT_EQ(v, 0.625f);
+  for (float v : x) EXPECT_FLOAT_EQ(v, 1.0f);
   cv::RNG rng(3);
   roi = RandomRoi(&rng, PcaFeatures::kHeight, PcaFeatures::kWidth);
+  double peak = 0;
+  cv::minMaxLoc(roi.patch, nullptr, &peak);
   PcaFeatures::Input(roi, x.data());
   for (int y = 0; y < PcaFeatures::kHeight; ++y) {
     for (int c = 0; c < PcaFeatures::kWidth; ++c) {
-      EXPECT_EQ(x[y * PcaFeatures::kWidth + c], roi.patch.at<float>(y, c));
+      EXPECT_EQ(x[y * PcaFeatures::kWidth + c],
+                roi.patch.at<float>(y, c) / static_cast<float>(peak));
     }
   }
 }

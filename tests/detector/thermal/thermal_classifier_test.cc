@@ -81,8 +81,9 @@ TEST_P(EachClassifier, BeatsChanceOnHeldOutDataAndSavesExactly) {
     EXPECT_EQ(loaded->threshold(), c->threshold()) << suffix;
     EXPECT_EQ(Scores(*loaded, data.test), scores) << suffix;
   }
-  // Version 1 (matrices as text, same keys) is still read, with the same scores, except by the
-  // template, whose keys changed meaning in version 3: refused, naming the version.
+  // Version 1 (matrices as text, same keys) is still read, with the same scores, except where the
+  // keys changed meaning since (template: version 3; parzen, mlp, svm: version 4): refused,
+  // naming the version.
   const fs::path v1 = DetectorDir("save") / (GetParam() + "_v1.yml");
   {
     cv::FileStorage out(v1.string(), cv::FileStorage::WRITE);
@@ -178,9 +179,17 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
       "  threshold: 0.5\n",
       "needs version >= 3");
   ExpectLoadError(
-      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 1\ntype: parzen\nmodel:\n"
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 4\ntype: parzen\nmodel:\n"
       "  window_h: 1.0\n  offset: 1.5\n",
       "model.offset");
+  // Parzen, MLP and SVM files before version 4 hold models of features that were not divided by
+  // the region's peak.
+  for (const char* type : {"parzen", "mlp", "svm"}) {
+    ExpectLoadError(std::string("%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 3\n"
+                                "type: ") +
+                        type + "\nmodel:\n  threshold: 0.5\n",
+                    "needs version >= 4");
+  }
   ExpectLoadError("this is: [not: yaml", "");
 }
 

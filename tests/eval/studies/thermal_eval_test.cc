@@ -169,10 +169,33 @@ TEST(ThermalEval, TrainAndEvaluateOnRenderedScenes) {
     EXPECT_NEAR(auc, SklearnAuc(dir / "report" / (std::string("scores_") + name + ".csv")), 1e-9)
         << name;
     // Held-out worlds (rendered scenes the models never saw): every classifier, the mean
-    // template included, far above chance (0.5). Here 0.78 (SVM) to 0.96 (Parzen).
+    // template included, far above chance (0.5). Here 0.82 (SVM) to 0.99 (Parzen).
     EXPECT_GT(auc, 0.7) << name;
     std::printf("%s: AUC %.4f\n", name, auc);
   }
+  // training.json holds each classifier's validation AUC.
+  nlohmann::json training;
+  std::ifstream(dir / "models" / "training.json") >> training;
+  for (const char* name : {"template", "parzen", "mlp", "svm"}) {
+    const double auc = training["validation_auc"][name].get<double>();
+    EXPECT_GT(auc, 0.5) << name;
+    EXPECT_LE(auc, 1.0) << name;
+  }
+  // --all-frames scores the ROIs of every frame: the training, validation and test ROIs.
+  const auto rows = [](const fs::path& csv) {
+    std::ifstream in(csv);
+    int n = -1;  // the header
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  int all = rows(dir / "report" / "scores_template.csv");
+  for (const char* set : {"train_rois", "validation_rois"}) {
+    for (const auto& [category, count] : training[set].items()) all += count.get<int>();
+  }
+  options.out_dir = (dir / "report_all").string();
+  options.all_frames = true;
+  EvalThermal(options);
+  EXPECT_EQ(rows(dir / "report_all" / "scores_template.csv"), all);
   // Same data and seed: identical model files.
   TrainThermalModels((dir / "data").string(), (dir / "models2").string(), 1);
   for (const char* name : {"template", "parzen", "mlp", "svm"}) {
