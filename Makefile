@@ -51,16 +51,16 @@ safety-suite: tofir
 	@/usr/bin/python3 scripts/check_suite_findings.py out/safety-suite/results.json
 
 # Default models (assets/models). The thermal ROI classifiers (docs/detector.md): `tofir
-# dataset` renders 120 frames of each of the thermal detector's specs
-# (assets/datasets/thermal_tunnel.yaml and thermal_office.yaml, 20 world seeds each, thermal
-# camera only; about 1.5 min on 2 cores), then the four classifiers are trained on both, whole
-# world seeds held out. The range detector (docs/range_detector.md): 240 frames of
-# assets/datasets/mine_people.yaml with the ToF and thermal cameras (about 9 min on 2 cores),
-# then `tofir train-range`.
+# dataset` renders 160 frames of each of the thermal detector's specs
+# (assets/datasets/thermal_tunnel.yaml and thermal_office.yaml, 20 world seeds each, rig, air and
+# rock temperature, people and media randomised, thermal camera only; about 2.5 min on 2 cores),
+# then the four classifiers are trained on both, whole world seeds held out. The range detector
+# (docs/range_detector.md): 240 frames of assets/datasets/mine_people.yaml with the ToF and
+# thermal cameras (about 9 min on 2 cores), then `tofir train-range`.
 models: tofir
 	@rm -rf out/thermal_tunnel out/thermal_office out/range_train
-	@$(TOFIR) dataset assets/datasets/thermal_tunnel.yaml --frames 120 --out out/thermal_tunnel
-	@$(TOFIR) dataset assets/datasets/thermal_office.yaml --frames 120 --out out/thermal_office
+	@$(TOFIR) dataset assets/datasets/thermal_tunnel.yaml --frames 160 --out out/thermal_tunnel
+	@$(TOFIR) dataset assets/datasets/thermal_office.yaml --frames 160 --out out/thermal_office
 	@$(TOFIR) dataset assets/datasets/mine_people.yaml --frames 240 --sensors tof,thermal \
 	  --out out/range_train
 	@rm -f assets/models/*.yml assets/models/*.yml.gz
