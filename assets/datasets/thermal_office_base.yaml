@@ -1,6 +1,6 @@
 # The base scenario of the thermal ROI detector's office specs (thermal_office.yaml for
-# training, thermal_shifted_office.yaml held out): a 15 x 10 m office and an office robot carrying one FLIR A300.
-# The specs draw everything else.
+# training, thermal_shifted_office.yaml held out): a 15 x 10 m office and an office robot carrying
+# one FLIR A300. The specs draw everything else.
 name: thermal_office
 seed: 2
 duration_s: 20

@@ -2,7 +2,8 @@
 # half; never trained on, and nothing is chosen on it. Against thermal_office.yaml: a cool
 # (20.5-21 C) or hot (27.5-29 C) room instead of 21.5-27 C, more desks (6-10 against 3-8), the
 # camera low (0.6-0.85 m) or high (2.5-2.8 m, against 0.9-2.4) and tilted 3-6 degrees up or
-# 12.5-14.5 down (against 2 up to 12 down), more people sitting, and world seeds 1001-1010 (training uses 1-20).
+# 12.5-14.5 down (against 2 up to 12 down), more people sitting, and world seeds 1001-1010
+# (training uses 1-20).
 #   tofir dataset assets/datasets/thermal_shifted_office.yaml --frames 100 --out out/thermal_shifted_office
 base: thermal_office_base.yaml
 seed: 1002

@@ -1,10 +1,12 @@
 # The held-out shifted set of the thermal ROI detector (docs/detector.md "Generalisation"), tunnel
 # half; never trained on, and nothing is chosen on it. Everything thermal_tunnel.yaml randomises,
 # shifted outside its ranges: hotter air over colder rock (air 32-34 C over rock 12-16 C, against
-# 24-32 over 16-26.5; colder air puts the clothing below the segmentation window, docs/detector.md), the rig mounted low (0.8-1.1 m) or high (2.7-3.2 m, against 1.2-2.6) and tilted
-# 3-6 degrees up or 10.5-13.5 down (against 2 up to 10 down), dust or mist (mostly local clouds) in half the frames at 15-40 m visibility
-# (against 40-300), longer and wider drifts, more people crouching, bending and sitting, and world
-# seeds 1001-1010 (training uses 1-20).
+# 24-32 over 16-26.5; colder air puts the clothing below the segmentation window,
+# docs/detector.md), the rig mounted low (0.8-1.1 m) or high (2.7-3.2 m, against 1.2-2.6) and
+# tilted 3-6 degrees up or 10.5-13.5 down (against 2 up to 10 down), dust or mist (mostly local
+# clouds) in half the frames at 15-40 m visibility (against 40-300), wider drifts with closer
+# supports, more people crouching, bending and sitting, and world seeds 1001-1010 (training uses
+# 1-20).
 #   tofir dataset assets/datasets/thermal_shifted_tunnel.yaml --frames 100 --out out/thermal_shifted_tunnel
 #   tofir eval-thermal --data out/thermal_shifted_tunnel --data out/thermal_shifted_office \
 #     --models assets/models --out out/thermal_shifted_report --all-frames --stress-frames 0

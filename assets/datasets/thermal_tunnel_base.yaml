@@ -1,6 +1,6 @@
 # The base scenario of the thermal ROI detector's tunnel specs (thermal_tunnel.yaml for
-# training, thermal_shifted_tunnel.yaml held out): a 50 m drift and an LHD carrying one FLIR A300 on its front.
-# The specs draw everything else.
+# training, thermal_shifted_tunnel.yaml held out): a 50 m drift and an LHD carrying one FLIR A300 on
+# its front. The specs draw everything else.
 name: thermal_tunnel
 seed: 1
 duration_s: 20
