@@ -71,8 +71,9 @@ struct ScoredPoints {
   std::vector<core::Vec3> points_R, points_V;
   std::vector<double> probability;
 };
-ScoredPoints ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
-                         const core::Transform& X_RC, const core::Transform& X_VR);
+// Into `out`, whose buffers a sequence of frames reuses.
+void ScorePoints(const core::ImageF& points_C, const core::ImageF& probabilities,
+                 const core::Transform& X_RC, const core::Transform& X_VR, ScoredPoints* out);
 
 struct Prism {
   Eigen::Vector2d centre_V = Eigen::Vector2d::Zero();  // floor position, vehicle frame
@@ -89,6 +90,6 @@ double MeanProbability(const Prism& prism, const ScoredPoints& points);
 
 // Step 6: the kept prisms (scores set), by descending score (ties: input order); no threshold,
 // so that an evaluation sees every score.
-std::vector<Prism> SuppressNonMaxima(std::vector<Prism> prisms, const PrismConfig& config);
+std::vector<Prism> SuppressNonMaxima(const std::vector<Prism>& prisms, const PrismConfig& config);
 
 }  // namespace tofir::detector

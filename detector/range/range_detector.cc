@@ -41,6 +41,12 @@ const char* ModelSuffix(RangeFeatureSet set) {
 
 }  // namespace
 
+std::string RangeSettings::ModelsFolder(const std::string& models_dir,
+                                        const std::string& depth_sensor_type) {
+  if (depth_sensor_type == "tof") return models_dir;
+  return (std::filesystem::path(models_dir) / depth_sensor_type).string();
+}
+
 std::string RangeSettings::SegmentModelPath(const std::string& models_dir,
                                             RangeFeatureSet set) const {
   return (std::filesystem::path(models_dir) /
@@ -84,23 +90,48 @@ RangeDetector::RangeDetector(RangeDetectorConfig config, SegmentClassifier segme
 RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
                                     const core::ThermalFrame* thermal) const {
   RangeFrameResult r;
+  Run(points_C, time_s, thermal, &r);
+  return r;
+}
+
+std::vector<Detection> RangeDetector::Detect(const core::ImageF& points_C, double time_s,
+                                             const core::ThermalFrame* thermal) const {
+  // Fresh buffers for every frame cost the kernel's page faults of a megabyte of points (a
+  // fifth of a frame's time); a thread's frames share one result instead.
+  thread_local RangeFrameResult frame;
+  Run(points_C, time_s, thermal, &frame);
+  return frame.detections;
+}
+
+void RangeDetector::Run(const core::ImageF& points_C, double time_s,
+                        const core::ThermalFrame* thermal, RangeFrameResult* result) const {
+  RangeFrameResult& r = *result;
+  r.features.clear();
+  r.heights_m.clear();
+  r.probabilities.clear();
+  r.detections.clear();
   FlyingPixelConfig flying;
   flying.max_z_variance_m2 = classifier_.flying_pixel_max_z_variance_m2();
   const core::ImageU8 kept = KeptPixels(points_C, flying);
   r.segments = ScanSegments(points_C, kept, config_.segments);
   // Without a thermal frame yet every point lies outside the (empty) image: no coverage.
   InfraredImage infrared;
+  core::ImageF infrared_samples;
   const bool with_ir = classifier_.feature_set() == RangeFeatureSet::kShapeAndInfrared;
-  if (with_ir && thermal != nullptr) infrared = InfraredImage::FromFrame(*thermal, tof_, *thermal_);
+  if (with_ir) {
+    if (thermal != nullptr) infrared = InfraredImage::FromFrame(*thermal, tof_, *thermal_);
+    infrared_samples = InfraredSamples(points_C, infrared);
+  }
   const core::Transform X_VC = X_VR_ * tof_.X_RS;
   for (const ScanSegment& s : r.segments) {
     r.heights_m.push_back((X_VC * SegmentCentroid(points_C, s)).z());
-    r.features.push_back(SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared));
+    r.features.push_back(
+        SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared, infrared_samples));
     r.probabilities.push_back(classifier_.Probability(r.features.back(), r.heights_m.back()));
   }
   const core::ImageF map =
       PointProbabilities(points_C.width(), points_C.height(), r.segments, r.probabilities);
-  r.points = ScorePoints(points_C, map, tof_.X_RS, X_VR_);
+  ScorePoints(points_C, map, tof_.X_RS, X_VR_, &r.points);
   r.candidates = CandidatePrisms(r.points, config_.prisms,
                                  second_layer_ ? second_layer_->set : PrismFeatureSet::kLayered);
   for (Prism& p : r.candidates) {
@@ -120,7 +151,6 @@ RangeFrameResult RangeDetector::Run(const core::ImageF& points_C, double time_s,
     }
     r.detections.push_back(d);
   }
-  return r;
 }
 
 }  // namespace tofir::detector
