@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/lens_distortion.h"
+
 namespace tofir::core {
 
 CameraIntrinsics CameraIntrinsics::FromFov(int width, int height, double hfov_deg,
@@ -24,13 +26,9 @@ bool CameraIntrinsics::HasDistortion() const {
 }
 
 Vec2 CameraIntrinsics::Distort(const Vec2& xy) const {
-  const double k1 = distortion[0], k2 = distortion[1], p1 = distortion[2], p2 = distortion[3],
-               k3 = distortion[4];
-  const double x = xy.x(), y = xy.y();
-  const double r2 = x * x + y * y;
-  const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-  return Vec2(x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
-              y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y);
+  Vec2 d;
+  DistortNormalised(distortion, xy.x(), xy.y(), &d.x(), &d.y());
+  return d;
 }
 
 Vec2 CameraIntrinsics::Undistort(const Vec2& xy_distorted) const {

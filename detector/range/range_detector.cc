@@ -115,12 +115,18 @@ void RangeDetector::Run(const core::ImageF& points_C, double time_s,
   const core::ImageU8 kept = KeptPixels(points_C, flying);
   r.segments = ScanSegments(points_C, kept, config_.segments);
   // Without a thermal frame yet every point lies outside the (empty) image: no coverage.
-  InfraredImage infrared;
-  core::ImageF infrared_samples;
+  // A thread's frames share the thermal image's and the samples' buffers (fresh pages for each
+  // frame's were a tenth of its infrared cost).
+  thread_local InfraredImage infrared;
+  thread_local core::ImageF infrared_samples;
   const bool with_ir = classifier_.feature_set() == RangeFeatureSet::kShapeAndInfrared;
   if (with_ir) {
-    if (thermal != nullptr) infrared = InfraredImage::FromFrame(*thermal, tof_, *thermal_);
-    infrared_samples = InfraredSamples(points_C, infrared);
+    if (thermal != nullptr) {
+      InfraredImage::FromFrame(*thermal, tof_, *thermal_, &infrared);
+    } else {
+      infrared = InfraredImage{};
+    }
+    InfraredSamples(points_C, infrared, &infrared_samples);
   }
   const core::Transform X_VC = X_VR_ * tof_.X_RS;
   for (const ScanSegment& s : r.segments) {

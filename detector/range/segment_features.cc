@@ -9,6 +9,7 @@
 #include <Eigen/QR>
 
 #include "core/error.h"
+#include "core/lens_distortion.h"
 
 namespace tofir::detector {
 
@@ -186,15 +187,49 @@ int RoundToInt(double v) {
   return i;
 }
 
+constexpr float kNoBrightness = std::numeric_limits<float>::quiet_NaN();
+
+// The thermal brightness at the nearest pixel to (u, v), NaN outside the image.
+float BrightnessAtPixel(const InfraredImage& ir, double u, double v) {
+  const int x = RoundToInt(u);
+  const int y = RoundToInt(v);
+  if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) {
+    return kNoBrightness;
+  }
+  return ir.brightness.at(x, y);
+}
+
 // The thermal brightness at a ToF point's projection (nearest pixel), NaN where there is none.
 float BrightnessAt(const InfraredImage& ir, const core::Vec3& p_C) {
-  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
   core::Vec2 pixel;
-  if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) return kNone;
-  const int x = RoundToInt(pixel.x());
-  const int y = RoundToInt(pixel.y());
-  if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) return kNone;
-  return ir.brightness.at(x, y);
+  if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) return kNoBrightness;
+  return BrightnessAtPixel(ir, pixel.x(), pixel.y());
+}
+
+// The pixel coordinates (u, v) in the thermal image of a row of `n` ToF points (x y z floats),
+// and their depth z in the thermal camera: CameraIntrinsics::Project's operations in the same
+// order, so the same pixels bit for bit, but in loops over the row, so that the divisions and the
+// distortion polynomial vectorise (they were most of a frame's infrared cost). A point's pixel is
+// meaningful only where it is finite and z > 0.
+void ProjectRow(const InfraredImage& ir, const float* points, int n, double* u, double* v,
+                double* z) {
+  for (int i = 0; i < n; ++i) {
+    const float* p = points + 3 * i;
+    const core::Vec3 p_T = ir.X_TC * core::Vec3(p[0], p[1], p[2]);
+    u[i] = p_T.x();
+    v[i] = p_T.y();
+    z[i] = p_T.z();
+  }
+  // Locals, so that the compiler need not reload them after each store through u and v.
+  const std::array<double, 5> distortion = ir.thermal.intrinsics.distortion;
+  const double fx = ir.thermal.intrinsics.fx, fy = ir.thermal.intrinsics.fy;
+  const double cx = ir.thermal.intrinsics.cx, cy = ir.thermal.intrinsics.cy;
+  for (int i = 0; i < n; ++i) {
+    double x_d, y_d;
+    core::DistortNormalised(distortion, u[i] / z[i], v[i] / z[i], &x_d, &y_d);
+    u[i] = fx * x_d + cx;
+    v[i] = fy * y_d + cy;
+  }
 }
 
 // The features of a segment's points, the infrared ones from sample(k) (kShapeAndInfrared).
@@ -242,12 +277,22 @@ InfraredImage InfraredImage::FromFrame(const core::ThermalFrame& frame,
                                        const core::SensorCalibration& tof,
                                        const core::SensorCalibration& thermal) {
   InfraredImage ir;
+  FromFrame(frame, tof, thermal, &ir);
+  return ir;
+}
+
+void InfraredImage::FromFrame(const core::ThermalFrame& frame, const core::SensorCalibration& tof,
+                              const core::SensorCalibration& thermal, InfraredImage* into) {
+  InfraredImage& ir = *into;
   ir.thermal = thermal;
   ir.X_TC = thermal.X_RS.inverse() * tof.X_RS;
   if (!frame.temperature_K.empty()) {
     ir.brightness = frame.temperature_K;
   } else {
-    ir.brightness = core::ImageF(frame.width(), frame.height());
+    if (ir.brightness.width() != frame.width() || ir.brightness.height() != frame.height() ||
+        ir.brightness.channels() != 1) {
+      ir.brightness = core::ImageF(frame.width(), frame.height());
+    }
     for (std::size_t i = 0; i < ir.brightness.size(); ++i) {
       ir.brightness.values()[i] = frame.counts.values()[i];
     }
@@ -264,21 +309,35 @@ InfraredImage InfraredImage::FromFrame(const core::ThermalFrame& frame,
     if (std::isfinite(b)) squares += (b - ir.mean) * (b - ir.mean);
   }
   ir.variance = n > 0 ? squares / n : 0.0;
-  return ir;
 }
 
 core::ImageF InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared) {
+  core::ImageF samples;
+  InfraredSamples(points_C, infrared, &samples);
+  return samples;
+}
+
+void InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared,
+                     core::ImageF* samples) {
   TOFIR_CHECK(points_C.channels() == 3);
-  core::ImageF samples(points_C.width(), points_C.height(), 1,
-                       std::numeric_limits<float>::quiet_NaN());
-  if (infrared.brightness.empty()) return samples;
-  for (int y = 0; y < points_C.height(); ++y) {
-    for (int x = 0; x < points_C.width(); ++x) {
-      const core::Vec3 p_C(points_C.at(x, y, 0), points_C.at(x, y, 1), points_C.at(x, y, 2));
-      if (p_C.allFinite()) samples.at(x, y) = BrightnessAt(infrared, p_C);
+  const int width = points_C.width(), height = points_C.height();
+  if (samples->width() == width && samples->height() == height && samples->channels() == 1) {
+    std::fill(samples->values().begin(), samples->values().end(), kNoBrightness);
+  } else {
+    *samples = core::ImageF(width, height, 1, kNoBrightness);
+  }
+  if (infrared.brightness.empty() || width == 0) return;
+  std::vector<double> u(width), v(width), z(width);
+  for (int y = 0; y < height; ++y) {
+    const float* row = &points_C.at(0, y, 0);
+    ProjectRow(infrared, row, width, u.data(), v.data(), z.data());
+    for (int x = 0; x < width; ++x) {
+      const float* p = row + 3 * x;
+      // Project's test (z <= 0: behind the camera) on the points BrightnessAt is asked for.
+      const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+      if (finite && !(z[x] <= 0)) samples->at(x, y) = BrightnessAtPixel(infrared, u[x], v[x]);
     }
   }
-  return samples;
 }
 
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,

@@ -57,6 +57,9 @@ struct InfraredImage {
   static InfraredImage FromFrame(const core::ThermalFrame& frame,
                                  const core::SensorCalibration& tof,
                                  const core::SensorCalibration& thermal);
+  // The same into `into`, whose brightness buffer a sequence of frames reuses.
+  static void FromFrame(const core::ThermalFrame& frame, const core::SensorCalibration& tof,
+                        const core::SensorCalibration& thermal, InfraredImage* into);
 };
 
 // The feature vector of a segment of points_C (H x W x 3); `infrared` is required for
@@ -70,6 +73,9 @@ Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment&
 // infrared features read these samples; a frame's detector computes them once for its row and
 // its column segments alike.
 core::ImageF InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared);
+// The same into `samples`, whose buffer a sequence of frames reuses.
+void InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared,
+                     core::ImageF* samples);
 
 // The same feature vector with the infrared samples of points_C computed beforehand
 // (InfraredSamples of the same points_C and `infrared`; unread for kShape).
