@@ -106,7 +106,6 @@ std::vector<Detection> RangeDetector::Detect(const core::ImageF& points_C, doubl
 void RangeDetector::Run(const core::ImageF& points_C, double time_s,
                         const core::ThermalFrame* thermal, RangeFrameResult* result) const {
   RangeFrameResult& r = *result;
-  r.features.clear();
   r.heights_m.clear();
   r.probabilities.clear();
   r.detections.clear();
@@ -129,11 +128,14 @@ void RangeDetector::Run(const core::ImageF& points_C, double time_s,
     InfraredSamples(points_C, infrared, &infrared_samples);
   }
   const core::Transform X_VC = X_VR_ * tof_.X_RS;
-  for (const ScanSegment& s : r.segments) {
+  // Resized rather than cleared: the feature vectors of a reused result keep their storage.
+  r.features.resize(r.segments.size());
+  for (std::size_t i = 0; i < r.segments.size(); ++i) {
+    const ScanSegment& s = r.segments[i];
     r.heights_m.push_back((X_VC * SegmentCentroid(points_C, s)).z());
-    r.features.push_back(
-        SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared, infrared_samples));
-    r.probabilities.push_back(classifier_.Probability(r.features.back(), r.heights_m.back()));
+    SegmentFeatures(points_C, s, classifier_.feature_set(), &infrared, infrared_samples,
+                    &r.features[i]);
+    r.probabilities.push_back(classifier_.Probability(r.features[i], r.heights_m.back()));
   }
   const core::ImageF map =
       PointProbabilities(points_C.width(), points_C.height(), r.segments, r.probabilities);

@@ -232,12 +232,15 @@ void ProjectRow(const InfraredImage& ir, const float* points, int n, double* u, 
   }
 }
 
-// The features of a segment's points, the infrared ones from sample(k) (kShapeAndInfrared).
+// The features of a segment's points into `out`, the infrared ones from sample(k)
+// (kShapeAndInfrared).
 template <class Sample>
-Eigen::VectorXd Features(const std::vector<core::Vec3>& points, bool row, RangeFeatureSet set,
-                         const InfraredImage* infrared, const Sample& sample) {
-  std::vector<double> f;
-  f.reserve(kMaxFeatures);
+void Features(const std::vector<core::Vec3>& points, bool row, RangeFeatureSet set,
+              const InfraredImage* infrared, const Sample& sample, Eigen::VectorXd* out) {
+  // A thread's segments share one buffer: a heap allocation per segment was a tenth of the
+  // features' time.
+  thread_local std::vector<double> f;
+  f.clear();
   AppendShape(points, row, &f);
   const double width = f[kDepthSamples];
   const bool with_infrared = set == RangeFeatureSet::kShapeAndInfrared;
@@ -246,13 +249,15 @@ Eigen::VectorXd Features(const std::vector<core::Vec3>& points, bool row, RangeF
   const double ir_norm = with_infrared ? AppendInfrared(count, sample, *infrared, &f) : 0.0;
   f.push_back(width * width);
   if (with_infrared) f.push_back(ir_norm * ir_norm);
-  return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+  *out = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
 }
 
-std::vector<core::Vec3> SegmentPoints(const core::ImageF& points_C, const ScanSegment& segment) {
+// The segment's points, in a buffer the thread's segments share.
+const std::vector<core::Vec3>& SegmentPoints(const core::ImageF& points_C,
+                                             const ScanSegment& segment) {
   TOFIR_CHECK(segment.size() >= 2);
-  std::vector<core::Vec3> points;
-  points.reserve(segment.size());
+  thread_local std::vector<core::Vec3> points;
+  points.clear();
   for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
   return points;
 }
@@ -342,18 +347,30 @@ void InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared
 
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared) {
-  const std::vector<core::Vec3> points = SegmentPoints(points_C, segment);
-  return Features(points, segment.axis == ScanAxis::kRow, set, infrared,
-                  [&](int k) { return BrightnessAt(*infrared, points[k]); });
+  const std::vector<core::Vec3>& points = SegmentPoints(points_C, segment);
+  Eigen::VectorXd features;
+  Features(
+      points, segment.axis == ScanAxis::kRow, set, infrared,
+      [&](int k) { return BrightnessAt(*infrared, points[k]); }, &features);
+  return features;
 }
 
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared,
                                 const core::ImageF& infrared_samples) {
+  Eigen::VectorXd features;
+  SegmentFeatures(points_C, segment, set, infrared, infrared_samples, &features);
+  return features;
+}
+
+void SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment, RangeFeatureSet set,
+                     const InfraredImage* infrared, const core::ImageF& infrared_samples,
+                     Eigen::VectorXd* features) {
   TOFIR_CHECK(set == RangeFeatureSet::kShape || (infrared_samples.width() == points_C.width() &&
                                                  infrared_samples.height() == points_C.height()));
-  return Features(SegmentPoints(points_C, segment), segment.axis == ScanAxis::kRow, set, infrared,
-                  [&](int k) { return infrared_samples.at(segment.X(k), segment.Y(k)); });
+  Features(
+      SegmentPoints(points_C, segment), segment.axis == ScanAxis::kRow, set, infrared,
+      [&](int k) { return infrared_samples.at(segment.X(k), segment.Y(k)); }, features);
 }
 
 }  // namespace tofir::detector

@@ -82,5 +82,9 @@ void InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared,
                                 const core::ImageF& infrared_samples);
+// The same into `features`, whose storage a sequence of segments reuses.
+void SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment, RangeFeatureSet set,
+                     const InfraredImage* infrared, const core::ImageF& infrared_samples,
+                     Eigen::VectorXd* features);
 
 }  // namespace tofir::detector
