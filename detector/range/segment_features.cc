@@ -70,8 +70,15 @@ Eigen::Vector3d PolyFit(const double* u, const double* s_values, int count, int 
       (SurelyConditioned(ldlt, normal) || ldlt.rcond() > 1e-12)) {
     return x;
   }
+  // One decomposition object per shape of A and thread: compute() on it runs what a fresh one's
+  // would (the same result) without its half-dozen heap allocations.
+  thread_local std::array<std::array<Eigen::ColPivHouseholderQR<Eigen::MatrixXd>, 2>,
+                          kDepthSamples + 1>
+      qr_by_shape;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = qr_by_shape[count][degree - 1];
+  qr.compute(A);
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  c.head(n) = A.colPivHouseholderQr().solve(s);
+  c.head(n) = qr.solve(s);
   return c;
 }
 
