@@ -115,13 +115,32 @@ DepthProfile Resample(const std::vector<core::Vec3>& points, bool row) {
   const double centre = lo + 0.5 * span;
   DepthProfile profile;
   std::array<int, kDepthSamples> count{};
+  // A bin's sums stay in registers while consecutive points fall into it: the same additions in
+  // the same order as into the arrays, without a store-to-load dependency from point to point.
+  int bin = -1;
+  double u_sum = 0, z_sum = 0;
+  int n = 0;
+  const auto store = [&] {
+    if (bin < 0) return;
+    profile.u[bin] = u_sum;
+    profile.samples[bin] = z_sum;
+    count[bin] = n;
+  };
   for (const core::Vec3& p : points) {
-    const int bin =
+    const int b =
         std::clamp(static_cast<int>((t_of(p) - lo) / span * kDepthSamples), 0, kDepthSamples - 1);
-    profile.u[bin] += t_of(p) - centre;
-    profile.samples[bin] += p.z();
-    count[bin] += 1;
+    if (b != bin) {
+      store();
+      bin = b;
+      u_sum = profile.u[b];
+      z_sum = profile.samples[b];
+      n = count[b];
+    }
+    u_sum += t_of(p) - centre;
+    z_sum += p.z();
+    ++n;
   }
+  store();
   for (int k = 0; k < kDepthSamples; ++k) {
     if (count[k] == 0) {
       profile.u[k] = ((k + 0.5) / kDepthSamples - 0.5) * span;  // kept: the bin centre
@@ -159,7 +178,7 @@ double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
     return 0.0;
   }
   const double sigma = std::sqrt(ir.variance);
-  std::array<double, 5> histogram{};
+  std::array<int, 5> histogram{};
   double sum = 0;
   int inside = 0;
   for (int k = 0; k < count; ++k) {
@@ -168,7 +187,9 @@ double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
     sum += b;
     ++inside;
     const double z = sigma > 0 ? (b - ir.mean) / sigma : 0.0;
-    histogram[z < -1 ? 0 : z < 0 ? 1 : z < 1 ? 2 : z < 2 ? 3 : 4] += 1;
+    const int bin = z < -1 ? 0 : z < 0 ? 1 : z < 1 ? 2 : z < 2 ? 3 : 4;
+    // Every count in a register (an increment through the bin's index waited on the last one).
+    for (int h = 0; h < 5; ++h) histogram[h] += bin == h;
   }
   if (inside == 0) {
     f->insert(f->end(), 8, 0.0);
@@ -178,7 +199,7 @@ double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
   const double norm = ir.variance > 0 ? (mean - ir.mean) / ir.variance : 0.0;
   f->push_back(mean);
   f->push_back(norm);
-  for (double h : histogram) f->push_back(h / inside);
+  for (int h : histogram) f->push_back(static_cast<double>(h) / inside);
   f->push_back(static_cast<double>(inside) / count);
   return norm;
 }
