@@ -50,19 +50,29 @@ void FillRowTerms(const core::ImageF& points_C, int y, RowTerms* row) {
   }
 }
 
-// The variance of the nine z around pixel x of the middle row, with the operations of
-// PartialNeighbourhoodVariance at n = 9 in the same order (so bit for bit its value) but with
-// each z / 9 computed once per pixel instead of once per neighbourhood.
-float FullNeighbourhoodVariance(const std::array<const RowTerms*, 3>& rows, int x) {
-  double mean = 0;
-  for (const RowTerms* r : rows) {
-    for (int u = x - 1; u <= x + 1; ++u) mean += r->ninth[u];
+// The variance of the nine z around each pixel 1..w-2 of the middle row into `out` (meaningless
+// where a neighbour is invalid), with the operations of PartialNeighbourhoodVariance at n = 9 in
+// the same order (so bit for bit its value) but with each z / 9 computed once per pixel instead of
+// once per neighbourhood, in a loop over the row that vectorises.
+void FullNeighbourhoodVariances(const std::array<const RowTerms*, 3>& rows,
+                                std::vector<float>* out) {
+  const int w = static_cast<int>(rows[1]->z.size());
+  out->resize(w);
+  const double *ninth0 = rows[0]->ninth.data(), *ninth1 = rows[1]->ninth.data(),
+               *ninth2 = rows[2]->ninth.data();
+  const double *z0 = rows[0]->z.data(), *z1 = rows[1]->z.data(), *z2 = rows[2]->z.data();
+  float* variance = out->data();
+  for (int x = 1; x + 1 < w; ++x) {
+    double mean = 0;
+    for (const double* ninth : {ninth0, ninth1, ninth2}) {
+      for (int u = x - 1; u <= x + 1; ++u) mean += ninth[u];
+    }
+    double squares = 0;
+    for (const double* z : {z0, z1, z2}) {
+      for (int u = x - 1; u <= x + 1; ++u) squares += (z[u] - mean) * (z[u] - mean);
+    }
+    variance[x] = static_cast<float>(squares / 9);
   }
-  double squares = 0;
-  for (const RowTerms* r : rows) {
-    for (int u = x - 1; u <= x + 1; ++u) squares += (r->z[u] - mean) * (r->z[u] - mean);
-  }
-  return static_cast<float>(squares / 9);
 }
 
 bool AllValid(const std::array<const RowTerms*, 3>& rows, int x) {
@@ -81,17 +91,18 @@ core::ImageF NeighbourhoodZVariance(const core::ImageF& points_C) {
   // A ring of the three rows around y; the image's border pixels and the neighbourhoods with an
   // invalid pixel take the partial path.
   std::array<RowTerms, 3> ring;
+  std::vector<float> full_variance;
   for (int y = 0; y < std::min(h, 2); ++y) FillRowTerms(points_C, y, &ring[y % 3]);
   for (int y = 0; y < h; ++y) {
     if (y + 1 < h && y >= 1) FillRowTerms(points_C, y + 1, &ring[(y + 1) % 3]);
     const bool interior_row = y >= 1 && y + 1 < h;
     const std::array<const RowTerms*, 3> rows = {&ring[(y + 2) % 3], &ring[y % 3],
                                                  &ring[(y + 1) % 3]};
+    if (interior_row) FullNeighbourhoodVariances(rows, &full_variance);
     for (int x = 0; x < w; ++x) {
       if (!Valid(points_C, x, y)) continue;
       const bool full = interior_row && x >= 1 && x + 1 < w && AllValid(rows, x);
-      variance.at(x, y) =
-          full ? FullNeighbourhoodVariance(rows, x) : PartialNeighbourhoodVariance(points_C, x, y);
+      variance.at(x, y) = full ? full_variance[x] : PartialNeighbourhoodVariance(points_C, x, y);
     }
   }
   return variance;
