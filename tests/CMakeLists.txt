@@ -43,6 +43,7 @@ tofir_add_tests(tofir_detector_tests
     detector/fusion/ground_plane_ranging_test.cc
     detector/fusion/thermal_depth_fusion_test.cc
     detector/range/flying_pixels_test.cc
+    detector/range/infrared_samples_test.cc
     detector/range/logistic_regression_test.cc
     detector/range/prism_classifier_test.cc
     detector/range/prism_layer_test.cc
