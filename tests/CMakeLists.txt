@@ -51,6 +51,10 @@ tofir_add_tests(tofir_detector_tests
     detector/range/segment_classifier_test.cc
     detector/range/scan_segments_test.cc
     detector/range/segment_features_test.cc
+    detector/registration/extrinsic_refinement_test.cc
+    detector/registration/synthetic_boards.cc
+    detector/registration/thermal_edges_test.cc
+    detector/registration/tof_edges_test.cc
     detector/safety/collision_assessment_test.cc
     detector/safety/swept_path_test.cc
     detector/thermal/pca_features_test.cc
@@ -65,7 +69,9 @@ tofir_add_tests(tofir_eval_tests
   SOURCES
     eval/dataset/calibration_file_test.cc
     eval/dataset/coco_export_test.cc
+    eval/studies/calibration_refinement_test.cc
     eval/studies/calibration_study_test.cc
+    detector/registration/synthetic_boards.cc
     eval/dataset/dataset_spec_test.cc
     eval/run/scenario_session_test.cc
     eval/dataset/labels_test.cc
@@ -87,6 +93,7 @@ tofir_add_tests(tofir_eval_tests
 
 tofir_add_tests(tofir_app_tests
   SOURCES
+    app/calibration_command_test.cc
     app/cli_test.cc
     app/sweep_command_test.cc
     app/test_command_test.cc
@@ -160,6 +167,17 @@ add_test(NAME mist_support_study
                  --tofir $<TARGET_FILE:tofir> --out ${CMAKE_BINARY_DIR}/test_tmp/mist_study)
 set_tests_properties(mist_support_study PROPERTIES ENVIRONMENT
                      "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets")
+
+# The misregistration and media study of the person detectors (issue 17, scripts/detector_study.py)
+# on three frames per level, the thermal time error it models, its errors.
+foreach(case study time_offset errors)
+  add_test(NAME detector_study_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/detector_study_test.py
+                   --tofir $<TARGET_FILE:tofir>
+                   --out ${CMAKE_BINARY_DIR}/test_tmp/detector_study_${case} ${case})
+  set_tests_properties(detector_study_${case} PROPERTIES ENVIRONMENT
+                       "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets" TIMEOUT 600)
+endforeach()
 
 # Datasets (issue 6) read back by real readers: OpenCV, cv::FileStorage, Open3D, COCO boxes vs
 # instance masks; determinism, shards + merge, SIGKILL + --resume, clear errors; the rig drawn by
