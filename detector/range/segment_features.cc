@@ -15,8 +15,6 @@ namespace tofir::detector {
 
 namespace {
 
-constexpr int kMaxFeatures = 27;  // shape+ir
-
 core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
   return {points_C.at(s.X(k), s.Y(k), 0), points_C.at(s.X(k), s.Y(k), 1),
           points_C.at(s.X(k), s.Y(k), 2)};
