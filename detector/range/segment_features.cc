@@ -9,12 +9,11 @@
 #include <Eigen/QR>
 
 #include "core/error.h"
+#include "core/lens_distortion.h"
 
 namespace tofir::detector {
 
 namespace {
-
-constexpr int kMaxFeatures = 27;  // shape+ir
 
 core::Vec3 PointAt(const core::ImageF& points_C, const ScanSegment& s, int k) {
   return {points_C.at(s.X(k), s.Y(k), 0), points_C.at(s.X(k), s.Y(k), 1),
@@ -69,8 +68,15 @@ Eigen::Vector3d PolyFit(const double* u, const double* s_values, int count, int 
       (SurelyConditioned(ldlt, normal) || ldlt.rcond() > 1e-12)) {
     return x;
   }
+  // One decomposition object per shape of A and thread: compute() on it runs what a fresh one's
+  // would (the same result) without its half-dozen heap allocations.
+  thread_local std::array<std::array<Eigen::ColPivHouseholderQR<Eigen::MatrixXd>, 2>,
+                          kDepthSamples + 1>
+      qr_by_shape;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr = qr_by_shape[count][degree - 1];
+  qr.compute(A);
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  c.head(n) = A.colPivHouseholderQr().solve(s);
+  c.head(n) = qr.solve(s);
   return c;
 }
 
@@ -107,13 +113,32 @@ DepthProfile Resample(const std::vector<core::Vec3>& points, bool row) {
   const double centre = lo + 0.5 * span;
   DepthProfile profile;
   std::array<int, kDepthSamples> count{};
+  // A bin's sums stay in registers while consecutive points fall into it: the same additions in
+  // the same order as into the arrays, without a store-to-load dependency from point to point.
+  int bin = -1;
+  double u_sum = 0, z_sum = 0;
+  int n = 0;
+  const auto store = [&] {
+    if (bin < 0) return;
+    profile.u[bin] = u_sum;
+    profile.samples[bin] = z_sum;
+    count[bin] = n;
+  };
   for (const core::Vec3& p : points) {
-    const int bin =
+    const int b =
         std::clamp(static_cast<int>((t_of(p) - lo) / span * kDepthSamples), 0, kDepthSamples - 1);
-    profile.u[bin] += t_of(p) - centre;
-    profile.samples[bin] += p.z();
-    count[bin] += 1;
+    if (b != bin) {
+      store();
+      bin = b;
+      u_sum = profile.u[b];
+      z_sum = profile.samples[b];
+      n = count[b];
+    }
+    u_sum += t_of(p) - centre;
+    z_sum += p.z();
+    ++n;
   }
+  store();
   for (int k = 0; k < kDepthSamples; ++k) {
     if (count[k] == 0) {
       profile.u[k] = ((k + 0.5) / kDepthSamples - 0.5) * span;  // kept: the bin centre
@@ -151,7 +176,7 @@ double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
     return 0.0;
   }
   const double sigma = std::sqrt(ir.variance);
-  std::array<double, 5> histogram{};
+  std::array<int, 5> histogram{};
   double sum = 0;
   int inside = 0;
   for (int k = 0; k < count; ++k) {
@@ -160,7 +185,9 @@ double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
     sum += b;
     ++inside;
     const double z = sigma > 0 ? (b - ir.mean) / sigma : 0.0;
-    histogram[z < -1 ? 0 : z < 0 ? 1 : z < 1 ? 2 : z < 2 ? 3 : 4] += 1;
+    const int bin = z < -1 ? 0 : z < 0 ? 1 : z < 1 ? 2 : z < 2 ? 3 : 4;
+    // Every count in a register (an increment through the bin's index waited on the last one).
+    for (int h = 0; h < 5; ++h) histogram[h] += bin == h;
   }
   if (inside == 0) {
     f->insert(f->end(), 8, 0.0);
@@ -170,7 +197,7 @@ double AppendInfrared(int count, const Sample& sample, const InfraredImage& ir,
   const double norm = ir.variance > 0 ? (mean - ir.mean) / ir.variance : 0.0;
   f->push_back(mean);
   f->push_back(norm);
-  for (double h : histogram) f->push_back(h / inside);
+  for (int h : histogram) f->push_back(static_cast<double>(h) / inside);
   f->push_back(static_cast<double>(inside) / count);
   return norm;
 }
@@ -186,23 +213,60 @@ int RoundToInt(double v) {
   return i;
 }
 
-// The thermal brightness at a ToF point's projection (nearest pixel), NaN where there is none.
-float BrightnessAt(const InfraredImage& ir, const core::Vec3& p_C) {
-  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
-  core::Vec2 pixel;
-  if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) return kNone;
-  const int x = RoundToInt(pixel.x());
-  const int y = RoundToInt(pixel.y());
-  if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) return kNone;
+constexpr float kNoBrightness = std::numeric_limits<float>::quiet_NaN();
+
+// The thermal brightness at the nearest pixel to (u, v), NaN outside the image.
+float BrightnessAtPixel(const InfraredImage& ir, double u, double v) {
+  const int x = RoundToInt(u);
+  const int y = RoundToInt(v);
+  if (x < 0 || y < 0 || x >= ir.brightness.width() || y >= ir.brightness.height()) {
+    return kNoBrightness;
+  }
   return ir.brightness.at(x, y);
 }
 
-// The features of a segment's points, the infrared ones from sample(k) (kShapeAndInfrared).
+// The thermal brightness at a ToF point's projection (nearest pixel), NaN where there is none.
+float BrightnessAt(const InfraredImage& ir, const core::Vec3& p_C) {
+  core::Vec2 pixel;
+  if (!ir.thermal.intrinsics.Project(ir.X_TC * p_C, &pixel)) return kNoBrightness;
+  return BrightnessAtPixel(ir, pixel.x(), pixel.y());
+}
+
+// The pixel coordinates (u, v) in the thermal image of a row of `n` ToF points (x y z floats),
+// and their depth z in the thermal camera: CameraIntrinsics::Project's operations in the same
+// order, so the same pixels bit for bit, but in loops over the row, so that the divisions and the
+// distortion polynomial vectorise (they were most of a frame's infrared cost). A point's pixel is
+// meaningful only where it is finite and z > 0.
+void ProjectRow(const InfraredImage& ir, const float* points, int n, double* u, double* v,
+                double* z) {
+  for (int i = 0; i < n; ++i) {
+    const float* p = points + 3 * i;
+    const core::Vec3 p_T = ir.X_TC * core::Vec3(p[0], p[1], p[2]);
+    u[i] = p_T.x();
+    v[i] = p_T.y();
+    z[i] = p_T.z();
+  }
+  // Locals, so that the compiler need not reload them after each store through u and v.
+  const std::array<double, 5> distortion = ir.thermal.intrinsics.distortion;
+  const double fx = ir.thermal.intrinsics.fx, fy = ir.thermal.intrinsics.fy;
+  const double cx = ir.thermal.intrinsics.cx, cy = ir.thermal.intrinsics.cy;
+  for (int i = 0; i < n; ++i) {
+    double x_d, y_d;
+    core::DistortNormalised(distortion, u[i] / z[i], v[i] / z[i], &x_d, &y_d);
+    u[i] = fx * x_d + cx;
+    v[i] = fy * y_d + cy;
+  }
+}
+
+// The features of a segment's points into `out`, the infrared ones from sample(k)
+// (kShapeAndInfrared).
 template <class Sample>
-Eigen::VectorXd Features(const std::vector<core::Vec3>& points, bool row, RangeFeatureSet set,
-                         const InfraredImage* infrared, const Sample& sample) {
-  std::vector<double> f;
-  f.reserve(kMaxFeatures);
+void Features(const std::vector<core::Vec3>& points, bool row, RangeFeatureSet set,
+              const InfraredImage* infrared, const Sample& sample, Eigen::VectorXd* out) {
+  // A thread's segments share one buffer: a heap allocation per segment was a tenth of the
+  // features' time.
+  thread_local std::vector<double> f;
+  f.clear();
   AppendShape(points, row, &f);
   const double width = f[kDepthSamples];
   const bool with_infrared = set == RangeFeatureSet::kShapeAndInfrared;
@@ -211,13 +275,15 @@ Eigen::VectorXd Features(const std::vector<core::Vec3>& points, bool row, RangeF
   const double ir_norm = with_infrared ? AppendInfrared(count, sample, *infrared, &f) : 0.0;
   f.push_back(width * width);
   if (with_infrared) f.push_back(ir_norm * ir_norm);
-  return Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+  *out = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
 }
 
-std::vector<core::Vec3> SegmentPoints(const core::ImageF& points_C, const ScanSegment& segment) {
+// The segment's points, in a buffer the thread's segments share.
+const std::vector<core::Vec3>& SegmentPoints(const core::ImageF& points_C,
+                                             const ScanSegment& segment) {
   TOFIR_CHECK(segment.size() >= 2);
-  std::vector<core::Vec3> points;
-  points.reserve(segment.size());
+  thread_local std::vector<core::Vec3> points;
+  points.clear();
   for (int k = 0; k < segment.size(); ++k) points.push_back(PointAt(points_C, segment, k));
   return points;
 }
@@ -242,12 +308,22 @@ InfraredImage InfraredImage::FromFrame(const core::ThermalFrame& frame,
                                        const core::SensorCalibration& tof,
                                        const core::SensorCalibration& thermal) {
   InfraredImage ir;
+  FromFrame(frame, tof, thermal, &ir);
+  return ir;
+}
+
+void InfraredImage::FromFrame(const core::ThermalFrame& frame, const core::SensorCalibration& tof,
+                              const core::SensorCalibration& thermal, InfraredImage* into) {
+  InfraredImage& ir = *into;
   ir.thermal = thermal;
   ir.X_TC = thermal.X_RS.inverse() * tof.X_RS;
   if (!frame.temperature_K.empty()) {
     ir.brightness = frame.temperature_K;
   } else {
-    ir.brightness = core::ImageF(frame.width(), frame.height());
+    if (ir.brightness.width() != frame.width() || ir.brightness.height() != frame.height() ||
+        ir.brightness.channels() != 1) {
+      ir.brightness = core::ImageF(frame.width(), frame.height());
+    }
     for (std::size_t i = 0; i < ir.brightness.size(); ++i) {
       ir.brightness.values()[i] = frame.counts.values()[i];
     }
@@ -264,37 +340,63 @@ InfraredImage InfraredImage::FromFrame(const core::ThermalFrame& frame,
     if (std::isfinite(b)) squares += (b - ir.mean) * (b - ir.mean);
   }
   ir.variance = n > 0 ? squares / n : 0.0;
-  return ir;
 }
 
 core::ImageF InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared) {
+  core::ImageF samples;
+  InfraredSamples(points_C, infrared, &samples);
+  return samples;
+}
+
+void InfraredSamples(const core::ImageF& points_C, const InfraredImage& infrared,
+                     core::ImageF* samples) {
   TOFIR_CHECK(points_C.channels() == 3);
-  core::ImageF samples(points_C.width(), points_C.height(), 1,
-                       std::numeric_limits<float>::quiet_NaN());
-  if (infrared.brightness.empty()) return samples;
-  for (int y = 0; y < points_C.height(); ++y) {
-    for (int x = 0; x < points_C.width(); ++x) {
-      const core::Vec3 p_C(points_C.at(x, y, 0), points_C.at(x, y, 1), points_C.at(x, y, 2));
-      if (p_C.allFinite()) samples.at(x, y) = BrightnessAt(infrared, p_C);
+  const int width = points_C.width(), height = points_C.height();
+  if (samples->width() == width && samples->height() == height && samples->channels() == 1) {
+    std::fill(samples->values().begin(), samples->values().end(), kNoBrightness);
+  } else {
+    *samples = core::ImageF(width, height, 1, kNoBrightness);
+  }
+  if (infrared.brightness.empty() || width == 0) return;
+  std::vector<double> u(width), v(width), z(width);
+  for (int y = 0; y < height; ++y) {
+    const float* row = &points_C.at(0, y, 0);
+    ProjectRow(infrared, row, width, u.data(), v.data(), z.data());
+    for (int x = 0; x < width; ++x) {
+      const float* p = row + 3 * x;
+      // Project's test (z <= 0: behind the camera) on the points BrightnessAt is asked for.
+      const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+      if (finite && !(z[x] <= 0)) samples->at(x, y) = BrightnessAtPixel(infrared, u[x], v[x]);
     }
   }
-  return samples;
 }
 
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared) {
-  const std::vector<core::Vec3> points = SegmentPoints(points_C, segment);
-  return Features(points, segment.axis == ScanAxis::kRow, set, infrared,
-                  [&](int k) { return BrightnessAt(*infrared, points[k]); });
+  const std::vector<core::Vec3>& points = SegmentPoints(points_C, segment);
+  Eigen::VectorXd features;
+  Features(
+      points, segment.axis == ScanAxis::kRow, set, infrared,
+      [&](int k) { return BrightnessAt(*infrared, points[k]); }, &features);
+  return features;
 }
 
 Eigen::VectorXd SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment,
                                 RangeFeatureSet set, const InfraredImage* infrared,
                                 const core::ImageF& infrared_samples) {
+  Eigen::VectorXd features;
+  SegmentFeatures(points_C, segment, set, infrared, infrared_samples, &features);
+  return features;
+}
+
+void SegmentFeatures(const core::ImageF& points_C, const ScanSegment& segment, RangeFeatureSet set,
+                     const InfraredImage* infrared, const core::ImageF& infrared_samples,
+                     Eigen::VectorXd* features) {
   TOFIR_CHECK(set == RangeFeatureSet::kShape || (infrared_samples.width() == points_C.width() &&
                                                  infrared_samples.height() == points_C.height()));
-  return Features(SegmentPoints(points_C, segment), segment.axis == ScanAxis::kRow, set, infrared,
-                  [&](int k) { return infrared_samples.at(segment.X(k), segment.Y(k)); });
+  Features(
+      SegmentPoints(points_C, segment), segment.axis == ScanAxis::kRow, set, infrared,
+      [&](int k) { return infrared_samples.at(segment.X(k), segment.Y(k)); }, features);
 }
 
 }  // namespace tofir::detector
