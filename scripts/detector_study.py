@@ -178,7 +178,8 @@ def with_medium(spec, medium, visibility_m):
 
 def write_spec(out, name, spec, source):
     path = os.path.join(out, "specs", name + ".yaml")
-    text = f"# Written by scripts/detector_study.py from {source}: level {name}.\n"
+    # The spec's name only: a folder's datasets stay reusable from another checkout.
+    text = f"# Written by scripts/detector_study.py from {os.path.basename(source)}: level {name}.\n"
     text += yaml.safe_dump(spec, sort_keys=False)
     if not os.path.exists(path) or open(path).read() != text:
         write_atomic(path, text)

@@ -58,13 +58,12 @@ def study(tofir, out, models, extra=()):
 
 
 def models_with_kinect(out):
+    """A copy of the shipped models (the Kinect's in structured_light/)."""
     models = os.path.join(out, "models")
     shutil.rmtree(models, ignore_errors=True)
     shutil.copytree(os.path.join(ROOT, "assets", "models"), models)
-    os.makedirs(os.path.join(models, "structured_light"))
-    for name in os.listdir(models):
-        if name.startswith("range_"):
-            shutil.copy(os.path.join(models, name), os.path.join(models, "structured_light"))
+    if not os.path.isdir(os.path.join(models, "structured_light")):
+        fail("assets/models/structured_light is missing (make models)")
     return models
 
 
