@@ -5,6 +5,7 @@ add_library(tofir_io STATIC
   atomic_file.cc
   folders.cc
   png_io.cc
+  png_read.cc
   sha256.cc
   write_times.cc
 )

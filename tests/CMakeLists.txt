@@ -32,6 +32,7 @@ tofir_add_tests(tofir_io_tests
   SOURCES
     io/atomic_file_test.cc
     io/png_io_test.cc
+    io/png_read_test.cc
     io/sha256_test.cc
   LIBS tofir_io ${OpenCV_LIBS})
 

@@ -1,42 +1,15 @@
 #include "eval/dataset/coco_export.h"
 
-#include <algorithm>
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
+#include "io/png_read.h"
 
 namespace tofir::eval {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-// A PNG's width and height from its IHDR chunk alone (the first 24 bytes: the 8-byte signature,
-// then the chunk length and type, then width and height, big-endian), without decoding it.
-void ReadPngSize(const std::string& path, int64_t* width, int64_t* height) {
-  std::array<unsigned char, 24> b{};
-  std::ifstream in(path, std::ios::binary);
-  in.read(reinterpret_cast<char*>(b.data()), static_cast<std::streamsize>(b.size()));
-  static constexpr std::array<unsigned char, 16> kStart = {
-      0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
-  if (!in || !std::equal(kStart.begin(), kStart.end(), b.begin())) {
-    throw core::Error(core::Location{path, 0, 0}, "cannot read image: not a PNG file");
-  }
-  auto be32 = [&](int at) {
-    return (static_cast<int64_t>(b[at]) << 24) | (static_cast<int64_t>(b[at + 1]) << 16) |
-           (static_cast<int64_t>(b[at + 2]) << 8) | static_cast<int64_t>(b[at + 3]);
-  };
-  *width = be32(16);
-  *height = be32(20);
-  if (*width <= 0 || *height <= 0) {
-    throw core::Error(core::Location{path, 0, 0}, "cannot read image: PNG with a zero size");
-  }
-}
-
-}  // namespace
 
 std::string CocoImageFile(const FileTable& frame_files, const std::string& sensor) {
   for (const char* product : {"_amplitude.png", "_cK.png", "_counts.png", "_depth_mm.png"}) {
@@ -58,7 +31,9 @@ nlohmann::json MakeCoco(const std::string& dir, const std::vector<FrameRecord>& 
     const fs::path frame_dir = fs::path(dir) / FrameDirName(frame.index);
     // The image size from the file's PNG header (IHDR), without decoding the image.
     int64_t width = 0, height = 0;
-    ReadPngSize((frame_dir / image).string(), &width, &height);
+    const io::PngHeader png = io::ReadPngHeader((frame_dir / image).string());
+    width = png.width;
+    height = png.height;
     const int64_t image_id = frame.index + 1;
     images.push_back({{"id", image_id},
                       {"file_name", FrameDirName(frame.index) + "/" + image},

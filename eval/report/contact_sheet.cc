@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -14,6 +13,7 @@
 #include "eval/dataset/dataset_manifest.h"
 #include "eval/report/previews.h"
 #include "io/png_io.h"
+#include "io/png_read.h"
 
 namespace tofir::eval {
 namespace {
@@ -34,11 +34,12 @@ cv::Mat ToMat(const core::ImageU8& rgb) {
   return bgr;
 }
 
-// The image at `path`, or an empty one when there is no such file.
-cv::Mat ReadPng(const fs::path& path) {
+// The grey PNG of `bits` bits at `path` (io::ReadGreyPng checks its kind and size), or an empty
+// image when there is no such file.
+cv::Mat ReadPng(const fs::path& path, int bits) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return cv::Mat();
-  return cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  if (!fs::exists(path, ec)) return cv::Mat();
+  return io::ReadGreyPng(path.string(), bits);
 }
 
 // Depth in mm (uint16, 0 invalid) through previews' TURBO map.
@@ -127,8 +128,10 @@ void DrawBoxes(const nlohmann::json& labels, const fs::path& labels_path, const 
       if (!person.contains("sensors") || !person.at("sensors").contains(sensor)) continue;
       const nlohmann::json& box = person.at("sensors").at(sensor).at("box_xywh_px");
       if (box.is_null()) continue;
+      // Clamped far outside any tile, so a huge box in a damaged file cannot overflow an int.
       const auto at = [&](int i) {
-        return static_cast<int>(std::lround(box.at(i).get<int>() * scale));
+        return static_cast<int>(
+            std::lround(std::clamp(box.at(i).get<double>() * scale, -1e6, 1e6)));
       };
       const cv::Rect r(at(0), at(1), std::max(1, at(2)), std::max(1, at(3)));
       cv::rectangle(*bgr, r, cv::Scalar(0, 255, 0), 1);
@@ -170,7 +173,9 @@ std::vector<Tile> SensorTiles(const fs::path& frame_dir, const std::string& s) {
   const auto add = [&](const std::string& title, cv::Mat bgr) {
     if (!bgr.empty()) row.push_back({s, s + " " + title, std::move(bgr)});
   };
-  const auto file = [&](const std::string& name) { return ReadPng(frame_dir / name); };
+  const auto file = [&](const std::string& name, int bits = 16) {
+    return ReadPng(frame_dir / name, bits);
+  };
   cv::Mat m;
   if (!(m = file(s + "_distance_mm.png")).empty()) {
     add("distance", ColorDepth(m));
@@ -185,7 +190,7 @@ std::vector<Tile> SensorTiles(const fs::path& frame_dir, const std::string& s) {
   if (!(m = file("gt/" + s + "_instance.png")).empty()) {
     add("instances", ToMat(ColorizeInstances(ToImage(m))));
   }
-  if (!(m = file("gt/" + s + "_class.png")).empty()) add("classes", ColorClasses(m));
+  if (!(m = file("gt/" + s + "_class.png", 8)).empty()) add("classes", ColorClasses(m));
   return row;
 }
 

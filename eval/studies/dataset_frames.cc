@@ -6,11 +6,11 @@
 #include <map>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
 #include "core/rng.h"
 #include "eval/dataset/dataset_manifest.h"
+#include "io/png_read.h"
 
 namespace tofir::eval {
 namespace fs = std::filesystem;
@@ -57,14 +57,7 @@ DatasetFrame ReadDatasetFrame(const std::string& frame_dir, nlohmann::json* labe
   return f;
 }
 
-cv::Mat ReadFramePng16(const std::string& path) {
-  if (!fs::exists(path)) throw core::Error(path + ": file missing");
-  cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty() || m.type() != CV_16U) {
-    throw core::Error(path + ": not a 16-bit single-channel PNG");
-  }
-  return m;
-}
+cv::Mat ReadFramePng16(const std::string& path) { return io::ReadGreyPng(path, 16); }
 
 void AssignWorldSeeds(const std::string& dataset_dir, std::vector<DatasetFrame>* frames) {
   const fs::path manifest_path = fs::path(dataset_dir) / "manifest.json";

@@ -236,6 +236,26 @@ def case_formats():
     r = tofir("view", bad, "--frame", 1, "--out", sheet, check_rc=False)
     one_line_error(r, "view, malformed labels", "labels.json")
 
+    # A box far outside the image is clipped, not an int overflow (issue 20).
+    labels["people"] = [{"name": "p", "sensors": {"tof": {"box_xywh_px": [1e12, -1e12, 5e11, 7]}}}]
+    with open(labels_path, "w") as f:
+        json.dump(labels, f)
+    tofir("view", bad, "--frame", 1, "--out", sheet)
+    # PNGs of the wrong kind are refused by their header before they are decoded: an 8-bit
+    # amplitude image (read as 16-bit it was read past its end), an RGBA class image.
+    frame = os.path.join(bad, "frames", "000001")
+    amplitude = os.path.join(frame, "tof_amplitude.png")
+    good_amplitude = open(amplitude, "rb").read()
+    cv2.imwrite(amplitude, np.zeros((144, 176), np.uint8))
+    r = tofir("view", bad, "--frame", 1, "--out", sheet, check_rc=False)
+    one_line_error(r, "view, 8-bit amplitude", "tof_amplitude.png")
+    check("expected a 16-bit grey PNG, found 8-bit grey" in r.stderr, r.stderr)
+    with open(amplitude, "wb") as f:
+        f.write(good_amplitude)
+    cv2.imwrite(os.path.join(frame, "gt", "tof_class.png"), np.zeros((144, 176, 4), np.uint8))
+    r = tofir("view", bad, "--frame", 1, "--out", sheet, check_rc=False)
+    one_line_error(r, "view, RGBA class image", "tof_class.png")
+
 
 # --- rig draws ------------------------------------------------------------------------------
 
