@@ -4,8 +4,10 @@ add_library(tofir_core
   config_reader.cc
   config_schema.cc
   error.cc
+  input_file.cc
   markup.cc
   math.cc
+  message_text.cc
   paths.cc
   progress.cc
   rng.cc

@@ -5,19 +5,24 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include "core/input_file.h"
+#include "core/message_text.h"
+
 namespace tofir::core {
 namespace {
+
+// Words longer than this get no "did you mean" (the edit distance is quadratic in the length).
+constexpr std::size_t kMaxSuggestedWordChars = 64;
 
 std::string Describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a map";
-  return "'" + node.Scalar() + "'";
+  return Quoted(node.Scalar());
 }
 
 }  // namespace
@@ -90,11 +95,7 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& fi
 }
 
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(Location{path, 0, 0}, "cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return LoadString(text.str(), path);
+  return LoadString(ReadInputFile(path), path);
 }
 
 bool ConfigNode::IsMap() const { return node_->IsMap(); }
@@ -129,8 +130,9 @@ void ConfigNode::FailKey(std::string_view key, const std::string& message) const
   throw Error(location(), ChildPath(key) + " " + message);
 }
 
+// The key is echoed: a key from the input (an unknown one) may be long or hold a line break.
 std::string ConfigNode::ChildPath(std::string_view key) const {
-  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  return path_.empty() ? EchoText(key) : path_ + "." + EchoText(key);
 }
 
 bool ConfigNode::Has(std::string_view key) const {
@@ -367,7 +369,7 @@ std::string ConfigNode::GetEnum(std::string_view key, const std::string& fallbac
   if (std::find(allowed.begin(), allowed.end(), v) != allowed.end()) return v;
   std::string message = "must be one of";
   for (std::size_t i = 0; i < allowed.size(); ++i) message += (i ? " | " : " ") + allowed[i];
-  message += ", got '" + v + "'";
+  message += ", got " + Quoted(v);
   const std::string nearest = NearestWord(v, allowed);
   if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
   child.Fail(message);
@@ -393,6 +395,8 @@ int EditDistance(std::string_view a, std::string_view b) {
 }
 
 std::string NearestWord(std::string_view word, const std::vector<std::string>& candidates) {
+  // The search costs word length x candidate length; no known word is this long.
+  if (word.size() > kMaxSuggestedWordChars) return std::string();
   std::string best;
   int best_distance = 1 << 30;
   for (const auto& c : candidates) {

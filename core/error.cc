@@ -3,22 +3,27 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/message_text.h"
+
 namespace tofir::core {
 
 std::string Location::ToString() const {
   if (!Known()) return "";
-  std::string s = file;
+  std::string s = EscapeControlCharacters(file);
   if (line > 0) s += ":" + std::to_string(line);
   if (column > 0) s += ":" + std::to_string(column);
   return s;
 }
 
-Error::Error(const std::string& message) : std::runtime_error(message), message_(message) {}
+// Control characters are escaped here, once for every error: an error is always one line.
+Error::Error(const std::string& message)
+    : std::runtime_error(EscapeControlCharacters(message)), message_(what()) {}
 
 Error::Error(const Location& where, const std::string& message)
-    : std::runtime_error(where.Known() ? where.ToString() + ": " + message : message),
+    : std::runtime_error((where.Known() ? where.ToString() + ": " : std::string()) +
+                         EscapeControlCharacters(message)),
       where_(where),
-      message_(message) {}
+      message_(EscapeControlCharacters(message)) {}
 
 void CheckFailed(const char* condition, const char* file, int line) {
   // An invariant broke: this is a bug in tofir, not bad input. Abort so it is noticed.

@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/message_text.h"
+
 namespace tofir::core {
 namespace {
 
@@ -255,7 +257,7 @@ CalibrationErrorConfig ReadCalibrationError(const ConfigNode& n) {
 }  // namespace
 
 std::string NotOneOfMessage(const std::string& name, const std::vector<std::string>& allowed) {
-  std::string message = "must be one of " + JoinWords(allowed, " | ") + ", got '" + name + "'";
+  std::string message = "must be one of " + JoinWords(allowed, " | ") + ", got " + Quoted(name);
   const std::string nearest = NearestWord(name, allowed);
   if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
   return message;

@@ -19,6 +19,8 @@ tofir_add_tests(tofir_core_tests
   SOURCES
     core/camera_model_test.cc
     core/config_reader_test.cc
+    core/input_file_test.cc
+    core/message_text_test.cc
     core/progress_test.cc
     core/rng_test.cc
     core/scenario_test.cc

@@ -6,8 +6,9 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/math.h"
-#include "io/png_io.h"
+#include "core/message_text.h"
 #include "scenes/generators/mine_tunnel.h"
 #include "scenes/world/world_builder.h"
 
@@ -150,7 +151,7 @@ WordDistribution ReadWord(const ConfigNode& parent, const std::string& key,
   }
   for (const std::string& v : d.values) {
     if (std::find(allowed.begin(), allowed.end(), v) != allowed.end()) continue;
-    std::string message = "'" + v + "' is not one of";
+    std::string message = core::Quoted(v) + " is not one of";
     for (std::size_t i = 0; i < allowed.size(); ++i) message += (i ? " | " : " ") + allowed[i];
     const std::string nearest = core::NearestWord(v, allowed);
     if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
@@ -411,7 +412,7 @@ DatasetSpec ReadDatasetSpec(const ConfigNode& root, const std::string& text) {
       root.FailKey("base", "names '" + path.string() + "', which is not a readable file");
     }
     spec.base_file = path.lexically_normal().string();
-    spec.base_text = io::ReadFileText(spec.base_file);
+    spec.base_text = core::ReadInputFile(spec.base_file);
     spec.base = core::LoadScenarioString(spec.base_text, spec.base_file);
   }
   // The base world's generator keys, checked now (and read once for every frame).
@@ -457,7 +458,7 @@ DatasetSpec LoadDatasetSpec(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw core::Error(core::Location{path, 0, 0}, "no such scenario or dataset spec file");
   }
-  const std::string text = io::ReadFileText(path);
+  const std::string text = core::ReadInputFile(path);
   return ReadDatasetSpec(ConfigNode::LoadString(text, path), text);
 }
 

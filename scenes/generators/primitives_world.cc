@@ -7,6 +7,7 @@
 
 #include "core/config_reader.h"
 #include "core/error.h"
+#include "core/message_text.h"
 #include "core/scenario.h"
 
 namespace tofir::scenes {
@@ -146,7 +147,7 @@ void GeneratePrimitivesWorld(const PrimitivesConfig& config, uint64_t /*seed*/, 
     const std::string name = ObjectName(object, i);
     int material = world->materials.Find(object.material);
     if (material < 0) {
-      std::string message = "unknown material '" + object.material + "'";
+      std::string message = "unknown material " + core::Quoted(object.material);
       std::vector<std::string> names;
       for (const Material& m : world->materials.all()) names.push_back(m.name);
       const std::string nearest = core::NearestWord(object.material, names);

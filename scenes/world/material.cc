@@ -6,6 +6,7 @@
 #include "core/config_reader.h"
 #include "core/error.h"
 #include "core/math.h"
+#include "core/message_text.h"
 #include "core/paths.h"
 
 namespace tofir::scenes {
@@ -48,7 +49,7 @@ Material ReadMaterial(const core::ConfigNode& node) {
   }
   const std::string class_name = node.Get<std::string>("class");
   if (!ParseSemanticClass(class_name, &m.semantic_class)) {
-    std::string message = "must be a semantic class, got '" + class_name + "'";
+    std::string message = "must be a semantic class, got " + core::Quoted(class_name);
     const std::string nearest = core::NearestWord(class_name, SemanticClassNames());
     if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
     message += "; allowed:";
@@ -145,7 +146,7 @@ int MaterialLibrary::Id(const std::string& name) const {
   if (id >= 0) return id;
   std::vector<std::string> names;
   for (const Material& m : materials_) names.push_back(m.name);
-  std::string message = "unknown material '" + name + "'";
+  std::string message = "unknown material " + core::Quoted(name);
   const std::string nearest = core::NearestWord(name, names);
   if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
   message += "; known:";

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/message_text.h"
 #include "core/paths.h"
 #include "sensor_models/structured_light/structured_light_camera.h"
 #include "sensor_models/thermal/thermal_camera.h"
@@ -195,7 +196,7 @@ void CheckParameterValue(const ParameterSpec& spec, const PresetValue& value,
     const std::string& text = value.text;
     if (std::find(spec.choices.begin(), spec.choices.end(), text) != spec.choices.end()) return;
     std::string message =
-        "must be one of " + core::JoinWords(spec.choices, " | ") + ", got '" + text + "'";
+        "must be one of " + core::JoinWords(spec.choices, " | ") + ", got " + core::Quoted(text);
     const std::string nearest = core::NearestWord(text, spec.choices);
     if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
     fail(message);
@@ -369,7 +370,7 @@ std::vector<std::string> SensorPresetNames() {
 SensorPreset LoadSensorPreset(const std::string& model) {
   const std::vector<std::string> known = SensorPresetNames();
   if (!ValidModelName(model) || std::find(known.begin(), known.end(), model) == known.end()) {
-    std::string message = "unknown sensor model '" + model + "'";
+    std::string message = "unknown sensor model " + core::Quoted(model);
     const std::string nearest = core::NearestWord(model, known);
     if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
     message += "; known models: " + core::JoinWords(known, ", ");
@@ -391,7 +392,7 @@ void ApplyOverrides(const std::map<std::string, core::OverrideValue>& overrides,
       for (const ParameterSpec& s : SensorParameterSpecs(preset->type)) {
         if (s.overridable) keys.push_back(s.key);
       }
-      std::string message = who + ": '" + key + "' is not a parameter of this model";
+      std::string message = who + ": " + core::Quoted(key) + " is not a parameter of this model";
       const std::string nearest = core::NearestWord(key, keys);
       if (!nearest.empty()) message += " (did you mean '" + nearest + "'?)";
       message += "; parameters: " + core::JoinWords(keys, " ");

@@ -52,6 +52,42 @@ TEST(NearestWord, SuggestsOnlySmallTypos) {
   EXPECT_EQ(NearestWord("x", {}), "");
 }
 
+TEST(NearestWord, NoSuggestionForWordsOver64Characters) {
+  // The search is quadratic in the word's length; a 64 MiB key once took 107 s and 7.2 GB.
+  const std::string known(64, 'k');
+  EXPECT_EQ(NearestWord(known.substr(1) + "x", {known}), known);
+  EXPECT_EQ(NearestWord(known + "x", {known + "y"}), "");
+  EXPECT_EQ(NearestWord(std::string(1 << 20, 'k'), {known}), "");
+}
+
+TEST(ConfigNode, EchoedKeysAndValuesAreOneShortLine) {
+  const std::string long_key(1000, 'q');
+  const Error key_error = ErrorOf([&] {
+    const ConfigNode n =
+        ConfigNode::LoadString("\"bad\\nkey\": 1\n" + long_key + ": 2\n", "k.yaml");
+    n.Finish();
+  });
+  EXPECT_STREQ(key_error.what(), "k.yaml:1:1: bad\\nkey is not a known key");
+  const Error long_error = ErrorOf([&] {
+    const ConfigNode n = ConfigNode::LoadString(long_key + ": 2\n", "k.yaml");
+    n.Has("seed");
+    n.Finish();
+  });
+  EXPECT_EQ(std::string(long_error.what()),
+            "k.yaml:1:1: " + long_key.substr(0, 80) + "... is not a known key; allowed: seed");
+
+  const ConfigNode v =
+      ConfigNode::LoadString("a: \"x\\ty\"\nb: " + long_key + "\nc: \"p\\nq\"\n", "v.yaml");
+  EXPECT_STREQ(ErrorOf([&] { v.Get<int>("a"); }).what(),
+               "v.yaml:1:4: a must be an integer, got 'x\\ty'");
+  EXPECT_EQ(std::string(ErrorOf([&] { v.Get<double>("b"); }).what()),
+            "v.yaml:2:4: b must be a number, got '" + long_key.substr(0, 80) + "...'");
+  EXPECT_STREQ(ErrorOf([&] {
+                 v.GetEnum("c", "x", {"x", "y"});
+               }).what(),
+               "v.yaml:3:4: c must be one of x | y, got 'p\\nq'");
+}
+
 TEST(ConfigNode, TypedReadsAndFallbacks) {
   const ConfigNode n = ConfigNode::LoadString(
       "a: 3\n"

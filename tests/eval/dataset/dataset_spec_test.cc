@@ -3,14 +3,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/math.h"
 #include "scenes/generators/mine_tunnel.h"
 #include "scenes/world/world_builder.h"
 #include "sensor_models/rig/rig.h"
+#include "tests/test_util.h"
 
 namespace tofir::eval {
 namespace {
@@ -239,6 +243,27 @@ TEST(DatasetSpec, WorldDrawsAreValidatedThroughTheGeneratorSchema) {
             "world.rock_temperature_c is a mine_tunnel key but the base world is 'office'");
   e = SpecError(office_base + "world:\n  desks: {int_uniform: [2, 300]}\n");
   EXPECT_EQ(e.message(), "world.desks draws must lie in [0, 200], but they range over [2, 300]");
+}
+
+// Issue 20: a spec file and the base file it names are read only when within the input size
+// limit (16 MiB), in one line naming the file.
+TEST(DatasetSpec, OversizedSpecAndBaseFilesAreRefused) {
+  const std::filesystem::path dir = testing::TempDir("dataset_spec_oversized");
+  const std::filesystem::path base = dir / "base.yaml";
+  std::ofstream(base) << "name: b\n";
+  std::filesystem::resize_file(base, core::kMaxInputFileBytes + 1);
+  const std::filesystem::path spec = dir / "spec.yaml";
+  std::ofstream(spec) << "base: base.yaml\n";
+  const std::string limit = ": is 16777217 bytes, more than the limit of 16777216 (16 MiB)";
+  // The spec names the oversized base; then the oversized file is given as the spec itself.
+  for (const std::filesystem::path& given : {spec, base}) {
+    try {
+      LoadDatasetSpec(given.string());
+      ADD_FAILURE() << "no error for " << given;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(std::string(e.what()), base.string() + limit);
+    }
+  }
 }
 
 // A base scenario's world is read by its generator when the spec loads (file:line:col of the base).
