@@ -90,16 +90,16 @@ std::string UrlDecode(const std::string& uri) { return tinygltf::dlib::urldecode
 
 void Importer::Load() {
   const char* json_text = reinterpret_cast<const char*>(bytes_.data()) + json_begin_;
-  Json doc;
+  // Any nlohmann exception (a syntax error, a number out of range such as 1e400, a value of the
+  // wrong type) is bad input, reported in one line naming the file.
   try {
-    doc = Json::parse(json_text, json_text + json_size_);
-  } catch (const Json::parse_error& e) {
+    PreValidate(Json::parse(json_text, json_text + json_size_));
+  } catch (const Json::exception& e) {
     std::string what = e.what();
     const std::size_t bracket = what.find("] ");
     if (bracket != std::string::npos) what = what.substr(bracket + 2);
     Fail("invalid JSON: " + Clip(what, 200));
   }
-  PreValidate(doc);
 
   FsContext ctx{file_dir_.string(), root_, options_.limits.max_buffer_bytes};
   tinygltf::TinyGLTF loader;

@@ -606,6 +606,9 @@ TEST(GltfIo, RejectsTruncatedAndForeignFiles) {
   WriteBytes(dir / "deep.gltf", "{\"extras\": " + std::string(200, '[') + std::string(200, ']') +
                                     ", \"asset\": {\"version\": \"2.0\"}}");
   ExpectImportError(dir / "deep.gltf", "JSON nested deeper than 64");
+  // A number beyond double (nlohmann's out_of_range.406) is bad input, not an escaping exception.
+  WriteBytes(dir / "huge_number.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"scene\": 1e400}");
+  ExpectImportError(dir / "huge_number.gltf", "invalid JSON: number overflow parsing '1e400'");
   ExpectImportError(dir / "absent.glb", "file not found");
   ExpectImportError(dir, "not a regular file");
 }
