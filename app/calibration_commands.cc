@@ -48,7 +48,8 @@ void AddCalibrationCommands(CLI::App& app, CommandTable& table) {
                    "dataset folder (frames/NNNNNN) or one frame folder, with <tof>_depth_mm.png, "
                    "a thermal image and calibration.yaml; all frames must share one believed "
                    "calibration")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
   refine->add_option("--out", a->out, "refined calibration file (YAML, written atomically)")
       ->required();
   refine->add_option("--tof", a->options.tof_sensor, "ToF sensor name (default tof)");

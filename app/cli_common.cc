@@ -10,9 +10,11 @@
 namespace tofir::app {
 
 void AddScenarioArgument(CLI::App* command, std::string* scenario) {
-  command->add_option("SCENARIO", *scenario,
-                      "scenario YAML file (default: the built-in default mine scenario, "
-                      "assets/scenarios/mine_default.yaml)");
+  command
+      ->add_option("SCENARIO", *scenario,
+                   "scenario YAML file (default: the built-in default mine scenario, "
+                   "assets/scenarios/mine_default.yaml)")
+      ->check(kNonEmptyPath);
 }
 
 void AddThreadsOption(CLI::App* command, int* threads) {
@@ -30,6 +32,12 @@ void AddQualityOption(CLI::App* command, sensors::RenderQuality* quality) {
           "(brute force, every pixel's full footprint); docs/sensors.md")
       ->check(CLI::IsMember({"draft", "standard", "reference"}));
 }
+
+const CLI::Validator kNonEmptyPath(
+    [](std::string& text) -> std::string {
+      return text.empty() ? "must be a path, got an empty one" : "";
+    },
+    "PATH");
 
 const CLI::Validator kTime(
     [](std::string& text) -> std::string {

@@ -38,6 +38,8 @@ void AddScenarioArgument(CLI::App* command, std::string* scenario);
 void AddThreadsOption(CLI::App* command, int* threads);
 // --quality draft|standard|reference of the commands that render sensors (docs/cli.md).
 void AddQualityOption(CLI::App* command, sensors::RenderQuality* quality);
+// Input paths: not empty (`validate ""` is an error, not the default scenario).
+extern const CLI::Validator kNonEmptyPath;
 // Simulation times: finite and not negative.
 extern const CLI::Validator kTime;
 

@@ -87,8 +87,10 @@ void AddDatasetCommands(CLI::App& app, CommandTable& table) {
       "interrupted run. SCENARIO_OR_SPEC, --frames and --out are required (not for the merge and "
       "view subcommands).");
   dataset->require_subcommand(0, 1);
-  dataset->add_option("SCENARIO_OR_SPEC", args->source,
-                      "(required) scenario or dataset spec YAML file");
+  dataset
+      ->add_option("SCENARIO_OR_SPEC", args->source,
+                   "(required) scenario or dataset spec YAML file")
+      ->check(kNonEmptyPath);
   dataset
       ->add_option("--frames", args->frames, "(required) frames in the whole dataset (all shards)")
       ->check(CLI::Range(int64_t{1}, int64_t{100000000}));
@@ -104,7 +106,7 @@ void AddDatasetCommands(CLI::App& app, CommandTable& table) {
 
   CLI::App* merge = dataset->add_subcommand(
       "merge", "Merge the shard folders of one dataset into a new folder (checks checksums).");
-  merge->add_option("DIR", args->merge_dirs, "shard folders")->required();
+  merge->add_option("DIR", args->merge_dirs, "shard folders")->required()->check(kNonEmptyPath);
   merge->add_option("--out", args->merge_out, "output folder (must not exist or be empty)")
       ->required();
 
@@ -112,7 +114,7 @@ void AddDatasetCommands(CLI::App& app, CommandTable& table) {
       "view",
       "Write a contact sheet of one dataset frame: colour-mapped distance, thermal, amplitude "
       "and Kinect depth, instance and class masks, person boxes.");
-  view->add_option("DIR", args->view_dir, "dataset folder")->required();
+  view->add_option("DIR", args->view_dir, "dataset folder")->required()->check(kNonEmptyPath);
   view->add_option("--frame", args->view_frame, "frame index (default 0)")
       ->check(CLI::Range(int64_t{0}, int64_t{100000000}));
   view->add_option("--out", args->view_out, "output PNG")->required();

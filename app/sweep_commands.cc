@@ -225,7 +225,8 @@ void AddSweepCommands(CLI::App& app, CommandTable& table) {
       "first confirmed track vs d_req, collision rate; docs/sweep.md). SCENARIO and --out are "
       "required (not for merge).");
   sweep->require_subcommand(0, 1);
-  sweep->add_option("SCENARIO", args->scenario, "(required) the scenario YAML file");
+  sweep->add_option("SCENARIO", args->scenario, "(required) the scenario YAML file")
+      ->check(kNonEmptyPath);
   sweep
       ->add_option("--set", args->sets,
                    "KEY=V1,V2,...: a grid axis; KEY a key path such as vehicle.speed_mps or "
@@ -266,7 +267,7 @@ void AddSweepCommands(CLI::App& app, CommandTable& table) {
       "merge",
       "Combine the shard folders of one sweep into DIR/results.csv and DIR/report.html (checks "
       "that they are the same sweep and every run is there once).");
-  merge->add_option("DIR", args->merge_dirs, "shard folders")->required();
+  merge->add_option("DIR", args->merge_dirs, "shard folders")->required()->check(kNonEmptyPath);
   merge->add_option("--out", args->merge_out, "output folder (must not exist or be empty)")
       ->required();
 

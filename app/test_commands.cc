@@ -184,7 +184,8 @@ void AddTestCommands(CLI::App& app, CommandTable& table) {
       "every required criterion passes, 1 when one fails or a run fails, 2 for bad input "
       "(docs/testing.md).");
   test->add_option("PATH", args->paths, "scenario files, or folders searched for *.yaml")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
   test->add_option("--out", args->out,
                    "folder of the runs, one `tofir run` folder per scenario (default "
                    "tofir-test-runs)");

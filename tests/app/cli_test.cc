@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "tests/test_util.h"
 
@@ -76,6 +79,49 @@ TEST(Cli, BadScenarioNamesFileLineColumnAndKey) {
 
   EXPECT_EQ(RunTofir("validate " + (dir / "missing.yaml").string(), &out), 2);
   EXPECT_EQ(CountLines(out), 1) << out;
+}
+
+// Issue 20: an empty path, a folder, a FIFO, a device and an oversized file are refused in one
+// line with exit code 2 before anything is read (`timeout` turns a hang into a failure).
+TEST(Cli, BadInputFilesAreRefusedBeforeReading) {
+  const fs::path dir = testing::TempDir("cli_bad_input_files");
+  const fs::path fifo = dir / "fifo.yaml";
+  ASSERT_EQ(std::system(("mkfifo " + fifo.string()).c_str()), 0);
+  const fs::path big = dir / "big.yaml";
+  std::ofstream(big) << "seed: 1\n";
+  fs::resize_file(big, (std::uintmax_t{16} << 20) + 1);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"validate ''", "SCENARIO: must be a path, got an empty one"},
+      {"dataset '' --frames 1 --out " + (dir / "out").string(), "must be a path"},
+      {"validate " + dir.string(), dir.string() + ": is a folder, not a file"},
+      {"validate " + fifo.string(), fifo.string() + ": is not a regular file"},
+      {"render /dev/zero --out " + (dir / "r").string(), "/dev/zero: is not a regular file"},
+      {"validate " + big.string(), big.string() + ": is 16777217 bytes, more than the limit"},
+  };
+  for (const auto& [args, fragment] : cases) {
+    std::string out;
+    EXPECT_EQ(testing::RunCommand("timeout 20 " + Tofir() + " " + args, &out), 2) << args << out;
+    EXPECT_EQ(CountLines(out), 1) << out;
+    EXPECT_NE(out.find(fragment), std::string::npos) << out;
+  }
+}
+
+// Issue 20: a key with a line break or of a MiB is echoed escaped and shortened, without a
+// nearest-key search over its whole length.
+TEST(Cli, EchoedKeysAreOneShortLine) {
+  const fs::path dir = testing::TempDir("cli_echoed_keys");
+  const fs::path newline = dir / "newline.yaml";
+  std::ofstream(newline) << "name: x\n? \"se\\ned\"\n: 1\n";
+  const fs::path long_key = dir / "long_key.yaml";
+  // An explicit key ("? "): yaml-cpp refuses plain keys over 1024 characters itself.
+  std::ofstream(long_key) << "name: x\n? " << std::string(1 << 20, 's') << "eed\n: 1\n";
+  for (const fs::path& file : {newline, long_key}) {
+    std::string out;
+    EXPECT_EQ(RunTofir("validate " + file.string(), &out), 2) << out;
+    EXPECT_EQ(CountLines(out), 1) << out;
+    EXPECT_LT(out.size(), 400u) << out.substr(0, 400);
+    EXPECT_NE(out.find(file.string() + ":2:3: "), std::string::npos) << out;
+  }
 }
 
 TEST(Cli, ValidateShippedScenarios) {
