@@ -43,8 +43,10 @@ const CLI::Validator kTime(
     [](std::string& text) -> std::string {
       char* end = nullptr;
       const double t = std::strtod(text.c_str(), &end);
-      if (end == text.c_str() || *end != '\0' || !std::isfinite(t) || t < 0) {
-        return "must be a time in seconds >= 0, got '" + text + "'";
+      // The longest scenario lasts 86400 s (core/scenario.cc duration_s); later times would
+      // only move the vehicle and people far off (and, at 1e18 s, beyond finite rays).
+      if (end == text.c_str() || *end != '\0' || !std::isfinite(t) || t < 0 || t > 86400) {
+        return "must be a time in seconds in [0, 86400], got '" + text + "'";
       }
       return "";
     },

@@ -81,7 +81,7 @@ MediumConfig ReadMedium(const ConfigNode& n) {
   m.type = n.GetEnum("type", m.type, MediumTypeNames().names());
   m.visibility_m = n.GetDouble("visibility_m", Range::Positive());
   if (n.Has("center_m")) {
-    m.center_m = n.GetVector3("center_m", Vec3::Zero());
+    m.center_m = n.GetVector3("center_m", Vec3::Zero(), CoordinateRange());
     if (!n.Has("radius_m")) {
       n.FailKey("center_m",
                 "makes a local cloud, which needs radius_m (its 1-sigma radius in m, > 0)");
@@ -102,10 +102,17 @@ PersonConfig ReadPerson(const ConfigNode& n, std::size_t index) {
   p.where = n.location();
   p.name = n.Has("name") ? GetIdentifier(n, "name", "name") : "person" + std::to_string(index);
   if (!n.Has("start_m")) n.FailKey("start_m", "is required (feet position [x, y, z] in m)");
-  p.start_m = n.GetVector3("start_m", p.start_m);
+  p.start_m = n.GetVector3("start_m", p.start_m, CoordinateRange());
   if (n.Has("waypoints_m")) {
+    const Range coordinates = CoordinateRange();
     for (const ConfigNode& item : n.Child("waypoints_m").Items()) {
-      p.waypoints_m.push_back(item.As<Vec3>());
+      const Vec3 w = item.As<Vec3>();
+      for (int i = 0; i < 3; ++i) {
+        if (!coordinates.Contains(w[i])) {
+          item.Fail("components must be " + coordinates.ToString() + ", got " + FormatNumber(w[i]));
+        }
+      }
+      p.waypoints_m.push_back(w);
     }
   }
   p.speed_mps = n.GetDouble("speed_mps", p.speed_mps, Range::Closed(0, 10));
@@ -146,7 +153,7 @@ VehicleConfig ReadVehicle(const ConfigNode& n) {
   VehicleConfig v;
   v.where = n.location();
   v.type = n.GetEnum("type", v.type, {"lhd", "utility", "office_robot"});
-  v.start_m = n.GetVector3("start_m", v.start_m);
+  v.start_m = n.GetVector3("start_m", v.start_m, CoordinateRange());
   v.heading_deg = n.GetDouble("heading_deg", v.heading_deg, kAngleDeg);
   v.direction = n.GetEnum("direction", v.direction, {"forward", "reverse"});
   v.speed_mps = n.GetDouble("speed_mps", v.speed_mps, Range::Closed(0, 30));
@@ -215,7 +222,7 @@ SensorConfig ReadSensor(const ConfigNode& n) {
   }
   s.model = GetIdentifier(n, "model", "preset name");
   if (n.Has("rate_hz")) s.rate_hz = n.GetDouble("rate_hz", Range{0, 1000, true, false});
-  s.pose_m = n.GetVector3("pose_m", s.pose_m);
+  s.pose_m = n.GetVector3("pose_m", s.pose_m, CoordinateRange());
   s.rpy_deg = n.GetVector3("rpy_deg", s.rpy_deg, kAngleDeg);
   for (const std::string& key : n.Keys()) {
     if (std::find(kDirect.begin(), kDirect.end(), key) != kDirect.end()) continue;
@@ -229,7 +236,7 @@ RigConfig ReadRig(const ConfigNode& n) {
   RigConfig r;
   r.where = n.location();
   r.mount = n.GetEnum("mount", r.mount, {"vehicle", "world"});
-  r.pose_m = n.GetVector3("pose_m", r.pose_m);
+  r.pose_m = n.GetVector3("pose_m", r.pose_m, CoordinateRange());
   r.rpy_deg = n.GetVector3("rpy_deg", r.rpy_deg, kAngleDeg);
   const std::string need = "must list at least one sensor";
   if (!n.Has("sensors")) n.FailKey("sensors", need);

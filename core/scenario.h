@@ -193,6 +193,12 @@ struct CalibrationErrorConfig {
   double time_s = 0.0;
 };
 
+// Every position a scenario gives (people, waypoints, vehicle, rig, sensors, media, objects) lies
+// within this of the origin on each axis: 100 km, far beyond any drift or office, and small
+// enough that every ray the sensors trace stays finite (Embree aborts on one that is not).
+constexpr double kMaxCoordinate_m = 1e5;
+inline Range CoordinateRange() { return Range::Closed(-kMaxCoordinate_m, kMaxCoordinate_m); }
+
 struct Scenario {
   std::string source;  // file name (or "<default>")
   std::string name = "unnamed";

@@ -92,7 +92,7 @@ PrimitiveObjectConfig ReadObject(const core::ConfigNode& n, std::size_t index) {
     if (!ok) size.Fail("of a " + o.shape + " needs " + need);
     o.size_m = s;
   }
-  o.pose_m = n.GetVector3("pose_m", o.pose_m);
+  o.pose_m = n.GetVector3("pose_m", o.pose_m, core::CoordinateRange());
   o.rpy_deg = n.GetVector3("rpy_deg", o.rpy_deg, kAngleDeg);
   if (n.Has("material")) o.material = core::ReadIdentifier(n, "material", "material name");
   if (n.Has("reflectance_nir")) o.reflectance_nir = n.GetDouble("reflectance_nir", kUnit);

@@ -107,6 +107,37 @@ TEST(ScenarioErrors, VehicleSimulationKeys) {
       3, 19, "vehicle.speed_profile[0].speed is not a known key; allowed: speed_mps time_s");
 }
 
+// Positions far beyond any world (issue 20: a rig at 1e19 m passed validate and aborted Embree
+// in render) are refused where they stand.
+TEST(ScenarioErrors, PositionsBeyondOneHundredKilometresAreRefused) {
+  const Error rig = LoadError(
+      "name: t\n"
+      "rig:\n"
+      "  mount: world\n"
+      "  pose_m: [0, -9223372036854775809, 1.0]\n"
+      "  sensors:\n"
+      "    - name: tof\n"
+      "      model: sr4000\n");
+  EXPECT_EQ(rig.where().line, 4) << rig.what();
+  EXPECT_NE(rig.message().find("rig.pose_m components must be"), std::string::npos) << rig.what();
+  EXPECT_NE(rig.message().find("100000"), std::string::npos) << rig.what();
+  const Error waypoint = LoadError(
+      "name: t\n"
+      "people:\n"
+      "  - {name: p, start_m: [1, 0, 0], speed_mps: 1, waypoints_m: [[2, 0, 0], [2e5, 0, 0]]}\n" +
+      kWorldRig);
+  EXPECT_EQ(waypoint.where().line, 3) << waypoint.what();
+  EXPECT_NE(waypoint.message().find("waypoints_m[1] components must be"), std::string::npos)
+      << waypoint.what();
+  // 100 km itself is allowed.
+  LoadScenarioString(
+      "name: t\n"
+      "people:\n"
+      "  - {name: p, start_m: [100000, 0, 0]}\n" +
+          kWorldRig,
+      "t.yaml");
+}
+
 TEST(ScenarioErrors, WrongType) {
   ExpectError(
       "name: t\n"
