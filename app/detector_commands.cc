@@ -23,6 +23,13 @@ struct DetectorOptions {
   bool all_frames = false;
 };
 
+// The evaluations' --all-frames: every frame, not only the test worlds of the split.
+void AddAllFramesFlag(CLI::App* command, bool* all_frames) {
+  command->add_flag("--all-frames", *all_frames,
+                    "evaluate every frame, not only the test worlds (for datasets never trained "
+                    "on)");
+}
+
 }  // namespace
 
 void AddDetectorCommands(CLI::App& app, CommandTable& table) {
@@ -111,9 +118,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
                    "train (e.g. assets/models)")
       ->required();
   eval_detector->add_option("--out", options->out, "report folder (created)")->required();
-  eval_detector->add_flag("--all-frames", options->all_frames,
-                          "evaluate every frame, not only the test worlds (for datasets never "
-                          "trained on)");
+  AddAllFramesFlag(eval_detector, &options->all_frames);
   eval_detector->add_option("--depth-sensor", options->depth_sensors,
                             "a depth camera of the rig to evaluate with (repeat for several; "
                             "default: every ToF camera and Kinect the frames have)");
@@ -146,9 +151,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       ->add_option("--stress-frames", options->stress_frames,
                    "rendered frames per stress level (default 3, 0: none)")
       ->check(CLI::Range(0, 1000));
-  eval_thermal->add_flag("--all-frames", options->all_frames,
-                         "evaluate every frame, not only the test worlds (for datasets never "
-                         "trained on)");
+  AddAllFramesFlag(eval_thermal, &options->all_frames);
   AddThreadsOption(eval_thermal, &options->threads);
   table.Add(eval_thermal, [options] {
     const ThreadLimit limit(options->threads);

@@ -28,14 +28,6 @@ std::vector<std::string> SelectFrames(const CalibrationRefinementOptions& option
   return chosen;
 }
 
-const core::SensorCalibration& RequireSensor(const core::RigCalibration& rig,
-                                             const std::string& path, const std::string& which,
-                                             const std::string& name) {
-  const core::SensorCalibration* s = rig.Find(name);
-  if (s == nullptr) throw core::Error(path + ": " + which + "." + name + ": missing");
-  return *s;
-}
-
 bool SameSensor(const core::SensorCalibration& a, const core::SensorCalibration& b) {
   const core::CameraIntrinsics &i = a.intrinsics, &j = b.intrinsics;
   return i.width == j.width && i.height == j.height && i.fx == j.fx && i.fy == j.fy &&
@@ -47,11 +39,7 @@ bool SameSensor(const core::SensorCalibration& a, const core::SensorCalibration&
 core::ImageF OptionalImage(const std::string& path, float scale, int width, int height) {
   if (!fs::exists(path)) return {};
   const cv::Mat m = ReadFramePng16(path);
-  if (m.cols != width || m.rows != height) {
-    throw core::Error(path + ": " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
-                      " pixels, but the depth image has " + std::to_string(width) + "x" +
-                      std::to_string(height));
-  }
+  RequireSize(m.cols, m.rows, path, width, height, "the depth image");
   core::ImageF image(width, height);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) image.at(x, y) = m.at<uint16_t>(y, x) * scale;
@@ -97,11 +85,8 @@ core::ImageF ThermalImage(const core::ThermalFrame& frame, const std::string& pa
     image = core::ImageF(frame.counts.width(), frame.counts.height());
     for (std::size_t i = 0; i < image.size(); ++i) image.values()[i] = frame.counts.values()[i];
   }
-  if (image.width() != intrinsics.width || image.height() != intrinsics.height) {
-    throw core::Error(path + ": " + std::to_string(image.width()) + "x" +
-                      std::to_string(image.height()) + " pixels, but the calibration has " +
-                      std::to_string(intrinsics.width) + "x" + std::to_string(intrinsics.height));
-  }
+  RequireSize(image.width(), image.height(), path, intrinsics.width, intrinsics.height,
+              "the calibration");
   return image;
 }
 
@@ -114,10 +99,10 @@ bool LoadFrame(const std::string& frame_dir, const CalibrationRefinementOptions&
   const std::string calibration_path = (dir / "calibration.yaml").string();
   const core::RigCalibration frame_believed = ReadCalibrationFile(calibration_path, "believed");
   const core::RigCalibration frame_truth = ReadCalibrationFile(calibration_path, "true");
-  const core::SensorCalibration& tof =
-      RequireSensor(frame_believed, calibration_path, "believed", options.tof_sensor);
-  const core::SensorCalibration& thermal =
-      RequireSensor(frame_believed, calibration_path, "believed", options.thermal_sensor);
+  const core::SensorCalibration tof =
+      RequireSensor(frame_believed, calibration_path, options.tof_sensor);
+  const core::SensorCalibration thermal =
+      RequireSensor(frame_believed, calibration_path, options.thermal_sensor);
   if (first_calibration->empty()) {
     *believed = frame_believed;
     *truth = frame_truth;
@@ -138,13 +123,8 @@ bool LoadFrame(const std::string& frame_dir, const CalibrationRefinementOptions&
 
   const std::string depth_path = (dir / (options.tof_sensor + "_depth_mm.png")).string();
   const cv::Mat depth_mm = ReadFramePng16(depth_path);
-  const int w = tof.intrinsics.width, h = tof.intrinsics.height;
-  if (depth_mm.cols != w || depth_mm.rows != h) {
-    throw core::Error(depth_path + ": " + std::to_string(depth_mm.cols) + "x" +
-                      std::to_string(depth_mm.rows) + " pixels, but " + calibration_path +
-                      " believed." + options.tof_sensor + " has " + std::to_string(w) + "x" +
-                      std::to_string(h));
-  }
+  RequireSize(depth_mm.cols, depth_mm.rows, depth_path, tof.intrinsics.width, tof.intrinsics.height,
+              calibration_path + " believed." + options.tof_sensor);
   frame->tof_edges = detector::ToFEdgePoints(
       ReadToF(dir, options.tof_sensor, depth_mm, tof.intrinsics, ToFUnambiguousRange_m(tof)),
       options.edges);

@@ -23,23 +23,6 @@ std::string DepthFile(const fs::path& dir, const std::string& tof_sensor) {
   return (dir / (tof_sensor + "_depth_mm.png")).string();
 }
 
-// The believed calibration of a sensor, or core::Error naming the file.
-core::SensorCalibration RequireSensor(const core::RigCalibration& rig, const std::string& path,
-                                      const std::string& name) {
-  const core::SensorCalibration* s = rig.Find(name);
-  if (s == nullptr) throw core::Error(path + ": believed." + name + ": missing");
-  return *s;
-}
-
-// core::Error naming the image file when its size (w x h) is not that of `reference`.
-void RequireSize(int w, int h, const std::string& path, int width, int height,
-                 const std::string& reference) {
-  if (w != width || h != height) {
-    throw core::Error(path + ": " + std::to_string(w) + "x" + std::to_string(h) + " pixels, but " +
-                      reference + " has " + std::to_string(width) + "x" + std::to_string(height));
-  }
-}
-
 }  // namespace
 
 core::ImageF PointsFromDepth(const cv::Mat& depth_mm, const core::CameraIntrinsics& k) {
@@ -68,6 +51,21 @@ core::ImageU16 ToImageU16(const cv::Mat& m) {
 }
 
 }  // namespace
+
+core::SensorCalibration RequireSensor(const core::RigCalibration& rig, const std::string& path,
+                                      const std::string& name) {
+  const core::SensorCalibration* s = rig.Find(name);
+  if (s == nullptr) throw core::Error(path + ": believed." + name + ": missing");
+  return *s;
+}
+
+void RequireSize(int w, int h, const std::string& path, int width, int height,
+                 const std::string& reference) {
+  if (w != width || h != height) {
+    throw core::Error(path + ": " + std::to_string(w) + "x" + std::to_string(h) + " pixels, but " +
+                      reference + " has " + std::to_string(width) + "x" + std::to_string(height));
+  }
+}
 
 double ToFUnambiguousRange_m(const core::SensorCalibration& tof) {
   return core::kSpeedOfLight_mps /
@@ -236,6 +234,13 @@ core::Transform RigOverFloor(const std::string& frame_dir) {
 }
 
 }  // namespace
+
+bool AllHaveThermal(const std::vector<SplitRangeFrame>& frames) {
+  for (const SplitRangeFrame& f : frames) {
+    if (!f.data.thermal) return false;
+  }
+  return true;
+}
 
 std::vector<SplitRangeFrame> LoadSplitRangeFrames(const std::vector<std::string>& data_dirs,
                                                   const std::string& tof_sensor,

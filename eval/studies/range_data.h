@@ -64,6 +64,12 @@ struct RangeFrameData : DatasetFrame {
 // A depth image in mm (CV_16U, 0 = invalid) as points in the camera frame (H x W x 3, m, NaN
 // where invalid): p = z d / d.z, d = RayDirection(pixel centre) of the intrinsics.
 core::ImageF PointsFromDepth(const cv::Mat& depth_mm, const core::CameraIntrinsics& intrinsics);
+// The believed calibration's sensor `name`, or core::Error "<path>: believed.<name>: missing".
+core::SensorCalibration RequireSensor(const core::RigCalibration& believed, const std::string& path,
+                                      const std::string& name);
+// core::Error naming the image file when its size (w x h) is not `reference`'s width x height.
+void RequireSize(int w, int h, const std::string& path, int width, int height,
+                 const std::string& reference);
 // c / (2 f) of the ToF preset the calibration names (a scenario's modulation override is not in
 // the dataset's files).
 double ToFUnambiguousRange_m(const core::SensorCalibration& tof);
@@ -95,6 +101,8 @@ struct SplitRangeFrame {
   core::Transform X_FR = core::Transform::Identity();
   core::Image<int> person;
 };
+// Whether every frame has the thermal camera's image (the shape+ir features need it).
+bool AllHaveThermal(const std::vector<SplitRangeFrame>& frames);
 // The frames of the datasets, split by world as ReadDatasetSplit splits them.
 std::vector<SplitRangeFrame> LoadSplitRangeFrames(const std::vector<std::string>& data_dirs,
                                                   const std::string& tof_sensor,

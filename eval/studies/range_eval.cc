@@ -95,13 +95,6 @@ std::string Slug(const std::string& name) {
   return out;
 }
 
-bool AllHaveThermal(const std::vector<SplitRangeFrame>& frames) {
-  for (const SplitRangeFrame& f : frames) {
-    if (!f.data.thermal) return false;
-  }
-  return true;
-}
-
 // One detector under evaluation: a name and what it detects in a frame (rig frame).
 struct Variant {
   std::string detector;  // e.g. "3d+ir layer 2 layered"

@@ -296,11 +296,7 @@ nlohmann::json TrainRangeDetector(const RangeTrainingOptions& o) {
   fs::create_directories(o.models_dir);
   nlohmann::json report;
   int counts[3] = {0, 0, 0};
-  bool all_thermal = true;
-  for (const SplitRangeFrame& f : frames) {
-    ++counts[static_cast<int>(f.split)];
-    all_thermal = all_thermal && f.data.thermal.has_value();
-  }
+  for (const SplitRangeFrame& f : frames) ++counts[static_cast<int>(f.split)];
   report["frames"] = {{"train", counts[0]}, {"validation", counts[1]}, {"test", counts[2]}};
   report["band_edges_m"] = o.band_edges_m;
   report["match_radius_m"] = kMatchRadius_m;
@@ -310,7 +306,7 @@ nlohmann::json TrainRangeDetector(const RangeTrainingOptions& o) {
   const detector::RangeDetectorConfig& config = o.detector;
 
   std::vector<RangeFeatureSet> sets = {RangeFeatureSet::kShape};
-  if (all_thermal) sets.push_back(RangeFeatureSet::kShapeAndInfrared);
+  if (AllHaveThermal(frames)) sets.push_back(RangeFeatureSet::kShapeAndInfrared);
   for (const RangeFeatureSet set : sets) {
     const std::vector<LabelledSegment> train =
         SplitSegments(frames, Split::kTrain, set, flying, config.segments);
