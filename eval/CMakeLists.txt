@@ -11,6 +11,7 @@ add_library(tofir_eval
   metrics/roc.cc
   metrics/roi_labels.cc
   report/contact_sheet.cc
+  report/curve_plot.cc
   report/previews.cc
   report/report_html.cc
   run/loop_driver.cc

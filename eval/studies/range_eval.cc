@@ -20,6 +20,7 @@
 #include "eval/dataset/calibration_file.h"
 #include "eval/metrics/detection_pr.h"
 #include "eval/metrics/roc.h"
+#include "eval/report/curve_plot.h"
 #include "eval/report/report_html.h"
 #include "eval/studies/range_data.h"
 #include "eval/studies/range_training.h"
@@ -281,20 +282,15 @@ std::string PrCsv(const DetectionCurve& c) {
 // The PR curves of one category with gnuplot (<stem>.svg, returned; empty when gnuplot fails).
 std::string PlotPr(const fs::path& out, const std::string& stem,
                    const std::vector<std::string>& names, const std::string& category) {
-  const fs::path script = out / (stem + ".gp");
-  std::ofstream gp(script);
-  gp << "set terminal svg size 760,520 dynamic\nset output '" << (out / (stem + ".svg")).string()
-     << "'\nset datafile separator ','\nset key outside right\nset xlabel 'recall'\n"
-        "set ylabel 'precision'\nset xrange [0:1]\nset yrange [0:1.02]\nset grid\nplot ";
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    gp << (i ? ", " : "") << "'" << (out / CsvName(names[i], category)).string()
-       << "' every ::1 using 1:2 with lines lw 2 title '" << names[i] << "'";
-  }
-  gp << "\n";
-  gp.close();
-  if (std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str()) != 0) return "";
-  std::ifstream in(out / (stem + ".svg"));
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  std::vector<PlotCurve> curves;
+  for (const std::string& n : names) curves.push_back({(out / CsvName(n, category)).string(), n});
+  CurvePlotStyle style;
+  style.x_label = "recall";
+  style.y_label = "precision";
+  style.key = "outside right";
+  style.width_px = 760;
+  style.height_px = 520;
+  return PlotCurves(out, stem, curves, style);
 }
 
 std::string Fixed(const nlohmann::json& v, int digits = 3) {

@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -19,6 +17,7 @@
 #include "core/error.h"
 #include "detector/thermal/thermal_roi.h"
 #include "eval/metrics/roc.h"
+#include "eval/report/curve_plot.h"
 #include "eval/report/report_html.h"
 #include "eval/run/scenario_session.h"
 #include "eval/studies/thermal_scenes.h"
@@ -50,22 +49,14 @@ std::string Fmt(const char* format, double v) {
 // ROC plot of all classifiers with gnuplot: roc.svg (returned, for the page; empty string when
 // gnuplot fails) and the same plot as roc.png.
 std::string PlotRoc(const fs::path& out, const std::vector<std::string>& names) {
-  const fs::path script = out / "roc.gp";
-  std::ofstream gp(script);
-  gp << "set terminal svg size 640,480 dynamic\nset output '" << (out / "roc.svg").string()
-     << "'\nset datafile separator ','\nset key bottom right\nset xlabel 'false positive rate'\n"
-        "set ylabel 'true positive rate'\nset xrange [0:1]\nset yrange [0:1.02]\nset grid\n"
-        "plot ";
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    gp << (i ? ", " : "") << "'" << (out / ("roc_" + names[i] + ".csv")).string()
-       << "' every ::1 using 1:2 with steps lw 2 title '" << names[i] << "'";
-  }
-  gp << "\nset terminal pngcairo size 640,480\nset output '" << (out / "roc.png").string()
-     << "'\nreplot\n";
-  gp.close();
-  const std::string command = "gnuplot '" + script.string() + "' 2>/dev/null";
-  if (std::system(command.c_str()) != 0) return "";
-  return io::ReadFileText((out / "roc.svg").string());
+  std::vector<PlotCurve> curves;
+  for (const std::string& n : names) curves.push_back({(out / ("roc_" + n + ".csv")).string(), n});
+  CurvePlotStyle style;
+  style.x_label = "false positive rate";
+  style.y_label = "true positive rate";
+  style.steps = true;
+  style.png = true;
+  return PlotCurves(out, "roc", curves, style);
 }
 
 // Classifications per CPU second of one classifier on the ROIs (one thread, >= 0.2 s of work).
