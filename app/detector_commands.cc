@@ -8,6 +8,7 @@
 #include "eval/studies/range_eval.h"
 #include "eval/studies/range_training.h"
 #include "eval/studies/thermal_eval.h"
+#include "eval/studies/thermal_roi_export.h"
 #include "eval/studies/thermal_scenes.h"
 #include "eval/studies/thermal_training.h"
 
@@ -70,6 +71,23 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
   table.Add(train, [options] {
     std::printf("%s\n",
                 eval::TrainThermalModels(options->data, options->models, options->seed).c_str());
+    return 0;
+  });
+
+  CLI::App* export_rois = app.add_subcommand(
+      "export-rois",
+      "Write the labelled ROIs that train and eval-thermal see as one CSV table (frame, world, "
+      "split, category, box, Parzen features, the peak-divided 20x48 patch), for other tools.");
+  export_rois
+      ->add_option("--data", options->data,
+                   "dataset folder (frames/NNNNNN); repeat for several, split together")
+      ->required();
+  export_rois->add_option("--out", options->out, "CSV file (written atomically)")
+      ->required()
+      ->check(kNonEmptyPath);
+  table.Add(export_rois, [options] {
+    const int n = eval::ExportThermalRois(options->data, options->out);
+    std::printf("wrote %d ROIs to %s\n", n, options->out.c_str());
     return 0;
   });
 

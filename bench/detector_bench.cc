@@ -36,29 +36,29 @@ const MlpClassifier& Mlp() {
   return mlp;
 }
 
-const cv::Mat& Inputs() {
-  static const cv::Mat inputs = PcaFeatures::Inputs(testing::SyntheticRois(13, 256).rois);
-  return inputs;
+const std::vector<RoiSample>& Rois() {
+  static const std::vector<RoiSample> rois = testing::SyntheticRois(13, 256).rois;
+  return rois;
 }
 
 void BM_PcaMlpTofir(benchmark::State& state) {
   const MlpClassifier& mlp = Mlp();
-  const cv::Mat& x = Inputs();
-  float sum = 0;
+  const std::vector<RoiSample>& rois = Rois();
+  double sum = 0;
   for (auto _ : state) {
-    for (int i = 0; i < x.rows; ++i) sum += mlp.ScoreInput(x.ptr<float>(i));
+    for (const RoiSample& roi : rois) sum += mlp.Score(roi);
     benchmark::DoNotOptimize(sum);
   }
-  state.SetItemsProcessed(state.iterations() * x.rows);
+  state.SetItemsProcessed(state.iterations() * rois.size());
 }
 BENCHMARK(BM_PcaMlpTofir);
 
 void BM_PcaMlpOpenCv(benchmark::State& state) {
   cv::setNumThreads(1);
   const MlpClassifier& mlp = Mlp();
-  const cv::Mat& x = Inputs();
-  for (auto _ : state) benchmark::DoNotOptimize(mlp.ScoreOpenCv(x));
-  state.SetItemsProcessed(state.iterations() * x.rows);
+  const std::vector<RoiSample>& rois = Rois();
+  for (auto _ : state) benchmark::DoNotOptimize(mlp.ScoreOpenCv(rois));
+  state.SetItemsProcessed(state.iterations() * rois.size());
 }
 BENCHMARK(BM_PcaMlpOpenCv);
 

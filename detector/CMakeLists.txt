@@ -28,6 +28,7 @@ add_library(tofir_detector STATIC
   thermal/mlp_classifier.cc
   thermal/parzen_classifier.cc
   thermal/pca_features.cc
+  thermal/roi_descriptor.cc
   thermal/svm_classifier.cc
   thermal/template_classifier.cc
   thermal/thermal_classifier.cc

@@ -26,6 +26,7 @@ add_library(tofir_eval
   studies/thermal_data.cc
   studies/thermal_eval.cc
   studies/thermal_scenes.cc
+  studies/thermal_roi_export.cc
   studies/thermal_training.cc
   sweep/csv_table.cc
   sweep/key_path.cc

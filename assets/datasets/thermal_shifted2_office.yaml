@@ -1,7 +1,7 @@
 # The second held-out shifted set of the thermal ROI detector (docs/detector.md
 # "Generalisation"), office half; written and frozen with thermal_shifted2_tunnel.yaml (see there),
 # never trained on, and nothing is chosen on it. Against thermal_office.yaml: a cool (20-20.5 C)
-# or hot (29-30 C) room instead of 21.5-27 C, more desks (7-11 against 3-8), the camera low
+# or hot (29-30 C) room instead of 21.5-27 C, more desks (7-10 against 3-8), the camera low
 # (0.55-0.75 m) or high (2.6-2.9 m, against 0.9-2.4) and tilted 4-7 degrees up or 13-15 down
 # (against 2 up to 12 down), more people, more of them sitting and crouching, and world seeds
 # 2001-2010.
@@ -11,7 +11,7 @@ seed: 2002
 world_seeds: {first: 2001, count: 10}
 time_s: {uniform: [0, 2]}
 world:
-  desks: {int_uniform: [7, 11]}
+  desks: {int_uniform: [7, 10]}
   air_temperature_c: {choice: [20, 20.5, 29, 29.5, 30]}
 vehicle:
   speed_mps: {uniform: [0, 0.8]}

@@ -44,16 +44,12 @@ void MlpClassifier::Train(const LabelledRois& train, const LabelledRois& validat
   if (train.positives() == 0 || train.positives() == static_cast<int>(train.rois.size())) {
     throw core::Error("mlp: the training data needs both classes");
   }
-  pca_.Train(train);
-  // Features divided by their RMS over the training data, one scale for all components (as for
-  // the SVM): ANN_MLP's own per-input standardisation would blow the noise components up to
-  // the size of the leading ones.
-  const cv::Mat raw = pca_.pca().project(PcaFeatures::Inputs(train.rois));
-  feature_scale_ = static_cast<float>(1.0 / std::sqrt(std::max(1e-12, cv::mean(raw.mul(raw))[0])));
-  const cv::Mat features = raw * feature_scale_;
+  // The descriptor's components share one scale (as for the SVM): ANN_MLP's own per-input
+  // standardisation would blow the noise components up to the size of the leading ones.
+  descriptor_.Train(train);
+  const cv::Mat features = descriptor_.Describe(train.rois);
   const cv::Mat targets = Targets(train.labels);
-  const cv::Mat val_features =
-      pca_.pca().project(PcaFeatures::Inputs(validation.rois)) * feature_scale_;
+  const cv::Mat val_features = descriptor_.Describe(validation.rois);
   const cv::Mat val_targets = Targets(validation.labels);
 
   double best_error = std::numeric_limits<double>::infinity();
@@ -63,7 +59,7 @@ void MlpClassifier::Train(const LabelledRois& train, const LabelledRois& validat
     const std::vector<int> order = SeededOrder(features.rows, seed, run);
     cv::theRNG().state = core::HashKey({seed, 0x6d6c70ull, static_cast<uint64_t>(run), 1});
     cv::Ptr<cv::ml::ANN_MLP> mlp = cv::ml::ANN_MLP::create();
-    mlp->setLayerSizes(std::vector<int>{PcaFeatures::kComponents, kHidden, 1});
+    mlp->setLayerSizes(std::vector<int>{RoiDescriptor::kSize, kHidden, 1});
     mlp->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, 1.0, 1.0);
     mlp->setTrainMethod(cv::ml::ANN_MLP::BACKPROP, kLearningRate, kMomentum);
     mlp->setTermCriteria(
@@ -96,38 +92,49 @@ void MlpClassifier::Train(const LabelledRois& train, const LabelledRois& validat
 }
 
 void MlpClassifier::Fold(const std::string& file) {
-  const std::vector<int> expected = {PcaFeatures::kComponents, kHidden, 1};
+  const int n = RoiDescriptor::kSize;
+  const std::vector<int> expected = {n, kHidden, 1};
   const cv::Mat sizes = mlp_->getLayerSizes();
   std::vector<int> got;
   for (int i = 0; i < static_cast<int>(sizes.total()); ++i) got.push_back(sizes.at<int>(i));
-  if (got != expected) throw core::Error(file + ": key 'model.ann' is not an 80-12-1 network");
-  // ANN_MLP's weights: [0] input scale (a_i, b_i) pairs, [1] layer 1 (81 x 12, last row bias),
+  if (got != expected) {
+    throw core::Error(file + ": key 'model.ann' is not an " + std::to_string(n) + "-12-1 network");
+  }
+  // ANN_MLP's weights: [0] input scale (a_i, b_i) pairs, [1] layer 1 (86 x 12, last row bias),
   // [2] layer 2 (13 x 1), [3] output scale (a, b).
   cv::Mat in_scale, w1, w2, out_scale;
   mlp_->getWeights(0).convertTo(in_scale, CV_64F);
   mlp_->getWeights(1).convertTo(w1, CV_64F);
   mlp_->getWeights(2).convertTo(w2, CV_64F);
   mlp_->getWeights(3).convertTo(out_scale, CV_64F);
-  const int n = PcaFeatures::kComponents;
   if (in_scale.total() != static_cast<std::size_t>(2 * n) || w1.rows != n + 1 ||
       w1.cols != kHidden || w2.rows != kHidden + 1 || w2.cols != 1 || out_scale.total() != 2) {
     throw core::Error(file + ": key 'model.ann' has weights of the wrong shape");
   }
-  // Hidden pre-activation: sum_i w1(i, j) (a_i y_i + b_i) + bias_j with y = E (x - mean):
-  //   = sum_k M(j, k) x_k + c_j,  M(j, :) = sum_i w1(i, j) a_i E(i, :),
-  //   c_j = bias_j + sum_i w1(i, j) (b_i - a_i (E mean)_i).
-  const auto& basis = pca_.basis();
-  const Eigen::VectorXd basis_mean = (basis * pca_.mean()).cast<double>();
+  // Hidden pre-activation: sum_i w1(i, j) (a_i d_i + b_i) + bias_j over the descriptor d, whose
+  // first 80 entries are s E (x - mean) and last five (f_d - mu_d) / sigma_d:
+  //   = sum_k M(j, k) x_k + sum_d R(j, d) f_d + c_j,  M(j, :) = sum_i w1(i, j) a_i s E(i, :),
+  //   R(j, d) = w1(80 + d, j) a_(80+d) / sigma_d,
+  //   c_j = bias_j + sum_i w1(i, j) b_i - sum_i w1(i, j) a_i s (E mean)_i - sum_d R(j, d) mu_d.
+  const PcaFeatures& pca = descriptor_.pca();
+  const int components = PcaFeatures::kComponents;
+  const auto& basis = pca.basis();
+  const Eigen::VectorXd basis_mean = (basis * pca.mean()).cast<double>();
   Eigen::MatrixXd folded = Eigen::MatrixXd::Zero(kHidden, PcaFeatures::kInputs);
-  hidden_weights_.resize(kHidden, PcaFeatures::kInputs);
   for (int j = 0; j < kHidden; ++j) {
     double c = w1.at<double>(n, j);
-    for (int i = 0; i < n; ++i) {
-      const double a = in_scale.at<double>(2 * i) * feature_scale_;
-      const double b = in_scale.at<double>(2 * i + 1);
+    for (int i = 0; i < n; ++i) c += w1.at<double>(i, j) * in_scale.at<double>(2 * i + 1);
+    for (int i = 0; i < components; ++i) {
+      const double a = in_scale.at<double>(2 * i) * descriptor_.component_scale();
       const double w = w1.at<double>(i, j);
       folded.row(j) += (w * a) * basis.row(i).cast<double>();
-      c += w * (b - a * basis_mean(i));
+      c -= w * a * basis_mean(i);
+    }
+    for (int d = 0; d < kRoiFeatureCount; ++d) {
+      const int i = components + d;
+      const double r = w1.at<double>(i, j) * in_scale.at<double>(2 * i) / descriptor_.region_std(d);
+      region_weights_(j, d) = static_cast<float>(r);
+      c -= r * descriptor_.region_mean(d);
     }
     hidden_bias_(j) = static_cast<float>(c);
     output_weights_(j) = static_cast<float>(w2.at<double>(j, 0));
@@ -140,9 +147,11 @@ void MlpClassifier::Fold(const std::string& file) {
   out_shift_ = static_cast<float>(out_scale.at<double>(1));
 }
 
-float MlpClassifier::ScoreInput(const float* x) const {
+float MlpClassifier::ScoreInput(const float* x, const RoiFeatures& region) const {
   Eigen::Map<const Eigen::VectorXf> in(x, PcaFeatures::kInputs);
-  Eigen::Matrix<float, kHidden, 1> h = hidden_weights_ * in + hidden_bias_;
+  const Eigen::Matrix<float, kRoiFeatureCount, 1> f =
+      Eigen::Map<const Eigen::Matrix<double, kRoiFeatureCount, 1>>(region.data()).cast<float>();
+  Eigen::Matrix<float, kHidden, 1> h = hidden_weights_ * in + region_weights_ * f + hidden_bias_;
   // ANN_MLP's symmetric sigmoid, as it computes it: beta (1 - e) / (1 + e), e = exp(-alpha x).
   for (int j = 0; j < kHidden; ++j) {
     const float e = std::exp(-alpha_ * h(j));
@@ -156,18 +165,18 @@ float MlpClassifier::ScoreInput(const float* x) const {
 double MlpClassifier::Score(const RoiSample& roi) const {
   float x[PcaFeatures::kInputs];
   PcaFeatures::Input(roi, x);
-  return ScoreInput(x);
+  return ScoreInput(x, ComputeRoiFeatures(roi));
 }
 
-std::vector<float> MlpClassifier::ScoreOpenCv(const cv::Mat& inputs) const {
+std::vector<float> MlpClassifier::ScoreOpenCv(const std::vector<RoiSample>& rois) const {
   cv::Mat out;
-  mlp_->predict(pca_.pca().project(inputs) * feature_scale_, out);
+  mlp_->predict(descriptor_.Describe(rois), out);
   return std::vector<float>(out.begin<float>(), out.end<float>());
 }
 
 void MlpClassifier::Write(cv::FileStorage& fs) const {
-  pca_.Write(fs);
-  fs << "feature_scale" << feature_scale_ << "threshold" << threshold_;
+  descriptor_.Write(fs);
+  fs << "threshold" << threshold_;
   fs << "ann"
      << "{";
   mlp_->write(fs);
@@ -175,10 +184,8 @@ void MlpClassifier::Write(cv::FileStorage& fs) const {
 }
 
 void MlpClassifier::Read(const cv::FileNode& model, const std::string& file) {
-  pca_.Read(model, file);
-  feature_scale_ = static_cast<float>(ReadRealKey(model, "feature_scale", file));
+  descriptor_.Read(model, file);
   threshold_ = ReadRealKey(model, "threshold", file);
-  if (!(feature_scale_ > 0)) throw core::Error(file + ": key 'model.feature_scale' must be > 0");
   const cv::FileNode ann = model["ann"];
   if (!ann.isMap()) throw core::Error(file + ": key 'model.ann' missing or not a map");
   mlp_ = cv::ml::ANN_MLP::create();

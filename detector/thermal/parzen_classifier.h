@@ -20,6 +20,7 @@ class ParzenClassifier : public ThermalClassifier {
   void Train(const LabelledRois& train, const LabelledRois& validation, uint64_t seed) override;
   double Score(const RoiSample& roi) const override;
   double threshold() const override { return 0.5 * (1.0 + offset_); }
+  bool MirrorInvariant() const override { return true; }
   int OldestFormatVersion() const override { return kPeakNormalisedFeaturesVersion; }
   double ScoreFloor() const override { return 0.0; }
   void Write(cv::FileStorage& fs) const override;

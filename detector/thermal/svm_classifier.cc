@@ -9,7 +9,8 @@ namespace tofir::detector {
 namespace {
 
 constexpr double kCs[] = {0.3, 1, 3, 10, 30, 100};
-// gamma in units of 1 / 80 (the mean squared norm of unit-RMS features is 80).
+// gamma in units of 1 / 85 (the mean squared norm of the descriptor is about 85: unit-RMS
+// components and standardised region features).
 constexpr double kGammas[] = {0.125, 0.25, 0.5, 1, 2, 4};
 
 cv::Mat Responses(const std::vector<int>& labels) {
@@ -28,22 +29,14 @@ std::vector<double> RawScores(const cv::ml::SVM& svm, const cv::Mat& features) {
 
 }  // namespace
 
-cv::Mat SvmClassifier::Features(const std::vector<RoiSample>& rois) const {
-  cv::Mat f = pca_.pca().project(PcaFeatures::Inputs(rois));
-  return f * feature_scale_;
-}
-
 void SvmClassifier::Train(const LabelledRois& train, const LabelledRois& validation,
                           uint64_t /*seed: libsvm-style SMO is deterministic*/) {
   if (train.positives() == 0 || train.positives() == static_cast<int>(train.rois.size())) {
     throw core::Error("svm: the training data needs both classes");
   }
-  pca_.Train(train);
-  feature_scale_ = 1.0f;
-  const cv::Mat raw = Features(train.rois);
-  feature_scale_ = static_cast<float>(1.0 / std::sqrt(std::max(1e-12, cv::mean(raw.mul(raw))[0])));
-  const cv::Mat features = raw * feature_scale_;
-  const cv::Mat val_features = Features(validation.rois);
+  descriptor_.Train(train);
+  const cv::Mat features = descriptor_.Describe(train.rois);
+  const cv::Mat val_features = descriptor_.Describe(validation.rois);
   const cv::Mat responses = Responses(train.labels);
 
   double best_auc = -1;
@@ -53,7 +46,7 @@ void SvmClassifier::Train(const LabelledRois& train, const LabelledRois& validat
       svm->setType(cv::ml::SVM::C_SVC);
       svm->setKernel(cv::ml::SVM::RBF);
       svm->setC(c);
-      svm->setGamma(g / PcaFeatures::kComponents);
+      svm->setGamma(g / RoiDescriptor::kSize);
       svm->setTermCriteria(
           cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, 20000, 1e-5));
       svm->train(cv::ml::TrainData::create(features, cv::ml::ROW_SAMPLE, responses));
@@ -80,18 +73,15 @@ void SvmClassifier::Train(const LabelledRois& train, const LabelledRois& validat
 }
 
 double SvmClassifier::Score(const RoiSample& roi) const {
-  float x[PcaFeatures::kInputs];
-  float y[PcaFeatures::kComponents];
-  PcaFeatures::Input(roi, x);
-  pca_.Project(x, y);
-  for (float& v : y) v *= feature_scale_;
-  const cv::Mat sample(1, PcaFeatures::kComponents, CV_32F, y);
+  float y[RoiDescriptor::kSize];
+  descriptor_.Describe(roi, y);
+  const cv::Mat sample(1, RoiDescriptor::kSize, CV_32F, y);
   return sign_ * svm_->predict(sample, cv::noArray(), cv::ml::StatModel::RAW_OUTPUT);
 }
 
 void SvmClassifier::Write(cv::FileStorage& fs) const {
-  pca_.Write(fs);
-  fs << "feature_scale" << feature_scale_ << "sign" << sign_ << "threshold" << threshold_;
+  descriptor_.Write(fs);
+  fs << "sign" << sign_ << "threshold" << threshold_;
   fs << "svm"
      << "{";
   svm_->write(fs);
@@ -99,8 +89,7 @@ void SvmClassifier::Write(cv::FileStorage& fs) const {
 }
 
 void SvmClassifier::Read(const cv::FileNode& model, const std::string& file) {
-  pca_.Read(model, file);
-  feature_scale_ = static_cast<float>(ReadRealKey(model, "feature_scale", file));
+  descriptor_.Read(model, file);
   sign_ = static_cast<float>(ReadRealKey(model, "sign", file));
   threshold_ = ReadRealKey(model, "threshold", file);
   if (sign_ != 1.0f && sign_ != -1.0f) throw core::Error(file + ": key 'model.sign' must be +-1");
@@ -108,8 +97,9 @@ void SvmClassifier::Read(const cv::FileNode& model, const std::string& file) {
   if (!node.isMap()) throw core::Error(file + ": key 'model.svm' missing or not a map");
   svm_ = cv::ml::SVM::create();
   svm_->read(node);
-  if (svm_->getSupportVectors().empty() || svm_->getVarCount() != PcaFeatures::kComponents) {
-    throw core::Error(file + ": key 'model.svm' is not a trained 80-feature SVM");
+  if (svm_->getSupportVectors().empty() || svm_->getVarCount() != RoiDescriptor::kSize) {
+    throw core::Error(file + ": key 'model.svm' is not a trained " +
+                      std::to_string(RoiDescriptor::kSize) + "-feature SVM");
   }
 }
 

@@ -1,5 +1,5 @@
-// PCA + RBF SVM classifier (Dickens et al., longer version): the 80 PCA features of
-// pca_features.h, divided by their RMS over the training data, into cv::ml::SVM (C_SVC, RBF
+// PCA + RBF SVM classifier (Dickens et al., longer version): the 85 features of
+// roi_descriptor.h (80 PCA components, five region features) into cv::ml::SVM (C_SVC, RBF
 // kernel). C and gamma come from a grid, the pair with the largest validation AUC. The score is
 // the decision function, signed so that people score high; the decision threshold maximises
 // TPR - FPR on the validation data (the SVM's own boundary leans towards the common class).
@@ -7,7 +7,7 @@
 
 #include <opencv2/ml.hpp>
 
-#include "detector/thermal/pca_features.h"
+#include "detector/thermal/roi_descriptor.h"
 
 namespace tofir::detector {
 
@@ -17,7 +17,7 @@ class SvmClassifier : public ThermalClassifier {
   void Train(const LabelledRois& train, const LabelledRois& validation, uint64_t seed) override;
   double Score(const RoiSample& roi) const override;
   double threshold() const override { return threshold_; }
-  int OldestFormatVersion() const override { return kPeakNormalisedFeaturesVersion; }
+  int OldestFormatVersion() const override { return kRegionFeaturesVersion; }
   void Write(cv::FileStorage& fs) const override;
   void Read(const cv::FileNode& model, const std::string& file) override;
 
@@ -26,12 +26,9 @@ class SvmClassifier : public ThermalClassifier {
   int support_vectors() const { return svm_->getSupportVectors().rows; }
 
  private:
-  cv::Mat Features(const std::vector<RoiSample>& rois) const;  // N x 80, scaled
-
-  PcaFeatures pca_;
-  float feature_scale_ = 1;  // 1 / RMS of the training features
-  float sign_ = 1;           // +1 or -1: makes people score high
-  double threshold_ = 0;     // decision threshold (Youden's J on validation)
+  RoiDescriptor descriptor_;
+  float sign_ = 1;        // +1 or -1: makes people score high
+  double threshold_ = 0;  // decision threshold (Youden's J on validation)
   cv::Ptr<cv::ml::SVM> svm_;
 };
 

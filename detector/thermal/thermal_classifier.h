@@ -2,8 +2,9 @@
 // a single person? Implementations, by registry name:
 //   template  mean 30 x 12 template, sum of absolute differences, threshold
 //   parzen    Parzen window (hypercube) on five ROI features, decision offset in (-1, 1)
-//   mlp       20 x 48 resample -> PCA(80) -> MLP 80-12-1, sigmoid, best of three trainings
-//   svm       the same PCA features -> RBF SVM, C and gamma chosen on validation data
+//   mlp       20 x 48 resample -> PCA(80), plus five region features -> MLP 85-12-1, sigmoid,
+//             best of three trainings
+//   svm       the same 85 features -> RBF SVM, C and gamma chosen on validation data
 // Models are versioned cv::FileStorage YAML files (docs/detector.md); training is deterministic
 // for a given data set and seed.
 #pragma once
@@ -26,12 +27,16 @@ namespace tofir::detector {
 // template's keys mean (peak-normalised patches), so template files before it are refused
 // (OldestFormatVersion); version 4 did the same for the Parzen window's features and the PCA
 // inputs of the MLP and the SVM (ResamplePeakNormalised, ComputeRoiFeatures). A path ending in
+// Version 5 added the region features to the MLP's and the SVM's inputs (roi_descriptor.h);
+// their older files are refused. A path ending in
 // ".gz" is gzip-compressed (OpenCV FileStorage), as the default model files are
 // (kModelFileSuffix).
-constexpr int kClassifierFormatVersion = 4;
+constexpr int kClassifierFormatVersion = 5;
 constexpr int kOldestClassifierFormatVersion = 1;
 // The first version whose parzen, mlp and svm files hold models of peak-divided features.
 constexpr int kPeakNormalisedFeaturesVersion = 4;
+// The first version whose mlp and svm files hold models of RoiDescriptor features.
+constexpr int kRegionFeaturesVersion = 5;
 constexpr const char* kModelFileSuffix = ".yml.gz";
 
 // ROIs with binary labels: 1 a single person, 0 anything else (group, partial, no person).
@@ -54,6 +59,9 @@ class ThermalClassifier {
   // A score at or below this means "never a person" whatever the threshold (the Parzen window's
   // zero density outside every training window); -inf when every score can be accepted.
   virtual double ScoreFloor() const { return -std::numeric_limits<double>::infinity(); }
+  // True when a ROI and its mirror image always score the same (features that do not see left
+  // and right): mirrored training copies would only duplicate the model's points.
+  virtual bool MirrorInvariant() const { return false; }
   // The oldest model file version whose keys this classifier reads with today's meaning.
   virtual int OldestFormatVersion() const { return kOldestClassifierFormatVersion; }
   bool IsPerson(const RoiSample& roi) const { return Score(roi) > threshold(); }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace tofir::detector {
@@ -25,6 +26,15 @@ RoiSample MakeRoiSample(const ThermalIntensity& intensity, const Roi& roi) {
     }
   }
   return sample;
+}
+
+RoiSample MirrorImage(const RoiSample& roi) {
+  RoiSample mirrored;  // fresh images: a copy of roi would share (and flip) its pixels
+  mirrored.box = roi.box;
+  mirrored.area_px = roi.area_px;
+  cv::flip(roi.patch, mirrored.patch, 1);
+  cv::flip(roi.mask, mirrored.mask, 1);
+  return mirrored;
 }
 
 void ResamplePatch(const RoiSample& roi, int width, int height, float* out) {

@@ -21,6 +21,10 @@ struct RoiSample {
 
 RoiSample MakeRoiSample(const ThermalIntensity& intensity, const Roi& roi);
 
+// The ROI seen in a mirror (left and right swapped; same box): people look the same either
+// way, so the trainer adds mirror images of the training ROIs.
+RoiSample MirrorImage(const RoiSample& roi);
+
 // The patch resampled to width x height (bilinear, OpenCV INTER_LINEAR), row-major into `out`
 // (width * height floats).
 void ResamplePatch(const RoiSample& roi, int width, int height, float* out);

@@ -60,6 +60,16 @@ nlohmann::json CategoryCounts(const RoiSet& set) {
   return j;
 }
 
+// The ROIs and their mirror images (docs/detector.md "Mirror images").
+detector::LabelledRois WithMirrorImages(const detector::LabelledRois& rois) {
+  detector::LabelledRois out = rois;
+  for (std::size_t i = 0; i < rois.rois.size(); ++i) {
+    out.rois.push_back(detector::MirrorImage(rois.rois[i]));
+    out.labels.push_back(rois.labels[i]);
+  }
+  return out;
+}
+
 void RequireBothClasses(const RoiSet& set, const std::string& data_dir, const char* what) {
   const int pos = set.rois.positives();
   const int n = static_cast<int>(set.rois.rois.size());
@@ -100,10 +110,11 @@ std::string TrainThermalModels(const std::vector<std::string>& data_dirs,
   std::string text = "trained on " + std::to_string(train.rois.rois.size()) + " ROIs (" +
                      std::to_string(train.rois.positives()) + " single people), validated on " +
                      std::to_string(validation.rois.rois.size()) + ":";
+  const detector::LabelledRois mirrored = WithMirrorImages(train.rois);
   try {
     for (const std::string& name : detector::ClassifierNames()) {
       std::unique_ptr<detector::ThermalClassifier> c = detector::MakeClassifier(name);
-      c->Train(train.rois, validation.rois, seed);
+      c->Train(c->MirrorInvariant() ? train.rois : mirrored, validation.rois, seed);
       std::vector<double> scores;
       for (const detector::RoiSample& roi : validation.rois.rois) scores.push_back(c->Score(roi));
       summary["validation_auc"][name] = detector::RankAuc(scores, validation.rois.labels);

@@ -82,7 +82,8 @@ TEST_P(EachClassifier, BeatsChanceOnHeldOutDataAndSavesExactly) {
     EXPECT_EQ(Scores(*loaded, data.test), scores) << suffix;
   }
   // Version 1 (matrices as text, same keys) is still read, with the same scores, except where the
-  // keys changed meaning since (template: version 3; parzen, mlp, svm: version 4): refused,
+  // keys changed meaning since (template: version 3; parzen: version 4; mlp, svm: version 5):
+  // refused,
   // naming the version.
   const fs::path v1 = DetectorDir("save") / (GetParam() + "_v1.yml");
   {
@@ -122,16 +123,14 @@ TEST(MlpClassifier, FastPathEqualsOpenCvPcaAndAnnMlp) {
   const Data& data = SharedData();
   MlpClassifier mlp;
   mlp.Train(data.train, data.validation, 5);
-  const cv::Mat inputs = PcaFeatures::Inputs(data.test.rois);
-  const std::vector<float> reference = mlp.ScoreOpenCv(inputs);
+  const std::vector<float> reference = mlp.ScoreOpenCv(data.test.rois);
   ASSERT_EQ(reference.size(), data.test.rois.size());
   double max_diff = 0;
-  for (int i = 0; i < inputs.rows; ++i) {
-    max_diff = std::max(
-        max_diff,
-        std::abs(static_cast<double>(mlp.ScoreInput(inputs.ptr<float>(i)) - reference[i])));
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    max_diff = std::max(max_diff, std::abs(mlp.Score(data.test.rois[i]) - reference[i]));
   }
-  // Float rounding of a 960-term dot product on inputs in [0, 1]: well below 1e-5.
+  // Float rounding of a 960-term dot product on inputs in [0, 1] and five standardised region
+  // features: well below 1e-5.
   EXPECT_LT(max_diff, 1e-5);
 }
 
@@ -182,13 +181,17 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
       "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 4\ntype: parzen\nmodel:\n"
       "  window_h: 1.0\n  offset: 1.5\n",
       "model.offset");
-  // Parzen, MLP and SVM files before version 4 hold models of features that were not divided by
-  // the region's peak.
-  for (const char* type : {"parzen", "mlp", "svm"}) {
-    ExpectLoadError(std::string("%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 3\n"
+  // Parzen files before version 4 hold models of features that were not divided by the region's
+  // peak; MLP and SVM files before version 5 models without the region features.
+  ExpectLoadError(
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 3\ntype: parzen\nmodel:\n"
+      "  threshold: 0.5\n",
+      "needs version >= 4");
+  for (const char* type : {"mlp", "svm"}) {
+    ExpectLoadError(std::string("%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 4\n"
                                 "type: ") +
                         type + "\nmodel:\n  threshold: 0.5\n",
-                    "needs version >= 4");
+                    "needs version >= 5");
   }
   ExpectLoadError("this is: [not: yaml", "");
 }

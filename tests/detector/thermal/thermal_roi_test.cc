@@ -1,6 +1,8 @@
 // What the classifiers see of a ROI: the Parzen window's five features against their closed
 // form, and both they and the PCA inputs unchanged when the region's temperatures above the
-// window's floor scale by a common factor (the level moves with the air and rock temperature).
+// window's floor scale by a common factor (the level moves with the air and rock temperature);
+// mirror images; the MLP's and the SVM's descriptor against cv::PCA and the features' own
+// standardisation.
 #include "detector/thermal/thermal_roi.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +11,8 @@
 #include <vector>
 
 #include "detector/thermal/pca_features.h"
+#include "detector/thermal/roi_descriptor.h"
+#include "tests/detector/thermal/synthetic_thermal.h"
 
 namespace tofir::detector {
 namespace {
@@ -56,6 +60,49 @@ TEST(RoiFeatures, DoNotDependOnTheTemperatureLevel) {
   }
   EXPECT_FLOAT_EQ(peak, 1.0f);
   EXPECT_NEAR(raw_peak, 0.24f, 1e-6);  // the window-scaled patch keeps the level
+}
+
+// A mirror image swaps left and right of patch and mask, twice gives the ROI back, and leaves
+// the five region features alone (why the Parzen window trains without mirror copies).
+TEST(MirrorImage, SwapsLeftAndRightAndKeepsTheRegionFeatures) {
+  const RoiSample roi = TwoLevelRoi(1.0f);
+  const RoiSample mirrored = MirrorImage(roi);
+  for (int y = 0; y < roi.patch.rows; ++y) {
+    for (int x = 0; x < roi.patch.cols; ++x) {
+      EXPECT_EQ(mirrored.patch.at<float>(y, x), roi.patch.at<float>(y, roi.patch.cols - 1 - x));
+      EXPECT_EQ(mirrored.mask.at<uint8_t>(y, x), roi.mask.at<uint8_t>(y, roi.mask.cols - 1 - x));
+    }
+  }
+  EXPECT_EQ(cv::norm(MirrorImage(mirrored).patch, roi.patch, cv::NORM_INF), 0.0);
+  EXPECT_EQ(ComputeRoiFeatures(mirrored), ComputeRoiFeatures(roi));
+  EXPECT_EQ(mirrored.box, roi.box);
+  EXPECT_EQ(mirrored.area_px, roi.area_px);
+}
+
+// The descriptor is cv::PCA::project of the peak-divided patch over the components' RMS, then the
+// region features standardised to zero mean and unit variance over the training ROIs.
+TEST(RoiDescriptor, IsThePcaProjectionThenTheStandardisedRegionFeatures) {
+  const LabelledRois train = testing::SyntheticRois(21, 200);
+  RoiDescriptor descriptor;
+  descriptor.Train(train);
+  const cv::Mat d = descriptor.Describe(train.rois);
+  ASSERT_EQ(d.cols, PcaFeatures::kComponents + kRoiFeatureCount);
+  const cv::Mat components = descriptor.pca().pca().project(PcaFeatures::Inputs(train.rois)) *
+                             descriptor.component_scale();
+  EXPECT_LT(cv::norm(d.colRange(0, PcaFeatures::kComponents), components, cv::NORM_INF), 1e-4);
+  const cv::Mat c = d.colRange(0, PcaFeatures::kComponents);
+  EXPECT_NEAR(cv::mean(c.mul(c))[0], 1.0, 1e-4);  // unit RMS
+  for (int k = 0; k < kRoiFeatureCount; ++k) {
+    const cv::Mat column = d.col(PcaFeatures::kComponents + k);
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(column, mean, stddev);
+    EXPECT_NEAR(mean[0], 0.0, 1e-5) << k;
+    EXPECT_NEAR(stddev[0], 1.0, 1e-5) << k;
+    const RoiFeatures f = ComputeRoiFeatures(train.rois[7]);
+    EXPECT_NEAR(column.at<float>(7), (f[k] - descriptor.region_mean(k)) / descriptor.region_std(k),
+                1e-5)
+        << k;
+  }
 }
 
 }  // namespace

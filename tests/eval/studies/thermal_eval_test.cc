@@ -18,6 +18,7 @@
 #include "eval/dataset/dataset_writer.h"
 #include "eval/metrics/roc.h"
 #include "eval/studies/thermal_data.h"
+#include "eval/studies/thermal_roi_export.h"
 #include "eval/studies/thermal_scenes.h"
 #include "eval/studies/thermal_training.h"
 #include "tests/test_util.h"
@@ -200,6 +201,26 @@ TEST(ThermalEval, TrainAndEvaluateOnRenderedScenes) {
   options.all_frames = true;
   EvalThermal(options);
   EXPECT_EQ(rows(dir / "report_all" / "scores_template.csv"), all);
+  // The ROI table (tofir export-rois) holds exactly the ROIs train and eval-thermal saw, per split
+  // and category; Python's csv module reads it (17 columns, then the 960 values of a peak-divided
+  // patch whose largest value is 1).
+  const fs::path table = dir / "rois.csv";
+  EXPECT_EQ(ExportThermalRois({(dir / "data").string()}, table.string()), all);
+  const std::string check =
+      std::string(TOFIR_PYTHON) +
+      " -c \"import csv,sys,json,collections;r=list(csv.DictReader(open(sys.argv[1])));"
+      "c=collections.Counter((x['split'],x['category']) for x in r);"
+      "assert all(len(x)==977 for x in r);"
+      "assert all(max(float(x['p%d'%i]) for i in range(960)) in (0.0,1.0) for x in r);"
+      "assert all(int(x['label'])==(x['category']=='single person') for x in r);"
+      "t=json.load(open(sys.argv[2]));"
+      "assert all(c[('train',k)]==v for k,v in t['train_rois'].items()),c;"
+      "assert all(c[('validation',k)]==v for k,v in t['validation_rois'].items()),c;"
+      "print(len(r))\" '" +
+      table.string() + "' '" + (dir / "models" / "training.json").string() + "'";
+  std::string output;
+  ASSERT_EQ(testing::RunCommand(check, &output), 0) << output;
+  EXPECT_EQ(std::stoi(output), all);
   // Same data and seed: identical model files.
   TrainThermalModels((dir / "data").string(), (dir / "models2").string(), 1);
   for (const char* name : {"template", "parzen", "mlp", "svm"}) {
