@@ -5,6 +5,7 @@ add_executable(tofir
   commands.cc
   dataset_commands.cc
   detector_commands.cc
+  export_commands.cc
   main.cc
   run_commands.cc
   sweep_commands.cc

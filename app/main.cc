@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "app/dataset_commands.h"
 #include "app/detector_commands.h"
+#include "app/export_commands.h"
 #include "app/run_commands.h"
 #include "app/sweep_commands.h"
 #include "app/test_commands.h"
@@ -144,6 +145,7 @@ int main(int argc, char** argv) {
   tofir::app::AddCalibrationCommands(app, table);
   tofir::app::AddTestCommands(app, table);
   tofir::app::AddSweepCommands(app, table);
+  tofir::app::AddExportCommands(app, table);
 
   return ParseAndRun(app, table, argc, argv);
 }

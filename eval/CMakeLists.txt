@@ -6,6 +6,10 @@ add_library(tofir_eval
   dataset/dataset_writer.cc
   dataset/labels.cc
   dataset/sensor_outputs.cc
+  export/export_source.cc
+  export/mcap_export.cc
+  export/rig_messages.cc
+  export/sensor_messages.cc
   metrics/loop_metrics.cc
   metrics/detection_pr.cc
   metrics/roc.cc
