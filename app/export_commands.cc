@@ -18,13 +18,13 @@ struct ExportArgs {
 int ExportMcap(const ExportArgs& args) {
   const eval::McapExportSummary s = eval::ExportMcap(args.dir, args.out, args.options);
   uint64_t messages = 0;
-  for (const auto& [topic, count] : s.messages) {
-    std::fprintf(stderr, "  %-28s %6llu\n", topic.c_str(), static_cast<unsigned long long>(count));
-    messages += count;
-  }
+  for (const auto& [topic, count] : s.messages) messages += count;
   std::printf("wrote %s: %llu messages on %zu topics from %lld %s frames, %.1f MB\n",
               args.out.c_str(), static_cast<unsigned long long>(messages), s.messages.size(),
               static_cast<long long>(s.frames), s.kind.c_str(), s.bytes / 1e6);
+  for (const auto& [topic, count] : s.messages) {
+    std::printf("  %-28s %6llu\n", topic.c_str(), static_cast<unsigned long long>(count));
+  }
   return 0;
 }
 

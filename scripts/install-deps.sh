@@ -12,6 +12,7 @@ packages=(
   libtinygltf-dev libstb-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev libssl-dev
+  zlib1g-dev
   liblbfgs-dev
   gnuplot-nox clang-format clang-tidy
   python3-numpy python3-scipy python3-sklearn python3-opencv python3-open3d
@@ -43,5 +44,15 @@ if [ ! -x "$tools/node_modules/.bin/gltf-validator" ] && [ ! -f "$tools/node_mod
   mkdir -p "$tools"
   (cd "$tools" && npm install --silent --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 >/dev/null) ||
     echo "install-deps: warning: could not install gltf-validator from npm" >&2
+fi
+# The MCAP and ROS 2 message readers that read `tofir export-mcap` files back in a test
+# (tests/tools/check_mcap.js), pinned the same way.
+readers="$root/.tools/mcap-readers"
+if [ ! -f "$readers/node_modules/@foxglove/rosmsg2-serialization/package.json" ]; then
+  mkdir -p "$readers"
+  (cd "$readers" && npm install --silent --no-audit --no-fund @mcap/core@2.2.2 \
+    @foxglove/rosmsg2-serialization@3.1.0 @foxglove/rosmsg-msgs-common@3.2.3 \
+    @foxglove/rosmsg@5.0.5 >/dev/null) ||
+    echo "install-deps: warning: could not install the MCAP readers from npm" >&2
 fi
 echo "install-deps: all dependencies present"

@@ -33,6 +33,8 @@ add_test(NAME layer_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layers.sh)
 tofir_add_tests(tofir_io_tests
   SOURCES
     io/atomic_file_test.cc
+    io/mcap/cdr_writer_test.cc
+    io/mcap/mcap_writer_test.cc
     io/png_io_test.cc
     io/png_read_test.cc
     io/sha256_test.cc
@@ -193,6 +195,17 @@ foreach(case formats determinism resume errors rig)
                    --out ${CMAKE_BINARY_DIR}/test_tmp/dataset_${case} ${case})
   set_tests_properties(dataset_${case} PROPERTIES ENVIRONMENT
                        "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets" TIMEOUT 300)
+endforeach()
+
+# `tofir export-mcap` (issue 19) read back by the npm MCAP and ROS 2 readers of
+# scripts/install-deps.sh (tests/tools/check_mcap.js); skipped when they are not installed.
+foreach(case run dataset errors)
+  add_test(NAME mcap_export_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/eval/mcap_export_test.py
+                   --tofir $<TARGET_FILE:tofir> --out ${CMAKE_BINARY_DIR}/test_tmp/mcap_${case}
+                   ${case})
+  set_tests_properties(mcap_export_${case} PROPERTIES ENVIRONMENT
+                       "TOFIR_ASSETS=${CMAKE_SOURCE_DIR}/assets" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 
 # The demo page (scripts/demo_page.py) on two 1 s runs: the depth strips against COLORMAP_TURBO

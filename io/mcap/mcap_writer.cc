@@ -21,6 +21,9 @@ enum Opcode : uint8_t {
   kSchemaOp = 0x03,
   kChannelOp = 0x04,
   kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
   kStatistics = 0x0B,
   kSummaryOffset = 0x0E,
   kDataEnd = 0x0F,
@@ -89,7 +92,8 @@ Record ChannelRecord(uint16_t id, const Channel& c) {
 
 }  // namespace
 
-McapWriter::McapWriter(std::string_view profile, std::string_view library) {
+McapWriter::McapWriter(std::string_view profile, std::string_view library, uint64_t chunk_size)
+    : chunk_size_(chunk_size) {
   out_.append(kMagic);
   Record header;
   header.Prefixed(profile);
@@ -108,7 +112,7 @@ uint16_t McapWriter::AddSchema(const Schema& schema) {
   }
   schemas_.push_back(schema);
   const auto id = static_cast<uint16_t>(schemas_.size());
-  Append(&out_, kSchemaOp, SchemaRecord(id, schema));
+  Append(&chunk_, kSchemaOp, SchemaRecord(id, schema));
   return id;
 }
 
@@ -122,7 +126,7 @@ uint16_t McapWriter::AddChannel(const Channel& channel) {
   }
   channels_.push_back({channel, 0});
   const auto id = static_cast<uint16_t>(channels_.size());
-  Append(&out_, kChannelOp, ChannelRecord(id, channel));
+  Append(&chunk_, kChannelOp, ChannelRecord(id, channel));
   return id;
 }
 
@@ -139,14 +143,71 @@ void McapWriter::AddMessage(uint16_t channel_id, uint64_t log_time_ns, uint64_t 
   r.Put(log_time_ns);
   r.Put(publish_time_ns);
   r.Bytes(data);
-  Append(&out_, kMessage, r);
+  chunk_index_[channel_id].emplace_back(log_time_ns, chunk_.size());
+  Append(&chunk_, kMessage, r);
   ++state.messages;
   start_time_ns_ = message_count_ == 0 ? log_time_ns : std::min(start_time_ns_, log_time_ns);
   end_time_ns_ = message_count_ == 0 ? log_time_ns : std::max(end_time_ns_, log_time_ns);
   ++message_count_;
+  chunk_start_ns_ = chunk_messages_ == 0 ? log_time_ns : std::min(chunk_start_ns_, log_time_ns);
+  chunk_end_ns_ = chunk_messages_ == 0 ? log_time_ns : std::max(chunk_end_ns_, log_time_ns);
+  ++chunk_messages_;
+  if (chunk_.size() >= chunk_size_) FlushChunk();
+}
+
+void McapWriter::FlushChunk() {
+  if (chunk_.empty()) return;
+  const uint64_t chunk_start = out_.size();
+  Record chunk;
+  chunk.Put(chunk_start_ns_);
+  chunk.Put(chunk_end_ns_);
+  chunk.Put(static_cast<uint64_t>(chunk_.size()));  // uncompressed_size
+  chunk.Put(Crc32(chunk_));                         // uncompressed_crc
+  chunk.Prefixed("");                               // compression: none
+  chunk.Put(static_cast<uint64_t>(chunk_.size()));
+  chunk.Bytes(chunk_);
+  Append(&out_, kChunk, chunk);
+  const uint64_t chunk_length = out_.size() - chunk_start;
+
+  // One MessageIndex per channel of the chunk, by channel id, entries by log time.
+  Record offsets;
+  const uint64_t indexes_start = out_.size();
+  for (auto& [channel_id, entries] : chunk_index_) {
+    std::stable_sort(entries.begin(), entries.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    Record list;
+    for (const auto& [time, offset] : entries) {
+      list.Put(time);
+      list.Put(offset);
+    }
+    Record index;
+    index.Put(channel_id);
+    index.Prefixed(list.bytes());
+    offsets.Put(channel_id);
+    offsets.Put(static_cast<uint64_t>(out_.size()));
+    Append(&out_, kMessageIndex, index);
+  }
+
+  Record chunk_index;
+  chunk_index.Put(chunk_start_ns_);
+  chunk_index.Put(chunk_end_ns_);
+  chunk_index.Put(chunk_start);
+  chunk_index.Put(chunk_length);
+  chunk_index.Prefixed(offsets.bytes());
+  chunk_index.Put(static_cast<uint64_t>(out_.size() - indexes_start));
+  chunk_index.Prefixed("");
+  chunk_index.Put(static_cast<uint64_t>(chunk_.size()));  // compressed_size
+  chunk_index.Put(static_cast<uint64_t>(chunk_.size()));  // uncompressed_size
+  chunk_indexes_.push_back(chunk_index.bytes());
+
+  chunk_.clear();
+  chunk_index_.clear();
+  chunk_messages_ = 0;
+  chunk_start_ns_ = chunk_end_ns_ = 0;
 }
 
 void McapWriter::WriteSummary() {
+  FlushChunk();
   Record data_end;
   data_end.Put(Crc32(out_));
   Append(&out_, kDataEnd, data_end);
@@ -183,12 +244,19 @@ void McapWriter::WriteSummary() {
   stats.Put(static_cast<uint32_t>(channels_.size()));
   stats.Put(uint32_t{0});  // attachments
   stats.Put(uint32_t{0});  // metadata
-  stats.Put(uint32_t{0});  // chunks
+  stats.Put(static_cast<uint32_t>(chunk_indexes_.size()));
   stats.Put(start_time_ns_);
   stats.Put(end_time_ns_);
   stats.Prefixed(counts.bytes());
   Append(&out_, kStatistics, stats);
   group(kStatistics, begin);
+  begin = out_.size();
+  for (const std::string& bytes : chunk_indexes_) {
+    Record r;
+    r.Bytes(bytes);
+    Append(&out_, kChunkIndex, r);
+  }
+  group(kChunkIndex, begin);
 
   const uint64_t summary_offset_start = out_.size();
   for (const Record& r : offsets) Append(&out_, kSummaryOffset, r);

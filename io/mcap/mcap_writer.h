@@ -1,16 +1,19 @@
 // An MCAP file (https://mcap.dev/spec, major version 0) written in one piece: magic, Header, the
-// data section (each Schema and Channel record before the first Message that uses it, then the
-// Messages, unchunked and uncompressed), DataEnd with the CRC-32 of the data section, a summary
-// section (every Schema and Channel again and one Statistics record), a summary offset section
-// (one SummaryOffset per group of the summary), the Footer with the CRC-32 of the summary, and
-// the closing magic. CRC-32 is zlib's (ISO-HDLC, the spec's). Readers that seek (`mcap info`,
-// Foxglove) find the counts and time range in the summary; stream readers never need it.
+// data section (uncompressed Chunks of about `chunk_size` bytes holding the Schema and Channel
+// records before the first Message that uses them and the Messages, each Chunk followed by one
+// MessageIndex per channel), DataEnd with the CRC-32 of the data section, a summary section
+// (every Schema and Channel again, one Statistics record and a ChunkIndex per Chunk), a summary
+// offset section (one SummaryOffset per group of the summary), the Footer with the CRC-32 of the
+// summary, and the closing magic. CRC-32 is zlib's (ISO-HDLC, the spec's); each Chunk carries
+// the CRC of its records. Readers that seek (`mcap info`, Foxglove) find the counts, time range
+// and the messages of a time window through the summary; stream readers never need it.
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace tofir::io::mcap {
@@ -31,7 +34,8 @@ struct Channel {
 class McapWriter {
  public:
   // `profile` names the well-known profile ("ros2"), `library` what wrote the file.
-  McapWriter(std::string_view profile, std::string_view library);
+  McapWriter(std::string_view profile, std::string_view library,
+             uint64_t chunk_size = uint64_t{4} << 20);
 
   // Ids start at 1 (schema id 0 means "no schema" in the spec).
   uint16_t AddSchema(const Schema& schema);
@@ -51,6 +55,7 @@ class McapWriter {
   };
 
   void RequireOpen() const;  // core::Error once the file is written
+  void FlushChunk();         // the open chunk, its message indexes and its chunk index entry
   void WriteSummary();
 
   std::string out_;
@@ -59,6 +64,12 @@ class McapWriter {
   uint64_t message_count_ = 0;
   uint64_t start_time_ns_ = 0, end_time_ns_ = 0;
   bool closed_ = false;
+
+  uint64_t chunk_size_;
+  std::string chunk_;  // the records of the open chunk
+  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunk_index_;  // log time, offset
+  uint64_t chunk_messages_ = 0, chunk_start_ns_ = 0, chunk_end_ns_ = 0;
+  std::vector<std::string> chunk_indexes_;  // ChunkIndex record contents, one per chunk
 };
 
 }  // namespace tofir::io::mcap

@@ -399,6 +399,20 @@ async function checkSummary(bytes, records, readers) {
           `statistics count of channel ${id}`);
   }
   check(indexed.header.profile === 'ros2', `profile ${indexed.header.profile}`);
+  // Through the chunk and message indexes, every message once, byte for byte, in log time order.
+  check(indexed.chunkIndexes.length > 0 && stats.chunkCount === indexed.chunkIndexes.length,
+        'chunk indexes');
+  const byKey = new Map(messages.map((m) => [`${m.channelId}/${m.sequence}`, m]));
+  let indexedCount = 0, lastTime = -1n;
+  for await (const m of indexed.readMessages()) {
+    const s = byKey.get(`${m.channelId}/${m.sequence}`);
+    check(s && Buffer.from(s.data).equals(Buffer.from(m.data)) && s.logTime === m.logTime,
+          `indexed read of channel ${m.channelId} message ${m.sequence}`);
+    check(m.logTime >= lastTime, 'indexed read out of log time order');
+    lastTime = m.logTime;
+    ++indexedCount;
+  }
+  check(indexedCount === messages.length, `indexed read: ${indexedCount} of ${messages.length}`);
   // The data section's CRC, computed here with @foxglove/crc over the bytes before DataEnd.
   const crc = readers.crc.crc32(bytes.subarray(0, Number(indexed.dataEndOffset)));
   check(indexed.dataSectionCrc === crc, `data section CRC ${indexed.dataSectionCrc} != ${crc}`);
