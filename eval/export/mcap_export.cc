@@ -173,7 +173,7 @@ McapExportSummary ExportMcap(const std::string& dir, const std::string& out,
     times.push_back(f.time_s);
   }
 
-  io::mcap::McapWriter writer("ros2", std::string("tofir ") + core::Version());
+  io::mcap::McapWriter writer(out, "ros2", std::string("tofir ") + core::Version());
   Topics topics(&writer);
   std::string last_static;
   for (std::size_t i = 0; i < source.frames.size(); ++i) {
@@ -200,7 +200,7 @@ McapExportSummary ExportMcap(const std::string& dir, const std::string& out,
   summary.kind = dataset ? "dataset" : "run";
   summary.frames = static_cast<int64_t>(source.frames.size());
   summary.messages = topics.counts();
-  summary.bytes = writer.WriteFile(out);
+  summary.bytes = writer.Close();
   return summary;
 }
 

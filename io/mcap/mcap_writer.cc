@@ -2,7 +2,12 @@
 
 #include <zlib.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <limits>
 
 #include "core/error.h"
@@ -55,8 +60,9 @@ void Append(std::string* out, Opcode op, const Record& record) {
   out->append(record.bytes());
 }
 
-uint32_t Crc32(std::string_view bytes) {
-  uLong crc = crc32(0L, Z_NULL, 0);
+// CRC-32 of `bytes`, continuing `crc` (the CRC of the bytes before them; 0 to start).
+uint32_t Crc32(std::string_view bytes, uint32_t crc_before = 0) {
+  uLong crc = crc_before;
   // zlib's crc32 takes at most a uInt per call.
   for (std::size_t at = 0; at < bytes.size();) {
     const std::size_t n = std::min<std::size_t>(bytes.size() - at, 1u << 30);
@@ -92,13 +98,38 @@ Record ChannelRecord(uint16_t id, const Channel& c) {
 
 }  // namespace
 
-McapWriter::McapWriter(std::string_view profile, std::string_view library, uint64_t chunk_size)
-    : chunk_size_(chunk_size) {
-  out_.append(kMagic);
+McapWriter::McapWriter(const std::string& path, std::string_view profile, std::string_view library,
+                       uint64_t chunk_size)
+    : path_(path), temp_path_(TempPathFor(path)), chunk_size_(chunk_size) {
+  std::error_code ec;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  file_ = std::fopen(temp_path_.c_str(), "wb");
+  if (!file_) {
+    throw core::Error(core::Location{path, 0, 0},
+                      std::string("cannot write file: ") + std::strerror(errno));
+  }
+  std::string start(kMagic);
   Record header;
   header.Prefixed(profile);
   header.Prefixed(library);
-  Append(&out_, kHeader, header);
+  Append(&start, kHeader, header);
+  Write(start);
+}
+
+McapWriter::~McapWriter() {
+  if (!file_) return;
+  std::fclose(file_);
+  std::remove(temp_path_.c_str());
+}
+
+void McapWriter::Write(std::string_view bytes) {
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
+    throw core::Error(core::Location{path_, 0, 0},
+                      std::string("cannot write file: ") + std::strerror(errno));
+  }
+  size_ += bytes.size();
+  data_crc_ = Crc32(bytes, data_crc_);
 }
 
 void McapWriter::RequireOpen() const {
@@ -157,7 +188,8 @@ void McapWriter::AddMessage(uint16_t channel_id, uint64_t log_time_ns, uint64_t 
 
 void McapWriter::FlushChunk() {
   if (chunk_.empty()) return;
-  const uint64_t chunk_start = out_.size();
+  const uint64_t chunk_start = size_;
+  std::string out;
   Record chunk;
   chunk.Put(chunk_start_ns_);
   chunk.Put(chunk_end_ns_);
@@ -166,12 +198,12 @@ void McapWriter::FlushChunk() {
   chunk.Prefixed("");                               // compression: none
   chunk.Put(static_cast<uint64_t>(chunk_.size()));
   chunk.Bytes(chunk_);
-  Append(&out_, kChunk, chunk);
-  const uint64_t chunk_length = out_.size() - chunk_start;
+  Append(&out, kChunk, chunk);
+  const uint64_t chunk_length = (chunk_start + out.size()) - chunk_start;
 
   // One MessageIndex per channel of the chunk, by channel id, entries by log time.
   Record offsets;
-  const uint64_t indexes_start = out_.size();
+  const uint64_t indexes_start = (chunk_start + out.size());
   for (auto& [channel_id, entries] : chunk_index_) {
     std::stable_sort(entries.begin(), entries.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -184,8 +216,8 @@ void McapWriter::FlushChunk() {
     index.Put(channel_id);
     index.Prefixed(list.bytes());
     offsets.Put(channel_id);
-    offsets.Put(static_cast<uint64_t>(out_.size()));
-    Append(&out_, kMessageIndex, index);
+    offsets.Put(static_cast<uint64_t>((chunk_start + out.size())));
+    Append(&out, kMessageIndex, index);
   }
 
   Record chunk_index;
@@ -194,11 +226,12 @@ void McapWriter::FlushChunk() {
   chunk_index.Put(chunk_start);
   chunk_index.Put(chunk_length);
   chunk_index.Prefixed(offsets.bytes());
-  chunk_index.Put(static_cast<uint64_t>(out_.size() - indexes_start));
+  chunk_index.Put(static_cast<uint64_t>((chunk_start + out.size()) - indexes_start));
   chunk_index.Prefixed("");
   chunk_index.Put(static_cast<uint64_t>(chunk_.size()));  // compressed_size
   chunk_index.Put(static_cast<uint64_t>(chunk_.size()));  // uncompressed_size
   chunk_indexes_.push_back(chunk_index.bytes());
+  Write(out);
 
   chunk_.clear();
   chunk_index_.clear();
@@ -208,31 +241,35 @@ void McapWriter::FlushChunk() {
 
 void McapWriter::WriteSummary() {
   FlushChunk();
+  std::string data_end_record;
   Record data_end;
-  data_end.Put(Crc32(out_));
-  Append(&out_, kDataEnd, data_end);
+  data_end.Put(data_crc_);
+  Append(&data_end_record, kDataEnd, data_end);
+  Write(data_end_record);
 
-  const uint64_t summary_start = out_.size();
+  // The summary and the footer, built here: file offset = summary_start + position.
+  const uint64_t summary_start = size_;
+  std::string summary;
   std::vector<Record> offsets;
   auto group = [&](Opcode op, uint64_t begin) {
     Record r;
     r.Put(static_cast<uint8_t>(op));
-    r.Put(begin);
-    r.Put(static_cast<uint64_t>(out_.size() - begin));
+    r.Put(summary_start + begin);
+    r.Put(static_cast<uint64_t>(summary.size() - begin));
     offsets.push_back(r);
   };
-  uint64_t begin = out_.size();
+  uint64_t begin = summary.size();
   for (std::size_t i = 0; i < schemas_.size(); ++i) {
-    Append(&out_, kSchemaOp, SchemaRecord(static_cast<uint16_t>(i + 1), schemas_[i]));
+    Append(&summary, kSchemaOp, SchemaRecord(static_cast<uint16_t>(i + 1), schemas_[i]));
   }
   group(kSchemaOp, begin);
-  begin = out_.size();
+  begin = summary.size();
   for (std::size_t i = 0; i < channels_.size(); ++i) {
-    Append(&out_, kChannelOp, ChannelRecord(static_cast<uint16_t>(i + 1), channels_[i].channel));
+    Append(&summary, kChannelOp, ChannelRecord(static_cast<uint16_t>(i + 1), channels_[i].channel));
   }
   group(kChannelOp, begin);
 
-  begin = out_.size();
+  begin = summary.size();
   Record counts;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     counts.Put(static_cast<uint16_t>(i + 1));
@@ -248,18 +285,18 @@ void McapWriter::WriteSummary() {
   stats.Put(start_time_ns_);
   stats.Put(end_time_ns_);
   stats.Prefixed(counts.bytes());
-  Append(&out_, kStatistics, stats);
+  Append(&summary, kStatistics, stats);
   group(kStatistics, begin);
-  begin = out_.size();
+  begin = summary.size();
   for (const std::string& bytes : chunk_indexes_) {
     Record r;
     r.Bytes(bytes);
-    Append(&out_, kChunkIndex, r);
+    Append(&summary, kChunkIndex, r);
   }
   group(kChunkIndex, begin);
 
-  const uint64_t summary_offset_start = out_.size();
-  for (const Record& r : offsets) Append(&out_, kSummaryOffset, r);
+  const uint64_t summary_offset_start = summary_start + summary.size();
+  for (const Record& r : offsets) Append(&summary, kSummaryOffset, r);
 
   // The footer's CRC covers the summary and summary offset sections and the footer up to its
   // last field: opcode, length, summary_start and summary_offset_start.
@@ -267,21 +304,29 @@ void McapWriter::WriteSummary() {
   footer.Put(summary_start);
   footer.Put(summary_offset_start);
   footer.Put(uint32_t{0});  // placeholder for the CRC, overwritten below
-  Append(&out_, kFooter, footer);
-  out_.resize(out_.size() - sizeof(uint32_t));
-  const uint32_t crc = Crc32(std::string_view(out_).substr(summary_start));
-  out_.append(reinterpret_cast<const char*>(&crc), sizeof crc);
-  out_.append(kMagic);
+  Append(&summary, kFooter, footer);
+  summary.resize(summary.size() - sizeof(uint32_t));
+  const uint32_t crc = Crc32(summary);
+  summary.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+  summary.append(kMagic);
+  Write(summary);
 }
 
-uint64_t McapWriter::WriteFile(const std::string& path) {
-  if (!closed_) WriteSummary();
-  closed_ = true;  // the summary is in out_; a second call writes the same bytes again
-  AtomicWriteOptions options;
-  options.create_folders = true;
-  options.sync = true;
-  WriteBytesAtomic(path, {out_}, options);
-  return out_.size();
+uint64_t McapWriter::Close() {
+  RequireOpen();
+  WriteSummary();
+  closed_ = true;
+  const bool flushed = std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
+  const int error = errno;
+  std::fclose(file_);
+  file_ = nullptr;
+  if (!flushed) {
+    std::remove(temp_path_.c_str());
+    throw core::Error(core::Location{path_, 0, 0},
+                      std::string("cannot write file: ") + std::strerror(error));
+  }
+  CommitFile(temp_path_, path_);
+  return size_;
 }
 
 }  // namespace tofir::io::mcap

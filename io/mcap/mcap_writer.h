@@ -7,9 +7,14 @@
 // summary, and the closing magic. CRC-32 is zlib's (ISO-HDLC, the spec's); each Chunk carries
 // the CRC of its records. Readers that seek (`mcap info`, Foxglove) find the counts, time range
 // and the messages of a time window through the summary; stream readers never need it.
+//
+// The file streams to a temporary name beside `path` (io/atomic_file.h) chunk by chunk, so memory
+// holds one chunk and the summary, not the file; Close() syncs it and renames it into place.
+// A writer destroyed before Close() removes its temporary file.
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <string_view>
@@ -33,9 +38,13 @@ struct Channel {
 
 class McapWriter {
  public:
-  // `profile` names the well-known profile ("ros2"), `library` what wrote the file.
-  McapWriter(std::string_view profile, std::string_view library,
+  // `profile` names the well-known profile ("ros2"), `library` what wrote the file. The parent
+  // folders of `path` are created; core::Error naming the path when the file cannot be opened.
+  McapWriter(const std::string& path, std::string_view profile, std::string_view library,
              uint64_t chunk_size = uint64_t{4} << 20);
+  ~McapWriter();
+  McapWriter(const McapWriter&) = delete;
+  McapWriter& operator=(const McapWriter&) = delete;
 
   // Ids start at 1 (schema id 0 means "no schema" in the spec).
   uint16_t AddSchema(const Schema& schema);
@@ -44,9 +53,9 @@ class McapWriter {
   void AddMessage(uint16_t channel_id, uint64_t log_time_ns, uint64_t publish_time_ns,
                   std::string_view data);
 
-  // Closes the file (summary, footer, magic) and writes it atomically, synced, parent folders
-  // created; core::Error naming the path when it cannot be written. Returns the file's size.
-  uint64_t WriteFile(const std::string& path);
+  // Ends the file (summary, footer, magic), syncs it and renames it onto the path; core::Error
+  // naming the path when it cannot be written. Returns the file's size.
+  uint64_t Close();
 
  private:
   struct ChannelState {
@@ -55,10 +64,15 @@ class McapWriter {
   };
 
   void RequireOpen() const;  // core::Error once the file is written
-  void FlushChunk();         // the open chunk, its message indexes and its chunk index entry
+  // Appends to the file, counting its size and the running CRC.
+  void Write(std::string_view bytes);
+  void FlushChunk();  // the open chunk, its message indexes and its chunk index entry
   void WriteSummary();
 
-  std::string out_;
+  std::string path_, temp_path_;
+  std::FILE* file_ = nullptr;
+  uint64_t size_ = 0;                   // bytes written so far
+  uint32_t data_crc_ = 0;               // CRC-32 of everything written (read once, for DataEnd)
   std::vector<Schema> schemas_;         // id - 1
   std::vector<ChannelState> channels_;  // id - 1
   uint64_t message_count_ = 0;

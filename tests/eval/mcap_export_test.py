@@ -93,7 +93,9 @@ def expect_error(folder, out, needle):
     lines = [l for l in r.stderr.strip().splitlines() if not l.startswith("libpng error")]
     check(len(lines) == 1 and lines[0].startswith("tofir: error: ") and needle in lines[0],
           "expected one line naming %s, got %r" % (needle, r.stderr))
-    check(not os.path.exists(out), "%s was written after an error" % out)
+    folder = os.path.dirname(out)
+    left = [f for f in os.listdir(folder) if f.startswith(os.path.basename(out))]
+    check(not left, "%s left after an error" % left)
 
 
 def case_errors():

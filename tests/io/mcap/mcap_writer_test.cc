@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -48,13 +50,13 @@ std::vector<uint8_t> Opcodes(const std::vector<RecordAt>& records) {
 }
 
 std::string WriteSmallFile(uint64_t chunk_size) {
-  McapWriter w("ros2", "test", chunk_size);
+  const std::string path = (testing::TempDir("mcap_writer") / "small.mcap").string();
+  McapWriter w(path, "ros2", "test", chunk_size);
   const uint16_t schema = w.AddSchema({"std_msgs/msg/String", "ros2msg", "string data\n"});
   const uint16_t channel = w.AddChannel({schema, "/a", "cdr", {{"k", "v"}}});
   w.AddMessage(channel, 5, 6, "xy");
   w.AddMessage(channel, 3, 3, "z");
-  const std::string path = (testing::TempDir("mcap_writer") / "small.mcap").string();
-  const uint64_t size = w.WriteFile(path);
+  const uint64_t size = w.Close();
   const std::string bytes = ReadFileText(path);
   EXPECT_EQ(size, bytes.size());
   return bytes;
@@ -152,9 +154,23 @@ TEST(McapWriter, ChunksCloseAtTheirSize) {
 }
 
 TEST(McapWriter, MessageOnAnUnknownChannelIsAnError) {
-  McapWriter w("ros2", "test");
+  const std::filesystem::path dir = testing::TempDir("mcap_writer_errors");
+  McapWriter w((dir / "x.mcap").string(), "ros2", "test");
   EXPECT_THROW(w.AddMessage(1, 0, 0, "x"), std::exception);
   EXPECT_THROW(w.AddChannel({7, "/a", "cdr", {}}), std::exception);
+}
+
+TEST(McapWriter, UnclosedWriterLeavesNoFileAndClosedOneOnlyItsFile) {
+  const std::filesystem::path dir = testing::TempDir("mcap_writer_atomic");
+  { McapWriter w((dir / "gone.mcap").string(), "ros2", "test"); }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  McapWriter w((dir / "kept.mcap").string(), "ros2", "test");
+  w.Close();
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            1);
+  EXPECT_TRUE(std::filesystem::exists(dir / "kept.mcap"));
+  EXPECT_THROW(w.Close(), std::exception);
 }
 
 }  // namespace
