@@ -13,6 +13,7 @@ pixels, CameraInfo, points, TF). Cases:
 Exit 77 (ctest SKIP_RETURN_CODE) when node or the npm readers are missing (run, dataset).
 """
 import argparse
+import json
 import os
 import shutil
 import subprocess
@@ -65,6 +66,24 @@ def read_back(folder, mcap, *flags):
     check(r.returncode == 0, "check_mcap.js on %s: %s" % (mcap, r.stderr.strip()[-3000:]))
 
 
+def layout_topics():
+    """The topics the shipped Foxglove layout names (image, calibration, 3D and raw panels)."""
+    with open(os.path.join(SOURCE, "assets", "foxglove", "tofir_layout.json")) as f:
+        layout = json.load(f)
+    topics = set()
+    for panel in layout["configById"].values():
+        mode = panel.get("imageMode", {})
+        topics.update(t for t in (mode.get("imageTopic"), mode.get("calibrationTopic")) if t)
+        topics.update(panel.get("topics", {}))
+        if "topicPath" in panel:
+            topics.add(panel["topicPath"].split(".")[0])
+    panels = set(layout["configById"])
+    def leaves(node):
+        return {node} if isinstance(node, str) else leaves(node["first"]) | leaves(node["second"])
+    check(leaves(layout["layout"]) == panels, "the layout tree and configById name other panels")
+    return topics
+
+
 def case_run():
     run = fresh("run")
     tofir("run", "--out", run, "--duration", 0.4, "--rate", 5, "--no-previews", "--detector",
@@ -73,6 +92,9 @@ def case_run():
     check("/detector/detections" in out and "/tof/gt/instance" in out and "/odom" in out,
           "the run's export lists no detections, ground-truth images or odometry: " + out)
     read_back(run, run + ".mcap", "--gt-images")
+    exported = {line.split()[0] for line in out.splitlines()[1:]}
+    missing = layout_topics() - exported
+    check(not missing, "the Foxglove layout names topics the export lacks: %s" % sorted(missing))
 
 
 def case_dataset():
