@@ -35,6 +35,7 @@ tofir_add_tests(tofir_io_tests
     io/atomic_file_test.cc
     io/mcap/cdr_writer_test.cc
     io/mcap/mcap_writer_test.cc
+    io/ply_read_test.cc
     io/png_io_test.cc
     io/png_read_test.cc
     io/sha256_test.cc

@@ -1,4 +1,4 @@
-// An MCAP file (https://mcap.dev/spec, major version 0) written in one piece: magic, Header, the
+// An MCAP file (https://mcap.dev/spec, major version 0): magic, Header, the
 // data section (uncompressed Chunks of about `chunk_size` bytes holding the Schema and Channel
 // records before the first Message that uses them and the Messages, each Chunk followed by one
 // MessageIndex per channel), DataEnd with the CRC-32 of the data section, a summary section

@@ -5,7 +5,8 @@ tests/tools/check_mcap.js decodes every message with @mcap/core, @foxglove/rosms
 pixels, CameraInfo, points, TF). Cases:
 
   run      a 0.4 s closed-loop run of the default scenario (detections included), --gt-images
-  dataset  a 3-frame dataset of tests/data/dataset/small.yaml; two exports are byte-identical
+  dataset  3-frame datasets of tests/data/dataset/small.yaml (two exports are byte-identical) and
+           of rig_spec.yaml (a drawn rig pose in every frame)
   errors   a folder that is neither a run nor a dataset, a missing frame folder, a damaged PNG:
            one line naming the file, exit 2, no output file
 
@@ -107,6 +108,12 @@ def case_dataset():
     tofir("export-mcap", ds, "--out", again)
     with open(ds + ".mcap", "rb") as a, open(again, "rb") as b:
         check(a.read() == b.read(), "two exports of the same dataset differ")
+    # A drawn rig height, roll, pitch and yaw per frame: /tf against rig_in_world's rotation.
+    rig = fresh("dataset_rig")
+    tofir("dataset", os.path.join(SOURCE, "tests", "data", "dataset", "rig_spec.yaml"), "--frames",
+          3, "--out", rig, "--threads", 2)
+    tofir("export-mcap", rig, "--out", rig + ".mcap")
+    read_back(rig, rig + ".mcap")
 
 
 def expect_error(folder, out, needle):
