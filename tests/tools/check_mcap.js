@@ -170,6 +170,22 @@ function rotationFromQuaternion({ x, y, z, w }) {
           2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
           2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)];
 }
+function transpose(R) { return [R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8]]; }
+function multiply(A, B) {
+  const C = [];
+  for (let r = 0; r < 3; ++r) {
+    for (let c = 0; c < 3; ++c) C.push(A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c]);
+  }
+  return C;
+}
+function apply(R, v) { return [0, 1, 2].map((r) => R[3 * r] * v[0] + R[3 * r + 1] * v[1] + R[3 * r + 2] * v[2]); }
+// The rotation vector (axis times angle) of R.
+function rotationVector(R) {
+  const angle = Math.acos(Math.min(1, Math.max(-1, (R[0] + R[4] + R[8] - 1) / 2)));
+  if (angle < 1e-12) return [0, 0, 0];
+  const s = angle / (2 * Math.sin(angle));
+  return [(R[7] - R[5]) * s, (R[2] - R[6]) * s, (R[3] - R[1]) * s];
+}
 function sameRotation(a, b) { return a.every((v, i) => near(v, b[i], 1e-9)); }
 
 function stampNs(t) { return BigInt(t.sec) * 1000000000n + BigInt(t.nanosec); }
@@ -209,7 +225,11 @@ function expectedMessages(folder, gtImages) {
       add('/tf_static', { kind: 'tf_static', k, frameNs, cal, sensors });
     }
     add('/tf', { kind: 'tf', k, frameNs, pose: poses[k] });
-    if (!dataset && frames.length >= 2) add('/odom', { kind: 'odom', k, frameNs, pose: poses[k] });
+    if (!dataset && frames.length >= 2) {
+      const a = Math.max(k - 1, 0), b = Math.min(k + 1, frames.length - 1);
+      add('/odom', { kind: 'odom', k, frameNs, pose: poses[k], before: poses[a], after: poses[b],
+                     dt: frames[b].timeS - frames[a].timeS });
+    }
     add('/ground_truth/labels', { kind: 'json', k, frameNs, file: path.join(f.dir, 'labels.json') });
     const detections = path.join(f.dir, 'detections.json');
     if (fs.existsSync(detections)) {
@@ -310,6 +330,20 @@ function checkRigPose(position, orientation, e, what) {
         `${what}: orientation`);
 }
 
+// Central differences of the neighbouring poses, in the rig frame (REP 105).
+function checkTwist(twist, e, what) {
+  const R = rotationFromRpyDeg(e.pose.rpy_deg);
+  const vWorld = [0, 1, 2].map((i) => (e.after.t_m[i] - e.before.t_m[i]) / e.dt);
+  const v = apply(transpose(R), vWorld);
+  const w = rotationVector(multiply(transpose(rotationFromRpyDeg(e.before.rpy_deg)),
+                                    rotationFromRpyDeg(e.after.rpy_deg))).map((x) => x / e.dt);
+  const l = twist.linear, a = twist.angular;
+  check(near(l.x, v[0], 1e-9) && near(l.y, v[1], 1e-9) && near(l.z, v[2], 1e-9),
+        `${what}: linear twist ${[l.x, l.y, l.z]} vs ${v}`);
+  check(near(a.x, w[0], 1e-7) && near(a.y, w[1], 1e-7) && near(a.z, w[2], 1e-7),
+        `${what}: angular twist ${[a.x, a.y, a.z]} vs ${w}`);
+}
+
 function checkMessage(msg, e, dataset, what) {
   switch (e.kind) {
     case 'png':
@@ -339,6 +373,7 @@ function checkMessage(msg, e, dataset, what) {
       checkHeader(msg, e, 'world', e.frameNs, dataset, what);
       check(msg.child_frame_id === 'rig', `${what}: child frame`);
       checkRigPose(msg.pose.pose.position, msg.pose.pose.orientation, e, what);
+      checkTwist(msg.twist.twist, e, what);
       break;
     case 'json':
       check(msg.data === fs.readFileSync(e.file, 'utf8'), `${what}: differs from ${e.file}`);
