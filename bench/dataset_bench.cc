@@ -50,6 +50,7 @@
 #include "sensor_models/media/participating_medium.h"
 #include "sensor_models/rig/rig.h"
 #include "sensor_models/tof/tof_camera.h"
+#include "sensor_models/tof/tof_point_cloud.h"
 
 namespace tofir {
 namespace {
@@ -290,11 +291,14 @@ void BM_ToFPointCloudPly(benchmark::State& state) {
       f.session->world(), f.scene.get(), f.session->poses(),
       [&](const scenes::WorldPose& pose) { return rig.X_WS(f.session->world(), pose, index); },
       exposure, kThreads, &frame);
+  const core::ImageF truth =
+      f.session->RenderGroundTruth(kPoseTime_s, kThreads)[static_cast<std::size_t>(index)]
+          .distance_m;
   double cpu_s = 0, bytes = 0;
   for (auto _ : state) {
     const std::clock_t t = std::clock();
     std::ostringstream ply;
-    sensors::WritePointCloudPly(frame, ply);
+    sensors::WritePointCloudPly(frame, truth, ply);
     bytes = static_cast<double>(ply.str().size());
     cpu_s += static_cast<double>(std::clock() - t) / CLOCKS_PER_SEC;
   }

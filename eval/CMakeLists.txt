@@ -1,10 +1,13 @@
 add_library(tofir_eval
   dataset/calibration_file.cc
+  dataset/camera_info.cc
   dataset/coco_export.cc
   dataset/dataset_manifest.cc
   dataset/dataset_spec.cc
   dataset/dataset_writer.cc
+  dataset/frame_conditions.cc
   dataset/labels.cc
+  dataset/rig_transforms.cc
   dataset/sensor_outputs.cc
   metrics/loop_metrics.cc
   metrics/detection_pr.cc

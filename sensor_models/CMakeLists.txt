@@ -31,6 +31,7 @@ add_library(tofir_sensor_models STATIC
   tof/tof_lamps.cc
   tof/tof_multipath.cc
   tof/tof_outputs.cc
+  tof/tof_point_cloud.cc
   tof/tof_smooth_rule.cc
   tof/tof_surface_return_table.cc
 )

@@ -185,8 +185,9 @@ endforeach()
 
 # Datasets (issue 6) read back by real readers: OpenCV, cv::FileStorage, Open3D, COCO boxes vs
 # instance masks; determinism, shards + merge, SIGKILL + --resume, clear errors; the rig drawn by
-# a spec in labels.json and in the rendered ground truth.
-foreach(case formats determinism resume errors rig)
+# a spec in labels.json and in the rendered ground truth; camera_info, rig.json, per-frame
+# conditions, versions, the point cloud, COCO RLE and truncation (ecosystem, issue 19).
+foreach(case formats determinism resume errors rig ecosystem)
   add_test(NAME dataset_${case}
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/eval/dataset_test.py
                    --tofir $<TARGET_FILE:tofir> --data ${CMAKE_SOURCE_DIR}/tests/data/dataset

@@ -1,15 +1,21 @@
 #include "eval/dataset/calibration_file.h"
 
 #include <cmath>
+#include <filesystem>
 #include <utility>
 
 #include <opencv2/core.hpp>
 
 #include "core/error.h"
+#include "eval/dataset/camera_info.h"
+#include "eval/dataset/rig_transforms.h"
 #include "io/png_io.h"
 
 namespace tofir::eval {
 namespace {
+
+// Version of calibration.yaml's layout (its `version` key).
+constexpr int kCalibrationVersion = 1;
 
 void WriteSensor(cv::FileStorage& fs, const core::SensorCalibration& s) {
   const core::CameraIntrinsics& k = s.intrinsics;
@@ -151,6 +157,9 @@ std::string CalibrationYaml(const core::RigCalibration& truth,
       "tofir rig calibration. R, t: camera (OpenCV frame: x right, y down, z forward) in the rig "
       "frame, p_rig = R p_cam + t, metres. 'true' renders the frames; 'believed' is what the "
       "detector is given.");
+  fs << "format"
+     << "tofir-calibration"
+     << "version" << kCalibrationVersion;
   fs << "sensors"
      << "[";
   for (const auto& s : truth.sensors) fs << s.name;
@@ -170,6 +179,21 @@ std::string CalibrationYaml(const core::RigCalibration& truth,
 void WriteCalibrationFile(const std::string& path, const core::RigCalibration& truth,
                           const core::RigCalibration& believed) {
   io::WriteFileAtomic(path, CalibrationYaml(truth, believed));
+}
+
+std::vector<std::string> WriteCalibrationFiles(const std::string& dir,
+                                               const core::RigCalibration& truth,
+                                               const core::RigCalibration& believed) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names = {"calibration.yaml", "rig.json"};
+  WriteCalibrationFile((fs::path(dir) / names[0]).string(), truth, believed);
+  io::WriteFileAtomic((fs::path(dir) / names[1]).string(),
+                      RigTransformsJson(truth, believed).dump(2) + "\n");
+  for (const core::SensorCalibration& s : truth.sensors) {
+    names.push_back(CameraInfoFileName(s.name));
+    io::WriteFileAtomic((fs::path(dir) / names.back()).string(), CameraInfoYaml(s));
+  }
+  return names;
 }
 
 core::RigCalibration ReadCalibrationFile(const std::string& path, const std::string& which) {

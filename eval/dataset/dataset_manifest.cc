@@ -18,6 +18,7 @@ nlohmann::json FrameRecord::ToJson() const {
   j["dir"] = FrameDirName(index);
   j["time_s"] = time_s;
   j["world_seed"] = world_seed;
+  if (!conditions.is_null()) j["conditions"] = conditions;
   nlohmann::json f = nlohmann::json::object();
   for (const auto& [path, e] : files) f[path] = {{"sha256", e.sha256}, {"bytes", e.bytes}};
   j["files"] = f;
@@ -29,6 +30,7 @@ FrameRecord FrameRecord::FromJson(const nlohmann::json& j) {
   r.index = j.at("index").get<int64_t>();
   r.time_s = j.at("time_s").get<double>();
   r.world_seed = j.at("world_seed").get<uint64_t>();
+  if (j.contains("conditions")) r.conditions = j.at("conditions");
   for (const auto& [path, e] : j.at("files").items()) {
     r.files[path] = {e.at("sha256").get<std::string>(), e.at("bytes").get<uint64_t>()};
   }

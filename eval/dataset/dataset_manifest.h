@@ -25,7 +25,8 @@ struct FrameRecord {
   int64_t index = 0;
   double time_s = 0;
   uint64_t world_seed = 0;
-  FileTable files;  // relative to the frame folder
+  nlohmann::json conditions;  // labels.json's "conditions" (frame_conditions.h); null: none
+  FileTable files;            // relative to the frame folder
 
   nlohmann::json ToJson() const;
   static FrameRecord FromJson(const nlohmann::json& j);

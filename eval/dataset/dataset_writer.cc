@@ -158,11 +158,13 @@ FileEntry HashEntry(const fs::path& path) {
   return e;
 }
 
-// The COCO files and the manifest of a folder whose frames and calibration.yaml are in place.
+// The COCO files and the manifest of a folder whose frames and calibration files (`calibration`,
+// names relative to `out`) are in place.
 void FinishDataset(const fs::path& out, const DatasetHeader& header,
-                   const std::vector<FrameRecord>& records) {
+                   const std::vector<FrameRecord>& records,
+                   const std::vector<std::string>& calibration) {
   FileTable top;
-  top["calibration.yaml"] = HashEntry(out / "calibration.yaml");
+  for (const std::string& name : calibration) top[name] = HashEntry(out / name);
   for (const std::string& sensor : header.sensors) {
     const std::string name = "coco_" + sensor + ".json";
     io::WriteFileAtomic(
@@ -480,6 +482,7 @@ FrameRecord WriteRecord(const fs::path& out, int64_t k, const FrameDraw& draw,
   record.index = k;
   record.time_s = draw.time_s;
   record.world_seed = draw.world_seed;
+  record.conditions = stats.conditions;
   for (const io::WrittenFile& f : stats.files) record.files[f.path] = {f.sha256, f.bytes};
   TOFIR_CHECK(FileNames(dir) == ListedNames(record.files));
   try {
@@ -550,8 +553,8 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
   // holding nothing but .tofir-run/lock still counts as fresh (IsFreshFolder).
   const RunLock lock(out);
   std::map<int64_t, FrameRecord> known = PrepareOutput(out, header, o.resume, out_existed);
-  WriteCalibrationFile(
-      (out / "calibration.yaml").string(), rig.calibration(),
+  const std::vector<std::string> calibration_files = WriteCalibrationFiles(
+      out.string(), rig.calibration(),
       core::BelievedCalibration(rig.calibration(), rig_scenario.calibration_error));
 
   // The frames in render order. Frames already complete (resume) are kept, not rendered;
@@ -584,7 +587,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
 
   // COCO files and the manifest; the run's own folder goes.
   const Clock::time_point t = Clock::now();
-  FinishDataset(out, header, records);
+  FinishDataset(out, header, records, calibration_files);
   std::error_code ec;
   fs::remove_all(out / ".tofir-run", ec);
   summary.finish_s = core::SecondsSince(t);
@@ -600,7 +603,10 @@ struct Shard {
   DatasetHeader header;
   std::vector<FrameRecord> frames;
   std::string calibration_sha256;
+  FileTable calibration_files;  // the dataset-level files but the COCO files
 };
+
+bool IsCocoFile(const std::string& name) { return name.rfind("coco_", 0) == 0; }
 
 Shard ReadShard(const std::string& s) {
   Shard part;
@@ -610,6 +616,9 @@ Shard ReadShard(const std::string& s) {
     part.header = DatasetHeader::FromJson(manifest);
     part.frames = ManifestFrames(manifest);
     part.calibration_sha256 = manifest.at("files").at("calibration.yaml").at("sha256");
+    for (const auto& [name, entry] : manifest.at("files").items()) {
+      if (!IsCocoFile(name)) part.calibration_files[name] = {entry.at("sha256"), entry.at("bytes")};
+    }
   } catch (const nlohmann::json::exception& e) {
     throw FolderError(fs::path(s) / "manifest.json",
                       std::string("malformed manifest: ") + e.what());
@@ -693,13 +702,15 @@ void MergeDatasets(const std::vector<std::string>& shards, const std::string& ou
     CopyFrame(source.first->dir / FrameDirName(k), out / FrameDirName(k), *source.second);
     records.push_back(*source.second);
   }
-  io::WriteFileAtomic((out / "calibration.yaml").string(),
-                      io::ReadFileText(parts.front().dir / "calibration.yaml"));
-  if (HashEntry(out / "calibration.yaml").sha256 != parts.front().calibration_sha256) {
-    throw FolderError(parts.front().dir / "calibration.yaml",
-                      "does not match the checksum in its manifest");
+  std::vector<std::string> calibration_files;
+  for (const auto& [name, entry] : parts.front().calibration_files) {
+    io::WriteFileAtomic((out / name).string(), io::ReadFileText(parts.front().dir / name));
+    if (HashEntry(out / name).sha256 != entry.sha256) {
+      throw FolderError(parts.front().dir / name, "does not match the checksum in its manifest");
+    }
+    calibration_files.push_back(name);
   }
-  FinishDataset(out, merged, records);
+  FinishDataset(out, merged, records, calibration_files);
 }
 
 }  // namespace tofir::eval

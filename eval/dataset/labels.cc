@@ -77,7 +77,8 @@ Vec3 PersonBoxCentre(const scenes::Actor& actor, const std::vector<Transform>& X
 int UnoccludedPixelCount(const scenes::Actor& actor, const std::vector<Transform>& X_WP,
                          const core::SensorCalibration& sensor, const Transform& X_WS) {
   const core::CameraIntrinsics& k = sensor.intrinsics;
-  cv::Mat mask = cv::Mat::zeros(k.height, k.width, CV_8UC1);
+  // The image plane from (-W, -H) to (2W, 2H): pixel (u, v) of the image is (u + W, v + H).
+  cv::Mat mask = cv::Mat::zeros(3 * k.height, 3 * k.width, CV_8UC1);
   const Transform X_SW = X_WS.inverse();
   constexpr int kShift = 4;  // sub-pixel vertex positions for cv::fillConvexPoly
   constexpr double kNear_m = 0.05;
@@ -96,13 +97,71 @@ int UnoccludedPixelCount(const scenes::Actor& actor, const std::vector<Transform
           break;
         }
         // Pixel (u, v) covers [u - 0.5, u + 0.5): shift so that fill matches pixel centres.
-        corners[c] = cv::Point(static_cast<int>(std::lround((px.x() + 0.5) * (1 << kShift))),
-                               static_cast<int>(std::lround((px.y() + 0.5) * (1 << kShift))));
+        const core::Vec2 q = (px + core::Vec2(k.width + 0.5, k.height + 0.5)) * (1 << kShift);
+        // Far outside the canvas: clamped (cv::fillConvexPoly clips what is outside it).
+        constexpr double kLimit = 1 << 26;
+        corners[c] = cv::Point(static_cast<int>(std::lround(std::clamp(q.x(), -kLimit, kLimit))),
+                               static_cast<int>(std::lround(std::clamp(q.y(), -kLimit, kLimit))));
       }
       if (in_front) cv::fillConvexPoly(mask, corners, 3, cv::Scalar(255), cv::LINE_8, kShift);
     }
   }
   return cv::countNonZero(mask);
+}
+
+namespace {
+
+const char* ActorKindName(scenes::ActorKind kind) {
+  switch (kind) {
+    case scenes::ActorKind::kPerson:
+      return "person";
+    case scenes::ActorKind::kVehicle:
+      return "vehicle";
+    case scenes::ActorKind::kProp:
+      return "prop";
+  }
+  return "prop";
+}
+
+// What one instance id covers: name, kind and triangles per semantic class.
+struct InstanceEntry {
+  std::string name, kind;
+  std::map<scenes::SemanticClass, std::size_t> triangles;
+};
+
+json InstanceJson(uint16_t id, const InstanceEntry& e) {
+  const auto most =
+      std::max_element(e.triangles.begin(), e.triangles.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
+  const scenes::SemanticClass c =
+      most == e.triangles.end() ? scenes::SemanticClass::kOther : most->first;
+  return {{"instance_id", id},
+          {"name", e.name},
+          {"kind", e.kind},
+          {"class", scenes::SemanticClassName(c)},
+          {"class_id", static_cast<int>(c)}};
+}
+
+}  // namespace
+
+json InstanceTable(const scenes::World& world) {
+  std::map<uint16_t, InstanceEntry> entries;
+  for (const scenes::StaticObject& o : world.statics) {
+    InstanceEntry& e = entries[o.instance_id];
+    if (e.name.empty()) e = {o.name, "static", {}};  // the first object of a shared id names it
+    e.triangles[world.materials[o.material].semantic_class] += o.mesh.triangles.size();
+  }
+  for (const scenes::Actor& a : world.actors) {
+    InstanceEntry& e = entries[a.instance_id];
+    e.name = a.name;
+    e.kind = ActorKindName(a.kind);
+    for (const scenes::ActorPart& p : a.parts) {
+      e.triangles[world.materials[p.material].semantic_class] += p.mesh.triangles.size();
+    }
+  }
+  json table = json::array();
+  for (const auto& [id, e] : entries) table.push_back(InstanceJson(id, e));
+  return table;
 }
 
 namespace {
@@ -211,14 +270,18 @@ json MakeLabels(const FrameContext& frame, const InstanceImages& instances) {
     people.push_back(PersonLabel(frame, instances, a, frames));
   }
 
-  // The frame, where the rig is, the people.
+  // The frame, where the rig is, the people, what was drawn, every instance id.
   json labels;
+  labels["format"] = "tofir-labels";
+  labels["version"] = kLabelsVersion;
   labels["frame"] = frame.frame_index;
   labels["time_s"] = pose.time_s;
   labels["scenario"] = frame.scenario->name;
   labels["rig_in_world"] = {{"t_m", ToJson(frame.X_WR.translation())},
                             {"rpy_deg", ToJson(core::RpyDegFromRotation(frame.X_WR.linear()))}};
   labels["people"] = people;
+  if (!frame.conditions.is_null()) labels["conditions"] = frame.conditions;
+  labels["instances"] = InstanceTable(world);
   return labels;
 }
 

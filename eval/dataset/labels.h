@@ -25,7 +25,11 @@ struct FrameContext {
   const core::RigCalibration* rig = nullptr;
   core::Transform X_WR = core::Transform::Identity();  // rig in world at the frame time
   int frame_index = 0;
+  nlohmann::json conditions;  // FrameConditions (frame_conditions.h); null: none
 };
+
+// Version of labels.json's layout (its "version" key; "format" is "tofir-labels").
+constexpr int kLabelsVersion = 1;
 
 // The vehicle's outline at a pose, in the vehicle frame: its posed parts' box (world has a
 // vehicle).
@@ -50,8 +54,16 @@ core::Vec3 PersonBoxCentre(const scenes::Actor& actor, const std::vector<core::T
 
 nlohmann::json MakeLabels(const FrameContext& frame, const InstanceImages& instances);
 
-// Pixels an actor would cover in a camera if nothing occluded it: its posed triangles projected
-// and filled (used for the visible fraction).
+// Every instance id of the world in increasing order, static objects and actors: its name, kind
+// (static, person, vehicle, prop) and semantic class (the class of most of its triangles, as in
+// gt/<sensor>_class.png).
+nlohmann::json InstanceTable(const scenes::World& world);
+
+// Pixels an actor would cover in a camera if nothing occluded it and the image were unbounded:
+// its posed triangles projected and filled on the image plane extended by one image width and
+// height on every side (the visible fraction's denominator, so that a person cut by the image
+// border counts the part outside; triangles with a vertex closer than 5 cm or behind the camera
+// are left out).
 int UnoccludedPixelCount(const scenes::Actor& actor, const std::vector<core::Transform>& X_WP,
                          const core::SensorCalibration& sensor, const core::Transform& X_WS);
 

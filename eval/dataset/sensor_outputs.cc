@@ -8,11 +8,13 @@
 #include "sensor_models/structured_light/structured_light_camera.h"
 #include "sensor_models/thermal/thermal_camera.h"
 #include "sensor_models/tof/tof_camera.h"
+#include "sensor_models/tof/tof_point_cloud.h"
 
 namespace tofir::eval {
 namespace {
 
-void WriteToFFiles(const sensors::SensorFrame& sensor_frame, const std::string& prefix) {
+void WriteToFFiles(const sensors::SensorFrame& sensor_frame,
+                   const sensors::GroundTruthImages& truth, const std::string& prefix) {
   const core::ToFFrame& frame = std::get<core::ToFFrame>(sensor_frame);
   const sensors::ToFPngImages png = sensors::ToFFrameToPngImages(frame);
   io::WritePng16(prefix + "_distance_mm.png", png.distance_mm);
@@ -23,11 +25,12 @@ void WriteToFFiles(const sensors::SensorFrame& sensor_frame, const std::string& 
     io::WritePng16(prefix + "_bucket" + std::to_string(k) + ".png", png.bucket[k]);
   }
   std::ostringstream ply;
-  sensors::WritePointCloudPly(frame, ply);
+  sensors::WritePointCloudPly(frame, truth.distance_m, ply);
   io::WriteFileAtomic(prefix + "_points.ply", ply.str());
 }
 
-void WriteThermalFiles(const sensors::SensorFrame& sensor_frame, const std::string& prefix) {
+void WriteThermalFiles(const sensors::SensorFrame& sensor_frame, const sensors::GroundTruthImages&,
+                       const std::string& prefix) {
   const core::ThermalFrame& frame = std::get<core::ThermalFrame>(sensor_frame);
   const sensors::ThermalPngImages png = sensors::ThermalFrameToPngImages(frame);
   if (frame.mode == core::ThermalMode::kRadiometric) {
@@ -39,7 +42,7 @@ void WriteThermalFiles(const sensors::SensorFrame& sensor_frame, const std::stri
 }
 
 void WriteStructuredLightFiles(const sensors::SensorFrame& sensor_frame,
-                               const std::string& prefix) {
+                               const sensors::GroundTruthImages&, const std::string& prefix) {
   const core::StructuredLightFrame& frame = std::get<core::StructuredLightFrame>(sensor_frame);
   io::WritePng16(prefix + "_depth_mm.png", sensors::StructuredLightDepthMillimetres(frame));
 }
@@ -61,11 +64,13 @@ SensorOutput::SensorOutput(std::unique_ptr<sensors::Sensor> sensor, SensorFileWr
       workspace_(sensor_->MakeWorkspace()),
       write_(write) {}
 
-void SensorOutput::RenderAndWrite(const SensorFrameRequest& request, const std::string& prefix) {
+void SensorOutput::RenderAndWrite(const SensorFrameRequest& request,
+                                  const sensors::GroundTruthImages& truth,
+                                  const std::string& prefix) {
   if (!request.carry_state) state_ = sensor_->MakeState();
   frame_ = sensors::SensorFrame();  // every frame is rendered into a fresh one
   sensor_->Render(request.context, request.exposure, state_.get(), workspace_.get(), &frame_);
-  write_(frame_, prefix);
+  write_(frame_, truth, prefix);
 }
 
 std::unique_ptr<SensorOutput> MakeSensorOutput(const sensors::SensorPreset& preset,

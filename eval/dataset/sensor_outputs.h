@@ -11,7 +11,9 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "sensor_models/ground_truth/ground_truth_camera.h"
 #include "sensor_models/media/participating_medium.h"
 #include "sensor_models/rig/sensor_preset.h"
 #include "sensor_models/sensor.h"
@@ -28,8 +30,11 @@ struct SensorFrameRequest {
   bool carry_state = false;
 };
 
-// Writes a sensor frame's files as `prefix` + "_<product>.<ext>".
-using SensorFileWriter = void (*)(const sensors::SensorFrame& frame, const std::string& prefix);
+// Writes a sensor frame's files as `prefix` + "_<product>.<ext>"; `truth` is the ground truth of
+// the same camera and frame (the ToF point cloud flags its phase-wrapped points from it).
+using SensorFileWriter = void (*)(const sensors::SensorFrame& frame,
+                                  const sensors::GroundTruthImages& truth,
+                                  const std::string& prefix);
 // The file writer of each sensor type with a measurement model, by preset `type` (one line per
 // type, as sensors::SensorRegistry).
 const std::map<std::string, SensorFileWriter>& SensorFileWriters();
@@ -39,7 +44,12 @@ class SensorOutput {
  public:
   SensorOutput(std::unique_ptr<sensors::Sensor> sensor, SensorFileWriter write);
   // Renders the frame and writes its files as `prefix` + "_<product>.<ext>".
-  void RenderAndWrite(const SensorFrameRequest& request, const std::string& prefix);
+  void RenderAndWrite(const SensorFrameRequest& request, const sensors::GroundTruthImages& truth,
+                      const std::string& prefix);
+  // The intervals the sensor integrates over, relative to its exposure time.
+  std::vector<sensors::ExposureWindow> ExposureWindows() const {
+    return sensor_->ExposureWindows();
+  }
   // The frame the latest RenderAndWrite made (the closed loop's input).
   const sensors::SensorFrame& frame() const { return frame_; }
 

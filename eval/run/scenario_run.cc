@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
+#include "core/paths.h"
 #include "core/progress.h"
 #include "eval/dataset/dataset_manifest.h"
 #include "eval/dataset/labels.h"
@@ -18,6 +19,7 @@
 #include "eval/run/scenario_session.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
+#include "io/sha256.h"
 #include "sensor_models/sensor.h"
 #include "sim/previews.h"
 #include "sim/simulator.h"
@@ -54,11 +56,16 @@ std::vector<sim::SensorTiming> SensorTimings(const sensors::Rig& rig, double rat
   return timings;
 }
 
+// Versions of the layouts of timeline.json (in every entry: the file is an array) and events.json.
+constexpr int kTimelineVersion = 1;
+constexpr int kEventsVersion = 1;
+
 nlohmann::json TimelineJson(const std::vector<sim::TimelineFrame>& frames,
                             const std::vector<sim::SensorTiming>& timings) {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     nlohmann::json frame;
+    frame["version"] = kTimelineVersion;
     frame["frame"] = f;
     frame["time_s"] = frames[f].time_s;
     nlohmann::json exposures = nlohmann::json::array();
@@ -127,10 +134,22 @@ void AddVehicleOutcome(const sim::Simulator& sim, double duration_s, nlohmann::j
       stopped && std::isfinite(stop_margin) ? nlohmann::json(stop_margin) : nlohmann::json();
 }
 
+// The SHA-256 of the scenario file's bytes (as a dataset manifest's scenario.sha256); null for a
+// scenario that did not come from a readable file.
+nlohmann::json ScenarioFileSha256(const core::Scenario& scenario) {
+  std::error_code ec;
+  if (!fs::is_regular_file(scenario.source, ec)) return nullptr;
+  return io::Sha256File(scenario.source);
+}
+
 nlohmann::json EventsJson(const ScenarioSession& session, const sim::Simulator& sim,
-                          double duration_s) {
+                          double duration_s, const nlohmann::json& scenario_sha256) {
   const core::Scenario& s = session.scenario();
   nlohmann::json out;
+  out["format"] = "tofir-events";
+  out["version"] = kEventsVersion;
+  out["tofir_version"] = core::Version();
+  out["scenario_sha256"] = scenario_sha256;
   out["scenario"] = s.name;
   out["seed"] = s.seed;
   out["duration_s"] = duration_s;
@@ -409,6 +428,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   const fs::path out(options.out_dir);
   // The output folder, cleared of an earlier run's outputs.
   PrepareOutDir(out, options.force);
+  const nlohmann::json scenario_sha256 = ScenarioFileSha256(scenario);
 
   // World, rig and sensors; the MuJoCo model (its build counts as simulation time), whose track
   // the sensors render from. Each sensor's state (the thermal bolometer lag and AGC smoothing)
@@ -450,7 +470,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   if (options.previews) WritePreviews(session, simulator, duration, out, options, &summary);
 
   // Events and the summary.
-  nlohmann::json events = EventsJson(session, simulator, duration);
+  nlohmann::json events = EventsJson(session, simulator, duration, scenario_sha256);
   if (loop) {
     events["closed_loop"] = loop->EventsJson();
     summary.loop_timing = loop->TimingJson();

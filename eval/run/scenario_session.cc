@@ -9,6 +9,7 @@
 #include "core/paths.h"
 #include "core/progress.h"
 #include "eval/dataset/calibration_file.h"
+#include "eval/dataset/frame_conditions.h"
 #include "eval/dataset/labels.h"
 #include "eval/testing/expectation.h"
 #include "io/atomic_file.h"
@@ -119,6 +120,23 @@ std::vector<sensors::GroundTruthImages> ScenarioSession::RenderGroundTruth(doubl
   return images;
 }
 
+std::vector<SensorExposure> ScenarioSession::Exposures(
+    double time_s, const std::vector<sensors::GroundTruthImages>& gt) const {
+  std::vector<SensorExposure> exposures;
+  for (int i = 0; i < rig_.size(); ++i) {
+    if (outputs_[i] == nullptr || !selected_[i]) continue;
+    const core::SensorCalibration& sensor = rig_.calibration().sensors[i];
+    SensorExposure e;
+    e.name = sensor.name;
+    e.start_s = time_s + sensor.time_offset_s;
+    e.windows = outputs_[i]->ExposureWindows();
+    e.tof = std::get_if<core::ToFFrame>(&outputs_[i]->frame());
+    if (e.tof != nullptr) e.true_distance_m = &gt[i].distance_m;
+    exposures.push_back(std::move(e));
+  }
+  return exposures;
+}
+
 const sensors::SensorFrame* ScenarioSession::LastFrame(int sensor) const {
   return outputs_[sensor] ? &outputs_[sensor]->frame() : nullptr;
 }
@@ -194,7 +212,7 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
     request.exposure.seed = scenario_.seed;
     request.exposure.sensor_id = static_cast<uint64_t>(i);
     request.carry_state = carry_sensor_state_;
-    outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
+    outputs_[i]->RenderAndWrite(request, gt[i], (fs::path(dir) / sensor.name).string());
     frame_stats.sensor_s[i] = core::SecondsSince(t);
   }
 
@@ -207,11 +225,12 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
   frame.rig = &rig_.calibration();
   frame.X_WR = rig_.X_WR(world_, pose);
   frame.frame_index = frame_index;
+  frame.conditions = FrameConditions(scenario_, world_, *motion_, time_s, Exposures(time_s, gt));
   io::WriteFileAtomic((fs::path(dir) / "labels.json").string(),
                       MakeLabels(frame, instances).dump(2) + "\n");
-  WriteCalibrationFile((fs::path(dir) / "calibration.yaml").string(), rig_.calibration(),
-                       believed_);
+  WriteCalibrationFiles(dir, rig_.calibration(), believed_);
   frame_stats.labels_s = core::SecondsSince(t);
+  frame_stats.conditions = frame.conditions;
 
   t = Clock::now();
   frame_stats.files = batch.Commit(threads);

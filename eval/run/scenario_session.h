@@ -8,6 +8,7 @@
 
 #include "core/calibration.h"
 #include "core/scenario.h"
+#include "eval/dataset/frame_conditions.h"
 #include "eval/dataset/sensor_outputs.h"
 #include "io/png_io.h"
 #include "scenes/world/ray_scene.h"
@@ -34,6 +35,7 @@ struct FrameStats {
   std::vector<double> sensor_s;        // per rig sensor: its measurement model and images
   double labels_s = 0;                 // labels.json and calibration.yaml contents
   double files_s = 0;                  // encoding, hashing and writing the files (io::FileBatch)
+  nlohmann::json conditions;           // labels.json's "conditions" (frame_conditions.h)
 };
 
 class ScenarioSession {
@@ -91,6 +93,9 @@ class ScenarioSession {
 
  private:
   void MakeSensorOutputs();
+  // The exposures of the selected sensors with a measurement model in the frame just rendered.
+  std::vector<SensorExposure> Exposures(double time_s,
+                                        const std::vector<sensors::GroundTruthImages>& gt) const;
   void RenderGroundTruthOf(int sensor, double time_s, int threads, sensors::GroundTruthImages* out);
   void WriteFrameFiles(double time_s, int frame_index, const std::string& dir, int threads,
                        std::vector<sensors::GroundTruthImages>* images, FrameStats* stats);

@@ -359,8 +359,4 @@ struct ToFPngImages {
 };
 ToFPngImages ToFFrameToPngImages(const core::ToFFrame& frame);
 
-// Binary little-endian PLY of the valid points (camera frame, m) with their amplitude (e-) as a
-// float property, in image row order.
-void WritePointCloudPly(const core::ToFFrame& frame, std::ostream& out);
-
 }  // namespace tofir::sensors

@@ -1,8 +1,6 @@
-// The 16-bit PNG images and the PLY point cloud of a ToF frame (docs/tof.md "Outputs").
+// The 16-bit PNG images of a ToF frame (docs/tof.md "Outputs").
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <limits>
 
 #include "sensor_models/tof/tof_camera.h"
 
@@ -43,38 +41,6 @@ ToFPngImages ToFFrameToPngImages(const core::ToFFrame& frame) {
     }
   }
   return png;
-}
-
-void WritePointCloudPly(const core::ToFFrame& frame, std::ostream& out) {
-  static_assert(sizeof(float) == 4 && std::numeric_limits<float>::is_iec559);
-  const int W = frame.width(), H = frame.height();
-  std::vector<float> body;  // x, y, z, amplitude per valid point, in the machine's byte order
-  body.reserve(static_cast<std::size_t>(4) * W * H);
-  for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      if (!std::isfinite(frame.distance_m.at(u, v))) continue;
-      for (int c = 0; c < 3; ++c) body.push_back(frame.points_C.at(u, v, c));
-      body.push_back(frame.amplitude_e.at(u, v));
-    }
-  }
-  const uint16_t probe = 1;
-  uint8_t first = 0;
-  std::memcpy(&first, &probe, 1);
-  if (first != 1) {  // big-endian machine: the file is little-endian
-    for (float& f : body) {
-      uint32_t b;
-      std::memcpy(&b, &f, 4);
-      b = (b >> 24) | ((b >> 8) & 0xff00u) | ((b << 8) & 0xff0000u) | (b << 24);
-      std::memcpy(&f, &b, 4);
-    }
-  }
-  out << "ply\nformat binary_little_endian 1.0\n"
-      << "comment tofir ToF point cloud, camera frame (x right, y down, z forward), metres\n"
-      << "element vertex " << body.size() / 4
-      << "\nproperty float x\nproperty float y\nproperty float z\n"
-      << "property float amplitude\nend_header\n";
-  out.write(reinterpret_cast<const char*>(body.data()),
-            static_cast<std::streamsize>(body.size() * sizeof(float)));
 }
 
 }  // namespace tofir::sensors

@@ -7,7 +7,7 @@ run; a malformed spec, an unwritable folder and a full disk give one clear error
 no partial frame.
 
   dataset_test.py --tofir build/app/tofir --data tests/data/dataset --out DIR CASE
-  CASE: formats | determinism | resume | errors | rig
+  CASE: formats | determinism | resume | errors | rig | ecosystem
 """
 import argparse
 import filecmp
@@ -157,14 +157,13 @@ def case_formats():
         valid = cK[cK > 0]
         check(valid.size > 0 and 25315 < valid.min() and valid.max() < 33315, "thermal_cK range")
 
-        # Open3D reads the ToF point cloud: one point per pixel with a measurement (amplitude
-        # >= 1 exactly there; the distance PNG also reads 0 where a return measured < 0.5 mm).
+        # Open3D reads the ToF point cloud: one point per valid pixel of tof_depth_mm.png (a
+        # return measured at 0 m has amplitude but no point).
         import open3d as o3d
         cloud = o3d.io.read_point_cloud(os.path.join(d, "tof_points.ply"))
-        valid = int(np.count_nonzero(read_png(os.path.join(d, "tof_amplitude.png"))))
-        ranged = int(np.count_nonzero(read_png(os.path.join(d, "tof_distance_mm.png"))))
-        check(len(cloud.points) == valid and valid >= ranged > 0,
-              "PLY has %d points, tof_amplitude.png %d valid pixels" % (len(cloud.points), valid))
+        valid = int(np.count_nonzero(read_png(os.path.join(d, "tof_depth_mm.png"))))
+        check(len(cloud.points) == valid > 0,
+              "PLY has %d points, tof_depth_mm.png %d valid pixels" % (len(cloud.points), valid))
         check(np.all(np.isfinite(np.asarray(cloud.points))), "PLY points not finite")
 
         # Checksums of every frame file.
@@ -475,19 +474,249 @@ def case_errors():
     check(not os.path.exists(os.path.join(out, "manifest.json")), "full disk wrote a manifest")
 
 
+# --- ecosystem (issue 19): camera_info, rig.json, conditions, versions, PLY, COCO RLE ---------
+
+def read_ply(path):
+    """The header lines and the vertices of a binary little-endian PLY, parsed with NumPy."""
+    with open(path, "rb") as f:
+        raw = f.read()
+    end = raw.index(b"end_header\n") + len(b"end_header\n")
+    header = raw[:end].decode("ascii").splitlines()
+    types = {"float": "<f4", "uchar": "u1"}
+    fields = [(line.split()[2], types[line.split()[1]]) for line in header
+              if line.startswith("property ")]
+    count = int([line for line in header if line.startswith("element vertex")][0].split()[2])
+    vertices = np.frombuffer(raw[end:], dtype=np.dtype(fields))
+    check(vertices.size == count, "%s: %d vertices, header says %d" % (path, vertices.size, count))
+    return header, vertices
+
+
+def rotation_from_quaternion(x, y, z, w):
+    """Hamilton quaternion (x, y, z, w) -> rotation matrix (the closed form)."""
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def check_calibration_files(folder, sensors):
+    """camera_info YAML (plain PyYAML) and rig.json against calibration.yaml (cv::FileStorage)."""
+    import yaml
+    fs = cv2.FileStorage(os.path.join(folder, "calibration.yaml"), cv2.FILE_STORAGE_READ)
+    check(fs.getNode("format").string() == "tofir-calibration" and
+          fs.getNode("version").real() == 1, "calibration.yaml format/version")
+    rig = json.load(open(os.path.join(folder, "rig.json")))
+    check(rig["format"] == "tofir-rig" and rig["version"] == 1, "rig.json format/version")
+    for s in sensors:
+        node = fs.getNode("true").getNode(s)
+        K = node.getNode("K").mat()
+        D = node.getNode("distortion").mat().ravel()
+        info = yaml.safe_load(open(os.path.join(folder, s + "_camera_info.yaml")))
+        check(info["camera_name"] == s and info["distortion_model"] == "plumb_bob", s + " info")
+        check(info["image_width"] == int(node.getNode("image_width").real()) and
+              info["image_height"] == int(node.getNode("image_height").real()), s + " size")
+
+        def matrix(key, rows, cols):
+            m = info[key]
+            check(m["rows"] == rows and m["cols"] == cols and len(m["data"]) == rows * cols,
+                  "%s %s shape" % (s, key))
+            return np.array(m["data"], dtype=float).reshape(rows, cols)
+        check(np.array_equal(matrix("camera_matrix", 3, 3), K), s + " camera_matrix != K")
+        check(np.array_equal(matrix("distortion_coefficients", 1, 5).ravel(), D), s + " D")
+        check(np.array_equal(matrix("rectification_matrix", 3, 3), np.eye(3)), s + " R not I")
+        check(np.array_equal(matrix("projection_matrix", 3, 4), np.hstack([K, np.zeros((3, 1))])),
+              s + " projection_matrix != [K | 0]")
+        for which in ("true", "believed"):
+            n = fs.getNode(which).getNode(s)
+            R, t = n.getNode("R").mat(), n.getNode("t").mat().ravel()
+            entry = [e for e in rig[which] if e["child"] == s]
+            check(len(entry) == 1 and entry[0]["parent"] == "rig", "rig.json %s %s" % (which, s))
+            e = entry[0]
+            M = np.array(e["matrix"])
+            check(np.allclose(M[:3, :3], R, atol=1e-12) and np.allclose(M[:3, 3], t, atol=1e-12)
+                  and np.array_equal(M[3], [0, 0, 0, 1]), "rig.json matrix %s %s" % (which, s))
+            check(np.allclose(e["translation_m"], t, atol=1e-12), "rig.json t %s" % s)
+            check(np.allclose(rotation_from_quaternion(*e["quaternion_xyzw"]), R, atol=1e-9),
+                  "rig.json quaternion %s %s" % (which, s))
+
+
+def check_point_cloud(d, labels):
+    """The PLY against the frame's PNGs: one point per valid depth pixel, none at the origin,
+    z from tof_depth_mm.png, confidence from tof_confidence.png, the wrapped flag from the
+    ground-truth distance; and the wrapped share in labels.json."""
+    header, v = read_ply(os.path.join(d, "tof_points.ply"))
+    depth = read_png(os.path.join(d, "tof_depth_mm.png"))
+    valid = depth > 0
+    check(v.size == np.count_nonzero(valid), "PLY points %d != valid depth pixels %d" %
+          (v.size, np.count_nonzero(valid)))
+    check(not np.any((v["x"] == 0) & (v["y"] == 0) & (v["z"] == 0)), "a PLY point at (0, 0, 0)")
+    check(any("amplitude" in h and "electrons" in h for h in header if h.startswith("comment")),
+          "PLY header names the amplitude's unit")
+    check(np.all(np.abs(v["z"] * 1000 - depth[valid]) <= 0.5 + 1e-3 * depth[valid]),
+          "PLY z differs from tof_depth_mm.png")
+    confidence = read_png(os.path.join(d, "tof_confidence.png"))[valid]
+    check(np.all(np.abs(np.clip(np.round(v["confidence"] * 65535.0), 1, 65535) - confidence) <= 1),
+          "PLY confidence differs from tof_confidence.png")
+    amplitude = read_png(os.path.join(d, "tof_amplitude.png"))[valid].astype(float)
+    gain = np.median(v["amplitude"] / amplitude)
+    check(np.all(np.abs(v["amplitude"] / gain - amplitude) <= 1.0), "PLY amplitude vs PNG")
+    # Wrapped: the true radial distance beyond c / (2 f); the ground-truth PNG holds mm.
+    tof = labels["conditions"]["sensors"]["tof"]
+    unambiguous_mm = tof["unambiguous_range_m"] * 1000.0
+    truth = read_png(os.path.join(d, "gt/tof_distance_mm.png"))[valid].astype(float)
+    expected = (truth > 0) & (truth > unambiguous_mm)
+    borderline = np.abs(truth - unambiguous_mm) <= 0.5
+    check(np.array_equal((v["wrapped"] == 1)[~borderline], expected[~borderline]),
+          "PLY wrapped flag differs from ground truth > unambiguous range")
+    check(tof["points"] == v.size and tof["wrapped_points"] == int(np.sum(v["wrapped"])) and
+          abs(tof["wrapped_share"] - np.sum(v["wrapped"]) / max(1, v.size)) < 1e-12,
+          "labels' wrapped share %s vs PLY" % tof)
+    return int(np.sum(expected)), v.size
+
+
+def rle_decode(segmentation):
+    """COCO's uncompressed RLE (column-major runs, the first of zeros) -> mask."""
+    h, w = segmentation["size"]
+    flat = np.zeros(h * w, np.uint8)
+    at, inside = 0, False
+    for n in segmentation["counts"]:
+        if inside:
+            flat[at:at + n] = 1
+        at += n
+        inside = not inside
+    check(at == h * w, "RLE covers %d of %d pixels" % (at, h * w))
+    return flat.reshape(w, h).T
+
+
+def check_conditions(manifest, out, spec_media):
+    for frame in manifest["frames"]:
+        labels = json.load(open(os.path.join(out, frame["dir"], "labels.json")))
+        check(labels["format"] == "tofir-labels" and labels["version"] == 1, "labels version")
+        c = labels["conditions"]
+        check(frame["conditions"] == c, "manifest conditions differ from labels.json")
+        check(c["world_seed"] == frame["world_seed"], "world seed")
+        check(18 <= c["air_temperature_c"] < 26, "air temperature %s" % c["air_temperature_c"])
+        check(c["vehicle_speed_mps"] is None, "no vehicle in the spec: speed null")
+        for m in c["media"]:
+            check(m["type"] == spec_media["type"] and 8 <= m["visibility_m"] < 40, "medium %s" % m)
+        for name, e in c["sensors"].items():
+            check(abs(e["exposure_start_s"] - labels["time_s"]) < 1e-12, name + " start")
+            check(all(b >= e["exposure_start_s"] - 1e-12 and b <= end
+                      for b, end in e["exposure_windows_s"]), name + " windows")
+        check(len(c["sensors"]["tof"]["exposure_windows_s"]) == 4, "ToF: four buckets")
+        # Every instance id of every ground-truth image is named; people by their names.
+        table = {e["instance_id"]: e for e in labels["instances"]}
+        for s in manifest["sensors"]:
+            ids = np.unique(read_png(os.path.join(out, frame["dir"], "gt/%s_instance.png" % s)))
+            missing = [int(i) for i in ids if i != 0 and int(i) not in table]
+            check(not missing, "instance ids without an entry: %s" % missing)
+        for p in labels["people"]:
+            e = table[p["instance_id"]]
+            check(e["name"] == p["name"] and e["kind"] == "person" and e["class"] == "person",
+                  "instance entry of %s: %s" % (p["name"], e))
+        check(table[1]["kind"] == "static" and table[1]["name"] == "floor", "static entries")
+    return sum(1 for f in manifest["frames"] if f["conditions"]["media"])
+
+
+def check_coco_segmentation(manifest, out):
+    masks = 0
+    for s in manifest["sensors"]:
+        coco = json.load(open(os.path.join(out, "coco_%s.json" % s)))
+        check(coco["info"]["image_bit_depth"] == 16 and "16-bit" in coco["info"]["image_format"],
+              "COCO info does not say 16-bit")
+        images = {im["id"]: im for im in coco["images"]}
+        for a in coco["annotations"]:
+            im = images[a["image_id"]]
+            mask = read_png(os.path.join(out, "frames/%06d/gt/%s_instance.png" % (im["frame"], s)))
+            check(a["iscrowd"] == 0, "iscrowd")
+            check(np.array_equal(rle_decode(a["segmentation"]), (mask == a["instance_id"])),
+                  "coco_%s annotation %d: RLE != instance mask" % (s, a["id"]))
+            masks += 1
+    return masks
+
+
+def check_truncation():
+    """A person cut by the thermal image's border: visible_fraction < 1, and its denominator
+    (visible_pixels / visible_fraction) is the Kinect's whole silhouette scaled by the focal
+    lengths' product (both cameras on the rig's origin, 7 cm apart, the person 4 m away)."""
+    out = fresh("truncated")
+    tofir("render", data("truncated.yaml"), "--out", out, "--threads", 1)
+    labels = json.load(open(os.path.join(out, "labels.json")))
+    person = labels["people"][0]["sensors"]
+    th, kin = person["thermal"], person["kinect"]
+    check(th["box_xywh_px"][0] + th["box_xywh_px"][2] == 320, "thermal box not cut: %s" % th)
+    check(kin["box_xywh_px"][0] > 0 and kin["box_xywh_px"][0] + kin["box_xywh_px"][2] < 640,
+          "kinect box cut: %s" % kin)
+    check(th["visible_fraction"] < 0.75, "cut person: visible_fraction %s" % th)
+    fs = cv2.FileStorage(os.path.join(out, "calibration.yaml"), cv2.FILE_STORAGE_READ)
+    K = {s: fs.getNode("true").getNode(s).getNode("K").mat() for s in ("thermal", "kinect")}
+    scale = (K["thermal"][0, 0] * K["thermal"][1, 1]) / (K["kinect"][0, 0] * K["kinect"][1, 1])
+    silhouette_th = th["visible_pixels"] / th["visible_fraction"]
+    silhouette_kin = kin["visible_pixels"] / kin["visible_fraction"]
+    ratio = silhouette_th / (silhouette_kin * scale)
+    check(abs(ratio - 1) < 0.05, "thermal silhouette %.0f px vs Kinect %.0f px x %.3f: ratio %.3f"
+          % (silhouette_th, silhouette_kin, scale, ratio))
+    return th["visible_fraction"], ratio
+
+
+def check_run_outputs():
+    """events.json: versions, tofir version and the scenario's SHA-256; timeline.json: versions
+    and absolute windows (as docs/dataset.md says)."""
+    out = fresh("run")
+    tofir("run", data("small.yaml"), "--duration", 0.4, "--rate", 5, "--no-previews",
+          "--out", out, "--threads", 1)
+    events = json.load(open(os.path.join(out, "events.json")))
+    check(events["format"] == "tofir-events" and events["version"] == 1, "events version")
+    check(events["scenario_sha256"] == sha256(data("small.yaml")), "events scenario_sha256")
+    check(events["tofir_version"] == tofir("--version").stdout.strip(), "events tofir_version")
+    timeline = json.load(open(os.path.join(out, "timeline.json")))
+    for entry in timeline:
+        check(entry["version"] == 1, "timeline version")
+        for e in entry["exposures"]:
+            check(abs(e["windows_s"][0][0] - e["start_s"]) < 1e-12, "windows_s absolute")
+        labels = json.load(open(os.path.join(out, "frames/%06d/labels.json" % entry["frame"])))
+        for e in entry["exposures"]:
+            c = labels["conditions"]["sensors"][e["sensor"]]
+            check(np.allclose(c["exposure_windows_s"], e["windows_s"], atol=1e-12),
+                  "labels' exposure windows differ from timeline.json")
+
+
+def case_ecosystem():
+    out = fresh("ecosystem")
+    tofir("dataset", data("spec.yaml"), "--frames", 3, "--out", out, "--threads", 1)
+    manifest = json.load(open(os.path.join(out, "manifest.json")))
+    check_calibration_files(out, manifest["sensors"])
+    wrapped = points = 0
+    for frame in manifest["frames"]:
+        d = os.path.join(out, frame["dir"])
+        check_calibration_files(d, manifest["sensors"])
+        w, n = check_point_cloud(d, json.load(open(os.path.join(d, "labels.json"))))
+        wrapped, points = wrapped + w, points + n
+    check(0 < wrapped < points, "the back wall at 6 m lies beyond 5 m: some points wrapped")
+    misty = check_conditions(manifest, out, {"type": "mist"})
+    masks = check_coco_segmentation(manifest, out)
+    check(masks > 0, "no COCO masks")
+    fraction, ratio = check_truncation()
+    check_run_outputs()
+    print("ecosystem: %d of %d points wrapped, %d misty frames, %d RLE masks, cut person "
+          "visible_fraction %.3f, silhouette ratio %.3f" %
+          (wrapped, points, misty, masks, fraction, ratio))
+
+
 def main():
     global ARGS
     parser = argparse.ArgumentParser()
     parser.add_argument("--tofir", required=True)
     parser.add_argument("--data", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("case", choices=["formats", "determinism", "resume", "errors", "rig"])
+    parser.add_argument("case", choices=["formats", "determinism", "resume", "errors", "rig",
+                                         "ecosystem"])
     ARGS = parser.parse_args()
     ARGS.out = os.path.abspath(ARGS.out)
     os.makedirs(ARGS.out, exist_ok=True)
     start = time.time()
     {"formats": case_formats, "determinism": case_determinism, "resume": case_resume,
-     "errors": case_errors, "rig": case_rig}[ARGS.case]()
+     "errors": case_errors, "rig": case_rig, "ecosystem": case_ecosystem}[ARGS.case]()
     print("dataset %s: ok (%.1f s)" % (ARGS.case, time.time() - start))
 
 

@@ -1,7 +1,8 @@
 // coco_<sensor>.json against frames built here the way the dataset writer lays them out
 // (frames/NNNNNN/ with the sensor's images and labels.json): images, annotations and the one
 // category, bbox [x, y, w, h] and area checked against OpenCV's boundingRect and countNonZero of
-// the person's pixels in an instance image, the image chosen per sensor, and errors naming files.
+// the person's pixels in an instance image, the segmentation RLE decoded back into that mask,
+// the image chosen per sensor, and errors naming files.
 #include "eval/dataset/coco_export.h"
 
 #include <gtest/gtest.h>
@@ -43,10 +44,11 @@ json SensorLabel(const cv::Mat& instance, uint16_t id, double visible_fraction) 
 }
 
 // A frame folder: `images` (name -> width x height) as 16-bit PNGs, labels.json holding
-// `people`; returns its record.
+// `people`, and `instance` as the ground-truth instance image of the ToF and thermal camera;
+// returns its record.
 FrameRecord WriteFrame(const fs::path& dir, int64_t index,
                        const std::vector<std::pair<std::string, cv::Size>>& images,
-                       const json& people) {
+                       const json& people, const cv::Mat& instance = cv::Mat()) {
   FrameRecord r;
   r.index = index;
   r.time_s = 0.2 * index;
@@ -54,6 +56,12 @@ FrameRecord WriteFrame(const fs::path& dir, int64_t index,
   fs::create_directories(frame / "gt");
   for (const auto& [name, size] : images) {
     EXPECT_TRUE(cv::imwrite((frame / name).string(), cv::Mat(size, CV_16UC1, cv::Scalar(7))));
+    r.files[name] = FileEntry{"0", 1};
+  }
+  for (const char* sensor : {"tof", "thermal"}) {
+    if (instance.empty()) continue;
+    const std::string name = std::string("gt/") + sensor + "_instance.png";
+    EXPECT_TRUE(cv::imwrite((frame / name).string(), instance));
     r.files[name] = FileEntry{"0", 1};
   }
   json labels;
@@ -91,10 +99,10 @@ TEST(CocoExport, ImagesAnnotationsAndCategoryFromTheLabels) {
   const Scene scene;
   const std::vector<FrameRecord> frames = {
       WriteFrame(dir, 0, {{"tof_amplitude.png", {176, 144}}, {"gt/tof_depth_mm.png", {176, 144}}},
-                 scene.People()),
+                 scene.People(), scene.instance),
       // No ToF image: no COCO image, nor annotations.
-      WriteFrame(dir, 1, {{"thermal_cK.png", {320, 240}}}, scene.People()),
-      WriteFrame(dir, 2, {{"tof_amplitude.png", {176, 144}}}, scene.People()),
+      WriteFrame(dir, 1, {{"thermal_cK.png", {320, 240}}}, scene.People(), scene.instance),
+      WriteFrame(dir, 2, {{"tof_amplitude.png", {176, 144}}}, scene.People(), scene.instance),
   };
   const json coco = MakeCoco(dir.string(), frames, "tof", "1.2.3");
 
@@ -133,6 +141,23 @@ TEST(CocoExport, ImagesAnnotationsAndCategoryFromTheLabels) {
   EXPECT_EQ(annotations[1]["instance_id"], 4);
   EXPECT_DOUBLE_EQ(annotations[1]["visible_fraction"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(annotations[1]["range_m"].get<double>(), 7.25);
+  // segmentation: the RLE of the person's pixels, decoded here back into its mask.
+  for (const json& a : annotations) {
+    EXPECT_EQ(a["segmentation"]["size"], json::array({144, 176}));
+    cv::Mat decoded(176, 144, CV_8UC1, cv::Scalar(0));  // transposed: COCO runs go down columns
+    std::size_t at = 0;
+    bool inside = false;
+    for (const json& run : a["segmentation"]["counts"]) {
+      const std::size_t n = run.get<std::size_t>();
+      if (inside) decoded.reshape(1, 1).colRange(at, at + n).setTo(1);
+      at += n;
+      inside = !inside;
+    }
+    EXPECT_EQ(at, 176u * 144u);
+    const cv::Mat mask = scene.instance == a["instance_id"].get<uint16_t>();
+    EXPECT_EQ(cv::countNonZero(decoded.t() != (mask / 255)), 0) << a["person"];
+  }
+  EXPECT_EQ(coco["info"]["image_bit_depth"], 16);
   // Every box lies inside its image.
   for (const json& a : annotations) {
     const std::vector<int> b = a["bbox"].get<std::vector<int>>();
@@ -149,6 +174,14 @@ TEST(CocoExport, ImagesAnnotationsAndCategoryFromTheLabels) {
   EXPECT_EQ(thermal["images"][0]["file_name"], "frames/000001/thermal_cK.png");
   ASSERT_EQ(thermal["annotations"].size(), 1u);
   EXPECT_EQ(thermal["annotations"][0]["image_id"], 2);
+}
+
+TEST(CocoExport, MaskRleRunsGoDownColumnsStartingOutside) {
+  // 3 rows x 2 columns; column-major order: (0,0) (1,0) (2,0) (0,1) (1,1) (2,1).
+  cv::Mat instance = (cv::Mat_<uint16_t>(3, 2) << 5, 0, 5, 5, 0, 5);
+  EXPECT_EQ(MaskRle(instance, 5), json({{"size", {3, 2}}, {"counts", {0, 2, 2, 2}}}));
+  EXPECT_EQ(MaskRle(instance, 0), json({{"size", {3, 2}}, {"counts", {2, 2, 2}}}));
+  EXPECT_EQ(MaskRle(instance, 7), json({{"size", {3, 2}}, {"counts", {6}}}));
 }
 
 TEST(CocoExport, ImageFileIsTheMeasurementElseTheGroundTruthDepth) {

@@ -26,6 +26,64 @@ TEST(Labels, UnoccludedPixelCountMatchesProjectedArea) {
   EXPECT_NEAR(count, 1600, 81);
 }
 
+// The same square with its centre on the image's right border: half of it lies outside the
+// image, yet the unoccluded count is still the whole projected area (the visible fraction's
+// denominator counts what the border cuts off), and it leaves the canvas of one image width
+// beyond the border only when moved farther.
+TEST(Labels, UnoccludedPixelCountIncludesThePartOutsideTheImage) {
+  scenes::Actor actor;
+  actor.parts.push_back({"board", scenes::MakePlane(1.0, 1.0), 0});
+  core::SensorCalibration sensor;
+  sensor.intrinsics.width = 200;
+  sensor.intrinsics.height = 160;
+  sensor.intrinsics.fx = sensor.intrinsics.fy = 200;
+  sensor.intrinsics.cx = 99.5;
+  sensor.intrinsics.cy = 79.5;
+  // x = 2.5 m at z = 5 m projects to u = 99.5 + 200 * 0.5 = 199.5: the right border.
+  const std::vector<core::Transform> on_border = {
+      core::MakeTransform(core::Vec3(2.5, 0, 5), core::Vec3(0, 0, 0))};
+  EXPECT_NEAR(UnoccludedPixelCount(actor, on_border, sensor, core::Transform::Identity()), 1600,
+              81);
+  // Wholly outside but within the canvas: still the full area.
+  const std::vector<core::Transform> outside = {
+      core::MakeTransform(core::Vec3(5.0, 0, 5), core::Vec3(0, 0, 0))};
+  EXPECT_NEAR(UnoccludedPixelCount(actor, outside, sensor, core::Transform::Identity()), 1600, 81);
+}
+
+TEST(Labels, InstanceTableNamesEveryIdWithItsClass) {
+  scenes::World world;
+  scenes::Material rock, lamp, skin;
+  rock.semantic_class = scenes::SemanticClass::kRock;
+  lamp.semantic_class = scenes::SemanticClass::kLamp;
+  skin.semantic_class = scenes::SemanticClass::kPerson;
+  rock.name = "test_rock";
+  lamp.name = "test_lamp";
+  skin.name = "test_skin";
+  const int rock_id = world.materials.Add(rock), lamp_id = world.materials.Add(lamp),
+            skin_id = world.materials.Add(skin);
+  world.statics.push_back({"wall", scenes::MakePlane(1, 1), rock_id, 1});
+  // A lamp: housing and glass share instance 2; most of its triangles are lamp.
+  world.statics.push_back({"lamp_0", scenes::MakeBox(core::Vec3(1, 1, 1)), lamp_id, 2});
+  world.statics.push_back({"lamp_0_glass", scenes::MakePlane(1, 1), rock_id, 2});
+  scenes::Actor person;
+  person.name = "alice";
+  person.instance_id = 1000;
+  person.parts.push_back({"torso", scenes::MakeBox(core::Vec3(1, 1, 1)), skin_id});
+  world.actors.push_back(person);
+  const nlohmann::json table = InstanceTable(world);
+  ASSERT_EQ(table.size(), 3u);
+  EXPECT_EQ(table[0], nlohmann::json({{"instance_id", 1},
+                                      {"name", "wall"},
+                                      {"kind", "static"},
+                                      {"class", "rock"},
+                                      {"class_id", 1}}));
+  EXPECT_EQ(table[1]["name"], "lamp_0");
+  EXPECT_EQ(table[1]["class"], "lamp");
+  EXPECT_EQ(table[2]["instance_id"], 1000);
+  EXPECT_EQ(table[2]["kind"], "person");
+  EXPECT_EQ(table[2]["class_id"], 8);
+}
+
 TEST(Labels, DangerZoneContains) {
   DangerZone zone{2.0, 10.0, 1.5};
   EXPECT_TRUE(zone.Contains(core::Vec3(5, 1.0, 0)));

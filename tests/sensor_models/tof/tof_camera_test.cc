@@ -4,6 +4,7 @@
 // law, thread-count independence, adaptive sampling against brute force, and multipath.
 #include "sensor_models/tof/tof_camera.h"
 #include "sensor_models/tof/tof_frame_renderer.h"
+#include "sensor_models/tof/tof_point_cloud.h"
 #include "tests/inline_world.h"
 #include "tests/sensor_models/frame_comparison.h"
 #include "tests/sensor_models/sensor_test_scene.h"
@@ -769,28 +770,41 @@ TEST(ToFCameraTest, PngImagesAndPointCloud) {
   EXPECT_GT(png.amplitude.at(88, 72), 0);
   EXPECT_GT(png.confidence.at(88, 72), 0);
   for (int k = 0; k < 4; ++k) EXPECT_GT(png.bucket[k].at(88, 72), 0);
+  // Ground truth: the wall at 2 m, one pixel 9 m away (beyond the 5 m unambiguous range).
+  const std::size_t p = 72 * 176 + 88;
+  core::ImageF truth(176, 144, 1, 2.0f);
+  truth.at(88, 72) = 9.0f;
   std::ostringstream ply;
-  WritePointCloudPly(r.frame, ply);
+  WritePointCloudPly(r.frame, truth, ply);
   const std::string file = ply.str();
   EXPECT_EQ(file.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
   EXPECT_NE(file.find("element vertex 25344"), std::string::npos);
-  // The body: 25344 points of four little-endian floats, in image row order.
+  EXPECT_NE(file.find("property float confidence\nproperty uchar wrapped\nend_header"),
+            std::string::npos);
+  // The body: 25344 points of five little-endian floats and a byte, in image row order.
   const std::string end = "end_header\n";
   const std::size_t body = file.find(end) + end.size();
-  ASSERT_EQ(file.size() - body, 25344u * 16);
+  constexpr std::size_t kPoint = 21;
+  ASSERT_EQ(file.size() - body, 25344u * kPoint);
   auto float_at = [&](std::size_t point, int field) {
     uint32_t bits = 0;
     for (int b = 0; b < 4; ++b) {
-      bits |= static_cast<uint32_t>(static_cast<uint8_t>(file[body + 16 * point + 4 * field + b]))
-              << (8 * b);
+      bits |=
+          static_cast<uint32_t>(static_cast<uint8_t>(file[body + kPoint * point + 4 * field + b]))
+          << (8 * b);
     }
     float f;
     std::memcpy(&f, &bits, 4);
     return f;
   };
-  const std::size_t p = 72 * 176 + 88;
   for (int c = 0; c < 3; ++c) EXPECT_EQ(float_at(p, c), r.frame.points_C.at(88, 72, c));
   EXPECT_EQ(float_at(p, 3), r.frame.amplitude_e.at(88, 72));
+  EXPECT_EQ(float_at(p, 4), r.frame.confidence.at(88, 72));
+  EXPECT_EQ(file[body + kPoint * p + 20], 1);
+  EXPECT_EQ(file[body + kPoint * (p + 1) + 20], 0);
+  const PhaseWrapping w = CountPhaseWrapping(r.frame, truth);
+  EXPECT_EQ(w.points, 25344);
+  EXPECT_EQ(w.wrapped, 1);
   // Points lie on the wall: z = 2 in the camera frame.
   EXPECT_NEAR(r.frame.points_C.at(10, 10, 2), 2.0, 1e-3);
 }

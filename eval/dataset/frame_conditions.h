@@ -1,0 +1,42 @@
+// The conditions a frame was drawn and rendered under (docs/dataset.md "conditions"): the
+// participating media, air and rock temperature, the vehicle's speed, the world seed and each
+// sensor's exposure, with the ToF's share of phase-wrapped points. labels.json and the dataset
+// manifest's frame list carry them, so a dataset can be filtered by them without its images.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/image.h"
+#include "core/scenario.h"
+#include "core/tof_frame.h"
+#include "scenes/world/world.h"
+#include "sensor_models/sensor.h"
+
+namespace tofir::eval {
+
+// One rig sensor's exposure in a frame.
+struct SensorExposure {
+  std::string name;
+  double start_s = 0;                            // the frame time plus the sensor's time offset
+  std::vector<sensors::ExposureWindow> windows;  // relative to start_s
+  // A ToF camera's frame and the ground-truth distance of the same camera (phase wrapping);
+  // nullptr for other sensors.
+  const core::ToFFrame* tof = nullptr;
+  const core::ImageF* true_distance_m = nullptr;
+};
+
+// The vehicle's speed at time_s (m/s): its body's displacement over [t, t + 20 ms] (from t - 10 ms
+// when t >= 10 ms) divided by the interval; null without a vehicle.
+nlohmann::json VehicleSpeedAt(const scenes::World& world, const scenes::PoseSource& poses,
+                              double time_s);
+
+// The conditions of a frame at time_s of `scenario` in `world` (its temperatures are those the
+// world was built with).
+nlohmann::json FrameConditions(const core::Scenario& scenario, const scenes::World& world,
+                               const scenes::PoseSource& poses, double time_s,
+                               const std::vector<SensorExposure>& sensors);
+
+}  // namespace tofir::eval
