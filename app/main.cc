@@ -67,8 +67,10 @@ void AddShowcaseCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
 
   CLI::App* demo = app.add_subcommand(
       "demo",
-      "The main job of `make demo`: render the ground truth of a scenario at a few "
-      "times, export its world as glTF and write colour-mapped previews.");
+      "A quick look at a scenario: render its frames at a few times into DIR/frames/, export "
+      "its world as DIR/world.glb, write colour-mapped depth and instance previews and, with a "
+      "thermal camera, the thermal ROI detector's DIR/report.html. (`make demo` runs `tofir run` "
+      "open and closed loop and scripts/demo_page.py instead; docs/cli.md.)");
   AddScenarioArgument(demo, &options->scenario);
   demo->add_option("--out", options->out, "output folder (default out/demo)");
   demo->add_option("--times", options->times_s, "frame times in s (default 0 2 4 6)")->check(kTime);

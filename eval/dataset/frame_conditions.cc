@@ -49,12 +49,14 @@ json SensorJson(const SensorExposure& s) {
 
 json VehicleSpeedAt(const scenes::World& world, const scenes::PoseSource& poses, double time_s) {
   if (world.vehicle_actor < 0) return nullptr;
-  constexpr double kHalfStep_s = 0.01;
-  const double t0 = std::max(0.0, time_s - kHalfStep_s);
-  const double t1 = t0 + 2 * kHalfStep_s;
+  // Backwards from the frame time: `tofir run` renders a frame once the simulation has reached
+  // its exposures' end, which may be the frame time itself.
+  constexpr double kInterval_s = 0.02;
+  const double t0 = std::max(0.0, time_s - kInterval_s);
+  const double t1 = t0 + kInterval_s;
   const core::Vec3 p0 = poses.PoseAt(t0).X_WV.translation();
   const core::Vec3 p1 = poses.PoseAt(t1).X_WV.translation();
-  return (p1 - p0).norm() / (t1 - t0);
+  return (p1 - p0).norm() / kInterval_s;
 }
 
 json FrameConditions(const core::Scenario& scenario, const scenes::World& world,

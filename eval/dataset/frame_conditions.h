@@ -28,8 +28,8 @@ struct SensorExposure {
   const core::ImageF* true_distance_m = nullptr;
 };
 
-// The vehicle's speed at time_s (m/s): its body's displacement over [t, t + 20 ms] (from t - 10 ms
-// when t >= 10 ms) divided by the interval; null without a vehicle.
+// The vehicle's speed at time_s (m/s): its body's displacement over [t - 20 ms, t] (over
+// [0, 20 ms] when t < 20 ms) divided by 20 ms; null without a vehicle.
 nlohmann::json VehicleSpeedAt(const scenes::World& world, const scenes::PoseSource& poses,
                               double time_s);
 

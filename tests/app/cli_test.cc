@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -161,7 +162,61 @@ TEST(Cli, RenderWritesExactlyTheFrameFiles) {
   expected.insert("thermal_cK.png");  // radiometric mode (issue 4)
   expected.insert("thermal_preview.png");
   expected.insert("kinect_depth_mm.png");
+  // The calibration as ROS camera_info and plain JSON (issue 19).
+  expected.insert("rig.json");
+  for (const char* sensor : {"tof", "thermal", "kinect"}) {
+    expected.insert(std::string(sensor) + "_camera_info.yaml");
+  }
   EXPECT_EQ(ListFiles(dir), expected);
+}
+
+// `make demo`'s recipe runs `tofir run` (not `tofir demo`), and `tofir demo --help` says so
+// instead of claiming to be its job (issue 19).
+TEST(Cli, DemoHelpMatchesWhatMakeDemoRuns) {
+  const std::string makefile = ReadFile(fs::path(TOFIR_SOURCE_DIR) / "Makefile");
+  const std::size_t begin = makefile.find("\ndemo:");
+  ASSERT_NE(begin, std::string::npos);
+  const std::string recipe = makefile.substr(begin, makefile.find("\n\n", begin) - begin);
+  EXPECT_NE(recipe.find("$(TOFIR) run "), std::string::npos) << recipe;
+  EXPECT_EQ(recipe.find("$(TOFIR) demo"), std::string::npos) << recipe;
+  std::string help;
+  ASSERT_EQ(RunTofir("demo --help", &help), 0);
+  EXPECT_EQ(help.find("main job of `make demo`"), std::string::npos) << help;
+  EXPECT_NE(help.find("`make demo` runs `tofir run`"), std::string::npos) << help;
+  EXPECT_NE(help.find("world.glb"), std::string::npos) << help;
+}
+
+// Whether `text` names `flag` as a whole word ("--force", not the start of "--force-all").
+bool MentionsFlag(const std::string& text, const std::string& flag) {
+  for (std::size_t at = text.find(flag); at != std::string::npos; at = text.find(flag, at + 1)) {
+    const std::size_t end = at + flag.size();
+    if (end == text.size() || !(std::isalnum(static_cast<unsigned char>(text[end])) ||
+                                text[end] == '-' || text[end] == '_')) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Every flag `tofir run --help` and `tofir demo --help` print is documented in docs/cli.md's
+// section of that command (`--report` was not).
+TEST(Cli, RunAndDemoFlagsAreDocumented) {
+  const std::string docs = ReadFile(fs::path(TOFIR_SOURCE_DIR) / "docs" / "cli.md");
+  for (const char* command : {"run", "demo"}) {
+    const std::size_t begin = docs.find(std::string("## `tofir ") + command + " ");
+    ASSERT_NE(begin, std::string::npos) << command;
+    const std::string section = docs.substr(begin, docs.find("\n## ", begin + 1) - begin);
+    std::string help;
+    ASSERT_EQ(RunTofir(std::string(command) + " --help", &help), 0);
+    std::istringstream lines(help);
+    for (std::string line; std::getline(lines, line);) {
+      const std::size_t at = line.find("--");
+      if (at == std::string::npos || line.find_first_not_of(' ') != at) continue;
+      std::string flag = line.substr(at, line.find_first_of(" ,", at) - at);
+      if (flag == "--help") continue;
+      EXPECT_TRUE(MentionsFlag(section, flag)) << command << " " << flag;
+    }
+  }
 }
 
 // Same scenario and seed with 1 and 2 threads: byte-identical files.

@@ -681,6 +681,24 @@ def check_run_outputs():
                   "labels' exposure windows differ from timeline.json")
 
 
+def check_scripted_conditions():
+    """The default mine scenario at 1.5 s: the scripted vehicle drives at its speed_mps, and the
+    temperatures are the scenario's."""
+    import yaml
+    scenario_path = os.path.join(os.environ["TOFIR_ASSETS"], "scenarios", "mine_default.yaml")
+    scenario = yaml.safe_load(open(scenario_path))
+    out = fresh("mine_default")
+    tofir("render", scenario_path, "--time", 1.5, "--out", out)
+    c = json.load(open(os.path.join(out, "labels.json")))["conditions"]
+    check(abs(c["vehicle_speed_mps"] - scenario["vehicle"]["speed_mps"]) < 1e-9,
+          "vehicle speed %s" % c["vehicle_speed_mps"])
+    check(c["air_temperature_c"] == scenario["world"]["air_temperature_c"] and
+          c["rock_temperature_c"] == scenario["world"]["rock_temperature_c"],
+          "temperatures %s %s" % (c["air_temperature_c"], c["rock_temperature_c"]))
+    check(c["world_seed"] == scenario["seed"] and c["media"] == [], "seed / media")
+    return c["sensors"]["tof"]["wrapped_share"]
+
+
 def case_ecosystem():
     out = fresh("ecosystem")
     tofir("dataset", data("spec.yaml"), "--frames", 3, "--out", out, "--threads", 1)
@@ -698,9 +716,11 @@ def case_ecosystem():
     check(masks > 0, "no COCO masks")
     fraction, ratio = check_truncation()
     check_run_outputs()
+    mine_share = check_scripted_conditions()
     print("ecosystem: %d of %d points wrapped, %d misty frames, %d RLE masks, cut person "
-          "visible_fraction %.3f, silhouette ratio %.3f" %
-          (wrapped, points, misty, masks, fraction, ratio))
+          "visible_fraction %.3f, silhouette ratio %.3f; default mine at 1.5 s: %.1f %% of "
+          "ToF points wrapped" %
+          (wrapped, points, misty, masks, fraction, ratio, 100 * mine_share))
 
 
 def main():
