@@ -1,24 +1,19 @@
 #include "eval/dataset/camera_info.h"
 
-#include <charconv>
 #include <sstream>
 #include <vector>
+
+#include "eval/sweep/csv_table.h"  // ShortestNumber
 
 namespace tofir::eval {
 namespace {
 
-// The shortest text that reads back as the same double (std::to_chars), so K survives exactly.
-std::string Number(double x) {
-  char buffer[32];
-  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  return std::string(buffer, r.ptr);
-}
-
-// A camera_calibration_parsers matrix: rows, cols and the row-major data as a flow sequence.
+// A camera_calibration_parsers matrix: rows, cols and the row-major data as a flow sequence, each
+// number in its shortest exact form (so K survives bit for bit).
 void WriteMatrix(std::ostringstream& out, const char* key, int rows, int cols,
                  const std::vector<double>& data) {
   out << key << ":\n  rows: " << rows << "\n  cols: " << cols << "\n  data: [";
-  for (std::size_t i = 0; i < data.size(); ++i) out << (i ? ", " : "") << Number(data[i]);
+  for (std::size_t i = 0; i < data.size(); ++i) out << (i ? ", " : "") << ShortestNumber(data[i]);
   out << "]\n";
 }
 

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sensor_models/ground_truth/ground_truth_camera.h"  // MetresToMillimetres
 #include "sensor_models/tof/tof_camera.h"
 
 namespace tofir::sensors {
@@ -9,18 +10,10 @@ namespace tofir::sensors {
 ToFPngImages ToFFrameToPngImages(const core::ToFFrame& frame) {
   const int W = frame.width(), H = frame.height();
   ToFPngImages png;
-  auto to_mm = [&](const core::ImageF& m) {
-    core::ImageU16 mm(W, H);
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const double x = m.data()[i];
-      mm.data()[i] = std::isfinite(x) && x > 0
-                         ? static_cast<uint16_t>(std::min(65535.0, std::round(x * 1000.0)))
-                         : 0;
-    }
-    return mm;
-  };
-  png.distance_mm = to_mm(frame.distance_m);
-  png.depth_mm = to_mm(frame.depth_m);
+  // The same millimetres as the ground truth's, so that the PLY's points (PointMask) are
+  // exactly the non-zero pixels of depth_mm.
+  png.distance_mm = MetresToMillimetres(frame.distance_m);
+  png.depth_mm = MetresToMillimetres(frame.depth_m);
   png.amplitude = core::ImageU16(W, H);
   png.confidence = core::ImageU16(W, H);
   const double gain = frame.conversion_gain_e_per_dn;
