@@ -33,7 +33,7 @@ struct FrameStats {
   std::vector<io::WrittenFile> files;  // every file of the frame, path relative to its folder
   std::vector<double> ground_truth_s;  // per rig sensor: its ground-truth camera and 16-bit images
   std::vector<double> sensor_s;        // per rig sensor: its measurement model and images
-  double labels_s = 0;                 // labels.json and calibration.yaml contents
+  double labels_s = 0;                 // labels.json (conditions too) and the calibration files
   double files_s = 0;                  // encoding, hashing and writing the files (io::FileBatch)
   nlohmann::json conditions;           // labels.json's "conditions" (frame_conditions.h)
 };
