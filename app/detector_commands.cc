@@ -24,6 +24,13 @@ struct DetectorOptions {
   bool all_frames = false;
 };
 
+// --data DIR, repeatable and required; `repeat` says what several folders mean.
+void AddDataOption(CLI::App* command, std::vector<std::string>* data, const std::string& repeat) {
+  command->add_option("--data", *data, "dataset folder (frames/NNNNNN); " + repeat)
+      ->required()
+      ->check(kNonEmptyPath);
+}
+
 // The evaluations' --all-frames: every frame, not only the test worlds of the split.
 void AddAllFramesFlag(CLI::App* command, bool* all_frames) {
   command->add_flag("--all-frames", *all_frames,
@@ -62,10 +69,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "train",
       "Train the thermal ROI classifiers (template, parzen, mlp, svm) on a dataset's training "
       "frames, hyper-parameters on its validation frames; MODELS/<name>.yml.gz, training.json.");
-  train
-      ->add_option("--data", options->data,
-                   "dataset folder (frames/NNNNNN); repeat to train on several together")
-      ->required();
+  AddDataOption(train, &options->data, "repeat to train on several together");
   train->add_option("--out", options->models, "models folder (created)")->required();
   train->add_option("--seed", options->seed, "training seed (default 1)");
   table.Add(train, [options] {
@@ -78,10 +82,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "export-rois",
       "Write the labelled ROIs that train and eval-thermal see as one CSV table (frame, world, "
       "split, category, box, Parzen features, the peak-divided 20x48 patch), for other tools.");
-  export_rois
-      ->add_option("--data", options->data,
-                   "dataset folder (frames/NNNNNN); repeat for several, split together")
-      ->required();
+  AddDataOption(export_rois, &options->data, "repeat for several, split together");
   export_rois->add_option("--out", options->out, "CSV file (written atomically)")
       ->required()
       ->check(kNonEmptyPath);
@@ -98,10 +99,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "validation worlds, the banded segment classifiers (shape, shape+ir) on the training "
       "worlds, the second layer on the validation worlds, every score on the test worlds; "
       "MODELS/range_*.yml.gz, range_training.json.");
-  train_range
-      ->add_option("--data", options->data,
-                   "dataset folder (frames/NNNNNN); repeat to train on several together")
-      ->required();
+  AddDataOption(train_range, &options->data, "repeat to train on several together");
   train_range->add_option("--out", options->models, "models folder (created)")->required();
   train_range
       ->add_option("--depth-sensor", options->depth_sensors,
@@ -126,10 +124,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "to people within 0.5 m on the floor, over all people and per category (easy, tripod, "
       "sitting, occluded); AP, log-average miss rate, precision at 85 % recall, localisation "
       "error by range, the paper's claims; REPORT/summary.json, pr_<detector>.csv, report.html.");
-  eval_detector
-      ->add_option("--data", options->data,
-                   "dataset folder (frames/NNNNNN); repeat for several, split together")
-      ->required();
+  AddDataOption(eval_detector, &options->data, "repeat for several, split together");
   eval_detector
       ->add_option("--models", options->models,
                    "models folder: range_*.yml.gz of tofir train-range and mlp.yml.gz of tofir "
@@ -159,10 +154,7 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "eval-thermal",
       "Evaluate the thermal ROI classifiers on a dataset's held-out frames: ROC (CSV, SVG), AUC, "
       "TPR at FPR 1 %/5 %, speed, segmentation comparison, stress table; REPORT/report.html.");
-  eval_thermal
-      ->add_option("--data", options->data,
-                   "dataset folder (frames/NNNNNN); repeat for several, split together")
-      ->required();
+  AddDataOption(eval_thermal, &options->data, "repeat for several, split together");
   eval_thermal->add_option("--models", options->models, "models folder of tofir train")->required();
   eval_thermal->add_option("--out", options->out, "report folder (created)")->required();
   eval_thermal

@@ -24,17 +24,10 @@ import time
 import cv2
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from script_checks import check, fail  # noqa: E402
+
 ARGS = None
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
-
-
-def check(cond, message):
-    if not cond:
-        fail(message)
 
 
 def tofir(*args, preexec=None, check_rc=True):

@@ -20,21 +20,14 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from script_checks import check, fail  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 CHECKER = os.path.join(SOURCE, "tests", "tools", "check_mcap.js")
 SKIP = 77
 ARGS = None
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
-
-
-def check(cond, message):
-    if not cond:
-        fail(message)
 
 
 def tofir(*args, expect=0):

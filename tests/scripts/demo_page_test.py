@@ -30,6 +30,8 @@ import numpy as np
 SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
 sys.path.insert(0, SCRIPTS)
 import demo_player  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from script_checks import check, fail  # noqa: E402
 
 # A person standing 8 m ahead of the rig (the ToF reads them wrapped, beyond the Kinect's 4 m)
 # and a crate 3 m ahead to the left (within both depth sensors' range); the vehicle creeps.
@@ -58,16 +60,6 @@ detector:
 """
 
 ARGS = None
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
-
-
-def check(cond, message):
-    if not cond:
-        fail(message)
 
 
 def run(cmd):

@@ -35,20 +35,12 @@ import numpy as np
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import detector_study  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+from script_checks import check, fail  # noqa: E402
 
 SPEC = os.path.join(ROOT, "assets", "datasets", "mine_people_categories.yaml")
 TINY = ["--frames", "3", "--translation-cm", "0,3", "--rotation-deg", "0,2", "--time-ms", "0,50",
         "--media", "mist", "--visibility-m", "8"]
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
-
-
-def check(condition, message):
-    if not condition:
-        fail(message)
 
 
 def study(tofir, out, models, extra=()):
@@ -219,9 +211,13 @@ def case_time_offset(tofir, out):
         x, y, w, h = labels[name]["people"][0]["sensors"]["thermal"]["box_xywh_px"]
         check(x > 0 and y > 0 and x + w < 320 and y + h < 240,
               f"{name}: the person's thermal box {x, y, w, h} touches the image border")
-        # The 2D box labels the thermal image, so it moves with the exposure; the rest is
-        # the frame time's.
+        # The 2D box labels the thermal image, so it moves with the exposure, and the frame's
+        # conditions record when the thermal camera exposed; the rest is the frame time's.
         del labels[name]["people"][0]["sensors"]["thermal"]
+        exposure = labels[name]["conditions"]["sensors"].pop("thermal")["exposure_start_s"]
+        expected = labels[name]["time_s"] + (delta_s if name == "at_delta" else 0.0)
+        check(abs(exposure - expected) < 1e-9,
+              f"{name}: the thermal exposure starts at {exposure} s, expected {expected} s")
     check(labels["at_0"] == labels["at_delta"], "labels.json differs beyond the thermal box")
     person = labels["at_0"]["people"][0]
     check(person["pose"] == "walking", "the person should walk")

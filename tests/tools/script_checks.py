@@ -1,0 +1,13 @@
+"""The checks the Python test scripts share: a failed one prints one FAIL line and exits 1
+(ctest reads the exit status)."""
+import sys
+
+
+def fail(message):
+    print("FAIL: " + message)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
