@@ -16,6 +16,12 @@ namespace {
 
 json ToJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
+// A pose as labels.json writes it: {"t_m": [x, y, z], "rpy_deg": [roll, pitch, yaw]}.
+json PoseJson(const Transform& X) {
+  return {{"t_m", ToJson(X.translation())},
+          {"rpy_deg", ToJson(core::RpyDegFromRotation(X.linear()))}};
+}
+
 // Posed bounds of an actor in frame F (X_FW maps world into F).
 scenes::Bounds PosedBounds(const scenes::Actor& actor, const std::vector<Transform>& X_WP,
                            const Transform& X_FW) {
@@ -277,8 +283,10 @@ json MakeLabels(const FrameContext& frame, const InstanceImages& instances) {
   labels["frame"] = frame.frame_index;
   labels["time_s"] = pose.time_s;
   labels["scenario"] = frame.scenario->name;
-  labels["rig_in_world"] = {{"t_m", ToJson(frame.X_WR.translation())},
-                            {"rpy_deg", ToJson(core::RpyDegFromRotation(frame.X_WR.linear()))}};
+  labels["rig_in_world"] = PoseJson(frame.X_WR);
+  labels["rig_mount"] = frame.X_VR ? "vehicle" : "world";
+  if (frame.X_VR) labels["rig_in_vehicle"] = PoseJson(*frame.X_VR);
+  if (world.vehicle_actor >= 0) labels["vehicle_in_world"] = PoseJson(pose.X_WV);
   labels["people"] = people;
   if (!frame.conditions.is_null()) labels["conditions"] = frame.conditions;
   labels["instances"] = InstanceTable(world);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,7 @@ struct FrameContext {
   const scenes::WorldPose* pose = nullptr;
   const core::RigCalibration* rig = nullptr;
   core::Transform X_WR = core::Transform::Identity();  // rig in world at the frame time
+  std::optional<core::Transform> X_VR;  // rig in the vehicle frame when mounted on it; else none
   int frame_index = 0;
   nlohmann::json conditions;  // FrameConditions (frame_conditions.h); null: none
 };

@@ -114,8 +114,8 @@ class FrameExporter {
     Add("/tf_static", "tf2_msgs/TFMessage", ros2::Serialize(tf), "");
   }
 
-  void RigPose(const core::Transform& X_WR) {
-    ros2::TFMessage tf{{TransformOf(X_WR, kWorldFrame, kRigFrame)}};
+  void VehiclePose(const core::Transform& X_WV) {
+    ros2::TFMessage tf{{TransformOf(X_WV, kWorldFrame, kVehicleFrame)}};
     tf.transforms[0].header.stamp = FrameStamp();
     Add("/tf", "tf2_msgs/TFMessage", ros2::Serialize(tf), "");
   }
@@ -166,12 +166,15 @@ McapExportSummary ExportMcap(const std::string& dir, const std::string& out,
   const ExportSource source = ReadExportSource(dir);
   const bool dataset = source.kind == ExportSource::Kind::kDataset;
 
-  std::vector<core::Transform> X_WR;
+  std::vector<FramePoses> poses;
+  std::vector<core::Transform> X_WV;  // a run's vehicle poses, for /odom
   std::vector<double> times;
   for (const ExportFrame& f : source.frames) {
-    X_WR.push_back(RigInWorld(f.dir));
+    poses.push_back(ReadFramePoses(f.dir));
+    if (poses.back().X_WV) X_WV.push_back(*poses.back().X_WV);
     times.push_back(f.time_s);
   }
+  const bool odometry = !dataset && X_WV.size() == poses.size() && X_WV.size() >= 2;
 
   io::mcap::McapWriter writer(out, "ros2", std::string("tofir ") + core::Version());
   Topics topics(&writer);
@@ -182,14 +185,15 @@ McapExportSummary ExportMcap(const std::string& dir, const std::string& out,
         ReadCalibrationFile((fs::path(frame.dir) / "calibration.yaml").string(), "true");
     const uint64_t log_ns = dataset ? i * kDatasetFramePeriod_ns : Nanoseconds(frame.time_s);
     FrameExporter e(frame, log_ns, dataset);
-    // /tf_static again only when the rig's cameras moved (a dataset spec may draw them).
-    const ros2::TFMessage rig = RigTransforms(calibration);
-    if (std::string key = ros2::Serialize(rig); key != last_static) {
+    // /tf_static again only when the rig moved in its mount or the cameras in the rig (a
+    // dataset spec may draw both; a world-fixed rig moves with the vehicle between draws).
+    const ros2::TFMessage fixed = StaticTransforms(poses[i], calibration);
+    if (std::string key = ros2::Serialize(fixed); key != last_static) {
       last_static = std::move(key);
-      e.StaticTransforms(rig);
+      e.StaticTransforms(fixed);
     }
-    e.RigPose(X_WR[i]);
-    if (!dataset && X_WR.size() >= 2) e.Odometry(RigOdometry(X_WR, times, i));
+    if (poses[i].X_WV) e.VehiclePose(*poses[i].X_WV);
+    if (odometry) e.Odometry(BodyOdometry(X_WV, times, i, kVehicleFrame));
     e.Sensors(calibration, options.ground_truth_images);
     e.JsonFile("labels.json", "/ground_truth/labels");
     e.JsonFile("detections.json", "/detector/detections");

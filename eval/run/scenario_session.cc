@@ -224,6 +224,7 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
   frame.pose = &pose;
   frame.rig = &rig_.calibration();
   frame.X_WR = rig_.X_WR(world_, pose);
+  if (rig_.on_vehicle()) frame.X_VR = rig_.X_MR();
   frame.frame_index = frame_index;
   frame.conditions = FrameConditions(scenario_, world_, *motion_, time_s, Exposures(time_s, gt));
   io::WriteFileAtomic((fs::path(dir) / "labels.json").string(),

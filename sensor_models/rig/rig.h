@@ -39,6 +39,8 @@ class Rig {
   // Index of the sensor with this name, or -1.
   int Find(const std::string& name) const;
   bool on_vehicle() const { return on_vehicle_; }
+  // The rig in its mount's frame: the vehicle's when on_vehicle(), else the world's.
+  const core::Transform& X_MR() const { return X_MR_; }
 
   // The rig in the world for one pose of the world (pose.X_WV * X_VR when on the vehicle).
   core::Transform X_WR(const scenes::World& world, const scenes::WorldPose& pose) const;

@@ -6,7 +6,14 @@ pixels, CameraInfo, points, TF). Cases:
 
   run      a 0.4 s closed-loop run of the default scenario (detections included), --gt-images
   dataset  3-frame datasets of tests/data/dataset/small.yaml (two exports are byte-identical) and
-           of rig_spec.yaml (a drawn rig pose in every frame)
+           of rig_spec.yaml (a drawn rig pose in every frame, fixed in the world, no vehicle),
+           a 4-frame dataset of vehicle_rig_spec.yaml (the rig drawn on the vehicle or fixed in
+           the world, a vehicle in every frame)
+
+check_mcap.js composes each frame's TF chain world -> [base_link ->] rig from the decoded
+/tf_static and /tf and checks it against labels.json's rig_in_world (1e-6 m, 1e-6 rad); here
+each labels.json's poses are checked with SciPy: rig_in_world = vehicle_in_world * rig_in_vehicle
+for a rig on the vehicle, and the mount against the scenario's rig.pose_m / rpy_deg.
   errors   a folder that is neither a run nor a dataset, a missing frame folder, a damaged PNG:
            one line naming the file, exit 2, no output file
 
@@ -14,11 +21,15 @@ pixels, CameraInfo, points, TF). Cases:
 Exit 77 (ctest SKIP_RETURN_CODE) when node or the npm readers are missing (run, dataset).
 """
 import argparse
+import glob
 import json
 import os
 import shutil
 import subprocess
 import sys
+
+import numpy as np
+from scipy.spatial.transform import Rotation
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
@@ -67,6 +78,41 @@ def read_back(folder, mcap, *flags):
     check(r.returncode == 0, "check_mcap.js on %s: %s" % (mcap, r.stderr.strip()[-3000:]))
 
 
+def matrix(pose):
+    """A labels.json pose {t_m, rpy_deg} as a 4x4 matrix: R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    X = np.eye(4)
+    X[:3, :3] = Rotation.from_euler("ZYX", pose["rpy_deg"][::-1], degrees=True).as_matrix()
+    X[:3, 3] = pose["t_m"]
+    return X
+
+
+def check_frame_poses(folder, rig_in_vehicle=None):
+    """Every frame's rig_mount and poses; returns the mounts. rig_in_vehicle (t_m, rpy_deg), when
+    given, is the scenario's rig mount every vehicle-mounted frame must have."""
+    mounts = []
+    for path in sorted(glob.glob(os.path.join(folder, "frames", "*", "labels.json"))):
+        labels = json.load(open(path))
+        mount = labels.get("rig_mount")
+        check(mount in ("vehicle", "world"), "%s: rig_mount %r" % (path, mount))
+        check(("rig_in_vehicle" in labels) == (mount == "vehicle"),
+              "%s: rig_in_vehicle with rig_mount %s" % (path, mount))
+        mounts.append(mount)
+        if mount != "vehicle":
+            continue
+        check("vehicle_in_world" in labels, "%s: a vehicle mount without vehicle_in_world" % path)
+        X = matrix(labels["vehicle_in_world"]) @ matrix(labels["rig_in_vehicle"])
+        R = matrix(labels["rig_in_world"])
+        dt = np.linalg.norm(X[:3, 3] - R[:3, 3])
+        dr = Rotation.from_matrix(X[:3, :3].T @ R[:3, :3]).magnitude()
+        check(dt <= 1e-9 and dr <= 1e-9,
+              "%s: vehicle_in_world * rig_in_vehicle is %g m, %g rad off rig_in_world" % (path, dt, dr))
+        if rig_in_vehicle is not None:
+            dm = np.abs(matrix(labels["rig_in_vehicle"]) - matrix(rig_in_vehicle)).max()
+            check(dm <= 1e-12, "%s: rig_in_vehicle differs from the scenario's rig by %g" % (path, dm))
+    check(mounts, "no frames under %s" % folder)
+    return mounts
+
+
 def layout_topics():
     """The topics the shipped Foxglove layout names (image, calibration, 3D and raw panels)."""
     with open(os.path.join(SOURCE, "assets", "foxglove", "tofir_layout.json")) as f:
@@ -93,6 +139,9 @@ def case_run():
     check("/detector/detections" in out and "/tof/gt/instance" in out and "/odom" in out,
           "the run's export lists no detections, ground-truth images or odometry: " + out)
     read_back(run, run + ".mcap", "--gt-images")
+    # The default scenario's rig: pose_m [4.1, 0, 2.0], rpy_deg 0 on the vehicle.
+    mounts = check_frame_poses(run, {"t_m": [4.1, 0, 2.0], "rpy_deg": [0, 0, 0]})
+    check(set(mounts) == {"vehicle"}, "the default run's rig is not on the vehicle: %s" % mounts)
     exported = {line.split()[0] for line in out.splitlines()[1:]}
     missing = layout_topics() - exported
     check(not missing, "the Foxglove layout names topics the export lacks: %s" % sorted(missing))
@@ -104,6 +153,7 @@ def case_dataset():
           "--out", ds, "--threads", 2)
     tofir("export-mcap", ds, "--out", ds + ".mcap")
     read_back(ds, ds + ".mcap")
+    check(set(check_frame_poses(ds)) == {"world"}, "small.yaml's rig is not world-fixed")
     again = os.path.join(ARGS.out, "dataset_again.mcap")
     tofir("export-mcap", ds, "--out", again)
     with open(ds + ".mcap", "rb") as a, open(again, "rb") as b:
@@ -114,6 +164,17 @@ def case_dataset():
           3, "--out", rig, "--threads", 2)
     tofir("export-mcap", rig, "--out", rig + ".mcap")
     read_back(rig, rig + ".mcap")
+    check(set(check_frame_poses(rig)) == {"world"}, "rig_spec.yaml's rig is not world-fixed")
+    # On the vehicle or fixed in the world, a vehicle in every frame: /tf world -> base_link,
+    # /tf_static base_link -> rig or world -> rig.
+    vehicle = fresh("dataset_vehicle")
+    tofir("dataset", os.path.join(SOURCE, "tests", "data", "dataset", "vehicle_rig_spec.yaml"),
+          "--frames", 4, "--out", vehicle, "--threads", 2)
+    tofir("export-mcap", vehicle, "--out", vehicle + ".mcap")
+    read_back(vehicle, vehicle + ".mcap")
+    mounts = check_frame_poses(vehicle)
+    check(set(mounts) == {"vehicle", "world"},
+          "vehicle_rig_spec.yaml drew only %s mounts: the case covers one of the two" % mounts)
 
 
 def expect_error(folder, out, needle):

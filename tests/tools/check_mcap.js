@@ -187,6 +187,20 @@ function rotationVector(R) {
   return [(R[7] - R[5]) * s, (R[2] - R[6]) * s, (R[3] - R[1]) * s];
 }
 function sameRotation(a, b) { return a.every((v, i) => near(v, b[i], 1e-9)); }
+// The angle of the rotation from a to b (atan2 of the vee part and the trace: exact near 0).
+function rotationAngle(a, b) {
+  const D = multiply(transpose(a), b);
+  const v = [D[7] - D[5], D[2] - D[6], D[3] - D[1]].map((x) => x / 2);
+  return Math.atan2(Math.hypot(...v), (D[0] + D[4] + D[8] - 1) / 2);
+}
+// A decoded geometry_msgs/Transform as {R, t}, and the composition X_ab * X_bc.
+function transformOf(m) {
+  return { R: rotationFromQuaternion(m.rotation), t: [m.translation.x, m.translation.y, m.translation.z] };
+}
+function compose(ab, bc) {
+  const t = apply(ab.R, bc.t).map((x, i) => x + ab.t[i]);
+  return { R: multiply(ab.R, bc.R), t };
+}
 
 function stampNs(t) { return BigInt(t.sec) * 1000000000n + BigInt(t.nanosec); }
 function secondsToNs(s) { return BigInt(Math.round(s * 1e9)); }
@@ -211,23 +225,32 @@ function expectedMessages(folder, gtImages) {
   const expected = {};
   const add = (topic, e) => (expected[topic] = expected[topic] || []).push(e);
   let lastStatic = null;
-  const poses = frames.map((f) => JSON.parse(fs.readFileSync(path.join(f.dir, 'labels.json'),
-                                                              'utf8')).rig_in_world);
+  const labels = frames.map((f) => JSON.parse(fs.readFileSync(path.join(f.dir, 'labels.json'),
+                                                               'utf8')));
+  const vehicle = labels.every((l) => l.vehicle_in_world !== undefined);
   frames.forEach((f, k) => {
     const cal = readOpenCvYaml(path.join(f.dir, 'calibration.yaml'));
     const sensors = cal.sensors;
     const frameNs = secondsToNs(f.timeS);
     const sensorNs = (s) => secondsToNs(f.exposures[s] !== undefined ? f.exposures[s] : f.timeS);
-    const staticKey = JSON.stringify(sensors.map((s) => [cal[`true.${s}.R.data`],
-                                                         cal[`true.${s}.t.data`]]));
+    // The rig in its mount: on the vehicle (base_link -> rig) or fixed in the world.
+    const l = labels[k];
+    check(l.rig_mount === 'vehicle' || l.rig_mount === 'world', `frame ${k}: rig_mount ${l.rig_mount}`);
+    const mount = l.rig_mount === 'vehicle'
+      ? { parent: 'base_link', pose: l.rig_in_vehicle } : { parent: 'world', pose: l.rig_in_world };
+    const staticKey = JSON.stringify([mount, sensors.map((s) => [cal[`true.${s}.R.data`],
+                                                                 cal[`true.${s}.t.data`]])]);
     if (staticKey !== lastStatic) {
       lastStatic = staticKey;
-      add('/tf_static', { kind: 'tf_static', k, frameNs, cal, sensors });
+      add('/tf_static', { kind: 'tf_static', k, frameNs, cal, sensors, mount });
     }
-    add('/tf', { kind: 'tf', k, frameNs, pose: poses[k] });
-    if (!dataset && frames.length >= 2) {
+    if (l.vehicle_in_world !== undefined) {
+      add('/tf', { kind: 'tf', k, frameNs, pose: l.vehicle_in_world });
+    }
+    if (!dataset && vehicle && frames.length >= 2) {
       const a = Math.max(k - 1, 0), b = Math.min(k + 1, frames.length - 1);
-      add('/odom', { kind: 'odom', k, frameNs, pose: poses[k], before: poses[a], after: poses[b],
+      add('/odom', { kind: 'odom', k, frameNs, pose: l.vehicle_in_world,
+                     before: labels[a].vehicle_in_world, after: labels[b].vehicle_in_world,
                      dt: frames[b].timeS - frames[a].timeS });
     }
     add('/ground_truth/labels', { kind: 'json', k, frameNs, file: path.join(f.dir, 'labels.json') });
@@ -255,7 +278,7 @@ function expectedMessages(folder, gtImages) {
                                                   sensorNs: sensorNs(s), sensor: s, cal });
     }
   });
-  return { dataset, frames, expected };
+  return { dataset, frames, labels, expected };
 }
 
 // ---- Checks of one decoded message against what the folder says ----
@@ -307,9 +330,14 @@ function checkCameraInfo(msg, e, what) {
 
 function checkTfStatic(msg, e, what) {
   const children = msg.transforms.map((t) => t.child_frame_id);
-  check(JSON.stringify(children) === JSON.stringify(e.sensors.map((s) => `${s}_optical_frame`)),
+  check(JSON.stringify(children) ===
+        JSON.stringify(['rig', ...e.sensors.map((s) => `${s}_optical_frame`)]),
         `${what}: children ${children}`);
-  msg.transforms.forEach((t, i) => {
+  const [mount, ...cameras] = msg.transforms;
+  check(mount.header.frame_id === e.mount.parent, `${what}: rig parent ${mount.header.frame_id}`);
+  check(stampNs(mount.header.stamp) === e.frameNs, `${what}: stamp`);
+  checkPose(mount.transform.translation, mount.transform.rotation, e.mount.pose, `${what}: rig`);
+  cameras.forEach((t, i) => {
     const s = e.sensors[i];
     check(t.header.frame_id === 'rig', `${what}: parent ${t.header.frame_id}`);
     check(stampNs(t.header.stamp) === e.frameNs, `${what}: stamp`);
@@ -322,11 +350,12 @@ function checkTfStatic(msg, e, what) {
   });
 }
 
-function checkRigPose(position, orientation, e, what) {
-  const t = e.pose.t_m;
+// A position and quaternion against a labels.json pose {t_m, rpy_deg}.
+function checkPose(position, orientation, pose, what) {
+  const t = pose.t_m;
   check(near(position.x, t[0], 1e-9) && near(position.y, t[1], 1e-9) && near(position.z, t[2], 1e-9),
         `${what}: position`);
-  check(sameRotation(rotationFromQuaternion(orientation), rotationFromRpyDeg(e.pose.rpy_deg)),
+  check(sameRotation(rotationFromQuaternion(orientation), rotationFromRpyDeg(pose.rpy_deg)),
         `${what}: orientation`);
 }
 
@@ -364,15 +393,15 @@ function checkMessage(msg, e, dataset, what) {
     case 'tf': {
       check(msg.transforms.length === 1, `${what}: one transform`);
       const t = msg.transforms[0];
-      check(t.header.frame_id === 'world' && t.child_frame_id === 'rig', `${what}: frames`);
+      check(t.header.frame_id === 'world' && t.child_frame_id === 'base_link', `${what}: frames`);
       check(stampNs(t.header.stamp) === e.frameNs, `${what}: stamp`);
-      checkRigPose(t.transform.translation, t.transform.rotation, e, what);
+      checkPose(t.transform.translation, t.transform.rotation, e.pose, what);
       break;
     }
     case 'odom':
       checkHeader(msg, e, 'world', e.frameNs, dataset, what);
-      check(msg.child_frame_id === 'rig', `${what}: child frame`);
-      checkRigPose(msg.pose.pose.position, msg.pose.pose.orientation, e, what);
+      check(msg.child_frame_id === 'base_link', `${what}: child frame`);
+      checkPose(msg.pose.pose.position, msg.pose.pose.orientation, e.pose, what);
       checkTwist(msg.twist.twist, e, what);
       break;
     case 'json':
@@ -381,6 +410,36 @@ function checkMessage(msg, e, dataset, what) {
     default:
       check(false, `${what}: unknown expectation ${e.kind}`);
   }
+}
+
+// The TF tree each frame leaves, composed from the decoded messages: the latest /tf_static up to
+// the frame (the rig in its mount) and, on a vehicle, the frame's /tf (world -> base_link),
+// against labels.json's rig_in_world. Returns the largest errors (m, rad).
+function checkChains(frames, labels, decoded) {
+  let maxT = 0, maxR = 0;
+  frames.forEach((f, k) => {
+    const fixed = decoded.tfStatic.filter((d) => d.k <= k).pop();
+    check(fixed, `frame ${k}: no /tf_static before it`);
+    if (!fixed) return;
+    const mount = fixed.msg.transforms.find((t) => t.child_frame_id === 'rig');
+    let X_WR = transformOf(mount.transform);
+    if (mount.header.frame_id === 'base_link') {
+      const tf = decoded.tf.find((d) => d.k === k);
+      check(tf, `frame ${k}: the rig rides on base_link but the frame has no /tf`);
+      if (!tf) return;
+      const X_WV = tf.msg.transforms.find((t) => t.child_frame_id === 'base_link');
+      X_WR = compose(transformOf(X_WV.transform), X_WR);
+    } else {
+      check(mount.header.frame_id === 'world', `frame ${k}: rig parent ${mount.header.frame_id}`);
+    }
+    const truth = labels[k].rig_in_world;
+    const dt = Math.hypot(...X_WR.t.map((x, i) => x - truth.t_m[i]));
+    const dr = rotationAngle(X_WR.R, rotationFromRpyDeg(truth.rpy_deg));
+    check(dt <= 1e-6 && dr <= 1e-6, `frame ${k}: world -> rig from TF is ${dt} m, ${dr} rad off rig_in_world`);
+    maxT = Math.max(maxT, dt);
+    maxR = Math.max(maxR, dr);
+  });
+  return { frames: frames.length, max_m: maxT, max_rad: maxR };
 }
 
 // ---- The file ----
@@ -467,7 +526,8 @@ async function main() {
   const records = readRecords(bytes, readers);
   const indexed = await checkSummary(bytes, records, readers);
 
-  const { dataset, frames, expected } = expectedMessages(args.folder, args.gtImages);
+  const { dataset, frames, labels, expected } = expectedMessages(args.folder, args.gtImages);
+  const decoded = { tfStatic: [], tf: [] };
   const schemas = new Map(), channels = new Map();
   for (const r of records) {
     if (r.type === 'Schema' && !schemas.has(r.id)) {
@@ -512,14 +572,17 @@ async function main() {
       lastStamp[topic] = ns;
     }
     checkMessage(msg, e, dataset, what);
+    if (topic === '/tf_static') decoded.tfStatic.push({ k: e.k, msg });
+    if (topic === '/tf') decoded.tf.push({ k: e.k, msg });
   }
+  const chain = checkChains(frames, labels, decoded);
   for (const [topic, list] of Object.entries(expected)) {
     check((seen[topic] || 0) === list.length, `${topic}: ${seen[topic] || 0} messages, expected ${list.length}`);
   }
 
   const summary = {
     file: args.mcap, bytes: bytes.length, kind: dataset ? 'dataset' : 'run', frames: frames.length,
-    messages: Number(indexed.statistics.messageCount), topics: seen, failures,
+    messages: Number(indexed.statistics.messageCount), topics: seen, chain, failures,
   };
   console.log(JSON.stringify(summary));
   process.exit(failures === 0 ? 0 : 1);
