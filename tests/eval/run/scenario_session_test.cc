@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/math.h"
 #include "eval/dataset/dataset_manifest.h"
+#include "eval/export/rig_messages.h"
 #include "tests/test_util.h"
 
 namespace tofir::eval {
@@ -116,13 +117,6 @@ TEST(ScenarioSession, AFailedWriteNamesTheFileAndLeavesNoTemporaryFiles) {
   }
 }
 
-// A labels.json pose {t_m, rpy_deg} as a transform.
-core::Transform PoseOf(const nlohmann::json& pose) {
-  const auto t = pose.at("t_m").get<std::vector<double>>();
-  const auto rpy = pose.at("rpy_deg").get<std::vector<double>>();
-  return core::MakeTransform(core::Vec3(t[0], t[1], t[2]), core::Vec3(rpy[0], rpy[1], rpy[2]));
-}
-
 // labels.json's vehicle_in_world is the simulated vehicle at the frame time: the scripted motion
 // drives straight along the heading at speed_mps (docs/scenario.md), so at t it is at
 // start_m + speed t (cos h, sin h) with yaw h. rig_in_vehicle is the scenario's rig.pose_m and
@@ -135,21 +129,23 @@ TEST(ScenarioSession, LabelsGiveTheVehiclePoseAndTheRigMount) {
   const std::filesystem::path dir = testing::TempDir("session_vehicle_labels") / "frame";
   session.WriteFrame(t, 0, dir.string(), 2);
   const nlohmann::json labels = nlohmann::json::parse(std::ifstream(dir / "labels.json"));
+  const FramePoses poses = ReadFramePoses(dir.string());  // the keys, as export-mcap reads them
 
   const double h = core::DegToRad(scenario.vehicle->heading_deg);
   const core::Vec3 start = scenario.vehicle->start_m;
   const core::Vec3 p_W =
       start + scenario.vehicle->speed_mps * t * core::Vec3(std::cos(h), std::sin(h), 0);
-  const core::Transform X_WV = PoseOf(labels.at("vehicle_in_world"));
+  ASSERT_TRUE(poses.X_WV && poses.X_VR);
+  const core::Transform& X_WV = *poses.X_WV;
   EXPECT_LT((X_WV.translation() - p_W).norm(), 1e-12);
   EXPECT_TRUE(X_WV.linear().isApprox(
       core::RotationFromRpyDeg(core::Vec3(0, 0, scenario.vehicle->heading_deg)), 1e-12));
   EXPECT_TRUE(X_WV.isApprox(session.PoseAt(t).X_WV, 1e-12));
 
   EXPECT_EQ(labels.at("rig_mount"), "vehicle");
-  const core::Transform X_VR = PoseOf(labels.at("rig_in_vehicle"));
+  const core::Transform& X_VR = *poses.X_VR;
   EXPECT_TRUE(X_VR.isApprox(core::MakeTransform(scenario.rig.pose_m, scenario.rig.rpy_deg), 1e-12));
-  EXPECT_TRUE(PoseOf(labels.at("rig_in_world")).isApprox(X_WV * X_VR, 1e-12));
+  EXPECT_TRUE(poses.X_WR.isApprox(X_WV * X_VR, 1e-12));
 }
 
 // A rig fixed in the world in a scenario without a vehicle: rig_mount world and no vehicle pose.
@@ -161,8 +157,10 @@ TEST(ScenarioSession, LabelsOfAWorldFixedRigHaveNoVehicle) {
   EXPECT_EQ(labels.at("rig_mount"), "world");
   EXPECT_FALSE(labels.contains("rig_in_vehicle"));
   EXPECT_FALSE(labels.contains("vehicle_in_world"));
-  EXPECT_TRUE(PoseOf(labels.at("rig_in_world"))
-                  .isApprox(core::MakeTransform(Small().rig.pose_m, Small().rig.rpy_deg), 1e-12));
+  const FramePoses poses = ReadFramePoses(dir.string());
+  EXPECT_FALSE(poses.X_WV || poses.X_VR);
+  EXPECT_TRUE(
+      poses.X_WR.isApprox(core::MakeTransform(Small().rig.pose_m, Small().rig.rpy_deg), 1e-12));
 }
 
 }  // namespace
