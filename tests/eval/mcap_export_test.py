@@ -14,8 +14,8 @@ check_mcap.js composes each frame's TF chain world -> [base_link ->] rig from th
 /tf_static and /tf and checks it against labels.json's rig_in_world (1e-6 m, 1e-6 rad); here
 each labels.json's poses are checked with SciPy: rig_in_world = vehicle_in_world * rig_in_vehicle
 for a rig on the vehicle, and the mount against the scenario's rig.pose_m / rpy_deg.
-  errors   a folder that is neither a run nor a dataset, a missing frame folder, a damaged PNG:
-           one line naming the file, exit 2, no output file
+  errors   a folder that is neither a run nor a dataset, a missing frame folder, a damaged PNG,
+           a labels.json without rig_mount: one line naming the file, exit 2, no output file
 
   mcap_export_test.py --tofir build/app/tofir --out DIR CASE
 Exit 77 (ctest SKIP_RETURN_CODE) when node or the npm readers are missing (run, dataset).
@@ -198,6 +198,14 @@ def case_errors():
     ds = os.path.join(root, "ds")
     tofir("dataset", os.path.join(SOURCE, "tests", "data", "dataset", "small.yaml"), "--frames", 2,
           "--out", ds, "--threads", 2)
+    # A labels.json without rig_mount (written before it existed): the file and the key.
+    labels_path = os.path.join(ds, "frames", "000000", "labels.json")
+    original = open(labels_path).read()
+    labels = json.loads(original)
+    del labels["rig_mount"]
+    open(labels_path, "w").write(json.dumps(labels))
+    expect_error(ds, os.path.join(root, "a2.mcap"), labels_path + ": rig_mount")
+    open(labels_path, "w").write(original)
     damaged = os.path.join(ds, "frames", "000001", "tof_amplitude.png")
     with open(damaged, "r+b") as f:
         f.truncate(200)
