@@ -5,6 +5,7 @@ add_library(tofir_core
   config_schema.cc
   error.cc
   input_file.cc
+  limits.cc
   markup.cc
   math.cc
   message_text.cc

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/limits.h"
 #include "core/message_text.h"
 
 namespace tofir::core {
@@ -240,7 +241,7 @@ RigConfig ReadRig(const ConfigNode& n) {
   r.rpy_deg = n.GetVector3("rpy_deg", r.rpy_deg, kAngleDeg);
   const std::string need = "must list at least one sensor";
   if (!n.Has("sensors")) n.FailKey("sensors", need);
-  const std::vector<ConfigNode> items = n.Child("sensors").Items();
+  const std::vector<ConfigNode> items = ItemsWithin(n, "sensors", kMaxRigSensors, "sensors");
   if (items.empty()) n.FailKey("sensors", need);
   std::set<std::string> names;
   for (const ConfigNode& item : items) {
@@ -346,7 +347,7 @@ Scenario ReadScenario(const ConfigNode& root) {
     for (const ConfigNode& item : root.Child("media").Items()) s.media.push_back(ReadMedium(item));
   }
   if (root.Has("people")) {
-    const std::vector<ConfigNode> items = root.Child("people").Items();
+    const std::vector<ConfigNode> items = ItemsWithin(root, "people", kMaxPeople, "people");
     std::set<std::string> names;
     for (std::size_t i = 0; i < items.size(); ++i) {
       s.people.push_back(ReadPerson(items[i], i));

@@ -29,6 +29,11 @@ class PoseTrack : public scenes::PoseSource {
   double begin_s() const { return times_.empty() ? 0 : times_.front(); }
   double end_s() const { return times_.empty() ? 0 : times_.back(); }
   scenes::WorldPose Step(std::size_t step) const { return Interpolate(step, step, 0); }
+  // The bytes one recorded step holds (a run checks its track against core::kMaxPoseTrackBytes
+  // before simulating).
+  std::size_t bytes_per_step() const { return per_step_ * sizeof(Rigid) + sizeof(double); }
+  // Rigid transforms per step: every actor part, every actor, the vehicle.
+  std::size_t poses_per_step() const { return per_step_; }
 
  private:
   // One rigid transform as position + unit quaternion.

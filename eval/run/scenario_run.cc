@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
+#include "core/limits.h"
 #include "core/progress.h"
 #include "eval/dataset/dataset_manifest.h"
 #include "eval/dataset/labels.h"
@@ -322,6 +323,75 @@ void AdvanceSimulation(double t, sim::Simulator* simulator, RunSummary* summary)
   summary->sim_wall_s += core::SecondsSince(t0);
 }
 
+// The simulation from where it is to `duration`, a simulated second at a time with a progress
+// line (the same steps as one AdvanceTo: the step is fixed).
+void FinishSimulation(double duration, const RunOptions& options, sim::Simulator* simulator,
+                      RunSummary* summary) {
+  const double from = simulator->track().end_s();
+  const auto seconds = static_cast<int64_t>(std::ceil(duration - from));
+  core::Progress progress("simulate", std::max<int64_t>(seconds, 1), "simulated s",
+                          options.progress && seconds > 1 ? stderr : nullptr);
+  for (int64_t k = 1; k < seconds; ++k) {
+    AdvanceSimulation(from + static_cast<double>(k), simulator, summary);
+    progress.Advance();
+  }
+  AdvanceSimulation(duration, simulator, summary);
+  progress.Advance();
+}
+
+// The sensor exposures a run of `duration` makes at most: each sensor's rate times the
+// duration, plus one.
+double MostExposures(const std::vector<sim::SensorTiming>& timings, double duration) {
+  double exposures = 0;
+  for (const sim::SensorTiming& t : timings) exposures += std::floor(duration * t.rate_hz) + 1;
+  return exposures;
+}
+
+// What a run of `duration` allocates for its pose track and time line and writes as sensor
+// pixels, checked before any of it is: core::Error naming the scenario, the limit and the
+// longest duration within it.
+void CheckRunBudgets(const core::Scenario& scenario, const sensors::Rig& rig,
+                     const std::vector<sim::SensorTiming>& timings, const sim::Simulator& simulator,
+                     double duration, bool sensor_frames) {
+  const core::Location where{scenario.source, 0, 0};
+  const std::string run = "a run of " + core::FormatNumber(duration) +
+                          " s (--duration, else the scenario's duration_s)";
+  const sim::PoseTrack& track = simulator.track();
+  const double steps_per_s = 1.0 / simulator.timestep_s();
+  const double track_bytes =
+      (duration * steps_per_s + 2) * static_cast<double>(track.bytes_per_step());
+  if (track_bytes > static_cast<double>(core::kMaxPoseTrackBytes)) {
+    const double longest = static_cast<double>(core::kMaxPoseTrackBytes) /
+                               static_cast<double>(track.bytes_per_step()) / steps_per_s -
+                           1;
+    throw core::Error(where, run + " records " + core::BytesText(track_bytes) + " of poses (" +
+                                 std::to_string(track.poses_per_step()) +
+                                 " per simulation step), more than the limit of " +
+                                 core::BytesText(static_cast<double>(core::kMaxPoseTrackBytes)) +
+                                 "; this scenario runs at most " +
+                                 core::FormatNumber(std::floor(longest)) + " s: lower --duration");
+  }
+  const double exposures = MostExposures(timings, duration);
+  if (exposures > static_cast<double>(core::kMaxRunFrames)) {
+    throw core::Error(where, run + " makes up to " + core::FormatNumber(exposures) +
+                                 " sensor frames, more than the limit of " +
+                                 std::to_string(core::kMaxRunFrames) +
+                                 ": lower --duration or --rate");
+  }
+  if (!sensor_frames) return;
+  double pixels = 0;
+  for (int i = 0; i < rig.size(); ++i) {
+    const core::CameraIntrinsics& k = rig.calibration().sensors[i].intrinsics;
+    pixels += (std::floor(duration * timings[i].rate_hz) + 1) * k.width * k.height;
+  }
+  if (pixels > static_cast<double>(core::kMaxOutputPixels)) {
+    throw core::Error(where, run + " writes " + core::FormatNumber(pixels) +
+                                 " sensor pixels, more than the limit of " +
+                                 std::to_string(core::kMaxOutputPixels) +
+                                 ": lower --duration or --rate");
+  }
+}
+
 // Sensor frames, each as soon as the simulation has covered its exposures.
 void WriteSensorFrames(const std::vector<sim::SensorTiming>& timings,
                        const std::vector<sim::TimelineFrame>& frames, const fs::path& out,
@@ -378,6 +448,9 @@ void WritePreviews(const ScenarioSession& session, const sim::Simulator& simulat
         options.preview_fps, options.preview_width, options.preview_height));
     summary->video_codec = videos.back()->codec();
   }
+  core::Progress progress("previews",
+                          static_cast<int64_t>(std::ceil(duration * options.preview_fps)), "frames",
+                          options.progress ? stderr : nullptr);
   sim::PreviewMarks marks;
   std::size_t next_step = 0;
   const std::size_t path_every =
@@ -395,6 +468,7 @@ void WritePreviews(const ScenarioSession& session, const sim::Simulator& simulat
           image);
       videos[v]->Write(image);
     }
+    progress.Advance();
   }
   for (const std::unique_ptr<Video>& video : videos) video->Finish();
   summary->preview_wall_s = core::SecondsSince(t0);
@@ -407,8 +481,6 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   RunSummary summary;
   const double duration = options.duration_s > 0 ? options.duration_s : scenario.duration_s;
   const fs::path out(options.out_dir);
-  // The output folder, cleared of an earlier run's outputs.
-  PrepareOutDir(out, options.force);
 
   // World, rig and sensors; the MuJoCo model (its build counts as simulation time), whose track
   // the sensors render from. Each sensor's state (the thermal bolometer lag and AGC smoothing)
@@ -434,8 +506,11 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   }
   summary.pipeline = loop_config.pipeline;
 
-  // The time line of every sensor's exposures.
+  // The time line of every sensor's exposures, once the run is known to fit its budgets.
   const std::vector<sim::SensorTiming> timings = SensorTimings(session.rig(), options.rate_hz);
+  CheckRunBudgets(scenario, session.rig(), timings, simulator, duration, options.sensor_frames);
+  // The output folder, cleared of an earlier run's outputs.
+  PrepareOutDir(out, options.force);
   const std::vector<sim::TimelineFrame> frames = sim::MakeTimeline(timings, duration);
   io::WriteFileAtomic((out / "timeline.json").string(),
                       TimelineJson(frames, timings).dump(2) + "\n");
@@ -444,7 +519,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   if (options.sensor_frames) {
     WriteSensorFrames(timings, frames, out, options, &session, &simulator, loop.get(), &summary);
   }
-  AdvanceSimulation(duration, &simulator, &summary);
+  FinishSimulation(duration, options, &simulator, &summary);
 
   // Previews of the whole track.
   if (options.previews) WritePreviews(session, simulator, duration, out, options, &summary);

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <functional>
+#include <stdexcept>
 
 #include "core/paths.h"
 #include "core/progress.h"
@@ -18,6 +20,19 @@
 #include "scenes/world/world_builder.h"
 
 namespace tofir::eval {
+namespace {
+
+// Runs a sensor's render; an internal error in it (a ray Embree cannot trace:
+// scenes/world/ray_scene.cc) names the sensor.
+void NamingSensor(const std::string& sensor, const std::function<void()>& render) {
+  try {
+    render();
+  } catch (const std::logic_error& e) {
+    throw std::logic_error("sensor '" + sensor + "': " + e.what());
+  }
+}
+
+}  // namespace
 
 core::Scenario LoadScenarioOrDefault(const std::string& path) {
   core::Scenario scenario =
@@ -107,7 +122,9 @@ void ScenarioSession::RenderGroundTruthOf(int sensor, double time_s, int threads
   const double t = time_s + rig_.calibration().sensors[sensor].time_offset_s;
   const scenes::WorldPose pose = motion_->PoseAt(t);
   ray_scene_->SetPose(pose);
-  cameras_[sensor].Render(*ray_scene_, rig_.X_WS(world_, pose, sensor), threads, out);
+  NamingSensor(rig_.calibration().sensors[sensor].name, [&] {
+    cameras_[sensor].Render(*ray_scene_, rig_.X_WS(world_, pose, sensor), threads, out);
+  });
 }
 
 std::vector<sensors::GroundTruthImages> ScenarioSession::RenderGroundTruth(double time_s,
@@ -194,7 +211,9 @@ void ScenarioSession::WriteFrameFiles(double time_s, int frame_index, const std:
     request.exposure.seed = scenario_.seed;
     request.exposure.sensor_id = static_cast<uint64_t>(i);
     request.carry_state = carry_sensor_state_;
-    outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
+    NamingSensor(sensor.name, [&] {
+      outputs_[i]->RenderAndWrite(request, (fs::path(dir) / sensor.name).string());
+    });
     frame_stats.sensor_s[i] = core::SecondsSince(t);
   }
 

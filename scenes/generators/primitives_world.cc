@@ -7,6 +7,7 @@
 
 #include "core/config_reader.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "core/message_text.h"
 #include "core/scenario.h"
 
@@ -107,7 +108,8 @@ void ReadPrimitiveObjects(const core::ConfigNode& parent, const char* key,
                           std::vector<PrimitiveObjectConfig>* objects) {
   const std::string need = "must list at least one object for world.type primitives";
   if (!parent.Has(key)) parent.FailKey(key, need);
-  const std::vector<core::ConfigNode> items = parent.Child(key).Items();
+  const std::vector<core::ConfigNode> items =
+      core::ItemsWithin(parent, key, core::kMaxPrimitiveObjects, "objects");
   if (items.empty()) parent.FailKey(key, need);
   std::set<std::string> names;
   for (std::size_t i = 0; i < items.size(); ++i) {

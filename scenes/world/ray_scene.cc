@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
 #include "core/error.h"
@@ -97,9 +99,35 @@ void InitContext(const RayQueryOptions& options, RTCIntersectContext* context) {
                                     : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
 }
 
+// Embree's own bound on ray origins and directions (FLT_LARGE in its ray.valid(), 1.844e18):
+// beyond it, or at NaN, its debug assertion aborts the process.
+constexpr float kMaxRayComponent = 1.8e18f;
+
+bool ValidVector(const core::Vec3f& v) {
+  return std::abs(v.x()) <= kMaxRayComponent && std::abs(v.y()) <= kMaxRayComponent &&
+         std::abs(v.z()) <= kMaxRayComponent;  // false at NaN
+}
+
+// A ray Embree accepts; an internal error (std::logic_error: a sensor made it, the input cannot)
+// otherwise. ScenarioSession adds the sensor's name.
+void CheckRay(const Ray& r) {
+  if (ValidVector(r.origin_W) && ValidVector(r.direction_W) && !std::isnan(r.t_near) &&
+      !std::isnan(r.t_far) && r.t_near >= 0 && std::isfinite(r.time)) {
+    return;
+  }
+  char text[256];
+  std::snprintf(text, sizeof(text),
+                "a ray that Embree cannot trace (origin %g %g %g, direction %g %g %g, t %g..%g) "
+                "was not traced",
+                r.origin_W.x(), r.origin_W.y(), r.origin_W.z(), r.direction_W.x(),
+                r.direction_W.y(), r.direction_W.z(), r.t_near, r.t_far);
+  throw std::logic_error(text);
+}
+
 // rays[0..count) as one Embree packet; the unused lanes repeat rays[0] and are switched off in
 // `valid`.
 void ToEmbreeRay16(const Ray* rays, int count, int valid[16], RTCRay16* ray) {
+  for (int i = 0; i < count; ++i) CheckRay(rays[i]);
   for (int i = 0; i < 16; ++i) {
     const bool on = i < count;
     valid[i] = on ? -1 : 0;
@@ -132,6 +160,7 @@ core::Vec3f InterpolatedNormal(const std::vector<std::array<core::Vec3f, 3>>& no
 }  // namespace
 
 void ToEmbreeRay(const Ray& r, RTCRayHit* rh) {
+  CheckRay(r);
   rh->ray.org_x = r.origin_W.x();
   rh->ray.org_y = r.origin_W.y();
   rh->ray.org_z = r.origin_W.z();

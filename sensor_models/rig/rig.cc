@@ -1,6 +1,7 @@
 #include "sensor_models/rig/rig.h"
 
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace tofir::sensors {
 
@@ -20,7 +21,18 @@ std::vector<SensorPreset> LoadPresets(const core::Scenario& scenario) {
                       "or use mount: world");
   }
   std::vector<SensorPreset> presets;
-  for (const core::SensorConfig& s : scenario.rig.sensors) presets.push_back(PresetForSensor(s));
+  int64_t pixels = 0;
+  for (const core::SensorConfig& s : scenario.rig.sensors) {
+    presets.push_back(PresetForSensor(s));
+    pixels += int64_t{presets.back().intrinsics.width} * presets.back().intrinsics.height;
+  }
+  // Each sensor's ray tables and images scale with its pixels: the rig's sum is bounded too.
+  if (pixels > core::kMaxRigPixels) {
+    throw core::Error(scenario.rig.where, "rig.sensors have " + std::to_string(pixels) +
+                                              " pixels together, more than the limit of " +
+                                              std::to_string(core::kMaxRigPixels) +
+                                              " (8 Mpx; docs/scenario.md \"Limits\")");
+  }
   return presets;
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/limits.h"
 #include "core/message_text.h"
 #include "core/paths.h"
 #include "sensor_models/structured_light/structured_light_camera.h"
@@ -58,11 +59,31 @@ const ParameterSpec* FindSpec(const std::string& type, const std::string& key) {
   return nullptr;
 }
 
-// Recomputes the fields derived from the camera keys.
+// The key an image size error points at: width_px when a scenario overrides it (its location is
+// not in the preset's own file, where `type` is, as `type` cannot be overridden), else height_px.
+const char* SizeKeyToBlame(const SensorPreset& p) {
+  const auto file_of = [&](const char* key) {
+    const auto it = p.parameters.find(key);
+    return it == p.parameters.end() ? std::string() : it->second.where.file;
+  };
+  const std::string width_file = file_of("width_px");
+  return !width_file.empty() && width_file != file_of("type") ? "width_px" : "height_px";
+}
+
+// Recomputes the fields derived from the camera keys; core::Error when the image has more than
+// core::kMaxSensorPixels.
 void Derive(SensorPreset* p) {
   p->description = p->Text("description");
   const int w = static_cast<int>(p->Number("width_px"));
   const int h = static_cast<int>(p->Number("height_px"));
+  if (int64_t{w} * h > core::kMaxSensorPixels) {
+    schema_internal::FailParameter(p, SizeKeyToBlame(*p),
+                                   "makes an image of " + std::to_string(w) + " x " +
+                                       std::to_string(h) + " = " + std::to_string(int64_t{w} * h) +
+                                       " pixels, more than the limit of " +
+                                       std::to_string(core::kMaxSensorPixels) +
+                                       " (4 Mpx, e.g. 2048 x 2048; docs/scenario.md \"Limits\")");
+  }
   p->intrinsics =
       core::CameraIntrinsics::FromFov(w, h, p->Number("hfov_deg"), p->Number("vfov_deg"));
   const std::vector<double>& d = p->Numbers("distortion");

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,42 @@ TEST(RaySceneTest, WallAtTwoMetres) {
   Ray short_ray = MakeRay(Vec3::Zero(), Vec3::UnitX());
   short_ray.t_far = 1.9f;
   EXPECT_FALSE(scene.Intersect(short_ray).Hit());
+}
+
+// Issue 20: a ray Embree cannot trace (an origin of 1e19 m, a NaN direction) is an internal
+// error (std::logic_error) on every path into Embree, never its assertion's abort; the scene
+// still traces good rays afterwards.
+TEST(RaySceneTest, RaysEmbreeCannotTraceAreAnErrorNotAnAbort) {
+  World w = MakeEmptyWorld();
+  AddStatic(&w, "wall", MakeBox(Vec3(0.1, 8, 8)), MakeTransform(Vec3(2.05, 0, 0), Vec3::Zero()), 0,
+            7);
+  RayScene scene(w);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  Ray far = MakeRay(Vec3::Zero(), Vec3::UnitX());
+  far.origin_W.y() = 1e19f;
+  Ray not_a_number = MakeRay(Vec3::Zero(), Vec3::UnitX());
+  not_a_number.direction_W.z() = nan;
+  Ray bad_range = MakeRay(Vec3::Zero(), Vec3::UnitX());
+  bad_range.t_far = nan;
+  for (const Ray& bad : {far, not_a_number, bad_range}) {
+    EXPECT_THROW(scene.Intersect(bad), std::logic_error);
+    EXPECT_THROW(scene.Occluded(bad), std::logic_error);
+    std::vector<Ray> batch(40, MakeRay(Vec3::Zero(), Vec3::UnitX()));
+    batch[37] = bad;
+    std::vector<RayHit> hits(batch.size());
+    EXPECT_THROW(scene.IntersectBatch(batch.data(), batch.size(), hits.data(), 2),
+                 std::logic_error);
+    bool occluded[16];
+    EXPECT_THROW(scene.Occluded16(batch.data() + 32, 8, occluded), std::logic_error);
+  }
+  try {
+    scene.Intersect(far);
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a ray that Embree cannot trace (origin 0 1e+19 0"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NEAR(scene.Intersect(MakeRay(Vec3::Zero(), Vec3::UnitX())).distance_m, 2.0, 1e-6);
 }
 
 TEST(RaySceneTest, ActorPartFollowsSetPoseAndRotatesNormals) {
