@@ -14,8 +14,14 @@ namespace fs = std::filesystem;
   throw Error(Location{path, 0, 0}, message);
 }
 
+// "16 MiB" for a whole number of MiB, else the bytes.
+std::string SizeText(uint64_t bytes) {
+  constexpr uint64_t kMiB = uint64_t{1} << 20;
+  return bytes % kMiB == 0 ? std::to_string(bytes / kMiB) + " MiB" : std::to_string(bytes) + " B";
+}
+
 // The size of `path` when it is a regular file within the limit; an error otherwise.
-uint64_t CheckedSize(const std::string& path) {
+uint64_t CheckedSize(const std::string& path, uint64_t max_bytes) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (ec || !fs::exists(status)) Fail(path, "cannot open file");
@@ -25,18 +31,18 @@ uint64_t CheckedSize(const std::string& path) {
   }
   const uint64_t size = fs::file_size(path, ec);
   if (ec) Fail(path, "cannot open file: " + ec.message());
-  if (size > kMaxInputFileBytes) {
+  if (size > max_bytes) {
     Fail(path, "is " + std::to_string(size) + " bytes, more than the limit of " +
-                   std::to_string(kMaxInputFileBytes) + " (16 MiB)");
+                   std::to_string(max_bytes) + " (" + SizeText(max_bytes) + ")");
   }
   return size;
 }
 
 }  // namespace
 
-std::string ReadInputFile(const std::string& path) {
+std::string ReadInputFile(const std::string& path, uint64_t max_bytes) {
   if (path.empty()) throw Error("an input file path is empty");
-  const uint64_t size = CheckedSize(path);
+  const uint64_t size = CheckedSize(path, max_bytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, "cannot open file");
   // Read at most one byte past the checked size: a file that grows meanwhile is refused.

@@ -2,6 +2,7 @@
 # Eigen), never scenes/sim/sensor_models/eval (docs/architecture.md).
 add_library(tofir_detector STATIC
   detection.cc
+  model_storage.cc
   fusion/depth_cloud.cc
   fusion/depth_clusters.cc
   fusion/ground_plane_ranging.cc
@@ -39,9 +40,12 @@ add_library(tofir_detector STATIC
   tracking/constant_velocity.cc
   tracking/person_tracker.cc
 )
+# Model files are inflated with zlib within a size limit before OpenCV parses them
+# (model_storage.h).
+find_package(ZLIB REQUIRED)
 target_link_libraries(tofir_detector
   PUBLIC tofir_core ${OpenCV_LIBS}
-  PRIVATE tofir_warnings)
+  PRIVATE ZLIB::ZLIB tofir_warnings)
 # Scan matching (ego/scan_matching.h): OpenCV's ICP (libopencv-contrib-dev, which libopencv-dev
 # pulls in) and FLANN's k-d tree.
 # After the line above: find_package sets OpenCV_LIBS to the components it is asked for.

@@ -8,12 +8,11 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <random>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "io/write_times.h"
 
 namespace tofir::io {
@@ -82,11 +81,7 @@ void WriteTemporary(const std::string& path, const std::string& temp,
 }  // namespace
 
 std::string ReadFileText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::Error(core::Location{path, 0, 0}, "cannot read file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return core::ReadInputFile(path, core::kMaxReadBackFileBytes);
 }
 
 void WriteBytesAtomic(const std::string& path, const std::vector<std::string_view>& pieces,

@@ -19,7 +19,9 @@
 
 namespace tofir::io {
 
-// The whole file as bytes; core::Error "cannot read file" naming the path when it cannot be read.
+// The whole file as bytes, read only when it is a regular file of at most
+// core::kMaxReadBackFileBytes (core/input_file.h); core::Error naming the path otherwise (a folder,
+// FIFO or device, too large, missing or unreadable).
 std::string ReadFileText(const std::string& path);
 
 struct AtomicWriteOptions {

@@ -1,6 +1,7 @@
 #include "detector/range/model_file.h"
 
 #include "core/error.h"
+#include "detector/model_storage.h"
 #include "detector/thermal/thermal_classifier.h"
 
 namespace tofir::detector {
@@ -19,14 +20,7 @@ cv::FileStorage OpenModelForWriting(const std::string& path, const std::string& 
 
 cv::FileStorage OpenModelForReading(const std::string& path, const std::string& format, int version,
                                     const std::string& what) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw core::Error(
-        path + ": not a readable model file (OpenCV FileStorage: " + std::string(e.err) + ")");
-  }
-  if (!fs.isOpened()) throw core::Error(path + ": cannot open model file");
+  cv::FileStorage fs = OpenModelStorage(path);
   if (!fs["format"].isString() || fs["format"].string() != format) {
     throw core::Error(path + ": key 'format' must be '" + format + "' (not a " + what + ")");
   }

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "core/error.h"
+#include "detector/model_storage.h"
 #include "detector/thermal/mlp_classifier.h"
 #include "detector/thermal/parzen_classifier.h"
 #include "detector/thermal/svm_classifier.h"
@@ -53,14 +54,7 @@ void SaveClassifier(const ThermalClassifier& classifier, const std::string& path
 }
 
 std::unique_ptr<ThermalClassifier> LoadClassifier(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw core::Error(
-        path + ": not a readable model file (OpenCV FileStorage: " + std::string(e.err) + ")");
-  }
-  if (!fs.isOpened()) throw core::Error(path + ": cannot open model file");
+  cv::FileStorage fs = OpenModelStorage(path);
   const cv::FileNode format = fs["format"];
   if (!format.isString() || format.string() != kFormat) {
     throw core::Error(path + ": key 'format' must be '" + kFormat + "' (not a tofir model file)");

@@ -2,10 +2,9 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "core/error.h"
+#include "io/atomic_file.h"
 #include "io/sha256.h"
 
 namespace tofir::eval {
@@ -124,10 +123,9 @@ nlohmann::json MakeManifest(const DatasetHeader& header, const std::vector<Frame
 
 nlohmann::json ReadManifest(const std::string& dir) {
   const std::string path = (fs::path(dir) / "manifest.json").string();
-  std::ifstream in(path);
-  if (!in) throw core::Error(core::Location{path, 0, 0}, "cannot read the dataset manifest");
+  const std::string text = io::ReadFileText(path);  // a regular file within the read-back limit
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw core::Error(core::Location{path, 0, 0}, std::string("malformed manifest: ") + e.what());
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -12,6 +11,7 @@
 #include "core/error.h"
 #include "eval/dataset/dataset_manifest.h"
 #include "eval/report/previews.h"
+#include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "io/png_read.h"
 
@@ -146,9 +146,9 @@ void DrawBoxes(const nlohmann::json& labels, const fs::path& labels_path, const 
 
 nlohmann::json ReadFrameLabels(const fs::path& frame_dir) {
   nlohmann::json labels;
-  std::ifstream in(frame_dir / "labels.json");
+  const std::string text = io::ReadFileText((frame_dir / "labels.json").string());
   try {
-    labels = nlohmann::json::parse(in);
+    labels = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw core::Error(core::Location{(frame_dir / "labels.json").string(), 0, 0},
                       std::string("cannot read labels: ") + e.what());

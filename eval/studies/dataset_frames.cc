@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +9,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "eval/dataset/dataset_manifest.h"
+#include "io/atomic_file.h"
 #include "io/png_read.h"
 
 namespace tofir::eval {
@@ -41,13 +41,12 @@ std::vector<std::string> ListFrameDirs(const std::string& dataset_dir) {
 
 DatasetFrame ReadDatasetFrame(const std::string& frame_dir, nlohmann::json* labels) {
   const fs::path labels_path = fs::path(frame_dir) / "labels.json";
-  std::ifstream in(labels_path);
-  if (!in) throw core::Error(labels_path.string() + ": file missing");
+  const std::string text = io::ReadFileText(labels_path.string());
   nlohmann::json parsed;
   DatasetFrame f;
   f.dir = frame_dir;
   try {
-    in >> parsed;
+    parsed = nlohmann::json::parse(text);
     f.frame_index = parsed.at("frame").get<int>();
     f.scenario = parsed.at("scenario").get<std::string>();
   } catch (const nlohmann::json::exception& e) {

@@ -88,6 +88,30 @@ TEST(ConfigNode, EchoedKeysAndValuesAreOneShortLine) {
                "v.yaml:3:4: c must be one of x | y, got 'p\\nq'");
 }
 
+// Issue 20: flow collections nested deeper than 64 are refused before yaml-cpp tokenises the
+// file (16 MiB of "[" took 55 s and 2.4 GB before its own depth limit); brackets in quoted
+// scalars and comments do not count, and 64 levels still parse.
+TEST(ConfigNode, DeepFlowNestingIsRefusedBeforeParsing) {
+  try {
+    ConfigNode::LoadString("a: 1\nb: " + std::string(1 << 20, '[') + "\n", "deep.yaml");
+    ADD_FAILURE() << "no error for deep nesting";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "deep.yaml:2:68: YAML nesting deeper than 64 levels of [ ] or { } (no scenario "
+              "nests more than 4)");
+  }
+  const std::string brackets(100, '[');
+  const ConfigNode quoted = ConfigNode::LoadString(
+      "a: \"" + brackets + "\"\nb: '" + brackets + "'\n# " + brackets + "\nc: x" + brackets + "\n",
+      "q.yaml");
+  EXPECT_EQ(quoted.Get<std::string>("a"), brackets);
+  EXPECT_EQ(quoted.Get<std::string>("b"), brackets);
+  EXPECT_EQ(quoted.Get<std::string>("c"), "x" + brackets);
+  const ConfigNode deepest = ConfigNode::LoadString(
+      "a: " + std::string(64, '[') + "1" + std::string(64, ']') + "\n", "ok.yaml");
+  EXPECT_TRUE(deepest.Child("a").IsSequence());
+}
+
 TEST(ConfigNode, TypedReadsAndFallbacks) {
   const ConfigNode n = ConfigNode::LoadString(
       "a: 3\n"

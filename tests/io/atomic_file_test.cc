@@ -1,6 +1,7 @@
 #include "io/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -110,7 +111,23 @@ TEST(AtomicFile, ReadingAMissingFileNamesIt) {
   const std::string path = (dir / "missing.txt").string();
   const std::string error = ErrorOf([&] { ReadFileText(path); });
   EXPECT_NE(error.find(path), std::string::npos) << error;
-  EXPECT_NE(error.find("cannot read file"), std::string::npos) << error;
+  EXPECT_NE(error.find("cannot open file"), std::string::npos) << error;
+}
+
+// Issue 20: a manifest or record that is a folder, FIFO or device is refused before it is read
+// (a folder read through std::ifstream threw std::ios_base::failure, "internal error").
+TEST(AtomicFile, ReadingAFolderOrFifoIsAnErrorNamingIt) {
+  const fs::path dir = testing::TempDir("atomic_file_read_special");
+  const fs::path folder = dir / "manifest.json";
+  fs::create_directories(folder);
+  std::string error = ErrorOf([&] { ReadFileText(folder.string()); });
+  EXPECT_EQ(error, folder.string() + ": is a folder, not a file");
+  const fs::path fifo = dir / "record.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  error = ErrorOf([&] { ReadFileText(fifo.string()); });
+  EXPECT_NE(error.find("is not a regular file"), std::string::npos) << error;
+  error = ErrorOf([&] { ReadFileText("/dev/zero"); });
+  EXPECT_NE(error.find("/dev/zero: is not a regular file"), std::string::npos) << error;
 }
 
 TEST(AtomicFile, OpenBatchQueuesTextUntilCommit) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -191,6 +192,56 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
                     "needs version >= 4");
   }
   ExpectLoadError("this is: [not: yaml", "");
+}
+
+// The message of the core::Error LoadClassifier throws for `path` ("" when none).
+std::string LoadErrorOf(const fs::path& path) {
+  try {
+    LoadClassifier(path.string());
+  } catch (const core::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 20: a model file is inflated within a limit before OpenCV parses it: a 2 GB gzip took
+// 2.5 GB. A gzip that inflates past 64 MiB, a truncated gzip, a folder and a FIFO are one-line
+// errors naming the file; the shipped gzip models still load.
+TEST(ThermalClassifierFiles, ModelFilesAreReadWithinLimits) {
+  const fs::path dir = DetectorDir("limits");
+  const fs::path bomb = dir / "bomb.yml.gz";
+  // 65 MiB of one YAML comment line, a gzip of about 65 kB (gzip(1), an independent encoder).
+  ASSERT_EQ(std::system(("{ printf '%%YAML:1.0\\n#'; head -c 68157440 /dev/zero | tr '\\0' x; } | "
+                         "gzip -c > '" +
+                         bomb.string() + "'")
+                            .c_str()),
+            0);
+  ASSERT_LT(fs::file_size(bomb), uint64_t{1} << 20);
+  EXPECT_EQ(LoadErrorOf(bomb),
+            bomb.string() +
+                ": inflates to more than the limit of 67108864 bytes (64 MiB) for a "
+                "model file");
+
+  const fs::path truncated = dir / "truncated.yml.gz";
+  ASSERT_EQ(
+      std::system(("gzip -c '" + std::string(TOFIR_SOURCE_DIR) +
+                   "/assets/models/template.yml.gz' | head -c 300 > '" + truncated.string() + "'")
+                      .c_str()),
+      0);
+  EXPECT_NE(LoadErrorOf(truncated).find(truncated.string() + ": is a truncated gzip file"),
+            std::string::npos)
+      << LoadErrorOf(truncated);
+
+  EXPECT_NE(LoadErrorOf(dir).find(dir.string() + ": is a folder, not a file"), std::string::npos);
+  const fs::path fifo = dir / "fifo.yml.gz";
+  fs::remove(fifo);
+  ASSERT_EQ(std::system(("mkfifo '" + fifo.string() + "'").c_str()), 0);
+  EXPECT_NE(LoadErrorOf(fifo).find("is not a regular file"), std::string::npos);
+
+  for (const char* model : {"template", "parzen", "mlp", "svm"}) {
+    const fs::path path = fs::path(TOFIR_SOURCE_DIR) / "assets" / "models" / model;
+    EXPECT_NE(LoadClassifier(path.string() + ".yml.gz"), nullptr) << model;
+  }
 }
 
 }  // namespace
