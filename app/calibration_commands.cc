@@ -51,14 +51,15 @@ void AddCalibrationCommands(CLI::App& app, CommandTable& table) {
       ->required()
       ->check(kNonEmptyPath);
   refine->add_option("--out", a->out, "refined calibration file (YAML, written atomically)")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
   refine->add_option("--tof", a->options.tof_sensor, "ToF sensor name (default tof)");
   refine->add_option("--thermal", a->options.thermal_sensor,
                      "thermal sensor name, the camera whose pose is refined (default thermal)");
   refine
       ->add_option("--max-frames", a->options.max_frames,
                    "use at most N frames, evenly spaced over the dataset (default 0: all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kWholeNumber);
   const std::map<std::string, detector::RefinedParameters> parameters = {
       {"rotation", detector::RefinedParameters::kRotation},
       {"rotation+xy", detector::RefinedParameters::kRotationAndLateral},

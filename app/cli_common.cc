@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/message_text.h"
 #include "core/threading.h"
 
 namespace tofir::app {
@@ -19,6 +20,7 @@ void AddScenarioArgument(CLI::App* command, std::string* scenario) {
 
 void AddThreadsOption(CLI::App* command, int* threads) {
   command->add_option("--threads", *threads, "worker threads (default: all cores)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 1024));
 }
 
@@ -63,20 +65,49 @@ void MakeParentFolder(const std::string& file) {
   if (ec) throw core::Error(core::Location{file, 0, 0}, "cannot create folder: " + ec.message());
 }
 
+namespace {
+
+// `text` as a whole decimal number in [lo, hi]: digits only (no sign, spaces or 0x), no overflow.
+bool ParseCount(const std::string& text, int64_t lo, int64_t hi, int64_t* value) {
+  if (text.empty() || text.size() > 18 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  *value = std::stoll(text);  // at most 18 digits: fits
+  return *value >= lo && *value <= hi;
+}
+
+}  // namespace
+
 void ParseShard(const std::string& text, int* index, int* count) {
   const std::size_t slash = text.find('/');
-  char* end_i = nullptr;
-  char* end_n = nullptr;
-  const std::string i = text.substr(0, slash);
-  const std::string n = slash == std::string::npos ? "" : text.substr(slash + 1);
-  const long vi = std::strtol(i.c_str(), &end_i, 10);
-  const long vn = std::strtol(n.c_str(), &end_n, 10);
-  if (slash == std::string::npos || i.empty() || n.empty() || *end_i != '\0' || *end_n != '\0' ||
-      vn < 1 || vi < 0 || vi >= vn) {
-    throw core::Error("--shard must be i/N with 0 <= i < N (e.g. 0/4), got '" + text + "'");
+  int64_t i = -1, n = 0;
+  // N at most kMaxShards: more shards than a dataset's most frames would leave shards empty, and
+  // a larger N was taken modulo 2^32 (--shard 0/4294967297 ran as 0/1).
+  if (slash == std::string::npos || !ParseCount(text.substr(slash + 1), 1, kMaxShards, &n) ||
+      !ParseCount(text.substr(0, slash), 0, n - 1, &i)) {
+    throw core::Error("--shard must be i/N with 0 <= i < N <= " + std::to_string(kMaxShards) +
+                      " (e.g. 0/4), got " + core::Quoted(text));
   }
-  *index = static_cast<int>(vi);
-  *count = static_cast<int>(vn);
+  *index = static_cast<int>(i);
+  *count = static_cast<int>(n);
 }
+
+const CLI::Validator kWholeNumber(
+    [](std::string& text) -> std::string {
+      // CLI11 alone reads "-1" into an unsigned option as 2^64 - 1, "010" as octal 8, "0x10" as
+      // 16, and saturates on overflow.
+      const bool digits =
+          !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+      const bool leading_zero = text.size() > 1 && text[0] == '0';
+      if (!digits || leading_zero || text.size() > 20 ||
+          (text.size() == 20 && text > "18446744073709551615")) {
+        return "must be a whole decimal number (digits only, no sign or leading 0, at most "
+               "18446744073709551615), got " +
+               core::Quoted(text);
+      }
+      return "";
+    },
+    "N");
 
 }  // namespace tofir::app

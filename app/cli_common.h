@@ -38,7 +38,8 @@ void AddScenarioArgument(CLI::App* command, std::string* scenario);
 void AddThreadsOption(CLI::App* command, int* threads);
 // --quality draft|standard|reference of the commands that render sensors (docs/cli.md).
 void AddQualityOption(CLI::App* command, sensors::RenderQuality* quality);
-// Input paths: not empty (`validate ""` is an error, not the default scenario).
+// Input and output paths: not empty (`validate ""` is an error, not the default scenario;
+// `--out ""` is an error, not the working directory).
 extern const CLI::Validator kNonEmptyPath;
 // Simulation times: finite and not negative.
 extern const CLI::Validator kTime;
@@ -61,7 +62,16 @@ class ThreadLimit {
 // Creates the parent folder of an output file; core::Error naming the file when impossible.
 void MakeParentFolder(const std::string& file);
 
-// --shard "i/N" with 0 <= i < N (`tofir dataset`, `tofir sweep`); core::Error otherwise.
+// The most shards of `--shard i/N` (the most frames of a dataset).
+inline constexpr int64_t kMaxShards = 100000000;
+
+// --shard "i/N" with 0 <= i < N <= kMaxShards, both whole decimal numbers (`tofir dataset`,
+// `tofir sweep`); core::Error otherwise.
 void ParseShard(const std::string& text, int* index, int* count);
+
+// Integer options (counts, seeds, --threads): whole decimal numbers in [0, 2^64 - 1], checked
+// as text before CLI11 converts them (which would wrap "-1", read "010" as octal and saturate on
+// overflow); a CLI::Range after it bounds the option's own type.
+extern const CLI::Validator kWholeNumber;
 
 }  // namespace tofir::app

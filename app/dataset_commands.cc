@@ -93,9 +93,12 @@ void AddDatasetCommands(CLI::App& app, CommandTable& table) {
       ->check(kNonEmptyPath);
   dataset
       ->add_option("--frames", args->frames, "(required) frames in the whole dataset (all shards)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(int64_t{1}, int64_t{100000000}));
-  dataset->add_option("--out", args->out,
-                      "(required) output folder (created; must be empty unless --resume)");
+  dataset
+      ->add_option("--out", args->out,
+                   "(required) output folder (created; must be empty unless --resume)")
+      ->check(kNonEmptyPath);
   dataset->add_option("--shard", args->shard, "write frames k with k % N == i (default 0/1)");
   dataset->add_flag("--resume", args->resume,
                     "keep the frames whose files match their checksums, redo the rest");
@@ -108,7 +111,8 @@ void AddDatasetCommands(CLI::App& app, CommandTable& table) {
       "merge", "Merge the shard folders of one dataset into a new folder (checks checksums).");
   merge->add_option("DIR", args->merge_dirs, "shard folders")->required()->check(kNonEmptyPath);
   merge->add_option("--out", args->merge_out, "output folder (must not exist or be empty)")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
 
   CLI::App* view = app.add_subcommand(
       "view",
@@ -116,8 +120,9 @@ void AddDatasetCommands(CLI::App& app, CommandTable& table) {
       "and Kinect depth, instance and class masks, person boxes.");
   view->add_option("DIR", args->view_dir, "dataset folder")->required()->check(kNonEmptyPath);
   view->add_option("--frame", args->view_frame, "frame index (default 0)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(int64_t{0}, int64_t{100000000}));
-  view->add_option("--out", args->view_out, "output PNG")->required();
+  view->add_option("--out", args->view_out, "output PNG")->required()->check(kNonEmptyPath);
 
   // merge before dataset: a parsed `dataset merge` has its parent parsed too.
   table.Add(merge, [args] { return RunMerge(*args); });

@@ -39,14 +39,18 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "thermal-scenes",
       "Render a small thermal training set: generated mine drifts and offices (world seeds SEED, "
       "SEED+1, ...) with 2-5 people each, seen by one FLIR A300; DIR/frames/NNNNNN.");
-  scenes->add_option("--out", options->out, "output folder (created)")->required();
+  scenes->add_option("--out", options->out, "output folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   scenes->add_option("--worlds", options->worlds, "number of worlds (default 16)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 100000));
   scenes
       ->add_option("--frames-per-world", options->frames_per_world,
                    "frames per world, 0.8 s apart (default 8)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 1000));
-  scenes->add_option("--seed", options->seed, "first world seed (default 1)");
+  scenes->add_option("--seed", options->seed, "first world seed (default 1)")->check(kWholeNumber);
   AddThreadsOption(scenes, &options->threads);
   table.Add(scenes, [options] {
     const ThreadLimit limit(options->threads);
@@ -64,9 +68,12 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
   train
       ->add_option("--data", options->data,
                    "dataset folder (frames/NNNNNN); repeat to train on several together")
+      ->check(kNonEmptyPath)
       ->required();
-  train->add_option("--out", options->models, "models folder (created)")->required();
-  train->add_option("--seed", options->seed, "training seed (default 1)");
+  train->add_option("--out", options->models, "models folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
+  train->add_option("--seed", options->seed, "training seed (default 1)")->check(kWholeNumber);
   table.Add(train, [options] {
     std::printf("%s\n",
                 eval::TrainThermalModels(options->data, options->models, options->seed).c_str());
@@ -83,8 +90,11 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
   train_range
       ->add_option("--data", options->data,
                    "dataset folder (frames/NNNNNN); repeat to train on several together")
+      ->check(kNonEmptyPath)
       ->required();
-  train_range->add_option("--out", options->models, "models folder (created)")->required();
+  train_range->add_option("--out", options->models, "models folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   train_range
       ->add_option("--depth-sensor", options->depth_sensors,
                    "the rig's depth camera to train on (default tof; a Kinect's models go in "
@@ -111,13 +121,17 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
   eval_detector
       ->add_option("--data", options->data,
                    "dataset folder (frames/NNNNNN); repeat for several, split together")
+      ->check(kNonEmptyPath)
       ->required();
   eval_detector
       ->add_option("--models", options->models,
                    "models folder: range_*.yml.gz of tofir train-range and mlp.yml.gz of tofir "
                    "train (e.g. assets/models)")
-      ->required();
-  eval_detector->add_option("--out", options->out, "report folder (created)")->required();
+      ->required()
+      ->check(kNonEmptyPath);
+  eval_detector->add_option("--out", options->out, "report folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   AddAllFramesFlag(eval_detector, &options->all_frames);
   eval_detector->add_option("--depth-sensor", options->depth_sensors,
                             "a depth camera of the rig to evaluate with (repeat for several; "
@@ -144,12 +158,18 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
   eval_thermal
       ->add_option("--data", options->data,
                    "dataset folder (frames/NNNNNN); repeat for several, split together")
+      ->check(kNonEmptyPath)
       ->required();
-  eval_thermal->add_option("--models", options->models, "models folder of tofir train")->required();
-  eval_thermal->add_option("--out", options->out, "report folder (created)")->required();
+  eval_thermal->add_option("--models", options->models, "models folder of tofir train")
+      ->required()
+      ->check(kNonEmptyPath);
+  eval_thermal->add_option("--out", options->out, "report folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   eval_thermal
       ->add_option("--stress-frames", options->stress_frames,
                    "rendered frames per stress level (default 3, 0: none)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(0, 1000));
   AddAllFramesFlag(eval_thermal, &options->all_frames);
   AddThreadsOption(eval_thermal, &options->threads);

@@ -2,8 +2,10 @@
 // on stderr and exit 2; docs/cli.md describes every command.
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 
 #include "app/calibration_commands.h"
@@ -15,6 +17,7 @@
 #include "app/sweep_commands.h"
 #include "app/test_commands.h"
 #include "core/error.h"
+#include "core/message_text.h"
 #include "core/paths.h"
 
 namespace {
@@ -23,6 +26,7 @@ using tofir::app::CommandOptions;
 using tofir::app::CommandTable;
 
 constexpr int kUsageError = 2;
+constexpr int kInternalError = 1;
 
 // `validate`, `render` and `export-gltf`: one scenario in, its checks, frame or world out.
 void AddScenarioCommands(CLI::App& app, CommandTable& table, CommandOptions* options) {
@@ -41,7 +45,9 @@ void AddScenarioCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
                          "DIR/calibration.yaml.");
   AddScenarioArgument(render, &options->scenario);
   render->add_option("--time", options->time_s, "simulation time in s (default 0)")->check(kTime);
-  render->add_option("--out", options->out, "output folder (created)")->required();
+  render->add_option("--out", options->out, "output folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   AddQualityOption(render, &options->quality);
   AddThreadsOption(render, &options->threads);
 
@@ -51,7 +57,7 @@ void AddScenarioCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
                          "sensor properties in the materials' extras.");
   AddScenarioArgument(gltf, &options->scenario);
   gltf->add_option("--time", options->time_s, "simulation time in s (default 0)")->check(kTime);
-  gltf->add_option("--out", options->out, "output .glb file")->required();
+  gltf->add_option("--out", options->out, "output .glb file")->required()->check(kNonEmptyPath);
   AddThreadsOption(gltf, &options->threads);
 
   table.Add(validate, [options] { return Validate(*options); });
@@ -70,7 +76,7 @@ void AddShowcaseCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
       "The main job of `make demo`: render the ground truth of a scenario at a few "
       "times, export its world as glTF and write colour-mapped previews.");
   AddScenarioArgument(demo, &options->scenario);
-  demo->add_option("--out", options->out, "output folder (default out/demo)");
+  demo->add_option("--out", options->out, "output folder (default out/demo)")->check(kNonEmptyPath);
   demo->add_option("--times", options->times_s, "frame times in s (default 0 2 4 6)")->check(kTime);
   AddQualityOption(demo, &options->quality);
   AddThreadsOption(demo, &options->threads);
@@ -83,8 +89,11 @@ void AddShowcaseCommands(CLI::App& app, CommandTable& table, CommandOptions* opt
       "(DIR/report.json, DIR/poses/*.png; docs/calibration.md).");
   AddScenarioArgument(calibrate, &options->scenario);
   calibrate->add_option("--poses", options->poses, "number of target poses (default 20)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(3, 1000));
-  calibrate->add_option("--out", options->out, "output folder (created)")->required();
+  calibrate->add_option("--out", options->out, "output folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   AddQualityOption(calibrate, &options->quality);
   AddThreadsOption(calibrate, &options->threads);
 
@@ -114,9 +123,20 @@ int ParseAndRun(CLI::App& app, const CommandTable& table, int argc, char** argv)
   } catch (const tofir::core::Error& e) {
     std::fprintf(stderr, "tofir: error: %s\n", e.what());
     return kUsageError;
+  } catch (const std::bad_alloc&) {
+    // A resource error like a full disk (exit 2): the input asked for more memory than there is.
+    std::fprintf(stderr,
+                 "tofir: error: out of memory; use a smaller input (fewer people, sensors, pixels "
+                 "or frames, a shorter duration; docs/scenario.md \"Limits\")\n");
+    return kUsageError;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tofir: internal error: %s\n", e.what());
-    return 1;
+    // A library exception that escaped is a bug; its text is escaped so that it stays one line.
+    std::fprintf(stderr, "tofir: internal error: %s\n",
+                 tofir::core::EscapeControlCharacters(e.what()).c_str());
+    return kInternalError;
+  } catch (...) {
+    std::fprintf(stderr, "tofir: internal error: an exception that is not a std::exception\n");
+    return kInternalError;
   }
   return 0;
 }
@@ -124,6 +144,9 @@ int ParseAndRun(CLI::App& app, const CommandTable& table, int argc, char** argv)
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A write beyond the file-size limit (ulimit -f) fails with EFBIG and becomes the writer's
+  // one-line error (io/atomic_file.h) instead of killing tofir with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   CommandOptions options;
   CommandTable table;
 

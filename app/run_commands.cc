@@ -71,7 +71,8 @@ void AddCommonOptions(CLI::App* command, RunArgs* args) {
   command
       ->add_option("--out", args->out,
                    "output folder: created, or a previous run's (its outputs are replaced)")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
   command->add_flag("--force", args->force,
                     "clear a non-empty --out that is not a previous run (everything in it goes)");
   command

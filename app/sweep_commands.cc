@@ -238,30 +238,37 @@ void AddSweepCommands(CLI::App& app, CommandTable& table) {
                    "choice:V1:V2:...: a key drawn at random at each of --draws points")
       ->allow_extra_args(false);
   sweep->add_option("--draws", args->draw_count, "random points of the --draw keys")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 1000000));
   auto* repeats =
       sweep
           ->add_option(
               "--repeats", args->repeats,
               "runs per grid point, with seeds seed, seed+1, ... (the scenario's seed first)")
+          ->check(kWholeNumber)
           ->check(CLI::Range(1, 100000));
   sweep->add_option("--seeds", args->seeds, "runs per grid point with these seeds, e.g. 1,2,3")
       ->delimiter(',')
+      ->check(kWholeNumber)
       ->excludes(repeats);
   sweep->add_option("--shard", args->shard, "run the runs k with k % N == i (default 0/1)");
   sweep->add_flag("--resume", args->resume,
                   "keep the runs of this sweep whose folder has a complete events.json, run the "
                   "rest");
   sweep->add_option("--jobs", args->jobs, "runs at once (default: one per core)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 256));
   sweep
       ->add_option("--threads", args->threads, "worker threads of each run (default: cores / jobs)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 1024));
   sweep
       ->add_option("--detector", args->detector, "run every grid point with this detector.pipeline")
       ->check(CLI::IsMember(detector::PipelineKindNames()));
-  sweep->add_option("--out", args->out,
-                    "(required) the sweep folder (created; must be empty unless --resume)");
+  sweep
+      ->add_option("--out", args->out,
+                   "(required) the sweep folder (created; must be empty unless --resume)")
+      ->check(kNonEmptyPath);
 
   CLI::App* merge = sweep->add_subcommand(
       "merge",
@@ -269,7 +276,8 @@ void AddSweepCommands(CLI::App& app, CommandTable& table) {
       "that they are the same sweep and every run is there once).");
   merge->add_option("DIR", args->merge_dirs, "shard folders")->required()->check(kNonEmptyPath);
   merge->add_option("--out", args->merge_out, "output folder (must not exist or be empty)")
-      ->required();
+      ->required()
+      ->check(kNonEmptyPath);
 
   // merge before sweep: a parsed `sweep merge` has its parent parsed too.
   table.Add(merge, [args] { return Merge(*args); });

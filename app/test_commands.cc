@@ -188,11 +188,13 @@ void AddTestCommands(CLI::App& app, CommandTable& table) {
       ->check(kNonEmptyPath);
   test->add_option("--out", args->out,
                    "folder of the runs, one `tofir run` folder per scenario (default "
-                   "tofir-test-runs)");
-  test->add_option("--junit", args->junit,
-                   "write a JUnit XML report (one test case per criterion)");
-  test->add_option("--json", args->json, "write the results as JSON");
+                   "tofir-test-runs)")
+      ->check(kNonEmptyPath);
+  test->add_option("--junit", args->junit, "write a JUnit XML report (one test case per criterion)")
+      ->check(kNonEmptyPath);
+  test->add_option("--json", args->json, "write the results as JSON")->check(kNonEmptyPath);
   test->add_option("--jobs", args->jobs, "scenarios run at once (default: one per core)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 256));
   test->add_option("--detector", args->detector,
                    "run every scenario with this detector instead of its detector.pipeline")

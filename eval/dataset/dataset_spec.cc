@@ -407,9 +407,17 @@ DatasetSpec ReadDatasetSpec(const ConfigNode& root, const std::string& text) {
     const std::string name = base.As<std::string>();
     std::filesystem::path path(name);
     if (path.is_relative()) path = std::filesystem::path(root.file()).parent_path() / path;
+    // Only a scenario file is read as the base (`base: /etc/shadow` is refused unread, so no
+    // error can show a line of it).
+    const std::string extension = path.extension().string();
+    if (extension != ".yaml" && extension != ".yml") {
+      root.FailKey("base", "names " + core::Quoted(path.string()) +
+                               ", which is not a scenario file (a .yaml or .yml file)");
+    }
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
-      root.FailKey("base", "names '" + path.string() + "', which is not a readable file");
+      root.FailKey("base",
+                   "names " + core::Quoted(path.string()) + ", which is not a readable file");
     }
     spec.base_file = path.lexically_normal().string();
     spec.base_text = core::ReadInputFile(spec.base_file);

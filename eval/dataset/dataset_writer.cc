@@ -17,6 +17,8 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/limits.h"
+#include "core/message_text.h"
 #include "core/paths.h"
 #include "core/progress.h"
 #include "eval/dataset/calibration_file.h"
@@ -270,6 +272,43 @@ DatasetHeader MakeHeader(const DatasetSpec& spec, const DatasetOptions& o,
   return h;
 }
 
+// The command that clears a dataset folder whose state cannot be trusted.
+std::string RemoveFolderHint(const fs::path& out) {
+  return "remove the folder (rm -r -- " + core::Quoted(out.string()) + ") and run again";
+}
+
+// The header of the dataset in `out` (from header_file), as DatasetHeader::ToJson writes it. One
+// that cannot be read leaves no way to check the frames there: the folder is refused with the
+// command that clears it.
+nlohmann::json ReadHeaderOrRefuse(const fs::path& out, const fs::path& header_file) {
+  try {
+    return DatasetHeader::FromJson(ParseJsonFile(header_file)).ToJson();
+  } catch (const nlohmann::json::exception& e) {
+    throw FolderError(header_file, std::string("malformed dataset header: ") + e.what() + "; " +
+                                       RemoveFolderHint(out));
+  } catch (const core::Error& e) {
+    throw core::Error(e.where(), e.message() + "; " + RemoveFolderHint(out));
+  }
+}
+
+// The frame records of a killed run into `known`. A record that cannot be read (a garbage or
+// truncated file) is removed: its frame is redone.
+void ReadFrameRecords(const fs::path& records, std::map<int64_t, FrameRecord>* known) {
+  std::error_code ec;
+  std::vector<fs::path> broken;
+  for (fs::directory_iterator it(records, ec), end; !ec && it != end; it.increment(ec)) {
+    try {
+      const FrameRecord r = FrameRecord::FromJson(ParseJsonFile(it->path()));
+      (*known)[r.index] = r;
+    } catch (const nlohmann::json::exception&) {
+      broken.push_back(it->path());
+    } catch (const core::Error&) {
+      broken.push_back(it->path());
+    }
+  }
+  for (const fs::path& p : broken) fs::remove_all(p, ec);
+}
+
 // Makes `out` ready for a run and returns the records of frames already there (resume).
 // `out_existed`: whether `out` existed before the run's lock was taken (it is created for it).
 std::map<int64_t, FrameRecord> PrepareOutput(const fs::path& out, const DatasetHeader& header,
@@ -292,13 +331,7 @@ std::map<int64_t, FrameRecord> PrepareOutput(const fs::path& out, const DatasetH
                         "holds no tofir dataset to resume (no manifest.json or "
                         ".tofir-run/header.json)");
     }
-    const nlohmann::json existing = ParseJsonFile(header_file);
-    nlohmann::json existing_header;
-    try {
-      existing_header = DatasetHeader::FromJson(existing).ToJson();
-    } catch (const nlohmann::json::exception& e) {
-      throw FolderError(header_file, std::string("malformed dataset header: ") + e.what());
-    }
+    const nlohmann::json existing_header = ReadHeaderOrRefuse(out, header_file);
     if (existing_header != header.ToJson()) {
       throw FolderError(out,
                         "holds a dataset of another scenario, spec, seed, frame count, "
@@ -314,14 +347,11 @@ std::map<int64_t, FrameRecord> PrepareOutput(const fs::path& out, const DatasetH
           known[r.index] = r;
         }
       }
-      for (fs::directory_iterator it(run / "records", ec), end; !ec && it != end;
-           it.increment(ec)) {
-        const FrameRecord r = FrameRecord::FromJson(ParseJsonFile(it->path()));
-        known[r.index] = r;
-      }
     } catch (const nlohmann::json::exception& e) {
-      throw FolderError(out, std::string("malformed frame record: ") + e.what());
+      throw FolderError(out / "manifest.json", std::string("malformed frame list: ") + e.what() +
+                                                   "; " + RemoveFolderHint(out));
     }
+    ReadFrameRecords(run / "records", &known);
   }
   // header.json first, so that a folder with anything of ours in it is one --resume accepts; and
   // a fresh folder gets back to empty (or absent) when this fails, so that a plain rerun works.
@@ -410,6 +440,25 @@ void CheckDuration(const DatasetSpec& spec, int64_t frame_count, double rate_hz)
     m << frame_count << " frames at " << rate_hz << " Hz reach t = " << last_s
       << " s, beyond the scenario's duration_s of " << spec.base.duration_s
       << " s (use fewer frames or a longer scenario)";
+    throw core::Error(core::Location{spec.source, 0, 0}, m.str());
+  }
+}
+
+// The sensor pixels the whole dataset writes (frames x pixels of the selected sensors) within
+// core::kMaxOutputPixels; core::Error naming the scenario or spec otherwise.
+void CheckOutputPixels(const DatasetSpec& spec, const sensors::Rig& rig,
+                       const std::vector<std::string>& sensor_names, int64_t frame_count) {
+  double pixels_per_frame = 0;
+  for (const core::SensorCalibration& s : rig.calibration().sensors) {
+    if (std::find(sensor_names.begin(), sensor_names.end(), s.name) == sensor_names.end()) continue;
+    pixels_per_frame += static_cast<double>(s.intrinsics.width) * s.intrinsics.height;
+  }
+  const double pixels = pixels_per_frame * static_cast<double>(frame_count);
+  if (pixels > static_cast<double>(core::kMaxOutputPixels)) {
+    std::ostringstream m;
+    m << frame_count << " frames of " << pixels_per_frame << " sensor pixels write " << pixels
+      << " pixels, more than the limit of " << core::kMaxOutputPixels
+      << " (docs/scenario.md \"Limits\"): use fewer --frames or --sensors";
     throw core::Error(core::Location{spec.source, 0, 0}, m.str());
   }
 }
@@ -539,6 +588,7 @@ DatasetSummary WriteDataset(const DatasetOptions& o) {
       SelectedSensors(rig, rig_scenario.source, o.sensors);
   const double rate_hz = rig.calibration().sensors.front().rate_hz;
   CheckDuration(spec, o.frames, rate_hz);
+  CheckOutputPixels(spec, rig, sensor_names, o.frames);
   const DatasetHeader header = MakeHeader(spec, o, sensor_names);
   const std::vector<int64_t> frames = header.ShardFrames();
   const std::vector<std::pair<uint64_t, int64_t>> order = RenderOrder(spec, frames, rate_hz);
@@ -650,22 +700,34 @@ std::map<int64_t, std::pair<const Shard*, const FrameRecord*>> FramesOfShards(
   return frames;
 }
 
-// Copies a frame folder into a staging folder, checks it against its shard's record, renames.
+// Copies a frame folder and checks the copy against its shard's record (the merged dataset is
+// staged as a whole: MergeDatasets).
 void CopyFrame(const fs::path& from, const fs::path& to, const FrameRecord& record) {
-  const fs::path staging = io::StagingPathFor(to.string());
   std::error_code ec;
-  fs::remove_all(staging, ec);
-  fs::copy(from, staging, fs::copy_options::recursive, ec);
-  if (ec) {
-    const std::string reason = ec.message();  // before the removal below resets ec
-    fs::remove_all(staging, ec);
-    throw FolderError(from, "cannot copy frame: " + reason);
-  }
-  if (!FolderMatches(staging.string(), record.files)) {
-    fs::remove_all(staging, ec);
+  fs::copy(from, to, fs::copy_options::recursive, ec);
+  if (ec) throw FolderError(from, "cannot copy frame: " + ec.message());
+  if (!FolderMatches(to.string(), record.files)) {
     throw FolderError(from, "does not match the checksums in its shard's manifest");
   }
-  io::CommitFolder(staging.string(), to.string());
+}
+
+// Writes the merged dataset into `dir`: each frame copied and checked, then the calibration,
+// COCO files and manifest.
+void MergeInto(const fs::path& dir, const std::vector<Shard>& parts, const DatasetHeader& merged,
+               const std::map<int64_t, std::pair<const Shard*, const FrameRecord*>>& frames) {
+  MakeFolder(dir / "frames");
+  std::vector<FrameRecord> records;
+  for (const auto& [k, source] : frames) {
+    CopyFrame(source.first->dir / FrameDirName(k), dir / FrameDirName(k), *source.second);
+    records.push_back(*source.second);
+  }
+  io::WriteFileAtomic((dir / "calibration.yaml").string(),
+                      io::ReadFileText(parts.front().dir / "calibration.yaml"));
+  if (HashEntry(dir / "calibration.yaml").sha256 != parts.front().calibration_sha256) {
+    throw FolderError(parts.front().dir / "calibration.yaml",
+                      "does not match the checksum in its manifest");
+  }
+  FinishDataset(dir, merged, records);
 }
 
 }  // namespace
@@ -686,20 +748,17 @@ void MergeDatasets(const std::vector<std::string>& shards, const std::string& ou
   merged.shard_count = 1;
   const auto frames = FramesOfShards(parts, merged);
 
-  // Each frame copied and checked, then the calibration, COCO files and manifest.
-  MakeFolder(out / "frames");
-  std::vector<FrameRecord> records;
-  for (const auto& [k, source] : frames) {
-    CopyFrame(source.first->dir / FrameDirName(k), out / FrameDirName(k), *source.second);
-    records.push_back(*source.second);
+  // The merged dataset is assembled in a staging sibling and renamed into place, so that a
+  // failed merge (a checksum, a full disk) leaves nothing.
+  if (out.has_parent_path()) MakeFolder(out.parent_path());
+  const fs::path staging = io::StagingPathFor(out.string());
+  try {
+    MergeInto(staging, parts, merged, frames);
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
   }
-  io::WriteFileAtomic((out / "calibration.yaml").string(),
-                      io::ReadFileText(parts.front().dir / "calibration.yaml"));
-  if (HashEntry(out / "calibration.yaml").sha256 != parts.front().calibration_sha256) {
-    throw FolderError(parts.front().dir / "calibration.yaml",
-                      "does not match the checksum in its manifest");
-  }
-  FinishDataset(out, merged, records);
+  io::CommitFolder(staging.string(), out.string());
 }
 
 }  // namespace tofir::eval

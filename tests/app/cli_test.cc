@@ -124,6 +124,81 @@ TEST(Cli, EchoedKeysAreOneShortLine) {
   }
 }
 
+// The one line of a command expected to fail with exit 2 and contain `fragment`.
+void ExpectOneLineError(const std::string& args, const std::string& fragment) {
+  std::string out;
+  EXPECT_EQ(testing::RunCommand("timeout 60 " + Tofir() + " " + args, &out), 2) << args << out;
+  EXPECT_EQ(CountLines(out), 1) << args << out;
+  EXPECT_NE(out.find(fragment), std::string::npos) << args << "\n" << out;
+}
+
+// wall_2m.yaml with `extra` appended (a YAML map's later sections).
+fs::path WallScenarioWith(const fs::path& dir, const std::string& name, const std::string& extra) {
+  const fs::path file = dir / name;
+  std::ofstream(file) << ReadFile(Asset("scenarios/wall_2m.yaml")) << extra;
+  return file;
+}
+
+// Issue 20: counts and sizes are checked before anything is allocated for them, one located
+// line each (10,000 people took 7.3 GB, 10,000 sensors 7.5 GB, an 8192^2 sensor 5.9 GB).
+TEST(Cli, CountsAndSizesAreBoundedBeforeAllocation) {
+  const fs::path dir = testing::TempDir("cli_budgets");
+  std::string people = "people:\n";
+  for (int i = 0; i < 1001; ++i)
+    people += "  - {name: p" + std::to_string(i) + ", start_m: [5, 0, 0]}\n";
+  const fs::path many_people = WallScenarioWith(dir, "people.yaml", people);
+  ExpectOneLineError("validate " + many_people.string(),
+                     many_people.string() +
+                         ":32:3: people lists 1001 people, more than the limit "
+                         "of 1000");
+  std::string rig = ReadFile(Asset("scenarios/wall_2m.yaml"));
+  rig = rig.substr(0, rig.find("  sensors:\n")) + "  sensors:\n";
+  for (int i = 0; i < 65; ++i) rig += "    - {name: s" + std::to_string(i) + ", model: sr4000}\n";
+  const fs::path many_sensors = dir / "sensors.yaml";
+  std::ofstream(many_sensors) << rig;
+  ExpectOneLineError("validate " + many_sensors.string(),
+                     "rig.sensors lists 65 sensors, more than the limit of 64");
+  std::string huge = ReadFile(Asset("scenarios/wall_2m.yaml"));
+  huge += "      width_px: 4096\n      height_px: 2048\n";
+  const fs::path huge_sensor = dir / "huge_sensor.yaml";
+  std::ofstream(huge_sensor) << huge;
+  ExpectOneLineError("validate " + huge_sensor.string(),
+                     "width_px makes an image of 4096 x 2048 = 8388608 pixels, more than the "
+                     "limit of 4194304");
+}
+
+// Issue 20: `run --duration 86400` of the default scenario grew about 150 MB/s until
+// std::bad_alloc; its pose track is checked against the budget before the simulation starts,
+// and nothing is written.
+TEST(Cli, LongRunIsRefusedBeforeItsPoseTrackGrows) {
+  const fs::path dir = testing::TempDir("cli_long_run");
+  ExpectOneLineError("run " + Asset("scenarios/mine_default.yaml") + " --duration 86400 --out " +
+                         (dir / "run").string(),
+                     "more than the limit of 4.0 GiB; this scenario runs at most ");
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+// Issue 20: integer options are whole decimal numbers within their range, never wrapped or
+// truncated; output paths are not empty; `view` of a dataset whose manifest.json is a folder is
+// an input error, not an internal one.
+TEST(Cli, IntegerOptionsAndOutputPathsAreChecked) {
+  const fs::path dir = testing::TempDir("cli_integer_options");
+  const std::string wall = Asset("scenarios/wall_2m.yaml");
+  ExpectOneLineError("validate " + wall + " --threads 4294967297", "--threads");
+  ExpectOneLineError("validate " + wall + " --threads=-1", "whole decimal number");
+  ExpectOneLineError("validate " + wall + " --threads 010", "got '010'");
+  ExpectOneLineError("thermal-scenes --seed=-1 --out " + (dir / "s").string(), "got '-1'");
+  ExpectOneLineError("thermal-scenes --seed 18446744073709551616 --out " + (dir / "s").string(),
+                     "whole decimal number");
+  ExpectOneLineError("render " + wall + " --out ''", "must be a path, got an empty one");
+  ExpectOneLineError("run " + wall + " --out ''", "must be a path, got an empty one");
+  fs::create_directories(dir / "data" / "manifest.json");
+  fs::create_directories(dir / "data" / "frames" / "000000");
+  std::ofstream(dir / "data" / "frames" / "000000" / "labels.json") << "{}\n";
+  ExpectOneLineError("view " + (dir / "data").string() + " --out " + (dir / "v.png").string(),
+                     (dir / "data" / "manifest.json").string() + ": is a folder, not a file");
+}
+
 TEST(Cli, ValidateShippedScenarios) {
   for (const char* s :
        {"mine_default.yaml", "mine_drill_mist.yaml", "office.yaml", "wall_2m.yaml"}) {

@@ -404,6 +404,36 @@ def case_resume():
     check(json.loads(r.stdout)["frames_skipped"] == frames, "second resume rewrote frames")
     same_tree(ref, run)
 
+    # Issue 20: a killed run's state rebuilt from the manifest, with frame 0's record garbage:
+    # resume redoes that frame (it was neither resumable nor rerunnable).
+    manifest = json.load(open(os.path.join(run, "manifest.json")))
+    for n in os.listdir(run):
+        if n == "manifest.json" or n.startswith("coco_"):
+            os.remove(os.path.join(run, n))
+    state = os.path.join(run, ".tofir-run")
+    os.makedirs(os.path.join(state, "records"))
+    with open(os.path.join(state, "header.json"), "w") as f:
+        json.dump({k: v for k, v in manifest.items() if k not in ("frames", "files")}, f)
+    for record in manifest["frames"]:
+        with open(os.path.join(state, "records", "%06d.json" % record["index"]), "w") as f:
+            f.write("{garbage" if record["index"] == 0 else json.dumps(record))
+    r = tofir("dataset", data("small.yaml"), "--frames", frames, "--out", run, "--resume",
+              *sensors)
+    summary = json.loads(r.stdout)
+    check(summary["frames_written"] == 1 and summary["frames_skipped"] == frames - 1,
+          "garbage record: resume summary %s" % summary)
+    same_tree(ref, run)
+
+    # A garbage header cannot vouch for the frames: refused with the one command that clears it.
+    os.remove(os.path.join(run, "manifest.json"))
+    os.makedirs(state)
+    with open(os.path.join(state, "header.json"), "w") as f:
+        f.write("\x00garbage")
+    r = tofir("dataset", data("small.yaml"), "--frames", frames, "--out", run, "--resume",
+              *sensors, check_rc=False)
+    one_line_error(r, "garbage header", "remove the folder (rm -r -- '%s') and run again" % run)
+    check(os.path.exists(os.path.join(run, "frames", "000000")), "a refused resume removed frames")
+
 
 # --- errors ----------------------------------------------------------------------------------
 
@@ -464,8 +494,9 @@ def case_errors():
 
     # A full disk: files may not grow beyond 64 kB (RLIMIT_FSIZE; SIGXFSZ ignored so that writes
     # fail with EFBIG instead of killing the process).
+    # fail with EFBIG instead of killing the process). SIGXFSZ is left at its default here
+    # (subprocess restores it): tofir itself ignores it (issue 20: it died with exit 153).
     def limit():
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (64 * 1024, 64 * 1024))
     out = fresh("err_full")
     r = tofir("dataset", data("small.yaml"), "--frames", 2, "--out", out, preexec=limit,
@@ -473,6 +504,33 @@ def case_errors():
     one_line_error(r, "full disk", "File too large")
     no_partial_frames(out)
     check(not os.path.exists(os.path.join(out, "manifest.json")), "full disk wrote a manifest")
+
+    # Issue 20: a failed merge (a shard's frame damaged) leaves no output and no staging folder.
+    s0, s1, merged = fresh("err_merge_s0"), fresh("err_merge_s1"), fresh("err_merge_out")
+    for shard, out in (("0/2", s0), ("1/2", s1)):
+        tofir("dataset", data("small.yaml"), "--frames", 2, "--sensors", "tof", "--shard", shard,
+              "--out", out)
+    with open(os.path.join(s1, "frames", "000001", "labels.json"), "a") as f:
+        f.write(" ")
+    r = tofir("dataset", "merge", s0, s1, "--out", merged, check_rc=False)
+    one_line_error(r, "damaged shard", "does not match the checksums")
+    check(not os.path.exists(merged), "a failed merge left " + merged)
+    left = [n for n in os.listdir(ARGS.out) if n.startswith("err_merge_out")]
+    check(left == [], "a failed merge left " + str(left))
+
+    # Issue 20: --shard N beyond an int was taken modulo 2^32 (0/4294967297 ran as 0/1); an
+    # empty --out was the working directory.
+    for bad, needle in ((["--shard", "0/4294967297"], "--shard must be i/N"),
+                        (["--shard=-1/4"], "--shard must be i/N"),
+                        (["--threads", "4294967297"], "--threads"),
+                        (["--frames=010"], "whole decimal number")):
+        frames = [] if bad[0].startswith("--frames") else ["--frames", 2]
+        r = tofir("dataset", data("small.yaml"), *frames, "--out", fresh("err_int"), *bad,
+                  check_rc=False)
+        check(r.returncode == 2 and needle in r.stderr and len(r.stderr.splitlines()) == 1,
+              "%s: %s" % (bad, r.stderr))
+    r = tofir("dataset", data("small.yaml"), "--frames", 2, "--out", "", check_rc=False)
+    check(r.returncode == 2 and "empty" in r.stderr, "--out '': " + r.stderr)
 
 
 def main():

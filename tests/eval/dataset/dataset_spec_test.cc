@@ -266,6 +266,28 @@ TEST(DatasetSpec, OversizedSpecAndBaseFilesAreRefused) {
   }
 }
 
+// Issue 20: `base` names only a scenario file; any other file is refused unread, so the error
+// shows none of its contents (`base: /etc/shadow` printed its first line).
+TEST(DatasetSpec, BaseMustNameAScenarioFile) {
+  const std::filesystem::path dir = testing::TempDir("dataset_spec_base_kind");
+  std::ofstream(dir / "secret.txt") << "root:secret-hash:19000:0:99999:7:::\n";
+  std::ofstream(dir / "spec.yaml") << "base: secret.txt\n";
+  try {
+    LoadDatasetSpec((dir / "spec.yaml").string());
+    ADD_FAILURE() << "no error for a base that is not a scenario file";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "spec.yaml").string() + ":1:7: base names '" +
+                                         (dir / "secret.txt").string() +
+                                         "', which is not a scenario file (a .yaml or .yml file)");
+    EXPECT_EQ(std::string(e.what()).find("secret-hash"), std::string::npos);
+  }
+  const core::Error e = SpecError("base: /etc/shadow\n");
+  EXPECT_NE(std::string(e.what()).find("s.yaml:1:7: base names '/etc/shadow', which is not a "
+                                       "scenario file"),
+            std::string::npos)
+      << e.what();
+}
+
 // A base scenario's world is read by its generator when the spec loads (file:line:col of the base).
 TEST(DatasetSpec, BaseWorldKeysAreCheckedAtLoad) {
   const core::Error e = SpecError(R"(base:
