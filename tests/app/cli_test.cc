@@ -167,6 +167,27 @@ TEST(Cli, CountsAndSizesAreBoundedBeforeAllocation) {
                      "limit of 4194304");
 }
 
+// Issue 20: std::bad_alloc was uncaught (SIGABRT); out of memory is one error line, exit 2.
+// Memory is capped with ulimit -v, which AddressSanitizer's shadow memory cannot run under.
+TEST(Cli, OutOfMemoryIsOneErrorLine) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "ulimit -v and AddressSanitizer do not mix";
+#endif
+  const fs::path dir = testing::TempDir("cli_out_of_memory");
+  const fs::path file = dir / "many_people.yaml";
+  {
+    std::ofstream out(file);
+    out << "people:\n";
+    for (int i = 0; i < 400000; ++i) out << "  - {name: p" << i << ", start_m: [5, 0, 0]}\n";
+  }
+  std::string out;
+  EXPECT_EQ(
+      testing::RunCommand("ulimit -v 800000; " + Tofir() + " validate " + file.string(), &out), 2)
+      << out;
+  EXPECT_EQ(CountLines(out), 1) << out;
+  EXPECT_EQ(out.rfind("tofir: error: out of memory; use a smaller input", 0), 0u) << out;
+}
+
 // Issue 20: `run --duration 86400` of the default scenario grew about 150 MB/s until
 // std::bad_alloc; its pose track is checked against the budget before the simulation starts,
 // and nothing is written.
