@@ -67,12 +67,18 @@ void MakeParentFolder(const std::string& file) {
 
 namespace {
 
-// `text` as a whole decimal number in [lo, hi]: digits only (no sign, spaces or 0x), no overflow.
+// Whether `text` is a whole decimal number in [0, 2^64 - 1]: digits only (no sign, spaces or
+// 0x) without a leading 0 (C reads "010" as octal).
+bool IsWholeDecimal(const std::string& text) {
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  const bool leading_zero = text.size() > 1 && text[0] == '0';
+  return digits && !leading_zero &&
+         (text.size() < 20 || (text.size() == 20 && text <= "18446744073709551615"));
+}
+
+// `text` as a whole decimal number in [lo, hi] (hi < 10^18).
 bool ParseCount(const std::string& text, int64_t lo, int64_t hi, int64_t* value) {
-  if (text.empty() || text.size() > 18 ||
-      text.find_first_not_of("0123456789") != std::string::npos) {
-    return false;
-  }
+  if (!IsWholeDecimal(text) || text.size() > 18) return false;
   *value = std::stoll(text);  // at most 18 digits: fits
   return *value >= lo && *value <= hi;
 }
@@ -97,11 +103,7 @@ const CLI::Validator kWholeNumber(
     [](std::string& text) -> std::string {
       // CLI11 alone reads "-1" into an unsigned option as 2^64 - 1, "010" as octal 8, "0x10" as
       // 16, and saturates on overflow.
-      const bool digits =
-          !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
-      const bool leading_zero = text.size() > 1 && text[0] == '0';
-      if (!digits || leading_zero || text.size() > 20 ||
-          (text.size() == 20 && text > "18446744073709551615")) {
+      if (!IsWholeDecimal(text)) {
         return "must be a whole decimal number (digits only, no sign or leading 0, at most "
                "18446744073709551615), got " +
                core::Quoted(text);
