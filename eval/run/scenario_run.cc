@@ -339,53 +339,49 @@ void FinishSimulation(double duration, const RunOptions& options, sim::Simulator
   progress.Advance();
 }
 
-// The sensor exposures a run of `duration` makes at most: each sensor's rate times the
-// duration, plus one.
-double MostExposures(const std::vector<sim::SensorTiming>& timings, double duration) {
-  double exposures = 0;
-  for (const sim::SensorTiming& t : timings) exposures += std::floor(duration * t.rate_hz) + 1;
-  return exposures;
+// "a run of 86400 s (...)": how the budget errors of a run begin.
+std::string RunText(double duration) {
+  return "a run of " + core::FormatNumber(duration) +
+         " s (--duration, else the scenario's duration_s)";
 }
 
-// What a run of `duration` allocates for its pose track and time line and writes as sensor
-// pixels, checked before any of it is: core::Error naming the scenario, the limit and the
-// longest duration within it.
-void CheckRunBudgets(const core::Scenario& scenario, const sensors::Rig& rig,
-                     const std::vector<sim::SensorTiming>& timings, const sim::Simulator& simulator,
-                     double duration, bool sensor_frames) {
-  const core::Location where{scenario.source, 0, 0};
-  const std::string run = "a run of " + core::FormatNumber(duration) +
-                          " s (--duration, else the scenario's duration_s)";
-  const sim::PoseTrack& track = simulator.track();
+// The pose track of a run of `duration` (every part at every simulation step) within
+// core::kMaxPoseTrackBytes; core::Error naming the longest duration that fits otherwise.
+void CheckPoseTrackBudget(const core::Location& where, const sim::Simulator& simulator,
+                          double duration) {
+  const double step_bytes = static_cast<double>(simulator.track().bytes_per_step());
   const double steps_per_s = 1.0 / simulator.timestep_s();
-  const double track_bytes =
-      (duration * steps_per_s + 2) * static_cast<double>(track.bytes_per_step());
-  if (track_bytes > static_cast<double>(core::kMaxPoseTrackBytes)) {
-    const double longest = static_cast<double>(core::kMaxPoseTrackBytes) /
-                               static_cast<double>(track.bytes_per_step()) / steps_per_s -
-                           1;
-    throw core::Error(where, run + " records " + core::BytesText(track_bytes) + " of poses (" +
-                                 std::to_string(track.poses_per_step()) +
-                                 " per simulation step), more than the limit of " +
-                                 core::BytesText(static_cast<double>(core::kMaxPoseTrackBytes)) +
-                                 "; this scenario runs at most " +
-                                 core::FormatNumber(std::floor(longest)) + " s: lower --duration");
+  const double bytes = (duration * steps_per_s + 2) * step_bytes;
+  const auto limit = static_cast<double>(core::kMaxPoseTrackBytes);
+  if (bytes <= limit) return;
+  const double longest = std::floor(limit / step_bytes / steps_per_s - 1);
+  throw core::Error(where, RunText(duration) + " records " + core::BytesText(bytes) +
+                               " of poses (" + std::to_string(simulator.track().poses_per_step()) +
+                               " per simulation step), more than the limit of " +
+                               core::BytesText(limit) + "; this scenario runs at most " +
+                               core::FormatNumber(longest) + " s: lower --duration");
+}
+
+// The time line's sensor frames (each sensor's rate times the duration, plus one) within
+// core::kMaxRunFrames, and, when they are written, their pixels within core::kMaxOutputPixels.
+void CheckFrameBudgets(const core::Location& where, const sensors::Rig& rig,
+                       const std::vector<sim::SensorTiming>& timings, double duration,
+                       bool sensor_frames) {
+  double exposures = 0, pixels = 0;
+  for (int i = 0; i < rig.size(); ++i) {
+    const double n = std::floor(duration * timings[i].rate_hz) + 1;
+    const core::CameraIntrinsics& k = rig.calibration().sensors[i].intrinsics;
+    exposures += n;
+    pixels += n * k.width * k.height;
   }
-  const double exposures = MostExposures(timings, duration);
   if (exposures > static_cast<double>(core::kMaxRunFrames)) {
-    throw core::Error(where, run + " makes up to " + core::FormatNumber(exposures) +
+    throw core::Error(where, RunText(duration) + " makes up to " + core::FormatNumber(exposures) +
                                  " sensor frames, more than the limit of " +
                                  std::to_string(core::kMaxRunFrames) +
                                  ": lower --duration or --rate");
   }
-  if (!sensor_frames) return;
-  double pixels = 0;
-  for (int i = 0; i < rig.size(); ++i) {
-    const core::CameraIntrinsics& k = rig.calibration().sensors[i].intrinsics;
-    pixels += (std::floor(duration * timings[i].rate_hz) + 1) * k.width * k.height;
-  }
-  if (pixels > static_cast<double>(core::kMaxOutputPixels)) {
-    throw core::Error(where, run + " writes " + core::FormatNumber(pixels) +
+  if (sensor_frames && pixels > static_cast<double>(core::kMaxOutputPixels)) {
+    throw core::Error(where, RunText(duration) + " writes " + core::FormatNumber(pixels) +
                                  " sensor pixels, more than the limit of " +
                                  std::to_string(core::kMaxOutputPixels) +
                                  ": lower --duration or --rate");
@@ -508,7 +504,9 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
 
   // The time line of every sensor's exposures, once the run is known to fit its budgets.
   const std::vector<sim::SensorTiming> timings = SensorTimings(session.rig(), options.rate_hz);
-  CheckRunBudgets(scenario, session.rig(), timings, simulator, duration, options.sensor_frames);
+  const core::Location where{scenario.source, 0, 0};
+  CheckPoseTrackBudget(where, simulator, duration);
+  CheckFrameBudgets(where, session.rig(), timings, duration, options.sensor_frames);
   // The output folder, cleared of an earlier run's outputs.
   PrepareOutDir(out, options.force);
   const std::vector<sim::TimelineFrame> frames = sim::MakeTimeline(timings, duration);

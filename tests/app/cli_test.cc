@@ -197,6 +197,12 @@ TEST(Cli, LongRunIsRefusedBeforeItsPoseTrackGrows) {
                          (dir / "run").string(),
                      "more than the limit of 4.0 GiB; this scenario runs at most ");
   EXPECT_FALSE(fs::exists(dir / "run"));
+  // A short track but a time line of 2 million frames (1000 Hz for 2000 s).
+  ExpectOneLineError("run " + Asset("scenarios/wall_2m.yaml") +
+                         " --duration 2000 --rate 1000 --no-previews --out " +
+                         (dir / "run").string(),
+                     "makes up to 2e+06 sensor frames, more than the limit of 1000000");
+  EXPECT_FALSE(fs::exists(dir / "run"));
 }
 
 // Issue 20: integer options are whole decimal numbers within their range, never wrapped or
