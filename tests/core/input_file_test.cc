@@ -62,6 +62,25 @@ TEST(InputFile, RefusesFilesOverTheLimit) {
             big.string() + ": is 16777217 bytes, more than the limit of 16777216 (16 MiB)");
 }
 
+// Files tofir reads back (manifests, records) have their own limit, 1 GiB.
+TEST(InputFile, ReadBackFilesHaveTheirOwnLimit) {
+  const fs::path dir = testing::TempDir("input_file_read_back");
+  const fs::path manifest = dir / "manifest.json";
+  std::ofstream(manifest) << "{}";
+  fs::resize_file(manifest, kMaxInputFileBytes + 1);  // sparse: over the input limit only
+  EXPECT_EQ(ReadInputFile(manifest.string(), kMaxReadBackFileBytes).size(), kMaxInputFileBytes + 1);
+  fs::resize_file(manifest, kMaxReadBackFileBytes + 1);
+  try {
+    ReadInputFile(manifest.string(), kMaxReadBackFileBytes);
+    ADD_FAILURE() << "no error over the read-back limit";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), manifest.string() +
+                                         ": is 1073741825 bytes, more than the limit of "
+                                         "1073741824 (1024 MiB)");
+  }
+  fs::remove(manifest);
+}
+
 TEST(InputFile, EmptyPathIsAnError) { EXPECT_EQ(LoadError(""), "an input file path is empty"); }
 
 }  // namespace
