@@ -148,13 +148,16 @@ ParameterSpec& ParameterSpec::SquareNumber() {
 
 namespace camera_keys {
 ParameterSpec WidthPx() {
-  return IntegerParam("width_px").Unit("px").Within(Range::Closed(1, 8192)).Meaning("image width");
+  return IntegerParam("width_px")
+      .Unit("px")
+      .Within(Range::Closed(1, 8192))
+      .Meaning("image width; width_px x height_px at most 4194304 (4 Mpx)");
 }
 ParameterSpec HeightPx() {
   return IntegerParam("height_px")
       .Unit("px")
       .Within(Range::Closed(1, 8192))
-      .Meaning("image height");
+      .Meaning("image height; width_px x height_px at most 4194304 (4 Mpx)");
 }
 ParameterSpec HfovDeg() {
   return NumberParam("hfov_deg")
