@@ -14,6 +14,7 @@ add_library(tofir_core
   rng.cc
   scenario.cc
   threading.cc
+  yaml_shape.cc
 )
 target_link_libraries(tofir_core
   PUBLIC Eigen3::Eigen

@@ -6,13 +6,12 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
-#include <optional>
 #include <set>
 #include <sstream>
-#include <string_view>
 
 #include "core/input_file.h"
 #include "core/message_text.h"
+#include "core/yaml_shape.h"
 
 namespace tofir::core {
 namespace {
@@ -25,53 +24,6 @@ std::string Describe(const YAML::Node& node) {
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a map";
   return Quoted(node.Scalar());
-}
-
-// Flow collections ("[", "{") nested deeper than this are refused before yaml-cpp parses the
-// text: yaml-cpp stops at its own depth limit only after tokenising the whole file (a 16 MiB
-// file of brackets took 55 s and 2.4 GB). No scenario nests more than 4.
-constexpr int kMaxFlowDepth = 64;
-
-// Where `text` first nests flow collections deeper than kMaxFlowDepth, or nullopt. Brackets in
-// comments and in quoted scalars (a quote after a space, bracket, comma or colon) do not count.
-std::optional<Location> TooDeepFlow(const std::string& text) {
-  int depth = 0, line = 1, column = 0;
-  char quote = 0, previous = '\n';
-  bool comment = false, opened = false;  // opened: `previous` began a flow collection
-  for (std::size_t i = 0; i < text.size(); previous = text[i], ++i) {
-    const char c = text[i];
-    ++column;
-    if (c == '\n') {
-      ++line;
-      column = 0;
-      comment = false;
-      continue;
-    }
-    if (comment) continue;
-    // A quote or a bracket begins a token only at the start of a line, after a separator or
-    // after an opening bracket; elsewhere it is part of a plain scalar (x[1], don't).
-    const bool token_start =
-        opened || std::string_view("\n \t,:").find(previous) != std::string_view::npos;
-    opened = false;
-    if (quote != 0) {
-      if (c == '\\' && quote == '"') {
-        ++i;  // an escaped character
-        ++column;
-      } else if (c == quote) {
-        quote = 0;
-      }
-    } else if (c == '#' && (previous == ' ' || previous == '\t' || previous == '\n')) {
-      comment = true;
-    } else if ((c == '"' || c == '\'') && token_start) {
-      quote = c;
-    } else if ((c == '[' || c == '{') && token_start) {
-      if (++depth > kMaxFlowDepth) return Location{"", line, column};
-      opened = true;
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    }
-  }
-  return std::nullopt;
 }
 
 }  // namespace
@@ -134,11 +86,7 @@ ConfigNode::~ConfigNode() = default;
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& file_name) {
   auto shared = std::make_shared<Shared>();
   shared->file = file_name;
-  if (const std::optional<Location> at = TooDeepFlow(text)) {
-    throw Error(Location{file_name, at->line, at->column},
-                "YAML nesting deeper than " + std::to_string(kMaxFlowDepth) +
-                    " levels of [ ] or { } (no scenario nests more than 4)");
-  }
+  CheckYamlShape(text, file_name);
   try {
     auto node = std::make_unique<YAML::Node>(YAML::Load(text));
     return ConfigNode(shared, std::move(node), "");

@@ -174,11 +174,13 @@ TEST(Cli, OutOfMemoryIsOneErrorLine) {
   GTEST_SKIP() << "ulimit -v and AddressSanitizer do not mix";
 #endif
   const fs::path dir = testing::TempDir("cli_out_of_memory");
-  const fs::path file = dir / "many_people.yaml";
+  // Within the YAML limits (core/yaml_shape.h), yaml-cpp holds such a list in about 600 MB.
+  const fs::path file = dir / "numbers.yaml";
   {
     std::ofstream out(file);
-    out << "people:\n";
-    for (int i = 0; i < 400000; ++i) out << "  - {name: p" << i << ", start_m: [5, 0, 0]}\n";
+    out << "rig:\n  pose_m: [1.5";
+    for (int i = 1; i < 999990; ++i) out << ", 1.5";
+    out << "]\n";
   }
   std::string out;
   EXPECT_EQ(

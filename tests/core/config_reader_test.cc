@@ -88,9 +88,9 @@ TEST(ConfigNode, EchoedKeysAndValuesAreOneShortLine) {
                "v.yaml:3:4: c must be one of x | y, got 'p\\nq'");
 }
 
-// Issue 20: flow collections nested deeper than 64 are refused before yaml-cpp tokenises the
-// file (16 MiB of "[" took 55 s and 2.4 GB before its own depth limit); brackets in quoted
-// scalars and comments do not count, and 64 levels still parse.
+// Issue 20: flow collections nested deeper than 64, and more than a million scalars, are refused
+// before yaml-cpp tokenises the file (16 MiB of "[" took 55 s and 2.4 GB before its own depth
+// limit); brackets in quoted scalars and comments do not count, and 64 levels still parse.
 TEST(ConfigNode, DeepFlowNestingIsRefusedBeforeParsing) {
   try {
     ConfigNode::LoadString("a: 1\nb: " + std::string(1 << 20, '[') + "\n", "deep.yaml");
@@ -107,6 +107,18 @@ TEST(ConfigNode, DeepFlowNestingIsRefusedBeforeParsing) {
   EXPECT_EQ(quoted.Get<std::string>("a"), brackets);
   EXPECT_EQ(quoted.Get<std::string>("b"), brackets);
   EXPECT_EQ(quoted.Get<std::string>("c"), "x" + brackets);
+  // A list of more than kMaxYamlScalars numbers (3 million of them took yaml-cpp 1.7 GB): a, 1
+  // and b are the first 3 scalars, so number 999998, at column 5 + 2 x 999997, is one too many.
+  std::string numbers = "a: 1\nb: [";
+  for (int i = 0; i < 1000000; ++i) numbers += "1,";
+  try {
+    ConfigNode::LoadString(numbers + "2]\n", "many.yaml");
+    ADD_FAILURE() << "no error for too many scalars";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("many.yaml:2:1999999: more than 1000000 YAML scalars", 0),
+              0u)
+        << e.what();
+  }
   const ConfigNode deepest = ConfigNode::LoadString(
       "a: " + std::string(64, '[') + "1" + std::string(64, ']') + "\n", "ok.yaml");
   EXPECT_TRUE(deepest.Child("a").IsSequence());
