@@ -1,11 +1,18 @@
 add_library(tofir_eval
   dataset/calibration_file.cc
+  dataset/camera_info.cc
   dataset/coco_export.cc
   dataset/dataset_manifest.cc
   dataset/dataset_spec.cc
   dataset/dataset_writer.cc
+  dataset/frame_conditions.cc
   dataset/labels.cc
+  dataset/rig_transforms.cc
   dataset/sensor_outputs.cc
+  export/export_source.cc
+  export/mcap_export.cc
+  export/rig_messages.cc
+  export/sensor_messages.cc
   metrics/loop_metrics.cc
   metrics/detection_pr.cc
   metrics/roc.cc
@@ -26,6 +33,7 @@ add_library(tofir_eval
   studies/thermal_data.cc
   studies/thermal_eval.cc
   studies/thermal_scenes.cc
+  studies/thermal_roi_export.cc
   studies/thermal_training.cc
   sweep/csv_table.cc
   sweep/key_path.cc
