@@ -47,14 +47,18 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "thermal-scenes",
       "Render a small thermal training set: generated mine drifts and offices (world seeds SEED, "
       "SEED+1, ...) with 2-5 people each, seen by one FLIR A300; DIR/frames/NNNNNN.");
-  scenes->add_option("--out", options->out, "output folder (created)")->required();
+  scenes->add_option("--out", options->out, "output folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   scenes->add_option("--worlds", options->worlds, "number of worlds (default 16)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 100000));
   scenes
       ->add_option("--frames-per-world", options->frames_per_world,
                    "frames per world, 0.8 s apart (default 8)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(1, 1000));
-  scenes->add_option("--seed", options->seed, "first world seed (default 1)");
+  scenes->add_option("--seed", options->seed, "first world seed (default 1)")->check(kWholeNumber);
   AddThreadsOption(scenes, &options->threads);
   table.Add(scenes, [options] {
     const ThreadLimit limit(options->threads);
@@ -70,8 +74,10 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "Train the thermal ROI classifiers (template, parzen, mlp, svm) on a dataset's training "
       "frames, hyper-parameters on its validation frames; MODELS/<name>.yml.gz, training.json.");
   AddDataOption(train, &options->data, "repeat to train on several together");
-  train->add_option("--out", options->models, "models folder (created)")->required();
-  train->add_option("--seed", options->seed, "training seed (default 1)");
+  train->add_option("--out", options->models, "models folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
+  train->add_option("--seed", options->seed, "training seed (default 1)")->check(kWholeNumber);
   table.Add(train, [options] {
     std::printf("%s\n",
                 eval::TrainThermalModels(options->data, options->models, options->seed).c_str());
@@ -100,7 +106,9 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "worlds, the second layer on the validation worlds, every score on the test worlds; "
       "MODELS/range_*.yml.gz, range_training.json.");
   AddDataOption(train_range, &options->data, "repeat to train on several together");
-  train_range->add_option("--out", options->models, "models folder (created)")->required();
+  train_range->add_option("--out", options->models, "models folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   train_range
       ->add_option("--depth-sensor", options->depth_sensors,
                    "the rig's depth camera to train on (default tof; a Kinect's models go in "
@@ -129,8 +137,11 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       ->add_option("--models", options->models,
                    "models folder: range_*.yml.gz of tofir train-range and mlp.yml.gz of tofir "
                    "train (e.g. assets/models)")
-      ->required();
-  eval_detector->add_option("--out", options->out, "report folder (created)")->required();
+      ->required()
+      ->check(kNonEmptyPath);
+  eval_detector->add_option("--out", options->out, "report folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   AddAllFramesFlag(eval_detector, &options->all_frames);
   eval_detector->add_option("--depth-sensor", options->depth_sensors,
                             "a depth camera of the rig to evaluate with (repeat for several; "
@@ -155,11 +166,16 @@ void AddDetectorCommands(CLI::App& app, CommandTable& table) {
       "Evaluate the thermal ROI classifiers on a dataset's held-out frames: ROC (CSV, SVG), AUC, "
       "TPR at FPR 1 %/5 %, speed, segmentation comparison, stress table; REPORT/report.html.");
   AddDataOption(eval_thermal, &options->data, "repeat for several, split together");
-  eval_thermal->add_option("--models", options->models, "models folder of tofir train")->required();
-  eval_thermal->add_option("--out", options->out, "report folder (created)")->required();
+  eval_thermal->add_option("--models", options->models, "models folder of tofir train")
+      ->required()
+      ->check(kNonEmptyPath);
+  eval_thermal->add_option("--out", options->out, "report folder (created)")
+      ->required()
+      ->check(kNonEmptyPath);
   eval_thermal
       ->add_option("--stress-frames", options->stress_frames,
                    "rendered frames per stress level (default 3, 0: none)")
+      ->check(kWholeNumber)
       ->check(CLI::Range(0, 1000));
   AddAllFramesFlag(eval_thermal, &options->all_frames);
   AddThreadsOption(eval_thermal, &options->threads);

@@ -5,6 +5,7 @@ add_library(tofir_core
   config_schema.cc
   error.cc
   input_file.cc
+  limits.cc
   markup.cc
   math.cc
   message_text.cc
@@ -13,6 +14,7 @@ add_library(tofir_core
   rng.cc
   scenario.cc
   threading.cc
+  yaml_shape.cc
 )
 target_link_libraries(tofir_core
   PUBLIC Eigen3::Eigen

@@ -11,6 +11,7 @@
 
 #include "core/input_file.h"
 #include "core/message_text.h"
+#include "core/yaml_shape.h"
 
 namespace tofir::core {
 namespace {
@@ -85,6 +86,7 @@ ConfigNode::~ConfigNode() = default;
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& file_name) {
   auto shared = std::make_shared<Shared>();
   shared->file = file_name;
+  CheckYamlShape(text, file_name);
   try {
     auto node = std::make_unique<YAML::Node>(YAML::Load(text));
     return ConfigNode(shared, std::move(node), "");

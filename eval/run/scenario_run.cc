@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
+#include "core/limits.h"
 #include "core/paths.h"
 #include "core/progress.h"
 #include "eval/dataset/dataset_manifest.h"
@@ -341,6 +342,71 @@ void AdvanceSimulation(double t, sim::Simulator* simulator, RunSummary* summary)
   summary->sim_wall_s += core::SecondsSince(t0);
 }
 
+// The simulation from where it is to `duration`, a simulated second at a time with a progress
+// line (the same steps as one AdvanceTo: the step is fixed).
+void FinishSimulation(double duration, const RunOptions& options, sim::Simulator* simulator,
+                      RunSummary* summary) {
+  const double from = simulator->track().end_s();
+  const auto seconds = static_cast<int64_t>(std::ceil(duration - from));
+  core::Progress progress("simulate", std::max<int64_t>(seconds, 1), "simulated s",
+                          options.progress && seconds > 1 ? stderr : nullptr);
+  for (int64_t k = 1; k < seconds; ++k) {
+    AdvanceSimulation(from + static_cast<double>(k), simulator, summary);
+    progress.Advance();
+  }
+  AdvanceSimulation(duration, simulator, summary);
+  progress.Advance();
+}
+
+// "a run of 86400 s (...)": how the budget errors of a run begin.
+std::string RunText(double duration) {
+  return "a run of " + core::FormatNumber(duration) +
+         " s (--duration, else the scenario's duration_s)";
+}
+
+// The pose track of a run of `duration` (every part at every simulation step) within
+// core::kMaxPoseTrackBytes; core::Error naming the longest duration that fits otherwise.
+void CheckPoseTrackBudget(const core::Location& where, const sim::Simulator& simulator,
+                          double duration) {
+  const double step_bytes = static_cast<double>(simulator.track().bytes_per_step());
+  const double steps_per_s = 1.0 / simulator.timestep_s();
+  const double bytes = (duration * steps_per_s + 2) * step_bytes;
+  const auto limit = static_cast<double>(core::kMaxPoseTrackBytes);
+  if (bytes <= limit) return;
+  const double longest = std::floor(limit / step_bytes / steps_per_s - 1);
+  throw core::Error(where, RunText(duration) + " records " + core::BytesText(bytes) +
+                               " of poses (" + std::to_string(simulator.track().poses_per_step()) +
+                               " per simulation step), more than the limit of " +
+                               core::BytesText(limit) + "; this scenario runs at most " +
+                               core::FormatNumber(longest) + " s: lower --duration");
+}
+
+// The time line's sensor frames (each sensor's rate times the duration, plus one) within
+// core::kMaxRunFrames, and, when they are written, their pixels within core::kMaxOutputPixels.
+void CheckFrameBudgets(const core::Location& where, const sensors::Rig& rig,
+                       const std::vector<sim::SensorTiming>& timings, double duration,
+                       bool sensor_frames) {
+  double exposures = 0, pixels = 0;
+  for (int i = 0; i < rig.size(); ++i) {
+    const double n = std::floor(duration * timings[i].rate_hz) + 1;
+    const core::CameraIntrinsics& k = rig.calibration().sensors[i].intrinsics;
+    exposures += n;
+    pixels += n * k.width * k.height;
+  }
+  if (exposures > static_cast<double>(core::kMaxRunFrames)) {
+    throw core::Error(where, RunText(duration) + " makes up to " + core::FormatNumber(exposures) +
+                                 " sensor frames, more than the limit of " +
+                                 std::to_string(core::kMaxRunFrames) +
+                                 ": lower --duration or --rate");
+  }
+  if (sensor_frames && pixels > static_cast<double>(core::kMaxOutputPixels)) {
+    throw core::Error(where, RunText(duration) + " writes " + core::FormatNumber(pixels) +
+                                 " sensor pixels, more than the limit of " +
+                                 std::to_string(core::kMaxOutputPixels) +
+                                 ": lower --duration or --rate");
+  }
+}
+
 // Sensor frames, each as soon as the simulation has covered its exposures.
 void WriteSensorFrames(const std::vector<sim::SensorTiming>& timings,
                        const std::vector<sim::TimelineFrame>& frames, const fs::path& out,
@@ -397,6 +463,9 @@ void WritePreviews(const ScenarioSession& session, const sim::Simulator& simulat
         options.preview_fps, options.preview_width, options.preview_height));
     summary->video_codec = videos.back()->codec();
   }
+  core::Progress progress("previews",
+                          static_cast<int64_t>(std::ceil(duration * options.preview_fps)), "frames",
+                          options.progress ? stderr : nullptr);
   sim::PreviewMarks marks;
   std::size_t next_step = 0;
   const std::size_t path_every =
@@ -414,6 +483,7 @@ void WritePreviews(const ScenarioSession& session, const sim::Simulator& simulat
           image);
       videos[v]->Write(image);
     }
+    progress.Advance();
   }
   for (const std::unique_ptr<Video>& video : videos) video->Finish();
   summary->preview_wall_s = core::SecondsSince(t0);
@@ -426,8 +496,6 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   RunSummary summary;
   const double duration = options.duration_s > 0 ? options.duration_s : scenario.duration_s;
   const fs::path out(options.out_dir);
-  // The output folder, cleared of an earlier run's outputs.
-  PrepareOutDir(out, options.force);
   const nlohmann::json scenario_sha256 = ScenarioFileSha256(scenario);
 
   // World, rig and sensors; the MuJoCo model (its build counts as simulation time), whose track
@@ -454,8 +522,13 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   }
   summary.pipeline = loop_config.pipeline;
 
-  // The time line of every sensor's exposures.
+  // The time line of every sensor's exposures, once the run is known to fit its budgets.
   const std::vector<sim::SensorTiming> timings = SensorTimings(session.rig(), options.rate_hz);
+  const core::Location where{scenario.source, 0, 0};
+  CheckPoseTrackBudget(where, simulator, duration);
+  CheckFrameBudgets(where, session.rig(), timings, duration, options.sensor_frames);
+  // The output folder, cleared of an earlier run's outputs.
+  PrepareOutDir(out, options.force);
   const std::vector<sim::TimelineFrame> frames = sim::MakeTimeline(timings, duration);
   io::WriteFileAtomic((out / "timeline.json").string(),
                       TimelineJson(frames, timings).dump(2) + "\n");
@@ -464,7 +537,7 @@ RunSummary RunScenario(const core::Scenario& scenario, const RunOptions& options
   if (options.sensor_frames) {
     WriteSensorFrames(timings, frames, out, options, &session, &simulator, loop.get(), &summary);
   }
-  AdvanceSimulation(duration, &simulator, &summary);
+  FinishSimulation(duration, options, &simulator, &summary);
 
   // Previews of the whole track.
   if (options.previews) WritePreviews(session, simulator, duration, out, options, &summary);
