@@ -2,9 +2,9 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 
 #include "core/error.h"
+#include "io/atomic_file.h"
 #include "io/png_read.h"
 
 namespace tofir::eval {
@@ -62,10 +62,10 @@ nlohmann::json MakeCoco(const std::string& dir, const std::vector<FrameRecord>& 
                       {"time_s", frame.time_s}});
 
     const std::string labels_path = (frame_dir / "labels.json").string();
-    std::ifstream in(labels_path);
+    const std::string labels_text = io::ReadFileText(labels_path);  // a bounded, regular file
     nlohmann::json labels;
     try {
-      labels = nlohmann::json::parse(in);
+      labels = nlohmann::json::parse(labels_text);
     } catch (const nlohmann::json::exception& e) {
       throw core::Error(core::Location{labels_path, 0, 0}, std::string("malformed: ") + e.what());
     }
