@@ -6,20 +6,37 @@
 
 #include <algorithm>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <thread>
+#include <utility>
 
 namespace tofir::core {
 
 namespace {
 
-// The calling thread's arena of `threads` threads, made on first use and kept: a new arena per
-// call costs its setup and the workers' wake-up every time (frames run dozens of loops). Kept
-// for the process' life on purpose, so that no arena is torn down after TBB's own shutdown.
+// Every arena made, one per calling thread and thread count, owned here: a new arena per call
+// costs its setup and the workers' wake-up every time (frames run dozens of loops), so arenas are
+// kept. The registry is a function-local static made on first use, after TBB's own statics, so it
+// is destroyed at exit before them and no arena outlives TBB or leaks.
+class ArenaRegistry {
+ public:
+  tbb::task_arena& For(std::thread::id thread, int threads) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_ptr<tbb::task_arena>& arena = arenas_[{thread, threads}];
+    if (arena == nullptr) arena = std::make_unique<tbb::task_arena>(threads);
+    return *arena;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::pair<std::thread::id, int>, std::unique_ptr<tbb::task_arena>> arenas_;
+};
+
+// The calling thread's arena of `threads` threads.
 tbb::task_arena& ArenaFor(int threads) {
-  thread_local std::map<int, tbb::task_arena*> arenas;
-  tbb::task_arena*& arena = arenas[threads];
-  if (arena == nullptr) arena = new tbb::task_arena(threads);
-  return *arena;
+  static ArenaRegistry registry;
+  return registry.For(std::this_thread::get_id(), threads);
 }
 
 }  // namespace
