@@ -12,6 +12,7 @@ endif()
 option(TOFIR_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(TOFIR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TOFIR_BUILD_TESTS "Build the tests" ON)
+option(TOFIR_FUZZ "Build the libFuzzer harnesses instead of the tests (clang; scripts/fuzz.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -26,6 +27,18 @@ target_compile_options(tofir_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(TOFIR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+# The fuzz build (build-fuzz, scripts/fuzz.sh): every library instrumented for libFuzzer's
+# coverage and checked by ASan and UBSan (any UBSan report aborts, so the fuzzer sees it); the
+# harnesses link libFuzzer's main (fuzz/CMakeLists.txt). Their replay tests are in the normal build.
+if(TOFIR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TOFIR_FUZZ=ON needs clang (libFuzzer): CXX=clang++-14 CC=clang-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(TOFIR_BUILD_TESTS OFF CACHE BOOL "Build the tests" FORCE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -61,6 +74,9 @@ if(TOFIR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(TOFIR_FUZZ OR TOFIR_BUILD_TESTS)
+  add_subdirectory(fuzz)
 endif()
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
