@@ -2,7 +2,8 @@
 # The layer rules of docs/architecture.md: a layer never includes a header from a layer that
 # depends on it, io/ (generic file formats) includes core only, and detector/ includes core only
 # (it must never see ground truth); loop/ (the closed-loop step) sits on detector and sim and
-# never sees a sensor model or eval.
+# never sees a sensor model or eval. Nothing includes the fuzz harnesses (fuzz/), which sit on
+# top like app/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
@@ -16,12 +17,13 @@ check() {  # folder, forbidden layers...
     fi
   done
 }
-check core io scenes sensor_models sim detector loop eval app
-check io scenes sensor_models sim detector loop eval app
-check scenes sensor_models sim detector loop eval app
-check sensor_models sim detector loop eval app
-check sim sensor_models detector loop eval app
-check detector io scenes sensor_models sim loop eval app
-check loop io scenes sensor_models eval app
-check eval app
+check core io scenes sensor_models sim detector loop eval app fuzz
+check io scenes sensor_models sim detector loop eval app fuzz
+check scenes sensor_models sim detector loop eval app fuzz
+check sensor_models sim detector loop eval app fuzz
+check sim sensor_models detector loop eval app fuzz
+check detector io scenes sensor_models sim loop eval app fuzz
+check loop io scenes sensor_models eval app fuzz
+check eval app fuzz
+check app fuzz
 exit $status
