@@ -1,6 +1,7 @@
 # The detector sees sensor frames and the believed calibration only: it links core (and OpenCV,
 # Eigen), never scenes/sim/sensor_models/eval (docs/architecture.md).
 add_library(tofir_detector STATIC
+  base64_block_check.cc
   detection.cc
   fusion/depth_cloud.cc
   fusion/depth_clusters.cc
@@ -47,6 +48,9 @@ target_link_libraries(tofir_detector
 # After the line above: find_package sets OpenCV_LIBS to the components it is asked for.
 find_package(OpenCV REQUIRED COMPONENTS surface_matching flann)
 target_link_libraries(tofir_detector PRIVATE opencv_surface_matching opencv_flann)
+# zlib reads the (gzip-compressed) model files for base64_block_check.cc.
+find_package(ZLIB REQUIRED)
+target_link_libraries(tofir_detector PRIVATE ZLIB::ZLIB)
 # The range detector's logistic regression (range/logistic_regression.h): liblbfgs.
 find_library(LBFGS_LIBRARY lbfgs REQUIRED)
 target_link_libraries(tofir_detector PRIVATE ${LBFGS_LIBRARY})

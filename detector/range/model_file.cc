@@ -1,6 +1,7 @@
 #include "detector/range/model_file.h"
 
 #include "core/error.h"
+#include "detector/base64_block_check.h"
 #include "detector/thermal/thermal_classifier.h"
 
 namespace tofir::detector {
@@ -19,6 +20,7 @@ cv::FileStorage OpenModelForWriting(const std::string& path, const std::string& 
 
 cv::FileStorage OpenModelForReading(const std::string& path, const std::string& format, int version,
                                     const std::string& what) {
+  CheckBase64Blocks(path);  // before OpenCV, which can loop forever on a damaged block
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);

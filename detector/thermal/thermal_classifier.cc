@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "core/error.h"
+#include "detector/base64_block_check.h"
 #include "detector/thermal/mlp_classifier.h"
 #include "detector/thermal/parzen_classifier.h"
 #include "detector/thermal/svm_classifier.h"
@@ -53,6 +54,7 @@ void SaveClassifier(const ThermalClassifier& classifier, const std::string& path
 }
 
 std::unique_ptr<ThermalClassifier> LoadClassifier(const std::string& path) {
+  CheckBase64Blocks(path);  // before OpenCV, which can loop forever on a damaged block
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);

@@ -4,6 +4,7 @@
 #include "detector/thermal/thermal_classifier.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -191,6 +192,36 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
                     "needs version >= 4");
   }
   ExpectLoadError("this is: [not: yaml", "");
+}
+
+// OpenCV 4.6's FileStorage loops forever on a base64 line that starts outside the alphabet (the
+// fuzzer's input, tests/data/fuzz/model/); the file is refused first, at that line and column,
+// whether plain or gzip-compressed.
+TEST(ThermalClassifierFiles, DamagedBase64BlockIsAnErrorNotAHang) {
+  const std::string text =
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 4\ntype: template\n"
+      "model:\n  mean: !!opencv-matrix\n    rows: 1\n    cols: 1\n    dt: d\n"
+      "    data: !!binary |\n      MWQgICAgICAgICAgICAgICAgICAgICAgXBWMqaZh\n     ~j8=\n";
+  const fs::path dir = tofir::testing::TempDir("damaged_base64");
+  const std::string plain = (dir / "model.yml").string();
+  std::ofstream(plain) << text;
+  const std::string packed = (dir / "model.yml.gz").string();
+  gzFile gz = gzopen(packed.c_str(), "wb");
+  ASSERT_NE(gz, nullptr);
+  ASSERT_EQ(gzwrite(gz, text.data(), static_cast<unsigned>(text.size())),
+            static_cast<int>(text.size()));
+  gzclose(gz);
+  for (const std::string& file : {plain, packed}) {
+    try {
+      LoadClassifier(file);
+      ADD_FAILURE() << "no error for " << file;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.where().ToString(), file + ":13:6") << e.what();
+      EXPECT_NE(std::string(e.what()).find("base64 (!!binary) line starts with '~'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -1,0 +1,92 @@
+#include "detector/base64_block_check.h"
+
+#include <zlib.h>
+
+#include <string_view>
+
+#include "core/error.h"
+#include "core/message_text.h"
+
+namespace tofir::detector {
+namespace {
+
+bool IsBase64(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '+' ||
+         c == '/' || c == '=';
+}
+
+// Follows the text one character at a time: each line's indentation and first character, and
+// whether it holds the "!!binary" tag (recognised across read chunks).
+class BlockScanner {
+ public:
+  explicit BlockScanner(const std::string& path) : path_(path) {}
+
+  void Feed(char c) {
+    if (c == '\n') {
+      EndLine();
+      return;
+    }
+    ++column_;
+    if (!seen_first_) {
+      if (c == ' ' || c == '\t' || c == '\r') return;
+      seen_first_ = true;
+      indent_ = column_ - 1;
+      if (block_indent_ >= 0 && indent_ <= block_indent_) block_indent_ = -1;  // block ended
+      if (block_indent_ >= 0 && !IsBase64(c)) {
+        throw core::Error(core::Location{path_, line_, column_},
+                          "damaged model file: a base64 (!!binary) line starts with " +
+                              core::Quoted(std::string(1, c)));
+      }
+    }
+    // kTag is "!!" then letters: after a mismatch, a '!' still continues a "!!" prefix.
+    if (kTag[matched_] == c) {
+      ++matched_;
+    } else {
+      matched_ = c == '!' ? (matched_ == 2 ? 2 : 1) : 0;
+    }
+    if (matched_ == kTag.size()) {
+      tag_on_line_ = true;
+      matched_ = 0;
+    }
+  }
+
+ private:
+  static constexpr std::string_view kTag = "!!binary";
+
+  void EndLine() {
+    if (tag_on_line_) block_indent_ = indent_;
+    ++line_;
+    column_ = 0;
+    seen_first_ = tag_on_line_ = false;
+    matched_ = 0;
+  }
+
+  std::string path_;
+  int line_ = 1, column_ = 0, indent_ = 0;
+  int block_indent_ = -1;  // indentation of the line that opened the current block; -1: none
+  bool seen_first_ = false, tag_on_line_ = false;
+  std::size_t matched_ = 0;  // characters of kTag matched so far
+};
+
+}  // namespace
+
+void CheckBase64Blocks(const std::string& path) {
+  // gzread reads a file that is not gzip-compressed as it is.
+  gzFile file = gzopen(path.c_str(), "rb");
+  if (file == nullptr) throw core::Error(path + ": cannot open model file");
+  BlockScanner scanner(path);
+  char chunk[1 << 14];
+  int n = 0;
+  try {
+    while ((n = gzread(file, chunk, sizeof(chunk))) > 0) {
+      for (int i = 0; i < n; ++i) scanner.Feed(chunk[i]);
+    }
+  } catch (...) {
+    gzclose(file);
+    throw;
+  }
+  gzclose(file);
+  if (n < 0) throw core::Error(path + ": not a readable model file (damaged gzip data)");
+}
+
+}  // namespace tofir::detector
