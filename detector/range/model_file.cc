@@ -1,5 +1,7 @@
 #include "detector/range/model_file.h"
 
+#include <exception>
+
 #include "core/error.h"
 #include "detector/base64_block_check.h"
 #include "detector/thermal/thermal_classifier.h"
@@ -27,6 +29,10 @@ cv::FileStorage OpenModelForReading(const std::string& path, const std::string& 
   } catch (const cv::Exception& e) {
     throw core::Error(
         path + ": not a readable model file (OpenCV FileStorage: " + std::string(e.err) + ")");
+  } catch (const std::exception& e) {
+    // OpenCV's parser also lets std::length_error out of some damaged files (found by
+    // fuzz/model_fuzz.cc; tests/data/fuzz/model/).
+    throw core::Error(path + ": not a readable model file (" + std::string(e.what()) + ")");
   }
   if (!fs.isOpened()) throw core::Error(path + ": cannot open model file");
   if (!fs["format"].isString() || fs["format"].string() != format) {

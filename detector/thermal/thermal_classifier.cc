@@ -61,6 +61,10 @@ std::unique_ptr<ThermalClassifier> LoadClassifier(const std::string& path) {
   } catch (const cv::Exception& e) {
     throw core::Error(
         path + ": not a readable model file (OpenCV FileStorage: " + std::string(e.err) + ")");
+  } catch (const std::exception& e) {
+    // OpenCV's parser also lets std::length_error out of some damaged files (found by
+    // fuzz/model_fuzz.cc; tests/data/fuzz/model/).
+    throw core::Error(path + ": not a readable model file (" + std::string(e.what()) + ")");
   }
   if (!fs.isOpened()) throw core::Error(path + ": cannot open model file");
   const cv::FileNode format = fs["format"];
