@@ -44,6 +44,7 @@ function(tofir_add_fuzz_harness harness)
 endfunction()
 
 tofir_add_fuzz_harness(scenario tofir_eval)
+tofir_add_fuzz_harness(validate tofir_eval)
 tofir_add_fuzz_harness(dataset_spec tofir_eval)
 tofir_add_fuzz_harness(sensor_preset tofir_sensor_models)
 tofir_add_fuzz_harness(materials tofir_scenes)

@@ -1,6 +1,8 @@
-// Harness: the scenario reader as `tofir validate` runs it (eval::LoadScenarioOrDefault's checks,
-// then the session that builds the world, rig and ray scene), from bytes. The text is named as
-// a file in assets/scenarios/ so relative prop paths resolve as they do for shipped scenarios.
+// Harness: the scenario reader from bytes, as `tofir validate`, `render`, `run` and `test` read a
+// scenario before building anything (core::LoadScenarioString, then eval::CheckScenarioSections:
+// the detector section, the rig and its sensor presets and overrides, the expectations). The
+// world build that validate adds is the validate harness. The text is named as a file in
+// assets/scenarios/ so relative prop paths resolve as they do for shipped scenarios.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -15,10 +17,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   using namespace tofir;
   static const std::string kFileName = core::AssetsDir() + "/scenarios/fuzz-input.yaml";
   try {
-    core::Scenario scenario =
+    const core::Scenario scenario =
         core::LoadScenarioString(std::string(fuzz::AsText(data, size)), kFileName);
     eval::CheckScenarioSections(scenario);
-    const eval::ScenarioSession session(std::move(scenario));
   } catch (const core::Error&) {
   }
   return 0;
