@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <cstdint>
 #include <string_view>
 
 #include "core/error.h"
@@ -15,8 +16,10 @@ bool IsBase64(char c) {
          c == '/' || c == '=';
 }
 
-// Follows the text one character at a time: each line's indentation and first character, and
-// whether it holds the "!!binary" tag (recognised across read chunks).
+// Follows the text one character at a time: each line's indentation, whether it holds the
+// "!!binary" tag (recognised across read chunks), and inside a block that every character is
+// base64 and that the block's length is whole groups of four, as tofir's writer (and every
+// well-formed block) has it.
 class BlockScanner {
  public:
   explicit BlockScanner(const std::string& path) : path_(path) {}
@@ -27,16 +30,16 @@ class BlockScanner {
       return;
     }
     ++column_;
+    if (c == '\r') return;
     if (!seen_first_) {
-      if (c == ' ' || c == '\t' || c == '\r') return;
+      if (c == ' ' || c == '\t') return;
       seen_first_ = true;
       indent_ = column_ - 1;
-      if (block_indent_ >= 0 && indent_ <= block_indent_) block_indent_ = -1;  // block ended
-      if (block_indent_ >= 0 && !IsBase64(c)) {
-        throw core::Error(core::Location{path_, line_, column_},
-                          "damaged model file: a base64 (!!binary) line starts with " +
-                              core::Quoted(std::string(1, c)));
-      }
+      if (block_indent_ >= 0 && indent_ <= block_indent_) EndBlock();
+    }
+    if (block_indent_ >= 0) {
+      if (!IsBase64(c)) Fail("a base64 (!!binary) line holds " + core::Quoted(std::string(1, c)));
+      ++block_chars_;
     }
     // kTag is "!!" then letters: after a mismatch, a '!' still continues a "!!" prefix.
     if (kTag[matched_] == c) {
@@ -50,20 +53,39 @@ class BlockScanner {
     }
   }
 
+  void Finish() {
+    if (block_indent_ >= 0) EndBlock();
+  }
+
  private:
   static constexpr std::string_view kTag = "!!binary";
 
   void EndLine() {
-    if (tag_on_line_) block_indent_ = indent_;
+    if (tag_on_line_) {
+      block_indent_ = indent_;
+      block_chars_ = 0;
+    }
     ++line_;
     column_ = 0;
     seen_first_ = tag_on_line_ = false;
     matched_ = 0;
   }
 
+  void EndBlock() {
+    if (block_chars_ % 4 != 0) {
+      Fail("a base64 (!!binary) block ends inside a group of four characters (truncated)");
+    }
+    block_indent_ = -1;
+  }
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw core::Error(core::Location{path_, line_, column_}, "damaged model file: " + what);
+  }
+
   std::string path_;
   int line_ = 1, column_ = 0, indent_ = 0;
-  int block_indent_ = -1;  // indentation of the line that opened the current block; -1: none
+  int block_indent_ = -1;     // indentation of the line that opened the current block; -1: none
+  uint64_t block_chars_ = 0;  // base64 characters of the current block
   bool seen_first_ = false, tag_on_line_ = false;
   std::size_t matched_ = 0;  // characters of kTag matched so far
 };
@@ -81,6 +103,7 @@ void CheckBase64Blocks(const std::string& path) {
     while ((n = gzread(file, chunk, sizeof(chunk))) > 0) {
       for (int i = 0; i < n; ++i) scanner.Feed(chunk[i]);
     }
+    if (n == 0) scanner.Finish();
   } catch (...) {
     gzclose(file);
     throw;

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "detector/base64_block_check.h"
 #include "detector/thermal/mlp_classifier.h"
 #include "detector/thermal/parzen_classifier.h"
 #include "detector/thermal/validation.h"
@@ -217,10 +218,27 @@ TEST(ThermalClassifierFiles, DamagedBase64BlockIsAnErrorNotAHang) {
       ADD_FAILURE() << "no error for " << file;
     } catch (const core::Error& e) {
       EXPECT_EQ(e.where().ToString(), file + ":13:6") << e.what();
-      EXPECT_NE(std::string(e.what()).find("base64 (!!binary) line starts with '~'"),
-                std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("base64 (!!binary) line holds '~'"), std::string::npos)
           << e.what();
     }
+  }
+}
+
+// The check refuses no well-formed file: every shipped model (thermal and range, gzip) passes.
+TEST(ThermalClassifierFiles, ShippedModelsPassTheBase64Check) {
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(TOFIR_SOURCE_DIR) / "assets" / "models")) {
+    if (e.path().string().size() < 7 ||
+        e.path().string().substr(e.path().string().size() - 7) != kModelFileSuffix) {
+      continue;
+    }
+    EXPECT_NO_THROW(CheckBase64Blocks(e.path().string())) << e.path();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 10);
+  for (const std::string& name : ClassifierNames()) {
+    const fs::path model = fs::path(TOFIR_SOURCE_DIR) / "assets" / "models" / (name + ".yml.gz");
+    EXPECT_NO_THROW(LoadClassifier(model.string())) << model;
   }
 }
 
