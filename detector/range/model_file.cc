@@ -35,6 +35,8 @@ cv::FileStorage OpenModelForReading(const std::string& path, const std::string& 
     throw core::Error(path + ": not a readable model file (" + std::string(e.what()) + ")");
   }
   if (!fs.isOpened()) throw core::Error(path + ": cannot open model file");
+  // Keys are looked up in the top-level map; OpenCV throws for another top level.
+  if (!fs.root().isMap()) throw core::Error(path + ": not a tofir model file (no map at the top)");
   if (!fs["format"].isString() || fs["format"].string() != format) {
     throw core::Error(path + ": key 'format' must be '" + format + "' (not a " + what + ")");
   }

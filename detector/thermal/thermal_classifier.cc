@@ -67,6 +67,8 @@ std::unique_ptr<ThermalClassifier> LoadClassifier(const std::string& path) {
     throw core::Error(path + ": not a readable model file (" + std::string(e.what()) + ")");
   }
   if (!fs.isOpened()) throw core::Error(path + ": cannot open model file");
+  // Keys are looked up in the top-level map; OpenCV throws for another top level.
+  if (!fs.root().isMap()) throw core::Error(path + ": not a tofir model file (no map at the top)");
   const cv::FileNode format = fs["format"];
   if (!format.isString() || format.string() != kFormat) {
     throw core::Error(path + ": key 'format' must be '" + kFormat + "' (not a tofir model file)");

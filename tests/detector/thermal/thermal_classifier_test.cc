@@ -193,6 +193,7 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
                     "needs version >= 4");
   }
   ExpectLoadError("this is: [not: yaml", "");
+  ExpectLoadError("%YAML:1.0\n---\n- 1\n- 2\n", "no map at the top");  // a fuzzer input
 }
 
 // OpenCV 4.6's FileStorage loops forever on a base64 line that starts outside the alphabet (the
