@@ -1,8 +1,16 @@
 # GitHub Actions: build tofir and run the clear-air safety suite headless on every push and pull
 # request (docs/deploy.md "Continuous integration"). Copy to .github/workflows/tofir-test.yml.
 # The JUnit report and the folders of the scenarios that did not pass are kept as artifacts.
+# On a schedule (nightly), and when started by hand, the whole test suite also runs under ASan,
+# UBSan and LeakSanitizer (scripts/sanitize.sh, docs/testing.md "Sanitizers"; its build alone
+# takes longer than a push's CI on two cores).
 name: tofir test
-on: [push, pull_request]
+on:
+  push:
+  pull_request:
+  workflow_dispatch:
+  schedule:
+    - cron: "0 2 * * *"
 jobs:
   safety-suite:
     runs-on: ubuntu-latest
@@ -36,3 +44,16 @@ jobs:
             results.json
             failed-runs/
           if-no-files-found: warn
+  sanitizers:
+    if: ${{ github.event_name == 'schedule' || github.event_name == 'workflow_dispatch' }}
+    runs-on: ubuntu-latest
+    container: debian:bookworm
+    timeout-minutes: 240
+    steps:
+      - name: Install git and sudo for the checkout and install-deps.sh
+        run: apt-get update && apt-get install -y --no-install-recommends git sudo ca-certificates
+      - uses: actions/checkout@v4
+      - name: Dependencies (Debian packages)
+        run: apt-get update && scripts/install-deps.sh
+      - name: Whole suite under ASan, UBSan and LeakSanitizer
+        run: scripts/sanitize.sh

@@ -1,6 +1,9 @@
 # GitLab CI: build tofir and run the clear-air safety suite headless (docs/deploy.md "Continuous
 # integration"). Copy to .gitlab-ci.yml (or include it). GitLab shows report.xml in the merge
 # request's test report; the folders of the scenarios that did not pass are kept as artifacts.
+# The job tofir-sanitizers runs the whole test suite under ASan, UBSan and LeakSanitizer
+# (scripts/sanitize.sh, docs/testing.md "Sanitizers"; longer than a push's CI on two cores) in
+# scheduled pipelines only (CI/CD > Schedules, e.g. nightly).
 tofir-test:
   image: debian:bookworm   # scripts/install-deps.sh installs Debian packages
   timeout: 3h
@@ -25,3 +28,15 @@ tofir-test:
       - failed-runs/
     reports:
       junit: report.xml
+
+tofir-sanitizers:
+  image: debian:bookworm
+  timeout: 4h
+  rules:
+    - if: $CI_PIPELINE_SOURCE == "schedule"
+  before_script:
+    - apt-get update
+    - apt-get install -y --no-install-recommends sudo
+    - scripts/install-deps.sh
+  script:
+    - scripts/sanitize.sh
