@@ -12,7 +12,7 @@ packages=(
   libtinygltf-dev libstb-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libnanoflann-dev libssl-dev
-  liblbfgs-dev
+  liblbfgs-dev zlib1g-dev
   gnuplot-nox clang-format clang-tidy
   clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizers (scripts/fuzz.sh)
   python3-numpy python3-scipy python3-sklearn python3-opencv python3-open3d
