@@ -1,6 +1,7 @@
 #include "detector/thermal/thermal_classifier.h"
 
 #include <cmath>
+#include <cstdint>
 #include <exception>
 
 #include "core/error.h"
@@ -108,6 +109,14 @@ std::unique_ptr<ThermalClassifier> LoadClassifier(const std::string& path) {
 cv::Mat ReadMatKey(const cv::FileNode& model, const std::string& key, const std::string& file,
                    int rows, int cols) {
   const cv::FileNode node = model[key];
+  // OpenCV allocates rows x cols before reading the data, so a header claiming more values than
+  // the data holds is refused first (a fuzzer input asked for 240 GB; tests/data/fuzz/model/).
+  if (node.isMap() && (!node["rows"].isInt() || !node["cols"].isInt() ||
+                       int64_t{static_cast<int>(node["rows"])} * static_cast<int>(node["cols"]) >
+                           static_cast<int64_t>(node["data"].size()))) {
+    throw core::Error(file + ": key 'model." + key +
+                      "' needs whole-number rows and cols and that many values");
+  }
   cv::Mat m;
   if (!node.empty()) {
     try {
