@@ -2,8 +2,12 @@
 
 #include <zlib.h>
 
+#include <exception>
+#include <string_view>
+
 #include "core/error.h"
 #include "core/input_file.h"
+#include "detector/base64_block_check.h"
 
 namespace tofir::detector {
 namespace {
@@ -50,6 +54,16 @@ std::string Inflate(const std::string& path, const std::string& gz) {
   return out;
 }
 
+// The first two lines OpenCV's YAML writer gives every file. OpenCV's reader loops forever when
+// text follows "---" on its line and a later line holds "--" (found by fuzz/model_fuzz.cc;
+// tests/data/fuzz/model/).
+void CheckWriterHeader(const std::string& path, const std::string& text) {
+  constexpr std::string_view kHeader = "%YAML:1.0\n---\n";
+  if (text.compare(0, kHeader.size(), kHeader) != 0) {
+    Fail(path, "not a tofir model file (it must start with the lines '%YAML:1.0' and '---')");
+  }
+}
+
 }  // namespace
 
 cv::FileStorage OpenModelStorage(const std::string& path) {
@@ -59,13 +73,22 @@ cv::FileStorage OpenModelStorage(const std::string& path) {
     Fail(path, "holds more than the limit of " + std::to_string(kMaxModelBytes) +
                    " bytes (64 MiB) for a model file");
   }
+  // OpenCV 4.6's parser can loop forever on some damaged files: only the writer's form passes.
+  CheckWriterHeader(path, bytes);
+  CheckBase64Blocks(path, bytes);
   cv::FileStorage fs;
   try {
     fs.open(bytes, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
     Fail(path, "not a readable model file (OpenCV FileStorage: " + std::string(e.err) + ")");
+  } catch (const std::exception& e) {
+    // OpenCV's parser also lets std::length_error out of some damaged files (found by
+    // fuzz/model_fuzz.cc; tests/data/fuzz/model/).
+    Fail(path, "not a readable model file (" + std::string(e.what()) + ")");
   }
   if (!fs.isOpened()) Fail(path, "cannot open model file");
+  // Keys are looked up in the top-level map; OpenCV throws for another top level.
+  if (!fs.root().isMap()) Fail(path, "not a tofir model file (no map at the top)");
   return fs;
 }
 

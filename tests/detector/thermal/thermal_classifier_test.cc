@@ -4,6 +4,7 @@
 #include "detector/thermal/thermal_classifier.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "detector/model_storage.h"
 #include "detector/thermal/mlp_classifier.h"
 #include "detector/thermal/parzen_classifier.h"
 #include "detector/thermal/validation.h"
@@ -195,6 +197,56 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
                     "needs version >= 5");
   }
   ExpectLoadError("this is: [not: yaml", "");
+  ExpectLoadError("%YAML:1.0\n---\n- 1\n- 2\n", "no map at the top");  // a fuzzer input
+  // OpenCV loops forever on text after "---" when a later line holds "--" (a fuzzer input).
+  ExpectLoadError("%YAML:1.0\n---xmat: a\nab--\n", "must start with the lines");
+}
+
+// OpenCV 4.6's FileStorage loops forever on a base64 line that starts outside the alphabet (the
+// fuzzer's input, tests/data/fuzz/model/); the file is refused first, at that line and column,
+// whether plain or gzip-compressed.
+TEST(ThermalClassifierFiles, DamagedBase64BlockIsAnErrorNotAHang) {
+  const std::string text =
+      "%YAML:1.0\n---\nformat: tofir_thermal_classifier\nversion: 4\ntype: template\n"
+      "model:\n  mean: !!opencv-matrix\n    rows: 1\n    cols: 1\n    dt: d\n"
+      "    data: !!binary |\n      MWQgICAgICAgICAgICAgICAgICAgICAgXBWMqaZh\n     ~j8=\n";
+  const fs::path dir = tofir::testing::TempDir("damaged_base64");
+  const std::string plain = (dir / "model.yml").string();
+  std::ofstream(plain) << text;
+  const std::string packed = (dir / "model.yml.gz").string();
+  gzFile gz = gzopen(packed.c_str(), "wb");
+  ASSERT_NE(gz, nullptr);
+  ASSERT_EQ(gzwrite(gz, text.data(), static_cast<unsigned>(text.size())),
+            static_cast<int>(text.size()));
+  gzclose(gz);
+  for (const std::string& file : {plain, packed}) {
+    try {
+      LoadClassifier(file);
+      ADD_FAILURE() << "no error for " << file;
+    } catch (const core::Error& e) {
+      EXPECT_EQ(e.where().ToString(), file + ":13:6") << e.what();
+      EXPECT_NE(std::string(e.what()).find("base64 (!!binary) line holds '~'"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// The checks refuse no well-formed file: every shipped model (thermal and range, gzip) opens.
+TEST(ThermalClassifierFiles, ShippedModelsPassTheChecks) {
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(TOFIR_SOURCE_DIR) / "assets" / "models")) {
+    if (e.path().string().size() < 7 ||
+        e.path().string().substr(e.path().string().size() - 7) != kModelFileSuffix) {
+      continue;
+    }
+    EXPECT_NO_THROW(OpenModelStorage(e.path().string())) << e.path();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 10);
+  for (const std::string& name : ClassifierNames()) {
+    const fs::path model = fs::path(TOFIR_SOURCE_DIR) / "assets" / "models" / (name + ".yml.gz");
+    EXPECT_NO_THROW(LoadClassifier(model.string())) << model;
+  }
 }
 
 // The message of the core::Error LoadClassifier throws for `path` ("" when none).
