@@ -54,13 +54,20 @@ std::string Inflate(const std::string& path, const std::string& gz) {
   return out;
 }
 
-// The first two lines OpenCV's YAML writer gives every file. OpenCV's reader loops forever when
-// text follows "---" on its line and a later line holds "--" (found by fuzz/model_fuzz.cc;
-// tests/data/fuzz/model/).
-void CheckWriterHeader(const std::string& path, const std::string& text) {
-  constexpr std::string_view kHeader = "%YAML:1.0\n---\n";
-  if (text.compare(0, kHeader.size(), kHeader) != 0) {
-    Fail(path, "not a tofir model file (it must start with the lines '%YAML:1.0' and '---')");
+// OpenCV's reader loops forever when text follows a "---" document marker on its line and a later
+// line holds "--" (found by fuzz/model_fuzz.cc; tests/data/fuzz/model/): a marker must stand
+// alone on its line, as OpenCV's writer puts it.
+void CheckDocumentMarkers(const std::string& path, const std::string& text) {
+  int line = 1;
+  for (std::size_t start = 0; start < text.size(); ++line) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view row = std::string_view(text).substr(start, end - start);
+    if (row.substr(0, 3) == "---" && row != "---" && row != "---\r") {
+      throw core::Error(core::Location{path, line, 4},
+                        "damaged model file: the document marker '---' must end its line");
+    }
+    start = end + 1;
   }
 }
 
@@ -74,7 +81,7 @@ cv::FileStorage OpenModelStorage(const std::string& path) {
                    " bytes (64 MiB) for a model file");
   }
   // OpenCV 4.6's parser can loop forever on some damaged files: only the writer's form passes.
-  CheckWriterHeader(path, bytes);
+  CheckDocumentMarkers(path, bytes);
   CheckBase64Blocks(path, bytes);
   cv::FileStorage fs;
   try {

@@ -1,7 +1,5 @@
 #include "detector/range/model_file.h"
 
-#include <exception>
-
 #include "core/error.h"
 #include "detector/model_storage.h"
 #include "detector/thermal/thermal_classifier.h"

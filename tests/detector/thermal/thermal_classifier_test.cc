@@ -199,7 +199,7 @@ TEST(ThermalClassifierFiles, BadFilesGiveClearErrors) {
   ExpectLoadError("this is: [not: yaml", "");
   ExpectLoadError("%YAML:1.0\n---\n- 1\n- 2\n", "no map at the top");  // a fuzzer input
   // OpenCV loops forever on text after "---" when a later line holds "--" (a fuzzer input).
-  ExpectLoadError("%YAML:1.0\n---xmat: a\nab--\n", "must start with the lines");
+  ExpectLoadError("%YAML:1.0\n---xmat: a\nab--\n", "the document marker '---' must end its line");
 }
 
 // OpenCV 4.6's FileStorage loops forever on a base64 line that starts outside the alphabet (the
