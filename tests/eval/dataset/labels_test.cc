@@ -7,6 +7,17 @@
 namespace tofir::eval {
 namespace {
 
+// A 200 x 160 px camera with f = 200 px, centred.
+core::SensorCalibration Camera200x160() {
+  core::SensorCalibration sensor;
+  sensor.intrinsics.width = 200;
+  sensor.intrinsics.height = 160;
+  sensor.intrinsics.fx = sensor.intrinsics.fy = 200;
+  sensor.intrinsics.cx = 99.5;
+  sensor.intrinsics.cy = 79.5;
+  return sensor;
+}
+
 // A 1 m x 1 m square facing a camera at 5 m covers (f / 5)^2 square pixels: with f = 200 px,
 // a 40 x 40 px square. Rasterisation at pixel centres is exact up to the boundary row/column,
 // so the count is within 2 * 40 + 1 pixels of 1600.
@@ -16,12 +27,7 @@ TEST(Labels, UnoccludedPixelCountMatchesProjectedArea) {
   // The plane faces +z of its frame; the camera (OpenCV frame) looks along +z from 5 m back.
   const std::vector<core::Transform> X_WP = {
       core::MakeTransform(core::Vec3(0, 0, 5), core::Vec3(0, 0, 0))};
-  core::SensorCalibration sensor;
-  sensor.intrinsics.width = 200;
-  sensor.intrinsics.height = 160;
-  sensor.intrinsics.fx = sensor.intrinsics.fy = 200;
-  sensor.intrinsics.cx = 99.5;
-  sensor.intrinsics.cy = 79.5;
+  const core::SensorCalibration sensor = Camera200x160();
   const int count = UnoccludedPixelCount(actor, X_WP, sensor, core::Transform::Identity());
   EXPECT_NEAR(count, 1600, 81);
 }
@@ -33,12 +39,7 @@ TEST(Labels, UnoccludedPixelCountMatchesProjectedArea) {
 TEST(Labels, UnoccludedPixelCountIncludesThePartOutsideTheImage) {
   scenes::Actor actor;
   actor.parts.push_back({"board", scenes::MakePlane(1.0, 1.0), 0});
-  core::SensorCalibration sensor;
-  sensor.intrinsics.width = 200;
-  sensor.intrinsics.height = 160;
-  sensor.intrinsics.fx = sensor.intrinsics.fy = 200;
-  sensor.intrinsics.cx = 99.5;
-  sensor.intrinsics.cy = 79.5;
+  const core::SensorCalibration sensor = Camera200x160();
   // x = 2.5 m at z = 5 m projects to u = 99.5 + 200 * 0.5 = 199.5: the right border.
   const std::vector<core::Transform> on_border = {
       core::MakeTransform(core::Vec3(2.5, 0, 5), core::Vec3(0, 0, 0))};
