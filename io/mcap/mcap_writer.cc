@@ -303,7 +303,9 @@ void McapWriter::WriteSummary() {
   Record footer;
   footer.Put(summary_start);
   footer.Put(summary_offset_start);
-  footer.Put(uint32_t{0});  // placeholder for the CRC, overwritten below
+  // The footer's CRC covers every byte before it (the spec's summary_crc): the record is
+  // appended with a zero there, which is then replaced by the CRC of what precedes it.
+  footer.Put(uint32_t{0});
   Append(&summary, kFooter, footer);
   summary.resize(summary.size() - sizeof(uint32_t));
   const uint32_t crc = Crc32(summary);
